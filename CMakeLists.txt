@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.20)
+project(autocage VERSION 0.1.0 LANGUAGES C CXX)  # C for glad's gl.c
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(AUTOCAGE_WERROR "Treat warnings in the project's own code as errors" OFF)
+option(AUTOCAGE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(AUTOCAGE_BUILD_TESTS "Build the tests" ON)
+option(AUTOCAGE_BUILD_BENCH "Build the benchmarks" ON)
+option(AUTOCAGE_BUILD_VIEWER "Build the GLFW viewer" ON)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# Warnings for our own targets only (third-party glue stays quiet).
+add_library(autocage_warnings INTERFACE)
+target_compile_options(autocage_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local)
+if(AUTOCAGE_WERROR)
+  target_compile_options(autocage_warnings INTERFACE -Werror)
+endif()
+
+if(AUTOCAGE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Qhull REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(glm REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+if(AUTOCAGE_BUILD_VIEWER)
+  find_package(glfw3 3.3 REQUIRED)
+  pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+endif()
+
+add_subdirectory(third_party)
+add_subdirectory(src)
+
+if(AUTOCAGE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(AUTOCAGE_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,6 @@
+add_subdirectory(core)
+add_subdirectory(render)
+add_subdirectory(cli)
+if(AUTOCAGE_BUILD_VIEWER)
+  add_subdirectory(app)
+endif()

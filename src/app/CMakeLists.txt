@@ -1,0 +1,6 @@
+file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(NOT APP_SOURCES)
+  return()
+endif()
+add_executable(autocage-viewer ${APP_SOURCES})
+target_link_libraries(autocage-viewer PRIVATE autocage::core autocage::render autocage::imgui glfw autocage_warnings)

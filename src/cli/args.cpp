@@ -1,0 +1,100 @@
+#include "cli/args.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+
+#include "core/errors.h"
+
+namespace autocage::cli {
+
+Args::Args(const std::vector<std::string>& argv, const std::set<std::string>& valued,
+           const std::set<std::string>& flags) {
+  for (size_t i = 0; i < argv.size(); ++i) {
+    const std::string& a = argv[i];
+    if (a.size() < 2 || a[0] != '-' || a == "--") {
+      positionals_.push_back(a);
+      continue;
+    }
+    std::string name = a, value;
+    bool inline_value = false;
+    if (auto eq = a.find('='); eq != std::string::npos && a.rfind("--", 0) == 0) {
+      name = a.substr(0, eq);
+      value = a.substr(eq + 1);
+      inline_value = true;
+    }
+    if (valued.count(name)) {
+      if (!inline_value) {
+        if (i + 1 >= argv.size()) throw OptionError(name + ": needs a value");
+        value = argv[++i];
+      }
+      values_[name] = value;
+    } else if (flags.count(name)) {
+      if (inline_value) throw OptionError(name + ": takes no value");
+      flags_.insert(name);
+    } else {
+      // A negative number in a positional slot is still an unknown option: say so plainly.
+      throw OptionError("unknown option " + name + " (see --help)");
+    }
+  }
+}
+
+void Args::expect_positionals(size_t min, size_t max, const std::string& usage) const {
+  if (positionals_.size() < min || positionals_.size() > max) {
+    throw OptionError("expected " + usage + ", got " + std::to_string(positionals_.size()) +
+                      " argument(s) (see --help)");
+  }
+}
+
+std::optional<std::string> Args::get(const std::string& name) const {
+  auto it = values_.find(name);
+  if (it == values_.end()) return std::nullopt;
+  return it->second;
+}
+
+std::string Args::get_or(const std::string& name, const std::string& fallback) const {
+  auto v = get(name);
+  return v ? *v : fallback;
+}
+
+std::optional<double> Args::get_double(const std::string& name, double lo, double hi) const {
+  auto v = get(name);
+  if (!v) return std::nullopt;
+  return parse_double(name, *v, lo, hi);
+}
+
+std::optional<int> Args::get_int(const std::string& name, int lo, int hi) const {
+  auto v = get(name);
+  if (!v) return std::nullopt;
+  return parse_int(name, *v, lo, hi);
+}
+
+double parse_double(const std::string& option, const std::string& text, double lo, double hi) {
+  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  errno = 0;
+  char* end = nullptr;
+  double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v)) {
+    throw OptionError(option + ": '" + text + "' is not a number (allowed: " + range + ")");
+  }
+  if (v < lo || v > hi) {
+    throw OptionError(option + ": " + text + " is out of range (allowed: " + range + ")");
+  }
+  return v;
+}
+
+int parse_int(const std::string& option, const std::string& text, int lo, int hi) {
+  const std::string range = std::to_string(lo) + " to " + std::to_string(hi);
+  errno = 0;
+  char* end = nullptr;
+  long v = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE) {
+    throw OptionError(option + ": '" + text + "' is not a whole number (allowed: " + range + ")");
+  }
+  if (v < lo || v > hi) {
+    throw OptionError(option + ": " + text + " is out of range (allowed: " + range + ")");
+  }
+  return static_cast<int>(v);
+}
+
+}  // namespace autocage::cli

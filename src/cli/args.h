@@ -1,0 +1,41 @@
+// A small command-line parser: positionals, "--name value", "--name=value" and flags. Every
+// malformed or unknown option raises OptionError naming the option and what it takes.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace autocage::cli {
+
+class Args {
+ public:
+  /// valued: options that take a value ("-o" included); flags: options that take none.
+  Args(const std::vector<std::string>& argv, const std::set<std::string>& valued,
+       const std::set<std::string>& flags);
+
+  const std::vector<std::string>& positionals() const { return positionals_; }
+  /// Raises OptionError unless there are between min and max positionals (`usage` names them).
+  void expect_positionals(size_t min, size_t max, const std::string& usage) const;
+
+  bool has(const std::string& name) const { return values_.count(name) || flags_.count(name); }
+  std::optional<std::string> get(const std::string& name) const;
+  std::string get_or(const std::string& name, const std::string& fallback) const;
+  /// Numbers must parse whole and fall in [lo, hi].
+  std::optional<double> get_double(const std::string& name, double lo, double hi) const;
+  std::optional<int> get_int(const std::string& name, int lo, int hi) const;
+
+ private:
+  std::vector<std::string> positionals_;
+  std::map<std::string, std::string> values_;
+  std::set<std::string> flags_;
+};
+
+/// Parses a whole number or a finite real, raising OptionError("OPTION: ...") if it is not one or
+/// lies outside [lo, hi].
+double parse_double(const std::string& option, const std::string& text, double lo, double hi);
+int parse_int(const std::string& option, const std::string& text, int lo, int hi);
+
+}  // namespace autocage::cli

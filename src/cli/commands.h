@@ -1,0 +1,20 @@
+// The subcommands of `autocage`. Each takes its arguments (after the subcommand's name) and
+// returns the exit code; errors are raised as autocage::Error and mapped to codes by main().
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace autocage::cli {
+
+using Argv = std::vector<std::string>;
+
+int cmd_generate(const Argv& args);
+int cmd_check(const Argv& args);
+int cmd_render(const Argv& args);
+int cmd_deform(const Argv& args);
+
+/// True if `args` asks for help (-h or --help).
+bool wants_help(const Argv& args);
+
+}  // namespace autocage::cli

@@ -1,0 +1,60 @@
+// autocage: automatic cage generation (Kanaya et al.), from the command line.
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
+
+#include "cli/commands.h"
+#include "core/errors.h"
+
+namespace {
+
+constexpr const char* kUsage = R"(autocage: builds a coarse closed cage around a dense triangle mesh
+
+usage: autocage COMMAND [ARGS...]
+
+commands:
+  generate MODEL -o CAGE     run the pipeline (bounding volume, BV tree, hull, net, elastic
+                             contraction) and write the cage (.obj or .off)
+  check MODEL CAGE           validate a cage against its model and print its measures
+  render MODEL -o OUT.png    render a stage of the pipeline, or a given cage, with no display
+  deform MODEL CAGE DEFORMED_CAGE -o OUT
+                             move the model with its cage (mean value or Green coordinates)
+
+Run 'autocage COMMAND --help' for a command's options.
+Models: OBJ, OFF (also COFF) and STL (binary or ASCII).
+Exit codes: 0 success, 1 failure (including an invalid cage), 2 bad input or usage.
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace autocage;
+  if (argc < 2 || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "--help")) {
+    std::fputs(kUsage, argc < 2 ? stderr : stdout);
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string command = argv[1];
+  const cli::Argv args(argv + 2, argv + argc);
+  try {
+    if (command == "generate") return cli::cmd_generate(args);
+    if (command == "check") return cli::cmd_check(args);
+    if (command == "render") return cli::cmd_render(args);
+    if (command == "deform") return cli::cmd_deform(args);
+    std::fprintf(stderr, "error: unknown command '%s' (commands: generate, check, render, deform)\n",
+                 command.c_str());
+    return 2;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const OptionError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "error: out of memory\n");
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}

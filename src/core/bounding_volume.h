@@ -1,0 +1,38 @@
+// Stage 1 of Kanaya et al.: the bounding volume of the model, an AABB or a PCA-oriented OBB.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "core/mesh.h"
+
+namespace autocage {
+
+enum class BvType { Aabb, Obb };
+
+/// A box: the points center + sum_i t_i * axes.col(i) with |t_i| <= half(i).
+/// axes is a rotation (orthonormal, right-handed); identity for an AABB.
+struct Box {
+  Vec3 center = Vec3::Zero();
+  Mat3 axes = Mat3::Identity();
+  Vec3 half = Vec3::Zero();
+
+  /// The 8 corners; bit k of the index picks the sign along axis k.
+  std::array<Vec3, 8> corners() const;
+  bool contains(const Vec3& p, double eps = 0) const;
+  double volume() const { return 8.0 * half.prod(); }
+  /// The same box grown by `margin` on every side.
+  Box inflated(double margin) const;
+};
+
+struct BvOptions {
+  BvType type = BvType::Aabb;  // the paper shows both; AABB is its example
+};
+
+/// Fits a box to points[subset] (all points when subset is empty). For OBB the axes are the
+/// principal axes of the points' covariance, sorted by decreasing variance, right-handed, and the
+/// extents come from the projections. Degenerate sets (one point, collinear, coplanar) give a
+/// box with zero extent along the missing directions.
+Box fit_box(const std::vector<Vec3>& points, const std::vector<int>& subset, BvType type);
+
+}  // namespace autocage

@@ -1,0 +1,64 @@
+// A bounding volume hierarchy over a mesh's triangles (binned SAH build, flat node array), for
+// the proximity queries that collision detection and validation make against a model of up to
+// millions of triangles. Immutable after construction; queries are thread-safe.
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include "core/mesh.h"
+
+namespace autocage {
+
+class TriangleBvh {
+ public:
+  TriangleBvh() = default;
+  /// Keeps a reference to `mesh`: it must outlive the BVH and not change.
+  explicit TriangleBvh(const Mesh& mesh, int leaf_size = 4);
+
+  const Mesh& mesh() const { return *mesh_; }
+  const Aabb& bounds() const { return nodes_.empty() ? empty_ : nodes_[0].box; }
+  bool empty() const { return nodes_.empty(); }
+
+  struct Closest {
+    int face = -1;
+    Vec3 point = Vec3::Zero();
+    double distance_sq = std::numeric_limits<double>::infinity();
+  };
+  /// Closest point of the mesh to p, looking no further than sqrt(max_distance_sq).
+  Closest closest_point(const Vec3& p,
+                        double max_distance_sq = std::numeric_limits<double>::infinity()) const;
+
+  /// Is any mesh triangle within distance r of triangle (a, b, c)? (r = 0: do they meet?)
+  bool triangle_within(const Vec3& a, const Vec3& b, const Vec3& c, double r) const;
+  /// Is any mesh triangle within distance r of segment [p, q]?
+  bool segment_within(const Vec3& p, const Vec3& q, double r) const;
+  /// Does segment [p, q] cross any mesh triangle?
+  bool segment_hits(const Vec3& p, const Vec3& q) const;
+
+  /// Calls visit(face) for every triangle whose box meets `box` grown by r; stop by returning false.
+  void for_each_near(const Aabb& box, double r, const std::function<bool(int)>& visit) const;
+
+  /// Number of mesh triangles a ray from `origin` along `dir` crosses (for parity tests).
+  int count_ray_hits(const Vec3& origin, const Vec3& dir) const;
+
+  /// Generalised winding number of the mesh at p (Jacobson et al. 2013), sum of solid angles / 4pi.
+  double winding_number(const Vec3& p) const;
+
+ private:
+  struct Node {
+    Aabb box;
+    int first = 0;  // leaf: first index into order_; inner: index of the left child
+    int count = 0;  // leaf: number of triangles; inner: 0 (right child is left + 1... see build)
+    int right = -1;
+  };
+  int build(int begin, int end, std::vector<Vec3>& centroids, int leaf_size);
+
+  const Mesh* mesh_ = nullptr;
+  std::vector<Node> nodes_;
+  std::vector<int> order_;       // triangle indices, leaves own contiguous ranges
+  std::vector<Aabb> tri_boxes_;  // per triangle
+  Aabb empty_;
+};
+
+}  // namespace autocage

@@ -1,0 +1,65 @@
+// Stage 5 of Kanaya et al.: elastic contraction of the triangular net onto the model.
+//
+// Energy of net vertex x with 1-ring neighbours v_j (equation 1 of the paper):
+//   E(x) = alpha * sum_{i=0..5} [ max_j (p(v_j) - p(x)) . e_i ]^2,   e_i = +-x, +-y, +-z.
+// Each iteration every vertex evaluates its position and the 26 neighbouring grid positions at
+// distance delta, and picks the lowest-energy one that passes collision detection; all moves are
+// applied together (Jacobi). See contract.cpp for the stopping rule and the collision modes.
+#pragma once
+
+#include <vector>
+
+#include "core/bvh.h"
+#include "core/mesh.h"
+
+namespace autocage {
+
+enum class Collision {
+  Strict,  // no cage triangle closer to the model than the clearance, no cage self-intersection
+  Paper,   // the paper's rule: a net edge at the new position must not cross a model face
+};
+
+struct ContractOptions {
+  double alpha = 1.0;        // spring constant of equation 1 (scales E, not its minimiser)
+  double step = 0.005;       // delta, relative to the model's bbox diagonal
+  double min_step = 0.001;   // delta is halved until it falls below this (relative)
+  double threshold = 1e-4;   // a delta ends when E < threshold * E_start, or E stops falling by
+                             // more than threshold * E_start over `patience` iterations
+  int patience = 8;          // iterations without enough progress before delta is halved
+  int max_iter = 4000;       // cap on iterations over all deltas
+  double clearance = 0.005;  // minimum cage-model distance, relative to the bbox diagonal
+  Collision collision = Collision::Strict;
+};
+
+/// The contraction in progress: positions evolve, connectivity is fixed.
+struct ContractState {
+  Mesh net;                  // current positions of the net
+  double step = 0;           // current delta (absolute)
+  int iteration = 0;         // iterations done
+  double start_energy = -1;  // E at iteration 0
+  double energy = -1;        // E now
+  double best_energy = -1;   // lowest E seen at this delta
+  int stall = 0;             // iterations at this delta without enough progress
+  bool converged = false;
+};
+
+struct ContractStepResult {
+  double energy = 0;    // total energy after the step
+  int moved = 0;        // vertices moved
+  int rejected = 0;     // moves undone by collision detection
+  double max_move = 0;  // largest move (absolute)
+  bool halved = false;  // delta was halved after this step
+  bool converged = false;
+};
+
+/// Total energy of equation 1 over all vertices of `net`.
+double net_energy(const Mesh& net, const std::vector<std::vector<int>>& neighbours, double alpha);
+
+/// Sets up the contraction of `net` around the model. diagonal: the model's bbox diagonal.
+ContractState contract_begin(const Mesh& net, const ContractOptions& options, double diagonal);
+
+/// One Jacobi iteration. `model` is the BVH over the model's triangles.
+ContractStepResult contract_step(ContractState& state, const TriangleBvh& model,
+                                 const ContractOptions& options, double diagonal);
+
+}  // namespace autocage

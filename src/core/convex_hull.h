@@ -1,0 +1,15 @@
+// Stage 3 of Kanaya et al.: the convex hull (qhull, Barber et al.) of the leaf boxes' corners.
+#pragma once
+
+#include <vector>
+
+#include "core/mesh.h"
+
+namespace autocage {
+
+/// Triangulated convex hull of points: closed, convex, faces counter-clockwise seen from outside,
+/// coplanar and duplicate points merged, only hull vertices kept. Raises InputError("", ...) if
+/// the points span less than three dimensions.
+Mesh convex_hull(const std::vector<Vec3>& points);
+
+}  // namespace autocage

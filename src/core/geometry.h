@@ -1,0 +1,35 @@
+// Exact-enough primitives on points, segments and triangles, used by collision detection and by
+// validation. Distances are Euclidean; intersection tests count touching as intersecting.
+#pragma once
+
+#include "core/mesh.h"
+
+namespace autocage {
+
+/// Closest point to p on triangle (a, b, c); works for degenerate triangles.
+Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+double point_triangle_distance_sq(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+
+/// Squared distance between segments [p0,p1] and [q0,q1].
+double segment_segment_distance_sq(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1);
+
+/// Does segment [p, q] meet triangle (a, b, c)? Touching counts; coplanar overlap counts.
+bool segment_intersects_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b,
+                                 const Vec3& c);
+
+/// Do triangles (a0,a1,a2) and (b0,b1,b2) meet? Touching counts.
+bool triangles_intersect(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0,
+                         const Vec3& b1, const Vec3& b2);
+
+/// Squared distance between two triangles (0 when they meet).
+double triangle_triangle_distance_sq(const Vec3& a0, const Vec3& a1, const Vec3& a2,
+                                     const Vec3& b0, const Vec3& b1, const Vec3& b2);
+
+/// Solid angle of triangle (a, b, c) seen from p (Van Oosterom and Strackee), in [-2pi, 2pi].
+double solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+
+/// Squared distance between two boxes (0 if they overlap).
+double box_box_distance_sq(const Aabb& a, const Aabb& b);
+double point_box_distance_sq(const Vec3& p, const Aabb& b);
+
+}  // namespace autocage

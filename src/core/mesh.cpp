@@ -1,0 +1,99 @@
+#include "core/mesh.h"
+
+#include <algorithm>
+#include <map>
+
+namespace autocage {
+
+Aabb bounding_box(const std::vector<Vec3>& points) {
+  Aabb box;
+  for (const Vec3& p : points) box.extend(p);
+  return box;
+}
+
+Vec3 face_normal(const Mesh& mesh, int f) {
+  const Tri& t = mesh.F[f];
+  Vec3 n = (mesh.V[t[1]] - mesh.V[t[0]]).cross(mesh.V[t[2]] - mesh.V[t[0]]);
+  double len = n.norm();
+  return len > 0 ? Vec3(n / len) : Vec3::Zero();
+}
+
+double face_area(const Mesh& mesh, int f) {
+  const Tri& t = mesh.F[f];
+  return 0.5 * (mesh.V[t[1]] - mesh.V[t[0]]).cross(mesh.V[t[2]] - mesh.V[t[0]]).norm();
+}
+
+double surface_area(const Mesh& mesh) {
+  double a = 0;
+  for (int f = 0; f < static_cast<int>(mesh.F.size()); ++f) a += face_area(mesh, f);
+  return a;
+}
+
+double signed_volume(const Mesh& mesh) {
+  // Relative to the first vertex: keeps the sum well conditioned far from the origin.
+  if (mesh.V.empty()) return 0;
+  const Vec3 o = mesh.V[0];
+  double v = 0;
+  for (const Tri& t : mesh.F) {
+    v += (mesh.V[t[0]] - o).dot((mesh.V[t[1]] - o).cross(mesh.V[t[2]] - o));
+  }
+  return v / 6.0;
+}
+
+std::vector<std::array<int, 2>> unique_edges(const Mesh& mesh) {
+  std::vector<std::array<int, 2>> edges;
+  edges.reserve(mesh.F.size() * 3);
+  for (const Tri& t : mesh.F) {
+    for (int k = 0; k < 3; ++k) {
+      int a = t[k], b = t[(k + 1) % 3];
+      edges.push_back({std::min(a, b), std::max(a, b)});
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  return edges;
+}
+
+std::vector<std::vector<int>> vertex_neighbours(const Mesh& mesh) {
+  std::vector<std::vector<int>> nb(mesh.V.size());
+  for (const auto& e : unique_edges(mesh)) {
+    nb[e[0]].push_back(e[1]);
+    nb[e[1]].push_back(e[0]);
+  }
+  for (auto& n : nb) std::sort(n.begin(), n.end());
+  return nb;
+}
+
+std::vector<std::vector<int>> vertex_faces(const Mesh& mesh) {
+  std::vector<std::vector<int>> vf(mesh.V.size());
+  for (int f = 0; f < static_cast<int>(mesh.F.size()); ++f) {
+    for (int v : mesh.F[f]) vf[v].push_back(f);
+  }
+  return vf;
+}
+
+Mesh subdivide_midpoint(const Mesh& mesh) {
+  Mesh out;
+  out.V = mesh.V;
+  std::map<std::pair<int, int>, int> midpoint;
+  auto mid = [&](int a, int b) {
+    auto key = std::minmax(a, b);
+    auto it = midpoint.find(key);
+    if (it != midpoint.end()) return it->second;
+    int id = static_cast<int>(out.V.size());
+    out.V.push_back(0.5 * (mesh.V[a] + mesh.V[b]));
+    midpoint.emplace(key, id);
+    return id;
+  };
+  out.F.reserve(mesh.F.size() * 4);
+  for (const Tri& t : mesh.F) {
+    int ab = mid(t[0], t[1]), bc = mid(t[1], t[2]), ca = mid(t[2], t[0]);
+    out.F.push_back({t[0], ab, ca});
+    out.F.push_back({ab, t[1], bc});
+    out.F.push_back({ca, bc, t[2]});
+    out.F.push_back({ab, bc, ca});
+  }
+  return out;
+}
+
+}  // namespace autocage

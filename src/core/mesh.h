@@ -1,0 +1,68 @@
+// The triangle mesh shared by every stage, and a few measures on it.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <array>
+#include <vector>
+
+namespace autocage {
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+using Tri = std::array<int, 3>;
+
+/// A triangle mesh. V: #V positions; F: #F triangles, counter-clockwise seen from outside.
+struct Mesh {
+  std::vector<Vec3> V;
+  std::vector<Tri> F;
+
+  bool empty() const { return V.empty() || F.empty(); }
+};
+
+/// Axis-aligned box; empty() until a point is added.
+struct Aabb {
+  Vec3 min = Vec3::Constant(std::numeric_limits<double>::infinity());
+  Vec3 max = Vec3::Constant(-std::numeric_limits<double>::infinity());
+
+  bool empty() const { return min.x() > max.x(); }
+  void extend(const Vec3& p) {
+    min = min.cwiseMin(p);
+    max = max.cwiseMax(p);
+  }
+  void extend(const Aabb& b) {
+    min = min.cwiseMin(b.min);
+    max = max.cwiseMax(b.max);
+  }
+  Vec3 center() const { return 0.5 * (min + max); }
+  Vec3 extent() const { return max - min; }
+  double diagonal() const { return empty() ? 0.0 : extent().norm(); }
+  bool contains(const Vec3& p, double eps = 0) const {
+    return (p.array() >= min.array() - eps).all() && (p.array() <= max.array() + eps).all();
+  }
+};
+
+Aabb bounding_box(const std::vector<Vec3>& points);
+
+/// Unit normal of face f (zero for a degenerate face).
+Vec3 face_normal(const Mesh& mesh, int f);
+double face_area(const Mesh& mesh, int f);
+double surface_area(const Mesh& mesh);
+
+/// Signed volume by the divergence theorem: positive for a closed, outward-oriented mesh.
+double signed_volume(const Mesh& mesh);
+
+/// The mesh's undirected edges (a < b), each once, sorted.
+std::vector<std::array<int, 2>> unique_edges(const Mesh& mesh);
+
+/// For each vertex, its neighbours through edges (sorted, unique).
+std::vector<std::vector<int>> vertex_neighbours(const Mesh& mesh);
+
+/// For each vertex, the faces that use it.
+std::vector<std::vector<int>> vertex_faces(const Mesh& mesh);
+
+/// 1:4 midpoint subdivision: each triangle into four, new vertices shared along edges.
+Mesh subdivide_midpoint(const Mesh& mesh);
+
+}  // namespace autocage

@@ -1,0 +1,113 @@
+// The whole method as a sequence of states a viewer can step, scrub and display, and a test or
+// the CLI can run to the end. Every state is cheap to copy: stage products are shared, immutable.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/bv_tree.h"
+#include "core/bvh.h"
+#include "core/contract.h"
+#include "core/mesh.h"
+#include "core/net.h"
+
+namespace autocage {
+
+/// The stages, in order. A state's stage is the last one it completed.
+enum class Stage { Model, Bv, Tree, Hull, Net, Contract, Cage };
+constexpr int kStageCount = 7;
+const char* stage_name(Stage stage);
+/// "model", "bv", "tree", "hull", "net", "contract", "cage"; raises OptionError otherwise.
+Stage parse_stage(const std::string& name);
+
+struct PipelineOptions {
+  BvOptions bv;
+  BvTreeOptions tree;
+  NetOptions net;
+  ContractOptions contract;
+};
+
+/// Which stage is the first one a change from `a` to `b` invalidates (kStageCount: none).
+Stage first_stage_changed(const PipelineOptions& a, const PipelineOptions& b);
+
+struct PipelineState {
+  Stage stage = Stage::Model;
+  Box bv;                                // from Stage::Bv
+  std::shared_ptr<const BvTree> tree;    // from Stage::Tree
+  std::shared_ptr<const Mesh> hull;      // from Stage::Hull (inflated by the clearance)
+  std::shared_ptr<const Mesh> net;       // from Stage::Net: the net before contraction
+  std::shared_ptr<const Mesh> cage;      // from Stage::Net: the contracting net, then the cage
+  NetStats net_stats;
+  ContractState contract;                // contraction bookkeeping (its .net is not kept here)
+};
+
+/// What one step() did.
+struct StepReport {
+  Stage stage = Stage::Model;  // the stage of the state it produced
+  int iteration = 0;           // contraction iteration (0 outside the contraction)
+  double energy = 0;           // total energy (contraction and later)
+  int moved = 0;               // vertices moved in this iteration
+  int rejected = 0;            // moves undone by collision detection
+  double max_move = 0;         // largest move, absolute
+  double step = 0;             // delta used, absolute
+  double seconds = 0;          // wall-clock time of this step
+  std::string summary;         // one line for logs ("hull: 52 vertices, 100 faces")
+};
+
+class Pipeline {
+ public:
+  /// Takes the model (validated: non-empty, finite) and builds its BVH.
+  explicit Pipeline(Mesh model, PipelineOptions options = {});
+  Pipeline(const Pipeline&) = delete;
+  Pipeline& operator=(const Pipeline&) = delete;
+
+  const Mesh& model() const { return *model_; }
+  const TriangleBvh& model_bvh() const { return *bvh_; }
+  double diagonal() const { return diagonal_; }
+  const PipelineOptions& options() const { return options_; }
+
+  /// Replaces the options; states from the first changed stage on are dropped (the cursor moves
+  /// back if it was past them).
+  void set_options(const PipelineOptions& options);
+
+  const PipelineState& state() const { return history_[cursor_]; }
+  bool done() const { return state().stage == Stage::Cage; }
+
+  /// Advances one unit: a stage, or one contraction iteration. If the cursor is behind the end of
+  /// the history it moves forward through it instead of recomputing. At the end it does nothing.
+  StepReport step();
+  /// Steps until done (or until progress returns false). Returns the reports of the steps made.
+  std::vector<StepReport> run(const std::function<bool(const StepReport&)>& progress = {});
+  /// Steps until the state's stage is at least `stage`.
+  void run_to(Stage stage, const std::function<bool(const StepReport&)>& progress = {});
+
+  /// History: every state made so far, index 0 is the model alone.
+  size_t history_size() const { return history_.size(); }
+  size_t cursor() const { return cursor_; }
+  const PipelineState& history(size_t i) const { return history_.at(i); }
+  /// report(i) produced history(i), i >= 1.
+  const StepReport& report(size_t i) const { return reports_.at(i); }
+  void seek(size_t i);
+  bool back();
+  void reset();
+
+  /// Changes whenever state() changes: lets a renderer know what to upload again.
+  uint64_t revision() const { return revision_; }
+
+ private:
+  PipelineState advance(const PipelineState& from, StepReport& report) const;
+
+  std::shared_ptr<const Mesh> model_;
+  std::unique_ptr<TriangleBvh> bvh_;
+  double diagonal_ = 0;
+  PipelineOptions options_;
+  std::vector<PipelineState> history_;
+  std::vector<StepReport> reports_;
+  size_t cursor_ = 0;
+  uint64_t revision_ = 1;
+};
+
+}  // namespace autocage

@@ -1,0 +1,18 @@
+# One test executable per folder; each folder's CMakeLists declares its own tests.
+include(GoogleTest)
+set(AUTOCAGE_ASSETS ${PROJECT_SOURCE_DIR}/assets)
+
+# autocage_add_test(NAME SOURCES... LIBS ...): a GoogleTest executable registered with ctest.
+function(autocage_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main autocage_warnings)
+  target_compile_definitions(${name} PRIVATE AUTOCAGE_ASSETS="${AUTOCAGE_ASSETS}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+foreach(dir core render cli app)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

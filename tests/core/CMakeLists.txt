@@ -1,0 +1,2 @@
+file(GLOB CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+autocage_add_test(core_tests SOURCES ${CORE_TEST_SOURCES} LIBS autocage::core)
