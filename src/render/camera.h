@@ -21,10 +21,12 @@ struct Camera {
   glm::mat4 view() const;
   glm::mat4 projection(float aspect) const;
 
-  /// Target the box's centre and back off until the whole box is in view.
-  void frame(const Aabb& box);
+  /// Target the box's centre and back off until the whole box is in view (its corners span about
+  /// 90 % of the tighter side) for this view direction and a viewport of width / height = aspect.
+  void frame(const Aabb& box, float aspect = 1.0f);
   void orbit(float d_azimuth, float d_elevation);
-  /// Pan by a fraction of the view's height (dx, dy in [-1, 1] screen units).
+  /// Pan by a fraction of the view's height (dx, dy in [-1, 1] screen units): the target moves
+  /// right by dx and up by dy half-heights of the view at the target's depth.
   void pan(float dx, float dy);
   void zoom(float factor);  // < 1 moves closer
 

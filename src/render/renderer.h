@@ -50,6 +50,9 @@ class Renderer {
   /// Reads the currently bound framebuffer back (call after draw, before a swap).
   Image read_pixels(int width, int height) const;
 
+  /// How many layer uploads have been made so far (tests check that unchanged layers are skipped).
+  size_t upload_count() const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -1,0 +1,8 @@
+#version 330 core
+in vec3 v_color;
+
+uniform vec4 u_color;
+
+out vec4 frag_color;
+
+void main() { frag_color = vec4(v_color * u_color.rgb, u_color.a); }

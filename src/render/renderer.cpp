@@ -1,0 +1,386 @@
+// The renderer: per-layer GPU geometry uploaded only when its data changes, and a fixed frame of
+// three passes so translucency needs no sorting:
+//   1. opaque surfaces, pushed back a little (polygon offset) so their own wires stay on top;
+//   2. lines and points, opaque, depth-tested and depth-written;
+//   3. translucent surfaces, blended over it all with depth writes off: the model hides what is
+//      behind it, and the back half of a cage shows through its front half.
+// With Scene::msaa the frame is drawn into a 4x multisample framebuffer and resolved with a blit
+// into whichever framebuffer was bound when draw() was called.
+#include "render/renderer.h"
+
+#include "render/gl.h"  // first: glad must precede any other GL header
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <optional>
+
+#include "core/errors.h"
+#include "render/shaders.h"
+#include "render/vertex_data.h"
+
+namespace autocage::render {
+
+namespace {
+
+constexpr int kWantedSamples = 4;
+
+struct GpuSurface {
+  gl::VertexArray vao;
+  gl::Buffer vertices, indices;
+  GLsizei count = 0;
+  bool indexed = false;
+
+  explicit operator bool() const { return count > 0; }
+  void draw() const {
+    vao.bind();
+    if (indexed) {
+      glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT, nullptr);
+    } else {
+      glDrawArrays(GL_TRIANGLES, 0, count);
+    }
+  }
+};
+
+struct GpuLines {
+  gl::VertexArray vao;
+  gl::Buffer vertices, indices;
+  GLsizei vertex_count = 0, index_count = 0;
+
+  explicit operator bool() const { return vertex_count > 0; }
+  void draw_lines() const {
+    vao.bind();
+    if (index_count > 0) {
+      glDrawElements(GL_LINES, index_count, GL_UNSIGNED_INT, nullptr);
+    } else {
+      glDrawArrays(GL_LINES, 0, vertex_count);
+    }
+  }
+  void draw_points() const {
+    vao.bind();
+    glDrawArrays(GL_POINTS, 0, vertex_count);
+  }
+};
+
+void float_attribute(GLuint index, int components, size_t stride, size_t offset) {
+  glEnableVertexAttribArray(index);
+  glVertexAttribPointer(index, components, GL_FLOAT, GL_FALSE, static_cast<GLsizei>(stride),
+                        reinterpret_cast<const void*>(offset));
+}
+
+GpuSurface upload(const SurfaceData& data) {
+  GpuSurface gpu;
+  if (data.vertices.empty()) return gpu;
+  gpu.vao = gl::VertexArray::create();
+  gpu.vao.bind();
+  gpu.vertices = gl::Buffer(GL_ARRAY_BUFFER, data.vertices.data(),
+                            data.vertices.size() * sizeof(SurfaceVertex));
+  float_attribute(0, 3, sizeof(SurfaceVertex), offsetof(SurfaceVertex, position));
+  float_attribute(1, 3, sizeof(SurfaceVertex), offsetof(SurfaceVertex, normal));
+  float_attribute(2, 3, sizeof(SurfaceVertex), offsetof(SurfaceVertex, color));
+  if (!data.indices.empty()) {
+    gpu.indices = gl::Buffer(GL_ELEMENT_ARRAY_BUFFER, data.indices.data(),
+                             data.indices.size() * sizeof(uint32_t));
+    gpu.indexed = true;
+    gpu.count = static_cast<GLsizei>(data.indices.size());
+  } else {
+    gpu.count = static_cast<GLsizei>(data.vertices.size());
+  }
+  glBindVertexArray(0);
+  return gpu;
+}
+
+GpuLines upload(const LineData& data) {
+  GpuLines gpu;
+  if (data.vertices.empty()) return gpu;
+  gpu.vao = gl::VertexArray::create();
+  gpu.vao.bind();
+  gpu.vertices = gl::Buffer(GL_ARRAY_BUFFER, data.vertices.data(),
+                            data.vertices.size() * sizeof(LineVertex));
+  float_attribute(0, 3, sizeof(LineVertex), offsetof(LineVertex, position));
+  float_attribute(1, 3, sizeof(LineVertex), offsetof(LineVertex, color));
+  if (!data.indices.empty()) {
+    gpu.indices = gl::Buffer(GL_ELEMENT_ARRAY_BUFFER, data.indices.data(),
+                             data.indices.size() * sizeof(uint32_t));
+  }
+  gpu.vertex_count = static_cast<GLsizei>(data.vertices.size());
+  gpu.index_count = static_cast<GLsizei>(data.indices.size());
+  glBindVertexArray(0);
+  return gpu;
+}
+
+bool same_box(const Box& a, const Box& b) {
+  return a.center == b.center && a.axes == b.axes && a.half == b.half;
+}
+
+/// One layer's geometry on the GPU. Mesh layers build their edge set on first use: the dense
+/// model's wireframe is rarely asked for and costs a sort of all its edges.
+struct LayerGpu {
+  std::shared_ptr<const Mesh> mesh;  // mesh layers: the source of the lazy edges
+  GpuSurface surface;
+  GpuLines lines;
+  bool lines_ready = false;
+
+  bool present() const { return bool(surface) || bool(lines) || mesh; }
+  void clear() { *this = LayerGpu(); }
+  const GpuLines& edges() {
+    if (!lines_ready && mesh) lines = upload(mesh_edges(*mesh));
+    lines_ready = true;
+    return lines;
+  }
+};
+
+}  // namespace
+
+struct Renderer::Impl {
+  gl::Program surface_program, line_program, point_program;
+  std::array<LayerGpu, kLayerCount> layers;
+  gl::Framebuffer msaa;
+  int max_samples = 0;
+  float line_width_range[2] = {1, 1};
+  size_t uploads = 0;
+
+  // What the layers were built from, to skip unchanged data.
+  std::shared_ptr<const Mesh> model;
+  std::optional<Box> bv;
+  const BvTree* tree = nullptr;
+  std::shared_ptr<const BvTree> tree_owner;  // keeps the pointer above from being reused
+  std::shared_ptr<const Mesh> hull, net, state_cage, cage_override;
+
+  LayerGpu& layer(Layer l) { return layers[static_cast<int>(l)]; }
+
+  void upload_mesh(Layer l, std::shared_ptr<const Mesh> mesh, bool smooth) {
+    LayerGpu& gpu = layer(l);
+    gpu.clear();
+    ++uploads;
+    if (!mesh || mesh->empty()) return;
+    gpu.surface = upload(smooth ? smooth_surface(*mesh) : faceted_surface(*mesh));
+    gpu.mesh = std::move(mesh);
+  }
+
+  void upload_cage() {
+    upload_mesh(Layer::Cage, cage_override ? cage_override : state_cage, false);
+  }
+
+  void draw_layers(const Scene& scene, const glm::mat4& view, const glm::mat4& projection);
+};
+
+Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
+  auto program = [](const char* name, const char* vertex, const char* fragment) {
+    return gl::Program(name, find_shader(vertex), find_shader(fragment));
+  };
+  impl_->surface_program = program("surface", "surface.vert", "surface.frag");
+  impl_->line_program = program("line", "line.vert", "line.frag");
+  impl_->point_program = program("point", "line.vert", "point.frag");
+  glGetIntegerv(GL_MAX_SAMPLES, &impl_->max_samples);
+  glGetFloatv(GL_ALIASED_LINE_WIDTH_RANGE, impl_->line_width_range);
+}
+
+Renderer::~Renderer() = default;
+
+void Renderer::set_model(const Mesh& model) {
+  Impl& m = *impl_;
+  if (m.model && m.model->V == model.V && m.model->F == model.F) return;
+  m.model = std::make_shared<const Mesh>(model);
+  m.upload_mesh(Layer::Model, m.model, true);
+}
+
+void Renderer::set_state(const PipelineState& state) {
+  Impl& m = *impl_;
+  std::optional<Box> bv;
+  if (state.stage >= Stage::Bv) bv = state.bv;
+  if (bv.has_value() != m.bv.has_value() || (bv && !same_box(*bv, *m.bv))) {
+    m.bv = bv;
+    LayerGpu& gpu = m.layer(Layer::Bv);
+    gpu.clear();
+    ++m.uploads;
+    if (bv) {
+      SurfaceData surface;
+      LineData lines;
+      append_box(*bv, glm::vec3(1.0f), &surface, &lines);
+      gpu.surface = upload(surface);
+      gpu.lines = upload(lines);
+      gpu.lines_ready = true;
+    }
+  }
+  if (state.tree.get() != m.tree) {
+    m.tree = state.tree.get();
+    m.tree_owner = state.tree;
+    LayerGpu& gpu = m.layer(Layer::Tree);
+    gpu.clear();
+    ++m.uploads;
+    if (state.tree) {
+      SurfaceData surface;
+      LineData lines;
+      append_tree_leaves(*state.tree, &surface, &lines);
+      gpu.surface = upload(surface);
+      gpu.lines = upload(lines);
+      gpu.lines_ready = true;
+    }
+  }
+  if (state.hull != m.hull) {
+    m.hull = state.hull;
+    m.upload_mesh(Layer::Hull, m.hull, false);
+  }
+  if (state.net != m.net) {
+    m.net = state.net;
+    m.upload_mesh(Layer::Net, m.net, false);
+  }
+  if (state.cage != m.state_cage) {
+    m.state_cage = state.cage;
+    if (!m.cage_override) m.upload_cage();
+  }
+}
+
+void Renderer::set_cage_override(const Mesh* cage) {
+  Impl& m = *impl_;
+  if (!cage && !m.cage_override) return;
+  m.cage_override = cage ? std::make_shared<const Mesh>(*cage) : nullptr;
+  m.upload_cage();
+}
+
+size_t Renderer::upload_count() const { return impl_->uploads; }
+
+void Renderer::Impl::draw_layers(const Scene& scene, const glm::mat4& view,
+                                 const glm::mat4& projection) {
+  // Which layers have something to draw, and how their lines are tinted: the tree keeps its
+  // depth palette (tinted by its colour), the others take their wire colour.
+  auto shown = [&](Layer l) { return scene[l].visible && layer(l).present(); };
+  auto line_tint = [&](Layer l) {
+    return l == Layer::Tree ? scene[l].color : scene[l].wire_color;
+  };
+  auto draws_lines = [&](Layer l) {
+    const LayerStyle& s = scene[l];
+    // A box with neither faces nor wires asked for still shows its edges: it has nothing else.
+    const bool box = l == Layer::Bv || l == Layer::Tree;
+    return s.wire || (box && !s.solid);
+  };
+
+  auto draw_surfaces = [&](bool translucent) {
+    surface_program.use();
+    surface_program.set("u_view", view);
+    surface_program.set("u_projection", projection);
+    surface_program.set("u_lighting", scene.lighting);
+    for (int i = 0; i < kLayerCount; ++i) {
+      const Layer l = static_cast<Layer>(i);
+      const LayerStyle& s = scene[l];
+      if (!shown(l) || !s.solid || (s.opacity < 1.0f) != translucent || s.opacity <= 0) continue;
+      if (!layer(l).surface) continue;
+      surface_program.set("u_color", glm::vec4(s.color, std::min(s.opacity, 1.0f)));
+      layer(l).surface.draw();
+    }
+  };
+
+  // 1. Opaque surfaces.
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(1.0f, 1.0f);
+  draw_surfaces(false);
+
+  // 2. Lines and points.
+  const float width = std::clamp(scene.line_width, line_width_range[0], line_width_range[1]);
+  glLineWidth(width);
+  line_program.use();
+  line_program.set("u_view", view);
+  line_program.set("u_projection", projection);
+  line_program.set("u_point_size", 1.0f);
+  for (int i = 0; i < kLayerCount; ++i) {
+    const Layer l = static_cast<Layer>(i);
+    if (!shown(l) || !draws_lines(l)) continue;
+    const GpuLines& edges = layer(l).edges();
+    if (!edges) continue;
+    line_program.set("u_color", glm::vec4(line_tint(l), 1.0f));
+    edges.draw_lines();
+  }
+  glEnable(GL_PROGRAM_POINT_SIZE);
+  point_program.use();
+  point_program.set("u_view", view);
+  point_program.set("u_projection", projection);
+  for (int i = 0; i < kLayerCount; ++i) {
+    const Layer l = static_cast<Layer>(i);
+    const LayerStyle& s = scene[l];
+    if (!shown(l) || !s.points) continue;
+    const GpuLines& edges = layer(l).edges();
+    if (!edges) continue;
+    point_program.set("u_point_size", std::max(s.point_size, 1.0f));
+    point_program.set("u_color", glm::vec4(s.color, 1.0f));
+    edges.draw_points();
+  }
+  glDisable(GL_PROGRAM_POINT_SIZE);
+
+  // 3. Translucent surfaces: blended, tested against depth but not writing it. The alpha channel
+  // keeps the destination's (opaque) alpha so a read-back image stays opaque.
+  glEnable(GL_BLEND);
+  glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+  glDepthMask(GL_FALSE);
+  draw_surfaces(true);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_BLEND);
+  glDisable(GL_POLYGON_OFFSET_FILL);
+}
+
+void Renderer::draw(const Scene& scene, const Camera& camera, int width, int height) {
+  if (width <= 0 || height <= 0) return;
+  Impl& m = *impl_;
+  const GLuint target_draw = gl::bound_draw_framebuffer();
+  const GLuint target_read = gl::bound_read_framebuffer();
+
+  // A target that is multisampled already (a window asked for samples) is drawn into directly:
+  // a blit between multisample buffers needs equal sample counts.
+  GLint target_samples = 0;
+  glGetIntegerv(GL_SAMPLE_BUFFERS, &target_samples);
+  const int samples = std::min(kWantedSamples, m.max_samples);
+  const bool resolve = scene.msaa && samples > 1 && target_samples == 0;
+  if (resolve) {
+    if (!m.msaa || m.msaa.width() != width || m.msaa.height() != height ||
+        m.msaa.samples() != samples) {
+      m.msaa = gl::Framebuffer();  // free the old one first: the new one may be large
+      m.msaa = gl::Framebuffer(width, height, samples);
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, m.msaa.id());
+  }
+
+  glViewport(0, 0, width, height);
+  glDisable(GL_SCISSOR_TEST);
+  glDisable(GL_CULL_FACE);  // two-sided: open meshes and the inside of a cage are seen
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glDepthMask(GL_TRUE);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glDisable(GL_BLEND);
+  glClearColor(scene.background.r, scene.background.g, scene.background.b, 1.0f);
+  glClearDepth(1.0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+
+  const float aspect = static_cast<float>(width) / static_cast<float>(height);
+  m.draw_layers(scene, camera.view(), camera.projection(aspect));
+
+  if (resolve) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, m.msaa.id());
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target_draw);
+    glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  }
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target_draw);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, target_read);
+  glBindVertexArray(0);
+  glUseProgram(0);
+}
+
+Image Renderer::read_pixels(int width, int height) const {
+  Image image;
+  if (width <= 0 || height <= 0) return image;
+  image.width = width;
+  image.height = height;
+  image.rgba.resize(static_cast<size_t>(width) * height * 4);
+  std::vector<uint8_t> bottom_up(image.rgba.size());
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, bottom_up.data());
+  const size_t row = static_cast<size_t>(width) * 4;
+  for (int y = 0; y < height; ++y) {
+    std::memcpy(&image.rgba[y * row], &bottom_up[(height - 1 - y) * row], row);
+  }
+  // Frames are opaque; a window's alpha channel may hold anything.
+  for (size_t i = 3; i < image.rgba.size(); i += 4) image.rgba[i] = 255;
+  return image;
+}
+
+}  // namespace autocage::render
