@@ -46,13 +46,16 @@ class TriangleBvh {
   double winding_number(const Vec3& p) const;
 
  private:
+  // Depth-first layout: an inner node's left child follows it, `right` names the other.
   struct Node {
     Aabb box;
-    int first = 0;  // leaf: first index into order_; inner: index of the left child
-    int count = 0;  // leaf: number of triangles; inner: 0 (right child is left + 1... see build)
-    int right = -1;
+    int first = 0;   // leaf: first index into order_
+    int count = 0;   // leaf: number of triangles; 0 for an inner node
+    int right = -1;  // inner: index of the right child
   };
-  int build(int begin, int end, std::vector<Vec3>& centroids, int leaf_size);
+  int build(int begin, int end, const std::vector<Vec3>& centroids, int leaf_size);
+  template <class NodeTest, class LeafVisit>
+  void traverse(NodeTest&& node_test, LeafVisit&& visit) const;
 
   const Mesh* mesh_ = nullptr;
   std::vector<Node> nodes_;

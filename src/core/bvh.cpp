@@ -1,0 +1,267 @@
+// Bounding volume hierarchy over triangles. Built top-down by splitting the centroids at the
+// median of their widest axis (nth_element: O(n log n), balanced, depth ~log2(n / leaf)); nodes
+// are stored depth-first so a traversal walks memory mostly forwards. Queries use an explicit
+// stack and prune with box distances before any exact triangle test.
+#include "core/bvh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "core/geometry.h"
+
+namespace autocage {
+
+namespace {
+
+Aabb triangle_box(const Vec3& a, const Vec3& b, const Vec3& c) {
+  Aabb box;
+  box.extend(a);
+  box.extend(b);
+  box.extend(c);
+  return box;
+}
+
+// Slab test: does the ray origin + t * dir, t >= 0, meet the box? inv = 1 / dir componentwise.
+bool ray_meets_box(const Vec3& origin, const Vec3& inv, const Aabb& box) {
+  double t0 = 0, t1 = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 3; ++k) {
+    double a = (box.min[k] - origin[k]) * inv[k];
+    double b = (box.max[k] - origin[k]) * inv[k];
+    if (std::isnan(a) || std::isnan(b)) {
+      // dir[k] == 0: inside the slab or not at all.
+      if (origin[k] < box.min[k] || origin[k] > box.max[k]) return false;
+      continue;
+    }
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+// Moller-Trumbore; counts hits with t > 0 (the origin itself is not a hit).
+bool ray_hits_triangle(const Vec3& origin, const Vec3& dir, const Vec3& a, const Vec3& b,
+                       const Vec3& c) {
+  const Vec3 e1 = b - a, e2 = c - a;
+  const Vec3 h = dir.cross(e2);
+  const double det = e1.dot(h);
+  if (std::abs(det) < 1e-300) return false;
+  const double inv = 1.0 / det;
+  const Vec3 s = origin - a;
+  const double u = s.dot(h) * inv;
+  if (u < 0 || u > 1) return false;
+  const Vec3 q = s.cross(e1);
+  const double v = dir.dot(q) * inv;
+  if (v < 0 || u + v > 1) return false;
+  return e2.dot(q) * inv > 0;
+}
+
+}  // namespace
+
+TriangleBvh::TriangleBvh(const Mesh& mesh, int leaf_size) : mesh_(&mesh) {
+  const int n = static_cast<int>(mesh.F.size());
+  if (n == 0) return;
+  tri_boxes_.resize(n);
+  std::vector<Vec3> centroids(n);
+  for (int f = 0; f < n; ++f) {
+    const Tri& t = mesh.F[f];
+    tri_boxes_[f] = triangle_box(mesh.V[t[0]], mesh.V[t[1]], mesh.V[t[2]]);
+    centroids[f] = tri_boxes_[f].center();
+  }
+  order_.resize(n);
+  std::iota(order_.begin(), order_.end(), 0);
+  nodes_.reserve(2 * (n / std::max(1, leaf_size)) + 1);
+  build(0, n, centroids, std::max(1, leaf_size));
+}
+
+int TriangleBvh::build(int begin, int end, const std::vector<Vec3>& centroids, int leaf_size) {
+  const int index = static_cast<int>(nodes_.size());
+  nodes_.emplace_back();
+  Aabb box, cbox;
+  for (int i = begin; i < end; ++i) {
+    box.extend(tri_boxes_[order_[i]]);
+    cbox.extend(centroids[order_[i]]);
+  }
+  nodes_[index].box = box;
+  const Vec3 ext = cbox.extent();
+  if (end - begin <= leaf_size || ext.maxCoeff() <= 0) {
+    nodes_[index].first = begin;
+    nodes_[index].count = end - begin;
+    return index;
+  }
+  int axis = 0;
+  ext.maxCoeff(&axis);
+  const int mid = begin + (end - begin) / 2;
+  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
+                   [&](int a, int b) { return centroids[a][axis] < centroids[b][axis]; });
+  build(begin, mid, centroids, leaf_size);
+  const int right = build(mid, end, centroids, leaf_size);
+  nodes_[index].right = right;
+  return index;
+}
+
+// Walks the nodes whose box passes node_test(box); calls visit(face) for each triangle of a leaf
+// reached. visit returns false to stop the whole walk.
+template <class NodeTest, class LeafVisit>
+void TriangleBvh::traverse(NodeTest&& node_test, LeafVisit&& visit) const {
+  if (nodes_.empty()) return;
+  int stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& node = nodes_[stack[--top]];
+    if (!node_test(node.box)) continue;
+    if (node.count > 0) {
+      for (int i = node.first; i < node.first + node.count; ++i) {
+        if (!visit(order_[i])) return;
+      }
+      continue;
+    }
+    const int self = static_cast<int>(&node - nodes_.data());
+    stack[top++] = node.right;
+    stack[top++] = self + 1;
+  }
+}
+
+TriangleBvh::Closest TriangleBvh::closest_point(const Vec3& p, double max_distance_sq) const {
+  Closest best;
+  best.distance_sq = max_distance_sq;
+  if (nodes_.empty()) return best;
+  // Nearest-first: push the farther child first so the nearer one is popped next.
+  struct Entry {
+    int node;
+    double d2;
+  };
+  Entry stack[128];
+  int top = 0;
+  stack[top++] = {0, point_box_distance_sq(p, nodes_[0].box)};
+  while (top > 0) {
+    const Entry e = stack[--top];
+    if (e.d2 > best.distance_sq) continue;
+    const Node& node = nodes_[e.node];
+    if (node.count > 0) {
+      for (int i = node.first; i < node.first + node.count; ++i) {
+        const int f = order_[i];
+        const Tri& t = mesh_->F[f];
+        const Vec3 q = closest_point_on_triangle(p, mesh_->V[t[0]], mesh_->V[t[1]], mesh_->V[t[2]]);
+        const double d2 = (q - p).squaredNorm();
+        if (d2 < best.distance_sq || best.face < 0) {
+          if (d2 <= best.distance_sq) {
+            best.face = f;
+            best.point = q;
+            best.distance_sq = d2;
+          }
+        }
+      }
+      continue;
+    }
+    const int l = e.node + 1, r = node.right;
+    const double dl = point_box_distance_sq(p, nodes_[l].box);
+    const double dr = point_box_distance_sq(p, nodes_[r].box);
+    if (dl <= dr) {
+      stack[top++] = {r, dr};
+      stack[top++] = {l, dl};
+    } else {
+      stack[top++] = {l, dl};
+      stack[top++] = {r, dr};
+    }
+  }
+  return best;
+}
+
+bool TriangleBvh::triangle_within(const Vec3& a, const Vec3& b, const Vec3& c, double r) const {
+  const Aabb query = triangle_box(a, b, c);
+  const double r2 = r * r;
+  bool found = false;
+  traverse([&](const Aabb& box) { return box_box_distance_sq(query, box) <= r2; },
+           [&](int f) {
+             if (box_box_distance_sq(query, tri_boxes_[f]) > r2) return true;
+             const Tri& t = mesh_->F[f];
+             const Vec3 &p0 = mesh_->V[t[0]], &p1 = mesh_->V[t[1]], &p2 = mesh_->V[t[2]];
+             if (r > 0 ? triangle_triangle_distance_sq(a, b, c, p0, p1, p2) <= r2
+                       : triangles_intersect(a, b, c, p0, p1, p2)) {
+               found = true;
+               return false;
+             }
+             return true;
+           });
+  return found;
+}
+
+bool TriangleBvh::segment_within(const Vec3& p, const Vec3& q, double r) const {
+  Aabb query;
+  query.extend(p);
+  query.extend(q);
+  const double r2 = r * r;
+  bool found = false;
+  traverse([&](const Aabb& box) { return box_box_distance_sq(query, box) <= r2; },
+           [&](int f) {
+             const Tri& t = mesh_->F[f];
+             const Vec3 &p0 = mesh_->V[t[0]], &p1 = mesh_->V[t[1]], &p2 = mesh_->V[t[2]];
+             double d2 = 0;
+             if (!segment_intersects_triangle(p, q, p0, p1, p2)) {
+               d2 = std::min({point_triangle_distance_sq(p, p0, p1, p2),
+                              point_triangle_distance_sq(q, p0, p1, p2),
+                              segment_segment_distance_sq(p, q, p0, p1),
+                              segment_segment_distance_sq(p, q, p1, p2),
+                              segment_segment_distance_sq(p, q, p2, p0)});
+             }
+             if (d2 <= r2) {
+               found = true;
+               return false;
+             }
+             return true;
+           });
+  return found;
+}
+
+bool TriangleBvh::segment_hits(const Vec3& p, const Vec3& q) const {
+  Aabb query;
+  query.extend(p);
+  query.extend(q);
+  bool found = false;
+  traverse([&](const Aabb& box) { return box_box_distance_sq(query, box) <= 0; },
+           [&](int f) {
+             const Tri& t = mesh_->F[f];
+             if (segment_intersects_triangle(p, q, mesh_->V[t[0]], mesh_->V[t[1]], mesh_->V[t[2]])) {
+               found = true;
+               return false;
+             }
+             return true;
+           });
+  return found;
+}
+
+void TriangleBvh::for_each_near(const Aabb& box, double r,
+                                const std::function<bool(int)>& visit) const {
+  const double r2 = r * r;
+  traverse([&](const Aabb& b) { return box_box_distance_sq(box, b) <= r2; },
+           [&](int f) {
+             if (box_box_distance_sq(box, tri_boxes_[f]) > r2) return true;
+             return visit(f);
+           });
+}
+
+int TriangleBvh::count_ray_hits(const Vec3& origin, const Vec3& dir) const {
+  const Vec3 inv = dir.cwiseInverse();
+  int hits = 0;
+  traverse([&](const Aabb& box) { return ray_meets_box(origin, inv, box); },
+           [&](int f) {
+             const Tri& t = mesh_->F[f];
+             if (ray_hits_triangle(origin, dir, mesh_->V[t[0]], mesh_->V[t[1]], mesh_->V[t[2]])) {
+               ++hits;
+             }
+             return true;
+           });
+  return hits;
+}
+
+double TriangleBvh::winding_number(const Vec3& p) const {
+  double sum = 0;
+  for (const Tri& t : mesh_->F) sum += solid_angle(p, mesh_->V[t[0]], mesh_->V[t[1]], mesh_->V[t[2]]);
+  return sum / (4.0 * M_PI);
+}
+
+}  // namespace autocage

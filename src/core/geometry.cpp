@@ -1,0 +1,186 @@
+// Distance and intersection primitives. Closest point on a triangle follows Ericson, "Real-Time
+// Collision Detection" (5.1.5, Voronoi regions); segment-segment distance is 5.1.9 of the same;
+// segment-triangle uses orientation tests so that touching counts as meeting.
+#include "core/geometry.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace autocage {
+
+Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    const double den = d1 - d3;
+    return den > 0 ? Vec3(a + (d1 / den) * ab) : a;
+  }
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    const double den = d2 - d6;
+    return den > 0 ? Vec3(a + (d2 / den) * ac) : a;
+  }
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    const double den = (d4 - d3) + (d5 - d6);
+    return den > 0 ? Vec3(b + ((d4 - d3) / den) * (c - b)) : b;
+  }
+  const double sum = va + vb + vc;
+  if (!(sum > 0)) {
+    // Degenerate triangle: the closest of its three edges.
+    auto on_segment = [&](const Vec3& s0, const Vec3& s1) {
+      const Vec3 d = s1 - s0;
+      const double l2 = d.squaredNorm();
+      const double t = l2 > 0 ? std::clamp((p - s0).dot(d) / l2, 0.0, 1.0) : 0.0;
+      return Vec3(s0 + t * d);
+    };
+    Vec3 best = on_segment(a, b);
+    for (const Vec3& q : {on_segment(b, c), on_segment(c, a)}) {
+      if ((q - p).squaredNorm() < (best - p).squaredNorm()) best = q;
+    }
+    return best;
+  }
+  const double v = vb / sum, w = vc / sum;
+  return a + v * ab + w * ac;
+}
+
+double point_triangle_distance_sq(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  return (closest_point_on_triangle(p, a, b, c) - p).squaredNorm();
+}
+
+double segment_segment_distance_sq(const Vec3& p0, const Vec3& p1, const Vec3& q0,
+                                   const Vec3& q1) {
+  const Vec3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  const double eps = 1e-300;
+  double s, t;
+  if (a <= eps && e <= eps) return r.squaredNorm();
+  if (a <= eps) {
+    s = 0;
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= eps) {
+      t = 0;
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2);
+      const double denom = a * e - b * b;
+      s = denom > 0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0) {
+        t = 0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1) {
+        t = 1;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  return ((p0 + s * d1) - (q0 + t * d2)).squaredNorm();
+}
+
+namespace {
+
+// Sign of the volume of tetrahedron (a, b, c, d), with a relative dead zone treated as zero.
+int orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  const Vec3 ab = b - a, ac = c - a, ad = d - a;
+  const double det = ab.dot(ac.cross(ad));
+  const double scale = ab.norm() * ac.norm() * ad.norm();
+  const double eps = 1e-12 * scale;
+  if (det > eps) return 1;
+  if (det < -eps) return -1;
+  return 0;
+}
+
+// Coplanar case: does segment [p, q] meet triangle (a, b, c), all in one plane? Distance-based.
+bool coplanar_segment_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b,
+                               const Vec3& c) {
+  const double scale = std::max({(b - a).squaredNorm(), (c - a).squaredNorm(), (q - p).squaredNorm()});
+  const double tol = 1e-20 * scale;
+  if (point_triangle_distance_sq(p, a, b, c) <= tol) return true;
+  if (point_triangle_distance_sq(q, a, b, c) <= tol) return true;
+  return segment_segment_distance_sq(p, q, a, b) <= tol ||
+         segment_segment_distance_sq(p, q, b, c) <= tol ||
+         segment_segment_distance_sq(p, q, c, a) <= tol;
+}
+
+}  // namespace
+
+bool segment_intersects_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b,
+                                 const Vec3& c) {
+  const int sp = orient3d(a, b, c, p), sq = orient3d(a, b, c, q);
+  if (sp == 0 && sq == 0) return coplanar_segment_triangle(p, q, a, b, c);
+  if (sp == sq) return false;  // both strictly on one side
+  // The segment crosses (or touches) the plane: it meets the triangle iff the crossing point is
+  // inside, i.e. the three edge orientations around the segment agree (zeros allowed).
+  const int s1 = orient3d(p, q, a, b), s2 = orient3d(p, q, b, c), s3 = orient3d(p, q, c, a);
+  const bool has_pos = s1 > 0 || s2 > 0 || s3 > 0;
+  const bool has_neg = s1 < 0 || s2 < 0 || s3 < 0;
+  if (has_pos && has_neg) return false;
+  if (!has_pos && !has_neg) {
+    // Degenerate triangle collinear with the segment direction: fall back to distances.
+    return coplanar_segment_triangle(p, q, a, b, c);
+  }
+  return true;
+}
+
+bool triangles_intersect(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0,
+                         const Vec3& b1, const Vec3& b2) {
+  // Two triangles meet iff an edge of one meets the other (this covers the coplanar case too:
+  // containment puts a vertex, hence its edges, inside the other triangle).
+  return segment_intersects_triangle(a0, a1, b0, b1, b2) ||
+         segment_intersects_triangle(a1, a2, b0, b1, b2) ||
+         segment_intersects_triangle(a2, a0, b0, b1, b2) ||
+         segment_intersects_triangle(b0, b1, a0, a1, a2) ||
+         segment_intersects_triangle(b1, b2, a0, a1, a2) ||
+         segment_intersects_triangle(b2, b0, a0, a1, a2);
+}
+
+double triangle_triangle_distance_sq(const Vec3& a0, const Vec3& a1, const Vec3& a2,
+                                     const Vec3& b0, const Vec3& b1, const Vec3& b2) {
+  if (triangles_intersect(a0, a1, a2, b0, b1, b2)) return 0;
+  // Disjoint: the closest pair is vertex-face or edge-edge.
+  double d = point_triangle_distance_sq(a0, b0, b1, b2);
+  d = std::min(d, point_triangle_distance_sq(a1, b0, b1, b2));
+  d = std::min(d, point_triangle_distance_sq(a2, b0, b1, b2));
+  d = std::min(d, point_triangle_distance_sq(b0, a0, a1, a2));
+  d = std::min(d, point_triangle_distance_sq(b1, a0, a1, a2));
+  d = std::min(d, point_triangle_distance_sq(b2, a0, a1, a2));
+  const Vec3* A[3] = {&a0, &a1, &a2};
+  const Vec3* B[3] = {&b0, &b1, &b2};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      d = std::min(d, segment_segment_distance_sq(*A[i], *A[(i + 1) % 3], *B[j], *B[(j + 1) % 3]));
+    }
+  }
+  return d;
+}
+
+double solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ra = a - p, rb = b - p, rc = c - p;
+  const double la = ra.norm(), lb = rb.norm(), lc = rc.norm();
+  const double num = ra.dot(rb.cross(rc));
+  const double den = la * lb * lc + ra.dot(rb) * lc + rb.dot(rc) * la + rc.dot(ra) * lb;
+  return 2.0 * std::atan2(num, den);
+}
+
+double box_box_distance_sq(const Aabb& a, const Aabb& b) {
+  const Vec3 gap = (a.min - b.max).cwiseMax(b.min - a.max).cwiseMax(0.0);
+  return gap.squaredNorm();
+}
+
+double point_box_distance_sq(const Vec3& p, const Aabb& b) {
+  const Vec3 gap = (b.min - p).cwiseMax(p - b.max).cwiseMax(0.0);
+  return gap.squaredNorm();
+}
+
+}  // namespace autocage
