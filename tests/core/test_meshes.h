@@ -1,0 +1,28 @@
+// Small closed meshes built in code, shared by the core tests. All are closed, 2-manifold and
+// oriented counter-clockwise seen from outside (positive signed volume).
+#pragma once
+
+#include "core/mesh.h"
+
+namespace autocage {
+namespace test {
+
+/// Axis-aligned box [min, max]: 8 vertices, 12 triangles.
+Mesh make_box(const Vec3& min, const Vec3& max);
+
+/// UV sphere of radius r: n >= 3 rings of latitude between the poles (n + 1 bands) and 2n
+/// meridians; poles are single vertices.
+Mesh make_uv_sphere(const Vec3& center, double r, int n);
+
+/// Torus around the z axis: tube centre radius R, tube radius r, n >= 3 segments around z, m >= 3
+/// around the tube.
+Mesh make_torus(double R, double r, int n, int m);
+
+/// An L-shaped prism: the union of [0,2]x[0,1]x[0,1] and [0,1]x[1,2]x[0,1] (volume 3), not convex.
+Mesh make_l_shape();
+
+/// The mesh rotated by `rotation` about the origin, then translated by `offset`.
+Mesh transformed(const Mesh& mesh, const Mat3& rotation, const Vec3& offset = Vec3::Zero());
+
+}  // namespace test
+}  // namespace autocage
