@@ -10,6 +10,18 @@ glm::vec3 to_glm(const Vec3& v) {
   return {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
 }
 
+// The same corners and order as Box::corners() (bit k of the index picks the sign along axis k),
+// computed here so the renderer does not depend on the bounding-volume stage's code.
+std::array<Vec3, 8> box_corners(const Box& box) {
+  std::array<Vec3, 8> c;
+  for (int i = 0; i < 8; ++i) {
+    Vec3 p = box.center;
+    for (int k = 0; k < 3; ++k) p += ((i >> k) & 1 ? 1.0 : -1.0) * box.half[k] * box.axes.col(k);
+    c[i] = p;
+  }
+  return c;
+}
+
 }  // namespace
 
 SurfaceData smooth_surface(const Mesh& mesh, const glm::vec3& color) {
@@ -58,7 +70,7 @@ LineData mesh_edges(const Mesh& mesh, const glm::vec3& color) {
 }
 
 void append_box(const Box& box, const glm::vec3& color, SurfaceData* surface, LineData* lines) {
-  const std::array<Vec3, 8> c = box.corners();  // bit k of the index: sign along axis k
+  const std::array<Vec3, 8> c = box_corners(box);
   if (surface) {
     // Each face: the axis it is normal to and its side; corners listed counter-clockwise from
     // outside for the + side (a right-handed frame), reversed for the - side.
