@@ -1,10 +1,8 @@
 #include "cli/args.h"
 
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
 
 #include "core/errors.h"
+#include "core/options.h"
 
 namespace autocage::cli {
 
@@ -70,31 +68,11 @@ std::optional<int> Args::get_int(const std::string& name, int lo, int hi) const 
 }
 
 double parse_double(const std::string& option, const std::string& text, double lo, double hi) {
-  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
-  errno = 0;
-  char* end = nullptr;
-  double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v)) {
-    throw OptionError(option + ": '" + text + "' is not a number (allowed: " + range + ")");
-  }
-  if (v < lo || v > hi) {
-    throw OptionError(option + ": " + text + " is out of range (allowed: " + range + ")");
-  }
-  return v;
+  return parse_number(option, text, lo, hi);
 }
 
 int parse_int(const std::string& option, const std::string& text, int lo, int hi) {
-  const std::string range = std::to_string(lo) + " to " + std::to_string(hi);
-  errno = 0;
-  char* end = nullptr;
-  long v = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE) {
-    throw OptionError(option + ": '" + text + "' is not a whole number (allowed: " + range + ")");
-  }
-  if (v < lo || v > hi) {
-    throw OptionError(option + ": " + text + " is out of range (allowed: " + range + ")");
-  }
-  return static_cast<int>(v);
+  return parse_whole(option, text, lo, hi);
 }
 
 }  // namespace autocage::cli

@@ -7,6 +7,7 @@
 // applied together (Jacobi). See contract.cpp for the stopping rule and the collision modes.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "core/bvh.h"
@@ -31,9 +32,16 @@ struct ContractOptions {
   Collision collision = Collision::Strict;
 };
 
+/// The net's connectivity, fixed during the contraction and shared between states.
+struct NetTopology {
+  std::vector<std::vector<int>> neighbours;  // per vertex, its 1-ring (sorted)
+  std::vector<std::vector<int>> faces;       // per vertex, the faces that use it
+};
+
 /// The contraction in progress: positions evolve, connectivity is fixed.
 struct ContractState {
   Mesh net;                  // current positions of the net
+  std::shared_ptr<const NetTopology> topology;
   double step = 0;           // current delta (absolute)
   int iteration = 0;         // iterations done
   double start_energy = -1;  // E at iteration 0
@@ -46,7 +54,8 @@ struct ContractState {
 struct ContractStepResult {
   double energy = 0;    // total energy after the step
   int moved = 0;        // vertices moved
-  int rejected = 0;     // moves undone by collision detection
+  int blocked = 0;      // vertices whose best move collided with the model (per-vertex test)
+  int rejected = 0;     // moves undone because moves together broke validity (strict)
   double max_move = 0;  // largest move (absolute)
   bool halved = false;  // delta was halved after this step
   bool converged = false;

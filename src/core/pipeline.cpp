@@ -1,0 +1,248 @@
+// The pipeline: the stages of Kanaya et al. as a history of immutable states. step() computes the
+// next state from the current one; the history lets a viewer go back and scrub, and stepping
+// forward again replays it instead of recomputing (every stage is deterministic).
+#include "core/pipeline.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+
+#include "core/convex_hull.h"
+#include "core/errors.h"
+
+namespace autocage {
+
+namespace {
+
+constexpr const char* kStageNames[kStageCount] = {"model", "bv",       "tree", "hull",
+                                                  "net",   "contract", "cage"};
+
+std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+std::string format(const char* fmt, ...) {
+  char buf[512];
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(buf, sizeof buf, fmt, args);
+  va_end(args);
+  return buf;
+}
+
+void validate_model(const Mesh& model) {
+  if (model.V.empty() || model.F.empty()) throw InputError("", "the model has no triangles");
+  for (const Vec3& v : model.V) {
+    if (!v.allFinite()) throw InputError("", "the model has a non-finite coordinate");
+  }
+  const int n = static_cast<int>(model.V.size());
+  for (const Tri& t : model.F) {
+    for (int i : t) {
+      if (i < 0 || i >= n) throw InputError("", "the model has a face index out of range");
+    }
+  }
+  if (!(bounding_box(model.V).diagonal() > 0)) {
+    throw InputError("", "the model has no extent (all vertices coincide)");
+  }
+}
+
+}  // namespace
+
+const char* stage_name(Stage stage) { return kStageNames[static_cast<int>(stage)]; }
+
+Stage parse_stage(const std::string& name) {
+  for (int i = 0; i < kStageCount; ++i) {
+    if (name == kStageNames[i]) return static_cast<Stage>(i);
+  }
+  throw OptionError("unknown stage '" + name +
+                    "' (stages: model, bv, tree, hull, net, contract, cage)");
+}
+
+Stage first_stage_changed(const PipelineOptions& a, const PipelineOptions& b) {
+  if (a.bv.type != b.bv.type) return Stage::Bv;
+  if (a.tree.split.str() != b.tree.split.str()) return Stage::Tree;
+  // The hull is inflated by the clearance.
+  if (a.contract.clearance != b.contract.clearance) return Stage::Hull;
+  const NetOptions &na = a.net, &nb = b.net;
+  if (na.subdiv_levels != nb.subdiv_levels || na.target_edge != nb.target_edge ||
+      na.remesh != nb.remesh || na.remesh_iterations != nb.remesh_iterations) {
+    return Stage::Net;
+  }
+  const ContractOptions &ca = a.contract, &cb = b.contract;
+  if (ca.alpha != cb.alpha || ca.step != cb.step || ca.min_step != cb.min_step ||
+      ca.threshold != cb.threshold || ca.patience != cb.patience || ca.max_iter != cb.max_iter ||
+      ca.collision != cb.collision) {
+    return Stage::Contract;
+  }
+  return static_cast<Stage>(kStageCount);
+}
+
+Pipeline::Pipeline(Mesh model, PipelineOptions options) : options_(std::move(options)) {
+  validate_model(model);
+  model_ = std::make_shared<const Mesh>(std::move(model));
+  bvh_ = std::make_unique<TriangleBvh>(*model_);
+  diagonal_ = bounding_box(model_->V).diagonal();
+  reset();
+}
+
+void Pipeline::reset() {
+  history_.assign(1, PipelineState{});
+  StepReport start;
+  start.summary = format("model: %zu vertices, %zu faces", model_->V.size(), model_->F.size());
+  reports_.assign(1, start);
+  cursor_ = 0;
+  ++revision_;
+}
+
+void Pipeline::set_options(const PipelineOptions& options) {
+  const Stage first = first_stage_changed(options_, options);
+  options_ = options;
+  if (static_cast<int>(first) >= kStageCount) return;
+  // Keep the states that completed a stage before `first`.
+  size_t keep = 0;
+  while (keep < history_.size() && history_[keep].stage < first) ++keep;
+  keep = std::max<size_t>(keep, 1);
+  if (keep < history_.size()) {
+    history_.resize(keep);
+    reports_.resize(keep);
+    if (cursor_ >= keep) {
+      cursor_ = keep - 1;
+    }
+    ++revision_;
+  }
+}
+
+StepReport Pipeline::step() {
+  if (cursor_ + 1 < history_.size()) {
+    ++cursor_;
+    ++revision_;
+    return reports_[cursor_];
+  }
+  if (done()) return reports_[cursor_];
+  StepReport report;
+  const auto t0 = std::chrono::steady_clock::now();
+  PipelineState next = advance(history_[cursor_], report);
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  report.stage = next.stage;
+  history_.push_back(std::move(next));
+  reports_.push_back(report);
+  cursor_ = history_.size() - 1;
+  ++revision_;
+  return report;
+}
+
+std::vector<StepReport> Pipeline::run(const std::function<bool(const StepReport&)>& progress) {
+  std::vector<StepReport> out;
+  while (!done()) {
+    out.push_back(step());
+    if (progress && !progress(out.back())) break;
+  }
+  return out;
+}
+
+void Pipeline::run_to(Stage stage, const std::function<bool(const StepReport&)>& progress) {
+  while (state().stage < stage && !done()) {
+    const StepReport& r = step();
+    if (progress && !progress(r)) break;
+  }
+}
+
+void Pipeline::seek(size_t i) {
+  if (i >= history_.size()) i = history_.size() - 1;
+  if (i != cursor_) {
+    cursor_ = i;
+    ++revision_;
+  }
+}
+
+bool Pipeline::back() {
+  if (cursor_ == 0) return false;
+  --cursor_;
+  ++revision_;
+  return true;
+}
+
+PipelineState Pipeline::advance(const PipelineState& from, StepReport& report) const {
+  PipelineState s = from;
+  const Mesh& model = *model_;
+  const double clearance = options_.contract.clearance * diagonal_;
+  switch (from.stage) {
+    case Stage::Model: {
+      s.bv = fit_box(model.V, {}, options_.bv.type);
+      s.stage = Stage::Bv;
+      report.summary = format("bv: %s, extents %.4g x %.4g x %.4g",
+                              options_.bv.type == BvType::Aabb ? "AABB" : "OBB",
+                              2 * s.bv.half.x(), 2 * s.bv.half.y(), 2 * s.bv.half.z());
+      break;
+    }
+    case Stage::Bv: {
+      s.tree = std::make_shared<const BvTree>(build_bv_tree(model.V, options_.bv, options_.tree));
+      s.stage = Stage::Tree;
+      report.summary = format("tree: split %s, %zu nodes, %zu leaves",
+                              options_.tree.split.str().c_str(), s.tree->nodes.size(),
+                              s.tree->leaves.size());
+      break;
+    }
+    case Stage::Tree: {
+      // The leaves' boxes touch the model; grown by twice the clearance, the hull (and the net on
+      // it) starts at a safe distance, and a flat model still gets a solid hull.
+      std::vector<Vec3> corners;
+      corners.reserve(8 * s.tree->leaves.size());
+      for (int leaf : s.tree->leaves) {
+        for (const Vec3& c : s.tree->nodes[leaf].box.inflated(2 * clearance).corners()) {
+          corners.push_back(c);
+        }
+      }
+      s.hull = std::make_shared<const Mesh>(convex_hull(corners));
+      s.stage = Stage::Hull;
+      report.summary = format("hull: %zu vertices, %zu faces, volume %.4g", s.hull->V.size(),
+                              s.hull->F.size(), signed_volume(*s.hull));
+      break;
+    }
+    case Stage::Hull: {
+      s.net = std::make_shared<const Mesh>(build_net(*s.hull, options_.net, diagonal_, &s.net_stats));
+      s.cage = s.net;
+      s.contract = contract_begin(*s.net, options_.contract, diagonal_);
+      s.contract.net = Mesh{};  // positions live in s.cage
+      s.stage = Stage::Net;
+      report.energy = s.contract.energy;
+      report.step = s.contract.step;
+      report.summary = format("net: %zu vertices, %zu faces, %d subdivision levels, min angle %.1f deg",
+                              s.net->V.size(), s.net->F.size(), s.net_stats.levels,
+                              s.net_stats.min_angle_deg);
+      break;
+    }
+    case Stage::Net:
+    case Stage::Contract: {
+      if (from.stage == Stage::Contract && from.contract.converged) {
+        s.stage = Stage::Cage;
+        report.energy = from.contract.energy;
+        report.iteration = from.contract.iteration;
+        report.summary = format("cage: %zu vertices, %zu faces, volume %.4g after %d iterations",
+                                s.cage->V.size(), s.cage->F.size(), signed_volume(*s.cage),
+                                from.contract.iteration);
+        break;
+      }
+      ContractState work = from.contract;
+      work.net = *from.cage;
+      report.step = work.step;
+      const ContractStepResult r = contract_step(work, *bvh_, options_.contract, diagonal_);
+      s.cage = std::make_shared<const Mesh>(std::move(work.net));
+      work.net = Mesh{};
+      s.contract = std::move(work);
+      s.stage = Stage::Contract;
+      report.iteration = s.contract.iteration;
+      report.energy = r.energy;
+      report.moved = r.moved;
+      report.rejected = r.rejected;
+      report.max_move = r.max_move;
+      report.summary = format("contract %d: E %.6g, moved %d, blocked %d, undone %d, step %.3g%s",
+                              s.contract.iteration, r.energy, r.moved, r.blocked, r.rejected,
+                              report.step, r.halved ? " (halved)" : "");
+      break;
+    }
+    case Stage::Cage:
+      break;
+  }
+  return s;
+}
+
+}  // namespace autocage
