@@ -1,8 +1,184 @@
+// autocage render: a stage of the pipeline, or a given cage over its model, drawn offscreen
+// (OSMesa, no display needed) into a PNG.
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <sstream>
+
+#include "cli/args.h"
 #include "cli/commands.h"
 #include "core/errors.h"
+#include "core/mesh_io.h"
+#include "core/options.h"
+#include "core/pipeline.h"
+#include "render/renderer.h"
 
 namespace autocage::cli {
 
-int cmd_render(const Argv&) { throw Error("'render' is not built yet"); }
+namespace {
+
+constexpr int kMinSize = 16, kMaxSize = 8192;
+
+void print_help() {
+  std::printf(
+      "usage: autocage render MODEL -o OUT.png [options]\n\n"
+      "Runs the pipeline on MODEL up to a stage and renders that stage's layers offscreen (no\n"
+      "display needed), or renders a given cage over the model.\n\n"
+      "  -o, --output FILE   the image (.png), written atomically\n"
+      "  --stage STAGE       model, bv, tree, hull, net or cage (default: cage; with --cage:\n"
+      "                      model, so the pipeline does not run)\n"
+      "  --cage CAGE         a cage file (.obj, .off, .stl) to show over the model instead of\n"
+      "                      the pipeline's\n"
+      "  --show LAYERS       comma list of the layers to show, replacing the stage's default\n"
+      "                      (layers: model, bv, tree, hull, net, cage)\n"
+      "  --size WxH          image size in pixels, each side %d to %d (default 800x600)\n"
+      "  --view VIEW         front, back, side (= right), left, top, bottom, iso, or\n"
+      "                      AZIMUTH,ELEVATION in degrees (default 30,20)\n"
+      "  --params FILE.json  pipeline parameters as a JSON object; flags override it\n\n"
+      "pipeline options (as for 'autocage generate'):\n",
+      kMinSize, kMaxSize);
+  for (const OptionInfo& o : option_list()) {
+    std::printf("  --%-18s %s\n  %-20s (%s; default %s)\n", o.name.c_str(), o.help.c_str(), "",
+                o.allowed.c_str(), get_option(PipelineOptions{}, o.name).c_str());
+  }
+}
+
+struct Size {
+  int width = 800, height = 600;
+};
+
+Size parse_size(const std::string& text) {
+  const auto x = text.find_first_of("xX");
+  const std::string allowed = "WIDTHxHEIGHT, each " + std::to_string(kMinSize) + " to " +
+                              std::to_string(kMaxSize);
+  if (x == std::string::npos) {
+    throw OptionError("--size: '" + text + "' is not a size (allowed: " + allowed + ")");
+  }
+  Size s;
+  s.width = parse_int("--size width", text.substr(0, x), kMinSize, kMaxSize);
+  s.height = parse_int("--size height", text.substr(x + 1), kMinSize, kMaxSize);
+  return s;
+}
+
+Stage parse_render_stage(const std::string& text) {
+  const char* allowed = " (stages: model, bv, tree, hull, net, cage)";
+  if (text == "contract") throw OptionError("--stage: 'contract' is not a stopping point" +
+                                            std::string(allowed));
+  try {
+    return parse_stage(text);
+  } catch (const OptionError&) {
+    throw OptionError("--stage: unknown stage '" + text + "'" + allowed);
+  }
+}
+
+std::vector<render::Layer> parse_layers(const std::string& text) {
+  std::vector<render::Layer> layers;
+  std::stringstream list(text);
+  std::string item;
+  while (std::getline(list, item, ',')) {
+    if (item.empty()) continue;
+    try {
+      layers.push_back(render::parse_layer(item));
+    } catch (const OptionError& e) {
+      throw OptionError(std::string("--show: ") + e.what());
+    }
+  }
+  if (layers.empty()) {
+    throw OptionError("--show: no layers given (layers: model, bv, tree, hull, net, cage)");
+  }
+  return layers;
+}
+
+bool ends_with_png(const std::string& path) {
+  if (path.size() < 4) return false;
+  std::string ext = path.substr(path.size() - 4);
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext == ".png";
+}
+
+// The box around what the scene shows, so framing neither clips a cage nor shrinks the model.
+Aabb visible_bounds(const render::Scene& scene, const Mesh& model, const PipelineState& state,
+                    const Mesh* cage) {
+  using render::Layer;
+  Aabb box;
+  auto add = [&](const Mesh* m) {
+    if (m && !m->V.empty()) box.extend(bounding_box(m->V));
+  };
+  if (scene[Layer::Model].visible) add(&model);
+  if ((scene[Layer::Bv].visible || scene[Layer::Tree].visible) && state.stage >= Stage::Bv) {
+    for (const Vec3& c : state.bv.corners()) box.extend(c);
+  }
+  if (scene[Layer::Hull].visible) add(state.hull.get());
+  if (scene[Layer::Net].visible) add(state.net.get());
+  if (scene[Layer::Cage].visible) add(cage ? cage : state.cage.get());
+  if (box.empty()) box.extend(bounding_box(model.V));
+  return box;
+}
+
+}  // namespace
+
+int cmd_render(const Argv& argv) {
+  if (wants_help(argv)) {
+    print_help();
+    return 0;
+  }
+  std::set<std::string> valued = {"-o",     "--output", "--stage", "--cage",
+                                  "--show", "--size",   "--view",  "--params"};
+  for (const OptionInfo& o : option_list()) valued.insert("--" + o.name);
+  const Args args(argv, valued, {});
+  args.expect_positionals(1, 1, "one MODEL");
+  const std::string model_path = args.positionals()[0];
+  const auto output = args.get("-o") ? args.get("-o") : args.get("--output");
+  if (!output) throw OptionError("render: -o OUT.png is required");
+  if (!ends_with_png(*output)) throw OptionError("render: " + *output + ": the output must be .png");
+
+  // Every option is checked before the (possibly long) pipeline runs.
+  const auto cage_path = args.get("--cage");
+  const Stage stage = parse_render_stage(args.get_or("--stage", cage_path ? "model" : "cage"));
+  const Size size = args.get("--size") ? parse_size(*args.get("--size")) : Size();
+  render::Camera camera;
+  camera.set_view(args.get_or("--view", "30,20"));
+  render::Scene scene = render::Scene::for_stage(stage);
+  if (cage_path) scene[render::Layer::Cage].visible = true;
+  if (auto show = args.get("--show")) {
+    for (auto& layer : scene.layers) layer.visible = false;
+    for (render::Layer l : parse_layers(*show)) scene[l].visible = true;
+  }
+  PipelineOptions options;
+  if (auto params = args.get("--params")) options = load_options(*params);
+  for (const OptionInfo& o : option_list()) {
+    if (auto v = args.get("--" + o.name)) set_option(options, o.name, *v);
+  }
+  validate_options(options);
+
+  Pipeline pipeline = [&] {
+    try {
+      return Pipeline(read_mesh(model_path), options);
+    } catch (const InputError& e) {
+      if (!e.file().empty()) throw;
+      throw InputError(model_path, e.what());
+    }
+  }();
+  Mesh cage;
+  if (cage_path) cage = read_mesh(*cage_path);
+  pipeline.run_to(stage, [&](const StepReport& r) {
+    if (r.stage != Stage::Contract) std::fprintf(stderr, "%s (%.3f s)\n", r.summary.c_str(), r.seconds);
+    return true;
+  });
+  const PipelineState& state = pipeline.state();
+
+  render::HeadlessContext context(size.width, size.height);
+  render::Renderer renderer;
+  renderer.set_model(pipeline.model());
+  renderer.set_state(state);
+  if (cage_path) renderer.set_cage_override(&cage);
+  camera.frame(visible_bounds(scene, pipeline.model(), state, cage_path ? &cage : nullptr),
+               static_cast<float>(size.width) / size.height);
+  renderer.draw(scene, camera, size.width, size.height);
+  render::write_png(*output, renderer.read_pixels(size.width, size.height));
+  std::fprintf(stderr, "wrote %s: %dx%d, stage %s\n", output->c_str(), size.width, size.height,
+               stage_name(stage));
+  return 0;
+}
 
 }  // namespace autocage::cli
