@@ -49,8 +49,8 @@ struct Size {
 
 Size parse_size(const std::string& text) {
   const auto x = text.find_first_of("xX");
-  const std::string allowed = "WIDTHxHEIGHT, each " + std::to_string(kMinSize) + " to " +
-                              std::to_string(kMaxSize);
+  const std::string allowed =
+      "WIDTHxHEIGHT, each " + std::to_string(kMinSize) + " to " + std::to_string(kMaxSize);
   if (x == std::string::npos) {
     throw OptionError("--size: '" + text + "' is not a size (allowed: " + allowed + ")");
   }
@@ -62,8 +62,8 @@ Size parse_size(const std::string& text) {
 
 Stage parse_render_stage(const std::string& text) {
   const char* allowed = " (stages: model, bv, tree, hull, net, cage)";
-  if (text == "contract") throw OptionError("--stage: 'contract' is not a stopping point" +
-                                            std::string(allowed));
+  if (text == "contract")
+    throw OptionError("--stage: 'contract' is not a stopping point" + std::string(allowed));
   try {
     return parse_stage(text);
   } catch (const OptionError&) {
@@ -92,7 +92,8 @@ std::vector<render::Layer> parse_layers(const std::string& text) {
 bool ends_with_png(const std::string& path) {
   if (path.size() < 4) return false;
   std::string ext = path.substr(path.size() - 4);
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return ext == ".png";
 }
 
@@ -130,14 +131,19 @@ int cmd_render(const Argv& argv) {
   const std::string model_path = args.positionals()[0];
   const auto output = args.get("-o") ? args.get("-o") : args.get("--output");
   if (!output) throw OptionError("render: -o OUT.png is required");
-  if (!ends_with_png(*output)) throw OptionError("render: " + *output + ": the output must be .png");
+  if (!ends_with_png(*output))
+    throw OptionError("render: " + *output + ": the output must be .png");
 
   // Every option is checked before the (possibly long) pipeline runs.
   const auto cage_path = args.get("--cage");
   const Stage stage = parse_render_stage(args.get_or("--stage", cage_path ? "model" : "cage"));
   const Size size = args.get("--size") ? parse_size(*args.get("--size")) : Size();
   render::Camera camera;
-  camera.set_view(args.get_or("--view", "30,20"));
+  try {
+    camera.set_view(args.get_or("--view", "30,20"));
+  } catch (const OptionError& e) {
+    throw OptionError(std::string("--view: ") + e.what());
+  }
   render::Scene scene = render::Scene::for_stage(stage);
   if (cage_path) scene[render::Layer::Cage].visible = true;
   if (auto show = args.get("--show")) {
@@ -162,7 +168,8 @@ int cmd_render(const Argv& argv) {
   Mesh cage;
   if (cage_path) cage = read_mesh(*cage_path);
   pipeline.run_to(stage, [&](const StepReport& r) {
-    if (r.stage != Stage::Contract) std::fprintf(stderr, "%s (%.3f s)\n", r.summary.c_str(), r.seconds);
+    if (r.stage != Stage::Contract)
+      std::fprintf(stderr, "%s (%.3f s)\n", r.summary.c_str(), r.seconds);
     return true;
   });
   const PipelineState& state = pipeline.state();

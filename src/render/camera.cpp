@@ -7,7 +7,6 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "core/errors.h"
@@ -104,8 +103,12 @@ void Camera::set_view(const std::string& name) {
     float azimuth, elevation;
   };
   static const Named kViews[] = {
-      {"front", 0, 0},   {"back", 180, 0},  {"side", 90, 0},
-      {"right", 90, 0},  {"left", -90, 0},  {"top", 0, kMaxElevation},
+      {"front", 0, 0},
+      {"back", 180, 0},
+      {"side", 90, 0},
+      {"right", 90, 0},
+      {"left", -90, 0},
+      {"top", 0, kMaxElevation},
       {"bottom", 0, -kMaxElevation},
       {"iso", 45, 35.264f},  // the cube's diagonal points at the eye
   };
@@ -124,9 +127,10 @@ void Camera::set_view(const std::string& name) {
     elevation = std::clamp(el, -kMaxElevation, kMaxElevation);
     return;
   }
-  throw OptionError("unknown view '" + name +
-                    "' (views: front, back, side, right, left, top, bottom, iso, or AZIMUTH,ELEVATION "
-                    "in degrees with elevation in [-90, 90])");
+  throw OptionError(
+      "unknown view '" + name +
+      "' (views: front, back, side, right, left, top, bottom, iso, or AZIMUTH,ELEVATION "
+      "in degrees with elevation in [-90, 90])");
 }
 
 }  // namespace autocage::render

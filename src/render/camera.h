@@ -1,9 +1,8 @@
 // An orbit camera in plain glm: a target, a distance and two angles. Unit-tested, no GL.
 #pragma once
 
-#include <string>
-
 #include <glm/glm.hpp>
+#include <string>
 
 #include "core/mesh.h"
 
@@ -12,10 +11,10 @@ namespace autocage::render {
 struct Camera {
   glm::vec3 target{0.0f};
   float distance = 3.0f;
-  float azimuth = 30.0f;    // degrees about +y, 0 looks down -z (front view)
-  float elevation = 20.0f;  // degrees above the horizon, clamped to (-89, 89)
-  float fov_y = 35.0f;      // degrees
-  float near_ratio = 0.01f; // near plane = distance * near_ratio
+  float azimuth = 30.0f;     // degrees about +y, 0 looks down -z (front view)
+  float elevation = 20.0f;   // degrees above the horizon, clamped to (-89, 89)
+  float fov_y = 35.0f;       // degrees
+  float near_ratio = 0.01f;  // near plane = distance * near_ratio
 
   glm::vec3 eye() const;
   glm::mat4 view() const;

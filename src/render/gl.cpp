@@ -1,7 +1,6 @@
 #include "render/gl.h"
 
 #include <algorithm>
-
 #include <glm/gtc/type_ptr.hpp>
 
 #include "core/errors.h"

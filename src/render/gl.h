@@ -4,11 +4,10 @@
 
 #include <glad/gl.h>
 
+#include <glm/glm.hpp>
 #include <string>
 #include <unordered_map>
 #include <utility>
-
-#include <glm/glm.hpp>
 
 namespace autocage::render::gl {
 

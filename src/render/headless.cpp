@@ -1,8 +1,9 @@
 // An OSMesa context for rendering without a display (the CLI and the tests): a core 3.3 context
 // drawing into a client-memory RGBA buffer, with glad loaded through OSMesaGetProcAddress.
-#include <glad/gl.h>
-
+// clang-format off
+#include <glad/gl.h>  // first: it refuses to follow another GL header
 #include <GL/osmesa.h>
+// clang-format on
 
 #include "core/errors.h"
 #include "render/renderer.h"

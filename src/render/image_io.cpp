@@ -3,12 +3,12 @@
 // failed write never leaves a half-written image behind.
 #include <stb_image.h>
 #include <stb_image_write.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <string>
-#include <unistd.h>
 
 #include "core/errors.h"
 #include "render/renderer.h"
@@ -31,7 +31,8 @@ void write_atomically(const std::string& path, const std::string& bytes) {
   const bool closed = std::fclose(f) == 0;
   if (!written || !closed) {
     std::remove(temp.c_str());
-    throw IoError(path, std::string("cannot write: ") + std::strerror(written ? errno : write_errno));
+    throw IoError(path,
+                  std::string("cannot write: ") + std::strerror(written ? errno : write_errno));
   }
   if (std::rename(temp.c_str(), path.c_str()) != 0) {
     const int rename_errno = errno;
@@ -45,13 +46,13 @@ void write_atomically(const std::string& path, const std::string& bytes) {
 void write_png(const std::string& path, const Image& image) {
   if (image.width <= 0 || image.height <= 0 ||
       image.rgba.size() != static_cast<size_t>(image.width) * image.height * 4) {
-    throw Error(path + ": image to write is empty or inconsistent (" +
-                std::to_string(image.width) + "x" + std::to_string(image.height) + ", " +
-                std::to_string(image.rgba.size()) + " bytes)");
+    throw Error(path + ": image to write is empty or inconsistent (" + std::to_string(image.width) +
+                "x" + std::to_string(image.height) + ", " + std::to_string(image.rgba.size()) +
+                " bytes)");
   }
   std::string bytes;
-  if (!stbi_write_png_to_func(append_bytes, &bytes, image.width, image.height, 4,
-                              image.rgba.data(), image.width * 4)) {
+  if (!stbi_write_png_to_func(append_bytes, &bytes, image.width, image.height, 4, image.rgba.data(),
+                              image.width * 4)) {
     throw IoError(path, "PNG encoding failed");
   }
   write_atomically(path, bytes);

@@ -8,14 +8,13 @@
 // into whichever framebuffer was bound when draw() was called.
 #include "render/renderer.h"
 
-#include "render/gl.h"  // first: glad must precede any other GL header
-
 #include <algorithm>
 #include <array>
 #include <cstring>
 #include <optional>
 
 #include "core/errors.h"
+#include "render/gl.h"  // first: glad must precede any other GL header
 #include "render/shaders.h"
 #include "render/vertex_data.h"
 
@@ -95,8 +94,8 @@ GpuLines upload(const LineData& data) {
   if (data.vertices.empty()) return gpu;
   gpu.vao = gl::VertexArray::create();
   gpu.vao.bind();
-  gpu.vertices = gl::Buffer(GL_ARRAY_BUFFER, data.vertices.data(),
-                            data.vertices.size() * sizeof(LineVertex));
+  gpu.vertices =
+      gl::Buffer(GL_ARRAY_BUFFER, data.vertices.data(), data.vertices.size() * sizeof(LineVertex));
   float_attribute(0, 3, sizeof(LineVertex), offsetof(LineVertex, position));
   float_attribute(1, 3, sizeof(LineVertex), offsetof(LineVertex, color));
   if (!data.indices.empty()) {
@@ -246,9 +245,7 @@ void Renderer::Impl::draw_layers(const Scene& scene, const glm::mat4& view,
   // Which layers have something to draw, and how their lines are tinted: the tree keeps its
   // depth palette (tinted by its colour), the others take their wire colour.
   auto shown = [&](Layer l) { return scene[l].visible && layer(l).present(); };
-  auto line_tint = [&](Layer l) {
-    return l == Layer::Tree ? scene[l].color : scene[l].wire_color;
-  };
+  auto line_tint = [&](Layer l) { return l == Layer::Tree ? scene[l].color : scene[l].wire_color; };
   auto draws_lines = [&](Layer l) {
     const LayerStyle& s = scene[l];
     // A box with neither faces nor wires asked for still shows its edges: it has nothing else.

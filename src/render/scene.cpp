@@ -54,13 +54,24 @@ Scene Scene::for_stage(Stage stage) {
   cage.wire_color = {0.6f, 0.15f, 0.12f};
 
   switch (stage) {
-    case Stage::Model: break;
-    case Stage::Bv: bv.visible = true; break;
-    case Stage::Tree: tree.visible = true; break;
-    case Stage::Hull: hull.visible = true; break;
-    case Stage::Net: net.visible = true; break;
+    case Stage::Model:
+      break;
+    case Stage::Bv:
+      bv.visible = true;
+      break;
+    case Stage::Tree:
+      tree.visible = true;
+      break;
+    case Stage::Hull:
+      hull.visible = true;
+      break;
+    case Stage::Net:
+      net.visible = true;
+      break;
     case Stage::Contract:
-    case Stage::Cage: cage.visible = true; break;
+    case Stage::Cage:
+      cage.visible = true;
+      break;
   }
   return s;
 }

@@ -23,9 +23,9 @@ double max_ndc_extent(const Camera& cam, const Aabb& box, float aspect) {
   const glm::mat4 clip = cam.projection(aspect) * cam.view();
   double extent = 0;
   for (int i = 0; i < 8; ++i) {
-    const glm::vec4 p = clip * glm::vec4((i & 1 ? box.max : box.min).x(),
-                                         (i & 2 ? box.max : box.min).y(),
-                                         (i & 4 ? box.max : box.min).z(), 1.0f);
+    const glm::vec4 p =
+        clip * glm::vec4((i & 1 ? box.max : box.min).x(), (i & 2 ? box.max : box.min).y(),
+                         (i & 4 ? box.max : box.min).z(), 1.0f);
     if (p.w <= 0 || std::abs(p.x) > p.w || std::abs(p.y) > p.w || std::abs(p.z) > p.w) {
       return INFINITY;
     }
@@ -38,8 +38,8 @@ TEST(Camera, FramePutsEveryCornerInsideTheClipVolumeAndFillsTheView) {
   const Aabb boxes[] = {make_box({-1, -1, -1}, {1, 1, 1}), make_box({10, 20, 30}, {10.5, 24, 30.2}),
                         make_box({-0.01, 0, 0}, {0.01, 0.002, 5}),
                         make_box({-3, -3, 0}, {3, 3, 0})};  // flat
-  const char* views[] = {"front", "back", "side", "left", "top", "bottom", "iso", "30,20",
-                         "200,-45", "-123.5,70"};
+  const char* views[] = {"front",  "back", "side",  "left",    "top",
+                         "bottom", "iso",  "30,20", "200,-45", "-123.5,70"};
   for (int b = 0; b < 4; ++b) {
     const Aabb& box = boxes[b];
     for (const char* view : views) {
@@ -115,8 +115,9 @@ TEST(Camera, NamedViewsLookFromTheirSide) {
     const char* name;
     glm::vec3 eye_direction;
   };
-  const Case cases[] = {{"front", {0, 0, 1}}, {"back", {0, 0, -1}}, {"side", {1, 0, 0}},
-                        {"right", {1, 0, 0}}, {"left", {-1, 0, 0}}, {"top", {0, 1, 0}},
+  const Case cases[] = {{"front", {0, 0, 1}},   {"back", {0, 0, -1}},
+                        {"side", {1, 0, 0}},    {"right", {1, 0, 0}},
+                        {"left", {-1, 0, 0}},   {"top", {0, 1, 0}},
                         {"bottom", {0, -1, 0}}, {"iso", glm::normalize(glm::vec3(1, 1, 1))}};
   for (const Case& c : cases) {
     Camera cam;

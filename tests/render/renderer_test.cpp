@@ -33,10 +33,13 @@ Image render(Renderer& r, const Scene& scene, const Camera& cam, int w, int h) {
 
 Scene model_only() { return Scene::for_stage(Stage::Model); }
 
-int pixel(const Image& im, int x, int y, int c) { return im.rgba[(size_t(y) * im.width + x) * 4 + c]; }
+int pixel(const Image& im, int x, int y, int c) {
+  return im.rgba[(size_t(y) * im.width + x) * 4 + c];
+}
 
 TEST(Shaders, AreEmbedded) {
-  for (const char* name : {"surface.vert", "surface.frag", "line.vert", "line.frag", "point.frag"}) {
+  for (const char* name :
+       {"surface.vert", "surface.frag", "line.vert", "line.frag", "point.frag"}) {
     const char* source = find_shader(name);
     ASSERT_NE(source, nullptr) << name;
     EXPECT_EQ(std::string(source).rfind("#version 330 core", 0), 0u) << name;
@@ -70,8 +73,8 @@ TEST(Renderer, FramedModelCoversAGoodPartOfTheImage) {
   for (const Mesh& m : {sphere_mesh({0, 0, 0}, 1), box_mesh({-1, 0, 2}, {3, 0.5, 2.5})}) {
     r.set_model(m);
     for (const char* view : {"front", "iso", "top", "-70,30"}) {
-      const double c = coverage(render(r, scene, framed(m, view, 200, 150), 200, 150),
-                                scene.background);
+      const double c =
+          coverage(render(r, scene, framed(m, view, 200, 150), 200, 150), scene.background);
       EXPECT_GT(c, 0.05) << view;
       EXPECT_LT(c, 0.95) << view;
     }
@@ -274,7 +277,7 @@ TEST(Renderer, UploadsOnlyWhatChanged) {
   PipelineState state = test::hand_built_state(model);
   r.set_state(state);
   const size_t all = r.upload_count();
-  EXPECT_EQ(all, 2u + 5);  // bv, tree, hull, net, cage
+  EXPECT_EQ(all, 2u + 5);      // bv, tree, hull, net, cage
   PipelineState copy = state;  // shares every product
   r.set_state(copy);
   EXPECT_EQ(r.upload_count(), all);

@@ -27,8 +27,7 @@ TEST(Stages, EachStageOfTheBunnyLooksDifferent) {
   Camera cam;
   cam.frame(bounding_box(pipeline.model().V), 160.0f / 120);
   std::vector<std::pair<Stage, Image>> images;
-  for (Stage stage :
-       {Stage::Model, Stage::Bv, Stage::Tree, Stage::Hull, Stage::Net, Stage::Cage}) {
+  for (Stage stage : {Stage::Model, Stage::Bv, Stage::Tree, Stage::Hull, Stage::Net, Stage::Cage}) {
     pipeline.run_to(stage);
     ASSERT_EQ(pipeline.state().stage, stage);
     r.set_state(pipeline.state());
@@ -63,9 +62,9 @@ TEST(RenderCommand, WritesTheAskedSizeWithoutADisplay) {
   const std::string out = kOut + "/cli_tree.png";
   std::remove(out.c_str());
   std::string err;
-  ASSERT_EQ(run_cli("'" + kBunny + "' --stage tree --size 200x150 --view front -o '" + out + "'",
-                    &err),
-            0)
+  ASSERT_EQ(
+      run_cli("'" + kBunny + "' --stage tree --size 200x150 --view front -o '" + out + "'", &err),
+      0)
       << err;
   const Image im = read_png(out);
   EXPECT_EQ(im.width, 200);
@@ -89,12 +88,12 @@ TEST(RenderCommand, ShowsAGivenCageOverTheModel) {
   }
   const std::string with = kOut + "/cli_with_cage.png", without = kOut + "/cli_model.png";
   std::string err;
-  ASSERT_EQ(run_cli("'" + kBunny + "' --cage '" + cage_path + "' --size 120x90 -o '" + with + "'",
-                    &err),
-            0)
+  ASSERT_EQ(
+      run_cli("'" + kBunny + "' --cage '" + cage_path + "' --size 120x90 -o '" + with + "'", &err),
+      0)
       << err;
-  ASSERT_EQ(run_cli("'" + kBunny + "' --cage '" + cage_path +
-                        "' --show model --size 120x90 -o '" + without + "'",
+  ASSERT_EQ(run_cli("'" + kBunny + "' --cage '" + cage_path + "' --show model --size 120x90 -o '" +
+                        without + "'",
                     &err),
             0)
       << err;
@@ -128,9 +127,8 @@ TEST(RenderCommand, RejectsBadOptionsWithExitCode2) {
 
 TEST(RenderCommand, HelpDocumentsEveryOption) {
   const std::string out_path = kOut + "/cli_help.txt";
-  const int status = std::system(("'" + std::string(AUTOCAGE_CLI) + "' render --help >'" +
-                                  out_path + "'")
-                                     .c_str());
+  const int status = std::system(
+      ("'" + std::string(AUTOCAGE_CLI) + "' render --help >'" + out_path + "'").c_str());
   ASSERT_EQ(WEXITSTATUS(status), 0);
   std::ifstream in(out_path);
   std::stringstream ss;

@@ -45,7 +45,8 @@ Mesh sphere_mesh(const Vec3& center, double radius, int stacks, int slices) {
       m.F.push_back({ring(i, j), ring(i + 1, j + 1), ring(i, j + 1)});
     }
   }
-  for (int j = 0; j < slices; ++j) m.F.push_back({south, ring(stacks - 1, j + 1), ring(stacks - 1, j)});
+  for (int j = 0; j < slices; ++j)
+    m.F.push_back({south, ring(stacks - 1, j + 1), ring(stacks - 1, j)});
   return m;
 }
 
