@@ -180,7 +180,7 @@ bool TriangleBvh::triangle_within(const Vec3& a, const Vec3& b, const Vec3& c, d
              if (box_box_distance_sq(query, tri_boxes_[f]) > r2) return true;
              const Tri& t = mesh_->F[f];
              const Vec3 &p0 = mesh_->V[t[0]], &p1 = mesh_->V[t[1]], &p2 = mesh_->V[t[2]];
-             if (r > 0 ? triangle_triangle_distance_sq(a, b, c, p0, p1, p2) <= r2
+             if (r > 0 ? triangles_within(a, b, c, p0, p1, p2, r)
                        : triangles_intersect(a, b, c, p0, p1, p2)) {
                found = true;
                return false;

@@ -110,56 +110,21 @@ bool candidate_allowed(const Mesh& net, const NetTopology& topo, const TriangleB
   return true;
 }
 
-int shared_vertices(const Tri& a, const Tri& b, int* shared) {
-  int n = 0;
-  for (int i : a)
-    for (int j : b)
-      if (i == j) shared[n++] = i;
-  return n;
-}
-
-// Do net faces f and g (possibly adjacent) overlap beyond what they share?
-bool faces_conflict(const Mesh& net, int f, int g) {
-  const Tri &a = net.F[f], &b = net.F[g];
-  int shared[3];
-  const int n = shared_vertices(a, b, shared);
-  const auto& V = net.V;
-  if (n == 0) return triangles_intersect(V[a[0]], V[a[1]], V[a[2]], V[b[0]], V[b[1]], V[b[2]]);
-  if (n == 1) {
-    // Only the edges opposite the shared vertex can cross the other face without meeting it
-    // elsewhere than at the shared vertex.
-    auto opposite = [&](const Tri& t, int s, Vec3& p, Vec3& q) {
-      int k = t[0] == s ? 0 : t[1] == s ? 1 : 2;
-      p = V[t[(k + 1) % 3]];
-      q = V[t[(k + 2) % 3]];
-    };
-    Vec3 p, q;
-    opposite(a, shared[0], p, q);
-    if (segment_intersects_triangle(p, q, V[b[0]], V[b[1]], V[b[2]])) return true;
-    opposite(b, shared[0], p, q);
-    return segment_intersects_triangle(p, q, V[a[0]], V[a[1]], V[a[2]]);
-  }
-  if (n == 2) {
-    // Folded onto each other: normals nearly opposite.
-    const Vec3 na = (V[a[1]] - V[a[0]]).cross(V[a[2]] - V[a[0]]);
-    const Vec3 nb = (V[b[1]] - V[b[0]]).cross(V[b[2]] - V[b[0]]);
-    return na.dot(nb) < -0.985 * na.norm() * nb.norm();
-  }
-  return true;  // duplicate face
-}
-
 // Faces of `net` that break validity among `faces` (changed ones): too close to the model,
 // degenerate, or meeting another net face. `self` indexes the whole net.
+// `room` (per vertex, see contract_step) lets faces far from the model skip the model test.
 std::vector<int> invalid_faces(const Mesh& net, const std::vector<int>& faces,
                                const TriangleBvh& model, const TriangleBvh& self,
-                               double clearance, double min_area) {
+                               double clearance, double min_area, const std::vector<double>& room) {
   std::vector<char> bad(faces.size(), 0);
 #pragma omp parallel for schedule(dynamic, 16)
   for (long i = 0; i < static_cast<long>(faces.size()); ++i) {
     const int f = faces[i];
     const Tri& t = net.F[f];
     const Vec3 &a = net.V[t[0]], &b = net.V[t[1]], &c = net.V[t[2]];
-    if (0.5 * (b - a).cross(c - a).norm() < min_area || model.triangle_within(a, b, c, clearance)) {
+    const bool far = room[t[0]] > 0 && room[t[1]] > 0 && room[t[2]] > 0;
+    if (0.5 * (b - a).cross(c - a).norm() < min_area ||
+        (!far && model.triangle_within(a, b, c, clearance))) {
       bad[i] = 1;
       continue;
     }
@@ -168,7 +133,7 @@ std::vector<int> invalid_faces(const Mesh& net, const std::vector<int>& faces,
     box.extend(b);
     box.extend(c);
     self.for_each_near(box, 0.0, [&](int g) {
-      if (g != f && faces_conflict(net, f, g)) {
+      if (g != f && mesh_faces_conflict(net.V, net.F[f], net.F[g])) {
         bad[i] = 1;
         return false;
       }
@@ -222,6 +187,19 @@ ContractStepResult contract_step(ContractState& state, const TriangleBvh& model,
   const double delta = state.step;
   const auto& dirs = grid_directions();
 
+  // Far from the model nothing needs testing: if a vertex is further from the model than the
+  // reach of its faces (its longest edge plus a move) plus the clearance, every candidate passes.
+  // `room[v]` is that slack (negative: test each candidate).
+  std::vector<double> room(n, -1.0);
+#pragma omp parallel for schedule(dynamic, 64)
+  for (int v = 0; v < n; ++v) {
+    double r = 0;
+    for (int j : topo.neighbours[v]) r = std::max(r, (net.V[j] - net.V[v]).norm());
+    const double needed = r + 2 * delta * std::sqrt(3.0) + clearance;
+    const auto c = model.closest_point(net.V[v], needed * needed);
+    room[v] = c.face < 0 ? 1.0 : std::sqrt(c.distance_sq) - needed;
+  }
+
   // 1. Each vertex picks its move, reading the current positions only.
   std::vector<Vec3> target(net.V);
   std::vector<char> moves(n, 0), blocked(n, 0);
@@ -238,10 +216,12 @@ ContractStepResult contract_step(ContractState& state, const TriangleBvh& model,
     std::sort(ranked.begin(), ranked.end());
     // Only strict improvements: a move must lower E by more than rounding noise.
     const double min_gain = 1e-12 * (e0 + delta * delta);
+    const bool free = room[v] > 0 && options.collision == Collision::Strict;
     for (const auto& [e, k] : ranked) {
       if (e >= e0 - min_gain) break;
       const Vec3 p = net.V[v] + delta * dirs[k];
-      if (candidate_allowed(net, topo, model, v, p, options, clearance, min_area)) {
+      if ((free && faces_stay_sound(net, topo.faces[v], v, p, min_area)) ||
+          candidate_allowed(net, topo, model, v, p, options, clearance, min_area)) {
         target[v] = p;
         moves[v] = 1;
         break;
@@ -269,7 +249,7 @@ ContractStepResult contract_step(ContractState& state, const TriangleBvh& model,
       }
       if (changed.empty()) break;
       const TriangleBvh self(net);
-      const std::vector<int> bad = invalid_faces(net, changed, model, self, clearance, min_area);
+      const std::vector<int> bad = invalid_faces(net, changed, model, self, clearance, min_area, room);
       if (bad.empty()) break;
       for (int f : bad) {
         for (int v : net.F[f]) {

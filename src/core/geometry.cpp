@@ -94,11 +94,10 @@ namespace {
 int orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const Vec3 ab = b - a, ac = c - a, ad = d - a;
   const double det = ab.dot(ac.cross(ad));
-  const double scale = ab.norm() * ac.norm() * ad.norm();
-  const double eps = 1e-12 * scale;
-  if (det > eps) return 1;
-  if (det < -eps) return -1;
-  return 0;
+  // Relative dead zone |det| <= 1e-12 |ab| |ac| |ad|, compared squared to avoid square roots.
+  const double scale2 = ab.squaredNorm() * ac.squaredNorm() * ad.squaredNorm();
+  if (det * det <= 1e-24 * scale2) return 0;
+  return det > 0 ? 1 : -1;
 }
 
 // Coplanar case: does segment [p, q] meet triangle (a, b, c), all in one plane? Distance-based.
@@ -145,6 +144,23 @@ bool triangles_intersect(const Vec3& a0, const Vec3& a1, const Vec3& a2, const V
          segment_intersects_triangle(b2, b0, a0, a1, a2);
 }
 
+bool triangles_within(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0,
+                      const Vec3& b1, const Vec3& b2, double r) {
+  // Cheap separating planes first: if one triangle lies wholly more than r beyond the other's
+  // plane, they are further apart than r.
+  auto beyond = [r](const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& q0, const Vec3& q1,
+                    const Vec3& q2) {
+    const Vec3 n = (p1 - p0).cross(p2 - p0);
+    const double len = n.norm();
+    if (!(len > 0)) return false;
+    const double d0 = n.dot(q0 - p0), d1 = n.dot(q1 - p0), d2 = n.dot(q2 - p0);
+    const double rl = r * len;
+    return (d0 > rl && d1 > rl && d2 > rl) || (d0 < -rl && d1 < -rl && d2 < -rl);
+  };
+  if (beyond(a0, a1, a2, b0, b1, b2) || beyond(b0, b1, b2, a0, a1, a2)) return false;
+  return triangle_triangle_distance_sq(a0, a1, a2, b0, b1, b2) <= r * r;
+}
+
 double triangle_triangle_distance_sq(const Vec3& a0, const Vec3& a1, const Vec3& a2,
                                      const Vec3& b0, const Vec3& b1, const Vec3& b2) {
   if (triangles_intersect(a0, a1, a2, b0, b1, b2)) return 0;
@@ -163,6 +179,30 @@ double triangle_triangle_distance_sq(const Vec3& a0, const Vec3& a1, const Vec3&
     }
   }
   return d;
+}
+
+bool mesh_faces_conflict(const std::vector<Vec3>& V, const Tri& a, const Tri& b) {
+  int shared[3];
+  int n = 0;
+  for (int i : a)
+    for (int j : b)
+      if (i == j) shared[n++] = i;
+  if (n == 0) return triangles_intersect(V[a[0]], V[a[1]], V[a[2]], V[b[0]], V[b[1]], V[b[2]]);
+  if (n == 1) {
+    // Only the edges opposite the shared vertex can meet the other face away from that vertex.
+    auto opposite_edge_hits = [&](const Tri& t, const Tri& other) {
+      const int k = t[0] == shared[0] ? 0 : t[1] == shared[0] ? 1 : 2;
+      return segment_intersects_triangle(V[t[(k + 1) % 3]], V[t[(k + 2) % 3]], V[other[0]],
+                                         V[other[1]], V[other[2]]);
+    };
+    return opposite_edge_hits(a, b) || opposite_edge_hits(b, a);
+  }
+  if (n == 2) {
+    const Vec3 na = (V[a[1]] - V[a[0]]).cross(V[a[2]] - V[a[0]]);
+    const Vec3 nb = (V[b[1]] - V[b[0]]).cross(V[b[2]] - V[b[0]]);
+    return na.dot(nb) < -0.985 * na.norm() * nb.norm();
+  }
+  return true;
 }
 
 double solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {

@@ -25,6 +25,15 @@ bool triangles_intersect(const Vec3& a0, const Vec3& a1, const Vec3& a2, const V
 double triangle_triangle_distance_sq(const Vec3& a0, const Vec3& a1, const Vec3& a2,
                                      const Vec3& b0, const Vec3& b1, const Vec3& b2);
 
+/// Do triangles a and b of a mesh with positions V overlap beyond the vertices they share?
+/// Disjoint faces must not meet; faces sharing a vertex must not meet elsewhere; faces sharing an
+/// edge must not fold onto each other (normals nearly opposite). Identical faces conflict.
+bool mesh_faces_conflict(const std::vector<Vec3>& V, const Tri& a, const Tri& b);
+
+/// Are the triangles within distance r of each other? Faster than the distance when they are not.
+bool triangles_within(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0,
+                      const Vec3& b1, const Vec3& b2, double r);
+
 /// Solid angle of triangle (a, b, c) seen from p (Van Oosterom and Strackee), in [-2pi, 2pi].
 double solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
 

@@ -100,6 +100,10 @@ const std::vector<Entry>& entries() {
                  [](const PipelineOptions& o) {
                    return std::string(o.contract.collision == Collision::Strict ? "strict" : "paper");
                  }});
+    t.push_back(int_option("faces", 0, 1000000, "face budget of the cage (0: the contracted net as it is)",
+                           [](PipelineOptions& o) -> int& { return o.decimate.faces; }));
+    t.push_back(int_option("refine-iterations", 0, 100000, "contraction iterations after decimation",
+                           [](PipelineOptions& o) -> int& { return o.decimate.refine_iterations; }));
     return t;
   }();
   return table;

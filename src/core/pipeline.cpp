@@ -72,6 +72,11 @@ Stage first_stage_changed(const PipelineOptions& a, const PipelineOptions& b) {
       ca.collision != cb.collision) {
     return Stage::Contract;
   }
+  const DecimateOptions &da = a.decimate, &db = b.decimate;
+  if (da.faces != db.faces || da.min_angle_deg != db.min_angle_deg ||
+      da.refine_iterations != db.refine_iterations) {
+    return Stage::Cage;
+  }
   return static_cast<Stage>(kStageCount);
 }
 
@@ -216,9 +221,24 @@ PipelineState Pipeline::advance(const PipelineState& from, StepReport& report) c
         s.stage = Stage::Cage;
         report.energy = from.contract.energy;
         report.iteration = from.contract.iteration;
-        report.summary = format("cage: %zu vertices, %zu faces, volume %.4g after %d iterations",
+        const DecimateOptions& d = options_.decimate;
+        if (d.faces > 0 && static_cast<int>(s.cage->F.size()) > d.faces) {
+          // Coarsen to the budget, then let the coarse cage settle onto the model again.
+          Mesh coarse = decimate_cage(*s.cage, *bvh_, clearance, d, &s.decimate_stats);
+          if (d.refine_iterations > 0) {
+            ContractOptions refine = options_.contract;
+            refine.max_iter = d.refine_iterations;
+            refine.step = std::max(refine.min_step, 0.5 * refine.step);
+            ContractState c = contract_begin(coarse, refine, diagonal_);
+            while (!c.converged) contract_step(c, *bvh_, refine, diagonal_);
+            coarse = std::move(c.net);
+          }
+          s.cage = std::make_shared<const Mesh>(std::move(coarse));
+        }
+        report.summary = format("cage: %zu vertices, %zu faces, volume %.4g after %d iterations"
+                                " (%d collapses)",
                                 s.cage->V.size(), s.cage->F.size(), signed_volume(*s.cage),
-                                from.contract.iteration);
+                                from.contract.iteration, s.decimate_stats.collapses);
         break;
       }
       ContractState work = from.contract;

@@ -11,6 +11,7 @@
 #include "core/bv_tree.h"
 #include "core/bvh.h"
 #include "core/contract.h"
+#include "core/decimate.h"
 #include "core/mesh.h"
 #include "core/net.h"
 
@@ -28,6 +29,7 @@ struct PipelineOptions {
   BvTreeOptions tree;
   NetOptions net;
   ContractOptions contract;
+  DecimateOptions decimate;  // the face budget: applied when the contraction has settled
 };
 
 /// Which stage is the first one a change from `a` to `b` invalidates (kStageCount: none).
@@ -41,6 +43,7 @@ struct PipelineState {
   std::shared_ptr<const Mesh> net;       // from Stage::Net: the net before contraction
   std::shared_ptr<const Mesh> cage;      // from Stage::Net: the contracting net, then the cage
   NetStats net_stats;
+  DecimateStats decimate_stats;          // from Stage::Cage
   ContractState contract;                // contraction bookkeeping (its .net is not kept here)
 };
 

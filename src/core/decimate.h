@@ -1,0 +1,32 @@
+// Coarsening a valid cage to a face budget while it stays valid: edge collapses in the manner of
+// progressive hulls (Sander, Gu, Gortler, Hoppe, Snyder 2000).
+#pragma once
+
+#include "core/bvh.h"
+#include "core/mesh.h"
+
+namespace autocage {
+
+struct DecimateOptions {
+  int faces = 0;                   // target face count; 0 keeps the contracted net as the cage
+  double min_angle_deg = 3.0;      // no collapse may create a triangle with a smaller angle
+  int refine_iterations = 300;     // contraction iterations after decimation (0: none)
+};
+
+struct DecimateStats {
+  int collapses = 0;
+  int refused = 0;         // collapses refused (infeasible, self-intersecting, poor triangles)
+  double added_volume = 0; // total volume the collapses added
+};
+
+/// Collapses edges of `cage` (closed, manifold, outward, valid around `model`) until it has at
+/// most `options.faces` faces or no collapse is allowed. Each collapse puts the new vertex on the
+/// outer side of every plane of the faces it replaces, at the place that adds the least volume
+/// (a 3D linear program), so the new cage contains the old one: the model stays inside and no
+/// nearer than it was. A collapse is refused if it would break manifoldness, make a triangle meet
+/// another or create a sliver; as insurance the new triangles are also kept at `clearance` from
+/// the model. The result is closed, manifold and outward.
+Mesh decimate_cage(const Mesh& cage, const TriangleBvh& model, double clearance,
+                   const DecimateOptions& options, DecimateStats* stats = nullptr);
+
+}  // namespace autocage
