@@ -1,0 +1,807 @@
+// Mesh readers and writers for OBJ, OFF and STL.
+//
+// The idea: every reader is a strict pass over untrusted text or bytes that refuses, with the
+// file name and the line, anything a later stage could trip on (non-finite coordinates, indices
+// out of range, faces with fewer than three corners, counts that lie, meshes with no area). No
+// allocation is sized by a count read from the file before the data is there: reservations are
+// capped by what the file's size can hold.
+//
+// OBJ goes through tinyobjloader for faces and triangulation, but tinyobjloader is permissive (it
+// reads "nan" or "abc" as 0, skips faces with bad indices) and its number parser is not correctly
+// rounded (about half of the %.17g values written by write_mesh come back one ulp off), so each
+// 'v', 'vt', 'vn' and 'f' line is validated first and positions come from std::from_chars.
+// STL has no indices: identical positions are merged in order of first appearance.
+// Writers produce the shortest text that reads back to the same doubles (std::to_chars) and go
+// through write_file_atomic, so a failure never leaves a half-written file behind.
+#include "core/mesh_io.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <tiny_obj_loader.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string_view>
+#include <unordered_map>
+
+#include "core/errors.h"
+
+namespace autocage {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr long kMaxElements = std::numeric_limits<int>::max();
+
+std::string lower(std::string_view s) {
+  std::string out(s);
+  std::transform(out.begin(), out.end(), out.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return out;
+}
+
+bool iequals(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (std::tolower(static_cast<unsigned char>(a[i])) !=
+        std::tolower(static_cast<unsigned char>(b[i])))
+      return false;
+  }
+  return true;
+}
+
+// A token from the file, shortened and with control bytes escaped, so messages stay one line.
+std::string quote(std::string_view token) {
+  constexpr size_t kMax = 24;
+  std::string out = "'";
+  for (size_t i = 0; i < token.size() && i < kMax; ++i) {
+    unsigned char c = static_cast<unsigned char>(token[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    }
+  }
+  if (token.size() > kMax) out += "...";
+  return out + "'";
+}
+
+enum class Number { Ok, NotANumber, OutOfRange };
+
+Number parse_real(std::string_view token, double& value) {
+  const char* begin = token.data();
+  const char* end = begin + token.size();
+  // from_chars rejects a leading '+', which OBJ and OFF writers do emit.
+  if (begin != end && *begin == '+' && end - begin > 1 && begin[1] != '-') ++begin;
+  auto [ptr, ec] = std::from_chars(begin, end, value);
+  if (ptr != end || begin == end) return Number::NotANumber;
+  if (ec == std::errc::result_out_of_range) {
+    // from_chars reports underflow (1e-400) like overflow; an underflow is a legal zero.
+    std::string copy(begin, end);
+    value = std::strtod(copy.c_str(), nullptr);
+    return std::isfinite(value) ? Number::Ok : Number::OutOfRange;
+  }
+  return ec == std::errc() ? Number::Ok : Number::NotANumber;
+}
+
+bool parse_integer(std::string_view token, long& value) {
+  const char* begin = token.data();
+  const char* end = begin + token.size();
+  if (begin != end && *begin == '+' && end - begin > 1 && begin[1] != '-') ++begin;
+  long long v = 0;
+  auto [ptr, ec] = std::from_chars(begin, end, v);
+  if (ptr != end || begin == end) return false;
+  if (ec == std::errc::result_out_of_range) {
+    v = *begin == '-' ? std::numeric_limits<long long>::min()
+                      : std::numeric_limits<long long>::max();
+  } else if (ec != std::errc()) {
+    return false;
+  }
+  // Clamped so that any count or index beyond int's range fails a later range check.
+  value = static_cast<long>(std::clamp<long long>(v, -kMaxElements - 1, kMaxElements + 1));
+  return true;
+}
+
+// Splits at any of `separators`, dropping empty pieces.
+void split(std::string_view line, std::string_view separators, std::vector<std::string_view>& out) {
+  out.clear();
+  size_t i = 0;
+  while (i < line.size()) {
+    size_t start = line.find_first_not_of(separators, i);
+    if (start == std::string_view::npos) break;
+    size_t stop = line.find_first_of(separators, start);
+    if (stop == std::string_view::npos) stop = line.size();
+    out.push_back(line.substr(start, stop - start));
+    i = stop;
+  }
+}
+
+// Lines ending in "\n", "\r\n" or "\r" (as tinyobjloader splits them), numbered from 1.
+class LineReader {
+ public:
+  explicit LineReader(std::string_view text) : text_(text) {}
+
+  bool next(std::string_view& line) {
+    if (pos_ >= text_.size()) return false;
+    size_t stop = text_.find_first_of("\r\n", pos_);
+    if (stop == std::string_view::npos) stop = text_.size();
+    line = text_.substr(pos_, stop - pos_);
+    pos_ = stop;
+    if (pos_ < text_.size() && text_[pos_] == '\r') ++pos_;
+    if (pos_ < text_.size() && text_[pos_] == '\n' && (stop == pos_ || text_[pos_ - 1] == '\r'))
+      ++pos_;
+    ++number_;
+    return true;
+  }
+  long number() const { return number_; }
+
+ private:
+  std::string_view text_;
+  size_t pos_ = 0;
+  long number_ = 0;
+};
+
+std::string_view strip_bom(std::string_view text) {
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  return text;
+}
+
+// The line (numbered as LineReader does) that holds byte `pos`.
+long line_of(std::string_view text, size_t pos) {
+  long line = 1;
+  for (size_t i = 0; i < pos && i < text.size(); ++i) {
+    if (text[i] == '\n' || (text[i] == '\r' && (i + 1 >= text.size() || text[i + 1] != '\n')))
+      ++line;
+  }
+  return line;
+}
+
+bool is_control(unsigned char c) {
+  return (c < 0x20 && c != '\t' && c != '\n' && c != '\r' && c != '\v' && c != '\f') || c == 0x7f;
+}
+
+// A text format holding control bytes is binary data or corruption (and tinyobjloader would stop
+// reading a line at a NUL).
+void reject_binary(std::string_view text, const std::string& name, const char* format) {
+  auto bad = std::find_if(text.begin(), text.end(),
+                          [](char c) { return is_control(static_cast<unsigned char>(c)); });
+  if (bad == text.end()) return;
+  char byte[8];
+  std::snprintf(byte, sizeof byte, "0x%02x", static_cast<unsigned char>(*bad));
+  throw InputError(name,
+                   std::string("binary data (byte ") + byte + ") in a text " + format + " file",
+                   line_of(text, static_cast<size_t>(bad - text.begin())));
+}
+
+Vec3 read_position(const std::vector<std::string_view>& tokens, size_t first,
+                   const std::string& name, long line) {
+  if (tokens.size() < first + 3)
+    throw InputError(
+        name, "vertex needs 3 coordinates, found " + std::to_string(tokens.size() - first), line);
+  Vec3 p;
+  for (int k = 0; k < 3; ++k) {
+    std::string_view t = tokens[first + k];
+    switch (parse_real(t, p[k])) {
+      case Number::NotANumber:
+        throw InputError(name, "coordinate " + quote(t) + " is not a number", line);
+      case Number::OutOfRange:
+        throw InputError(name, "coordinate " + quote(t) + " is out of range", line);
+      case Number::Ok:
+        break;
+    }
+    if (!std::isfinite(p[k]))
+      throw InputError(name, "coordinate " + quote(t) + " is not finite", line);
+  }
+  return p;
+}
+
+// The checks every reader shares once the mesh is built.
+Mesh finish_mesh(Mesh mesh, const std::string& name) {
+  if (mesh.F.empty()) {
+    throw InputError(name, mesh.V.empty()
+                               ? "no vertices and no faces"
+                               : "no faces (" + std::to_string(mesh.V.size()) + " vertices only)");
+  }
+  bool has_area = false;
+  for (int f = 0; f < static_cast<int>(mesh.F.size()) && !has_area; ++f)
+    has_area = face_area(mesh, f) > 0;
+  if (!has_area)
+    throw InputError(name,
+                     "all " + std::to_string(mesh.F.size()) + " faces are degenerate (zero area)");
+  return mesh;
+}
+
+// ---------------------------------------------------------------------------------------------
+// OBJ
+
+// Resolves one OBJ index (1-based, or negative relative to the `count` elements read so far).
+long resolve_obj_index(std::string_view token, long count, const char* what,
+                       const std::string& name, long line) {
+  long i = 0;
+  if (!parse_integer(token, i))
+    throw InputError(name, std::string(what) + " index " + quote(token) + " is not an integer",
+                     line);
+  if (i == 0) throw InputError(name, std::string(what) + " index 0 (OBJ counts from 1)", line);
+  long resolved = i > 0 ? i - 1 : count + i;
+  if (resolved < 0 || resolved >= count)
+    throw InputError(name,
+                     std::string(what) + " index " + std::to_string(i) + " out of range (" +
+                         std::to_string(count) + " defined so far)",
+                     line);
+  return resolved;
+}
+
+// Texture and normal indices are not used, but tinyobjloader fails on a zero and misreads one
+// beyond int, so they are checked for that much.
+void check_attribute_index(std::string_view token, const char* what, const std::string& name,
+                           long line) {
+  long i = 0;
+  if (!parse_integer(token, i))
+    throw InputError(name, std::string(what) + " index " + quote(token) + " is not an integer",
+                     line);
+  if (i == 0) throw InputError(name, std::string(what) + " index 0 (OBJ counts from 1)", line);
+  if (i > kMaxElements || i < -kMaxElements)
+    throw InputError(name, std::string(what) + " index " + quote(token) + " is too large", line);
+}
+
+Mesh parse_obj(std::string_view text, const std::string& name) {
+  reject_binary(text, name, "OBJ");
+  text = strip_bom(text);
+
+  Mesh mesh;
+  std::vector<std::string_view> tokens, parts;
+  LineReader lines(text);
+  std::string_view line;
+  while (lines.next(line)) {
+    const long n = lines.number();
+    // Same tokenisation as tinyobjloader: only space and tab separate.
+    split(line, " \t", tokens);
+    if (tokens.empty() || tokens[0][0] == '#') continue;
+    const std::string_view key = tokens[0];
+    if (key == "v") {
+      if (static_cast<long>(mesh.V.size()) >= kMaxElements)
+        throw InputError(name, "too many vertices", n);
+      mesh.V.push_back(read_position(tokens, 1, name, n));
+    } else if (key == "f") {
+      if (tokens.size() < 4)
+        throw InputError(
+            name,
+            "face with " + std::to_string(tokens.size() - 1) + " vertices (at least 3 needed)", n);
+      const long vertices = static_cast<long>(mesh.V.size());
+      for (size_t k = 1; k < tokens.size(); ++k) {
+        // v, v/vt, v//vn or v/vt/vn.
+        parts.clear();
+        std::string_view rest = tokens[k];
+        for (;;) {
+          size_t slash = rest.find('/');
+          parts.push_back(rest.substr(0, slash));
+          if (slash == std::string_view::npos) break;
+          rest.remove_prefix(slash + 1);
+        }
+        if (parts.size() > 3)
+          throw InputError(name, "face corner " + quote(tokens[k]) + " has more than 3 indices", n);
+        resolve_obj_index(parts[0], vertices, "vertex", name, n);
+        // "v//vn" leaves the texture index empty; any other empty index is an error.
+        if (parts.size() >= 2 && !(parts[1].empty() && parts.size() == 3))
+          check_attribute_index(parts[1], "texture", name, n);
+        if (parts.size() == 3) check_attribute_index(parts[2], "normal", name, n);
+      }
+    }
+    // Everything else (groups, materials, smoothing, lines, points) carries no geometry we use.
+  }
+
+  tinyobj::ObjReaderConfig config;
+  config.triangulate = true;
+  config.vertex_color = false;
+  tinyobj::ObjReader reader;
+  if (!reader.ParseFromString(std::string(text), std::string(), config)) {
+    std::string why = reader.Error();
+    why = why.substr(0, why.find('\n'));
+    throw InputError(name, "OBJ parser: " + (why.empty() ? std::string("failed") : why));
+  }
+  if (reader.GetAttrib().vertices.size() != 3 * mesh.V.size())
+    throw InputError(
+        name, "OBJ parser read " + std::to_string(reader.GetAttrib().vertices.size() / 3) +
+                  " vertices where " + std::to_string(mesh.V.size()) + " 'v' lines were checked");
+  const int nv = static_cast<int>(mesh.V.size());
+  for (const tinyobj::shape_t& shape : reader.GetShapes()) {
+    const std::vector<tinyobj::index_t>& idx = shape.mesh.indices;
+    size_t offset = 0;
+    for (unsigned char corners : shape.mesh.num_face_vertices) {
+      if (offset + corners > idx.size()) break;
+      // After triangulation every face has 3 corners; fan anything else rather than trust it.
+      for (size_t k = 1; k + 1 < corners; ++k) {
+        Tri t = {idx[offset].vertex_index, idx[offset + k].vertex_index,
+                 idx[offset + k + 1].vertex_index};
+        for (int v : t) {
+          if (v < 0 || v >= nv) throw InputError(name, "OBJ parser returned a bad vertex index");
+        }
+        mesh.F.push_back(t);
+      }
+      offset += corners;
+    }
+  }
+  return finish_mesh(std::move(mesh), name);
+}
+
+// ---------------------------------------------------------------------------------------------
+// OFF
+
+// Lines with '#' comments removed, split into tokens; blank lines are skipped.
+class OffLines {
+ public:
+  explicit OffLines(std::string_view text) : lines_(text) {}
+  bool next(std::vector<std::string_view>& tokens) {
+    std::string_view line;
+    while (lines_.next(line)) {
+      line = line.substr(0, line.find('#'));
+      split(line, " \t\v\f", tokens);
+      if (!tokens.empty()) return true;
+    }
+    return false;
+  }
+  long number() const { return lines_.number(); }
+
+ private:
+  LineReader lines_;
+};
+
+// OFF, COFF, NOFF, CNOFF, STOFF... (ST = texture, C = colour, N = normal). 4OFF and nOFF are
+// higher-dimensional and refused.
+bool is_off_keyword(std::string_view t) {
+  if (t.size() < 3 || t.substr(t.size() - 3) != "OFF") return false;
+  std::string_view prefix = t.substr(0, t.size() - 3);
+  if (prefix.substr(0, 2) == "ST") prefix.remove_prefix(2);
+  if (!prefix.empty() && prefix[0] == 'C') prefix.remove_prefix(1);
+  if (!prefix.empty() && prefix[0] == 'N') prefix.remove_prefix(1);
+  return prefix.empty();
+}
+
+Mesh parse_off(std::string_view text, const std::string& name) {
+  reject_binary(text, name, "OFF");
+  text = strip_bom(text);
+  OffLines lines(text);
+  std::vector<std::string_view> tokens;
+  if (!lines.next(tokens)) throw InputError(name, "no OFF header (only blanks or comments)");
+
+  size_t first_count = 0;
+  long value = 0;
+  if (is_off_keyword(tokens[0])) {
+    if (tokens.size() > 1 && iequals(tokens[1], "BINARY"))
+      throw InputError(name, "binary OFF is not supported", lines.number());
+    first_count = 1;
+    if (tokens.size() == 1) {
+      if (!lines.next(tokens))
+        throw InputError(name, "file ends before the vertex and face counts", lines.number());
+      first_count = 0;
+    }
+  } else if (!parse_integer(tokens[0], value)) {
+    throw InputError(name, "not an OFF file: starts with " + quote(tokens[0]), lines.number());
+  }
+  // The header keyword may be omitted, or followed by the counts on the same line.
+  long counts[2] = {0, 0};
+  if (tokens.size() < first_count + 2)
+    throw InputError(name, "expected vertex and face counts", lines.number());
+  for (int k = 0; k < 2; ++k) {
+    std::string_view t = tokens[first_count + k];
+    if (!parse_integer(t, counts[k]))
+      throw InputError(name, "count " + quote(t) + " is not an integer", lines.number());
+    if (counts[k] < 0)
+      throw InputError(
+          name,
+          std::string(k == 0 ? "vertex" : "face") + " count " + std::string(t) + " is negative",
+          lines.number());
+    if (counts[k] > kMaxElements)
+      throw InputError(
+          name,
+          std::string(k == 0 ? "vertex" : "face") + " count " + std::string(t) + " is too large",
+          lines.number());
+  }
+  const long nv = counts[0], nf = counts[1];
+
+  Mesh mesh;
+  // A vertex line takes at least 6 bytes ("0 0 0\n") and a face line 8, so a lying count cannot
+  // make us reserve more than the file could hold.
+  mesh.V.reserve(static_cast<size_t>(std::min<long>(nv, text.size() / 6 + 1)));
+  mesh.F.reserve(static_cast<size_t>(std::min<long>(nf, text.size() / 8 + 1)));
+  for (long i = 0; i < nv; ++i) {
+    if (!lines.next(tokens))
+      throw InputError(
+          name, "file ends after " + std::to_string(i) + " of " + std::to_string(nv) + " vertices",
+          lines.number());
+    // Anything after x y z (normals, colours, texture coordinates) is ignored.
+    mesh.V.push_back(read_position(tokens, 0, name, lines.number()));
+  }
+  std::vector<int> corners;
+  for (long i = 0; i < nf; ++i) {
+    if (!lines.next(tokens))
+      throw InputError(
+          name, "file ends after " + std::to_string(i) + " of " + std::to_string(nf) + " faces",
+          lines.number());
+    const long n = lines.number();
+    long size = 0;
+    if (!parse_integer(tokens[0], size))
+      throw InputError(name, "face size " + quote(tokens[0]) + " is not an integer", n);
+    if (size < 3)
+      throw InputError(name, "face with " + std::to_string(size) + " vertices (at least 3 needed)",
+                       n);
+    if (static_cast<long>(tokens.size()) - 1 < size)
+      throw InputError(name,
+                       "face lists " + std::to_string(size) + " vertices but has " +
+                           std::to_string(tokens.size() - 1) + " indices",
+                       n);
+    corners.clear();
+    for (long k = 1; k <= size; ++k) {
+      long index = 0;
+      if (!parse_integer(tokens[k], index))
+        throw InputError(name, "vertex index " + quote(tokens[k]) + " is not an integer", n);
+      if (index < 0 || index >= nv)
+        throw InputError(name,
+                         "vertex index " + std::to_string(index) + " out of range [0, " +
+                             std::to_string(nv) + ")",
+                         n);
+      corners.push_back(static_cast<int>(index));
+    }
+    // Tokens after the indices are a colour, which is ignored.
+    for (size_t k = 1; k + 1 < corners.size(); ++k)
+      mesh.F.push_back({corners[0], corners[k], corners[k + 1]});
+  }
+  return finish_mesh(std::move(mesh), name);
+}
+
+// ---------------------------------------------------------------------------------------------
+// STL
+
+// Gives each distinct position one index, in order of first appearance.
+class VertexMerger {
+ public:
+  explicit VertexMerger(Mesh& mesh) : mesh_(mesh) {}
+  int index(const Vec3& p) {
+    // +0.0 turns -0.0 into 0.0, so both land on the same key.
+    Key key = {p.x() + 0.0, p.y() + 0.0, p.z() + 0.0};
+    auto [it, inserted] = ids_.emplace(key, static_cast<int>(mesh_.V.size()));
+    if (inserted) mesh_.V.push_back(p);
+    return it->second;
+  }
+
+ private:
+  using Key = std::array<double, 3>;
+  struct Hash {
+    size_t operator()(const Key& k) const {
+      uint64_t h = 1469598103934665603ull;
+      for (double d : k) {
+        uint64_t bits;
+        std::memcpy(&bits, &d, sizeof bits);
+        h = (h ^ bits) * 1099511628211ull;
+        h ^= h >> 29;
+      }
+      return static_cast<size_t>(h);
+    }
+  };
+  Mesh& mesh_;
+  std::unordered_map<Key, int, Hash> ids_;
+};
+
+Mesh parse_stl_binary(std::string_view data, uint32_t count, const std::string& name) {
+  Mesh mesh;
+  mesh.F.reserve(count);
+  VertexMerger merger(mesh);
+  for (uint32_t i = 0; i < count; ++i) {
+    const char* record = data.data() + 84 + 50 * static_cast<size_t>(i);
+    Tri t;
+    for (int c = 0; c < 3; ++c) {
+      float xyz[3];
+      std::memcpy(xyz, record + 12 + 12 * c, sizeof xyz);  // little-endian, as is the host
+      Vec3 p(xyz[0], xyz[1], xyz[2]);
+      if (!p.allFinite())
+        throw InputError(name, "triangle " + std::to_string(i + 1) + " of " +
+                                   std::to_string(count) + " has a non-finite coordinate");
+      t[c] = merger.index(p);
+    }
+    mesh.F.push_back(t);
+  }
+  return finish_mesh(std::move(mesh), name);
+}
+
+// ASCII STL, read as a stream of whitespace-separated tokens that remember their line.
+class StlTokens {
+ public:
+  explicit StlTokens(std::string_view text) : lines_(text) {}
+  bool next(std::string_view& token) {
+    while (index_ >= tokens_.size()) {
+      std::string_view line;
+      if (!lines_.next(line)) return false;
+      split(line, " \t\v\f", tokens_);
+      index_ = 0;
+    }
+    token = tokens_[index_++];
+    return true;
+  }
+  void skip_line() { index_ = tokens_.size(); }
+  long line() const { return lines_.number(); }
+
+ private:
+  LineReader lines_;
+  std::vector<std::string_view> tokens_;
+  size_t index_ = 0;
+};
+
+Mesh parse_stl_ascii(std::string_view text, const std::string& name) {
+  text = strip_bom(text);
+  StlTokens in(text);
+  std::string_view tok;
+  auto expect = [&](std::string_view keyword) {
+    if (!in.next(tok))
+      throw InputError(name, "file ends where '" + std::string(keyword) + "' was expected",
+                       in.line());
+    if (!iequals(tok, keyword))
+      throw InputError(name, "expected '" + std::string(keyword) + "', found " + quote(tok),
+                       in.line());
+  };
+  auto read_number = [&](const char* what) {
+    if (!in.next(tok)) throw InputError(name, std::string("file ends inside a ") + what, in.line());
+    double v = 0;
+    Number r = parse_real(tok, v);
+    if (r == Number::NotANumber)
+      throw InputError(name, std::string(what) + " value " + quote(tok) + " is not a number",
+                       in.line());
+    if (r == Number::OutOfRange || !std::isfinite(v))
+      throw InputError(name, std::string(what) + " value " + quote(tok) + " is not finite",
+                       in.line());
+    return v;
+  };
+
+  Mesh mesh;
+  VertexMerger merger(mesh);
+  std::vector<int> loop;
+  expect("solid");
+  in.skip_line();  // the solid's name is free text
+  for (;;) {
+    if (!in.next(tok)) throw InputError(name, "file ends without 'endsolid'", in.line());
+    if (iequals(tok, "endsolid")) {
+      in.skip_line();
+      if (!in.next(tok)) break;
+      // Several solids may follow one another.
+      if (!iequals(tok, "solid"))
+        throw InputError(name, "expected 'solid' or the end after 'endsolid', found " + quote(tok),
+                         in.line());
+      in.skip_line();
+      continue;
+    }
+    if (!iequals(tok, "facet"))
+      throw InputError(name, "expected 'facet' or 'endsolid', found " + quote(tok), in.line());
+    expect("normal");
+    for (int k = 0; k < 3; ++k) read_number("normal");  // recomputed from the corners downstream
+    expect("outer");
+    expect("loop");
+    loop.clear();
+    for (;;) {
+      if (!in.next(tok)) throw InputError(name, "file ends inside a facet", in.line());
+      if (iequals(tok, "endloop")) break;
+      if (!iequals(tok, "vertex"))
+        throw InputError(name, "expected 'vertex' or 'endloop', found " + quote(tok), in.line());
+      Vec3 p;
+      for (int k = 0; k < 3; ++k) p[k] = read_number("vertex");
+      if (static_cast<long>(mesh.V.size()) >= kMaxElements)
+        throw InputError(name, "too many vertices", in.line());
+      loop.push_back(merger.index(p));
+    }
+    if (loop.size() < 3)
+      throw InputError(
+          name, "facet with " + std::to_string(loop.size()) + " vertices (at least 3 needed)",
+          in.line());
+    expect("endfacet");
+    for (size_t k = 1; k + 1 < loop.size(); ++k) mesh.F.push_back({loop[0], loop[k], loop[k + 1]});
+  }
+  return finish_mesh(std::move(mesh), name);
+}
+
+Mesh parse_stl(std::string_view data, const std::string& name) {
+  // A binary STL's 80-byte header may itself start with "solid", so the size decides: 84 bytes
+  // of header and count, then 50 per triangle.
+  if (data.size() >= 84) {
+    uint32_t count;
+    std::memcpy(&count, data.data() + 80, sizeof count);
+    const uint64_t expected = 84 + 50 * static_cast<uint64_t>(count);
+    if (expected == data.size()) return parse_stl_binary(data, count, name);
+    std::string_view start = strip_bom(data);
+    start.remove_prefix(std::min(start.find_first_not_of(" \t\r\n"), start.size()));
+    const bool text = std::none_of(
+        data.begin(), data.end(), [](char c) { return is_control(static_cast<unsigned char>(c)); });
+    if (!(iequals(start.substr(0, 5), "solid") && text))
+      throw InputError(name, "binary STL declares " + std::to_string(count) + " triangles (" +
+                                 std::to_string(expected) + " bytes) but the file has " +
+                                 std::to_string(data.size()) + " bytes");
+    return parse_stl_ascii(data, name);
+  }
+  std::string_view start = strip_bom(data);
+  start.remove_prefix(std::min(start.find_first_not_of(" \t\r\n"), start.size()));
+  if (!iequals(start.substr(0, 5), "solid"))
+    throw InputError(name, "not an STL file: " + std::to_string(data.size()) +
+                               " bytes, too short for binary and not starting with 'solid'");
+  reject_binary(data, name, "STL");
+  return parse_stl_ascii(data, name);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Writing
+
+void append_real(std::string& out, double v) {
+  char buf[32];
+  auto result = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, result.ptr);
+}
+
+void check_writable(const std::string& path, const Mesh& mesh) {
+  const long nv = static_cast<long>(mesh.V.size());
+  for (size_t i = 0; i < mesh.V.size(); ++i) {
+    if (!mesh.V[i].allFinite())
+      throw Error(path + ": cannot write vertex " + std::to_string(i) + ": non-finite coordinate");
+  }
+  for (size_t f = 0; f < mesh.F.size(); ++f) {
+    for (int v : mesh.F[f]) {
+      if (v < 0 || v >= nv)
+        throw Error(path + ": cannot write face " + std::to_string(f) + ": vertex index " +
+                    std::to_string(v) + " out of range");
+    }
+  }
+}
+
+std::string format_obj(const Mesh& mesh) {
+  std::string out;
+  out.reserve(mesh.V.size() * 48 + mesh.F.size() * 24 + 64);
+  out += "# written by autocage\n";
+  for (const Vec3& p : mesh.V) {
+    out += "v ";
+    for (int k = 0; k < 3; ++k) {
+      append_real(out, p[k]);
+      out += k < 2 ? ' ' : '\n';
+    }
+  }
+  for (const Tri& t : mesh.F) {
+    out += "f";
+    for (int v : t) (out += ' ') += std::to_string(v + 1);
+    out += '\n';
+  }
+  return out;
+}
+
+std::string format_off(const Mesh& mesh) {
+  std::string out;
+  out.reserve(mesh.V.size() * 48 + mesh.F.size() * 24 + 64);
+  out += "OFF\n" + std::to_string(mesh.V.size()) + " " + std::to_string(mesh.F.size()) + " 0\n";
+  for (const Vec3& p : mesh.V) {
+    for (int k = 0; k < 3; ++k) {
+      append_real(out, p[k]);
+      out += k < 2 ? ' ' : '\n';
+    }
+  }
+  for (const Tri& t : mesh.F) {
+    out += "3";
+    for (int v : t) (out += ' ') += std::to_string(v);
+    out += '\n';
+  }
+  return out;
+}
+
+std::string extension_of(const std::string& path) {
+  return lower(fs::path(path).extension().string());
+}
+
+std::string system_error_text(int error) { return std::strerror(error); }
+
+}  // namespace
+
+Mesh parse_mesh(const std::string& data, const std::string& format, const std::string& name) {
+  const std::string f = lower(format);
+  if (f != "obj" && f != "off" && f != "stl")
+    throw OptionError("unknown mesh format '" + format + "' (allowed: obj, off, stl)");
+  if (data.empty()) throw InputError(name, "file is empty");
+  if (f == "obj") return parse_obj(data, name);
+  if (f == "off") return parse_off(data, name);
+  return parse_stl(data, name);
+}
+
+Mesh read_mesh(const std::string& path) {
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (!fs::exists(status)) throw InputError(path, "file does not exist");
+  if (fs::is_directory(status)) throw InputError(path, "is a directory, not a mesh file");
+  // A FIFO or a device could block or never end.
+  if (!fs::is_regular_file(status)) throw InputError(path, "is not a regular file");
+  const std::string ext = extension_of(path);
+  if (ext != ".obj" && ext != ".off" && ext != ".stl")
+    throw InputError(path, "unknown mesh extension '" + fs::path(path).extension().string() +
+                               "' (allowed: .obj, .off, .stl)");
+
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot open: " + system_error_text(errno));
+  std::string data;
+  const auto size = fs::file_size(path, ec);
+  if (!ec) data.reserve(static_cast<size_t>(size));
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) data.append(buf, in.gcount());
+  if (in.bad()) throw InputError(path, "cannot read: " + system_error_text(errno));
+  return parse_mesh(data, ext.substr(1), path);
+}
+
+void write_mesh(const std::string& path, const Mesh& mesh) {
+  const std::string ext = extension_of(path);
+  if (ext != ".obj" && ext != ".off")
+    throw OptionError(path + ": cannot write '" + fs::path(path).extension().string() +
+                      "' meshes (allowed extensions: .obj, .off)");
+  check_writable(path, mesh);
+  write_file_atomic(path, ext == ".obj" ? format_obj(mesh) : format_off(mesh));
+}
+
+void write_file_atomic(const std::string& path, const std::string& contents) {
+  const fs::path target(path);
+  if (target.filename().empty()) throw IoError(path, "is not a file name");
+  const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) {
+    throw IoError(path,
+                  fs::exists(folder, ec) ? "parent is not a folder" : "folder does not exist");
+  }
+  if (fs::is_directory(target, ec)) throw IoError(path, "is a directory");
+
+  // Same folder, so the rename stays on one file system and is atomic. Hidden, and the name is
+  // cut so that the temporary's name stays within NAME_MAX.
+  std::string stem = target.filename().string().substr(0, 200);
+  std::string pattern = (folder / ("." + stem + ".tmp.XXXXXX")).string();
+  const int fd = ::mkstemp(pattern.data());
+  if (fd < 0)
+    throw IoError(path,
+                  "cannot create a temporary file in its folder: " + system_error_text(errno));
+  const std::string temp = pattern;
+  auto fail = [&](const std::string& what, int error) {
+    ::unlink(temp.c_str());
+    throw IoError(path, what + ": " + system_error_text(error));
+  };
+
+  // mkstemp creates 0600; keep the mode of the file being replaced, else the usual 0644.
+  struct stat existing;
+  const mode_t mode = ::stat(path.c_str(), &existing) == 0 ? (existing.st_mode & 07777) : 0644;
+  if (::fchmod(fd, mode) != 0) {
+    int e = errno;
+    ::close(fd);
+    fail("cannot set permissions", e);
+  }
+  size_t done = 0;
+  while (done < contents.size()) {
+    ssize_t n = ::write(fd, contents.data() + done, contents.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      int e = errno;
+      ::close(fd);
+      fail("cannot write", e);
+    }
+    done += static_cast<size_t>(n);
+  }
+  if (::fsync(fd) != 0) {
+    int e = errno;
+    ::close(fd);
+    fail("cannot flush to disk", e);
+  }
+  if (::close(fd) != 0) fail("cannot close", errno);
+  if (::rename(temp.c_str(), path.c_str()) != 0) fail("cannot replace", errno);
+  // Make the rename itself durable; failing here leaves a correct file, so it is not an error.
+  const int dir = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY);
+  if (dir >= 0) {
+    ::fsync(dir);
+    ::close(dir);
+  }
+}
+
+}  // namespace autocage
