@@ -1,0 +1,711 @@
+// Cage validation (docs/cage-quality.md). The idea of each check:
+// - Topology (closed, 2-manifold, orientation) from one sorted table of directed edge uses: an
+//   edge used once is a boundary edge, more than twice non-manifold; two uses in the same direction
+//   disagree in orientation. A vertex is a bow-tie when its faces, joined through the edges at the
+//   vertex, fall into more than one fan.
+// - Self-intersection: candidate face pairs from a BVH over the cage. Pairs with no common vertex
+//   must not meet at all. Pairs sharing one vertex v meet beyond v exactly when their corner cones
+//   at v share a direction (both triangles are convex and coincide with their cones near v), which
+//   is a test on the line where their planes cross. Pairs sharing an edge can only meet beyond it
+//   when they are coplanar on the same side (a fold).
+// - Contact and the minimum distance: an upper bound from point distances, then exact
+//   triangle-triangle distances for the model triangles within that bound of each cage face.
+// - Inside: ray parity against the cage BVH along three fixed skew directions; when they disagree
+//   or the point is very near the cage, the exact winding number (sum of solid angles) decides.
+// - Distances: closest points on BVHs from a barycentric lattice on every cage face (corners
+//   included) and from the model's vertices plus random surface samples. Every parallel loop
+//   writes per-item results that are then reduced serially, so results do not depend on threads.
+#include "core/check.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <random>
+
+#include "core/bvh.h"
+#include "core/convex_hull.h"
+#include "core/errors.h"
+#include "core/geometry.h"
+
+namespace autocage {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Relative tolerances. A face is degenerate when its height is below kFlat times its longest
+// edge; two directions are parallel when the sine between them is below kFlat.
+constexpr double kFlat = 1e-12;
+// Below this sine the planes of two triangles sharing a vertex are treated as one plane.
+constexpr double kCoplanarSine = 1e-9;
+// Model points closer to the cage than this (relative to the diagonal) are on its boundary.
+constexpr double kOnSurface = 1e-10;
+// Closer than this (relative) the ray parity is not trusted: the winding number decides.
+constexpr double kNearSurface = 1e-6;
+
+void validate_mesh(const Mesh& mesh, const char* what) {
+  const int n = static_cast<int>(mesh.V.size());
+  for (size_t i = 0; i < mesh.V.size(); ++i) {
+    if (!mesh.V[i].allFinite()) {
+      throw InputError("", std::string(what) + ": vertex " + std::to_string(i) + " is not finite");
+    }
+  }
+  for (size_t f = 0; f < mesh.F.size(); ++f) {
+    for (int v : mesh.F[f]) {
+      if (v < 0 || v >= n) {
+        throw InputError("", std::string(what) + ": face " + std::to_string(f) + " uses vertex " +
+                                 std::to_string(v) + " of " + std::to_string(n));
+      }
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Topology
+
+struct EdgeCounts {
+  int boundary = 0;     // used once
+  int nonmanifold = 0;  // used three or more times
+  int misoriented = 0;  // uses in the two directions do not balance
+  bool paired = true;   // every edge used an even number of times (ray parity is well defined)
+};
+
+EdgeCounts count_edges(const Mesh& mesh) {
+  struct Use {
+    int a, b;  // a < b
+    bool forward;
+  };
+  std::vector<Use> uses;
+  uses.reserve(mesh.F.size() * 3);
+  for (const Tri& t : mesh.F) {
+    for (int k = 0; k < 3; ++k) {
+      const int p = t[k], q = t[(k + 1) % 3];
+      if (p == q) continue;  // a repeated corner: the face is reported as degenerate
+      uses.push_back({std::min(p, q), std::max(p, q), p < q});
+    }
+  }
+  std::sort(uses.begin(), uses.end(),
+            [](const Use& x, const Use& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
+  EdgeCounts counts;
+  for (size_t i = 0; i < uses.size();) {
+    size_t j = i;
+    int forward = 0;
+    while (j < uses.size() && uses[j].a == uses[i].a && uses[j].b == uses[i].b) {
+      forward += uses[j].forward;
+      ++j;
+    }
+    const int n = static_cast<int>(j - i);
+    if (n == 1) ++counts.boundary;
+    if (n > 2) ++counts.nonmanifold;
+    if (n % 2) counts.paired = false;
+    if (n >= 2 && 2 * forward != n) ++counts.misoriented;
+    i = j;
+  }
+  return counts;
+}
+
+int find_root(std::vector<int>& parent, int i) {
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  return i;
+}
+
+// Vertices whose incident faces, joined when they share an edge at the vertex, form more than one
+// connected fan.
+int count_bowtie_vertices(const Mesh& mesh) {
+  std::vector<std::vector<int>> faces_at = vertex_faces(mesh);
+  int bowties = 0;
+  std::vector<std::pair<int, int>> spokes;  // (other vertex, local face index)
+  std::vector<int> parent;
+  for (int v = 0; v < static_cast<int>(faces_at.size()); ++v) {
+    std::vector<int>& faces = faces_at[v];
+    faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+    if (faces.size() < 2) continue;
+    spokes.clear();
+    for (int i = 0; i < static_cast<int>(faces.size()); ++i) {
+      for (int w : mesh.F[faces[i]]) {
+        if (w != v) spokes.push_back({w, i});
+      }
+    }
+    std::sort(spokes.begin(), spokes.end());
+    parent.resize(faces.size());
+    std::iota(parent.begin(), parent.end(), 0);
+    for (size_t k = 1; k < spokes.size(); ++k) {
+      if (spokes[k].first == spokes[k - 1].first) {
+        parent[find_root(parent, spokes[k].second)] = find_root(parent, spokes[k - 1].second);
+      }
+    }
+    int fans = 0;
+    for (int i = 0; i < static_cast<int>(parent.size()); ++i) fans += find_root(parent, i) == i;
+    if (fans > 1) ++bowties;
+  }
+  return bowties;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Self-intersection
+
+bool is_degenerate(const Mesh& mesh, const Tri& t) {
+  if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) return true;
+  const Vec3 &a = mesh.V[t[0]], &b = mesh.V[t[1]], &c = mesh.V[t[2]];
+  const double longest_sq =
+      std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+  return longest_sq == 0 || (b - a).cross(c - a).norm() <= kFlat * longest_sq;
+}
+
+// Is direction w in the closed cone {s e1 + t e2 : s, t >= 0}, n = e1 x e2 (w in that plane)?
+bool in_cone(const Vec3& w, const Vec3& e1, const Vec3& e2, const Vec3& n) {
+  const double scale = w.norm() * n.norm();
+  return e1.cross(w).dot(n) >= -kFlat * scale * e1.norm() &&
+         w.cross(e2).dot(n) >= -kFlat * scale * e2.norm();
+}
+
+// Triangles (v, a, b) and (v, c, d), sharing only v: do they meet anywhere but at v?
+bool corners_overlap(const Vec3& v, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  const Vec3 e1 = a - v, e2 = b - v, f1 = c - v, f2 = d - v;
+  const Vec3 n1 = e1.cross(e2), n2 = f1.cross(f2);
+  Vec3 u = n1.normalized().cross(n2.normalized());
+  const double sine = u.norm();
+  if (sine > kCoplanarSine) {
+    // The triangles can only share directions along the line where their planes cross.
+    u /= sine;
+    return (in_cone(u, e1, e2, n1) && in_cone(u, f1, f2, n2)) ||
+           (in_cone(-u, e1, e2, n1) && in_cone(-u, f1, f2, n2));
+  }
+  // One plane: two convex cones (< 180 degrees) overlap iff a side of one lies in the other.
+  return in_cone(f1, e1, e2, n1) || in_cone(f2, e1, e2, n1) || in_cone(e1, f1, f2, n2) ||
+         in_cone(e2, f1, f2, n2);
+}
+
+// Triangles (p, q, c) and (p, q, d) sharing edge pq: they meet beyond it only when folded flat
+// onto each other (coplanar, c and d on the same side of pq).
+bool edge_fold(const Vec3& p, const Vec3& q, const Vec3& c, const Vec3& d) {
+  const Vec3 e = (q - p).normalized();
+  const Vec3 uc = (c - p) - e * e.dot(c - p), ud = (d - p) - e * e.dot(d - p);
+  return uc.cross(ud).norm() <= kFlat * uc.norm() * ud.norm() && uc.dot(ud) > 0;
+}
+
+// Do cage faces f and g (both non-degenerate) meet beyond the vertices they share?
+bool faces_intersect(const Mesh& mesh, int f, int g) {
+  const Tri &s = mesh.F[f], &t = mesh.F[g];
+  int shared = 0, si[3], ti[3];  // positions of the shared vertices in s and t
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      if (s[i] == t[j]) {
+        si[shared] = i;
+        ti[shared] = j;
+        ++shared;
+      }
+    }
+  }
+  const auto& V = mesh.V;
+  if (shared == 0) return triangles_intersect(V[s[0]], V[s[1]], V[s[2]], V[t[0]], V[t[1]], V[t[2]]);
+  if (shared == 1) {
+    const int i = si[0], j = ti[0];
+    return corners_overlap(V[s[i]], V[s[(i + 1) % 3]], V[s[(i + 2) % 3]], V[t[(j + 1) % 3]],
+                           V[t[(j + 2) % 3]]);
+  }
+  if (shared == 2) {
+    const int c = 3 - si[0] - si[1], d = 3 - ti[0] - ti[1];
+    return edge_fold(V[s[si[0]]], V[s[si[1]]], V[s[c]], V[t[d]]);
+  }
+  return true;  // the same three vertices: the faces coincide
+}
+
+Aabb face_box(const Mesh& mesh, const Tri& t) {
+  Aabb box;
+  for (int v : t) box.extend(mesh.V[v]);
+  return box;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Inside tests
+
+// Three skew unit directions: no axis, face diagonal or simple ratio.
+const Vec3 kRayDirs[3] = {Vec3(0.2798, 0.4516, 0.8472).normalized(),
+                          Vec3(-0.7313, 0.3951, -0.5559).normalized(),
+                          Vec3(0.3389, -0.8761, 0.3428).normalized()};
+
+enum class Where { Inside, OnSurface, Outside };
+
+// distance: of p to the cage surface, absolute. cage_bvh must be over a cage whose edges pair up.
+Where locate_point(const TriangleBvh& cage_bvh, const Vec3& p, double distance, double on_surface,
+                   double near_surface) {
+  if (distance <= on_surface) return Where::OnSurface;
+  if (!cage_bvh.bounds().contains(p)) return Where::Outside;
+  if (distance > near_surface) {
+    const int parity = cage_bvh.count_ray_hits(p, kRayDirs[0]) & 1;
+    if ((cage_bvh.count_ray_hits(p, kRayDirs[1]) & 1) == parity &&
+        (cage_bvh.count_ray_hits(p, kRayDirs[2]) & 1) == parity) {
+      return parity ? Where::Inside : Where::Outside;
+    }
+  }
+  // A ray grazed an edge or vertex, or p is too near the surface to trust one: the winding number.
+  const long winding = std::lround(cage_bvh.winding_number(p));
+  return winding % 2 ? Where::Inside : Where::Outside;
+}
+
+// Portable uniform double in [0, 1) from a 64-bit Mersenne twister (the standard distributions
+// differ between library implementations; this does not).
+double uniform01(std::mt19937_64& rng) { return (rng() >> 11) * (1.0 / 9007199254740992.0); }
+
+std::vector<Vec3> sample_surface(const Mesh& mesh, int count, uint32_t seed) {
+  std::vector<double> cumulative(mesh.F.size());
+  double total = 0;
+  for (int f = 0; f < static_cast<int>(mesh.F.size()); ++f) {
+    total += face_area(mesh, f);
+    cumulative[f] = total;
+  }
+  std::vector<Vec3> points;
+  if (!(total > 0) || count <= 0) return points;
+  points.reserve(count);
+  std::mt19937_64 rng(seed);
+  for (int i = 0; i < count; ++i) {
+    const double pick = uniform01(rng) * total;
+    const size_t f = std::min<size_t>(
+        std::upper_bound(cumulative.begin(), cumulative.end(), pick) - cumulative.begin(),
+        mesh.F.size() - 1);
+    const double r1 = std::sqrt(uniform01(rng)), r2 = uniform01(rng);
+    const Tri& t = mesh.F[f];
+    points.push_back((1 - r1) * mesh.V[t[0]] + r1 * (1 - r2) * mesh.V[t[1]] +
+                     r1 * r2 * mesh.V[t[2]]);
+  }
+  return points;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Measures
+
+// Points of a barycentric lattice of n intervals per edge on every face, corners included;
+// offsets[f]..offsets[f+1] are face f's points.
+void sample_faces(const Mesh& mesh, int target, std::vector<Vec3>& points,
+                  std::vector<int>& offsets) {
+  const double area = surface_area(mesh);
+  // A lattice of spacing h holds about 1.15 area / h^2 points on a well-shaped triangle.
+  const double h = target > 0 && area > 0 ? std::sqrt(1.15 * area / target) : 0;
+  offsets.assign(mesh.F.size() + 1, 0);
+  points.clear();
+  for (size_t f = 0; f < mesh.F.size(); ++f) {
+    const Tri& t = mesh.F[f];
+    const Vec3 &a = mesh.V[t[0]], &b = mesh.V[t[1]], &c = mesh.V[t[2]];
+    const double longest =
+        std::sqrt(std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()}));
+    const int n = h > 0 ? std::clamp(static_cast<int>(std::ceil(longest / h)), 2, 32) : 2;
+    for (int i = 0; i <= n; ++i) {
+      for (int j = 0; j <= n - i; ++j) {
+        points.push_back((i * a + j * b + (n - i - j) * c) / n);
+      }
+    }
+    offsets[f + 1] = static_cast<int>(points.size());
+  }
+}
+
+void measure_triangle_shapes(const Mesh& mesh, CageCheck& out) {
+  double min_angle = kInf, max_aspect = 0;
+  for (const Tri& t : mesh.F) {
+    const Vec3 p[3] = {mesh.V[t[0]], mesh.V[t[1]], mesh.V[t[2]]};
+    double perimeter = 0, longest = 0;
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 u = p[(k + 1) % 3] - p[k], w = p[(k + 2) % 3] - p[k];
+      min_angle = std::min(min_angle, std::atan2(u.cross(w).norm(), u.dot(w)));
+      const double len = u.norm();
+      perimeter += len;
+      longest = std::max(longest, len);
+    }
+    const double area = 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).norm();
+    // longest / (2 sqrt(3) inradius), inradius = 2 area / perimeter.
+    max_aspect =
+        std::max(max_aspect, area > 0 ? longest * perimeter / (4 * std::sqrt(3.0) * area) : kInf);
+  }
+  out.min_angle_deg = mesh.F.empty() ? kNaN : min_angle * 180.0 / M_PI;
+  out.max_aspect_ratio = mesh.F.empty() ? kNaN : max_aspect;
+}
+
+std::string plural(long n, const std::string& one, const std::string& many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
+std::string format_number(double x, const char* fmt = "%.4g") {
+  if (std::isnan(x)) return "n/a";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, x);
+  return buf;
+}
+
+// What a failed check means, to begin the one-line reason.
+const char* failure_phrase(CheckKind kind) {
+  switch (kind) {
+    case CheckKind::Closed:
+      return "not closed";
+    case CheckKind::Manifold:
+      return "not 2-manifold";
+    case CheckKind::Oriented:
+      return "not outward oriented";
+    case CheckKind::NoSelfIntersection:
+      return "self-intersecting";
+    case CheckKind::NoContact:
+      return "touches the model";
+    case CheckKind::VerticesInside:
+      return "model vertices not inside";
+    case CheckKind::SamplesInside:
+      return "model surface not inside";
+  }
+  return "";
+}
+
+const char* check_title(CheckKind kind) {
+  switch (kind) {
+    case CheckKind::Closed:
+      return "closed";
+    case CheckKind::Manifold:
+      return "2-manifold";
+    case CheckKind::Oriented:
+      return "outward oriented";
+    case CheckKind::NoSelfIntersection:
+      return "no self-intersection";
+    case CheckKind::NoContact:
+      return "no contact with the model";
+    case CheckKind::VerticesInside:
+      return "model vertices inside";
+    case CheckKind::SamplesInside:
+      return "model surface inside";
+  }
+  return "";
+}
+
+}  // namespace
+
+const char* check_name(CheckKind kind) {
+  switch (kind) {
+    case CheckKind::Closed:
+      return "closed";
+    case CheckKind::Manifold:
+      return "manifold";
+    case CheckKind::Oriented:
+      return "oriented";
+    case CheckKind::NoSelfIntersection:
+      return "no_self_intersection";
+    case CheckKind::NoContact:
+      return "no_contact";
+    case CheckKind::VerticesInside:
+      return "vertices_inside";
+    case CheckKind::SamplesInside:
+      return "samples_inside";
+  }
+  return "";
+}
+
+const char* check_status_name(CheckStatus status) {
+  switch (status) {
+    case CheckStatus::Passed:
+      return "passed";
+    case CheckStatus::Failed:
+      return "failed";
+    case CheckStatus::Skipped:
+      return "skipped";
+  }
+  return "";
+}
+
+bool CageCheck::valid() const {
+  return std::all_of(status.begin(), status.end(),
+                     [](CheckStatus s) { return s == CheckStatus::Passed; });
+}
+
+CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  if (model.V.empty()) throw InputError("", "the model has no vertices");
+  if (cage.F.empty()) throw InputError("", "the cage has no faces");
+  validate_mesh(model, "model");
+  validate_mesh(cage, "cage");
+
+  CageCheck out;
+  out.threads = omp_get_max_threads();
+  out.faces = static_cast<int>(cage.F.size());
+  out.vertices = static_cast<int>(cage.V.size());
+  out.face_ratio = model.F.empty() ? kNaN : double(cage.F.size()) / double(model.F.size());
+  out.diagonal = bounding_box(model.V).diagonal();
+  const double diagonal = out.diagonal > 0 ? out.diagonal : 1.0;  // a single-point model
+  auto set = [&](CheckKind kind, bool ok, std::string detail) {
+    out.status[static_cast<int>(kind)] = ok ? CheckStatus::Passed : CheckStatus::Failed;
+    out.detail[static_cast<int>(kind)] = ok ? "" : std::move(detail);
+  };
+
+  // 1-3: topology and orientation.
+  const EdgeCounts edges = count_edges(cage);
+  out.boundary_edges = edges.boundary;
+  out.nonmanifold_edges = edges.nonmanifold;
+  out.nonmanifold_vertices = count_bowtie_vertices(cage);
+  out.misoriented_edges = edges.misoriented;
+  out.cage_volume = signed_volume(cage);
+  const bool cage_closed = edges.boundary == 0 && edges.paired;
+  set(CheckKind::Closed, edges.boundary == 0,
+      plural(edges.boundary, "boundary edge", "boundary edges"));
+  {
+    std::string detail;
+    if (edges.nonmanifold)
+      detail = plural(edges.nonmanifold, "edge", "edges") + " in more than two faces";
+    if (out.nonmanifold_vertices) {
+      if (!detail.empty()) detail += ", ";
+      detail += plural(out.nonmanifold_vertices, "bow-tie vertex", "bow-tie vertices");
+    }
+    set(CheckKind::Manifold, detail.empty(), detail);
+  }
+  if (edges.misoriented) {
+    set(CheckKind::Oriented, false,
+        plural(edges.misoriented, "edge whose faces run", "edges whose faces run") +
+            " the same way along it");
+  } else {
+    // The sign of the volume only means something for a closed surface.
+    set(CheckKind::Oriented, !cage_closed || out.cage_volume > 0,
+        "signed volume " + format_number(out.cage_volume) + " (faces point inward)");
+  }
+
+  // 4: degenerate faces and intersecting pairs.
+  const TriangleBvh cage_bvh(cage);
+  const int nf = static_cast<int>(cage.F.size());
+  std::vector<char> degenerate(nf);
+  for (int f = 0; f < nf; ++f) degenerate[f] = is_degenerate(cage, cage.F[f]);
+  out.degenerate_faces = static_cast<int>(std::count(degenerate.begin(), degenerate.end(), 1));
+  {
+    std::vector<int> pairs(nf, 0);
+#pragma omp parallel for schedule(dynamic, 16)
+    for (int f = 0; f < nf; ++f) {
+      if (degenerate[f]) continue;
+      cage_bvh.for_each_near(face_box(cage, cage.F[f]), 0, [&](int g) {
+        if (g > f && !degenerate[g] && faces_intersect(cage, f, g)) ++pairs[f];
+        return true;
+      });
+    }
+    out.intersecting_pairs = std::accumulate(pairs.begin(), pairs.end(), 0);
+    std::string detail;
+    if (out.intersecting_pairs) {
+      detail = plural(out.intersecting_pairs, "intersecting face pair", "intersecting face pairs");
+    }
+    if (out.degenerate_faces) {
+      if (!detail.empty()) detail += ", ";
+      detail += plural(out.degenerate_faces, "degenerate face", "degenerate faces");
+    }
+    set(CheckKind::NoSelfIntersection, detail.empty(), detail);
+  }
+
+  // Distances from the cage to the model (Hausdorff, mean), which also bound the minimum distance.
+  const TriangleBvh model_bvh(model);
+  std::vector<Vec3> cage_points;
+  std::vector<int> offsets;
+  sample_faces(cage, options.cage_samples, cage_points, offsets);
+  std::vector<double> cage_dist(cage_points.size(), kInf);
+  if (!model.F.empty()) {
+    const int n = static_cast<int>(cage_points.size());
+#pragma omp parallel for schedule(dynamic, 256)
+    for (int i = 0; i < n; ++i) {
+      cage_dist[i] = std::sqrt(model_bvh.closest_point(cage_points[i]).distance_sq);
+    }
+  }
+
+  // 6, 7 and the distances from the model to the cage.
+  const std::vector<Vec3> samples = sample_surface(model, options.surface_samples, options.seed);
+  std::vector<Vec3> model_points = model.V;
+  model_points.insert(model_points.end(), samples.begin(), samples.end());
+  const int nm = static_cast<int>(model_points.size());
+  std::vector<double> model_dist(nm);
+  std::vector<Where> where(nm, Where::Inside);
+  const double on_surface = kOnSurface * diagonal, near_surface = kNearSurface * diagonal;
+#pragma omp parallel for schedule(dynamic, 256)
+  for (int i = 0; i < nm; ++i) {
+    model_dist[i] = std::sqrt(cage_bvh.closest_point(model_points[i]).distance_sq);
+    if (cage_closed) {
+      where[i] = locate_point(cage_bvh, model_points[i], model_dist[i], on_surface, near_surface);
+    }
+  }
+  const int nv = static_cast<int>(model.V.size());
+  out.samples = static_cast<int>(samples.size());
+  for (int i = 0; i < nm; ++i) {
+    if (where[i] == Where::Inside) continue;
+    if (i < nv) {
+      ++(where[i] == Where::OnSurface ? out.vertices_on_boundary : out.vertices_outside);
+    } else {
+      ++out.samples_outside;
+    }
+  }
+  if (!cage_closed) {
+    const char* why = "the cage is not closed, inside is undefined";
+    out.status[static_cast<int>(CheckKind::VerticesInside)] = CheckStatus::Skipped;
+    out.status[static_cast<int>(CheckKind::SamplesInside)] = CheckStatus::Skipped;
+    out.detail[static_cast<int>(CheckKind::VerticesInside)] = why;
+    out.detail[static_cast<int>(CheckKind::SamplesInside)] = why;
+  } else {
+    std::string detail = std::to_string(out.vertices_outside + out.vertices_on_boundary) + " of " +
+                         std::to_string(nv) +
+                         " model vertices: " + std::to_string(out.vertices_outside) + " outside, " +
+                         std::to_string(out.vertices_on_boundary) + " on the cage";
+    set(CheckKind::VerticesInside, out.vertices_outside + out.vertices_on_boundary == 0, detail);
+    set(CheckKind::SamplesInside, out.samples_outside == 0,
+        std::to_string(out.samples_outside) + " of " + std::to_string(out.samples) +
+            " surface samples outside or on the cage");
+  }
+
+  // 5: contact, with the exact minimum distance. Point distances give an upper bound d0 on the
+  // distance between the surfaces; a closer pair of triangles must lie within d0 of each other.
+  const double clearance = options.clearance * diagonal;
+  double bound = kInf;
+  for (double d : cage_dist) bound = std::min(bound, d);
+  for (int i = 0; i < nm; ++i) bound = std::min(bound, model_dist[i]);
+  std::vector<double> face_min(nf, kInf);
+  if (!model.F.empty()) {
+    const double radius = std::max(bound, clearance);
+#pragma omp parallel for schedule(dynamic, 4)
+    for (int f = 0; f < nf; ++f) {
+      const Tri& t = cage.F[f];
+      const Vec3 &a = cage.V[t[0]], &b = cage.V[t[1]], &c = cage.V[t[2]];
+      double best_sq = kInf;
+      model_bvh.for_each_near(face_box(cage, t), radius, [&](int g) {
+        const Tri& s = model.F[g];
+        best_sq = std::min(best_sq, triangle_triangle_distance_sq(a, b, c, model.V[s[0]],
+                                                                  model.V[s[1]], model.V[s[2]]));
+        return best_sq > 0;
+      });
+      face_min[f] = std::sqrt(best_sq);
+    }
+  }
+  for (int f = 0; f < nf; ++f) out.contact_faces += face_min[f] <= clearance;
+  out.min_distance = std::min(bound, *std::min_element(face_min.begin(), face_min.end()));
+  if (std::isinf(out.min_distance)) out.min_distance = kNaN;
+  set(CheckKind::NoContact, out.contact_faces == 0,
+      clearance > 0
+          ? plural(out.contact_faces, "cage face", "cage faces") + " within " +
+                format_number(options.clearance) + " of the diagonal of the model"
+          : plural(out.contact_faces, "cage face meets", "cage faces meet") + " the model");
+
+  // Measures.
+  if (!model.F.empty()) {
+    double hausdorff = 0, weighted = 0, area_sum = 0;
+    for (int f = 0; f < nf; ++f) {
+      double sum = 0;
+      for (int i = offsets[f]; i < offsets[f + 1]; ++i) {
+        hausdorff = std::max(hausdorff, cage_dist[i]);
+        sum += cage_dist[i];
+      }
+      const double area = face_area(cage, f);
+      weighted += area * sum / (offsets[f + 1] - offsets[f]);
+      area_sum += area;
+    }
+    out.hausdorff_cage_to_model = hausdorff / diagonal;
+    out.mean_distance_cage_to_model = area_sum > 0 ? weighted / area_sum / diagonal : kNaN;
+  }
+  out.hausdorff_model_to_cage = *std::max_element(model_dist.begin(), model_dist.end()) / diagonal;
+  measure_triangle_shapes(cage, out);
+
+  const EdgeCounts model_edges = count_edges(model);
+  out.model_closed = !model.F.empty() && model_edges.boundary == 0 && model_edges.paired;
+  if (cage_closed) {
+    const double model_volume = std::abs(signed_volume(model));
+    if (out.model_closed && model_volume > 0) out.volume_ratio = out.cage_volume / model_volume;
+    try {
+      const double hull_volume = signed_volume(convex_hull(model.V));
+      if (hull_volume > 0) out.hull_volume_ratio = out.cage_volume / hull_volume;
+    } catch (const Error&) {
+      // A flat model has no hull volume: the ratio stays NaN.
+    }
+  }
+
+  for (int k = 0; k < kCheckCount; ++k) {
+    if (out.status[k] == CheckStatus::Failed) {
+      out.reason = std::string(failure_phrase(static_cast<CheckKind>(k))) + ": " + out.detail[k];
+      break;
+    }
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+nlohmann::json check_to_json(const CageCheck& c) {
+  using nlohmann::json;
+  // NaN and infinity have no JSON form: they become null.
+  auto num = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+  json checks = json::array();
+  for (int k = 0; k < kCheckCount; ++k) {
+    checks.push_back({{"name", check_name(static_cast<CheckKind>(k))},
+                      {"status", check_status_name(c.status[k])},
+                      {"detail", c.detail[k]}});
+  }
+  return {
+      {"valid", c.valid()},
+      {"reason", c.valid() ? json(nullptr) : json(c.reason)},
+      {"checks", checks},
+      {"counts",
+       {{"boundary_edges", c.boundary_edges},
+        {"nonmanifold_edges", c.nonmanifold_edges},
+        {"nonmanifold_vertices", c.nonmanifold_vertices},
+        {"misoriented_edges", c.misoriented_edges},
+        {"intersecting_pairs", c.intersecting_pairs},
+        {"degenerate_faces", c.degenerate_faces},
+        {"contact_faces", c.contact_faces},
+        {"vertices_outside", c.vertices_outside},
+        {"vertices_on_boundary", c.vertices_on_boundary},
+        {"samples", c.samples},
+        {"samples_outside", c.samples_outside}}},
+      {"measures",
+       {{"faces", c.faces},
+        {"vertices", c.vertices},
+        {"face_ratio", num(c.face_ratio)},
+        {"cage_volume", num(c.cage_volume)},
+        {"model_closed", c.model_closed},
+        {"volume_ratio", num(c.volume_ratio)},
+        {"hull_volume_ratio", num(c.hull_volume_ratio)},
+        {"hausdorff_cage_to_model", num(c.hausdorff_cage_to_model)},
+        {"hausdorff_model_to_cage", num(c.hausdorff_model_to_cage)},
+        {"mean_distance_cage_to_model", num(c.mean_distance_cage_to_model)},
+        {"min_angle_deg", num(c.min_angle_deg)},
+        {"max_aspect_ratio", num(c.max_aspect_ratio)},
+        {"min_distance", num(c.min_distance)},
+        {"min_distance_relative", num(c.diagonal > 0 ? c.min_distance / c.diagonal : kNaN)},
+        {"diagonal", num(c.diagonal)}}},
+      {"time", {{"seconds", c.seconds}, {"threads", c.threads}}},
+  };
+}
+
+std::string check_to_text(const CageCheck& c) {
+  std::string s = "checks:\n";
+  char line[256];
+  for (int k = 0; k < kCheckCount; ++k) {
+    const CheckKind kind = static_cast<CheckKind>(k);
+    const char* mark = c.status[k] == CheckStatus::Passed   ? "ok"
+                       : c.status[k] == CheckStatus::Failed ? "FAILED"
+                                                            : "skipped";
+    std::snprintf(line, sizeof line, "  %d. %-27s %s", k + 1, check_title(kind), mark);
+    s += line;
+    if (!c.detail[k].empty()) s += ": " + c.detail[k];
+    s += "\n";
+  }
+  s += c.valid() ? "valid: yes\n" : "valid: no (" + c.reason + ")\n";
+  const double d = c.diagonal > 0 ? c.diagonal : kNaN;
+  auto row = [&](const char* name, const std::string& value) {
+    std::snprintf(line, sizeof line, "  %-30s %s\n", name, value.c_str());
+    s += line;
+  };
+  s += "measures (distances relative to the model's bbox diagonal " + format_number(c.diagonal) +
+       "):\n";
+  row("cage faces, vertices", std::to_string(c.faces) + ", " + std::to_string(c.vertices));
+  row("face ratio cage/model", format_number(c.face_ratio));
+  row("volume ratio cage/model",
+      c.model_closed ? format_number(c.volume_ratio, "%.3f") : "n/a (open model)");
+  row("volume ratio cage/hull", format_number(c.hull_volume_ratio, "%.3f"));
+  row("Hausdorff cage->model", format_number(c.hausdorff_cage_to_model));
+  row("Hausdorff model->cage", format_number(c.hausdorff_model_to_cage));
+  row("mean distance cage->model", format_number(c.mean_distance_cage_to_model));
+  row("min cage-model distance",
+      format_number(c.min_distance / d) + " (absolute " + format_number(c.min_distance) + ")");
+  row("min angle (degrees)", format_number(c.min_angle_deg, "%.2f"));
+  row("max aspect ratio", format_number(c.max_aspect_ratio, "%.3f"));
+  row("time", format_number(c.seconds, "%.3f") + " s (" + std::to_string(c.threads) +
+                  (c.threads == 1 ? " thread)" : " threads)"));
+  return s;
+}
+
+}  // namespace autocage

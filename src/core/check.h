@@ -1,0 +1,113 @@
+// Validation of a cage against its model, and the measures reported for every cage, as defined in
+// docs/cage-quality.md: seven checks run in a fixed order (closed, 2-manifold, outward oriented,
+// no self-intersection, no contact, model vertices inside, model surface inside) and the
+// coarseness / tightness / quality measures.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/mesh.h"
+
+namespace autocage {
+
+/// The checks of cage-quality.md, in the order they run.
+enum class CheckKind {
+  Closed,              // every edge in exactly two faces (no boundary edge)
+  Manifold,            // no edge in more than two faces, every vertex's faces one fan
+  Oriented,            // neighbouring faces agree, signed volume positive
+  NoSelfIntersection,  // no two cage triangles meet beyond what they share, no zero-area face
+  NoContact,           // no cage triangle within the clearance of a model triangle
+  VerticesInside,      // every model vertex strictly inside (not on the cage)
+  SamplesInside,       // random points of the model's surface strictly inside
+};
+constexpr int kCheckCount = 7;
+/// "closed", "manifold", "oriented", "no_self_intersection", "no_contact", "vertices_inside",
+/// "samples_inside".
+const char* check_name(CheckKind kind);
+
+enum class CheckStatus {
+  Passed,
+  Failed,
+  Skipped,  // meaningless for this cage (inside tests on a cage whose edges do not pair up)
+};
+const char* check_status_name(CheckStatus status);  // "passed", "failed", "skipped"
+
+struct CheckOptions {
+  double clearance = 0;        // contact distance, relative to the model's bbox diagonal;
+                               // 0: only touching or crossing counts as contact
+  int surface_samples = 4096;  // random model surface points for check 7 and Hausdorff model->cage
+  uint32_t seed = 1;           // of the surface samples: same seed, same points
+  int cage_samples = 20000;    // about this many cage surface points (at least the vertices and a
+                               // few per face) for Hausdorff and mean distance cage->model
+};
+
+/// What check_cage found. Counts are of the offending elements (0 when the check passed).
+struct CageCheck {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+  std::array<CheckStatus, kCheckCount> status{};  // by CheckKind
+  std::array<std::string, kCheckCount> detail;    // why a check failed or was skipped
+  std::string
+      reason;  // the first failure in one line ("not closed: 6 boundary edges"); "" if valid
+
+  // 1. closed
+  int boundary_edges = 0;  // edges used by one face only
+  // 2. 2-manifold
+  int nonmanifold_edges = 0;     // edges in more than two faces
+  int nonmanifold_vertices = 0;  // vertices whose faces form more than one fan (bow-ties)
+  // 3. oriented
+  int misoriented_edges = 0;  // edges whose faces run along them the same way
+  double cage_volume = 0;     // signed, model units cubed
+  // 4. no self-intersection
+  int intersecting_pairs = 0;  // face pairs that meet beyond their shared vertices / edge
+  int degenerate_faces = 0;    // zero area (or a repeated vertex)
+  // 5. no contact
+  int contact_faces = 0;  // cage faces within the clearance of the model
+  // 6. model vertices inside
+  int vertices_outside = 0;      // model vertices outside the cage
+  int vertices_on_boundary = 0;  // model vertices on the cage's surface
+  // 7. model surface inside
+  int samples = 0;          // surface samples tested
+  int samples_outside = 0;  // of those, outside or on the cage
+
+  // Measures. Distances are relative to the model's bbox diagonal unless named absolute.
+  int faces = 0, vertices = 0;            // of the cage
+  double face_ratio = kNaN;               // cage faces / model faces
+  bool model_closed = false;              // every model edge in an even, non-zero number of faces
+  double volume_ratio = kNaN;             // vol(cage) / vol(model); NaN unless both are closed
+  double hull_volume_ratio = kNaN;        // vol(cage) / vol(convex hull of the model's vertices)
+  double hausdorff_cage_to_model = kNaN;  // max over cage samples of the distance to the model
+  double hausdorff_model_to_cage = kNaN;  // max over model vertices and samples
+  double mean_distance_cage_to_model = kNaN;  // area-weighted over the cage
+  double min_angle_deg = kNaN;                // smallest angle of a cage triangle
+  double max_aspect_ratio = kNaN;  // largest longest-edge / (2 sqrt 3 inradius): 1 if equilateral
+  double min_distance = kNaN;      // smallest cage-model distance, absolute (0 if they meet)
+  double diagonal = 0;             // the model's bbox diagonal
+  double seconds = 0;              // wall clock of check_cage
+  int threads = 1;                 // OpenMP threads available to it
+
+  bool valid() const;
+  bool passed(CheckKind kind) const {
+    return status[static_cast<int>(kind)] == CheckStatus::Passed;
+  }
+  bool failed(CheckKind kind) const {
+    return status[static_cast<int>(kind)] == CheckStatus::Failed;
+  }
+};
+
+/// Runs every check of cage-quality.md in order, and every measure. Both meshes must have valid
+/// indices and finite coordinates; raises InputError("", ...) if the model has no vertices or the
+/// cage no faces. Deterministic: results do not depend on the thread count.
+CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& options = {});
+
+/// Everything in CageCheck; NaN measures become null.
+nlohmann::json check_to_json(const CageCheck& check);
+
+/// A human-readable report: one line per check, then the measures (several lines, ends in '\n').
+std::string check_to_text(const CageCheck& check);
+
+}  // namespace autocage

@@ -1,0 +1,375 @@
+#include "core/check.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/errors.h"
+#include "core/mesh_io.h"
+
+namespace autocage {
+namespace {
+
+// An axis-aligned box, faces counter-clockwise seen from outside.
+Mesh box(const Vec3& lo, const Vec3& hi) {
+  Mesh m;
+  for (int i = 0; i < 8; ++i) {
+    m.V.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z());
+  }
+  m.F = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+         {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  return m;
+}
+
+Mesh cube(double half) { return box(Vec3::Constant(-half), Vec3::Constant(half)); }
+
+// A sphere of the given radius and centre: an octahedron subdivided and projected.
+Mesh sphere(int levels, double radius = 1, const Vec3& centre = Vec3::Zero()) {
+  Mesh m;
+  m.V = {Vec3(1, 0, 0),  Vec3(-1, 0, 0), Vec3(0, 1, 0),
+         Vec3(0, -1, 0), Vec3(0, 0, 1),  Vec3(0, 0, -1)};
+  m.F = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  for (int i = 0; i < levels; ++i) m = subdivide_midpoint(m);
+  for (Vec3& v : m.V) v = centre + radius * v.normalized();
+  return m;
+}
+
+// A box whose +x side is four triangles around a centre vertex (the last vertex), so that the
+// centre can be moved without touching anything else.
+Mesh box_with_fan(double half) {
+  Mesh m = cube(half);
+  // Faces 10 and 11 are the +x side (corners 1, 3, 5, 7).
+  m.F.erase(m.F.begin() + 10, m.F.end());
+  m.V.emplace_back(half, 0, 0);
+  const int c = 8;
+  m.F.push_back({1, 3, c});
+  m.F.push_back({3, 7, c});
+  m.F.push_back({7, 5, c});
+  m.F.push_back({5, 1, c});
+  return m;
+}
+
+// Two meshes as one (indices of b shifted).
+Mesh merge(const Mesh& a, const Mesh& b) {
+  Mesh m = a;
+  const int n = static_cast<int>(a.V.size());
+  m.V.insert(m.V.end(), b.V.begin(), b.V.end());
+  for (Tri t : b.F) m.F.push_back({t[0] + n, t[1] + n, t[2] + n});
+  return m;
+}
+
+// Glues b onto a: each vertex of b at the same position as a vertex of a becomes that vertex.
+Mesh glue(const Mesh& a, const Mesh& b) {
+  Mesh m = a;
+  std::vector<int> map(b.V.size());
+  for (size_t i = 0; i < b.V.size(); ++i) {
+    map[i] = -1;
+    for (size_t j = 0; j < a.V.size(); ++j) {
+      if (a.V[j] == b.V[i]) map[i] = static_cast<int>(j);
+    }
+    if (map[i] < 0) {
+      map[i] = static_cast<int>(m.V.size());
+      m.V.push_back(b.V[i]);
+    }
+  }
+  for (const Tri& t : b.F) m.F.push_back({map[t[0]], map[t[1]], map[t[2]]});
+  return m;
+}
+
+void expect_passes(const CageCheck& c, const std::vector<CheckKind>& kinds) {
+  for (CheckKind k : kinds) {
+    EXPECT_TRUE(c.passed(k)) << check_name(k) << ": " << c.detail[static_cast<int>(k)];
+  }
+}
+
+const std::vector<CheckKind> kAll = {CheckKind::Closed,       CheckKind::Manifold,
+                                     CheckKind::Oriented,     CheckKind::NoSelfIntersection,
+                                     CheckKind::NoContact,    CheckKind::VerticesInside,
+                                     CheckKind::SamplesInside};
+
+TEST(Check, BoxAroundSphereIsValid) {
+  const Mesh model = sphere(2);
+  const CageCheck c = check_cage(model, cube(1.5));
+  expect_passes(c, kAll);
+  EXPECT_TRUE(c.valid());
+  EXPECT_EQ(c.reason, "");
+  EXPECT_EQ(c.faces, 12);
+  EXPECT_EQ(c.vertices, 8);
+  EXPECT_DOUBLE_EQ(c.face_ratio, 12.0 / 128.0);
+  EXPECT_TRUE(c.model_closed);
+  EXPECT_NEAR(c.volume_ratio, 27.0 / signed_volume(model), 1e-9);
+  EXPECT_EQ(c.samples, 4096);
+  EXPECT_EQ(c.samples_outside, 0);
+  const double diagonal = 2 * std::sqrt(3.0);
+  EXPECT_NEAR(c.diagonal, diagonal, 1e-12);
+  // The corners are farthest from the sphere; its vertices (1,0,0)... are nearest the faces.
+  EXPECT_GT(c.hausdorff_cage_to_model, (1.5 * std::sqrt(3.0) - 1) / diagonal);
+  EXPECT_LT(c.hausdorff_cage_to_model, (1.5 * std::sqrt(3.0) - 0.9) / diagonal);
+  EXPECT_NEAR(c.min_distance, 0.5, 1e-12);
+  // The sphere's points along the diagonals are farthest from every side.
+  EXPECT_NEAR(c.hausdorff_model_to_cage, (1.5 - 1 / std::sqrt(3.0)) / diagonal, 0.01);
+  EXPECT_GT(c.mean_distance_cage_to_model, c.min_distance / diagonal);
+  EXPECT_LT(c.mean_distance_cage_to_model, c.hausdorff_cage_to_model);
+  EXPECT_NEAR(c.min_angle_deg, 45, 1e-9);
+  EXPECT_NEAR(c.max_aspect_ratio, (2 * std::sqrt(2.0) + 2) / (2 * std::sqrt(3.0)), 1e-9);
+}
+
+TEST(Check, SphereAroundSphereIsValidAndTight) {
+  const Mesh model = sphere(3);
+  const CageCheck c = check_cage(model, sphere(2, 1.2));
+  expect_passes(c, kAll);
+  EXPECT_NEAR(c.hausdorff_cage_to_model, 0.2 / c.diagonal, 0.01);
+  EXPECT_GT(c.volume_ratio, 1.0);
+  EXPECT_LT(c.volume_ratio, 1.2 * 1.2 * 1.2);
+  EXPECT_GT(c.min_angle_deg, 40);
+}
+
+TEST(Check, InflatedBoundingBoxOfBunnyIsValid) {
+  const Mesh bunny = read_mesh(AUTOCAGE_ASSETS "/bunny.obj");
+  const Aabb b = bounding_box(bunny.V);
+  const Vec3 pad = Vec3::Constant(0.05 * b.diagonal());
+  const Mesh cage = box(b.min - pad, b.max + pad);
+  const CageCheck c = check_cage(bunny, cage);
+  expect_passes(c, kAll);
+  EXPECT_TRUE(c.valid()) << c.reason;
+  EXPECT_NEAR(c.min_distance, 0.05 * b.diagonal(), 1e-9 * b.diagonal());
+  EXPECT_GT(c.volume_ratio, 1.0);
+  EXPECT_GT(c.hull_volume_ratio, 1.0);
+  EXPECT_LT(c.hull_volume_ratio, c.volume_ratio);
+
+  // The same box with one corner pulled into the middle of the bunny: vertices stick out.
+  Mesh dented = cage;
+  dented.V[7] = b.center();
+  const CageCheck d = check_cage(bunny, dented);
+  EXPECT_FALSE(d.valid());
+  EXPECT_TRUE(d.failed(CheckKind::VerticesInside));
+  EXPECT_GT(d.vertices_outside, 0);
+  EXPECT_TRUE(d.failed(CheckKind::NoContact));
+  expect_passes(d, {CheckKind::Closed, CheckKind::Manifold, CheckKind::Oriented,
+                    CheckKind::NoSelfIntersection});
+}
+
+TEST(Check, CornerPushedThroughTheModelLeavesVerticesOutside) {
+  const Mesh model = sphere(2);
+  Mesh cage = cube(1.5);
+  cage.V[7] = Vec3(0.5, 0.5, 0.5);  // inside the sphere: the dent cuts through it
+  const CageCheck c = check_cage(model, cage);
+  EXPECT_FALSE(c.valid());
+  EXPECT_TRUE(c.failed(CheckKind::VerticesInside));
+  EXPECT_GT(c.vertices_outside, 0);
+  EXPECT_TRUE(c.failed(CheckKind::SamplesInside));
+  EXPECT_TRUE(c.failed(CheckKind::NoContact));
+  EXPECT_GT(c.contact_faces, 0);
+  EXPECT_EQ(c.min_distance, 0);
+  expect_passes(c, {CheckKind::Closed, CheckKind::Manifold, CheckKind::Oriented,
+                    CheckKind::NoSelfIntersection});
+  EXPECT_EQ(c.reason.rfind("touches the model: ", 0), 0u) << c.reason;
+}
+
+TEST(Check, VertexFoldedThroughTheOppositeSideSelfIntersects) {
+  const Mesh model = sphere(2, 0.3);
+  Mesh cage = cube(1.5);
+  cage.V[7] = Vec3(-2.5, -2.5, -2.5);  // corner (1.5, 1.5, 1.5) past the opposite corner
+  const CageCheck c = check_cage(model, cage);
+  EXPECT_TRUE(c.failed(CheckKind::NoSelfIntersection));
+  EXPECT_GT(c.intersecting_pairs, 0);
+  EXPECT_EQ(c.degenerate_faces, 0);
+  expect_passes(c, {CheckKind::Closed, CheckKind::Manifold});
+  EXPECT_EQ(c.misoriented_edges, 0);
+}
+
+TEST(Check, OverlappingShellsSelfIntersectOnly) {
+  // A second small box crossing the +x side of the cage, away from the model: the model is still
+  // inside (odd parity) and untouched, only check 4 fails.
+  const Mesh model = sphere(2);
+  const Mesh cage = merge(cube(2), box(Vec3(1.8, -0.3, -0.3), Vec3(2.5, 0.3, 0.3)));
+  const CageCheck c = check_cage(model, cage);
+  EXPECT_TRUE(c.failed(CheckKind::NoSelfIntersection));
+  EXPECT_GT(c.intersecting_pairs, 0);
+  expect_passes(c, {CheckKind::Closed, CheckKind::Manifold, CheckKind::Oriented,
+                    CheckKind::NoContact, CheckKind::VerticesInside, CheckKind::SamplesInside});
+  EXPECT_EQ(c.reason.rfind("self-intersecting: ", 0), 0u) << c.reason;
+}
+
+TEST(Check, MissingFaceIsNotClosed) {
+  const Mesh model = sphere(2);
+  Mesh cage = cube(1.5);
+  cage.F.pop_back();
+  const CageCheck c = check_cage(model, cage);
+  EXPECT_TRUE(c.failed(CheckKind::Closed));
+  EXPECT_EQ(c.boundary_edges, 3);
+  EXPECT_EQ(c.reason, "not closed: 3 boundary edges");
+  expect_passes(c, {CheckKind::Manifold, CheckKind::Oriented, CheckKind::NoSelfIntersection,
+                    CheckKind::NoContact});
+  EXPECT_EQ(c.status[static_cast<int>(CheckKind::VerticesInside)], CheckStatus::Skipped);
+  EXPECT_EQ(c.status[static_cast<int>(CheckKind::SamplesInside)], CheckStatus::Skipped);
+  EXPECT_TRUE(std::isnan(c.volume_ratio));
+}
+
+TEST(Check, ReversedFacesPointInward) {
+  const Mesh model = sphere(2);
+  Mesh cage = cube(1.5);
+  for (Tri& t : cage.F) std::swap(t[1], t[2]);
+  const CageCheck c = check_cage(model, cage);
+  EXPECT_TRUE(c.failed(CheckKind::Oriented));
+  EXPECT_EQ(c.misoriented_edges, 0);
+  EXPECT_LT(c.cage_volume, 0);
+  EXPECT_EQ(c.reason.rfind("not outward oriented: signed volume -27", 0), 0u) << c.reason;
+  expect_passes(c, {CheckKind::Closed, CheckKind::Manifold, CheckKind::NoSelfIntersection,
+                    CheckKind::NoContact, CheckKind::VerticesInside, CheckKind::SamplesInside});
+}
+
+TEST(Check, OneFlippedFaceDisagreesWithItsNeighbours) {
+  const Mesh model = sphere(2);
+  Mesh cage = cube(1.5);
+  std::swap(cage.F[4][1], cage.F[4][2]);
+  const CageCheck c = check_cage(model, cage);
+  EXPECT_TRUE(c.failed(CheckKind::Oriented));
+  EXPECT_EQ(c.misoriented_edges, 3);
+  EXPECT_EQ(c.reason, "not outward oriented: 3 edges whose faces run the same way along it");
+  expect_passes(c, {CheckKind::Closed, CheckKind::Manifold, CheckKind::NoSelfIntersection,
+                    CheckKind::NoContact, CheckKind::VerticesInside, CheckKind::SamplesInside});
+}
+
+TEST(Check, CageVertexOnAModelFaceIsContact) {
+  // The fan centre of the cage's +x side pushed in to the centre of the model's +x side: the cage
+  // touches the model at one point and is otherwise valid.
+  const Mesh model = cube(1);
+  Mesh cage = box_with_fan(2);
+  cage.V[8] = Vec3(1, 0, 0);
+  const CageCheck c = check_cage(model, cage);
+  EXPECT_TRUE(c.failed(CheckKind::NoContact));
+  EXPECT_EQ(c.contact_faces, 4);
+  EXPECT_EQ(c.min_distance, 0);
+  EXPECT_EQ(c.reason, "touches the model: 4 cage faces meet the model");
+  expect_passes(
+      c, {CheckKind::Closed, CheckKind::Manifold, CheckKind::Oriented,
+          CheckKind::NoSelfIntersection, CheckKind::VerticesInside, CheckKind::SamplesInside});
+}
+
+TEST(Check, ClearanceTurnsANearMissIntoContact) {
+  const Mesh model = cube(1);
+  Mesh cage = box_with_fan(2);
+  cage.V[8] = Vec3(1.01, 0, 0);
+  const CageCheck loose = check_cage(model, cage);
+  EXPECT_TRUE(loose.valid()) << loose.reason;
+  EXPECT_NEAR(loose.min_distance, 0.01, 1e-12);
+  CheckOptions options;
+  options.clearance = 0.01;  // of the diagonal 2 sqrt 3: 0.035 absolute
+  const CageCheck strict = check_cage(model, cage, options);
+  EXPECT_TRUE(strict.failed(CheckKind::NoContact));
+  EXPECT_EQ(strict.contact_faces, 4);
+  expect_passes(
+      strict, {CheckKind::Closed, CheckKind::Manifold, CheckKind::Oriented,
+               CheckKind::NoSelfIntersection, CheckKind::VerticesInside, CheckKind::SamplesInside});
+}
+
+TEST(Check, BoxesSharingAnEdgeAreNotManifold) {
+  const Mesh model = sphere(2, 0.3, Vec3(0.5, 0.5, 0.5));
+  const Mesh cage = glue(box(Vec3(0, 0, 0), Vec3(1, 1, 1)), box(Vec3(1, 1, 0), Vec3(2, 2, 1)));
+  ASSERT_EQ(cage.V.size(), 14u);
+  const CageCheck c = check_cage(model, cage);
+  EXPECT_TRUE(c.failed(CheckKind::Manifold));
+  EXPECT_EQ(c.nonmanifold_edges, 1);
+  EXPECT_EQ(c.nonmanifold_vertices, 0);
+  EXPECT_EQ(c.reason, "not 2-manifold: 1 edge in more than two faces");
+  expect_passes(c, {CheckKind::Closed, CheckKind::Oriented, CheckKind::NoSelfIntersection,
+                    CheckKind::NoContact, CheckKind::VerticesInside, CheckKind::SamplesInside});
+}
+
+TEST(Check, BoxesSharingAVertexMakeABowTie) {
+  const Mesh model = sphere(2, 0.3, Vec3(0.5, 0.5, 0.5));
+  const Mesh cage = glue(box(Vec3(0, 0, 0), Vec3(1, 1, 1)), box(Vec3(1, 1, 1), Vec3(2, 2, 2)));
+  ASSERT_EQ(cage.V.size(), 15u);
+  const CageCheck c = check_cage(model, cage);
+  EXPECT_TRUE(c.failed(CheckKind::Manifold));
+  EXPECT_EQ(c.nonmanifold_edges, 0);
+  EXPECT_EQ(c.nonmanifold_vertices, 1);
+  EXPECT_EQ(c.reason, "not 2-manifold: 1 bow-tie vertex");
+  expect_passes(c, {CheckKind::Closed, CheckKind::Oriented, CheckKind::NoSelfIntersection,
+                    CheckKind::NoContact, CheckKind::VerticesInside, CheckKind::SamplesInside});
+}
+
+TEST(Check, ZeroAreaFaceIsReported) {
+  // The fan centre moved onto the middle of the side's top edge: one fan triangle is flat.
+  const Mesh model = sphere(2);
+  Mesh cage = box_with_fan(2);
+  cage.V[8] = Vec3(2, 0, 2);
+  const CageCheck c = check_cage(model, cage);
+  EXPECT_TRUE(c.failed(CheckKind::NoSelfIntersection));
+  EXPECT_EQ(c.degenerate_faces, 1);
+  expect_passes(c, {CheckKind::Closed, CheckKind::Manifold, CheckKind::Oriented,
+                    CheckKind::NoContact, CheckKind::VerticesInside});
+  EXPECT_TRUE(std::isinf(c.max_aspect_ratio));
+  EXPECT_EQ(c.min_angle_deg, 0);
+}
+
+TEST(Check, FlatFanAndSharpCornersDoNotSelfIntersect) {
+  // A subdivided box has flat fans (coplanar triangles sharing one vertex) and faces meeting at
+  // right angles along its edges: none of them may count as intersecting.
+  const Mesh model = sphere(2);
+  const Mesh cage = subdivide_midpoint(subdivide_midpoint(cube(1.5)));
+  const CageCheck c = check_cage(model, cage);
+  EXPECT_EQ(c.intersecting_pairs, 0);
+  EXPECT_EQ(c.degenerate_faces, 0);
+  EXPECT_TRUE(c.valid()) << c.reason;
+}
+
+TEST(Check, OpenModelHasNoVolumeRatioButAHullRatio) {
+  Mesh model = cube(1);
+  model.F.pop_back();
+  const CageCheck c = check_cage(model, cube(1.5));
+  EXPECT_TRUE(c.valid()) << c.reason;
+  EXPECT_FALSE(c.model_closed);
+  EXPECT_TRUE(std::isnan(c.volume_ratio));
+  EXPECT_NEAR(c.hull_volume_ratio, 27.0 / 8.0, 1e-9);
+}
+
+TEST(Check, SamplesAreReproducible) {
+  const Mesh model = sphere(3);
+  Mesh cage = sphere(1, 1.05);
+  CheckOptions options;
+  options.surface_samples = 500;
+  const CageCheck a = check_cage(model, cage, options), b = check_cage(model, cage, options);
+  EXPECT_EQ(a.samples, 500);
+  EXPECT_EQ(a.samples_outside, b.samples_outside);
+  EXPECT_EQ(a.hausdorff_model_to_cage, b.hausdorff_model_to_cage);
+  EXPECT_EQ(a.mean_distance_cage_to_model, b.mean_distance_cage_to_model);
+}
+
+TEST(Check, JsonAndTextReports) {
+  const Mesh model = sphere(2);
+  Mesh cage = cube(1.5);
+  cage.F.pop_back();
+  const CageCheck c = check_cage(model, cage);
+  const nlohmann::json j = check_to_json(c);
+  EXPECT_EQ(j["valid"], false);
+  EXPECT_EQ(j["reason"], "not closed: 3 boundary edges");
+  ASSERT_EQ(j["checks"].size(), 7u);
+  EXPECT_EQ(j["checks"][0]["name"], "closed");
+  EXPECT_EQ(j["checks"][0]["status"], "failed");
+  EXPECT_EQ(j["checks"][5]["status"], "skipped");
+  EXPECT_EQ(j["counts"]["boundary_edges"], 3);
+  EXPECT_TRUE(j["measures"]["volume_ratio"].is_null());
+  EXPECT_EQ(j["measures"]["faces"], 11);
+  EXPECT_TRUE(j["measures"]["hausdorff_cage_to_model"].is_number());
+  EXPECT_NO_THROW(nlohmann::json::parse(j.dump()));
+
+  const std::string text = check_to_text(c);
+  EXPECT_NE(text.find("1. closed"), std::string::npos);
+  EXPECT_NE(text.find("FAILED: 3 boundary edges"), std::string::npos);
+  EXPECT_NE(text.find("valid: no (not closed: 3 boundary edges)"), std::string::npos);
+  EXPECT_NE(text.find("Hausdorff cage->model"), std::string::npos);
+  EXPECT_TRUE(check_to_text(check_cage(model, cube(1.5))).find("valid: yes") != std::string::npos);
+}
+
+TEST(Check, RejectsUnusableInput) {
+  Mesh cage = cube(1.5);
+  EXPECT_THROW(check_cage(Mesh{}, cage), InputError);
+  EXPECT_THROW(check_cage(sphere(1), Mesh{}), InputError);
+  cage.F[0][0] = 99;
+  EXPECT_THROW(check_cage(sphere(1), cage), InputError);
+}
+
+}  // namespace
+}  // namespace autocage
