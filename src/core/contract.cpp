@@ -157,7 +157,22 @@ double net_energy(const Mesh& net, const std::vector<std::vector<int>>& neighbou
   return e;
 }
 
-ContractState contract_begin(const Mesh& net, const ContractOptions& options, double diagonal) {
+double contraction_energy(const Mesh& net, const NetTopology& topology, const TriangleBvh& model,
+                          const ContractOptions& options) {
+  double e = net_energy(net, topology.neighbours, options.alpha);
+  if (options.attraction > 0) {
+    double d2 = 0;
+#pragma omp parallel for reduction(+ : d2)
+    for (long v = 0; v < static_cast<long>(net.V.size()); ++v) {
+      d2 += model.closest_point(net.V[v]).distance_sq;
+    }
+    e += options.attraction * d2;
+  }
+  return e;
+}
+
+ContractState contract_begin(const Mesh& net, const TriangleBvh& model,
+                             const ContractOptions& options, double diagonal) {
   ContractState s;
   s.net = net;
   auto topo = std::make_shared<NetTopology>();
@@ -167,7 +182,7 @@ ContractState contract_begin(const Mesh& net, const ContractOptions& options, do
   const double clearance = options.clearance * diagonal;
   s.step = options.step * diagonal;
   if (options.collision == Collision::Strict) s.step = std::min(s.step, clearance);
-  s.start_energy = s.energy = s.best_energy = net_energy(net, topo->neighbours, options.alpha);
+  s.start_energy = s.energy = s.best_energy = contraction_energy(net, *topo, model, options);
   return s;
 }
 
@@ -190,14 +205,20 @@ ContractStepResult contract_step(ContractState& state, const TriangleBvh& model,
   // Far from the model nothing needs testing: if a vertex is further from the model than the
   // reach of its faces (its longest edge plus a move) plus the clearance, every candidate passes.
   // `room[v]` is that slack (negative: test each candidate).
+  // With attraction, `anchor[v]` is the model point nearest to v: the term beta * |x - anchor|^2
+  // stands in for beta * d(x)^2 over the candidates (exact to first order in delta).
+  const bool attract = options.attraction > 0;
   std::vector<double> room(n, -1.0);
+  std::vector<Vec3> anchor(attract ? n : 0);
 #pragma omp parallel for schedule(dynamic, 64)
   for (int v = 0; v < n; ++v) {
     double r = 0;
     for (int j : topo.neighbours[v]) r = std::max(r, (net.V[j] - net.V[v]).norm());
     const double needed = r + 2 * delta * std::sqrt(3.0) + clearance;
-    const auto c = model.closest_point(net.V[v], needed * needed);
+    const auto c = model.closest_point(net.V[v], attract ? std::numeric_limits<double>::infinity()
+                                                         : needed * needed);
     room[v] = c.face < 0 ? 1.0 : std::sqrt(c.distance_sq) - needed;
+    if (attract) anchor[v] = c.point;
   }
 
   // 1. Each vertex picks its move, reading the current positions only.
@@ -208,11 +229,14 @@ ContractStepResult contract_step(ContractState& state, const TriangleBvh& model,
     const auto& ring = topo.neighbours[v];
     if (ring.empty()) continue;
     const RingBox box = ring_box(net, ring);
-    const double e0 = vertex_energy(net.V[v], box, options.alpha);
+    auto energy = [&](const Vec3& x) {
+      double e = vertex_energy(x, box, options.alpha);
+      if (attract) e += options.attraction * (x - anchor[v]).squaredNorm();
+      return e;
+    };
+    const double e0 = energy(net.V[v]);
     std::array<std::pair<double, int>, 26> ranked;
-    for (int k = 0; k < 26; ++k) {
-      ranked[k] = {vertex_energy(net.V[v] + delta * dirs[k], box, options.alpha), k};
-    }
+    for (int k = 0; k < 26; ++k) ranked[k] = {energy(net.V[v] + delta * dirs[k]), k};
     std::sort(ranked.begin(), ranked.end());
     // Only strict improvements: a move must lower E by more than rounding noise.
     const double min_gain = 1e-12 * (e0 + delta * delta);
@@ -251,13 +275,17 @@ ContractStepResult contract_step(ContractState& state, const TriangleBvh& model,
       const TriangleBvh self(net);
       const std::vector<int> bad = invalid_faces(net, changed, model, self, clearance, min_area, room);
       if (bad.empty()) break;
+      // Undo one move per offending face (the highest-numbered vertex, so the result does not
+      // depend on the order of the checks): the others may still go, and the loop re-checks.
       for (int f : bad) {
+        int undo = -1;
         for (int v : net.F[f]) {
-          if (moves[v]) {
-            moves[v] = 0;
-            net.V[v] = previous[v];
-            ++result.rejected;
-          }
+          if (moves[v]) undo = std::max(undo, v);
+        }
+        if (undo >= 0 && moves[undo]) {
+          moves[undo] = 0;
+          net.V[undo] = previous[undo];
+          ++result.rejected;
         }
       }
     }
@@ -272,7 +300,7 @@ ContractStepResult contract_step(ContractState& state, const TriangleBvh& model,
 
   // 3. Bookkeeping and the stopping rule.
   ++state.iteration;
-  state.energy = net_energy(net, topo.neighbours, options.alpha);
+  state.energy = contraction_energy(net, topo, model, options);
   result.energy = state.energy;
   const double progress = options.threshold * state.start_energy;
   if (state.energy < state.best_energy - progress) {

@@ -22,6 +22,8 @@ enum class Collision {
 
 struct ContractOptions {
   double alpha = 1.0;        // spring constant of equation 1 (scales E, not its minimiser)
+  double attraction = 0.0;   // beta: adds beta * d(x)^2, d the distance to the model, so the net
+                             // is also drawn into concavities (0: the paper's energy alone)
   double step = 0.005;       // delta, relative to the model's bbox diagonal
   double min_step = 0.001;   // delta is halved until it falls below this (relative)
   double threshold = 1e-4;   // a delta ends when E < threshold * E_start, or E stops falling by
@@ -64,8 +66,13 @@ struct ContractStepResult {
 /// Total energy of equation 1 over all vertices of `net`.
 double net_energy(const Mesh& net, const std::vector<std::vector<int>>& neighbours, double alpha);
 
+/// The total energy the contraction minimises: equation 1 plus the attraction term.
+double contraction_energy(const Mesh& net, const NetTopology& topology, const TriangleBvh& model,
+                          const ContractOptions& options);
+
 /// Sets up the contraction of `net` around the model. diagonal: the model's bbox diagonal.
-ContractState contract_begin(const Mesh& net, const ContractOptions& options, double diagonal);
+ContractState contract_begin(const Mesh& net, const TriangleBvh& model,
+                             const ContractOptions& options, double diagonal);
 
 /// One Jacobi iteration. `model` is the BVH over the model's triangles.
 ContractStepResult contract_step(ContractState& state, const TriangleBvh& model,

@@ -67,7 +67,7 @@ Stage first_stage_changed(const PipelineOptions& a, const PipelineOptions& b) {
     return Stage::Net;
   }
   const ContractOptions &ca = a.contract, &cb = b.contract;
-  if (ca.alpha != cb.alpha || ca.step != cb.step || ca.min_step != cb.min_step ||
+  if (ca.alpha != cb.alpha || ca.attraction != cb.attraction || ca.step != cb.step || ca.min_step != cb.min_step ||
       ca.threshold != cb.threshold || ca.patience != cb.patience || ca.max_iter != cb.max_iter ||
       ca.collision != cb.collision) {
     return Stage::Contract;
@@ -205,7 +205,7 @@ PipelineState Pipeline::advance(const PipelineState& from, StepReport& report) c
     case Stage::Hull: {
       s.net = std::make_shared<const Mesh>(build_net(*s.hull, options_.net, diagonal_, &s.net_stats));
       s.cage = s.net;
-      s.contract = contract_begin(*s.net, options_.contract, diagonal_);
+      s.contract = contract_begin(*s.net, *bvh_, options_.contract, diagonal_);
       s.contract.net = Mesh{};  // positions live in s.cage
       s.stage = Stage::Net;
       report.energy = s.contract.energy;
@@ -229,7 +229,7 @@ PipelineState Pipeline::advance(const PipelineState& from, StepReport& report) c
             ContractOptions refine = options_.contract;
             refine.max_iter = d.refine_iterations;
             refine.step = std::max(refine.min_step, 0.5 * refine.step);
-            ContractState c = contract_begin(coarse, refine, diagonal_);
+            ContractState c = contract_begin(coarse, *bvh_, refine, diagonal_);
             while (!c.converged) contract_step(c, *bvh_, refine, diagonal_);
             coarse = std::move(c.net);
           }

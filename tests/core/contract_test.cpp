@@ -26,7 +26,7 @@ struct Contraction {
 Contraction contract_all(const Mesh& model, const Mesh& net, const ContractOptions& options) {
   const double diagonal = bounding_box(model.V).diagonal();
   TriangleBvh bvh(model);
-  Contraction run{contract_begin(net, options, diagonal), {}};
+  Contraction run{contract_begin(net, bvh, options, diagonal), {}};
   run.energies.push_back(run.state.energy);
   while (!run.state.converged) {
     run.energies.push_back(contract_step(run.state, bvh, options, diagonal).energy);
