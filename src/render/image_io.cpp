@@ -1,16 +1,13 @@
 // PNG in and out with Debian's libstb (which holds the stb implementations: none is defined here).
-// write_png encodes in memory and then writes through a temporary file renamed into place, so a
-// failed write never leaves a half-written image behind.
+// write_png encodes in memory and then goes through write_file_atomic (a temporary file renamed
+// into place), so a failed write never leaves a half-written image behind.
 #include <stb_image.h>
 #include <stb_image_write.h>
-#include <unistd.h>
 
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
 #include <string>
 
 #include "core/errors.h"
+#include "core/mesh_io.h"
 #include "render/renderer.h"
 
 namespace autocage::render {
@@ -20,25 +17,6 @@ namespace {
 void append_bytes(void* context, void* data, int size) {
   auto* out = static_cast<std::string*>(context);
   out->append(static_cast<const char*>(data), static_cast<size_t>(size));
-}
-
-void write_atomically(const std::string& path, const std::string& bytes) {
-  const std::string temp = path + ".tmp" + std::to_string(::getpid());
-  std::FILE* f = std::fopen(temp.c_str(), "wb");
-  if (!f) throw IoError(path, std::strerror(errno));
-  const bool written = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
-  const int write_errno = errno;
-  const bool closed = std::fclose(f) == 0;
-  if (!written || !closed) {
-    std::remove(temp.c_str());
-    throw IoError(path,
-                  std::string("cannot write: ") + std::strerror(written ? errno : write_errno));
-  }
-  if (std::rename(temp.c_str(), path.c_str()) != 0) {
-    const int rename_errno = errno;
-    std::remove(temp.c_str());
-    throw IoError(path, std::string("cannot rename into place: ") + std::strerror(rename_errno));
-  }
 }
 
 }  // namespace
@@ -55,7 +33,7 @@ void write_png(const std::string& path, const Image& image) {
                               image.width * 4)) {
     throw IoError(path, "PNG encoding failed");
   }
-  write_atomically(path, bytes);
+  write_file_atomic(path, bytes);
 }
 
 Image read_png(const std::string& path) {

@@ -49,9 +49,9 @@ Scene Scene::for_stage(Stage stage) {
 
   LayerStyle& cage = s[Layer::Cage];
   cage.color = {0.95f, 0.4f, 0.35f};
-  cage.opacity = 0.3f;
+  cage.opacity = 0.2f;
   cage.wire = true;
-  cage.wire_color = {0.6f, 0.15f, 0.12f};
+  cage.wire_color = {0.62f, 0.12f, 0.1f};
 
   switch (stage) {
     case Stage::Model:
