@@ -150,6 +150,11 @@ int cmd_render(const Argv& argv) {
     for (auto& layer : scene.layers) layer.visible = false;
     for (render::Layer l : parse_layers(*show)) scene[l].visible = true;
   }
+  // Lines and points keep their look at any size: one pixel wide at 600 rows.
+  const float scale = std::max(1.0f, size.height / 600.0f);
+  scene.line_width *= scale;
+  for (auto& layer : scene.layers) layer.point_size *= scale;
+
   PipelineOptions options;
   if (auto params = args.get("--params")) options = load_options(*params);
   for (const OptionInfo& o : option_list()) {

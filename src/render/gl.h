@@ -124,6 +124,8 @@ class Framebuffer {
   Framebuffer(int width, int height, int samples);
   Framebuffer() = default;
   GLuint id() const { return handle_.id(); }
+  /// Binds it for drawing and reading.
+  void bind() const { glBindFramebuffer(GL_FRAMEBUFFER, handle_.id()); }
   int width() const { return width_; }
   int height() const { return height_; }
   int samples() const { return samples_; }
@@ -134,6 +136,9 @@ class Framebuffer {
   Handle<FramebufferTraits> handle_;
   int width_ = 0, height_ = 0, samples_ = 0;
 };
+
+/// Binds framebuffer 0 (the window's or OSMesa's) for drawing and reading.
+inline void bind_default_framebuffer() { glBindFramebuffer(GL_FRAMEBUFFER, 0); }
 
 /// The framebuffer bound for drawing / reading right now.
 GLuint bound_draw_framebuffer();

@@ -158,7 +158,7 @@ TEST(Renderer, ResolvesIntoTheFramebufferBoundAtDraw) {
   r.draw(scene, Camera(), 40, 30);  // the default framebuffer: blue
 
   gl::Framebuffer target(40, 30, 0);
-  glBindFramebuffer(GL_FRAMEBUFFER, target.id());
+  target.bind();
   scene.background = {1, 0, 0};
   r.draw(scene, Camera(), 40, 30);
   EXPECT_EQ(gl::bound_draw_framebuffer(), target.id()) << "draw() restores the binding";
@@ -166,7 +166,7 @@ TEST(Renderer, ResolvesIntoTheFramebufferBoundAtDraw) {
   EXPECT_EQ(pixel(into_target, 0, 0, 0), 255);
   EXPECT_EQ(pixel(into_target, 0, 0, 2), 0);
 
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  gl::bind_default_framebuffer();
   const Image untouched = r.read_pixels(40, 30);
   EXPECT_EQ(pixel(untouched, 0, 0, 0), 0);
   EXPECT_EQ(pixel(untouched, 0, 0, 2), 255);
