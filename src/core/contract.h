@@ -22,7 +22,7 @@ enum class Collision {
 
 struct ContractOptions {
   double alpha = 1.0;        // spring constant of equation 1 (scales E, not its minimiser)
-  double attraction = 0.0;   // beta: adds beta * d(x)^2, d the distance to the model, so the net
+  double attraction = 1.0;   // beta: adds beta * d(x)^2, d the distance to the model, so the net
                              // is also drawn into concavities (0: the paper's energy alone)
   double step = 0.005;       // delta, relative to the model's bbox diagonal
   double min_step = 0.001;   // delta is halved until it falls below this (relative)

@@ -1,0 +1,155 @@
+#include "core/pipeline.h"
+
+#include <gtest/gtest.h>
+
+#include "core/check.h"
+#include "core/errors.h"
+#include "core/mesh_io.h"
+#include "core/options.h"
+#include "core/report.h"
+#include "test_meshes.h"
+
+namespace autocage {
+namespace {
+
+// A coarse net keeps these tests quick; the defaults are exercised by the CLI tests.
+PipelineOptions quick_options() {
+  PipelineOptions o;
+  o.net.target_edge = 0.12;
+  return o;
+}
+
+TEST(Pipeline, StagesRunInOrder) {
+  Pipeline p(test::make_torus(1.0, 0.35, 32, 16), quick_options());
+  EXPECT_EQ(p.state().stage, Stage::Model);
+  Stage last = Stage::Model;
+  while (!p.done()) {
+    const StepReport r = p.step();
+    EXPECT_GE(static_cast<int>(r.stage), static_cast<int>(last));
+    EXPECT_FALSE(r.summary.empty());
+    last = r.stage;
+  }
+  const PipelineState& s = p.state();
+  ASSERT_TRUE(s.tree && s.hull && s.net && s.cage);
+  EXPECT_GT(s.contract.iteration, 0);
+  EXPECT_EQ(s.cage->F, s.net->F);  // the contraction keeps the net's connectivity
+  // The BV contains the model; the leaves partition its vertices.
+  size_t in_leaves = 0;
+  for (int leaf : s.tree->leaves) in_leaves += s.tree->nodes[leaf].vertices.size();
+  EXPECT_EQ(in_leaves, p.model().V.size());
+  for (const Vec3& v : p.model().V) EXPECT_TRUE(s.bv.contains(v, 1e-9 * p.diagonal()));
+}
+
+TEST(Pipeline, StepsEndWhereRunEnds) {
+  const Mesh model = test::make_l_shape();
+  Pipeline stepped(model, quick_options()), ran(model, quick_options());
+  while (!stepped.done()) stepped.step();
+  ran.run();
+  EXPECT_EQ(stepped.history_size(), ran.history_size());
+  EXPECT_EQ(stepped.state().cage->V, ran.state().cage->V);
+}
+
+TEST(Pipeline, EnergyFallsAndTheCageIsValid) {
+  Pipeline p(read_mesh(AUTOCAGE_ASSETS "/bunny.obj"), quick_options());
+  p.run();
+  std::vector<double> energies;
+  for (size_t i = 1; i < p.history_size(); ++i) {
+    if (p.report(i).stage == Stage::Contract) energies.push_back(p.report(i).energy);
+  }
+  ASSERT_GT(energies.size(), 5u);
+  EXPECT_LT(energies.back(), 0.8 * energies.front());
+  const CageCheck c = check_cage(p.model(), *p.state().cage);
+  EXPECT_TRUE(c.valid()) << c.reason;
+  EXPECT_LT(c.faces, static_cast<int>(p.model().F.size()));
+  // Tighter than the hull it started from.
+  EXPECT_LT(signed_volume(*p.state().cage), 0.7 * signed_volume(*p.state().hull));
+  const auto report = pipeline_report(p);
+  EXPECT_EQ(report["stages"]["contract"]["record"].size(), energies.size());
+  EXPECT_EQ(report["parameters"]["split"], "y,y,x,x");
+}
+
+TEST(Pipeline, FaceBudgetGivesAValidCageNearTheBudget) {
+  PipelineOptions o = quick_options();
+  o.net.target_edge = 0.08;
+  o.decimate.faces = 200;
+  Pipeline p(read_mesh(AUTOCAGE_ASSETS "/cow.off"), o);
+  p.run();
+  const CageCheck c = check_cage(p.model(), *p.state().cage);
+  EXPECT_TRUE(c.valid()) << c.reason;
+  EXPECT_LE(c.faces, 220);
+  EXPECT_GE(c.faces, 180);
+}
+
+TEST(Pipeline, BackAndForthReplaysTheHistory) {
+  Pipeline p(test::make_uv_sphere(Vec3::Zero(), 1.0, 10), quick_options());
+  p.run_to(Stage::Contract);
+  for (int i = 0; i < 3; ++i) p.step();
+  const auto cage = p.state().cage;
+  const size_t at = p.cursor();
+  const uint64_t rev = p.revision();
+  ASSERT_TRUE(p.back());
+  EXPECT_NE(p.revision(), rev);
+  EXPECT_NE(p.state().cage, cage);
+  p.step();
+  EXPECT_EQ(p.cursor(), at);
+  EXPECT_EQ(p.state().cage, cage);  // replayed, not recomputed
+  p.seek(0);
+  EXPECT_EQ(p.state().stage, Stage::Model);
+}
+
+TEST(Pipeline, ChangingAnOptionDropsTheLaterStages) {
+  Pipeline p(test::make_uv_sphere(Vec3::Zero(), 1.0, 10), quick_options());
+  p.run_to(Stage::Net);
+  PipelineOptions o = p.options();
+  o.contract.clearance *= 2;  // the hull is inflated by the clearance
+  p.set_options(o);
+  EXPECT_EQ(p.state().stage, Stage::Tree);
+  EXPECT_EQ(p.history_size(), 3u);
+  o.bv.type = BvType::Obb;
+  p.set_options(o);
+  EXPECT_EQ(p.state().stage, Stage::Model);
+}
+
+TEST(Pipeline, RefusesUnusableModels) {
+  EXPECT_THROW(Pipeline(Mesh{}), InputError);
+  Mesh nan = test::make_box(Vec3::Zero(), Vec3::Ones());
+  nan.V[0].x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(Pipeline{nan}, InputError);
+}
+
+TEST(Options, ByNameWithRanges) {
+  PipelineOptions o;
+  set_option(o, "step", "0.002");
+  EXPECT_DOUBLE_EQ(o.contract.step, 0.002);
+  set_option(o, "split", "octree:2");
+  EXPECT_EQ(o.tree.split.str(), "octree:2");
+  set_option(o, "collision", "paper");
+  EXPECT_EQ(o.contract.collision, Collision::Paper);
+  EXPECT_THROW(set_option(o, "step", "-1"), OptionError);
+  EXPECT_THROW(set_option(o, "step", "abc"), OptionError);
+  EXPECT_THROW(set_option(o, "faces", "1.5"), OptionError);
+  EXPECT_THROW(set_option(o, "split", "w,w"), OptionError);
+  EXPECT_THROW(set_option(o, "nonsense", "1"), OptionError);
+  try {
+    set_option(o, "clearance", "5");
+    FAIL();
+  } catch (const OptionError& e) {
+    EXPECT_NE(std::string(e.what()).find("allowed"), std::string::npos);
+  }
+}
+
+TEST(Options, JsonRoundTrip) {
+  PipelineOptions o;
+  set_option(o, "bv", "obb");
+  set_option(o, "faces", "300");
+  set_option(o, "threshold", "0.001");
+  const PipelineOptions back = options_from_json(options_to_json(o));
+  EXPECT_EQ(options_to_json(back), options_to_json(o));
+  EXPECT_THROW(options_from_json(nlohmann::json::parse(R"({"step": "x"})")), OptionError);
+  EXPECT_THROW(options_from_json(nlohmann::json::parse(R"({"min-step": 0.05, "step": 0.01})")),
+               OptionError);
+  EXPECT_THROW(options_from_json(nlohmann::json::parse("[1, 2]")), OptionError);
+}
+
+}  // namespace
+}  // namespace autocage
