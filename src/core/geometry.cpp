@@ -158,7 +158,23 @@ bool triangles_within(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3
     return (d0 > rl && d1 > rl && d2 > rl) || (d0 < -rl && d1 < -rl && d2 < -rl);
   };
   if (beyond(a0, a1, a2, b0, b1, b2) || beyond(b0, b1, b2, a0, a1, a2)) return false;
-  return triangle_triangle_distance_sq(a0, a1, a2, b0, b1, b2) <= r * r;
+  // Near pairs usually are within r at a vertex or an edge: stop at the first such pair, and
+  // test for a crossing (the only other way to be within r) last.
+  const double r2 = r * r;
+  const Vec3* A[3] = {&a0, &a1, &a2};
+  const Vec3* B[3] = {&b0, &b1, &b2};
+  for (int i = 0; i < 3; ++i) {
+    if (point_triangle_distance_sq(*A[i], b0, b1, b2) <= r2) return true;
+    if (point_triangle_distance_sq(*B[i], a0, a1, a2) <= r2) return true;
+  }
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      if (segment_segment_distance_sq(*A[i], *A[(i + 1) % 3], *B[j], *B[(j + 1) % 3]) <= r2) {
+        return true;
+      }
+    }
+  }
+  return triangles_intersect(a0, a1, a2, b0, b1, b2);
 }
 
 double triangle_triangle_distance_sq(const Vec3& a0, const Vec3& a1, const Vec3& a2,
