@@ -14,6 +14,7 @@ option(AUTOCAGE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(AUTOCAGE_BUILD_TESTS "Build the tests" ON)
 option(AUTOCAGE_BUILD_BENCH "Build the benchmarks" ON)
 option(AUTOCAGE_BUILD_VIEWER "Build the GLFW viewer" ON)
+option(AUTOCAGE_BUILD_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only, see scripts/fuzz.sh)" OFF)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
@@ -26,6 +27,12 @@ endif()
 
 if(AUTOCAGE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(AUTOCAGE_BUILD_FUZZ)
+  # Coverage for libFuzzer plus ASan/UBSan in every target; the fuzz executables add the driver.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+                      -Wno-unknown-warning-option)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

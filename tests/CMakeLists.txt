@@ -16,3 +16,7 @@ foreach(dir core render cli app)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+if(AUTOCAGE_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()

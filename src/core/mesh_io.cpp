@@ -9,7 +9,8 @@
 // OBJ goes through tinyobjloader for faces and triangulation, but tinyobjloader is permissive (it
 // reads "nan" or "abc" as 0, skips faces with bad indices) and its number parser is not correctly
 // rounded (about half of the %.17g values written by write_mesh come back one ulp off), so each
-// 'v', 'vt', 'vn' and 'f' line is validated first and positions come from std::from_chars.
+// 'v' and 'f' line is validated first, positions come from std::from_chars, and tinyobjloader
+// only ever sees the lines that passed.
 // STL has no indices: identical positions are merged in order of first appearance.
 // Writers produce the shortest text that reads back to the same doubles (std::to_chars) and go
 // through write_file_atomic, so a failure never leaves a half-written file behind.
@@ -260,11 +261,18 @@ Mesh parse_obj(std::string_view text, const std::string& name) {
   text = strip_bom(text);
 
   Mesh mesh;
+  // What tinyobjloader gets: the checked 'v' and 'f' lines, every other line left blank so line
+  // numbers still match. It never sees the elements we ignore, some of which it mishandles: each
+  // 't' line allocates up to 8192 ints, reals and strings that stay alive, so a 380 KB file of
+  // them was measured to need more than 6 GB.
+  std::string checked;
+  checked.reserve(text.size() + 1);
   std::vector<std::string_view> tokens, parts;
   LineReader lines(text);
   std::string_view line;
   while (lines.next(line)) {
     const long n = lines.number();
+    if (n > 1) checked += '\n';
     // Same tokenisation as tinyobjloader: only space and tab separate.
     split(line, " \t", tokens);
     if (tokens.empty() || tokens[0][0] == '#') continue;
@@ -273,6 +281,7 @@ Mesh parse_obj(std::string_view text, const std::string& name) {
       if (static_cast<long>(mesh.V.size()) >= kMaxElements)
         throw InputError(name, "too many vertices", n);
       mesh.V.push_back(read_position(tokens, 1, name, n));
+      checked += line;
     } else if (key == "f") {
       if (tokens.size() < 4)
         throw InputError(
@@ -297,15 +306,17 @@ Mesh parse_obj(std::string_view text, const std::string& name) {
           check_attribute_index(parts[1], "texture", name, n);
         if (parts.size() == 3) check_attribute_index(parts[2], "normal", name, n);
       }
+      checked += line;
     }
-    // Everything else (groups, materials, smoothing, lines, points) carries no geometry we use.
+    // Everything else (groups, materials, smoothing, lines, points, tags) carries no geometry we
+    // use.
   }
 
   tinyobj::ObjReaderConfig config;
   config.triangulate = true;
   config.vertex_color = false;
   tinyobj::ObjReader reader;
-  if (!reader.ParseFromString(std::string(text), std::string(), config)) {
+  if (!reader.ParseFromString(checked, std::string(), config)) {
     std::string why = reader.Error();
     why = why.substr(0, why.find('\n'));
     throw InputError(name, "OBJ parser: " + (why.empty() ? std::string("failed") : why));
@@ -716,7 +727,9 @@ Mesh parse_mesh(const std::string& data, const std::string& format, const std::s
 Mesh read_mesh(const std::string& path) {
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
-  if (!fs::exists(status)) throw InputError(path, "file does not exist");
+  if (status.type() == fs::file_type::not_found) throw InputError(path, "file does not exist");
+  if (status.type() == fs::file_type::none)
+    throw InputError(path, "cannot access: " + ec.message());
   if (fs::is_directory(status)) throw InputError(path, "is a directory, not a mesh file");
   // A FIFO or a device could block or never end.
   if (!fs::is_regular_file(status)) throw InputError(path, "is not a regular file");

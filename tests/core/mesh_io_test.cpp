@@ -173,6 +173,14 @@ TEST(MeshIo, ObjAcceptsTextureAndNormalIndicesAndCrlf) {
   EXPECT_EQ(m.F, (std::vector<Tri>(4, Tri{0, 1, 2})));
 }
 
+TEST(MeshIo, ObjIgnoresElementsWithoutGeometry) {
+  // tinyobjloader alone fails on "l 0 1" and keeps 8192-entry tables per 't' line.
+  std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nl 0 1\np 0\nvw 1 0 0.5\nmtllib none.mtl\nf 1 2 3\n";
+  for (int i = 0; i < 20000; ++i) obj += "t crease 9999/9999/9999\n";
+  const Mesh m = parse_mesh(obj + "f 1 3 2\n", "obj", "extra.obj");
+  EXPECT_EQ(m.F, (std::vector<Tri>{{0, 1, 2}, {0, 2, 1}}));
+}
+
 TEST(MeshIo, ObjCoordinatesAreCorrectlyRounded) {
   const Mesh m = parse_mesh("v 0.1 +0.2 0.30000000000000004\nv 1e-400 1 0\nv 0 0 1\nf 1 2 3\n",
                             "obj", "exact.obj");

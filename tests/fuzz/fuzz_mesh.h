@@ -1,0 +1,42 @@
+// Shared body of the mesh fuzz targets: parsing arbitrary bytes must either raise an
+// autocage::Error or give a mesh every later stage can trust. Anything else aborts.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+
+#include "core/errors.h"
+#include "core/mesh_io.h"
+
+namespace autocage {
+
+inline void fuzz_parse_mesh(const uint8_t* data, size_t size, const char* format) {
+  const std::string bytes(reinterpret_cast<const char*>(data), size);
+  Mesh mesh;
+  try {
+    mesh = parse_mesh(bytes, format, std::string("fuzz.") + format);
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    // Messages are one line that names the file.
+    if (what.find('\n') != std::string::npos) std::abort();
+    if (what.find("fuzz.") == std::string::npos) std::abort();
+    return;
+  }
+  if (mesh.F.empty()) std::abort();
+  const int nv = static_cast<int>(mesh.V.size());
+  for (const Vec3& p : mesh.V) {
+    if (!p.allFinite()) std::abort();
+  }
+  bool has_area = false;
+  for (int f = 0; f < static_cast<int>(mesh.F.size()); ++f) {
+    for (int v : mesh.F[f]) {
+      if (v < 0 || v >= nv) std::abort();
+    }
+    has_area = has_area || face_area(mesh, f) > 0;
+  }
+  if (!has_area) std::abort();
+}
+
+}  // namespace autocage
