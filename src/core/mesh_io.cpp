@@ -654,16 +654,16 @@ void append_real(std::string& out, double v) {
   out.append(buf, result.ptr);
 }
 
-void check_writable(const std::string& path, const Mesh& mesh) {
+void check_writable(const Mesh& mesh) {
   const long nv = static_cast<long>(mesh.V.size());
   for (size_t i = 0; i < mesh.V.size(); ++i) {
     if (!mesh.V[i].allFinite())
-      throw Error(path + ": cannot write vertex " + std::to_string(i) + ": non-finite coordinate");
+      throw Error("cannot write vertex " + std::to_string(i) + ": non-finite coordinate");
   }
   for (size_t f = 0; f < mesh.F.size(); ++f) {
     for (int v : mesh.F[f]) {
       if (v < 0 || v >= nv)
-        throw Error(path + ": cannot write face " + std::to_string(f) + ": vertex index " +
+        throw Error("cannot write face " + std::to_string(f) + ": vertex index " +
                     std::to_string(v) + " out of range");
     }
   }
@@ -749,13 +749,26 @@ Mesh read_mesh(const std::string& path) {
   return parse_mesh(data, ext.substr(1), path);
 }
 
+std::string format_mesh(const Mesh& mesh, const std::string& format) {
+  const std::string f = lower(format);
+  if (f != "obj" && f != "off")
+    throw OptionError("cannot write '" + format + "' meshes (allowed: obj, off)");
+  check_writable(mesh);
+  return f == "obj" ? format_obj(mesh) : format_off(mesh);
+}
+
 void write_mesh(const std::string& path, const Mesh& mesh) {
   const std::string ext = extension_of(path);
   if (ext != ".obj" && ext != ".off")
     throw OptionError(path + ": cannot write '" + fs::path(path).extension().string() +
                       "' meshes (allowed extensions: .obj, .off)");
-  check_writable(path, mesh);
-  write_file_atomic(path, ext == ".obj" ? format_obj(mesh) : format_off(mesh));
+  std::string text;
+  try {
+    text = format_mesh(mesh, ext.substr(1));
+  } catch (const Error& e) {
+    throw Error(path + ": " + e.what());
+  }
+  write_file_atomic(path, text);
 }
 
 void write_file_atomic(const std::string& path, const std::string& contents) {

@@ -19,6 +19,11 @@ Mesh parse_mesh(const std::string& data, const std::string& format, const std::s
 /// success: an existing file is left untouched on any failure. Raises IoError or OptionError.
 void write_mesh(const std::string& path, const Mesh& mesh);
 
+/// The text write_mesh would write, for `format` "obj" or "off" (OptionError otherwise): shortest
+/// round-trip coordinates, so parse_mesh(format_mesh(m, f), f, name) gives back m exactly. Raises
+/// Error if a coordinate is not finite or an index is out of range.
+std::string format_mesh(const Mesh& mesh, const std::string& format);
+
 /// Writes `contents` to `path` atomically (temporary file in the same folder, then rename).
 void write_file_atomic(const std::string& path, const std::string& contents);
 

@@ -97,6 +97,19 @@ TEST_F(MeshIoFiles, ExtensionsAreCaseInsensitive) {
   expect_same_mesh(read_mesh(path("T.Off")), m);
 }
 
+TEST(MeshIo, FormatMeshRoundTripsInMemoryAndRefusesBadMeshes) {
+  const Mesh m = awkward_tetrahedron();
+  expect_same_mesh(parse_mesh(format_mesh(m, "obj"), "obj", "m.obj"), m);
+  expect_same_mesh(parse_mesh(format_mesh(m, "OFF"), "off", "m.off"), m);
+  EXPECT_THROW(format_mesh(m, "stl"), OptionError);
+  Mesh inf = m;
+  inf.V[3].z() = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(format_mesh(inf, "obj"), Error);
+  Mesh negative = m;
+  negative.F[2][0] = -1;
+  EXPECT_THROW(format_mesh(negative, "off"), Error);
+}
+
 TEST(MeshIo, AssetsLoadWithKnownCounts) {
   struct Asset {
     const char* file;
