@@ -17,6 +17,7 @@
 #include "core/mesh_io.h"
 
 #include <fcntl.h>
+#include <locale.h>
 #include <sys/stat.h>
 #include <tiny_obj_loader.h>
 #include <unistd.h>
@@ -24,6 +25,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
+#include <clocale>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -88,9 +90,11 @@ Number parse_real(std::string_view token, double& value) {
   auto [ptr, ec] = std::from_chars(begin, end, value);
   if (ptr != end || begin == end) return Number::NotANumber;
   if (ec == std::errc::result_out_of_range) {
-    // from_chars reports underflow (1e-400) like overflow; an underflow is a legal zero.
+    // from_chars reports underflow (1e-400) like overflow; an underflow is a legal zero. strtod
+    // tells them apart, in the "C" locale whatever the program's locale is.
+    static const locale_t c_locale = ::newlocale(LC_ALL_MASK, "C", static_cast<locale_t>(0));
     std::string copy(begin, end);
-    value = std::strtod(copy.c_str(), nullptr);
+    value = ::strtod_l(copy.c_str(), nullptr, c_locale);
     return std::isfinite(value) ? Number::Ok : Number::OutOfRange;
   }
   return ec == std::errc() ? Number::Ok : Number::NotANumber;
@@ -237,7 +241,7 @@ long resolve_obj_index(std::string_view token, long count, const char* what,
   long resolved = i > 0 ? i - 1 : count + i;
   if (resolved < 0 || resolved >= count)
     throw InputError(name,
-                     std::string(what) + " index " + std::to_string(i) + " out of range (" +
+                     std::string(what) + " index " + quote(token) + " out of range (" +
                          std::to_string(count) + " defined so far)",
                      line);
   return resolved;
@@ -410,13 +414,11 @@ Mesh parse_off(std::string_view text, const std::string& name) {
       throw InputError(name, "count " + quote(t) + " is not an integer", lines.number());
     if (counts[k] < 0)
       throw InputError(
-          name,
-          std::string(k == 0 ? "vertex" : "face") + " count " + std::string(t) + " is negative",
+          name, std::string(k == 0 ? "vertex" : "face") + " count " + quote(t) + " is negative",
           lines.number());
     if (counts[k] > kMaxElements)
       throw InputError(
-          name,
-          std::string(k == 0 ? "vertex" : "face") + " count " + std::string(t) + " is too large",
+          name, std::string(k == 0 ? "vertex" : "face") + " count " + quote(t) + " is too large",
           lines.number());
   }
   const long nv = counts[0], nf = counts[1];
@@ -458,10 +460,10 @@ Mesh parse_off(std::string_view text, const std::string& name) {
       if (!parse_integer(tokens[k], index))
         throw InputError(name, "vertex index " + quote(tokens[k]) + " is not an integer", n);
       if (index < 0 || index >= nv)
-        throw InputError(name,
-                         "vertex index " + std::to_string(index) + " out of range [0, " +
-                             std::to_string(nv) + ")",
-                         n);
+        throw InputError(
+            name,
+            "vertex index " + quote(tokens[k]) + " out of range [0, " + std::to_string(nv) + ")",
+            n);
       corners.push_back(static_cast<int>(index));
     }
     // Tokens after the indices are a colour, which is ignored.
