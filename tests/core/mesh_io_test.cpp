@@ -178,6 +178,14 @@ TEST(MeshIo, ObjKeepsDuplicateAndUnusedVerticesInOrder) {
   EXPECT_EQ(m.F, (std::vector<Tri>{{1, 2, 3}, {1, 4, 3}}));
 }
 
+TEST(MeshIo, DegenerateFacesBesideGoodOnesAreKept) {
+  // Only a mesh with no area at all is refused; single bad faces are the caller's business.
+  const Mesh m = parse_mesh("OFF\n4 3 0\n0 0 0\n1 0 0\n0 1 0\n2 0 0\n3 0 1 2\n3 0 1 3\n3 2 2 1\n",
+                            "off", "d.off");
+  EXPECT_EQ(m.F.size(), 3u);
+  EXPECT_EQ(face_area(m, 1), 0.0);
+}
+
 TEST(MeshIo, ObjAcceptsTextureAndNormalIndicesAndCrlf) {
   const std::string obj =
       "v 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nvt 0 0\r\nvn 0 0 1\r\n"
