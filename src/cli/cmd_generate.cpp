@@ -6,6 +6,7 @@
 
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "core/check.h"
 #include "core/errors.h"
 #include "core/mesh_io.h"
 #include "core/options.h"
@@ -24,7 +25,10 @@ void print_help() {
       "  -o, --output FILE   the cage (.obj or .off), written atomically\n"
       "  --params FILE.json  parameters as a JSON object {\"name\": value}; flags override it\n"
       "  --report FILE.json  every parameter, every stage's figures and the energy per iteration\n"
-      "  -v, --verbose       one line per contraction iteration\n\n"
+      "  -v, --verbose       one line per contraction iteration\n"
+      "  --no-check          skip the final validation (see autocage check)\n\n"
+      "The cage is validated at the end (closed, manifold, outward, no self-intersection, no\n"
+      "contact, the model inside); if it is not valid nothing is written and the exit code is 1.\n\n"
       "pipeline options (relative lengths are fractions of the model's bbox diagonal):\n");
   for (const OptionInfo& o : option_list()) {
     std::printf("  --%-18s %s\n  %-20s (%s; default %s)\n", o.name.c_str(), o.help.c_str(), "",
@@ -41,7 +45,7 @@ int cmd_generate(const Argv& argv) {
   }
   std::set<std::string> valued = {"-o", "--output", "--params", "--report"};
   for (const OptionInfo& o : option_list()) valued.insert("--" + o.name);
-  const Args args(argv, valued, {"-v", "--verbose"});
+  const Args args(argv, valued, {"-v", "--verbose", "--no-check"});
   args.expect_positionals(1, 1, "one MODEL");
   const std::string model_path = args.positionals()[0];
   const auto output = args.get("-o") ? args.get("-o") : args.get("--output");
@@ -93,10 +97,21 @@ int cmd_generate(const Argv& argv) {
   });
 
   const Mesh& cage = *pipeline.state().cage;
-  write_mesh(*output, cage);
-  if (auto report = args.get("--report")) {
-    write_file_atomic(*report, pipeline_report(pipeline).dump(2) + "\n");
+  nlohmann::json report = pipeline_report(pipeline);
+  if (!args.has("--no-check")) {
+    const CageCheck check = check_cage(pipeline.model(), cage);
+    report["check"] = check_to_json(check);
+    std::fprintf(stderr,
+                 "check: %s; %d faces, volume ratio %.3f (to hull %.3f), Hausdorff %.4f (%.3f s)\n",
+                 check.valid() ? "valid" : "NOT valid", check.faces, check.volume_ratio,
+                 check.hull_volume_ratio, check.hausdorff_cage_to_model, check.seconds);
+    if (!check.valid()) {
+      if (auto path = args.get("--report")) write_file_atomic(*path, report.dump(2) + "\n");
+      throw Error(*output + ": not written, the cage is not valid: " + check.reason);
+    }
   }
+  write_mesh(*output, cage);
+  if (auto path = args.get("--report")) write_file_atomic(*path, report.dump(2) + "\n");
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::fprintf(stderr, "wrote %s: %zu vertices, %zu faces (total %.3f s)\n", output->c_str(),
                cage.V.size(), cage.F.size(), total);
