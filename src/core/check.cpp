@@ -10,7 +10,7 @@
 //   when they are coplanar on the same side (a fold).
 // - Contact and the minimum distance: an upper bound from point distances, then exact
 //   triangle-triangle distances for the model triangles within that bound of each cage face.
-// - Inside: ray parity against the cage BVH along three fixed skew directions; when they disagree
+// - Inside: ray parity against the cage BVH along two fixed skew directions; when they disagree
 //   or the point is very near the cage, the exact winding number (sum of solid angles) decides.
 // - Distances: closest points on BVHs from a barycentric lattice on every cage face (corners
 //   included) and from the model's vertices plus random surface samples. Every parallel loop
@@ -76,35 +76,38 @@ struct EdgeCounts {
 };
 
 EdgeCounts count_edges(const Mesh& mesh) {
-  struct Use {
-    int a, b;  // a < b
-    bool forward;
-  };
-  std::vector<Use> uses;
-  uses.reserve(mesh.F.size() * 3);
+  // Uses bucketed by their lower vertex (a counting sort), then each small bucket sorted by the
+  // upper one: linear in practice, for models of millions of faces.
+  const int nv = static_cast<int>(mesh.V.size());
+  std::vector<int> start(nv + 1, 0);
   for (const Tri& t : mesh.F) {
     for (int k = 0; k < 3; ++k) {
       const int p = t[k], q = t[(k + 1) % 3];
-      if (p == q) continue;  // a repeated corner: the face is reported as degenerate
-      uses.push_back({std::min(p, q), std::max(p, q), p < q});
+      if (p != q) ++start[std::min(p, q) + 1];  // p == q: a degenerate face, reported as such
     }
   }
-  std::sort(uses.begin(), uses.end(),
-            [](const Use& x, const Use& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
-  EdgeCounts counts;
-  for (size_t i = 0; i < uses.size();) {
-    size_t j = i;
-    int forward = 0;
-    while (j < uses.size() && uses[j].a == uses[i].a && uses[j].b == uses[i].b) {
-      forward += uses[j].forward;
-      ++j;
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  std::vector<int> upper(start[nv]);  // 2 * upper vertex + 1 if the face runs lower -> upper
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (const Tri& t : mesh.F) {
+    for (int k = 0; k < 3; ++k) {
+      const int p = t[k], q = t[(k + 1) % 3];
+      if (p != q) upper[fill[std::min(p, q)]++] = 2 * std::max(p, q) + (p < q);
     }
-    const int n = static_cast<int>(j - i);
-    if (n == 1) ++counts.boundary;
-    if (n > 2) ++counts.nonmanifold;
-    if (n % 2) counts.paired = false;
-    if (n >= 2 && 2 * forward != n) ++counts.misoriented;
-    i = j;
+  }
+  EdgeCounts counts;
+  for (int a = 0; a < nv; ++a) {
+    std::sort(upper.begin() + start[a], upper.begin() + start[a + 1]);
+    for (int i = start[a]; i < start[a + 1];) {
+      int j = i, forward = 0;
+      while (j < start[a + 1] && upper[j] / 2 == upper[i] / 2) forward += upper[j++] & 1;
+      const int n = j - i;
+      if (n == 1) ++counts.boundary;
+      if (n > 2) ++counts.nonmanifold;
+      if (n % 2) counts.paired = false;
+      if (n >= 2 && 2 * forward != n) ++counts.misoriented;
+      i = j;
+    }
   }
   return counts;
 }
@@ -225,10 +228,9 @@ Aabb face_box(const Mesh& mesh, const Tri& t) {
 // ---------------------------------------------------------------------------------------------
 // Inside tests
 
-// Three skew unit directions: no axis, face diagonal or simple ratio.
-const Vec3 kRayDirs[3] = {Vec3(0.2798, 0.4516, 0.8472).normalized(),
-                          Vec3(-0.7313, 0.3951, -0.5559).normalized(),
-                          Vec3(0.3389, -0.8761, 0.3428).normalized()};
+// Two skew unit directions: no axis, face diagonal or simple ratio.
+const Vec3 kRayDirs[2] = {Vec3(0.2798, 0.4516, 0.8472).normalized(),
+                          Vec3(-0.7313, 0.3951, -0.5559).normalized()};
 
 enum class Where { Inside, OnSurface, Outside };
 
@@ -238,9 +240,10 @@ Where locate_point(const TriangleBvh& cage_bvh, const Vec3& p, double distance, 
   if (distance <= on_surface) return Where::OnSurface;
   if (!cage_bvh.bounds().contains(p)) return Where::Outside;
   if (distance > near_surface) {
+    // A ray through an edge or a vertex may count a crossing twice or not at all; two skew rays
+    // doing so at once would need a contrived point, so their agreement is trusted.
     const int parity = cage_bvh.count_ray_hits(p, kRayDirs[0]) & 1;
-    if ((cage_bvh.count_ray_hits(p, kRayDirs[1]) & 1) == parity &&
-        (cage_bvh.count_ray_hits(p, kRayDirs[2]) & 1) == parity) {
+    if ((cage_bvh.count_ray_hits(p, kRayDirs[1]) & 1) == parity) {
       return parity ? Where::Inside : Where::Outside;
     }
   }
@@ -425,6 +428,12 @@ CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& op
   validate_mesh(cage, "cage");
 
   CageCheck out;
+  auto lap_start = start;
+  auto lap = [&](const char* phase) {  // closes the phase that began at the previous lap
+    const auto now = std::chrono::steady_clock::now();
+    out.phase_seconds.push_back({phase, std::chrono::duration<double>(now - lap_start).count()});
+    lap_start = now;
+  };
   out.threads = omp_get_max_threads();
   out.faces = static_cast<int>(cage.F.size());
   out.vertices = static_cast<int>(cage.V.size());
@@ -466,6 +475,7 @@ CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& op
         "signed volume " + format_number(out.cage_volume) + " (faces point inward)");
   }
 
+  lap("topology");
   // 4: degenerate faces and intersecting pairs.
   const TriangleBvh cage_bvh(cage);
   const int nf = static_cast<int>(cage.F.size());
@@ -494,8 +504,10 @@ CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& op
     set(CheckKind::NoSelfIntersection, detail.empty(), detail);
   }
 
+  lap("self_intersection");
   // Distances from the cage to the model (Hausdorff, mean), which also bound the minimum distance.
   const TriangleBvh model_bvh(model);
+  lap("model_bvh");
   std::vector<Vec3> cage_points;
   std::vector<int> offsets;
   sample_faces(cage, options.cage_samples, cage_points, offsets);
@@ -508,6 +520,7 @@ CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& op
     }
   }
 
+  lap("cage_to_model");
   // 6, 7 and the distances from the model to the cage.
   const std::vector<Vec3> samples = sample_surface(model, options.surface_samples, options.seed);
   std::vector<Vec3> model_points = model.V;
@@ -523,6 +536,7 @@ CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& op
       where[i] = locate_point(cage_bvh, model_points[i], model_dist[i], on_surface, near_surface);
     }
   }
+  lap("model_to_cage_and_inside");
   const int nv = static_cast<int>(model.V.size());
   out.samples = static_cast<int>(samples.size());
   for (int i = 0; i < nm; ++i) {
@@ -558,19 +572,34 @@ CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& op
   for (int i = 0; i < nm; ++i) bound = std::min(bound, model_dist[i]);
   std::vector<double> face_min(nf, kInf);
   if (!model.F.empty()) {
-    const double radius = std::max(bound, clearance);
+    const double radius = std::max(bound, clearance), slack = 1e-9 * diagonal;
 #pragma omp parallel for schedule(dynamic, 4)
     for (int f = 0; f < nf; ++f) {
       const Tri& t = cage.F[f];
       const Vec3 &a = cage.V[t[0]], &b = cage.V[t[1]], &c = cage.V[t[2]];
-      double best_sq = kInf;
+      // Model triangles entirely farther than the best distance from the face's plane, on one
+      // side, cannot be closer: most candidates of a tight cage go that way, before any exact test.
+      Vec3 n = (b - a).cross(c - a);
+      if (n.norm() > 0) n.normalize();  // a degenerate face prunes nothing
+      double best_sq = radius * radius, best = radius;
+      bool found = false;
       model_bvh.for_each_near(face_box(cage, t), radius, [&](int g) {
         const Tri& s = model.F[g];
-        best_sq = std::min(best_sq, triangle_triangle_distance_sq(a, b, c, model.V[s[0]],
-                                                                  model.V[s[1]], model.V[s[2]]));
-        return best_sq > 0;
+        const double h0 = n.dot(model.V[s[0]] - a), h1 = n.dot(model.V[s[1]] - a),
+                     h2 = n.dot(model.V[s[2]] - a);
+        // (With slack: rounding must not prune a triangle the exact test calls touching.)
+        const double reach = best + slack;
+        if (std::min({h0, h1, h2}) > reach || std::max({h0, h1, h2}) < -reach) return true;
+        const double d_sq =
+            triangle_triangle_distance_sq(a, b, c, model.V[s[0]], model.V[s[1]], model.V[s[2]]);
+        if (d_sq <= best_sq) {
+          found = true;
+          best_sq = d_sq;
+          best = std::sqrt(d_sq);
+        }
+        return !(found && best_sq == 0);  // nothing is closer than touching
       });
-      face_min[f] = std::sqrt(best_sq);
+      if (found) face_min[f] = best;
     }
   }
   for (int f = 0; f < nf; ++f) out.contact_faces += face_min[f] <= clearance;
@@ -582,6 +611,7 @@ CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& op
                 format_number(options.clearance) + " of the diagonal of the model"
           : plural(out.contact_faces, "cage face meets", "cage faces meet") + " the model");
 
+  lap("contact");
   // Measures.
   if (!model.F.empty()) {
     double hausdorff = 0, weighted = 0, area_sum = 0;
@@ -614,6 +644,7 @@ CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& op
     }
   }
 
+  lap("measures");
   for (int k = 0; k < kCheckCount; ++k) {
     if (out.status[k] == CheckStatus::Failed) {
       out.reason = std::string(failure_phrase(static_cast<CheckKind>(k))) + ": " + out.detail[k];
@@ -628,6 +659,8 @@ nlohmann::json check_to_json(const CageCheck& c) {
   using nlohmann::json;
   // NaN and infinity have no JSON form: they become null.
   auto num = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+  json time = {{"seconds", c.seconds}, {"threads", c.threads}};
+  for (const auto& [phase, seconds] : c.phase_seconds) time["phases"][phase] = seconds;
   json checks = json::array();
   for (int k = 0; k < kCheckCount; ++k) {
     checks.push_back({{"name", check_name(static_cast<CheckKind>(k))},
@@ -666,7 +699,7 @@ nlohmann::json check_to_json(const CageCheck& c) {
         {"min_distance", num(c.min_distance)},
         {"min_distance_relative", num(c.diagonal > 0 ? c.min_distance / c.diagonal : kNaN)},
         {"diagonal", num(c.diagonal)}}},
-      {"time", {{"seconds", c.seconds}, {"threads", c.threads}}},
+      {"time", time},
   };
 }
 
@@ -705,6 +738,11 @@ std::string check_to_text(const CageCheck& c) {
   row("max aspect ratio", format_number(c.max_aspect_ratio, "%.3f"));
   row("time", format_number(c.seconds, "%.3f") + " s (" + std::to_string(c.threads) +
                   (c.threads == 1 ? " thread)" : " threads)"));
+  std::string phases;
+  for (const auto& [phase, seconds] : c.phase_seconds) {
+    phases += (phases.empty() ? "" : ", ") + phase + " " + format_number(seconds, "%.3f");
+  }
+  if (!phases.empty()) row("  by phase", phases);
   return s;
 }
 

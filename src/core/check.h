@@ -9,6 +9,8 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/mesh.h"
 
@@ -88,7 +90,8 @@ struct CageCheck {
   double min_distance = kNaN;      // smallest cage-model distance, absolute (0 if they meet)
   double diagonal = 0;             // the model's bbox diagonal
   double seconds = 0;              // wall clock of check_cage
-  int threads = 1;                 // OpenMP threads available to it
+  std::vector<std::pair<std::string, double>> phase_seconds;  // wall clock by phase, in order
+  int threads = 1;                                            // OpenMP threads available to it
 
   bool valid() const;
   bool passed(CheckKind kind) const {
