@@ -1,6 +1,7 @@
 #include "core/check.h"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 
@@ -335,6 +336,44 @@ TEST(Check, SamplesAreReproducible) {
   EXPECT_EQ(a.samples_outside, b.samples_outside);
   EXPECT_EQ(a.hausdorff_model_to_cage, b.hausdorff_model_to_cage);
   EXPECT_EQ(a.mean_distance_cage_to_model, b.mean_distance_cage_to_model);
+}
+
+TEST(Check, RayThroughAnEdgeStillFindsTheInside) {
+  // The first ray direction from p passes exactly through the diagonal edge of the cage's top
+  // side, where a parity count may see the crossing twice or not at all: the fallback decides.
+  const Mesh cage = cube(1.5);
+  const Vec3 dir = Vec3(0.2798, 0.4516, 0.8472).normalized();
+  const Vec3 p = Vec3(0.3, -0.3, 1.5) - 1.0 * dir;
+  Mesh model;
+  model.V = {p, p + Vec3(0.01, 0, 0), p + Vec3(0, 0.01, 0)};
+  model.F = {{0, 1, 2}};
+  const CageCheck c = check_cage(model, cage);
+  EXPECT_TRUE(c.valid()) << c.reason;
+  EXPECT_EQ(c.vertices_outside, 0);
+}
+
+TEST(Check, ResultsDoNotDependOnTheThreadCount) {
+  const Mesh model = sphere(3);
+  Mesh cage = sphere(2, 1.1);
+  cage.V[5] = Vec3(0.5, 0, 0);  // some vertices outside, some contact, to count
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const CageCheck one = check_cage(model, cage);
+  omp_set_num_threads(2);
+  const CageCheck two = check_cage(model, cage);
+  omp_set_num_threads(threads);
+  EXPECT_EQ(one.threads, 1);
+  EXPECT_EQ(two.threads, 2);
+  EXPECT_GT(one.vertices_outside, 0);
+  EXPECT_EQ(one.vertices_outside, two.vertices_outside);
+  EXPECT_EQ(one.samples_outside, two.samples_outside);
+  EXPECT_EQ(one.contact_faces, two.contact_faces);
+  EXPECT_EQ(one.intersecting_pairs, two.intersecting_pairs);
+  EXPECT_EQ(one.hausdorff_cage_to_model, two.hausdorff_cage_to_model);
+  EXPECT_EQ(one.hausdorff_model_to_cage, two.hausdorff_model_to_cage);
+  EXPECT_EQ(one.mean_distance_cage_to_model, two.mean_distance_cage_to_model);
+  EXPECT_EQ(one.min_distance, two.min_distance);
+  EXPECT_EQ(one.reason, two.reason);
 }
 
 TEST(Check, JsonAndTextReports) {
