@@ -47,6 +47,8 @@ constexpr double kCoplanarSine = 1e-9;
 constexpr double kOnSurface = 1e-10;
 // Closer than this (relative) the ray parity is not trusted: the winding number decides.
 constexpr double kNearSurface = 1e-6;
+// Loops over fewer point queries than this stay on one thread: starting threads costs more.
+constexpr int kParallelMin = 4096;
 
 void validate_mesh(const Mesh& mesh, const char* what) {
   const int n = static_cast<int>(mesh.V.size());
@@ -484,7 +486,7 @@ CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& op
   out.degenerate_faces = static_cast<int>(std::count(degenerate.begin(), degenerate.end(), 1));
   {
     std::vector<int> pairs(nf, 0);
-#pragma omp parallel for schedule(dynamic, 16)
+#pragma omp parallel for schedule(dynamic, 16) if (nf > kParallelMin / 16)
     for (int f = 0; f < nf; ++f) {
       if (degenerate[f]) continue;
       cage_bvh.for_each_near(face_box(cage, cage.F[f]), 0, [&](int g) {
@@ -514,7 +516,7 @@ CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& op
   std::vector<double> cage_dist(cage_points.size(), kInf);
   if (!model.F.empty()) {
     const int n = static_cast<int>(cage_points.size());
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) if (n > kParallelMin)
     for (int i = 0; i < n; ++i) {
       cage_dist[i] = std::sqrt(model_bvh.closest_point(cage_points[i]).distance_sq);
     }
@@ -529,7 +531,7 @@ CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& op
   std::vector<double> model_dist(nm);
   std::vector<Where> where(nm, Where::Inside);
   const double on_surface = kOnSurface * diagonal, near_surface = kNearSurface * diagonal;
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) if (nm > kParallelMin)
   for (int i = 0; i < nm; ++i) {
     model_dist[i] = std::sqrt(cage_bvh.closest_point(model_points[i]).distance_sq);
     if (cage_closed) {
@@ -573,7 +575,7 @@ CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& op
   std::vector<double> face_min(nf, kInf);
   if (!model.F.empty()) {
     const double radius = std::max(bound, clearance), slack = 1e-9 * diagonal;
-#pragma omp parallel for schedule(dynamic, 4)
+#pragma omp parallel for schedule(dynamic, 4) if (nf > kParallelMin / 64)
     for (int f = 0; f < nf; ++f) {
       const Tri& t = cage.F[f];
       const Vec3 &a = cage.V[t[0]], &b = cage.V[t[1]], &c = cage.V[t[2]];

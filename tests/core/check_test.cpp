@@ -338,6 +338,20 @@ TEST(Check, SamplesAreReproducible) {
   EXPECT_EQ(a.mean_distance_cage_to_model, b.mean_distance_cage_to_model);
 }
 
+TEST(Check, ModelVertexOnTheCageIsNotInside) {
+  const Mesh cage = cube(1.5);
+  Mesh model;
+  model.V = {Vec3(1.5, 0.2, 0.3), Vec3(0, 0, 0), Vec3(0, 0.5, 0)};  // the first on the +x side
+  model.F = {{0, 1, 2}};
+  const CageCheck c = check_cage(model, cage);
+  EXPECT_TRUE(c.failed(CheckKind::NoContact));
+  EXPECT_TRUE(c.failed(CheckKind::VerticesInside));
+  EXPECT_EQ(c.vertices_on_boundary, 1);
+  EXPECT_EQ(c.vertices_outside, 0);
+  EXPECT_TRUE(c.passed(CheckKind::SamplesInside));  // random samples miss a single point
+  EXPECT_EQ(c.min_distance, 0);
+}
+
 TEST(Check, RayThroughAnEdgeStillFindsTheInside) {
   // The first ray direction from p passes exactly through the diagonal edge of the cage's top
   // side, where a parity count may see the crossing twice or not at all: the fallback decides.
