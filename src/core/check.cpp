@@ -478,6 +478,7 @@ CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& op
   }
 
   lap("topology");
+
   // 4: degenerate faces and intersecting pairs.
   const TriangleBvh cage_bvh(cage);
   const int nf = static_cast<int>(cage.F.size());
@@ -507,6 +508,7 @@ CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& op
   }
 
   lap("self_intersection");
+
   // Distances from the cage to the model (Hausdorff, mean), which also bound the minimum distance.
   const TriangleBvh model_bvh(model);
   lap("model_bvh");
@@ -550,7 +552,7 @@ CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& op
     }
   }
   if (!cage_closed) {
-    const char* why = "the cage is not closed, inside is undefined";
+    const char* why = "inside is undefined: some cage edge is in an odd number of faces";
     out.status[static_cast<int>(CheckKind::VerticesInside)] = CheckStatus::Skipped;
     out.status[static_cast<int>(CheckKind::SamplesInside)] = CheckStatus::Skipped;
     out.detail[static_cast<int>(CheckKind::VerticesInside)] = why;
