@@ -1,0 +1,79 @@
+#!/usr/bin/env python3
+"""Cage quality on the models in assets/.
+
+Runs `autocage generate MODEL --faces N` and `autocage check MODEL CAGE --json` on each model and
+prints a Markdown table beside CGAL alpha wrapping's figures (alpha = diagonal/10, offset =
+diagonal/60, from docs/cage-quality.md).
+
+usage: bench/quality.py [--faces N] [--build DIR] [-- extra generate options]
+"""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+MODELS = ["bunny.obj", "cow.off", "elephant.off", "knot.off", "hand.off", "fandisk.off", "mushroom.off"]
+# model: (cage faces, vol / hull, Hausdorff cage->model, seconds) of alpha wrapping, R=10, O=60
+ALPHA_WRAP = {
+    "bunny.obj": (214, 0.88, 0.086, 0.03), "cow.off": (192, 0.71, 0.087, 0.03),
+    "elephant.off": (166, 0.78, 0.080, 0.04), "knot.off": (262, 0.80, 0.098, 0.04),
+    "hand.off": (200, 1.03, 0.080, 0.03), "fandisk.off": (208, 0.86, 0.059, 0.05),
+    "mushroom.off": (396, 0.56, 0.098, 0.06),
+}
+
+
+def fmt(x, digits=3):
+    return "n/a" if x is None else f"{x:.{digits}f}"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--faces", type=int, default=300)
+    ap.add_argument("--build", default=os.environ.get("BUILD_DIR", os.path.join(ROOT, "build")))
+    ap.add_argument("extra", nargs="*", help="more options for autocage generate")
+    args = ap.parse_args()
+    exe = os.path.join(args.build, "bin", "autocage")
+
+    print(f"`autocage generate MODEL --faces {args.faces} {' '.join(args.extra)}` then `autocage check`"
+          f" ({os.cpu_count()} cores)\n")
+    print("| model | model faces | cage faces | valid | vol ratio | vol / hull | Hausdorff cage->model"
+          " | time s | alpha wrap: faces, vol / hull, Hausdorff, s |")
+    print("| --- | ---: | ---: | --- | ---: | ---: | ---: | ---: | --- |")
+    hulls, hausdorffs, all_valid = [], [], True
+    with tempfile.TemporaryDirectory() as tmp:
+        for m in MODELS:
+            model = os.path.join(ROOT, "assets", m)
+            cage = os.path.join(tmp, m + ".obj")
+            start = time.monotonic()
+            gen = subprocess.run([exe, "generate", model, "-o", cage, "--faces", str(args.faces),
+                                  "--no-check", *args.extra], capture_output=True, text=True)
+            seconds = time.monotonic() - start
+            ref = ALPHA_WRAP[m]
+            ref_text = f"{ref[0]}, {ref[1]:.2f}, {ref[2]:.3f}, {ref[3]:.2f}"
+            if gen.returncode != 0:
+                all_valid = False
+                print(f"| {m} | | | FAILED: {gen.stderr.strip().splitlines()[-1]} | | | | | {ref_text} |")
+                continue
+            chk = subprocess.run([exe, "check", model, cage, "--json"], capture_output=True, text=True)
+            j = json.loads(chk.stdout)
+            me = j["measures"]
+            valid = j["valid"]
+            all_valid &= valid
+            model_faces = round(me["faces"] / me["face_ratio"])
+            hulls.append(me["hull_volume_ratio"])
+            hausdorffs.append(me["hausdorff_cage_to_model"])
+            print(f"| {m} | {model_faces:,} | {me['faces']} | {'yes' if valid else 'NO'} | "
+                  f"{fmt(me['volume_ratio'], 2)} | {fmt(me['hull_volume_ratio'], 2)} | "
+                  f"{fmt(me['hausdorff_cage_to_model'])} | {seconds:.2f} | {ref_text} |")
+    print(f"\nmedian vol / hull {statistics.median(hulls):.3f}, median Hausdorff cage->model "
+          f"{statistics.median(hausdorffs):.3f} (alpha wrapping on these models: 0.80, 0.086)")
+    return 0 if all_valid else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
