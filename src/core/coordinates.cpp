@@ -35,13 +35,12 @@
 
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <map>
-#include <sstream>
 
 #include "core/errors.h"
+#include "core/mesh_io.h"
 
 namespace autocage {
 
@@ -322,25 +321,6 @@ void append_raw(std::string& out, const T* data, size_t count) {
   out.append(reinterpret_cast<const char*>(data), count * sizeof(T));
 }
 
-void write_atomically(const std::string& path, const std::string& contents) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw IoError(path, "cannot open for writing");
-    f.write(contents.data(), static_cast<std::streamsize>(contents.size()));
-    f.flush();
-    if (!f) {
-      f.close();
-      std::remove(tmp.c_str());
-      throw IoError(path, "write failed");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw IoError(path, "cannot replace the file");
-  }
-}
-
 }  // namespace
 
 const char* coordinate_type_name(CoordinateType type) {
@@ -467,16 +447,17 @@ void save_binding(const std::string& path, const CageBinding& binding) {
     append_raw(out, idx, 3);
   }
   append_raw(out, binding.weights.data(), np * ncols);
-  write_atomically(path, out);
+  write_file_atomic(path, out);
 }
 
 CageBinding load_binding(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
+  std::ifstream f(path, std::ios::binary | std::ios::ate);
   if (!f) throw IoError(path, "cannot open for reading");
-  std::ostringstream buf;
-  buf << f.rdbuf();
-  if (f.bad()) throw IoError(path, "read failed");
-  const std::string data = buf.str();
+  const std::streamoff file_size = f.tellg();
+  if (file_size < 0) throw IoError(path, "cannot read (not a regular file?)");
+  std::string data(static_cast<size_t>(file_size), '\0');
+  f.seekg(0);
+  if (!f.read(data.data(), file_size)) throw IoError(path, "read failed");
 
   size_t pos = 0;
   auto read = [&](void* dst, size_t bytes, const char* what) {

@@ -13,6 +13,7 @@
 
 #include "core/errors.h"
 #include "core/mesh_io.h"
+#include "test_meshes.h"
 
 namespace autocage {
 namespace {
@@ -168,7 +169,8 @@ std::vector<NamedCage> test_cages() {
   return {{"box", box_cage(Vec3(-1, -0.5, -2), Vec3(2, 1.5, 1))},
           {"octahedron", octahedron_cage()},
           {"icosphere2", icosphere_cage(2)},
-          {"spiky (non-convex)", spiky_cage()}};
+          {"spiky (non-convex)", spiky_cage()},
+          {"L-shape (non-convex)", test::make_l_shape()}};
 }
 
 // Tolerances relative to the cage's bbox diagonal.
@@ -453,7 +455,6 @@ TEST(BindingFile, RejectsTruncatedCorruptAndForeignFiles) {
 }
 
 // ---- a real model ----
-#if 0  // TEMP until mesh_io lands
 
 // A level-2 icosphere around the model's bbox, with room to spare: every vertex is inside.
 Mesh enclosing_cage(const std::vector<Vec3>& points) {
@@ -493,7 +494,6 @@ TEST(CageDeformation, BunnyKeepsItsVerticesThroughIdentityAndReproducedMaps) {
     EXPECT_GT(move_near, move_far);
   }
 }
-#endif
 
 }  // namespace
 }  // namespace autocage
