@@ -18,7 +18,8 @@ void print_help() {
   std::printf(
       "usage: autocage deform MODEL CAGE DEFORMED_CAGE -o OUT [options]\n\n"
       "Moves MODEL with its cage: binds the model's vertices to CAGE, then writes the model as\n"
-      "DEFORMED_CAGE carries it (same faces and vertex order as MODEL). DEFORMED_CAGE must be CAGE\n"
+      "DEFORMED_CAGE carries it (same faces and vertex order as MODEL). DEFORMED_CAGE must be "
+      "CAGE\n"
       "with moved vertices: same vertex count, same face list in the same order. CAGE must be\n"
       "closed and outward-oriented, with the model inside it. Progress goes to stderr.\n\n"
       "  -o, --output FILE       the deformed model (.obj or .off), written atomically\n"
@@ -26,7 +27,8 @@ void print_help() {
       "                          cage) or Green coordinates (reproduce similarities, preserve\n"
       "                          shape better under large deformations)\n"
       "  --save-weights FILE     save the binding (weights and rest cage) to a binary file\n"
-      "  --load-weights FILE     reuse a saved binding instead of binding again; it must have been\n"
+      "  --load-weights FILE     reuse a saved binding instead of binding again; it must have "
+      "been\n"
       "                          made for MODEL's vertex count and for CAGE, and with --coords if\n"
       "                          that is given\n\n"
       "Inputs: OBJ, OFF or STL. Exit codes: 0 success, 1 failure, 2 bad input or usage.\n");
@@ -43,8 +45,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 
 // A saved binding may only be reused for the cage and model it was made for.
-void check_binding_matches(const CageBinding& b, const std::string& weights_path,
-                           const Mesh& model, const std::string& model_path, const Mesh& cage,
+void check_binding_matches(const CageBinding& b, const std::string& weights_path, const Mesh& model,
+                           const std::string& model_path, const Mesh& cage,
                            const std::string& cage_path) {
   if (b.num_points() != static_cast<int>(model.V.size())) {
     throw InputError(weights_path, "binds " + std::to_string(b.num_points()) + " points but " +
@@ -79,9 +81,8 @@ int cmd_deform(const Argv& argv) {
   const Mesh cage = read_mesh(cage_path);
   const Mesh deformed = read_mesh(deformed_path);
   if (deformed.V.size() != cage.V.size()) {
-    throw InputError(deformed_path, "has " + std::to_string(deformed.V.size()) +
-                                        " vertices but " + cage_path + " has " +
-                                        std::to_string(cage.V.size()) +
+    throw InputError(deformed_path, "has " + std::to_string(deformed.V.size()) + " vertices but " +
+                                        cage_path + " has " + std::to_string(cage.V.size()) +
                                         " (a deformed cage keeps the cage's vertices)");
   }
   if (deformed.F != cage.F) {
@@ -119,8 +120,10 @@ int cmd_deform(const Argv& argv) {
       if (std::abs(binding.vertex_weights().row(p).sum() - 1.0) > 1e-3) ++outside;
     }
     if (outside > 0) {
-      std::fprintf(stderr, "warning: %d model vertices are not inside the cage; Green coordinates "
-                   "do not carry them with it\n", outside);
+      std::fprintf(stderr,
+                   "warning: %d model vertices are not inside the cage; Green coordinates "
+                   "do not carry them with it\n",
+                   outside);
     }
   }
   if (auto save = args.get("--save-weights")) {

@@ -187,8 +187,8 @@ void mean_value_row(const Vec3& x, const Mesh& cage, const CageTopology& topo, S
       continue;  // in the face's plane, outside it: no contribution
     }
     // |det| <= sine[i] for every i, so the sines are at least kPlaneEps here.
-    Vec3 m = 0.5 * (theta[0] / sine[0] * c[0] + theta[1] / sine[1] * c[1] +
-                    theta[2] / sine[2] * c[2]);
+    Vec3 m =
+        0.5 * (theta[0] / sine[0] * c[0] + theta[1] / sine[1] * c[1] + theta[2] / sine[2] * c[2]);
     for (int i = 0; i < 3; ++i) {
       double wi = m.dot(c[i]) / (s.d[t[i]] * det);
       w[t[i]] += wi;
@@ -200,10 +200,10 @@ void mean_value_row(const Vec3& x, const Mesh& cage, const CageTopology& topo, S
 
 // Per-face data for Green coordinates, from the rest cage.
 struct GreenFaces {
-  std::vector<Vec3> normal;                 // unit, outward
+  std::vector<Vec3> normal;                      // unit, outward
   std::vector<std::array<Vec3, 3>> side_normal;  // side i's outward in-plane unit normal
   std::vector<std::array<double, 3>> altitude;   // distance from corner i to side i's line
-  std::vector<double> edge_length;          // per topology edge
+  std::vector<double> edge_length;               // per topology edge
 };
 
 GreenFaces green_faces(const Mesh& cage, const CageTopology& topo) {
@@ -293,8 +293,8 @@ void green_row(const Vec3& x, const Mesh& cage, const CageTopology& topo, const 
     }
     psi[f] = (sum_d_l - h * omega) / k4Pi;
     for (int i = 0; i < 3; ++i) {
-      phi[t[i]] += (dist[i] * omega + h * g.side_normal[f][i].dot(sum_m_l)) /
-                   (k4Pi * g.altitude[f][i]);
+      phi[t[i]] +=
+          (dist[i] * omega + h * g.side_normal[f][i].dot(sum_m_l)) / (k4Pi * g.altitude[f][i]);
     }
   }
 }
@@ -423,8 +423,9 @@ void deform_into(const CageBinding& binding, const std::vector<Vec3>& cage_verti
 std::vector<Vec3> deform(const CageBinding& binding, const Mesh& deformed_cage) {
   require_same_vertex_count(binding, deformed_cage.V.size());
   if (deformed_cage.F != binding.cage.F) {
-    throw OptionError("the deformed cage's faces differ from those of the cage the model was "
-                      "bound to (same face list, same order required)");
+    throw OptionError(
+        "the deformed cage's faces differ from those of the cage the model was "
+        "bound to (same face list, same order required)");
   }
   std::vector<Vec3> out;
   deform_into(binding, deformed_cage.V, out);

@@ -37,8 +37,8 @@ Mesh box_cage(const Vec3& lo, const Vec3& hi) {
 
 Mesh octahedron_cage() {
   Mesh m;
-  m.V = {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0),
-         Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)};
+  m.V = {Vec3(1, 0, 0),  Vec3(-1, 0, 0), Vec3(0, 1, 0),
+         Vec3(0, -1, 0), Vec3(0, 0, 1),  Vec3(0, 0, -1)};
   m.F = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
   return m;
 }
@@ -51,9 +51,9 @@ Mesh icosphere_cage(int levels) {
   m.V = {Vec3(-1, t, 0), Vec3(1, t, 0), Vec3(-1, -t, 0), Vec3(1, -t, 0),
          Vec3(0, -1, t), Vec3(0, 1, t), Vec3(0, -1, -t), Vec3(0, 1, -t),
          Vec3(t, 0, -1), Vec3(t, 0, 1), Vec3(-t, 0, -1), Vec3(-t, 0, 1)};
-  m.F = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+  m.F = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
          {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-         {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+         {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   for (Vec3& v : m.V) v.normalize();
   for (int i = 0; i < levels; ++i) {
     m = subdivide_midpoint(m);
@@ -106,10 +106,10 @@ std::vector<Vec3> points_near_surface(const Mesh& cage) {
     const Tri& t = cage.F[f];
     const Vec3 a = cage.V[t[0]], b = cage.V[t[1]], c = cage.V[t[2]];
     const Vec3 n = face_normal(cage, static_cast<int>(f));
-    const Vec3 spots[] = {(a + b + c) / 3.0,                  // face centre
-                          0.5 * (a + b) + 1e-3 * (c - a),     // near an edge
+    const Vec3 spots[] = {(a + b + c) / 3.0,                    // face centre
+                          0.5 * (a + b) + 1e-3 * (c - a),       // near an edge
                           a + 1e-3 * (b - a) + 1e-3 * (c - a),  // near a corner
-                          0.5 * (b + c)};                     // on an edge
+                          0.5 * (b + c)};                       // on an edge
     for (const Vec3& s : spots) {
       for (double d : dists) {
         // Near a sharp corner or a reflex edge, a step along -n can leave the cage.
@@ -175,7 +175,7 @@ std::vector<NamedCage> test_cages() {
 
 // Tolerances relative to the cage's bbox diagonal.
 constexpr double kInteriorTol = 1e-10;
-constexpr double kSurfaceTol = 1e-6;
+constexpr double kSurfaceTol = 1e-8;
 
 // ---- mean value coordinates ----
 
@@ -287,14 +287,15 @@ TEST(GreenCoordinates, DoNotReproduceAGeneralAffineMap) {
   const auto pts = random_points_inside(cage, 100, 6);
   const CageBinding b = bind_to_cage(pts, cage, CoordinateType::Green);
   const Mat3 a = some_affine();
-  EXPECT_GT(max_error(deform(b, transformed(cage, a, Vec3::Zero())),
-                      transformed(pts, a, Vec3::Zero())),
-            1e-3);
+  EXPECT_GT(
+      max_error(deform(b, transformed(cage, a, Vec3::Zero())), transformed(pts, a, Vec3::Zero())),
+      1e-3);
 }
 
 TEST(GreenCoordinates, StretchFactorIsTheUniformScale) {
   const Mesh cage = icosphere_cage(1);
-  for (double s : green_stretch_factors(cage, transformed(cage, some_similarity(), Vec3(1, 1, 1)).V)) {
+  for (double s :
+       green_stretch_factors(cage, transformed(cage, some_similarity(), Vec3(1, 1, 1)).V)) {
     EXPECT_NEAR(s, 1.7, 1e-12);
   }
 }
