@@ -11,8 +11,9 @@
 // when x approaches a face. The pseudocode's special cases are kept: x at a corner takes that
 // corner's weight; x on a face (|D| ~ 0 and the half-perimeter h ~ pi) takes 2D barycentric
 // weights sin(theta_i) d_{i+1} d_{i+2}; a face whose plane passes through x outside the face
-// (|D| ~ 0, h ~ the longest side) contributes nothing. Arcs are atan2(|a x b|, a . b), accurate
-// for every angle. Weights are normalised to sum to 1.
+// (|D| ~ 0, h ~ the longest side) contributes nothing. Arcs come from half chords (2 asin(|a - b| /
+// 2), or pi - 2 asin(|a + b| / 2) past a right angle), accurate for every angle. Weights are
+// normalised to sum to 1.
 //
 // Green coordinates (Lipman, Levin, Cohen-Or 2008). Green's third identity applied to the
 // coordinate functions gives x = sum_i phi_i v_i + sum_j psi_j n_j with
@@ -136,6 +137,21 @@ struct Scratch {
   std::vector<double> log_len;  // per edge: L_e (Green)
 };
 
+// The angle between unit vectors a and b, accurate for every angle (the argument of asin stays
+// below 1/sqrt(2), where asin is well conditioned); about twice as fast as atan2.
+double arc_between(const Vec3& a, const Vec3& b) {
+  return a.dot(b) >= 0 ? 2.0 * std::asin(0.5 * (a - b).norm())
+                       : kPi - 2.0 * std::asin(0.5 * (a + b).norm());
+}
+
+// atan2(y, x) for x != 0 or y != 0, through atan (cheaper than atan2 here); y = +-0 with x < 0
+// gives +pi.
+double half_turn_atan2(double y, double x) {
+  if (x > 0) return std::atan(y / x);
+  if (x < 0) return std::atan(y / x) + (y >= 0 ? kPi : -kPi);
+  return y > 0 ? 0.5 * kPi : (y < 0 ? -0.5 * kPi : 0.0);
+}
+
 // Mean value weights of x, written to w (#V, summing to 1).
 void mean_value_row(const Vec3& x, const Mesh& cage, const CageTopology& topo, Scratch& s,
                     double* w) {
@@ -154,7 +170,7 @@ void mean_value_row(const Vec3& x, const Mesh& cage, const CageTopology& topo, S
     const Vec3& a = s.u[topo.edges[e][0]];
     const Vec3& b = s.u[topo.edges[e][1]];
     s.cross[e] = a.cross(b);
-    s.theta[e] = std::atan2(s.cross[e].norm(), a.dot(b));
+    s.theta[e] = arc_between(a, b);
   }
   double total = 0;
   for (size_t f = 0; f < cage.F.size(); ++f) {
@@ -280,7 +296,7 @@ void green_row(const Vec3& x, const Mesh& cage, const CageTopology& topo, const 
     const double h = g.normal[f].dot(cage.V[t[0]] - x);
     const double omega = (denom < 0 && std::abs(h) <= kOnPlaneEps * topo.diagonal)
                              ? 2.0 * kPi
-                             : 2.0 * std::atan2(det, denom);
+                             : 2.0 * half_turn_atan2(det, denom);
     Vec3 sum_m_l = Vec3::Zero();
     double sum_d_l = 0;
     double dist[3];
