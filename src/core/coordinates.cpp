@@ -380,17 +380,26 @@ CageBinding bind_to_cage(const std::vector<Vec3>& points, const Mesh& cage, Coor
   return binding;
 }
 
+namespace {
+
+// The paper's stretch factor of face f: sqrt(|u'|^2 |v|^2 - 2 (u'.v')(u.v) + |v'|^2 |u|^2) /
+// (sqrt(8) area), with u, v the rest edges from corner 0 and u', v' the deformed ones.
+double stretch_factor(const Mesh& rest, const std::vector<Vec3>& deformed, int f) {
+  const Tri& t = rest.F[f];
+  const Vec3 u = rest.V[t[1]] - rest.V[t[0]], v = rest.V[t[2]] - rest.V[t[0]];
+  const Vec3 u2 = deformed[t[1]] - deformed[t[0]], v2 = deformed[t[2]] - deformed[t[0]];
+  const double area = 0.5 * u.cross(v).norm();
+  const double q = u2.squaredNorm() * v.squaredNorm() - 2.0 * u2.dot(v2) * u.dot(v) +
+                   v2.squaredNorm() * u.squaredNorm();
+  return std::sqrt(std::max(q, 0.0)) / (std::sqrt(8.0) * area);
+}
+
+}  // namespace
+
 std::vector<double> green_stretch_factors(const Mesh& rest, const std::vector<Vec3>& deformed) {
   std::vector<double> s(rest.F.size());
-  for (size_t f = 0; f < rest.F.size(); ++f) {
-    const Tri& t = rest.F[f];
-    const Vec3 u = rest.V[t[1]] - rest.V[t[0]], v = rest.V[t[2]] - rest.V[t[0]];
-    const Vec3 u2 = deformed[t[1]] - deformed[t[0]], v2 = deformed[t[2]] - deformed[t[0]];
-    const double area = 0.5 * u.cross(v).norm();
-    const double q = u2.squaredNorm() * v.squaredNorm() - 2.0 * u2.dot(v2) * u.dot(v) +
-                     v2.squaredNorm() * u.squaredNorm();
-    s[f] = std::sqrt(std::max(q, 0.0)) / (std::sqrt(8.0) * area);
-  }
+  for (size_t f = 0; f < rest.F.size(); ++f)
+    s[f] = stretch_factor(rest, deformed, static_cast<int>(f));
   return s;
 }
 
@@ -411,20 +420,14 @@ void deform_into(const CageBinding& binding, const std::vector<Vec3>& cage_verti
   if (rhs.rows() != ncols) rhs.resize(ncols, 3);
   rhs.topRows(nv) = ConstPointsMap(cage_vertices.front().data(), nv, 3);
   if (green) {
-    const Mesh& rest = binding.cage;
     for (int f = 0; f < binding.num_cage_faces(); ++f) {
-      const Tri& t = rest.F[f];
-      const Vec3 u = rest.V[t[1]] - rest.V[t[0]], v = rest.V[t[2]] - rest.V[t[0]];
-      const Vec3 u2 = cage_vertices[t[1]] - cage_vertices[t[0]];
-      const Vec3 v2 = cage_vertices[t[2]] - cage_vertices[t[0]];
-      const Vec3 n2 = u2.cross(v2);
-      const double area = 0.5 * u.cross(v).norm();
-      const double q = u2.squaredNorm() * v.squaredNorm() - 2.0 * u2.dot(v2) * u.dot(v) +
-                       v2.squaredNorm() * u.squaredNorm();
-      const double len = n2.norm();
+      const Tri& t = binding.cage.F[f];
+      const Vec3 n = (cage_vertices[t[1]] - cage_vertices[t[0]])
+                         .cross(cage_vertices[t[2]] - cage_vertices[t[0]]);
+      const double len = n.norm();
       // A face collapsed to zero area has no normal; its term vanishes with its stretch.
-      const Vec3 dir = len > 0 ? Vec3(n2 / len) : Vec3::Zero();
-      rhs.row(nv + f) = (std::sqrt(std::max(q, 0.0)) / (std::sqrt(8.0) * area)) * dir.transpose();
+      const Vec3 dir = len > 0 ? Vec3(n / len) : Vec3::Zero();
+      rhs.row(nv + f) = stretch_factor(binding.cage, cage_vertices, f) * dir.transpose();
     }
   }
   const RowMatrixXd& w = binding.weights;
