@@ -318,6 +318,37 @@ void green_row(const Vec3& x, const Mesh& cage, const CageTopology& topo, const 
 using ColumnsX3 = Eigen::Matrix<double, Eigen::Dynamic, 3>;
 using ConstPointsMap = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>;
 
+// (w . x, w . y, w . z) over n entries, reading w once: the inner loop of deform_into. Four
+// lanes per axis summed in a fixed order, so the result is the same on every run and thread count.
+// Built for AVX2 only (about twice as fast as three Eigen dot products on SSE2); deform_into
+// checks the CPU.
+typedef double Lanes4 __attribute__((vector_size(32)));
+
+__attribute__((target("avx2"))) Vec3 dot3_avx2(const double* w, const double* x, const double* y,
+                                               const double* z, int n) {
+  Lanes4 ax = {0, 0, 0, 0}, ay = ax, az = ax;
+  int k = 0;
+  for (; k + 4 <= n; k += 4) {
+    Lanes4 wk, xk, yk, zk;
+    std::memcpy(&wk, w + k, sizeof(wk));
+    std::memcpy(&xk, x + k, sizeof(xk));
+    std::memcpy(&yk, y + k, sizeof(yk));
+    std::memcpy(&zk, z + k, sizeof(zk));
+    ax += wk * xk;
+    ay += wk * yk;
+    az += wk * zk;
+  }
+  double sx = (ax[0] + ax[1]) + (ax[2] + ax[3]);
+  double sy = (ay[0] + ay[1]) + (ay[2] + ay[3]);
+  double sz = (az[0] + az[1]) + (az[2] + az[3]);
+  for (; k < n; ++k) {
+    sx += w[k] * x[k];
+    sy += w[k] * y[k];
+    sz += w[k] * z[k];
+  }
+  return Vec3(sx, sy, sz);
+}
+
 void require_same_vertex_count(const CageBinding& binding, size_t count) {
   if (count != binding.cage.V.size()) {
     throw OptionError("the deformed cage has " + std::to_string(count) +
@@ -431,11 +462,18 @@ void deform_into(const CageBinding& binding, const std::vector<Vec3>& cage_verti
     }
   }
   const RowMatrixXd& w = binding.weights;
+  const double *x = rhs.col(0).data(), *y = rhs.col(1).data(), *z = rhs.col(2).data();
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2) {
 #pragma omp parallel for schedule(static)
-  for (int p = 0; p < np; ++p) {
-    const auto row = w.row(p);
-    out[p] = Vec3(row.dot(rhs.col(0).transpose()), row.dot(rhs.col(1).transpose()),
-                  row.dot(rhs.col(2).transpose()));
+    for (int p = 0; p < np; ++p) out[p] = dot3_avx2(w.row(p).data(), x, y, z, ncols);
+  } else {
+#pragma omp parallel for schedule(static)
+    for (int p = 0; p < np; ++p) {
+      const auto row = w.row(p);
+      out[p] = Vec3(row.dot(rhs.col(0).transpose()), row.dot(rhs.col(1).transpose()),
+                    row.dot(rhs.col(2).transpose()));
+    }
   }
 }
 
