@@ -11,9 +11,9 @@
 // when x approaches a face. The pseudocode's special cases are kept: x at a corner takes that
 // corner's weight; x on a face (|D| ~ 0 and the half-perimeter h ~ pi) takes 2D barycentric
 // weights sin(theta_i) d_{i+1} d_{i+2}; a face whose plane passes through x outside the face
-// (|D| ~ 0, h ~ the longest side) contributes nothing. Arcs come from half chords (2 asin(|a - b| /
-// 2), or pi - 2 asin(|a + b| / 2) past a right angle), accurate for every angle. Weights are
-// normalised to sum to 1.
+// (|D| ~ 0, h ~ the longest side) contributes nothing. Each arc comes from a half chord,
+// 2 asin(|a - b| / 2) or, past a right angle, pi - 2 asin(|a + b| / 2): accurate for every angle.
+// Weights are normalised to sum to 1.
 //
 // Green coordinates (Lipman, Levin, Cohen-Or 2008). Green's third identity applied to the
 // coordinate functions gives x = sum_i phi_i v_i + sum_j psi_j n_j with
@@ -26,12 +26,16 @@
 //   int_t -G = (sum_e d_e L_e - h Omega) / 4pi,
 // Omega being the signed solid angle of the face (Van Oosterom and Strackee). These are the
 // paper's coordinates; the edge-based form replaces its per-edge GCTriInt and its eps tests.
+// Singular spots: a point on a face's interior takes the limit from inside the cage; a point on a
+// cage vertex or edge (within 1e-8 of the edge, where rounding would blur the direction the
+// coordinates depend on) follows the cage's surface by linear interpolation.
 // A deformed cage moves x to sum_i phi_i v'_i + sum_j psi_j s_j n'_j, where s_j is the paper's
 // stretch factor of face j from its rest and deformed edge vectors.
 //
 // Binding loops over points in parallel; each point's row is computed alone, so the result does
 // not depend on the thread count. Deforming is one dot product per point and axis with the
-// deformed vertices (and Green's scaled normals), stored as columns.
+// deformed vertices (and Green's scaled normals), stored as columns; points are again split
+// between threads with a fixed per-point order of operations.
 #include "core/coordinates.h"
 
 #include <cmath>
