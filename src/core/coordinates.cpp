@@ -11,8 +11,9 @@
 // when x approaches a face. The pseudocode's special cases are kept: x at a corner takes that
 // corner's weight; x on a face (|D| ~ 0 and the half-perimeter h ~ pi) takes 2D barycentric
 // weights sin(theta_i) d_{i+1} d_{i+2}; a face whose plane passes through x outside the face
-// (|D| ~ 0, h ~ the longest side) contributes nothing. Arcs are atan2(|a x b|, a . b), accurate
-// for every angle. Weights are normalised to sum to 1.
+// (|D| ~ 0, h ~ the longest side) contributes nothing. Each arc comes from a half chord,
+// 2 asin(|a - b| / 2) or, past a right angle, pi - 2 asin(|a + b| / 2): accurate for every angle.
+// Weights are normalised to sum to 1.
 //
 // Green coordinates (Lipman, Levin, Cohen-Or 2008). Green's third identity applied to the
 // coordinate functions gives x = sum_i phi_i v_i + sum_j psi_j n_j with
@@ -25,23 +26,26 @@
 //   int_t -G = (sum_e d_e L_e - h Omega) / 4pi,
 // Omega being the signed solid angle of the face (Van Oosterom and Strackee). These are the
 // paper's coordinates; the edge-based form replaces its per-edge GCTriInt and its eps tests.
+// Singular spots: a point on a face's interior takes the limit from inside the cage; a point on a
+// cage vertex or edge (within 1e-8 of the edge, where rounding would blur the direction the
+// coordinates depend on) follows the cage's surface by linear interpolation.
 // A deformed cage moves x to sum_i phi_i v'_i + sum_j psi_j s_j n'_j, where s_j is the paper's
 // stretch factor of face j from its rest and deformed edge vectors.
 //
 // Binding loops over points in parallel; each point's row is computed alone, so the result does
 // not depend on the thread count. Deforming is one dot product per point and axis with the
-// deformed vertices (and Green's scaled normals), stored as columns.
+// deformed vertices (and Green's scaled normals), stored as columns; points are again split
+// between threads with a fixed per-point order of operations.
 #include "core/coordinates.h"
 
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <map>
-#include <sstream>
 
 #include "core/errors.h"
+#include "core/mesh_io.h"
 
 namespace autocage {
 
@@ -137,6 +141,21 @@ struct Scratch {
   std::vector<double> log_len;  // per edge: L_e (Green)
 };
 
+// The angle between unit vectors a and b, accurate for every angle (the argument of asin stays
+// below 1/sqrt(2), where asin is well conditioned); about twice as fast as atan2.
+double arc_between(const Vec3& a, const Vec3& b) {
+  return a.dot(b) >= 0 ? 2.0 * std::asin(0.5 * (a - b).norm())
+                       : kPi - 2.0 * std::asin(0.5 * (a + b).norm());
+}
+
+// atan2(y, x) for x != 0 or y != 0, through atan (cheaper than atan2 here); y = +-0 with x < 0
+// gives +pi.
+double half_turn_atan2(double y, double x) {
+  if (x > 0) return std::atan(y / x);
+  if (x < 0) return std::atan(y / x) + (y >= 0 ? kPi : -kPi);
+  return y > 0 ? 0.5 * kPi : (y < 0 ? -0.5 * kPi : 0.0);
+}
+
 // Mean value weights of x, written to w (#V, summing to 1).
 void mean_value_row(const Vec3& x, const Mesh& cage, const CageTopology& topo, Scratch& s,
                     double* w) {
@@ -155,7 +174,7 @@ void mean_value_row(const Vec3& x, const Mesh& cage, const CageTopology& topo, S
     const Vec3& a = s.u[topo.edges[e][0]];
     const Vec3& b = s.u[topo.edges[e][1]];
     s.cross[e] = a.cross(b);
-    s.theta[e] = std::atan2(s.cross[e].norm(), a.dot(b));
+    s.theta[e] = arc_between(a, b);
   }
   double total = 0;
   for (size_t f = 0; f < cage.F.size(); ++f) {
@@ -188,8 +207,8 @@ void mean_value_row(const Vec3& x, const Mesh& cage, const CageTopology& topo, S
       continue;  // in the face's plane, outside it: no contribution
     }
     // |det| <= sine[i] for every i, so the sines are at least kPlaneEps here.
-    Vec3 m = 0.5 * (theta[0] / sine[0] * c[0] + theta[1] / sine[1] * c[1] +
-                    theta[2] / sine[2] * c[2]);
+    Vec3 m =
+        0.5 * (theta[0] / sine[0] * c[0] + theta[1] / sine[1] * c[1] + theta[2] / sine[2] * c[2]);
     for (int i = 0; i < 3; ++i) {
       double wi = m.dot(c[i]) / (s.d[t[i]] * det);
       w[t[i]] += wi;
@@ -201,10 +220,10 @@ void mean_value_row(const Vec3& x, const Mesh& cage, const CageTopology& topo, S
 
 // Per-face data for Green coordinates, from the rest cage.
 struct GreenFaces {
-  std::vector<Vec3> normal;                 // unit, outward
+  std::vector<Vec3> normal;                      // unit, outward
   std::vector<std::array<Vec3, 3>> side_normal;  // side i's outward in-plane unit normal
   std::vector<std::array<double, 3>> altitude;   // distance from corner i to side i's line
-  std::vector<double> edge_length;          // per topology edge
+  std::vector<double> edge_length;               // per topology edge
 };
 
 GreenFaces green_faces(const Mesh& cage, const CageTopology& topo) {
@@ -281,7 +300,7 @@ void green_row(const Vec3& x, const Mesh& cage, const CageTopology& topo, const 
     const double h = g.normal[f].dot(cage.V[t[0]] - x);
     const double omega = (denom < 0 && std::abs(h) <= kOnPlaneEps * topo.diagonal)
                              ? 2.0 * kPi
-                             : 2.0 * std::atan2(det, denom);
+                             : 2.0 * half_turn_atan2(det, denom);
     Vec3 sum_m_l = Vec3::Zero();
     double sum_d_l = 0;
     double dist[3];
@@ -294,14 +313,45 @@ void green_row(const Vec3& x, const Mesh& cage, const CageTopology& topo, const 
     }
     psi[f] = (sum_d_l - h * omega) / k4Pi;
     for (int i = 0; i < 3; ++i) {
-      phi[t[i]] += (dist[i] * omega + h * g.side_normal[f][i].dot(sum_m_l)) /
-                   (k4Pi * g.altitude[f][i]);
+      phi[t[i]] +=
+          (dist[i] * omega + h * g.side_normal[f][i].dot(sum_m_l)) / (k4Pi * g.altitude[f][i]);
     }
   }
 }
 
 using ColumnsX3 = Eigen::Matrix<double, Eigen::Dynamic, 3>;
 using ConstPointsMap = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>;
+
+// (w . x, w . y, w . z) over n entries, reading w once: the inner loop of deform_into. Four
+// lanes per axis summed in a fixed order, so the result is the same on every run and thread count.
+// Built for AVX2 only (about twice as fast as three Eigen dot products on SSE2); deform_into
+// checks the CPU.
+typedef double Lanes4 __attribute__((vector_size(32)));
+
+__attribute__((target("avx2"))) Vec3 dot3_avx2(const double* w, const double* x, const double* y,
+                                               const double* z, int n) {
+  Lanes4 ax = {0, 0, 0, 0}, ay = ax, az = ax;
+  int k = 0;
+  for (; k + 4 <= n; k += 4) {
+    Lanes4 wk, xk, yk, zk;
+    std::memcpy(&wk, w + k, sizeof(wk));
+    std::memcpy(&xk, x + k, sizeof(xk));
+    std::memcpy(&yk, y + k, sizeof(yk));
+    std::memcpy(&zk, z + k, sizeof(zk));
+    ax += wk * xk;
+    ay += wk * yk;
+    az += wk * zk;
+  }
+  double sx = (ax[0] + ax[1]) + (ax[2] + ax[3]);
+  double sy = (ay[0] + ay[1]) + (ay[2] + ay[3]);
+  double sz = (az[0] + az[1]) + (az[2] + az[3]);
+  for (; k < n; ++k) {
+    sx += w[k] * x[k];
+    sy += w[k] * y[k];
+    sz += w[k] * z[k];
+  }
+  return Vec3(sx, sy, sz);
+}
 
 void require_same_vertex_count(const CageBinding& binding, size_t count) {
   if (count != binding.cage.V.size()) {
@@ -320,25 +370,6 @@ constexpr uint64_t kMaxCount = uint64_t(1) << 31;
 template <typename T>
 void append_raw(std::string& out, const T* data, size_t count) {
   out.append(reinterpret_cast<const char*>(data), count * sizeof(T));
-}
-
-void write_atomically(const std::string& path, const std::string& contents) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw IoError(path, "cannot open for writing");
-    f.write(contents.data(), static_cast<std::streamsize>(contents.size()));
-    f.flush();
-    if (!f) {
-      f.close();
-      std::remove(tmp.c_str());
-      throw IoError(path, "write failed");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw IoError(path, "cannot replace the file");
-  }
 }
 
 }  // namespace
@@ -384,17 +415,26 @@ CageBinding bind_to_cage(const std::vector<Vec3>& points, const Mesh& cage, Coor
   return binding;
 }
 
+namespace {
+
+// The paper's stretch factor of face f: sqrt(|u'|^2 |v|^2 - 2 (u'.v')(u.v) + |v'|^2 |u|^2) /
+// (sqrt(8) area), with u, v the rest edges from corner 0 and u', v' the deformed ones.
+double stretch_factor(const Mesh& rest, const std::vector<Vec3>& deformed, int f) {
+  const Tri& t = rest.F[f];
+  const Vec3 u = rest.V[t[1]] - rest.V[t[0]], v = rest.V[t[2]] - rest.V[t[0]];
+  const Vec3 u2 = deformed[t[1]] - deformed[t[0]], v2 = deformed[t[2]] - deformed[t[0]];
+  const double area = 0.5 * u.cross(v).norm();
+  const double q = u2.squaredNorm() * v.squaredNorm() - 2.0 * u2.dot(v2) * u.dot(v) +
+                   v2.squaredNorm() * u.squaredNorm();
+  return std::sqrt(std::max(q, 0.0)) / (std::sqrt(8.0) * area);
+}
+
+}  // namespace
+
 std::vector<double> green_stretch_factors(const Mesh& rest, const std::vector<Vec3>& deformed) {
   std::vector<double> s(rest.F.size());
-  for (size_t f = 0; f < rest.F.size(); ++f) {
-    const Tri& t = rest.F[f];
-    const Vec3 u = rest.V[t[1]] - rest.V[t[0]], v = rest.V[t[2]] - rest.V[t[0]];
-    const Vec3 u2 = deformed[t[1]] - deformed[t[0]], v2 = deformed[t[2]] - deformed[t[0]];
-    const double area = 0.5 * u.cross(v).norm();
-    const double q = u2.squaredNorm() * v.squaredNorm() - 2.0 * u2.dot(v2) * u.dot(v) +
-                     v2.squaredNorm() * u.squaredNorm();
-    s[f] = std::sqrt(std::max(q, 0.0)) / (std::sqrt(8.0) * area);
-  }
+  for (size_t f = 0; f < rest.F.size(); ++f)
+    s[f] = stretch_factor(rest, deformed, static_cast<int>(f));
   return s;
 }
 
@@ -415,36 +455,38 @@ void deform_into(const CageBinding& binding, const std::vector<Vec3>& cage_verti
   if (rhs.rows() != ncols) rhs.resize(ncols, 3);
   rhs.topRows(nv) = ConstPointsMap(cage_vertices.front().data(), nv, 3);
   if (green) {
-    const Mesh& rest = binding.cage;
     for (int f = 0; f < binding.num_cage_faces(); ++f) {
-      const Tri& t = rest.F[f];
-      const Vec3 u = rest.V[t[1]] - rest.V[t[0]], v = rest.V[t[2]] - rest.V[t[0]];
-      const Vec3 u2 = cage_vertices[t[1]] - cage_vertices[t[0]];
-      const Vec3 v2 = cage_vertices[t[2]] - cage_vertices[t[0]];
-      const Vec3 n2 = u2.cross(v2);
-      const double area = 0.5 * u.cross(v).norm();
-      const double q = u2.squaredNorm() * v.squaredNorm() - 2.0 * u2.dot(v2) * u.dot(v) +
-                       v2.squaredNorm() * u.squaredNorm();
-      const double len = n2.norm();
+      const Tri& t = binding.cage.F[f];
+      const Vec3 n = (cage_vertices[t[1]] - cage_vertices[t[0]])
+                         .cross(cage_vertices[t[2]] - cage_vertices[t[0]]);
+      const double len = n.norm();
       // A face collapsed to zero area has no normal; its term vanishes with its stretch.
-      const Vec3 dir = len > 0 ? Vec3(n2 / len) : Vec3::Zero();
-      rhs.row(nv + f) = (std::sqrt(std::max(q, 0.0)) / (std::sqrt(8.0) * area)) * dir.transpose();
+      const Vec3 dir = len > 0 ? Vec3(n / len) : Vec3::Zero();
+      rhs.row(nv + f) = stretch_factor(binding.cage, cage_vertices, f) * dir.transpose();
     }
   }
   const RowMatrixXd& w = binding.weights;
+  const double *x = rhs.col(0).data(), *y = rhs.col(1).data(), *z = rhs.col(2).data();
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2) {
 #pragma omp parallel for schedule(static)
-  for (int p = 0; p < np; ++p) {
-    const auto row = w.row(p);
-    out[p] = Vec3(row.dot(rhs.col(0).transpose()), row.dot(rhs.col(1).transpose()),
-                  row.dot(rhs.col(2).transpose()));
+    for (int p = 0; p < np; ++p) out[p] = dot3_avx2(w.row(p).data(), x, y, z, ncols);
+  } else {
+#pragma omp parallel for schedule(static)
+    for (int p = 0; p < np; ++p) {
+      const auto row = w.row(p);
+      out[p] = Vec3(row.dot(rhs.col(0).transpose()), row.dot(rhs.col(1).transpose()),
+                    row.dot(rhs.col(2).transpose()));
+    }
   }
 }
 
 std::vector<Vec3> deform(const CageBinding& binding, const Mesh& deformed_cage) {
   require_same_vertex_count(binding, deformed_cage.V.size());
   if (deformed_cage.F != binding.cage.F) {
-    throw OptionError("the deformed cage's faces differ from those of the cage the model was "
-                      "bound to (same face list, same order required)");
+    throw OptionError(
+        "the deformed cage's faces differ from those of the cage the model was "
+        "bound to (same face list, same order required)");
   }
   std::vector<Vec3> out;
   deform_into(binding, deformed_cage.V, out);
@@ -467,16 +509,17 @@ void save_binding(const std::string& path, const CageBinding& binding) {
     append_raw(out, idx, 3);
   }
   append_raw(out, binding.weights.data(), np * ncols);
-  write_atomically(path, out);
+  write_file_atomic(path, out);
 }
 
 CageBinding load_binding(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
+  std::ifstream f(path, std::ios::binary | std::ios::ate);
   if (!f) throw IoError(path, "cannot open for reading");
-  std::ostringstream buf;
-  buf << f.rdbuf();
-  if (f.bad()) throw IoError(path, "read failed");
-  const std::string data = buf.str();
+  const std::streamoff file_size = f.tellg();
+  if (file_size < 0) throw IoError(path, "cannot read (not a regular file?)");
+  std::string data(static_cast<size_t>(file_size), '\0');
+  f.seekg(0);
+  if (!f.read(data.data(), file_size)) throw IoError(path, "read failed");
 
   size_t pos = 0;
   auto read = [&](void* dst, size_t bytes, const char* what) {
