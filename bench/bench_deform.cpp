@@ -97,4 +97,4 @@ BENCHMARK(BM_DeformApply)
 
 }  // namespace
 
-BENCHMARK_MAIN();
+
