@@ -1,0 +1,209 @@
+// The --script parser. Everything that can be checked without running is checked here, so that a
+// typo on line 40 fails at once (exit code 2) rather than after a minute of contraction.
+#include "app/script.h"
+
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "app/settings.h"
+#include "core/errors.h"
+#include "render/scene.h"
+
+namespace autocage::app {
+
+namespace {
+
+// Whitespace-separated words; "double quotes" group words; '#' outside quotes ends the line.
+std::vector<std::string> split_words(const std::string& line) {
+  std::vector<std::string> words;
+  std::string word;
+  bool quoted = false, has_word = false;
+  for (char c : line) {
+    if (quoted) {
+      if (c == '"') {
+        quoted = false;
+      } else {
+        word += c;
+      }
+    } else if (c == '"') {
+      quoted = has_word = true;
+    } else if (c == '#') {
+      break;
+    } else if (c == ' ' || c == '\t' || c == '\r') {
+      if (has_word) words.push_back(word);
+      word.clear();
+      has_word = false;
+    } else {
+      word += c;
+      has_word = true;
+    }
+  }
+  if (quoted) throw OptionError("unterminated quote");
+  if (has_word) words.push_back(word);
+  return words;
+}
+
+int parse_count(const std::string& text) {
+  size_t used = 0;
+  long v = 0;
+  try {
+    v = std::stol(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || v < 0 || v > 1000000) {
+    throw OptionError("'" + text + "' is not a count (0 to 1000000)");
+  }
+  return static_cast<int>(v);
+}
+
+struct Syntax {
+  CommandKind kind;
+  size_t min_args, max_args;
+  const char* usage;
+};
+
+const std::map<std::string, Syntax>& syntax_table() {
+  static const std::map<std::string, Syntax> table = {
+      {"open", {CommandKind::Open, 1, 1, "open PATH"}},
+      {"set", {CommandKind::Set, 2, 2, "set OPTION VALUE"}},
+      {"run-to", {CommandKind::RunTo, 1, 1, "run-to STAGE"}},
+      {"step", {CommandKind::Step, 0, 1, "step [N]"}},
+      {"back", {CommandKind::Back, 0, 1, "back [N]"}},
+      {"play", {CommandKind::Play, 0, 0, "play"}},
+      {"pause", {CommandKind::Pause, 0, 0, "pause"}},
+      {"wait-frames", {CommandKind::WaitFrames, 1, 1, "wait-frames N"}},
+      {"show", {CommandKind::Show, 2, 2, "show LAYER on|off"}},
+      {"view", {CommandKind::View, 1, 1, "view NAME"}},
+      {"screenshot", {CommandKind::Screenshot, 1, 1, "screenshot PATH [--ui]"}},
+      {"export", {CommandKind::Export, 1, 1, "export PATH"}},
+      {"expect-model", {CommandKind::ExpectModel, 1, 1, "expect-model NAME"}},
+      {"expect-stage", {CommandKind::ExpectStage, 1, 1, "expect-stage STAGE"}},
+      {"quit", {CommandKind::Quit, 0, 0, "quit"}},
+  };
+  return table;
+}
+
+std::string lower_extension(const std::string& path) {
+  const size_t dot = path.find_last_of('.');
+  const size_t slash = path.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  std::string ext = path.substr(dot + 1);
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+ScriptCommand parse_command(std::vector<std::string> words) {
+  ScriptCommand cmd;
+  if (words[0] == "expect-error") {
+    words.erase(words.begin());
+    if (words.empty()) throw OptionError("expect-error needs a command: expect-error COMMAND");
+    if (words[0] == "expect-error") throw OptionError("expect-error cannot wrap expect-error");
+    cmd.expect_error = true;
+  }
+  const auto it = syntax_table().find(words[0]);
+  if (it == syntax_table().end()) {
+    std::string list;
+    for (const auto& entry : syntax_table()) list += (list.empty() ? "" : ", ") + entry.first;
+    throw OptionError("unknown command '" + words[0] + "' (commands: " + list +
+                      ", expect-error)");
+  }
+  const Syntax& syntax = it->second;
+  cmd.kind = syntax.kind;
+  cmd.args.assign(words.begin() + 1, words.end());
+  if (cmd.kind == CommandKind::Screenshot) {
+    for (size_t i = 0; i < cmd.args.size(); ++i) {
+      if (cmd.args[i] == "--ui") {
+        cmd.on = true;
+        cmd.args.erase(cmd.args.begin() + static_cast<long>(i));
+        break;
+      }
+    }
+  }
+  if (cmd.args.size() < syntax.min_args || cmd.args.size() > syntax.max_args) {
+    throw OptionError(words[0] + " takes " +
+                      (syntax.max_args == 0 ? std::string("no arguments") : "arguments") +
+                      ": " + syntax.usage);
+  }
+
+  switch (cmd.kind) {
+    case CommandKind::Set: {
+      PipelineOptions scratch;  // checks the name and the value now
+      set_option(scratch, cmd.args[0], cmd.args[1]);
+      break;
+    }
+    case CommandKind::RunTo:
+    case CommandKind::ExpectStage:
+      cmd.stage = parse_stage(cmd.args[0]);
+      break;
+    case CommandKind::Step:
+    case CommandKind::Back:
+      if (!cmd.args.empty()) cmd.count = parse_count(cmd.args[0]);
+      break;
+    case CommandKind::WaitFrames:
+      cmd.count = parse_count(cmd.args[0]);
+      break;
+    case CommandKind::Show:
+      render::parse_layer(cmd.args[0]);
+      if (cmd.args[1] != "on" && cmd.args[1] != "off") {
+        throw OptionError("show: '" + cmd.args[1] + "' is not on or off");
+      }
+      cmd.on = cmd.args[1] == "on";
+      break;
+    case CommandKind::Screenshot:
+      if (lower_extension(cmd.args[0]) != "png") {
+        throw OptionError("screenshot: '" + cmd.args[0] + "' must end in .png");
+      }
+      break;
+    case CommandKind::Export: {
+      const std::string ext = lower_extension(cmd.args[0]);
+      if (ext != "obj" && ext != "off" && ext != "json") {
+        throw OptionError("export: '" + cmd.args[0] +
+                          "' must end in .obj or .off (the cage) or .json (the report)");
+      }
+      break;
+    }
+    default:
+      break;
+  }
+  return cmd;
+}
+
+}  // namespace
+
+Script parse_script(const std::string& text, const std::string& file) {
+  Script script;
+  script.file = file;
+  std::istringstream in(text);
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    try {
+      std::vector<std::string> words = split_words(line);
+      if (words.empty()) continue;
+      ScriptCommand cmd = parse_command(std::move(words));
+      cmd.line = number;
+      script.commands.push_back(std::move(cmd));
+    } catch (const Error& e) {
+      throw OptionError(file + ":" + std::to_string(number) + ": " + e.what());
+    }
+  }
+  return script;
+}
+
+Script read_script(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path, "cannot read the script");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_script(text.str(), path);
+}
+
+std::string script_error(const Script& script, const ScriptCommand& command,
+                         const std::string& message) {
+  return script.file + ":" + std::to_string(command.line) + ": " + message;
+}
+
+}  // namespace autocage::app

@@ -1,0 +1,167 @@
+// Executes a parsed --script between frames. A command either completes at once (show, view,
+// export, expect-*) or waits: for its worker request's ticket (open, set, run-to, step, back,
+// play, pause), for frames, or for the screenshot taken later in the same frame.
+#include <filesystem>
+#include <iostream>
+
+#include "app/settings.h"
+#include "app/viewer.h"
+#include "core/errors.h"
+
+namespace autocage::app {
+
+namespace {
+
+void fail(Viewer& v, const ScriptCommand& cmd, const std::string& message) {
+  const std::string line = script_error(v.script.script, cmd, message);
+  std::cerr << "error: " << line << "\n";
+  set_status(v, line, true);
+  v.script.exit_code = 1;
+  v.script.active = false;
+}
+
+// A command has finished; `error` is "" if it succeeded.
+void complete(Viewer& v, const ScriptCommand& cmd, const std::string& error) {
+  v.script.running = nullptr;
+  if (cmd.expect_error) {
+    if (error.empty()) {
+      fail(v, cmd, "expected this command to fail, but it succeeded");
+    } else {
+      std::cerr << "expected error: " << error << "\n";
+    }
+  } else if (!error.empty()) {
+    fail(v, cmd, error);
+  }
+}
+
+std::string check_expectation(const Viewer& v, const ScriptCommand& cmd) {
+  if (cmd.kind == CommandKind::ExpectModel) {
+    const std::string& path = v.snap.model_path;
+    const std::string name = std::filesystem::path(path).filename().string();
+    if (path.empty()) return "expected model '" + cmd.args[0] + "', but no model is open";
+    if (name != cmd.args[0] && path != cmd.args[0]) {
+      return "expected model '" + cmd.args[0] + "', but the model is '" + name + "'";
+    }
+    return "";
+  }
+  if (v.snap.state.stage != cmd.stage) {
+    return std::string("expected stage ") + stage_name(cmd.stage) + ", but it is " +
+           stage_name(v.snap.state.stage);
+  }
+  return "";
+}
+
+void start(Viewer& v, const ScriptCommand& cmd) {
+  ScriptRunner& s = v.script;
+  s.running = &cmd;
+  s.ticket = 0;
+  Request r;
+  try {
+    switch (cmd.kind) {
+      case CommandKind::Open:
+        s.ticket = open_model(v, cmd.args[0]);
+        return;
+      case CommandKind::Set:
+        set_option(v.options, cmd.args[0], cmd.args[1]);
+        if (cmd.args[0] == "split") {
+          v.split_text = v.options.tree.split.str();
+          v.split_error.clear();
+        }
+        s.ticket = apply_options(v);
+        return;
+      case CommandKind::RunTo:
+        r.kind = Request::Kind::RunTo;
+        r.stage = cmd.stage;
+        s.ticket = post(v, r);
+        return;
+      case CommandKind::Step:
+      case CommandKind::Back:
+        r.kind = cmd.kind == CommandKind::Step ? Request::Kind::Step : Request::Kind::Back;
+        r.count = cmd.count;
+        s.ticket = post(v, r);
+        return;
+      case CommandKind::Play:
+      case CommandKind::Pause:
+        r.kind = cmd.kind == CommandKind::Play ? Request::Kind::Play : Request::Kind::Pause;
+        r.rate = v.play_rate;
+        s.ticket = post(v, r);
+        return;
+      case CommandKind::WaitFrames:
+        s.frames_left = cmd.count;
+        return;
+      case CommandKind::Screenshot:
+        request_screenshot(v, cmd.args[0], cmd.on);
+        s.waiting_screenshot = true;
+        s.screenshot_error.reset();
+        return;
+      case CommandKind::Show:
+        set_layer_visible(v, render::parse_layer(cmd.args[0]), cmd.on);
+        break;
+      case CommandKind::View:
+        v.camera.set_view(cmd.args[0]);
+        break;
+      case CommandKind::Export: {
+        const std::string& path = cmd.args[0];
+        const bool json = path.size() >= 5 && (path.substr(path.size() - 5) == ".json" ||
+                                               path.substr(path.size() - 5) == ".JSON");
+        complete(v, cmd, json ? export_report(v, path) : export_cage(v, path));
+        return;
+      }
+      case CommandKind::ExpectModel:
+      case CommandKind::ExpectStage:
+        complete(v, cmd, check_expectation(v, cmd));
+        return;
+      case CommandKind::Quit:
+        v.script.running = nullptr;
+        v.script.active = false;
+        v.script.exit_code = 0;
+        return;
+    }
+  } catch (const std::exception& e) {
+    complete(v, cmd, e.what());
+    return;
+  }
+  complete(v, cmd, "");
+}
+
+// Returns true once the running command has finished (successfully or not).
+bool finish(Viewer& v) {
+  ScriptRunner& s = v.script;
+  const ScriptCommand& cmd = *s.running;
+  if (s.waiting_screenshot) {
+    if (!s.screenshot_error) return false;
+    s.waiting_screenshot = false;
+    complete(v, cmd, *s.screenshot_error);
+    return true;
+  }
+  if (cmd.kind == CommandKind::WaitFrames) {
+    if (s.frames_left-- > 0) return false;
+    complete(v, cmd, "");
+    return true;
+  }
+  if (v.snap.done_ticket < s.ticket) return false;
+  std::string error = v.snap.error_ticket == s.ticket ? v.snap.error : "";
+  if (error.empty() && cmd.kind == CommandKind::RunTo &&
+      static_cast<int>(v.snap.state.stage) < static_cast<int>(cmd.stage)) {
+    error = std::string("stopped at ") + stage_name(v.snap.state.stage) + " before " +
+            stage_name(cmd.stage);
+  }
+  complete(v, cmd, error);
+  return true;
+}
+
+}  // namespace
+
+void advance_script(Viewer& v) {
+  ScriptRunner& s = v.script;
+  if (!s.active) return;
+  if (s.running && !finish(v)) return;
+  if (!s.active) return;  // the command that finished failed
+  if (s.next >= s.script.commands.size()) {
+    s.active = false;  // no quit: the window stays open for the user
+    return;
+  }
+  start(v, s.script.commands[s.next++]);
+}
+
+}  // namespace autocage::app

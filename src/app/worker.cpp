@@ -1,0 +1,312 @@
+// One thread owns the Pipeline and works through a queue of requests. Long runs report after every
+// step through the pipeline's progress callback, which is also where a newer request (Pause, Back,
+// another model) interrupts them; a single stage cannot be cut short, so the UI shows its label
+// and elapsed time meanwhile. Snapshots are published at most every 40 ms during a run.
+#include "app/worker.h"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "core/errors.h"
+#include "core/mesh_io.h"
+
+namespace autocage::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr auto kPublishPeriod = std::chrono::milliseconds(40);
+
+bool is_closed(const Mesh& mesh) {
+  std::vector<std::pair<int, int>> edges;
+  edges.reserve(mesh.F.size() * 3);
+  for (const Tri& t : mesh.F) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      edges.emplace_back(std::min(a, b), std::max(a, b));
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j - i != 2) return false;
+    i = j;
+  }
+  return !edges.empty();
+}
+
+Metrics measure(const PipelineState& state, const Pipeline& pipeline) {
+  Metrics m;
+  const Mesh* mesh = nullptr;
+  if (state.cage) {
+    mesh = state.cage.get();
+    m.of = "cage";
+  } else if (state.net) {
+    mesh = state.net.get();
+    m.of = "net";
+  } else if (state.hull) {
+    mesh = state.hull.get();
+    m.of = "hull";
+  }
+  if (!mesh) return m;
+  m.faces = static_cast<int>(mesh->F.size());
+  m.vertices = static_cast<int>(mesh->V.size());
+  const double model_volume = signed_volume(pipeline.model());
+  const double volume = signed_volume(*mesh);
+  m.volume_ratio = model_volume != 0 ? volume / model_volume : 0;
+  double far_sq = 0;
+  for (const Vec3& v : mesh->V) {
+    far_sq = std::max(far_sq, pipeline.model_bvh().closest_point(v).distance_sq);
+  }
+  m.distance = pipeline.diagonal() > 0 ? std::sqrt(far_sq) / pipeline.diagonal() : 0;
+  m.closed = is_closed(*mesh);
+  m.outward = volume > 0;
+  return m;
+}
+
+std::string file_name(const std::string& path) {
+  return std::filesystem::path(path).filename().string();
+}
+
+}  // namespace
+
+Worker::Worker(std::function<void()> wake) : wake_(std::move(wake)), thread_([this] { loop(); }) {}
+
+Worker::~Worker() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    quit_ = true;
+  }
+  cv_.notify_all();
+  thread_.join();
+}
+
+uint64_t Worker::post(Request request) {
+  uint64_t ticket = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    // Dragging the history slider posts a seek per frame: only the newest one matters.
+    if (request.kind == Request::Kind::Seek && !queue_.empty() &&
+        queue_.back().second.kind == Request::Kind::Seek) {
+      queue_.back().second = request;
+      return queue_.back().first;
+    }
+    ticket = next_ticket_++;
+    queue_.emplace_back(ticket, std::move(request));
+  }
+  cv_.notify_all();
+  return ticket;
+}
+
+Snapshot Worker::snapshot() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return shared_;
+}
+
+bool Worker::interrupted() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return quit_ || !queue_.empty();
+}
+
+void Worker::loop() {
+  for (;;) {
+    uint64_t ticket = 0;
+    Request request;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      const auto ready = [this] { return quit_ || !queue_.empty(); };
+      if (playing_) {
+        cv_.wait_until(lock, next_play_, ready);
+      } else {
+        cv_.wait(lock, ready);
+      }
+      if (quit_) return;
+      if (!queue_.empty()) {
+        ticket = queue_.front().first;
+        request = std::move(queue_.front().second);
+        queue_.pop_front();
+      }
+    }
+    if (ticket == 0) {
+      play_one();
+      continue;
+    }
+    busy_ = true;
+    busy_since_ = Clock::now();
+    busy_label_ = "working";
+    publish_busy();
+    try {
+      handle(request);
+    } catch (const std::exception& e) {
+      error_ticket_ = ticket;
+      error_ = e.what();
+      ++error_serial_;
+    }
+    busy_ = false;
+    done_ticket_ = ticket;  // published together with the state it produced
+    publish(true);
+  }
+}
+
+void Worker::publish_busy() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    shared_.busy = busy_;
+    shared_.busy_label = busy_label_;
+    shared_.busy_since = busy_since_;
+  }
+  if (wake_) wake_();
+}
+
+void Worker::handle(const Request& request) {
+  const auto set_label = [this](const std::string& label) {
+    busy_label_ = label;
+    publish_busy();
+  };
+  const auto message = [this](const std::string& text) { message_ = text; };
+  // Publishing here shows each state of a run as it is made; a newer request stops the run.
+  const auto progress = [this](const StepReport&) {
+    publish(false);
+    return !interrupted();
+  };
+
+  if (request.kind == Request::Kind::Open) {
+    set_label("opening " + file_name(request.path));
+    Mesh mesh = read_mesh(request.path);
+    auto shared = std::make_shared<const Mesh>(mesh);
+    auto pipeline = std::make_unique<Pipeline>(std::move(mesh), request.options);
+    pipeline_ = std::move(pipeline);  // only now: a failure above keeps the previous model
+    model_ = std::move(shared);
+    model_path_ = request.path;
+    options_ = request.options;
+    ++model_id_;
+    playing_ = false;
+    message("opened " + file_name(request.path) + ": " + std::to_string(model_->V.size()) +
+            " vertices, " + std::to_string(model_->F.size()) + " faces");
+    return;
+  }
+  if (request.kind == Request::Kind::SetOptions) {
+    options_ = request.options;
+    if (pipeline_) pipeline_->set_options(options_);
+    return;
+  }
+  if (request.kind == Request::Kind::SetRate) {
+    rate_ = std::clamp(request.rate, 0.1, 1000.0);
+    return;
+  }
+  if (request.kind == Request::Kind::Pause) {
+    playing_ = false;
+    return;
+  }
+  if (!pipeline_) throw Error("no model is open");
+
+  switch (request.kind) {
+    case Request::Kind::Step:
+      for (int i = 0; i < request.count && !pipeline_->done(); ++i) {
+        const Stage next = static_cast<Stage>(
+            std::min(static_cast<int>(pipeline_->state().stage) + 1, kStageCount - 1));
+        set_label(stage_name(next));
+        const StepReport report = pipeline_->step();
+        if (!report.summary.empty()) message(report.summary);
+        publish(false);
+        if (interrupted()) break;
+      }
+      break;
+    case Request::Kind::Back:
+      for (int i = 0; i < request.count; ++i) {
+        if (!pipeline_->back()) break;
+      }
+      break;
+    case Request::Kind::Seek:
+      pipeline_->seek(std::min(request.index, pipeline_->history_size() - 1));
+      break;
+    case Request::Kind::RunTo:
+      set_label(std::string("running to ") + stage_name(request.stage));
+      pipeline_->run_to(request.stage, progress);
+      if (static_cast<int>(pipeline_->state().stage) < static_cast<int>(request.stage) &&
+          !interrupted()) {
+        throw Error(std::string("the pipeline stopped before ") + stage_name(request.stage));
+      }
+      message(std::string("reached ") + stage_name(pipeline_->state().stage));
+      break;
+    case Request::Kind::Reset:
+      playing_ = false;
+      pipeline_->reset();
+      break;
+    case Request::Kind::Play:
+      playing_ = !pipeline_->done();
+      rate_ = std::clamp(request.rate, 0.1, 1000.0);
+      next_play_ = Clock::now();
+      break;
+    default:
+      break;
+  }
+}
+
+void Worker::play_one() {
+  if (!pipeline_ || pipeline_->done()) {
+    playing_ = false;
+    publish(true);
+    return;
+  }
+  try {
+    pipeline_->step();
+  } catch (const std::exception& e) {
+    playing_ = false;
+    error_ = e.what();
+    ++error_serial_;
+  }
+  if (pipeline_->done()) playing_ = false;
+  const auto period = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(1.0 / rate_));
+  next_play_ = std::max(next_play_ + period, Clock::now());
+  publish(true);
+}
+
+void Worker::publish(bool force) {
+  const auto now = Clock::now();
+  if (!force && now - last_publish_ < kPublishPeriod) return;
+  last_publish_ = now;
+
+  Snapshot s;
+  if (pipeline_) {
+    if (pipeline_->revision() != metrics_revision_) {
+      metrics_ = measure(pipeline_->state(), *pipeline_);
+      metrics_revision_ = pipeline_->revision();
+    }
+    auto reports = std::make_shared<std::vector<StepReport>>(pipeline_->history_size());
+    for (size_t i = 1; i < reports->size(); ++i) (*reports)[i] = pipeline_->report(i);
+    s.reports = std::move(reports);
+    s.state = pipeline_->state();
+    s.revision = pipeline_->revision();
+    s.cursor = pipeline_->cursor();
+    s.history_size = pipeline_->history_size();
+    s.diagonal = pipeline_->diagonal();
+    s.metrics = metrics_;
+  } else {
+    s.reports = std::make_shared<std::vector<StepReport>>();
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    s.serial = shared_.serial + 1;
+    s.model = model_;
+    s.model_path = model_path_;
+    s.model_id = model_id_;
+    s.options = options_;
+    s.playing = playing_;
+    s.rate = rate_;
+    s.busy = busy_;
+    s.busy_label = busy_label_;
+    s.busy_since = busy_since_;
+    s.done_ticket = done_ticket_;
+    s.error_ticket = error_ticket_;
+    s.error = error_;
+    s.error_serial = error_serial_;
+    s.message = message_;
+    shared_ = std::move(s);
+  }
+  if (wake_) wake_();
+}
+
+}  // namespace autocage::app
