@@ -1,0 +1,32 @@
+# The viewer's tests: the script parser and option names as GoogleTest, and the real viewer run
+# under Xvfb by viewer_test.cmake, which writes a script, runs it and checks what it left behind.
+autocage_add_test(app_tests SOURCES script_test.cpp settings_test.cpp LIBS autocage::app_script)
+
+if(NOT TARGET autocage-viewer)
+  return()
+endif()
+
+# Checks PNGs: each one not blank, and (with --distinct) every pair different.
+add_executable(png_check png_check.cpp)
+target_link_libraries(png_check PRIVATE PkgConfig::STB autocage_warnings)
+
+find_program(XVFB_RUN xvfb-run)
+if(NOT XVFB_RUN)
+  message(STATUS "xvfb-run not found: the viewer's window tests are skipped")
+  return()
+endif()
+
+foreach(name walkthrough bad_model failing_command must_show bad_script)
+  add_test(NAME viewer_${name}
+    COMMAND ${CMAKE_COMMAND}
+      -DCASE=${name}
+      -DVIEWER=$<TARGET_FILE:autocage-viewer>
+      -DPNG_CHECK=$<TARGET_FILE:png_check>
+      -DXVFB_RUN=${XVFB_RUN}
+      -DASSETS=${AUTOCAGE_ASSETS}
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/viewer_${name}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/viewer_test.cmake)
+  # xvfb-run -a picks a free display number; one X server at a time avoids the race.
+  set_tests_properties(viewer_${name} PROPERTIES RESOURCE_LOCK xserver TIMEOUT 600
+    ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endforeach()

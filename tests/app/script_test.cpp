@@ -1,0 +1,137 @@
+// The --script parser: what it accepts, and that every mistake names the file and line.
+#include <gtest/gtest.h>
+
+#include "app/script.h"
+#include "core/errors.h"
+
+namespace autocage::app {
+namespace {
+
+// The message of the OptionError that parsing `text` raises ("" if it parses).
+std::string parse_error(const std::string& text) {
+  try {
+    parse_script(text, "demo.txt");
+  } catch (const OptionError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ScriptParser, ReadsEveryCommandWithItsArguments) {
+  const Script s = parse_script(
+      "open assets/bunny.obj\n"
+      "set split y,y,x,x\n"
+      "run-to hull\n"
+      "step\n"
+      "step 5\n"
+      "back 2\n"
+      "play\n"
+      "wait-frames 30\n"
+      "pause\n"
+      "show tree off\n"
+      "view iso\n"
+      "screenshot shots/a.png --ui\n"
+      "export cage.off\n"
+      "expect-model bunny.obj\n"
+      "expect-stage cage\n"
+      "quit\n",
+      "demo.txt");
+  ASSERT_EQ(s.commands.size(), 16u);
+  EXPECT_EQ(s.file, "demo.txt");
+  EXPECT_EQ(s.commands[0].kind, CommandKind::Open);
+  EXPECT_EQ(s.commands[0].args, std::vector<std::string>{"assets/bunny.obj"});
+  EXPECT_EQ(s.commands[1].kind, CommandKind::Set);
+  EXPECT_EQ(s.commands[1].args, (std::vector<std::string>{"split", "y,y,x,x"}));
+  EXPECT_EQ(s.commands[2].kind, CommandKind::RunTo);
+  EXPECT_EQ(s.commands[2].stage, Stage::Hull);
+  EXPECT_EQ(s.commands[3].count, 1);
+  EXPECT_EQ(s.commands[4].count, 5);
+  EXPECT_EQ(s.commands[5].kind, CommandKind::Back);
+  EXPECT_EQ(s.commands[5].count, 2);
+  EXPECT_EQ(s.commands[6].kind, CommandKind::Play);
+  EXPECT_EQ(s.commands[7].count, 30);
+  EXPECT_EQ(s.commands[8].kind, CommandKind::Pause);
+  EXPECT_EQ(s.commands[9].kind, CommandKind::Show);
+  EXPECT_FALSE(s.commands[9].on);
+  EXPECT_EQ(s.commands[10].args[0], "iso");
+  EXPECT_EQ(s.commands[11].kind, CommandKind::Screenshot);
+  EXPECT_TRUE(s.commands[11].on);
+  EXPECT_EQ(s.commands[11].args, std::vector<std::string>{"shots/a.png"});
+  EXPECT_EQ(s.commands[12].kind, CommandKind::Export);
+  EXPECT_EQ(s.commands[13].kind, CommandKind::ExpectModel);
+  EXPECT_EQ(s.commands[14].stage, Stage::Cage);
+  EXPECT_EQ(s.commands[15].kind, CommandKind::Quit);
+  for (const ScriptCommand& c : s.commands) EXPECT_FALSE(c.expect_error);
+}
+
+TEST(ScriptParser, SkipsCommentsAndBlankLinesButKeepsLineNumbers) {
+  const Script s = parse_script("# a demo\n\n   \nrun-to bv   # first the box\n\tstep 2\r\n",
+                                "demo.txt");
+  ASSERT_EQ(s.commands.size(), 2u);
+  EXPECT_EQ(s.commands[0].line, 4);
+  EXPECT_EQ(s.commands[0].stage, Stage::Bv);
+  EXPECT_EQ(s.commands[1].line, 5);
+  EXPECT_EQ(s.commands[1].count, 2);
+}
+
+TEST(ScriptParser, QuotesKeepSpacesAndHashes) {
+  const Script s = parse_script("open \"my models/bunny #2.obj\"\n", "demo.txt");
+  ASSERT_EQ(s.commands.size(), 1u);
+  EXPECT_EQ(s.commands[0].args, std::vector<std::string>{"my models/bunny #2.obj"});
+  EXPECT_NE(parse_error("open \"unfinished.obj\n"), "");
+}
+
+TEST(ScriptParser, ExpectErrorWrapsACommand) {
+  const Script s = parse_script("expect-error open broken.obj\nopen good.obj\n", "demo.txt");
+  ASSERT_EQ(s.commands.size(), 2u);
+  EXPECT_EQ(s.commands[0].kind, CommandKind::Open);
+  EXPECT_TRUE(s.commands[0].expect_error);
+  EXPECT_EQ(s.commands[0].args, std::vector<std::string>{"broken.obj"});
+  EXPECT_FALSE(s.commands[1].expect_error);
+  EXPECT_NE(parse_error("expect-error\n"), "");
+  EXPECT_NE(parse_error("expect-error expect-error quit\n"), "");
+}
+
+TEST(ScriptParser, MistakesNameTheFileAndLine) {
+  EXPECT_EQ(parse_error("run-to hull\n\nfly away\n").rfind("demo.txt:3: unknown command 'fly'", 0),
+            0u);
+  const std::vector<std::string> bad = {
+      "open",                      // missing path
+      "open a.obj b.obj",          // two paths
+      "run-to roof",               // not a stage
+      "run-to",                    // no stage
+      "step two",                  // not a count
+      "step -1",                   // negative
+      "back 1.5",                  // not whole
+      "wait-frames",               // no count
+      "show roof on",              // not a layer
+      "show cage maybe",           // not on/off
+      "screenshot a.jpg",          // PNG only
+      "screenshot",                // no path
+      "export cage.stl",           // OBJ, OFF or JSON only
+      "set",                       // no option
+      "set nonsense 3",            // unknown option
+      "set bv sphere",             // bad value
+      "set step fast",             // not a number
+      "set max-iter 2.5",          // not whole
+      "set remesh sometimes",      // not on/off
+      "quit now",                  // takes nothing
+      "expect-stage",              // no stage
+  };
+  for (const std::string& line : bad) {
+    const std::string error = parse_error("quit\n" + line + "\n");
+    EXPECT_EQ(error.rfind("demo.txt:2: ", 0), 0u) << line << " -> '" << error << "'";
+  }
+}
+
+TEST(ScriptParser, ReadScriptReportsAMissingFile) {
+  EXPECT_THROW(read_script("/nonexistent/dir/script.txt"), IoError);
+}
+
+TEST(ScriptParser, ScriptErrorFormatsFileAndLine) {
+  const Script s = parse_script("\n\nview iso\n", "walk.txt");
+  EXPECT_EQ(script_error(s, s.commands[0], "no such view"), "walk.txt:3: no such view");
+}
+
+}  // namespace
+}  // namespace autocage::app

@@ -1,0 +1,132 @@
+# Runs the real viewer under Xvfb on a script and checks what it left behind.
+# cmake -DCASE=... -DVIEWER=... -DPNG_CHECK=... -DXVFB_RUN=... -DASSETS=... -DWORK_DIR=... -P this
+file(REMOVE_RECURSE ${WORK_DIR})
+file(MAKE_DIRECTORY ${WORK_DIR})
+
+# run_viewer(SCRIPT_TEXT): runs it; sets rc, out, err in the caller.
+macro(run_viewer text)
+  file(WRITE ${WORK_DIR}/s.txt "${text}")
+  execute_process(
+    COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24" ${VIEWER} ${ASSETS}/bunny.obj --script s.txt
+    WORKING_DIRECTORY ${WORK_DIR}
+    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 540)
+  message(STATUS "exit code ${rc}\nstdout:\n${out}\nstderr:\n${err}")
+endmacro()
+
+macro(expect_exit code)
+  if(NOT "${rc}" STREQUAL "${code}")
+    message(FATAL_ERROR "the viewer exited with ${rc}, expected ${code}")
+  endif()
+endmacro()
+
+macro(expect_in text pattern)
+  if(NOT "${text}" MATCHES "${pattern}")
+    message(FATAL_ERROR "expected output matching '${pattern}'")
+  endif()
+endmacro()
+
+macro(check_pngs)
+  execute_process(COMMAND ${PNG_CHECK} ${ARGN} WORKING_DIRECTORY ${WORK_DIR}
+    RESULT_VARIABLE check_rc OUTPUT_VARIABLE check_out ERROR_VARIABLE check_out)
+  message(STATUS "png_check:\n${check_out}")
+  if(NOT check_rc EQUAL 0)
+    message(FATAL_ERROR "the screenshots are missing, blank or the same")
+  endif()
+endmacro()
+
+if(CASE STREQUAL "walkthrough")
+  # Every stage, a screenshot of each, history moves, exports, the display and camera commands.
+  run_viewer([=[
+# walk through every stage of the pipeline
+expect-model bunny.obj
+expect-stage model
+screenshot 0-model.png
+run-to bv
+expect-stage bv
+screenshot 1-bv.png
+step
+expect-stage tree
+screenshot 2-tree.png
+run-to hull
+expect-stage hull
+screenshot 3-hull.png
+run-to net
+expect-stage net
+screenshot 4-net.png
+step
+expect-stage contract
+back
+expect-stage net
+run-to cage
+expect-stage cage
+view iso
+screenshot 5-cage-iso.png
+screenshot 6-cage-ui.png --ui
+export cage.obj
+export report.json
+show model off
+view front
+screenshot 7-cage-alone.png
+back 2
+step 2
+expect-stage cage
+quit
+]=])
+  expect_exit(0)
+  check_pngs(--distinct 0-model.png 1-bv.png 2-tree.png 3-hull.png 4-net.png 5-cage-iso.png
+             6-cage-ui.png 7-cage-alone.png)
+  file(STRINGS ${WORK_DIR}/cage.obj vertices REGEX "^v ")
+  list(LENGTH vertices n)
+  if(n LESS 4)
+    message(FATAL_ERROR "cage.obj has ${n} vertices")
+  endif()
+  file(READ ${WORK_DIR}/report.json report)
+  expect_in("${report}" "\"steps\"")
+  expect_in("${report}" "\"stage\": \"cage\"")
+  expect_in("${report}" "\"split\"")
+
+elseif(CASE STREQUAL "bad_model")
+  # A garbage file and a missing one: each shows an error, the bunny stays and still renders.
+  file(WRITE ${WORK_DIR}/bad.obj "this is not a mesh\nv 1 2\ngarbage 1 2 3\nf 7 8 9\n")
+  run_viewer([=[
+run-to hull
+expect-error open bad.obj
+expect-model bunny.obj
+expect-stage hull
+expect-error open no-such-model.off
+expect-model bunny.obj
+screenshot after-ui.png --ui
+screenshot after.png
+quit
+]=])
+  expect_exit(0)
+  expect_in("${err}" "bad\\.obj")
+  expect_in("${err}" "no-such-model\\.off")
+  check_pngs(--distinct after.png after-ui.png)
+
+elseif(CASE STREQUAL "failing_command")
+  # A command that fails at run time: "error: FILE:LINE: message" and a non-zero exit.
+  run_viewer("run-to bv\n# a comment\nview nowhere\nscreenshot never.png\nquit\n")
+  expect_exit(1)
+  expect_in("${err}" "error: s\\.txt:3: ")
+  if(EXISTS ${WORK_DIR}/never.png)
+    message(FATAL_ERROR "the script went on after a failing command")
+  endif()
+
+elseif(CASE STREQUAL "must_show")
+  run_viewer("run-to hull\nscreenshot a.png\nrun-to cage\nscreenshot b.png\nquit\n")
+  expect_exit(0)
+  check_pngs(--distinct a.png b.png)
+
+elseif(CASE STREQUAL "bad_script")
+  # Rejected before any window opens: exit code 2 and the line of the mistake.
+  run_viewer("run-to hull\nfrobnicate 3\nquit\n")
+  expect_exit(2)
+  expect_in("${err}" "error: s\\.txt:2: unknown command 'frobnicate'")
+  run_viewer("step two\n")
+  expect_exit(2)
+  expect_in("${err}" "error: s\\.txt:1: ")
+
+else()
+  message(FATAL_ERROR "unknown CASE '${CASE}'")
+endif()
