@@ -12,7 +12,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "app/settings.h"
+#include "core/options.h"
 #include "app/viewer.h"
 #include "core/errors.h"
 
@@ -272,7 +272,7 @@ void parameters_panel(Viewer& v) {
   }
 
   if (ImGui::TreeNodeEx("Triangular net", ImGuiTreeNodeFlags_DefaultOpen)) {
-    changed |= edit_int("subdiv levels", &o.net.subdiv_levels, -1, 5,
+    changed |= edit_int("subdiv levels", &o.net.subdiv_levels, -1, 6,
                         "1:4 midpoint subdivisions of the hull. -1: as many as it takes for "
                         "the longest edge to fall below the target edge.");
     ImGui::BeginDisabled(o.net.subdiv_levels >= 0 && !o.net.remesh);
@@ -301,7 +301,7 @@ void parameters_panel(Viewer& v) {
     changed |= edit_double("min delta", &c.min_step, 0.0001, 0.01, "%.4f", true,
                            "Delta is halved when the energy stops falling, until it is below "
                            "this.");
-    changed |= edit_double("threshold", &c.threshold, 1e-7, 1e-1, "%.1e", true,
+    changed |= edit_double("threshold", &c.threshold, 1e-7, 0.5, "%.1e", true,
                            "A delta ends when E falls below threshold * E(start), or falls by "
                            "less than that over `patience` iterations.");
     changed |= edit_int("patience", &c.patience, 1, 50,
@@ -309,7 +309,7 @@ void parameters_panel(Viewer& v) {
     changed |= edit_double("alpha", &c.alpha, 0.01, 100, "%.3g", true,
                            "Spring constant of equation 1. It scales the energy, not where it "
                            "is lowest.");
-    changed |= edit_double("clearance", &c.clearance, 0, 0.05, "%.4f", false,
+    changed |= edit_double("clearance", &c.clearance, 0.0001, 0.05, "%.4f", true,
                            "Smallest allowed cage-model distance, as a fraction of the diagonal. "
                            "The hull is inflated by it too.");
     changed |= edit_int("iteration cap", &c.max_iter, 10, 20000,
@@ -331,7 +331,20 @@ void parameters_panel(Viewer& v) {
     changed = true;
   }
   tooltip("Every parameter back to its default.");
-  if (changed) apply_options(v);
+  if (changed) {
+    try {
+      validate_options(o);
+      v.options_error.clear();
+      apply_options(v);
+    } catch (const std::exception& e) {
+      v.options_error = e.what();  // not sent: the pipeline keeps the last valid options
+    }
+  }
+  if (!v.options_error.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, kRed);
+    ImGui::TextWrapped("%s", v.options_error.c_str());
+    ImGui::PopStyleColor();
+  }
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -6,8 +6,8 @@
 #include <map>
 #include <sstream>
 
-#include "app/settings.h"
 #include "core/errors.h"
+#include "core/options.h"
 #include "render/scene.h"
 
 namespace autocage::app {

@@ -2,7 +2,7 @@
 // and tests. This is only the parser (no window needed); the viewer executes the commands.
 //
 //   open PATH               load a model (the previous one stays if it fails)
-//   set OPTION VALUE        a pipeline option (see settings.h)
+//   set OPTION VALUE        a pipeline option (names and values: core/options.h)
 //   run-to STAGE            bv, tree, hull, net, contract, cage; waits until reached
 //   step [N] / back [N]     N units forward / back through the history (default 1)
 //   play / pause            animate the contraction

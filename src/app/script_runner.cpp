@@ -4,9 +4,9 @@
 #include <filesystem>
 #include <iostream>
 
-#include "app/settings.h"
 #include "app/viewer.h"
 #include "core/errors.h"
+#include "core/options.h"
 
 namespace autocage::app {
 
@@ -104,7 +104,11 @@ void start(Viewer& v, const ScriptCommand& cmd) {
         const std::string& path = cmd.args[0];
         const bool json = path.size() >= 5 && (path.substr(path.size() - 5) == ".json" ||
                                                path.substr(path.size() - 5) == ".JSON");
-        complete(v, cmd, json ? export_report(v, path) : export_cage(v, path));
+        if (json) {
+          s.ticket = export_report(v, path);  // written by the worker, which owns the pipeline
+          return;
+        }
+        complete(v, cmd, export_cage(v, path));
         return;
       }
       case CommandKind::ExpectModel:

@@ -21,7 +21,6 @@
 #include <iostream>
 #include <thread>
 
-#include "app/settings.h"
 #include "core/errors.h"
 #include "core/mesh_io.h"
 
@@ -33,6 +32,7 @@ namespace {
 
 constexpr int kInitialWidth = 1280, kInitialHeight = 800;
 constexpr size_t kRecentCount = 8;
+constexpr int kPanelsWidth = 340 + 320;  // panels.cpp's two columns
 
 std::string recent_file() {
   const char* home = std::getenv("HOME");
@@ -96,6 +96,10 @@ void sync_snapshot(Viewer& v) {
     }
     v.scene_stage = s.state.stage;
   }
+  if (s.message_serial != v.seen_message_serial) {
+    v.seen_message_serial = s.message_serial;
+    set_status(v, s.message, false);
+  }
   if (s.error_serial != v.seen_error_serial) {
     v.seen_error_serial = s.error_serial;
     set_status(v, s.error, true);
@@ -109,7 +113,7 @@ void handle_input(Viewer& v) {
     const float h = std::max(1.0f, io.DisplaySize.y);
     if (io.MouseDown[0] && (d.x != 0 || d.y != 0)) v.camera.orbit(-0.4f * d.x, 0.4f * d.y);
     if ((io.MouseDown[1] || io.MouseDown[2]) && (d.x != 0 || d.y != 0)) {
-      v.camera.pan(-d.x / h, d.y / h);
+      v.camera.pan(-2 * d.x / h, 2 * d.y / h);  // the model follows the mouse
     }
     if (io.MouseWheel != 0) v.camera.zoom(std::pow(0.88f, io.MouseWheel));
   }
@@ -217,7 +221,9 @@ void frame_model(Viewer& v) {
   if (!v.snap.model) return;
   Aabb box = bounding_box(v.snap.model->V);
   if (v.snap.state.hull) box.extend(bounding_box(v.snap.state.hull->V));
-  v.camera.frame(box);
+  // Fit the gap between the panels, not the whole window, which they partly cover.
+  const float gap = static_cast<float>(std::max(1, v.width - kPanelsWidth));
+  v.camera.frame(box, v.height > 0 ? gap / static_cast<float>(v.height) : 1.0f);
 }
 
 void set_status(Viewer& v, const std::string& text, bool error) {
@@ -252,36 +258,11 @@ std::string export_cage(Viewer& v, const std::string& path) {
   return error;
 }
 
-std::string export_report(Viewer& v, const std::string& path) {
-  const Snapshot& s = v.snap;
-  nlohmann::json report;
-  report["model"] = s.model_path;
-  report["diagonal"] = s.diagonal;
-  report["options"] = options_to_json(s.options);
-  report["stage"] = stage_name(s.state.stage);
-  report["cursor"] = s.cursor;
-  if (!s.metrics.of.empty()) {
-    report["metrics"] = {{"of", s.metrics.of},
-                         {"faces", s.metrics.faces},
-                         {"vertices", s.metrics.vertices},
-                         {"volume_ratio", s.metrics.volume_ratio},
-                         {"distance", s.metrics.distance},
-                         {"closed", s.metrics.closed},
-                         {"outward", s.metrics.outward}};
-  }
-  nlohmann::json steps = nlohmann::json::array();
-  for (size_t i = 1; s.reports && i < s.reports->size(); ++i) {
-    steps.push_back(report_to_json((*s.reports)[i]));
-  }
-  report["steps"] = std::move(steps);
-  try {
-    write_file_atomic(path, report.dump(2) + "\n");
-  } catch (const std::exception& e) {
-    set_status(v, e.what(), true);
-    return e.what();
-  }
-  set_status(v, "wrote the report to " + path, false);
-  return "";
+uint64_t export_report(Viewer& v, const std::string& path) {
+  Request r;
+  r.kind = Request::Kind::ExportReport;
+  r.path = path;
+  return post(v, r);
 }
 
 void request_screenshot(Viewer& v, const std::string& path, bool ui) {
@@ -363,6 +344,7 @@ int run_viewer(const ViewerArgs& args) {
       } else {
         glfwWaitEventsTimeout(0.5);
       }
+      glfwGetFramebufferSize(v.window, &v.width, &v.height);
       sync_snapshot(v);
       if (v.frame >= 3) advance_script(v);  // after ImGui has laid its windows out once
 
@@ -373,7 +355,6 @@ int run_viewer(const ViewerArgs& args) {
       draw_panels(v);
       ImGui::Render();
 
-      glfwGetFramebufferSize(v.window, &v.width, &v.height);
       if (v.width > 0 && v.height > 0) {
         v.renderer->draw(v.scene, v.camera, v.width, v.height);
         if (v.screenshot && !v.screenshot->ui) take_screenshot(v);

@@ -61,6 +61,7 @@ struct Viewer {
   PipelineOptions options;
   std::string split_text;
   std::string split_error;
+  std::string options_error;  // validate_options refused them
 
   // Model files.
   std::string path_field;
@@ -70,7 +71,7 @@ struct Viewer {
   // Status line: the last message or error.
   std::string status;
   bool status_is_error = false;
-  uint64_t seen_error_serial = 0;
+  uint64_t seen_error_serial = 0, seen_message_serial = 0;
 
   float play_rate = 10;  // iterations per second
   bool show_help = false;
@@ -94,7 +95,7 @@ uint64_t apply_options(Viewer& v);
 uint64_t post(Viewer& v, Request request);
 void frame_model(Viewer& v);
 std::string export_cage(Viewer& v, const std::string& path);
-std::string export_report(Viewer& v, const std::string& path);
+uint64_t export_report(Viewer& v, const std::string& path);  // on the worker: a ticket
 void request_screenshot(Viewer& v, const std::string& path, bool ui);
 std::string next_screenshot_path(Viewer& v);
 void set_status(Viewer& v, const std::string& text, bool error);

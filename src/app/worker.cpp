@@ -9,6 +9,8 @@
 
 #include "core/errors.h"
 #include "core/mesh_io.h"
+#include "core/options.h"
+#include "core/report.h"
 
 namespace autocage::app {
 
@@ -164,7 +166,10 @@ void Worker::handle(const Request& request) {
     busy_label_ = label;
     publish_busy();
   };
-  const auto message = [this](const std::string& text) { message_ = text; };
+  const auto message = [this](const std::string& text) {
+    message_ = text;
+    ++message_serial_;
+  };
   // Publishing here shows each state of a run as it is made; a newer request stops the run.
   const auto progress = [this](const StepReport&) {
     publish(false);
@@ -187,6 +192,7 @@ void Worker::handle(const Request& request) {
     return;
   }
   if (request.kind == Request::Kind::SetOptions) {
+    validate_options(request.options);
     options_ = request.options;
     if (pipeline_) pipeline_->set_options(options_);
     return;
@@ -230,6 +236,13 @@ void Worker::handle(const Request& request) {
       }
       message(std::string("reached ") + stage_name(pipeline_->state().stage));
       break;
+    case Request::Kind::ExportReport: {
+      nlohmann::json report = pipeline_report(*pipeline_);
+      report["model"]["path"] = model_path_;
+      write_file_atomic(request.path, report.dump(2) + "\n");
+      message("wrote the report to " + request.path);
+      break;
+    }
     case Request::Kind::Reset:
       playing_ = false;
       pipeline_->reset();
@@ -304,6 +317,7 @@ void Worker::publish(bool force) {
     s.error = error_;
     s.error_serial = error_serial_;
     s.message = message_;
+    s.message_serial = message_serial_;
     shared_ = std::move(s);
   }
   if (wake_) wake_();

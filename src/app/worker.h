@@ -52,12 +52,15 @@ struct Snapshot {
   std::string error;                    // ...and why (one line)
   uint64_t error_serial = 0;            // grows with every error (also those while playing)
   std::string message;                  // what the last request did, for the status line
+  uint64_t message_serial = 0;
 };
 
 struct Request {
-  enum class Kind { Open, SetOptions, Step, Back, Seek, RunTo, Reset, Play, Pause, SetRate };
+  enum class Kind {
+    Open, SetOptions, Step, Back, Seek, RunTo, Reset, Play, Pause, SetRate, ExportReport
+  };
   Kind kind = Kind::Step;
-  std::string path;          // Open
+  std::string path;          // Open, ExportReport
   PipelineOptions options;   // SetOptions, and Open (the options a new pipeline starts with)
   Stage stage = Stage::Cage; // RunTo
   size_t index = 0;          // Seek
@@ -108,6 +111,7 @@ class Worker {
   std::string busy_label_;
   uint64_t done_ticket_ = 0, error_ticket_ = 0, error_serial_ = 0;
   std::string error_, message_;
+  uint64_t message_serial_ = 0;
   uint64_t metrics_revision_ = 0;
   Metrics metrics_;
 

@@ -81,9 +81,10 @@ quit
     message(FATAL_ERROR "cage.obj has ${n} vertices")
   endif()
   file(READ ${WORK_DIR}/report.json report)
-  expect_in("${report}" "\"steps\"")
-  expect_in("${report}" "\"stage\": \"cage\"")
+  expect_in("${report}" "\"parameters\"")
   expect_in("${report}" "\"split\"")
+  expect_in("${report}" "\"record\"")
+  expect_in("${report}" "\"cage\": {")
 
 elseif(CASE STREQUAL "bad_model")
   # A garbage file and a missing one: each shows an error, the bunny stays and still renders.
