@@ -1,13 +1,14 @@
-# The viewer. What runs without a window (the script parser) is a small library
-# of its own so that tests/app can link it; the rest is the GLFW + ImGui executable.
-add_library(autocage_app_script STATIC script.cpp)
+# The viewer. What runs without a window (the script parser, the pipeline worker) is a small
+# library of its own so that tests/app can link it; the rest is the GLFW + ImGui executable.
+add_library(autocage_app_script STATIC script.cpp worker.cpp)
 add_library(autocage::app_script ALIAS autocage_app_script)
 target_link_libraries(autocage_app_script
   PUBLIC autocage::core autocage::render
   PRIVATE autocage_warnings)
 
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(REMOVE_ITEM APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/script.cpp)
+list(REMOVE_ITEM APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/script.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/worker.cpp)
 add_executable(autocage-viewer ${APP_SOURCES})
 target_link_libraries(autocage-viewer PRIVATE autocage::app_script autocage::core autocage::render
   autocage::imgui glfw autocage_warnings)

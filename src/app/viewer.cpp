@@ -166,6 +166,10 @@ void on_drop(GLFWwindow* window, int count, const char** paths) {
 }
 
 void apply_style() {
+  // DejaVu Sans if the system has it (fonts-dejavu-core); ImGui's built-in font otherwise.
+  const char* font = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+  std::error_code ec;
+  if (fs::is_regular_file(font, ec)) ImGui::GetIO().Fonts->AddFontFromFileTTF(font, 15.0f);
   ImGui::StyleColorsDark();
   ImGuiStyle& style = ImGui::GetStyle();
   style.WindowRounding = 0;
