@@ -195,11 +195,13 @@ void pipeline_panel(Viewer& v) {
   if (s.reports && s.cursor >= 1 && s.cursor < s.reports->size()) {
     const StepReport& r = (*s.reports)[s.cursor];
     if (!r.summary.empty()) ImGui::TextWrapped("%s", r.summary.c_str());
-    if (r.stage >= Stage::Contract) {
+    if (r.stage == Stage::Contract) {
       const double d = s.diagonal > 0 ? s.diagonal : 1;
       ImGui::Text("energy %.5g   moved %d   rejected %d", r.energy, r.moved, r.rejected);
       ImGui::Text("largest move %.3g%%, delta %.3g%% (of diag.)", 100 * r.max_move / d,
                   100 * r.step / d);
+    } else if (r.stage == Stage::Cage) {
+      ImGui::Text("energy %.5g", r.energy);
     }
   }
 
@@ -309,6 +311,10 @@ void parameters_panel(Viewer& v) {
     changed |= edit_double("alpha", &c.alpha, 0.01, 100, "%.3g", true,
                            "Spring constant of equation 1. It scales the energy, not where it "
                            "is lowest.");
+    changed |= edit_double("attraction", &c.attraction, 0, 100, "%.3g", false,
+                           "beta: adds beta * d(x)^2 to a vertex's energy, d its distance to the "
+                           "model, so that the net is also drawn toward the model (0: the "
+                           "paper's energy alone).");
     changed |= edit_double("clearance", &c.clearance, 0.0001, 0.05, "%.4f", true,
                            "Smallest allowed cage-model distance, as a fraction of the diagonal. "
                            "The hull is inflated by it too.");
@@ -322,6 +328,17 @@ void parameters_panel(Viewer& v) {
     }
     tooltip("strict: no cage triangle nearer the model than the clearance, no self-intersection. "
             "paper: only refuse a move whose net edges would cross a model face.");
+    ImGui::TreePop();
+  }
+
+  if (ImGui::TreeNodeEx("Face budget", ImGuiTreeNodeFlags_DefaultOpen)) {
+    changed |= edit_int("faces", &o.decimate.faces, 0, 2000,
+                        "Coarsen the contracted net to at most this many faces by edge "
+                        "collapses that keep it valid (0: keep the net as it is).");
+    ImGui::BeginDisabled(o.decimate.faces == 0);
+    changed |= edit_int("refine iterations", &o.decimate.refine_iterations, 0, 2000,
+                        "Contraction iterations after the coarsening, to tighten it again.");
+    ImGui::EndDisabled();
     ImGui::TreePop();
   }
   if (ImGui::Button("Defaults")) {
@@ -460,29 +477,64 @@ void metrics_panel(Viewer& v) {
     ImGui::TextDisabled("measured from the hull on");
     return;
   }
+  const auto row = [](const char* name, const char* format, auto value) {
+    ImGui::TableNextRow();
+    ImGui::TableNextColumn();
+    ImGui::TextUnformatted(name);
+    ImGui::TableNextColumn();
+    ImGui::Text(format, value);
+  };
   if (ImGui::BeginTable("metrics", 2, ImGuiTableFlags_RowBg)) {
-    const auto row = [](const char* name, const char* format, auto value) {
-      ImGui::TableNextRow();
-      ImGui::TableNextColumn();
-      ImGui::TextUnformatted(name);
-      ImGui::TableNextColumn();
-      ImGui::Text(format, value);
-    };
     row("of", "%s", m.of.c_str());
-    row("faces", "%d", m.faces);
-    row("vertices", "%d", m.vertices);
+    row("faces / vertices", "%s",
+        (std::to_string(m.faces) + " / " + std::to_string(m.vertices)).c_str());
     if (v.snap.model) {
       row("face ratio", "%.3f", m.faces / std::max(1.0, double(v.snap.model->F.size())));
     }
     row("volume ratio", "%.3f", m.volume_ratio);
     row("distance to model", "%.4f", m.distance);
+    if (m.check) {
+      const CageCheck& c = *m.check;
+      row("volume / hull", "%.3f", c.hull_volume_ratio);
+      row("Hausdorff cage>model", "%.4f", c.hausdorff_cage_to_model);
+      row("Hausdorff model>cage", "%.4f", c.hausdorff_model_to_cage);
+      row("min angle", "%.1f deg", c.min_angle_deg);
+    }
     ImGui::EndTable();
   }
   tooltip("volume ratio: vol(mesh) / vol(model). distance: the largest distance from a vertex "
-          "to the model, over the bounding-box diagonal.");
-  ImGui::TextColored(m.closed ? kGreen : kRed, m.closed ? "closed" : "not closed");
+          "to the model. Distances are over the model's bounding-box diagonal.");
+  if (!m.check) {
+    ImGui::TextColored(m.closed ? kGreen : kRed, m.closed ? "closed" : "not closed");
+    ImGui::SameLine();
+    ImGui::TextColored(m.outward ? kGreen : kRed, m.outward ? "outward" : "inside out");
+    ImGui::SameLine();
+    ImGui::TextDisabled("(full check at the cage)");
+    return;
+  }
+  const CageCheck& c = *m.check;
+  if (c.valid()) {
+    ImGui::TextColored(kGreen, "valid cage");
+  } else {
+    ImGui::PushStyleColor(ImGuiCol_Text, kRed);
+    ImGui::TextWrapped("invalid: %s", c.reason.c_str());
+    ImGui::PopStyleColor();
+  }
   ImGui::SameLine();
-  ImGui::TextColored(m.outward ? kGreen : kRed, m.outward ? "outward" : "inside out");
+  ImGui::TextDisabled("(%.2f s)", c.seconds);
+  if (ImGui::TreeNode("checks")) {
+    for (int i = 0; i < kCheckCount; ++i) {
+      const CheckStatus status = c.status[i];
+      const ImVec4 colour = status == CheckStatus::Passed   ? kGreen
+                            : status == CheckStatus::Failed ? kRed
+                                                            : kGrey;
+      ImGui::TextColored(colour, "%-8s", check_status_name(status));
+      ImGui::SameLine();
+      ImGui::TextUnformatted(check_name(static_cast<CheckKind>(i)));
+      if (!c.detail[i].empty()) tooltip(c.detail[i].c_str());
+    }
+    ImGui::TreePop();
+  }
 }
 
 void export_panel(Viewer& v) {

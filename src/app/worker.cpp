@@ -187,6 +187,9 @@ void Worker::handle(const Request& request) {
     options_ = request.options;
     ++model_id_;
     playing_ = false;
+    checked_cage_.reset();
+    metrics_ = Metrics{};
+    metrics_revision_ = 0;
     message("opened " + file_name(request.path) + ": " + std::to_string(model_->V.size()) +
             " vertices, " + std::to_string(model_->F.size()) + " faces");
     return;
@@ -239,6 +242,9 @@ void Worker::handle(const Request& request) {
     case Request::Kind::ExportReport: {
       nlohmann::json report = pipeline_report(*pipeline_);
       report["model"]["path"] = model_path_;
+      if (metrics_.check && pipeline_->state().stage == Stage::Cage) {
+        report["check"] = check_to_json(*metrics_.check);
+      }
       write_file_atomic(request.path, report.dump(2) + "\n");
       message("wrote the report to " + request.path);
       break;
@@ -285,8 +291,18 @@ void Worker::publish(bool force) {
   Snapshot s;
   if (pipeline_) {
     if (pipeline_->revision() != metrics_revision_) {
+      std::shared_ptr<const CageCheck> check = metrics_.check;
       metrics_ = measure(pipeline_->state(), *pipeline_);
       metrics_revision_ = pipeline_->revision();
+      // The full validation takes a while: only for a finished cage, once per cage.
+      const PipelineState& state = pipeline_->state();
+      if (state.stage == Stage::Cage && state.cage) {
+        if (state.cage != checked_cage_) {
+          check = std::make_shared<const CageCheck>(check_cage(pipeline_->model(), *state.cage));
+          checked_cage_ = state.cage;
+        }
+        metrics_.check = check;
+      }
     }
     auto reports = std::make_shared<std::vector<StepReport>>(pipeline_->history_size());
     for (size_t i = 1; i < reports->size(); ++i) (*reports)[i] = pipeline_->report(i);

@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/check.h"
 #include "core/pipeline.h"
 
 namespace autocage::app {
@@ -26,6 +27,7 @@ struct Metrics {
   double distance = 0;      // max over its vertices of the distance to the model / diagonal
   bool closed = false;      // every edge in exactly two faces
   bool outward = false;     // positive signed volume
+  std::shared_ptr<const CageCheck> check;  // check_cage of the finished cage (Stage::Cage)
 };
 
 struct Snapshot {
@@ -114,6 +116,7 @@ class Worker {
   uint64_t message_serial_ = 0;
   uint64_t metrics_revision_ = 0;
   Metrics metrics_;
+  std::shared_ptr<const Mesh> checked_cage_;  // the cage metrics_.check is about
 
   std::thread thread_;  // last: starts after everything above exists
 };
