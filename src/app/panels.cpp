@@ -12,9 +12,9 @@
 #include <filesystem>
 #include <vector>
 
-#include "core/options.h"
 #include "app/viewer.h"
 #include "core/errors.h"
+#include "core/options.h"
 
 namespace autocage::app {
 
@@ -60,9 +60,8 @@ void model_panel(Viewer& v) {
     ImGui::TextDisabled("no model: type a path, pick a recent file or drop one here");
   }
   ImGui::SetNextItemWidth(-60);
-  const bool enter =
-      ImGui::InputTextWithHint("##path", "model.obj / .off / .stl", &v.path_field,
-                               ImGuiInputTextFlags_EnterReturnsTrue);
+  const bool enter = ImGui::InputTextWithHint("##path", "model.obj / .off / .stl", &v.path_field,
+                                              ImGuiInputTextFlags_EnterReturnsTrue);
   tooltip("Path of an OBJ, OFF or STL file. You can also drop a file on the window.");
   ImGui::SameLine();
   if ((ImGui::Button("Open", ImVec2(-1, 0)) || enter) && !v.path_field.empty()) {
@@ -137,12 +136,12 @@ void pipeline_panel(Viewer& v) {
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - s.busy_since).count();
     const char spinner[] = "|/-\\";
-    const float fraction = std::clamp(
-        (current + (s.state.stage == Stage::Contract
-                        ? std::min(1.0f, s.state.contract.iteration / 200.0f)
-                        : 0.0f)) /
-            static_cast<float>(kStageCount - 1),
-        0.0f, 1.0f);
+    const float fraction =
+        std::clamp((current + (s.state.stage == Stage::Contract
+                                   ? std::min(1.0f, s.state.contract.iteration / 200.0f)
+                                   : 0.0f)) /
+                       static_cast<float>(kStageCount - 1),
+                   0.0f, 1.0f);
     char overlay[96];
     std::snprintf(overlay, sizeof overlay, "%c %s  %.1f s", spinner[(v.frame / 6) % 4],
                   s.busy_label.c_str(), elapsed);
@@ -283,8 +282,9 @@ void parameters_panel(Viewer& v) {
                            "bounding-box diagonal.");
     ImGui::EndDisabled();
     if (ImGui::Checkbox("remesh", &o.net.remesh)) changed = true;
-    tooltip("Split, collapse, flip and smooth the subdivided hull toward near-equilateral "
-            "triangles, keeping every vertex on the hull.");
+    tooltip(
+        "Split, collapse, flip and smooth the subdivided hull toward near-equilateral "
+        "triangles, keeping every vertex on the hull.");
     ImGui::SameLine();
     ImGui::BeginDisabled(!o.net.remesh);
     ImGui::SetNextItemWidth(-110);
@@ -326,8 +326,9 @@ void parameters_panel(Viewer& v) {
       c.collision = mode == 1 ? Collision::Paper : Collision::Strict;
       changed = true;
     }
-    tooltip("strict: no cage triangle nearer the model than the clearance, no self-intersection. "
-            "paper: only refuse a move whose net edges would cross a model face.");
+    tooltip(
+        "strict: no cage triangle nearer the model than the clearance, no self-intersection. "
+        "paper: only refuse a move whose net edges would cross a model face.");
     ImGui::TreePop();
   }
 
@@ -369,7 +370,7 @@ void parameters_panel(Viewer& v) {
 
 void display_panel(Viewer& v) {
   if (!ImGui::CollapsingHeader("Display", ImGuiTreeNodeFlags_DefaultOpen)) return;
-  static const char* kLabels[render::kLayerCount] = {"model", "BV",   "tree leaves",
+  static const char* kLabels[render::kLayerCount] = {"model", "BV",  "tree leaves",
                                                      "hull",  "net", "cage"};
   for (int i = 0; i < render::kLayerCount; ++i) {
     render::LayerStyle& style = v.scene.layers[i];
@@ -419,8 +420,9 @@ void display_panel(Viewer& v) {
   }
   ImGui::SameLine();
   if (ImGui::SmallButton("frame")) frame_model(v);
-  tooltip("Fit the model in the view (F). Left drag orbits, right or middle drag pans, the "
-          "wheel zooms.");
+  tooltip(
+      "Fit the model in the view (F). Left drag orbits, right or middle drag pans, the "
+      "wheel zooms.");
 }
 
 const char* explanation(Stage stage) {
@@ -502,8 +504,9 @@ void metrics_panel(Viewer& v) {
     }
     ImGui::EndTable();
   }
-  tooltip("volume ratio: vol(mesh) / vol(model). distance: the largest distance from a vertex "
-          "to the model. Distances are over the model's bounding-box diagonal.");
+  tooltip(
+      "volume ratio: vol(mesh) / vol(model). distance: the largest distance from a vertex "
+      "to the model. Distances are over the model's bounding-box diagonal.");
   if (!m.check) {
     ImGui::TextColored(m.closed ? kGreen : kRed, m.closed ? "closed" : "not closed");
     ImGui::SameLine();
@@ -572,8 +575,9 @@ void status_line(Viewer& v, const ImVec2& display) {
   ImGui::SetNextWindowSize(ImVec2(width, 0));
   ImGui::SetNextWindowBgAlpha(0.55f);
   const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove |
-                                 ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing |
-                                 ImGuiWindowFlags_NoNav | ImGuiWindowFlags_AlwaysAutoResize;
+                                 ImGuiWindowFlags_NoSavedSettings |
+                                 ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav |
+                                 ImGuiWindowFlags_AlwaysAutoResize;
   if (ImGui::Begin("##status", nullptr, flags)) {
     ImGui::PushTextWrapPos(0);
     if (v.status_is_error) {
@@ -649,21 +653,23 @@ void column(const char* name, float x, float width, float height, void (*body)(V
 
 void draw_panels(Viewer& v) {
   const ImVec2 display = ImGui::GetIO().DisplaySize;
-  column("autocage", 0, kLeftWidth, display.y,
-         [](Viewer& viewer) {
-           model_panel(viewer);
-           pipeline_panel(viewer);
-           parameters_panel(viewer);
-         },
-         v);
-  column("view", display.x - kRightWidth, kRightWidth, display.y,
-         [](Viewer& viewer) {
-           display_panel(viewer);
-           explain_panel(viewer);
-           metrics_panel(viewer);
-           export_panel(viewer);
-         },
-         v);
+  column(
+      "autocage", 0, kLeftWidth, display.y,
+      [](Viewer& viewer) {
+        model_panel(viewer);
+        pipeline_panel(viewer);
+        parameters_panel(viewer);
+      },
+      v);
+  column(
+      "view", display.x - kRightWidth, kRightWidth, display.y,
+      [](Viewer& viewer) {
+        display_panel(viewer);
+        explain_panel(viewer);
+        metrics_panel(viewer);
+        export_panel(viewer);
+      },
+      v);
   status_line(v, display);
   busy_badge(v, display);
   help_overlay(v, display);

@@ -106,8 +106,7 @@ ScriptCommand parse_command(std::vector<std::string> words) {
   if (it == syntax_table().end()) {
     std::string list;
     for (const auto& entry : syntax_table()) list += (list.empty() ? "" : ", ") + entry.first;
-    throw OptionError("unknown command '" + words[0] + "' (commands: " + list +
-                      ", expect-error)");
+    throw OptionError("unknown command '" + words[0] + "' (commands: " + list + ", expect-error)");
   }
   const Syntax& syntax = it->second;
   cmd.kind = syntax.kind;
@@ -123,8 +122,8 @@ ScriptCommand parse_command(std::vector<std::string> words) {
   }
   if (cmd.args.size() < syntax.min_args || cmd.args.size() > syntax.max_args) {
     throw OptionError(words[0] + " takes " +
-                      (syntax.max_args == 0 ? std::string("no arguments") : "arguments") +
-                      ": " + syntax.usage);
+                      (syntax.max_args == 0 ? std::string("no arguments") : "arguments") + ": " +
+                      syntax.usage);
   }
 
   switch (cmd.kind) {

@@ -26,8 +26,21 @@
 namespace autocage::app {
 
 enum class CommandKind {
-  Open, Set, RunTo, Step, Back, Play, Pause, WaitFrames, Show, View, Screenshot, Export,
-  ExpectModel, ExpectStage, Quit
+  Open,
+  Set,
+  RunTo,
+  Step,
+  Back,
+  Play,
+  Pause,
+  WaitFrames,
+  Show,
+  View,
+  Screenshot,
+  Export,
+  ExpectModel,
+  ExpectStage,
+  Quit
 };
 
 struct ScriptCommand {

@@ -297,8 +297,9 @@ int run_viewer(const ViewerArgs& args) {
   v.recent = load_recent();
   v.split_text = v.options.tree.split.str();
 
-  glfwSetErrorCallback(
-      [](int code, const char* text) { std::cerr << "glfw error " << code << ": " << text << "\n"; });
+  glfwSetErrorCallback([](int code, const char* text) {
+    std::cerr << "glfw error " << code << ": " << text << "\n";
+  });
   if (!glfwInit()) {
     std::cerr << "error: cannot open a window (is there a display? try xvfb-run)\n";
     return 1;

@@ -34,13 +34,13 @@ struct ScreenshotRequest {
 struct ScriptRunner {
   Script script;
   bool active = false;
-  size_t next = 0;                 // index of the next command to start
+  size_t next = 0;  // index of the next command to start
   const ScriptCommand* running = nullptr;
-  uint64_t ticket = 0;             // the worker request `running` waits for
-  int frames_left = 0;             // wait-frames
+  uint64_t ticket = 0;  // the worker request `running` waits for
+  int frames_left = 0;  // wait-frames
   bool waiting_screenshot = false;
   std::optional<std::string> screenshot_error;
-  int exit_code = -1;              // >= 0: leave with this code
+  int exit_code = -1;  // >= 0: leave with this code
 };
 
 struct Viewer {

@@ -277,8 +277,8 @@ void Worker::play_one() {
     ++error_serial_;
   }
   if (pipeline_->done()) playing_ = false;
-  const auto period = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(1.0 / rate_));
+  const auto period =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / rate_));
   next_play_ = std::max(next_play_ + period, Clock::now());
   publish(true);
 }

@@ -21,7 +21,7 @@ namespace autocage::app {
 
 /// Simple measures of the newest stage product (the cage, else the net, else the hull).
 struct Metrics {
-  std::string of;           // "cage", "net", "hull" or "" when there is nothing to measure
+  std::string of;  // "cage", "net", "hull" or "" when there is nothing to measure
   int faces = 0, vertices = 0;
   double volume_ratio = 0;  // vol(mesh) / vol(model)
   double distance = 0;      // max over its vertices of the distance to the model / diagonal
@@ -31,43 +31,53 @@ struct Metrics {
 };
 
 struct Snapshot {
-  uint64_t serial = 0;                  // grows with every publish
-  std::shared_ptr<const Mesh> model;    // nullptr until a model is open
+  uint64_t serial = 0;                // grows with every publish
+  std::shared_ptr<const Mesh> model;  // nullptr until a model is open
   std::string model_path;
-  uint64_t model_id = 0;                // changes when another model is opened
+  uint64_t model_id = 0;  // changes when another model is opened
   double diagonal = 0;
   PipelineOptions options;
-  PipelineState state;                  // at the cursor
-  uint64_t revision = 0;                // Pipeline::revision() (0 with no model)
+  PipelineState state;    // at the cursor
+  uint64_t revision = 0;  // Pipeline::revision() (0 with no model)
   size_t cursor = 0, history_size = 0;
   std::shared_ptr<const std::vector<StepReport>> reports;  // [i] produced history(i); [0] empty
   Metrics metrics;
 
-  bool busy = false;                    // a request is being worked on
-  std::string busy_label;               // what ("net", "opening bunny.obj", ...)
+  bool busy = false;       // a request is being worked on
+  std::string busy_label;  // what ("net", "opening bunny.obj", ...)
   std::chrono::steady_clock::time_point busy_since;
   bool playing = false;
-  double rate = 10;                     // play: iterations per second
+  double rate = 10;  // play: iterations per second
 
-  uint64_t done_ticket = 0;             // every request up to this one is finished
-  uint64_t error_ticket = 0;            // the last request that failed...
-  std::string error;                    // ...and why (one line)
-  uint64_t error_serial = 0;            // grows with every error (also those while playing)
-  std::string message;                  // what the last request did, for the status line
+  uint64_t done_ticket = 0;   // every request up to this one is finished
+  uint64_t error_ticket = 0;  // the last request that failed...
+  std::string error;          // ...and why (one line)
+  uint64_t error_serial = 0;  // grows with every error (also those while playing)
+  std::string message;        // what the last request did, for the status line
   uint64_t message_serial = 0;
 };
 
 struct Request {
   enum class Kind {
-    Open, SetOptions, Step, Back, Seek, RunTo, Reset, Play, Pause, SetRate, ExportReport
+    Open,
+    SetOptions,
+    Step,
+    Back,
+    Seek,
+    RunTo,
+    Reset,
+    Play,
+    Pause,
+    SetRate,
+    ExportReport
   };
   Kind kind = Kind::Step;
-  std::string path;          // Open, ExportReport
-  PipelineOptions options;   // SetOptions, and Open (the options a new pipeline starts with)
-  Stage stage = Stage::Cage; // RunTo
-  size_t index = 0;          // Seek
-  int count = 1;             // Step, Back
-  double rate = 10;          // Play, SetRate
+  std::string path;           // Open, ExportReport
+  PipelineOptions options;    // SetOptions, and Open (the options a new pipeline starts with)
+  Stage stage = Stage::Cage;  // RunTo
+  size_t index = 0;           // Seek
+  int count = 1;              // Step, Back
+  double rate = 10;           // Play, SetRate
 };
 
 class Worker {

@@ -73,8 +73,8 @@ int main(int argc, char** argv) {
       continue;
     }
     const double varied = varied_fraction(p);
-    std::printf("%s: %dx%d, %.1f%% of the pixels away from the background\n", arg.c_str(),
-                p.width, p.height, 100 * varied);
+    std::printf("%s: %dx%d, %.1f%% of the pixels away from the background\n", arg.c_str(), p.width,
+                p.height, 100 * varied);
     if (varied < 0.01) {
       std::printf("%s: blank\n", arg.c_str());
       ok = false;

@@ -1,7 +1,8 @@
 // The --script parser: what it accepts, and that every mistake names the file and line.
+#include "app/script.h"
+
 #include <gtest/gtest.h>
 
-#include "app/script.h"
 #include "core/errors.h"
 
 namespace autocage::app {
@@ -65,8 +66,8 @@ TEST(ScriptParser, ReadsEveryCommandWithItsArguments) {
 }
 
 TEST(ScriptParser, SkipsCommentsAndBlankLinesButKeepsLineNumbers) {
-  const Script s = parse_script("# a demo\n\n   \nrun-to bv   # first the box\n\tstep 2\r\n",
-                                "demo.txt");
+  const Script s =
+      parse_script("# a demo\n\n   \nrun-to bv   # first the box\n\tstep 2\r\n", "demo.txt");
   ASSERT_EQ(s.commands.size(), 2u);
   EXPECT_EQ(s.commands[0].line, 4);
   EXPECT_EQ(s.commands[0].stage, Stage::Bv);
@@ -96,27 +97,27 @@ TEST(ScriptParser, MistakesNameTheFileAndLine) {
   EXPECT_EQ(parse_error("run-to hull\n\nfly away\n").rfind("demo.txt:3: unknown command 'fly'", 0),
             0u);
   const std::vector<std::string> bad = {
-      "open",                      // missing path
-      "open a.obj b.obj",          // two paths
-      "run-to roof",               // not a stage
-      "run-to",                    // no stage
-      "step two",                  // not a count
-      "step -1",                   // negative
-      "back 1.5",                  // not whole
-      "wait-frames",               // no count
-      "show roof on",              // not a layer
-      "show cage maybe",           // not on/off
-      "screenshot a.jpg",          // PNG only
-      "screenshot",                // no path
-      "export cage.stl",           // OBJ, OFF or JSON only
-      "set",                       // no option
-      "set nonsense 3",            // unknown option
-      "set bv sphere",             // bad value
-      "set step fast",             // not a number
-      "set max-iter 2.5",          // not whole
-      "set remesh sometimes",      // not on/off
-      "quit now",                  // takes nothing
-      "expect-stage",              // no stage
+      "open",                  // missing path
+      "open a.obj b.obj",      // two paths
+      "run-to roof",           // not a stage
+      "run-to",                // no stage
+      "step two",              // not a count
+      "step -1",               // negative
+      "back 1.5",              // not whole
+      "wait-frames",           // no count
+      "show roof on",          // not a layer
+      "show cage maybe",       // not on/off
+      "screenshot a.jpg",      // PNG only
+      "screenshot",            // no path
+      "export cage.stl",       // OBJ, OFF or JSON only
+      "set",                   // no option
+      "set nonsense 3",        // unknown option
+      "set bv sphere",         // bad value
+      "set step fast",         // not a number
+      "set max-iter 2.5",      // not whole
+      "set remesh sometimes",  // not on/off
+      "quit now",              // takes nothing
+      "expect-stage",          // no stage
   };
   for (const std::string& line : bad) {
     const std::string error = parse_error("quit\n" + line + "\n");

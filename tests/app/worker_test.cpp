@@ -1,5 +1,7 @@
 // The pipeline worker without a window: requests are done in order, a failed open keeps the
 // previous model, the snapshot matches the pipeline's history, and play / pause stop in time.
+#include "app/worker.h"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -7,7 +9,6 @@
 #include <fstream>
 #include <thread>
 
-#include "app/worker.h"
 #include "core/options.h"
 
 namespace autocage::app {
@@ -94,8 +95,7 @@ TEST(Worker, AFailedOpenKeepsThePreviousModel) {
     const uint64_t ticket = worker.post(open_request(path));
     s = wait_for(worker, ticket);
     EXPECT_EQ(s.error_ticket, ticket) << path;
-    EXPECT_NE(s.error.find(path.substr(path.find_last_of('/') + 1)), std::string::npos)
-        << s.error;
+    EXPECT_NE(s.error.find(path.substr(path.find_last_of('/') + 1)), std::string::npos) << s.error;
     EXPECT_EQ(s.model_id, id);
     EXPECT_EQ(s.model_path, kBunny);
     EXPECT_EQ(s.model->F.size(), faces);
