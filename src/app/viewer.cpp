@@ -360,6 +360,11 @@ int run_viewer(const ViewerArgs& args) {
       draw_panels(v);
       ImGui::Render();
 
+      if (v.screenshot && (v.width <= 0 || v.height <= 0)) {
+        v.screenshot.reset();  // a minimised window has nothing to read
+        set_status(v, "no screenshot: the window has no size", true);
+        if (v.script.waiting_screenshot) v.script.screenshot_error = v.status;
+      }
       if (v.width > 0 && v.height > 0) {
         v.renderer->draw(v.scene, v.camera, v.width, v.height);
         if (v.screenshot && !v.screenshot->ui) take_screenshot(v);

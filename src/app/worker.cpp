@@ -171,7 +171,11 @@ void Worker::handle(const Request& request) {
     ++message_serial_;
   };
   // Publishing here shows each state of a run as it is made; a newer request stops the run.
-  const auto progress = [this](const StepReport&) {
+  const auto progress = [this](const StepReport& report) {
+    const int next = std::min(static_cast<int>(report.stage) + 1, kStageCount - 1);
+    busy_label_ = report.stage == Stage::Contract
+                      ? "contracting, iteration " + std::to_string(report.iteration)
+                      : std::string("computing ") + stage_name(static_cast<Stage>(next));
     publish(false);
     return !interrupted();
   };
@@ -231,7 +235,9 @@ void Worker::handle(const Request& request) {
       pipeline_->seek(std::min(request.index, pipeline_->history_size() - 1));
       break;
     case Request::Kind::RunTo:
-      set_label(std::string("running to ") + stage_name(request.stage));
+      set_label(std::string("computing ") +
+                stage_name(static_cast<Stage>(
+                    std::min(static_cast<int>(pipeline_->state().stage) + 1, kStageCount - 1))));
       pipeline_->run_to(request.stage, progress);
       if (static_cast<int>(pipeline_->state().stage) < static_cast<int>(request.stage) &&
           !interrupted()) {
