@@ -97,6 +97,19 @@ TEST_F(MeshIoFiles, ExtensionsAreCaseInsensitive) {
   expect_same_mesh(read_mesh(path("T.Off")), m);
 }
 
+TEST(MeshIo, FormatMeshRoundTripsInMemoryAndRefusesBadMeshes) {
+  const Mesh m = awkward_tetrahedron();
+  expect_same_mesh(parse_mesh(format_mesh(m, "obj"), "obj", "m.obj"), m);
+  expect_same_mesh(parse_mesh(format_mesh(m, "OFF"), "off", "m.off"), m);
+  EXPECT_THROW(format_mesh(m, "stl"), OptionError);
+  Mesh inf = m;
+  inf.V[3].z() = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(format_mesh(inf, "obj"), Error);
+  Mesh negative = m;
+  negative.F[2][0] = -1;
+  EXPECT_THROW(format_mesh(negative, "off"), Error);
+}
+
 TEST(MeshIo, AssetsLoadWithKnownCounts) {
   struct Asset {
     const char* file;
@@ -165,12 +178,28 @@ TEST(MeshIo, ObjKeepsDuplicateAndUnusedVerticesInOrder) {
   EXPECT_EQ(m.F, (std::vector<Tri>{{1, 2, 3}, {1, 4, 3}}));
 }
 
+TEST(MeshIo, DegenerateFacesBesideGoodOnesAreKept) {
+  // Only a mesh with no area at all is refused; single bad faces are the caller's business.
+  const Mesh m = parse_mesh("OFF\n4 3 0\n0 0 0\n1 0 0\n0 1 0\n2 0 0\n3 0 1 2\n3 0 1 3\n3 2 2 1\n",
+                            "off", "d.off");
+  EXPECT_EQ(m.F.size(), 3u);
+  EXPECT_EQ(face_area(m, 1), 0.0);
+}
+
 TEST(MeshIo, ObjAcceptsTextureAndNormalIndicesAndCrlf) {
   const std::string obj =
       "v 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nvt 0 0\r\nvn 0 0 1\r\n"
       "f 1/1/1 2/1/1 3/1/1\r\nf 1//1 2//1 3//1\r\nf 1/1 2/1 3/1\r\nf\t-3/-1/-1 -2/-1/-1 -1/-1/-1";
   const Mesh m = parse_mesh(obj, "obj", "attr.obj");
   EXPECT_EQ(m.F, (std::vector<Tri>(4, Tri{0, 1, 2})));
+}
+
+TEST(MeshIo, ObjIgnoresElementsWithoutGeometry) {
+  // tinyobjloader alone fails on "l 0 1" and keeps 8192-entry tables per 't' line.
+  std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nl 0 1\np 0\nvw 1 0 0.5\nmtllib none.mtl\nf 1 2 3\n";
+  for (int i = 0; i < 20000; ++i) obj += "t crease 9999/9999/9999\n";
+  const Mesh m = parse_mesh(obj + "f 1 3 2\n", "obj", "extra.obj");
+  EXPECT_EQ(m.F, (std::vector<Tri>{{0, 1, 2}, {0, 2, 1}}));
 }
 
 TEST(MeshIo, ObjCoordinatesAreCorrectlyRounded) {
