@@ -9,13 +9,15 @@
 // OBJ goes through tinyobjloader for faces and triangulation, but tinyobjloader is permissive (it
 // reads "nan" or "abc" as 0, skips faces with bad indices) and its number parser is not correctly
 // rounded (about half of the %.17g values written by write_mesh come back one ulp off), so each
-// 'v', 'vt', 'vn' and 'f' line is validated first and positions come from std::from_chars.
+// 'v' and 'f' line is validated first, positions come from std::from_chars, and tinyobjloader
+// only ever sees the lines that passed.
 // STL has no indices: identical positions are merged in order of first appearance.
 // Writers produce the shortest text that reads back to the same doubles (std::to_chars) and go
 // through write_file_atomic, so a failure never leaves a half-written file behind.
 #include "core/mesh_io.h"
 
 #include <fcntl.h>
+#include <locale.h>
 #include <sys/stat.h>
 #include <tiny_obj_loader.h>
 #include <unistd.h>
@@ -23,6 +25,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
+#include <clocale>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -87,9 +90,11 @@ Number parse_real(std::string_view token, double& value) {
   auto [ptr, ec] = std::from_chars(begin, end, value);
   if (ptr != end || begin == end) return Number::NotANumber;
   if (ec == std::errc::result_out_of_range) {
-    // from_chars reports underflow (1e-400) like overflow; an underflow is a legal zero.
+    // from_chars reports underflow (1e-400) like overflow; an underflow is a legal zero. strtod
+    // tells them apart, in the "C" locale whatever the program's locale is.
+    static const locale_t c_locale = ::newlocale(LC_ALL_MASK, "C", static_cast<locale_t>(0));
     std::string copy(begin, end);
-    value = std::strtod(copy.c_str(), nullptr);
+    value = ::strtod_l(copy.c_str(), nullptr, c_locale);
     return std::isfinite(value) ? Number::Ok : Number::OutOfRange;
   }
   return ec == std::errc() ? Number::Ok : Number::NotANumber;
@@ -236,7 +241,7 @@ long resolve_obj_index(std::string_view token, long count, const char* what,
   long resolved = i > 0 ? i - 1 : count + i;
   if (resolved < 0 || resolved >= count)
     throw InputError(name,
-                     std::string(what) + " index " + std::to_string(i) + " out of range (" +
+                     std::string(what) + " index " + quote(token) + " out of range (" +
                          std::to_string(count) + " defined so far)",
                      line);
   return resolved;
@@ -260,11 +265,18 @@ Mesh parse_obj(std::string_view text, const std::string& name) {
   text = strip_bom(text);
 
   Mesh mesh;
+  // What tinyobjloader gets: the checked 'v' and 'f' lines, every other line left blank so line
+  // numbers still match. It never sees the elements we ignore, some of which it mishandles: each
+  // 't' line allocates up to 8192 ints, reals and strings that stay alive, so a 380 KB file of
+  // them was measured to need more than 6 GB.
+  std::string checked;
+  checked.reserve(text.size() + 1);
   std::vector<std::string_view> tokens, parts;
   LineReader lines(text);
   std::string_view line;
   while (lines.next(line)) {
     const long n = lines.number();
+    if (n > 1) checked += '\n';
     // Same tokenisation as tinyobjloader: only space and tab separate.
     split(line, " \t", tokens);
     if (tokens.empty() || tokens[0][0] == '#') continue;
@@ -273,6 +285,7 @@ Mesh parse_obj(std::string_view text, const std::string& name) {
       if (static_cast<long>(mesh.V.size()) >= kMaxElements)
         throw InputError(name, "too many vertices", n);
       mesh.V.push_back(read_position(tokens, 1, name, n));
+      checked += line;
     } else if (key == "f") {
       if (tokens.size() < 4)
         throw InputError(
@@ -297,15 +310,17 @@ Mesh parse_obj(std::string_view text, const std::string& name) {
           check_attribute_index(parts[1], "texture", name, n);
         if (parts.size() == 3) check_attribute_index(parts[2], "normal", name, n);
       }
+      checked += line;
     }
-    // Everything else (groups, materials, smoothing, lines, points) carries no geometry we use.
+    // Everything else (groups, materials, smoothing, lines, points, tags) carries no geometry we
+    // use.
   }
 
   tinyobj::ObjReaderConfig config;
   config.triangulate = true;
   config.vertex_color = false;
   tinyobj::ObjReader reader;
-  if (!reader.ParseFromString(std::string(text), std::string(), config)) {
+  if (!reader.ParseFromString(checked, std::string(), config)) {
     std::string why = reader.Error();
     why = why.substr(0, why.find('\n'));
     throw InputError(name, "OBJ parser: " + (why.empty() ? std::string("failed") : why));
@@ -399,13 +414,11 @@ Mesh parse_off(std::string_view text, const std::string& name) {
       throw InputError(name, "count " + quote(t) + " is not an integer", lines.number());
     if (counts[k] < 0)
       throw InputError(
-          name,
-          std::string(k == 0 ? "vertex" : "face") + " count " + std::string(t) + " is negative",
+          name, std::string(k == 0 ? "vertex" : "face") + " count " + quote(t) + " is negative",
           lines.number());
     if (counts[k] > kMaxElements)
       throw InputError(
-          name,
-          std::string(k == 0 ? "vertex" : "face") + " count " + std::string(t) + " is too large",
+          name, std::string(k == 0 ? "vertex" : "face") + " count " + quote(t) + " is too large",
           lines.number());
   }
   const long nv = counts[0], nf = counts[1];
@@ -447,10 +460,10 @@ Mesh parse_off(std::string_view text, const std::string& name) {
       if (!parse_integer(tokens[k], index))
         throw InputError(name, "vertex index " + quote(tokens[k]) + " is not an integer", n);
       if (index < 0 || index >= nv)
-        throw InputError(name,
-                         "vertex index " + std::to_string(index) + " out of range [0, " +
-                             std::to_string(nv) + ")",
-                         n);
+        throw InputError(
+            name,
+            "vertex index " + quote(tokens[k]) + " out of range [0, " + std::to_string(nv) + ")",
+            n);
       corners.push_back(static_cast<int>(index));
     }
     // Tokens after the indices are a colour, which is ignored.
@@ -643,16 +656,16 @@ void append_real(std::string& out, double v) {
   out.append(buf, result.ptr);
 }
 
-void check_writable(const std::string& path, const Mesh& mesh) {
+void check_writable(const Mesh& mesh) {
   const long nv = static_cast<long>(mesh.V.size());
   for (size_t i = 0; i < mesh.V.size(); ++i) {
     if (!mesh.V[i].allFinite())
-      throw Error(path + ": cannot write vertex " + std::to_string(i) + ": non-finite coordinate");
+      throw Error("cannot write vertex " + std::to_string(i) + ": non-finite coordinate");
   }
   for (size_t f = 0; f < mesh.F.size(); ++f) {
     for (int v : mesh.F[f]) {
       if (v < 0 || v >= nv)
-        throw Error(path + ": cannot write face " + std::to_string(f) + ": vertex index " +
+        throw Error("cannot write face " + std::to_string(f) + ": vertex index " +
                     std::to_string(v) + " out of range");
     }
   }
@@ -716,7 +729,9 @@ Mesh parse_mesh(const std::string& data, const std::string& format, const std::s
 Mesh read_mesh(const std::string& path) {
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
-  if (!fs::exists(status)) throw InputError(path, "file does not exist");
+  if (status.type() == fs::file_type::not_found) throw InputError(path, "file does not exist");
+  if (status.type() == fs::file_type::none)
+    throw InputError(path, "cannot access: " + ec.message());
   if (fs::is_directory(status)) throw InputError(path, "is a directory, not a mesh file");
   // A FIFO or a device could block or never end.
   if (!fs::is_regular_file(status)) throw InputError(path, "is not a regular file");
@@ -736,13 +751,26 @@ Mesh read_mesh(const std::string& path) {
   return parse_mesh(data, ext.substr(1), path);
 }
 
+std::string format_mesh(const Mesh& mesh, const std::string& format) {
+  const std::string f = lower(format);
+  if (f != "obj" && f != "off")
+    throw OptionError("cannot write '" + format + "' meshes (allowed: obj, off)");
+  check_writable(mesh);
+  return f == "obj" ? format_obj(mesh) : format_off(mesh);
+}
+
 void write_mesh(const std::string& path, const Mesh& mesh) {
   const std::string ext = extension_of(path);
   if (ext != ".obj" && ext != ".off")
     throw OptionError(path + ": cannot write '" + fs::path(path).extension().string() +
                       "' meshes (allowed extensions: .obj, .off)");
-  check_writable(path, mesh);
-  write_file_atomic(path, ext == ".obj" ? format_obj(mesh) : format_off(mesh));
+  std::string text;
+  try {
+    text = format_mesh(mesh, ext.substr(1));
+  } catch (const Error& e) {
+    throw Error(path + ": " + e.what());
+  }
+  write_file_atomic(path, text);
 }
 
 void write_file_atomic(const std::string& path, const std::string& contents) {
