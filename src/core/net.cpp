@@ -5,7 +5,7 @@
 //
 // Vertices never leave the hull's surface. Hull edges whose dihedral angle exceeds kFeatureDeg are
 // features; they group into chains that end at corner vertices (a hull vertex with other than two
-// feature edges, or where its two feature edges turn sharply). Hull faces joined across non-feature
+// feature edges, or whose two feature edges are not collinear). Hull faces joined across non-feature
 // edges form smooth regions. Each net vertex is tagged: a corner (fixed), on a chain (moves along
 // it), or in a region (moves on that region's faces). A net triangle's three vertices always share
 // a region, so no triangle spans a crease, and feature edges are never flipped nor collapsed
@@ -19,6 +19,8 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <cstdio>
+#include <cstdlib>
 
 #include "core/errors.h"
 
@@ -124,9 +126,11 @@ struct HullSurface {
         continue;
       }
       auto other = [&](int seg) { return segments[seg][0] == v ? segments[seg][1] : segments[seg][0]; };
+      // Only a straight joint is not a corner: a chain is then one straight line, and an edge
+      // between two of its vertices runs along it exactly when its midpoint is on it.
       Vec3 in = (h.V[v] - h.V[other(s[0])]).normalized();
       Vec3 out = (h.V[other(s[1])] - h.V[v]).normalized();
-      corner[v] = in.dot(out) < cos_feature;
+      corner[v] = in.dot(out) < 1 - 1e-10;
     }
     // Chains: feature edges joined at non-corner vertices.
     const int ns = static_cast<int>(segments.size());
@@ -224,6 +228,14 @@ double triangle_min_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
 
 Vec3 triangle_normal(const Vec3& a, const Vec3& b, const Vec3& c) { return (b - a).cross(c - a); }
 
+// When flips may be made. Valence: toward valence 6 without losing much angle, or a larger
+// minimum angle. Angle: a larger minimum angle (Delaunay-like). Rescue: a triangle under
+// 20 degrees may be fixed even across a feature or a region boundary; this is for hull slivers
+// between two creases, whose tip angle no feature-keeping triangulation can avoid. Both new
+// triangles still have their vertices on the hull, so the net stays on and inside it.
+enum class FlipRule { Valence, Angle, Rescue };
+constexpr double kRescueRad = 20.0 * M_PI / 180.0;
+
 // The net under remeshing: faces and vertices are marked dead rather than erased.
 class Remesher {
  public:
@@ -247,7 +259,9 @@ class Remesher {
     return n;
   }
 
-  int collapse_short_edges() {
+  // relaxed: only edges shorter than L / 2, and a vertex on a chain may leave it (see collapse).
+  int collapse_short_edges(bool relaxed) {
+    const double limit = (relaxed ? 0.5 : 0.8) * L_;
     int n = 0;
     auto edges = live_edges();
     std::sort(edges.begin(), edges.end(), [&](const auto& e, const auto& g) {
@@ -255,17 +269,16 @@ class Remesher {
     });
     for (const auto& [a, b] : edges) {
       if (!vertex_alive_[a] || !vertex_alive_[b]) continue;
-      if ((V_[a] - V_[b]).norm() >= 4.0 / 5.0 * L_) continue;
-      if (collapse(a, b) || collapse(b, a)) ++n;
+      if ((V_[a] - V_[b]).norm() >= limit) continue;
+      if (collapse(a, b, relaxed) || collapse(b, a, relaxed)) ++n;
     }
     return n;
   }
 
-  // Without use_valence, flips only for a larger minimum angle (Delaunay-like).
-  int flip_edges(bool use_valence) {
+  int flip_edges(FlipRule rule) {
     int n = 0;
     for (const auto& [a, b] : live_edges()) {
-      if (flip(a, b, use_valence)) ++n;
+      if (flip(a, b, rule)) ++n;
     }
     return n;
   }
@@ -285,6 +298,13 @@ class Remesher {
       Vec3 d = centroid - V_[v];
       Vec3 p;
       if (tags_[v].kind == Kind::Chain) {
+        // Along the chain, toward the middle of the two neighbours on it: even spacing.
+        std::vector<int> along;
+        for (int u : nb) {
+          if (feature_chain(v, u) == tags_[v].id) along.push_back(u);
+        }
+        if (along.size() != 2) continue;
+        d = 0.5 * (V_[along[0]] + V_[along[1]]) - V_[v];
         Vec3 t;
         S_.project_to_chain(V_[v], tags_[v].id, &t);
         p = S_.project_to_chain(V_[v] + lambda * d.dot(t) * t, tags_[v].id);
@@ -307,6 +327,16 @@ class Remesher {
     return deg(m);
   }
 
+  void debug_short() const {
+    for (const auto& [a, b] : live_edges()) {
+      double len = (V_[a] - V_[b]).norm() / L_;
+      if (len < 0.5) {
+        std::fprintf(stderr, "short %.3f kinds %d/%d ids %d/%d feature %d val %zu %zu\n", len,
+                     (int)tags_[a].kind, (int)tags_[b].kind, tags_[a].id, tags_[b].id,
+                     feature_chain(a, b), neighbours(a).size(), neighbours(b).size());
+      }
+    }
+  }
   Mesh result() const {
     Mesh out;
     std::vector<int> index(V_.size(), -1);
@@ -380,7 +410,8 @@ class Remesher {
     const Vec3 mid = 0.5 * (V_[a] + V_[b]);
     for (int c : chains(a)) {
       const auto cb = chains(b);
-      if (std::find(cb.begin(), cb.end(), c) != cb.end() && S_.distance_to_chain(mid, c) <= S_.tol) {
+      if (std::find(cb.begin(), cb.end(), c) != cb.end() &&
+          S_.distance_to_chain(mid, c) <= S_.tol + 1e-5 * (V_[a] - V_[b]).norm()) {
         return c;
       }
     }
@@ -511,11 +542,14 @@ class Remesher {
     return true;
   }
 
-  // Moves a onto b, removing a and the two faces of edge (a, b).
-  bool collapse(int a, int b) {
+  // Moves a onto b, removing a and the two faces of edge (a, b). Relaxed, a vertex on a chain
+  // may collapse across it and new triangles may span regions: where two chains run closer than
+  // L / 2 (an acute corner, a narrow bevel of the hull) the feature cannot be kept with
+  // well-shaped triangles. b is on the hull's surface, so the net still is.
+  bool collapse(int a, int b, bool relaxed) {
     const Tag& ta = tags_[a];
     if (ta.kind == Kind::Corner) return false;
-    if (ta.kind == Kind::Chain && feature_chain(a, b) < 0) return false;
+    if (!relaxed && ta.kind == Kind::Chain && feature_chain(a, b) < 0) return false;
     const std::vector<int> fs = edge_faces(a, b);
     if (fs.size() != 2) return false;
     const int c = F_[fs[0]][0] + F_[fs[0]][1] + F_[fs[0]][2] - a - b;
@@ -526,15 +560,16 @@ class Remesher {
     if (common.size() != 2) return false;  // link condition
     if (neighbours(c).size() <= 3 || neighbours(d).size() <= 3) return false;
     if (live_vertices() <= 4) return false;
+    const double longest = (relaxed ? 1.6 : 4.0 / 3.0) * L_;
     for (int u : na) {
-      if ((V_[u] - V_[b]).norm() > 4.0 / 3.0 * L_) return false;
+      if ((V_[u] - V_[b]).norm() > longest) return false;
     }
     if (!move_keeps_faces(a, V_[b], b)) return false;
     for (int f : vf_[a]) {
       const Tri& t = F_[f];
       if (std::find(t.begin(), t.end(), b) != t.end()) continue;
       int x = t[0] == a ? t[1] : t[0], y = t[2] == a ? t[1] : t[2];
-      if (!shares_region(b, x, y)) return false;
+      if (!relaxed && !shares_region(b, x, y)) return false;
     }
     for (int f : fs) {
       face_alive_[f] = 0;
@@ -552,7 +587,7 @@ class Remesher {
     return true;
   }
 
-  bool flip(int a, int b, bool use_valence) {
+  bool flip(int a, int b, FlipRule rule) {
     if (!vertex_alive_[a] || !vertex_alive_[b]) return false;
     std::vector<int> fs = edge_faces(a, b);
     if (fs.size() != 2) return false;
@@ -560,7 +595,8 @@ class Remesher {
     const int c = opposite(fs[0], a, b);  // (a, b, c)
     const int d = opposite(fs[1], b, a);  // (b, a, d)
     if (c < 0 || d < 0 || c == d) return false;
-    if (feature_chain(a, b) >= 0) return false;
+    const bool rescue = rule == FlipRule::Rescue;
+    if (!rescue && feature_chain(a, b) >= 0) return false;
     const std::vector<int> nc = neighbours(c);
     if (std::binary_search(nc.begin(), nc.end(), d)) return false;
     const int va = static_cast<int>(neighbours(a).size()), vb = static_cast<int>(neighbours(b).size());
@@ -572,8 +608,19 @@ class Remesher {
     auto dev = [](int x) { return std::abs(x - 6); };
     const int dev_before = dev(va) + dev(vb) + dev(vc) + dev(vd);
     const int dev_after = dev(va - 1) + dev(vb - 1) + dev(vc + 1) + dev(vd + 1);
-    bool better = after > before + 1e-3 && dev_after <= dev_before + (use_valence ? 0 : 2);
-    if (use_valence) better = better || (dev_after < dev_before && after >= 0.75 * before);
+    bool better = false;
+    switch (rule) {
+      case FlipRule::Valence:
+        better = (after > before + 1e-3 && dev_after <= dev_before) ||
+                 (dev_after < dev_before && after >= 0.75 * before);
+        break;
+      case FlipRule::Angle:
+        better = after > before + 1e-3 && dev_after <= dev_before + 2;
+        break;
+      case FlipRule::Rescue:
+        better = before < kRescueRad && after > before + 1e-3;
+        break;
+    }
     if (!better) return false;
     const Vec3 n1 = triangle_normal(A, B, C), n2 = triangle_normal(B, A, D);
     const Vec3 m1 = triangle_normal(A, D, C), m2 = triangle_normal(D, B, C);
@@ -583,7 +630,7 @@ class Remesher {
         if (m.dot(n) <= 0.1 * m.norm() * n.norm()) return false;
       }
     }
-    if (!shares_region(a, d, c) || !shares_region(d, b, c)) return false;
+    if (!rescue && (!shares_region(a, d, c) || !shares_region(d, b, c))) return false;
     // (a, b, c), (b, a, d) -> (a, d, c), (d, b, c).
     F_[fs[0]] = {a, d, c};
     F_[fs[1]] = {d, b, c};
@@ -652,12 +699,20 @@ Mesh build_net(const Mesh& hull, const NetOptions& options, double diagonal, Net
     for (int i = 0; i < options.remesh_iterations; ++i) {
       for (int k = 0; k < 4 && r.split_long_edges() > 0; ++k) {
       }
-      r.collapse_short_edges();
-      r.flip_edges(true);
+      r.collapse_short_edges(false);
+      if (2 * i >= options.remesh_iterations) r.collapse_short_edges(true);
+      r.flip_edges(FlipRule::Valence);
       for (int k = 0; k < 3; ++k) r.smooth(0.5);
     }
-    for (int k = 0; k < 5 && r.flip_edges(false) > 0; ++k) {
+    for (int k = 0; k < 5 && r.flip_edges(FlipRule::Angle) > 0; ++k) {
     }
+    for (int k = 0; k < 3; ++k) {
+      int changed = r.flip_edges(FlipRule::Rescue) + r.collapse_short_edges(true);
+      r.smooth(0.5);
+      r.flip_edges(FlipRule::Angle);
+      if (changed == 0) break;
+    }
+    if (std::getenv("NET_DEBUG")) r.debug_short();
     st.remesh_splits = r.splits_;
     st.remesh_collapses = r.collapses_;
     st.remesh_flips = r.flips_;
