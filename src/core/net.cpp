@@ -548,8 +548,13 @@ class Remesher {
   // well-shaped triangles. b is on the hull's surface, so the net still is.
   bool collapse(int a, int b, bool relaxed) {
     const Tag& ta = tags_[a];
-    if (ta.kind == Kind::Corner) return false;
-    if (!relaxed && ta.kind == Kind::Chain && feature_chain(a, b) < 0) return false;
+    // Relaxed, a corner closer than L / 2 to another corner or a chain may go: the hull has
+    // detail finer than the net can carry there.
+    if (ta.kind == Kind::Corner && (!relaxed || tags_[b].kind == Kind::Region)) return false;
+    if (ta.kind == Kind::Chain && feature_chain(a, b) < 0) {
+      // Relaxed, only onto another chain or a corner: a region vertex would rather go onto a.
+      if (!relaxed || tags_[b].kind == Kind::Region) return false;
+    }
     const std::vector<int> fs = edge_faces(a, b);
     if (fs.size() != 2) return false;
     const int c = F_[fs[0]][0] + F_[fs[0]][1] + F_[fs[0]][2] - a - b;
