@@ -6,6 +6,7 @@
 // vertices stay leaves. Only index lists are copied per node, never coordinates.
 #include "core/bv_tree.h"
 
+#include <array>
 #include <sstream>
 
 #include "core/errors.h"
@@ -97,6 +98,7 @@ struct TreeBuilder {
   BvType type;
   const SplitPlan& plan;
   BvTree tree;
+  std::vector<unsigned char> codes;  // side codes of the node being split, reused
 
   // The plane normals that split `node` at its depth (1 or 3 of them).
   std::vector<Vec3> split_normals(const BvNode& node) const {
@@ -122,18 +124,25 @@ struct TreeBuilder {
       tree.leaves.push_back(index);
       return;
     }
-    std::vector<Vec3> normals = split_normals(tree.nodes[index]);
-    const std::vector<int>& verts = tree.nodes[index].vertices;
+    const std::vector<Vec3> normals = split_normals(tree.nodes[index]);
+    const std::vector<int>& verts = tree.nodes[index].vertices;  // not used once nodes grow
     Vec3 centroid = Vec3::Zero();
     for (int v : verts) centroid += points[v];
     centroid /= static_cast<double>(verts.size());
-    std::vector<std::vector<int>> parts(size_t(1) << normals.size());
-    for (int v : verts) {
-      const Vec3 d = points[v] - centroid;
-      size_t code = 0;
-      for (size_t k = 0; k < normals.size(); ++k) code |= size_t(d.dot(normals[k]) > 0) << k;
-      parts[code].push_back(v);
+    // Counting sort by side code: one exact allocation per child, none for empty ones.
+    const size_t n = verts.size();
+    codes.resize(n);
+    std::array<size_t, 8> count{};
+    for (size_t i = 0; i < n; ++i) {
+      const Vec3 d = points[verts[i]] - centroid;
+      unsigned code = 0;
+      for (size_t k = 0; k < normals.size(); ++k) code |= unsigned(d.dot(normals[k]) > 0) << k;
+      codes[i] = static_cast<unsigned char>(code);
+      ++count[code];
     }
+    std::vector<std::vector<int>> parts(size_t(1) << normals.size());
+    for (size_t c = 0; c < parts.size(); ++c) parts[c].reserve(count[c]);
+    for (size_t i = 0; i < n; ++i) parts[codes[i]].push_back(verts[i]);
     // The parent's list is kept (nodes own their vertices); children take the parts.
     for (auto& part : parts) {
       if (part.empty()) continue;
@@ -154,7 +163,7 @@ struct TreeBuilder {
 
 BvTree build_bv_tree(const std::vector<Vec3>& points, const BvOptions& bv,
                      const BvTreeOptions& options) {
-  TreeBuilder builder{points, bv.type, options.split, {}};
+  TreeBuilder builder{points, bv.type, options.split, {}, {}};
   BvNode root;
   root.box = fit_box(points, {}, bv.type);
   root.vertices.resize(points.size());

@@ -19,8 +19,6 @@
 #include <cmath>
 #include <map>
 #include <numeric>
-#include <cstdio>
-#include <cstdlib>
 
 #include "core/errors.h"
 
@@ -327,16 +325,6 @@ class Remesher {
     return deg(m);
   }
 
-  void debug_short() const {
-    for (const auto& [a, b] : live_edges()) {
-      double len = (V_[a] - V_[b]).norm() / L_;
-      if (len < 0.5) {
-        std::fprintf(stderr, "short %.3f kinds %d/%d ids %d/%d feature %d val %zu %zu\n", len,
-                     (int)tags_[a].kind, (int)tags_[b].kind, tags_[a].id, tags_[b].id,
-                     feature_chain(a, b), neighbours(a).size(), neighbours(b).size());
-      }
-    }
-  }
   Mesh result() const {
     Mesh out;
     std::vector<int> index(V_.size(), -1);
@@ -717,7 +705,6 @@ Mesh build_net(const Mesh& hull, const NetOptions& options, double diagonal, Net
       r.flip_edges(FlipRule::Angle);
       if (changed == 0) break;
     }
-    if (std::getenv("NET_DEBUG")) r.debug_short();
     st.remesh_splits = r.splits_;
     st.remesh_collapses = r.collapses_;
     st.remesh_flips = r.flips_;
