@@ -241,6 +241,7 @@ class Remesher {
       : S_(surface), V_(std::move(mesh.V)), F_(std::move(mesh.F)), L_(target) {
     face_alive_.assign(F_.size(), 1);
     vertex_alive_.assign(V_.size(), 1);
+    live_vertices_ = static_cast<int>(V_.size());
     vf_.resize(V_.size());
     for (int f = 0; f < static_cast<int>(F_.size()); ++f) {
       for (int v : F_[f]) vf_[v].push_back(f);
@@ -303,7 +304,7 @@ class Remesher {
         }
         if (along.size() != 2) continue;
         d = 0.5 * (V_[along[0]] + V_[along[1]]) - V_[v];
-        Vec3 t;
+        Vec3 t = Vec3::Zero();
         S_.project_to_chain(V_[v], tags_[v].id, &t);
         p = S_.project_to_chain(V_[v] + lambda * d.dot(t) * t, tags_[v].id);
       } else {
@@ -495,6 +496,7 @@ class Remesher {
     const int m = static_cast<int>(V_.size());
     V_.push_back(p);
     vertex_alive_.push_back(1);
+    ++live_vertices_;
     tags_.push_back(tag);
     vf_.emplace_back();
     for (int f : fs) {
@@ -552,7 +554,7 @@ class Remesher {
     std::set_intersection(na.begin(), na.end(), nb.begin(), nb.end(), std::back_inserter(common));
     if (common.size() != 2) return false;  // link condition
     if (neighbours(c).size() <= 3 || neighbours(d).size() <= 3) return false;
-    if (live_vertices() <= 4) return false;
+    if (live_vertices_ <= 4) return false;
     const double longest = (relaxed ? 1.6 : 4.0 / 3.0) * L_;
     for (int u : na) {
       if ((V_[u] - V_[b]).norm() > longest) return false;
@@ -576,6 +578,7 @@ class Remesher {
     }
     vf_[a].clear();
     vertex_alive_[a] = 0;
+    --live_vertices_;
     ++collapses_;
     return true;
   }
@@ -635,15 +638,13 @@ class Remesher {
     return true;
   }
 
-  int live_vertices() const {
-    return static_cast<int>(std::count(vertex_alive_.begin(), vertex_alive_.end(), 1));
-  }
 
   const HullSurface& S_;
   std::vector<Vec3> V_;
   std::vector<Tri> F_;
   double L_;
   std::vector<char> face_alive_, vertex_alive_;
+  int live_vertices_ = 0;
   std::vector<Tag> tags_;
   std::vector<std::vector<int>> vf_;
 
