@@ -19,10 +19,10 @@ constexpr int kMaxDepth = 8;
 constexpr int kMaxAxisLevels = 12;
 
 [[noreturn]] void bad_plan(const std::string& text) {
-  throw OptionError("split plan \"" + text +
-                    "\": expected a comma-separated list of x, y, z (1 to " +
-                    std::to_string(kMaxAxisLevels) + " levels, e.g. \"y,y,x,x\"), \"octree:D\" or " +
-                    "\"longest:D\" with D in 1.." + std::to_string(kMaxDepth));
+  throw OptionError(
+      "split plan \"" + text + "\": expected a comma-separated list of x, y, z (1 to " +
+      std::to_string(kMaxAxisLevels) + " levels, e.g. \"y,y,x,x\"), \"octree:D\" or " +
+      "\"longest:D\" with D in 1.." + std::to_string(kMaxDepth));
 }
 
 std::string trim(const std::string& s) {

@@ -94,8 +94,9 @@ Mesh convex_hull(const std::vector<Vec3>& points) {
   for (const orgQhull::QhullFacet& f : qh.facetList()) {
     if (!f.isGood()) continue;
     orgQhull::QhullVertexSet vs = f.vertices();
-    if (vs.size() != 3) throw Error("convex hull: qhull returned a facet with " +
-                                    std::to_string(vs.size()) + " vertices despite Qt");
+    if (vs.size() != 3)
+      throw Error("convex hull: qhull returned a facet with " + std::to_string(vs.size()) +
+                  " vertices despite Qt");
     Tri t = {vertex(vs[0]), vertex(vs[1]), vertex(vs[2])};
     if (f.isTopOrient()) std::swap(t[1], t[2]);
     hull.F.push_back(t);

@@ -5,13 +5,13 @@
 //
 // Vertices never leave the hull's surface. Hull edges whose dihedral angle exceeds kFeatureDeg are
 // features; they group into chains that end at corner vertices (a hull vertex with other than two
-// feature edges, or whose two feature edges are not collinear). Hull faces joined across non-feature
-// edges form smooth regions. Each net vertex is tagged: a corner (fixed), on a chain (moves along
-// it), or in a region (moves on that region's faces). A net triangle's three vertices always share
-// a region, so no triangle spans a crease, and feature edges are never flipped nor collapsed
-// across. Collapses move a vertex onto its neighbour, so they need no projection; splits and
-// smoothing project back onto the chain or region (closest point, brute force over the hull's few
-// faces with plane-distance culling).
+// feature edges, or whose two feature edges are not collinear). Hull faces joined across
+// non-feature edges form smooth regions. Each net vertex is tagged: a corner (fixed), on a chain
+// (moves along it), or in a region (moves on that region's faces). A net triangle's three vertices
+// always share a region, so no triangle spans a crease, and feature edges are never flipped nor
+// collapsed across. Collapses move a vertex onto its neighbour, so they need no projection; splits
+// and smoothing project back onto the chain or region (closest point, brute force over the hull's
+// few faces with plane-distance culling).
 #include "core/net.h"
 
 #include <algorithm>
@@ -27,7 +27,7 @@ namespace autocage {
 namespace {
 
 constexpr double kFeatureDeg = 20.0;
-constexpr int kMaxLevels = 8;         // subdivision levels at most
+constexpr int kMaxLevels = 8;          // subdivision levels at most
 constexpr size_t kMaxFaces = 4 << 20;  // subdivision stops before exceeding this many faces
 
 double deg(double rad) { return rad * 180.0 / M_PI; }
@@ -71,14 +71,14 @@ int find_root(std::vector<int>& parent, int i) {
 // The hull's features, chains and smooth regions, and projections onto them.
 struct HullSurface {
   const Mesh& hull;
-  double tol = 0;                         // "on" the hull: 1e-9 of its diagonal
-  std::vector<Vec3> normals;              // per hull face
-  std::vector<int> face_region;           // per hull face
+  double tol = 0;                // "on" the hull: 1e-9 of its diagonal
+  std::vector<Vec3> normals;     // per hull face
+  std::vector<int> face_region;  // per hull face
   std::vector<std::vector<int>> region_faces;
   std::vector<std::array<int, 2>> segments;  // feature edges
   std::vector<int> segment_chain;
   std::vector<std::vector<int>> chain_segments;
-  std::vector<std::vector<int>> chain_regions;  // the regions on either side (1 or 2)
+  std::vector<std::vector<int>> chain_regions;   // the regions on either side (1 or 2)
   std::vector<char> corner;                      // per hull vertex
   std::vector<std::vector<int>> vertex_regions;  // per hull vertex, sorted
   std::vector<std::vector<int>> vertex_chains;   // per hull vertex, sorted
@@ -123,7 +123,9 @@ struct HullSurface {
         corner[v] = 1;
         continue;
       }
-      auto other = [&](int seg) { return segments[seg][0] == v ? segments[seg][1] : segments[seg][0]; };
+      auto other = [&](int seg) {
+        return segments[seg][0] == v ? segments[seg][1] : segments[seg][0];
+      };
       // Only a straight joint is not a corner: a chain is then one straight line, and an edge
       // between two of its vertices runs along it exactly when its midpoint is on it.
       Vec3 in = (h.V[v] - h.V[other(s[0])]).normalized();
@@ -321,7 +323,8 @@ class Remesher {
   double min_angle_deg() const {
     double m = M_PI;
     for (int f = 0; f < static_cast<int>(F_.size()); ++f) {
-      if (face_alive_[f]) m = std::min(m, triangle_min_angle(V_[F_[f][0]], V_[F_[f][1]], V_[F_[f][2]]));
+      if (face_alive_[f])
+        m = std::min(m, triangle_min_angle(V_[F_[f][0]], V_[F_[f][1]], V_[F_[f][2]]));
     }
     return deg(m);
   }
@@ -595,7 +598,8 @@ class Remesher {
     if (!rescue && feature_chain(a, b) >= 0) return false;
     const std::vector<int> nc = neighbours(c);
     if (std::binary_search(nc.begin(), nc.end(), d)) return false;
-    const int va = static_cast<int>(neighbours(a).size()), vb = static_cast<int>(neighbours(b).size());
+    const int va = static_cast<int>(neighbours(a).size()),
+              vb = static_cast<int>(neighbours(b).size());
     const int vc = static_cast<int>(nc.size()), vd = static_cast<int>(neighbours(d).size());
     if (va <= 3 || vb <= 3) return false;
     const Vec3 &A = V_[a], &B = V_[b], &C = V_[c], &D = V_[d];
@@ -637,7 +641,6 @@ class Remesher {
     ++flips_;
     return true;
   }
-
 
   const HullSurface& S_;
   std::vector<Vec3> V_;
@@ -712,7 +715,8 @@ Mesh build_net(const Mesh& hull, const NetOptions& options, double diagonal, Net
     net = r.result();
   }
   double m = M_PI;
-  for (const Tri& t : net.F) m = std::min(m, triangle_min_angle(net.V[t[0]], net.V[t[1]], net.V[t[2]]));
+  for (const Tri& t : net.F)
+    m = std::min(m, triangle_min_angle(net.V[t[0]], net.V[t[1]], net.V[t[2]]));
   st.min_angle_deg = deg(m);
   if (stats) *stats = st;
   return net;

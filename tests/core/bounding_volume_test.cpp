@@ -116,11 +116,31 @@ TEST(BoundingVolume, RandomCloudsAreContained) {
   for (int trial = 0; trial < 10; ++trial) {
     std::vector<Vec3> pts;
     Vec3 scale(3, 1, 0.2);
-    for (int i = 0; i < 300; ++i) pts.push_back(some_rotation() * Vec3(g(rng), g(rng), g(rng)).cwiseProduct(scale) + Vec3(1e3, 0, 0));
+    for (int i = 0; i < 300; ++i)
+      pts.push_back(some_rotation() * Vec3(g(rng), g(rng), g(rng)).cwiseProduct(scale) +
+                    Vec3(1e3, 0, 0));
     Box b = fit_box(pts, {}, BvType::Obb);
     expect_rotation(b.axes);
     expect_contains_all(b, pts);
     EXPECT_GE(b.half[0], b.half[2]);
+  }
+}
+
+TEST(BoundingVolume, AssetsAreContainedAndObbIsNoLargerThanNeeded) {
+  for (const std::string& name : test::asset_names()) {
+    SCOPED_TRACE(name);
+    const Mesh m = test::read_asset(name);
+    Box aabb = fit_box(m.V, {}, BvType::Aabb);
+    Box obb = fit_box(m.V, {}, BvType::Obb);
+    expect_contains_all(aabb, m.V);
+    expect_contains_all(obb, m.V);
+    expect_rotation(obb.axes);
+    EXPECT_GE(obb.half[0] + 1e-9, obb.half[2]);
+    // Rotating the model does not change its OBB's volume (PCA follows the model).
+    Mesh r = test::transformed(m, some_rotation(), Vec3(1, 2, 3));
+    Box obb_r = fit_box(r.V, {}, BvType::Obb);
+    expect_contains_all(obb_r, r.V);
+    EXPECT_NEAR(obb_r.volume(), obb.volume(), 1e-6 * obb.volume());
   }
 }
 

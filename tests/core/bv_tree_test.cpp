@@ -71,8 +71,8 @@ TEST(SplitPlan, ParsesAndPrints) {
 }
 
 TEST(SplitPlan, RejectsWhatIsNotAllowed) {
-  for (const char* bad : {"", "w", "x,,y", "x,", "xy", "octree:0", "octree:9", "octree:", "octree:a",
-                          "longest:-1", "x,y,z,x,y,z,x,y,z,x,y,z,x", "octree", "X"}) {
+  for (const char* bad : {"", "w", "x,,y", "x,", "xy", "octree:0", "octree:9", "octree:",
+                          "octree:a", "longest:-1", "x,y,z,x,y,z,x,y,z,x,y,z,x", "octree", "X"}) {
     try {
       SplitPlan::parse(bad);
       ADD_FAILURE() << "accepted \"" << bad << "\"";
@@ -152,6 +152,21 @@ TEST(BvTree, DeepOctreeOnMeshKeepsPartition) {
   Mesh torus = test::make_torus(2, 0.5, 64, 32);
   BvTree t = build_bv_tree(torus.V, {BvType::Aabb}, {SplitPlan::parse("octree:8")});
   expect_valid_tree(t, torus.V, 8);
+}
+
+TEST(BvTree, AssetsPartitionForEveryPlan) {
+  for (const std::string& name : test::asset_names()) {
+    SCOPED_TRACE(name);
+    const Mesh m = test::read_asset(name);
+    for (BvType type : {BvType::Aabb, BvType::Obb}) {
+      BvTree t = build_bv_tree(m.V, {type}, {SplitPlan::parse("y,y,x,x")});
+      expect_valid_tree(t, m.V, 4);
+      EXPECT_LE(t.leaves.size(), 16u);
+      BvTree o = build_bv_tree(m.V, {type}, {SplitPlan::parse("octree:2")});
+      expect_valid_tree(o, m.V, 2);
+      EXPECT_LE(o.leaves.size(), 64u);
+    }
+  }
 }
 
 }  // namespace

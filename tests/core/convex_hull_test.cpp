@@ -22,7 +22,8 @@ void expect_convex_hull_of(const Mesh& hull, const std::vector<Vec3>& pts) {
   }
   for (const auto& [e, n] : directed) {
     EXPECT_EQ(n, 1);
-    EXPECT_EQ(directed.count({e.second, e.first}), 1u) << "open edge " << e.first << "-" << e.second;
+    EXPECT_EQ(directed.count({e.second, e.first}), 1u)
+        << "open edge " << e.first << "-" << e.second;
   }
   EXPECT_GT(signed_volume(hull), 0);
   for (int f = 0; f < static_cast<int>(hull.F.size()); ++f) {
@@ -55,9 +56,9 @@ TEST(ConvexHull, DropsInteriorCoplanarAndDuplicatePoints) {
   Mesh cube = test::make_box(Vec3(-1, -1, -1), Vec3(1, 1, 1));
   std::vector<Vec3> pts = cube.V;
   pts.insert(pts.end(), cube.V.begin(), cube.V.end());  // duplicates
-  pts.emplace_back(0, 0, 0);                             // interior
-  pts.emplace_back(0, 0, 1);                             // face centre
-  pts.emplace_back(1, 0, 1);                             // edge midpoint
+  pts.emplace_back(0, 0, 0);                            // interior
+  pts.emplace_back(0, 0, 1);                            // face centre
+  pts.emplace_back(1, 0, 1);                            // edge midpoint
   Mesh hull = convex_hull(pts);
   expect_convex_hull_of(hull, pts);
   EXPECT_EQ(hull.V.size(), 8u);
@@ -84,7 +85,8 @@ TEST(ConvexHull, RandomCloudsFarFromOrigin) {
   std::normal_distribution<double> g(0, 1);
   for (int trial = 0; trial < 10; ++trial) {
     std::vector<Vec3> pts;
-    for (int i = 0; i < 200; ++i) pts.push_back(Vec3(g(rng), g(rng), g(rng)) + Vec3(500, -300, 100));
+    for (int i = 0; i < 200; ++i)
+      pts.push_back(Vec3(g(rng), g(rng), g(rng)) + Vec3(500, -300, 100));
     expect_convex_hull_of(convex_hull(pts), pts);
   }
 }
@@ -105,6 +107,24 @@ TEST(ConvexHull, HullOfLeafBoxCorners) {
       const Vec3 n = face_normal(hull, f);
       for (const Vec3& p : torus.V) EXPECT_LE(n.dot(p - hull.V[hull.F[f][0]]), eps);
     }
+  }
+}
+
+TEST(ConvexHull, AssetsAndTheirLeafBoxes) {
+  for (const std::string& name : test::asset_names()) {
+    SCOPED_TRACE(name);
+    const Mesh m = test::read_asset(name);
+    Mesh hull = convex_hull(m.V);
+    expect_convex_hull_of(hull, m.V);
+    EXPECT_LT(hull.V.size(), m.V.size());
+    BvTree tree = build_bv_tree(m.V, {BvType::Obb}, {SplitPlan::parse("octree:2")});
+    std::vector<Vec3> corners;
+    for (int l : tree.leaves) {
+      for (const Vec3& c : tree.nodes[l].box.corners()) corners.push_back(c);
+    }
+    Mesh leaf = convex_hull(corners);
+    expect_convex_hull_of(leaf, corners);
+    EXPECT_GE(signed_volume(leaf), signed_volume(hull) * (1 - 1e-9));
   }
 }
 

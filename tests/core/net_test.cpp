@@ -28,7 +28,8 @@ double distance_to_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const V
 
 double distance_to_mesh(const Vec3& p, const Mesh& m) {
   double d = std::numeric_limits<double>::infinity();
-  for (const Tri& t : m.F) d = std::min(d, distance_to_triangle(p, m.V[t[0]], m.V[t[1]], m.V[t[2]]));
+  for (const Tri& t : m.F)
+    d = std::min(d, distance_to_triangle(p, m.V[t[0]], m.V[t[1]], m.V[t[2]]));
   return d;
 }
 
@@ -74,11 +75,12 @@ void expect_valid_net(const Mesh& net, const Mesh& hull, double max_volume_loss)
   EXPECT_GE(vn, vh * (1 - max_volume_loss));
 }
 
-Mesh leaf_hull(const Mesh& model, const char* plan, BvType type = BvType::Aabb) {
+// The hull the pipeline makes: leaf boxes grown by `margin`, their corners' hull.
+Mesh leaf_hull(const Mesh& model, const char* plan, BvType type = BvType::Aabb, double margin = 0) {
   BvTree tree = build_bv_tree(model.V, {type}, {SplitPlan::parse(plan)});
   std::vector<Vec3> corners;
   for (int l : tree.leaves) {
-    for (const Vec3& c : tree.nodes[l].box.corners()) corners.push_back(c);
+    for (const Vec3& c : tree.nodes[l].box.inflated(margin).corners()) corners.push_back(c);
   }
   return convex_hull(corners);
 }
@@ -145,8 +147,39 @@ TEST(Net, RemeshedShapesAreValid) {
     auto edges = unique_edges(net);
     for (const auto& e : edges) sum += (net.V[e[0]] - net.V[e[1]]).norm();
     EXPECT_NEAR(sum / edges.size() / diag, 0.06, 0.03);
-    std::printf("[ net ] %s: hull %zu faces -> net %zu faces, min angle %.1f deg, levels %d\n", c.name,
-                c.hull.F.size(), net.F.size(), st.min_angle_deg, st.levels);
+    std::printf("[ net ] %s: hull %zu faces -> net %zu faces, min angle %.1f deg, levels %d\n",
+                c.name, c.hull.F.size(), net.F.size(), st.min_angle_deg, st.levels);
+  }
+}
+
+TEST(Net, AssetsAtDefaultOptionsAreValidAndWellShaped) {
+  for (const std::string& name : test::asset_names()) {
+    SCOPED_TRACE(name);
+    const Mesh model = test::read_asset(name);
+    const double diag = bounding_box(model.V).diagonal();
+    // As the pipeline does with the default clearance (0.005): leaves grown by 0.01 diag.
+    const Mesh hull = leaf_hull(model, "y,y,x,x", BvType::Aabb, 0.01 * diag);
+    NetStats st;
+    Mesh net = build_net(hull, NetOptions{}, diag, &st);
+    expect_valid_net(net, hull, 0.02);
+    EXPECT_GT(st.min_angle_deg, 20);
+    EXPECT_GT(net.F.size(), 500u);
+    EXPECT_LT(net.F.size(), 4000u);
+    std::printf("[ net ] %s: hull %zu faces -> net %zu faces, min angle %.1f deg, levels %d\n",
+                name.c_str(), hull.F.size(), net.F.size(), st.min_angle_deg, st.levels);
+  }
+}
+
+TEST(Net, AssetsWithFinerTreesAreValid) {
+  for (const char* name : {"hand.off", "fandisk.off"}) {
+    SCOPED_TRACE(name);
+    const Mesh model = test::read_asset(name);
+    const double diag = bounding_box(model.V).diagonal();
+    const Mesh hull = leaf_hull(model, "octree:3", BvType::Obb, 0.01 * diag);
+    NetStats st;
+    Mesh net = build_net(hull, NetOptions{}, diag, &st);
+    expect_valid_net(net, hull, 0.03);
+    EXPECT_GT(st.min_angle_deg, 15);
   }
 }
 

@@ -4,6 +4,8 @@
 #include <cassert>
 #include <cmath>
 
+#include "core/mesh_io.h"
+
 namespace autocage {
 namespace test {
 namespace {
@@ -99,6 +101,17 @@ Mesh transformed(const Mesh& mesh, const Mat3& rotation, const Vec3& offset) {
   Mesh out = mesh;
   for (Vec3& p : out.V) p = rotation * p + offset;
   return out;
+}
+
+const std::vector<std::string>& asset_names() {
+  static const std::vector<std::string> names = {"bunny.obj",   "cow.off",  "elephant.off",
+                                                 "fandisk.off", "hand.off", "knot.off",
+                                                 "mushroom.off"};
+  return names;
+}
+
+Mesh read_asset(const std::string& name) {
+  return read_mesh(std::string(AUTOCAGE_ASSETS) + "/" + name);
 }
 
 }  // namespace test

@@ -2,6 +2,9 @@
 // oriented counter-clockwise seen from outside (positive signed volume).
 #pragma once
 
+#include <string>
+#include <vector>
+
 #include "core/mesh.h"
 
 namespace autocage {
@@ -23,6 +26,10 @@ Mesh make_l_shape();
 
 /// The mesh rotated by `rotation` about the origin, then translated by `offset`.
 Mesh transformed(const Mesh& mesh, const Mat3& rotation, const Vec3& offset = Vec3::Zero());
+
+/// The models in assets/ (bunny.obj, cow.off, ...), and one read from there by file name.
+const std::vector<std::string>& asset_names();
+Mesh read_asset(const std::string& name);
 
 }  // namespace test
 }  // namespace autocage
