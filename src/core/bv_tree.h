@@ -1,6 +1,8 @@
 // Stage 2 of Kanaya et al.: the bounding-volume tree. A node's vertices are split by a plane
 // through their centroid; the plane's normal comes from the split plan. Each child's box is
-// refitted to its vertices and empty children are dropped.
+// refitted to its vertices and empty children are dropped. A vertex exactly on a plane goes to the
+// negative side; a node with fewer than two vertices is not split (it is a leaf above the plan's
+// depth). Children are ordered by side code (bit k set: positive side of plane k).
 #pragma once
 
 #include <string>
@@ -21,7 +23,8 @@ struct SplitPlan {
   std::vector<int> axes = {1, 1, 0, 0};  // Kind::Axes: 0=x, 1=y, 2=z per level
   int depth = 4;                         // Kind::Octree and Kind::Longest
 
-  /// "y,y,x,x", "octree:2", "longest:4". Raises OptionError saying what is allowed.
+  /// "y,y,x,x" (1 to 12 of x, y, z; spaces around commas allowed), "octree:D", "longest:D" with D
+  /// in 1..8. Raises OptionError saying what is allowed.
   static SplitPlan parse(const std::string& text);
   std::string str() const;
   int levels() const { return kind == Kind::Axes ? static_cast<int>(axes.size()) : depth; }
@@ -36,7 +39,8 @@ struct BvNode {
   int depth = 0;
   int parent = -1;
   std::vector<int> children;  // indices into BvTree::nodes; empty for a leaf
-  std::vector<int> vertices;  // indices of the model vertices inside this node
+  std::vector<int> vertices;  // indices of the model vertices inside this node (every node, not
+                              // only leaves; a parent's list is the union of its children's)
 };
 
 struct BvTree {
