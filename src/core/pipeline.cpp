@@ -203,16 +203,32 @@ PipelineState Pipeline::advance(const PipelineState& from, StepReport& report) c
       break;
     }
     case Stage::Hull: {
-      s.net = std::make_shared<const Mesh>(build_net(*s.hull, options_.net, diagonal_, &s.net_stats));
+      Mesh net = build_net(*s.hull, options_.net, diagonal_, &s.net_stats);
+      // The contraction keeps a valid net valid, so the net must start clear of the model. The
+      // hull is 2 * clearance away from it; a remeshed net cutting a sharp hull edge could come
+      // nearer, and then the plain subdivided hull (on the hull itself) is used instead.
+      bool clear = true;
+      for (const Tri& t : net.F) {
+        if (bvh_->triangle_within(net.V[t[0]], net.V[t[1]], net.V[t[2]], clearance)) {
+          clear = false;
+          break;
+        }
+      }
+      if (!clear) {
+        NetOptions plain = options_.net;
+        plain.remesh = false;
+        net = build_net(*s.hull, plain, diagonal_, &s.net_stats);
+      }
+      s.net = std::make_shared<const Mesh>(std::move(net));
       s.cage = s.net;
       s.contract = contract_begin(*s.net, *bvh_, options_.contract, diagonal_);
       s.contract.net = Mesh{};  // positions live in s.cage
       s.stage = Stage::Net;
       report.energy = s.contract.energy;
       report.step = s.contract.step;
-      report.summary = format("net: %zu vertices, %zu faces, %d subdivision levels, min angle %.1f deg",
+      report.summary = format("net: %zu vertices, %zu faces, %d subdivision levels, min angle %.1f deg%s",
                               s.net->V.size(), s.net->F.size(), s.net_stats.levels,
-                              s.net_stats.min_angle_deg);
+                              s.net_stats.min_angle_deg, clear ? "" : " (not remeshed: the remeshed net came too near the model)");
       break;
     }
     case Stage::Net:
