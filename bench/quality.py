@@ -6,10 +6,14 @@ prints a Markdown table beside CGAL alpha wrapping's figures (alpha = diagonal/1
 diagonal/60, from docs/cage-quality.md).
 
 usage: bench/quality.py [--faces N] [--build DIR] [-- extra generate options]
+--faces 0 runs generate with its defaults (the contracted net is the cage). Times are of the whole
+`generate` process: wall clock and CPU (user + system); set OMP_NUM_THREADS=1 for a figure that
+the machine's other load barely moves.
 """
 import argparse
 import json
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -40,24 +44,28 @@ def main():
     exe = os.path.join(args.build, "bin", "autocage")
 
     print(f"`autocage generate MODEL --faces {args.faces} {' '.join(args.extra)}` then `autocage check`"
-          f" ({os.cpu_count()} cores)\n")
+          f" ({os.cpu_count()} cores, OMP_NUM_THREADS={os.environ.get('OMP_NUM_THREADS', 'unset')},"
+          f" load average {os.getloadavg()[0]:.1f} at the start)\n")
     print("| model | model faces | cage faces | valid | vol ratio | vol / hull | Hausdorff cage->model"
-          " | time s | alpha wrap: faces, vol / hull, Hausdorff, s |")
-    print("| --- | ---: | ---: | --- | ---: | ---: | ---: | ---: | --- |")
+          " | wall s | CPU s | alpha wrap: faces, vol / hull, Hausdorff, s |")
+    print("| --- | ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: | --- |")
     hulls, hausdorffs, all_valid = [], [], True
     with tempfile.TemporaryDirectory() as tmp:
         for m in MODELS:
             model = os.path.join(ROOT, "assets", m)
             cage = os.path.join(tmp, m + ".obj")
             start = time.monotonic()
+            cpu0 = resource.getrusage(resource.RUSAGE_CHILDREN)
             gen = subprocess.run([exe, "generate", model, "-o", cage, "--faces", str(args.faces),
                                   "--no-check", *args.extra], capture_output=True, text=True)
             seconds = time.monotonic() - start
+            cpu1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpu = (cpu1.ru_utime - cpu0.ru_utime) + (cpu1.ru_stime - cpu0.ru_stime)
             ref = ALPHA_WRAP[m]
             ref_text = f"{ref[0]}, {ref[1]:.2f}, {ref[2]:.3f}, {ref[3]:.2f}"
             if gen.returncode != 0:
                 all_valid = False
-                print(f"| {m} | | | FAILED: {gen.stderr.strip().splitlines()[-1]} | | | | | {ref_text} |")
+                print(f"| {m} | | | FAILED: {gen.stderr.strip().splitlines()[-1]} | | | | | | {ref_text} |")
                 continue
             chk = subprocess.run([exe, "check", model, cage, "--json"], capture_output=True, text=True)
             j = json.loads(chk.stdout)
@@ -69,7 +77,7 @@ def main():
             hausdorffs.append(me["hausdorff_cage_to_model"])
             print(f"| {m} | {model_faces:,} | {me['faces']} | {'yes' if valid else 'NO'} | "
                   f"{fmt(me['volume_ratio'], 2)} | {fmt(me['hull_volume_ratio'], 2)} | "
-                  f"{fmt(me['hausdorff_cage_to_model'])} | {seconds:.2f} | {ref_text} |")
+                  f"{fmt(me['hausdorff_cage_to_model'])} | {seconds:.2f} | {cpu:.2f} | {ref_text} |")
     print(f"\nmedian vol / hull {statistics.median(hulls):.3f}, median Hausdorff cage->model "
           f"{statistics.median(hausdorffs):.3f} (alpha wrapping on these models: 0.80, 0.086)")
     return 0 if all_valid else 1
