@@ -7,7 +7,7 @@ PACKAGES=(
   libglm-dev python3-glad libstb-dev libosmesa6-dev libgl1-mesa-dri
   libglfw3-dev libimgui-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  xvfb xauth
+  xvfb xauth fonts-dejavu-core
 )
 missing=()
 for p in "${PACKAGES[@]}"; do
