@@ -554,6 +554,20 @@ void export_panel(Viewer& v) {
   ImGui::SameLine();
   if (ImGui::Button("Export report", ImVec2(-1, 0))) export_report(v, v.report_path);
   tooltip("JSON: the options, every step's report and the metrics.");
+  if (v.deform.binding) {
+    ImGui::SetNextItemWidth(-110);
+    ImGui::InputText("##deformed", &v.deformed_path);
+    ImGui::SameLine();
+    if (ImGui::Button("Deformed", ImVec2(-1, 0))) export_deformed_model(v, v.deformed_path);
+    tooltip("The deformed model (same faces as the model) as OBJ or OFF, by extension.");
+    ImGui::SetNextItemWidth(-110);
+    ImGui::InputText("##deformed_cage", &v.deformed_cage_path);
+    ImGui::SameLine();
+    if (ImGui::Button("Deformed cage", ImVec2(-1, 0))) {
+      export_deformed_cage(v, v.deformed_cage_path);
+    }
+    tooltip("The deformed cage (same faces as the cage) as OBJ or OFF, by extension.");
+  }
   const float w = (ImGui::GetContentRegionAvail().x - ImGui::GetStyle().ItemSpacing.x) / 2;
   if (ImGui::Button("Screenshot", ImVec2(w, 0))) {
     request_screenshot(v, next_screenshot_path(v), false);
@@ -619,6 +633,11 @@ void help_overlay(Viewer& v, const ImVec2& display) {
                              {"F", "frame the model"},
                              {"S / Shift+S", "screenshot (3D view / with panels)"},
                              {"H", "this list"},
+                             {"deform: click / shift+click", "pick / toggle cage vertices"},
+                             {"deform: ctrl+drag", "box select"},
+                             {"deform: drag a selected one", "move the selection"},
+                             {"deform: X / Y / Z", "constrain the move to an axis"},
+                             {"deform: ctrl+Z", "undo a move"},
                              {"left drag", "orbit"},
                              {"right or middle drag", "pan"},
                              {"wheel", "zoom"},
@@ -667,6 +686,7 @@ void draw_panels(Viewer& v) {
         display_panel(viewer);
         explain_panel(viewer);
         metrics_panel(viewer);
+        deform_panel(viewer);
         export_panel(viewer);
       },
       v);

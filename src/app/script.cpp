@@ -2,6 +2,7 @@
 // typo on line 40 fails at once (exit code 2) rather than after a minute of contraction.
 #include "app/script.h"
 
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -58,6 +59,20 @@ int parse_count(const std::string& text) {
   return static_cast<int>(v);
 }
 
+double parse_number(const std::string& text) {
+  size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(v)) {
+    throw OptionError("'" + text + "' is not a finite number");
+  }
+  return v;
+}
+
 struct Syntax {
   CommandKind kind;
   size_t min_args, max_args;
@@ -81,6 +96,12 @@ const std::map<std::string, Syntax>& syntax_table() {
       {"expect-model", {CommandKind::ExpectModel, 1, 1, "expect-model NAME"}},
       {"expect-stage", {CommandKind::ExpectStage, 1, 1, "expect-stage STAGE"}},
       {"quit", {CommandKind::Quit, 0, 0, "quit"}},
+      {"bind", {CommandKind::Bind, 1, 1, "bind mvc|green"}},
+      {"select", {CommandKind::Select, 1, 1000000, "select I [J ...] | select none"}},
+      {"move", {CommandKind::Move, 3, 3, "move DX DY DZ"}},
+      {"undo", {CommandKind::Undo, 0, 0, "undo"}},
+      {"reset-deform", {CommandKind::ResetDeform, 0, 0, "reset-deform"}},
+      {"export-deformed", {CommandKind::ExportDeformed, 1, 1, "export-deformed PATH"}},
   };
   return table;
 }
@@ -160,6 +181,26 @@ ScriptCommand parse_command(std::vector<std::string> words) {
       if (ext != "obj" && ext != "off" && ext != "json") {
         throw OptionError("export: '" + cmd.args[0] +
                           "' must end in .obj or .off (the cage) or .json (the report)");
+      }
+      break;
+    }
+    case CommandKind::Bind:
+      if (cmd.args[0] != "mvc" && cmd.args[0] != "green") {
+        throw OptionError("bind: '" + cmd.args[0] + "' is not mvc or green");
+      }
+      cmd.green = cmd.args[0] == "green";
+      break;
+    case CommandKind::Select:
+      if (cmd.args.size() == 1 && cmd.args[0] == "none") break;
+      for (const std::string& word : cmd.args) cmd.indices.push_back(parse_count(word));
+      break;
+    case CommandKind::Move:
+      for (int k = 0; k < 3; ++k) cmd.vector[k] = parse_number(cmd.args[k]);
+      break;
+    case CommandKind::ExportDeformed: {
+      const std::string ext = lower_extension(cmd.args[0]);
+      if (ext != "obj" && ext != "off") {
+        throw OptionError("export-deformed: '" + cmd.args[0] + "' must end in .obj or .off");
       }
       break;
     }

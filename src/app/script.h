@@ -14,10 +14,17 @@
 //   expect-model NAME       fails unless the loaded model's file name (or path) is NAME
 //   expect-stage STAGE      fails unless the current state's stage is STAGE
 //   expect-error COMMAND    runs COMMAND and fails unless it fails (its error stays on screen)
+//   bind mvc|green          deform mode: bind the model to the finished cage (waits for it)
+//   select I [J ...]        select cage vertices by index; "select none" clears the selection
+//   move DX DY DZ           move the selected cage vertices by a vector (model units): one undo
+//   undo                    undo the last cage move
+//   reset-deform            the cage back to its rest pose (can be undone)
+//   export-deformed PATH    .obj/.off: the deformed model
 //   quit                    exit (0 unless a command failed)
 // '#' starts a comment; blank lines are ignored; a PATH with spaces may be "quoted".
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -40,17 +47,26 @@ enum class CommandKind {
   Export,
   ExpectModel,
   ExpectStage,
-  Quit
+  Quit,
+  Bind,
+  Select,
+  Move,
+  Undo,
+  ResetDeform,
+  ExportDeformed
 };
 
 struct ScriptCommand {
   CommandKind kind = CommandKind::Quit;
-  int line = 0;                   // 1-based line in the script file
-  std::vector<std::string> args;  // the words after the command (flags removed)
-  int count = 1;                  // step, back, wait-frames
-  Stage stage = Stage::Model;     // run-to, expect-stage
-  bool on = false;                // show: on/off; screenshot: --ui
-  bool expect_error = false;      // written as "expect-error COMMAND"
+  int line = 0;                    // 1-based line in the script file
+  std::vector<std::string> args;   // the words after the command (flags removed)
+  int count = 1;                   // step, back, wait-frames
+  Stage stage = Stage::Model;      // run-to, expect-stage
+  bool on = false;                 // show: on/off; screenshot: --ui
+  bool expect_error = false;       // written as "expect-error COMMAND"
+  bool green = false;              // bind: green (else mvc)
+  std::vector<int> indices;        // select (empty: none)
+  std::array<double, 3> vector{};  // move
 };
 
 struct Script {

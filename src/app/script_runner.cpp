@@ -1,6 +1,7 @@
 // Executes a parsed --script between frames. A command either completes at once (show, view,
-// export, expect-*) or waits: for its worker request's ticket (open, set, run-to, step, back,
-// play, pause), for frames, or for the screenshot taken later in the same frame.
+// export, expect-*, select, move, undo, reset-deform, export-deformed) or waits: for its worker
+// request's ticket (open, set, run-to, step, back, play, pause), for frames, for the screenshot
+// taken later in the same frame, or for the binding (bind).
 #include <filesystem>
 #include <iostream>
 
@@ -115,6 +116,31 @@ void start(Viewer& v, const ScriptCommand& cmd) {
       case CommandKind::ExpectStage:
         complete(v, cmd, check_expectation(v, cmd));
         return;
+      case CommandKind::Bind: {
+        const std::string error =
+            start_bind(v, cmd.green ? CoordinateType::Green : CoordinateType::MeanValue);
+        if (!error.empty()) {
+          complete(v, cmd, error);
+          return;
+        }
+        s.waiting_bind = true;
+        return;
+      }
+      case CommandKind::Select:
+        complete(v, cmd, select_cage_vertices(v, cmd.indices));
+        return;
+      case CommandKind::Move:
+        complete(v, cmd, move_selection(v, Vec3(cmd.vector[0], cmd.vector[1], cmd.vector[2])));
+        return;
+      case CommandKind::Undo:
+        complete(v, cmd, undo_deform(v));
+        return;
+      case CommandKind::ResetDeform:
+        complete(v, cmd, reset_deform(v));
+        return;
+      case CommandKind::ExportDeformed:
+        complete(v, cmd, export_deformed_model(v, cmd.args[0]));
+        return;
       case CommandKind::Quit:
         v.script.running = nullptr;
         v.script.active = false;
@@ -136,6 +162,12 @@ bool finish(Viewer& v) {
     if (!s.screenshot_error) return false;
     s.waiting_screenshot = false;
     complete(v, cmd, *s.screenshot_error);
+    return true;
+  }
+  if (s.waiting_bind) {
+    if (bind_pending(v)) return false;
+    s.waiting_bind = false;
+    complete(v, cmd, v.deform.bind_error);
     return true;
   }
   if (cmd.kind == CommandKind::WaitFrames) {

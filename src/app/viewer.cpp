@@ -108,10 +108,13 @@ void sync_snapshot(Viewer& v) {
 
 void handle_input(Viewer& v) {
   ImGuiIO& io = ImGui::GetIO();
+  const bool left_taken = handle_deform_input(v);
   if (!io.WantCaptureMouse) {
     const ImVec2 d = io.MouseDelta;
     const float h = std::max(1.0f, io.DisplaySize.y);
-    if (io.MouseDown[0] && (d.x != 0 || d.y != 0)) v.camera.orbit(-0.4f * d.x, 0.4f * d.y);
+    if (io.MouseDown[0] && !left_taken && (d.x != 0 || d.y != 0)) {
+      v.camera.orbit(-0.4f * d.x, 0.4f * d.y);
+    }
     if ((io.MouseDown[1] || io.MouseDown[2]) && (d.x != 0 || d.y != 0)) {
       v.camera.pan(-2 * d.x / h, 2 * d.y / h);  // the model follows the mouse
     }
@@ -343,7 +346,8 @@ int run_viewer(const ViewerArgs& args) {
     auto last_frame = Clock::now();
     while (!glfwWindowShouldClose(v.window) && v.script.exit_code < 0) {
       // Sleep when nothing moves; the worker wakes us with an empty event when it publishes.
-      const bool animating = v.script.active || v.snap.busy || v.snap.playing || v.frame < 4;
+      const bool animating =
+          v.script.active || v.snap.busy || v.snap.playing || v.frame < 4 || bind_pending(v);
       if (animating) {
         glfwPollEvents();
       } else {
@@ -358,7 +362,9 @@ int run_viewer(const ViewerArgs& args) {
       ImGui::NewFrame();
       handle_input(v);
       draw_panels(v);
+      draw_deform_overlay(v);
       ImGui::Render();
+      update_deform(v);  // after the script and the panels, which may have moved the cage
 
       if (v.screenshot && (v.width <= 0 || v.height <= 0)) {
         v.screenshot.reset();  // a minimised window has nothing to read
@@ -385,6 +391,7 @@ int run_viewer(const ViewerArgs& args) {
     code = 1;
   }
 
+  if (v.deform.pending.valid()) v.deform.pending.wait();  // the bind thread reads the model
   v.worker.reset();
   v.renderer.reset();
   ImGui_ImplOpenGL3_Shutdown();

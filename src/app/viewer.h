@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "app/deform.h"
 #include "app/script.h"
 #include "app/worker.h"
 #include "core/pipeline.h"
@@ -39,6 +40,7 @@ struct ScriptRunner {
   uint64_t ticket = 0;  // the worker request `running` waits for
   int frames_left = 0;  // wait-frames
   bool waiting_screenshot = false;
+  bool waiting_bind = false;
   std::optional<std::string> screenshot_error;
   int exit_code = -1;  // >= 0: leave with this code
 };
@@ -76,12 +78,14 @@ struct Viewer {
   float play_rate = 10;  // iterations per second
   bool show_help = false;
   std::string cage_path = "cage.obj", report_path = "report.json";
+  std::string deformed_path = "deformed.obj", deformed_cage_path = "deformed-cage.obj";
   std::string screenshot_dir = ".";
   std::optional<ScreenshotRequest> screenshot;
   int screenshot_count = 0;
   int frame = 0;
   int width = 0, height = 0;  // framebuffer size
 
+  DeformSession deform;
   ScriptRunner script;
 };
 

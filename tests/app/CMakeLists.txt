@@ -10,18 +10,23 @@ endif()
 add_executable(png_check png_check.cpp)
 target_link_libraries(png_check PRIVATE PkgConfig::STB autocage_warnings)
 
+# Compares two meshes (same counts and faces; positions the same or moved).
+add_executable(mesh_check mesh_check.cpp)
+target_link_libraries(mesh_check PRIVATE autocage::core autocage_warnings)
+
 find_program(XVFB_RUN xvfb-run)
 if(NOT XVFB_RUN)
   message(STATUS "xvfb-run not found: the viewer's window tests are skipped")
   return()
 endif()
 
-foreach(name walkthrough bad_model failing_command must_show bad_script)
+foreach(name walkthrough bad_model failing_command must_show bad_script deform deform_errors)
   add_test(NAME viewer_${name}
     COMMAND ${CMAKE_COMMAND}
       -DCASE=${name}
       -DVIEWER=$<TARGET_FILE:autocage-viewer>
       -DPNG_CHECK=$<TARGET_FILE:png_check>
+      -DMESH_CHECK=$<TARGET_FILE:mesh_check>
       -DXVFB_RUN=${XVFB_RUN}
       -DASSETS=${AUTOCAGE_ASSETS}
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/viewer_${name}

@@ -125,6 +125,63 @@ TEST(ScriptParser, MistakesNameTheFileAndLine) {
   }
 }
 
+TEST(ScriptParser, ReadsTheDeformCommands) {
+  const Script s = parse_script(
+      "bind mvc\n"
+      "bind green\n"
+      "select 3 0 12\n"
+      "select none\n"
+      "move 0.5 -1e-2 3\n"
+      "undo\n"
+      "reset-deform\n"
+      "export-deformed out/deformed.off\n"
+      "expect-error select 99999\n",
+      "demo.txt");
+  ASSERT_EQ(s.commands.size(), 9u);
+  EXPECT_EQ(s.commands[0].kind, CommandKind::Bind);
+  EXPECT_FALSE(s.commands[0].green);
+  EXPECT_TRUE(s.commands[1].green);
+  EXPECT_EQ(s.commands[2].kind, CommandKind::Select);
+  EXPECT_EQ(s.commands[2].indices, (std::vector<int>{3, 0, 12}));
+  EXPECT_TRUE(s.commands[3].indices.empty());
+  EXPECT_EQ(s.commands[4].kind, CommandKind::Move);
+  EXPECT_DOUBLE_EQ(s.commands[4].vector[0], 0.5);
+  EXPECT_DOUBLE_EQ(s.commands[4].vector[1], -0.01);
+  EXPECT_DOUBLE_EQ(s.commands[4].vector[2], 3.0);
+  EXPECT_EQ(s.commands[5].kind, CommandKind::Undo);
+  EXPECT_EQ(s.commands[6].kind, CommandKind::ResetDeform);
+  EXPECT_EQ(s.commands[7].kind, CommandKind::ExportDeformed);
+  EXPECT_EQ(s.commands[7].args, std::vector<std::string>{"out/deformed.off"});
+  EXPECT_TRUE(s.commands[8].expect_error);
+  EXPECT_EQ(s.commands[8].indices, std::vector<int>{99999});
+}
+
+TEST(ScriptParser, DeformMistakesNameTheFileAndLine) {
+  const std::vector<std::string> bad = {
+      "bind",                          // no type
+      "bind harmonic",                 // not mvc or green
+      "bind mvc green",                // one type
+      "select",                        // nothing to select
+      "select -1",                     // negative index
+      "select 1 two",                  // not an index
+      "select 1.5",                    // not whole
+      "move 1 2",                      // two components
+      "move 1 2 3 4",                  // four
+      "move 1 x 3",                    // not a number
+      "move 1 nan 3",                  // not finite
+      "move 1 inf 3",                  // not finite
+      "undo 2",                        // takes nothing
+      "reset-deform now",              // takes nothing
+      "export-deformed",               // no path
+      "export-deformed deformed.stl",  // OBJ or OFF only
+      "export-deformed report.json",   // not a report
+  };
+  for (const std::string& line : bad) {
+    const std::string error = parse_error("quit\n" + line + "\n");
+    EXPECT_EQ(error.rfind("demo.txt:2: ", 0), 0u) << line << " -> '" << error << "'";
+  }
+}
+
 TEST(ScriptParser, ReadScriptReportsAMissingFile) {
   EXPECT_THROW(read_script("/nonexistent/dir/script.txt"), IoError);
 }

@@ -1,5 +1,6 @@
 # Runs the real viewer under Xvfb on a script and checks what it left behind.
-# cmake -DCASE=... -DVIEWER=... -DPNG_CHECK=... -DXVFB_RUN=... -DASSETS=... -DWORK_DIR=... -P this
+# cmake -DCASE=... -DVIEWER=... -DPNG_CHECK=... -DMESH_CHECK=... -DXVFB_RUN=... -DASSETS=...
+#   -DWORK_DIR=... -P this
 file(REMOVE_RECURSE ${WORK_DIR})
 file(MAKE_DIRECTORY ${WORK_DIR})
 
@@ -31,6 +32,16 @@ macro(check_pngs)
   message(STATUS "png_check:\n${check_out}")
   if(NOT check_rc EQUAL 0)
     message(FATAL_ERROR "the screenshots are missing, blank or the same")
+  endif()
+endmacro()
+
+# check_mesh(same|moved A B): mesh_check must pass.
+macro(check_mesh mode a b)
+  execute_process(COMMAND ${MESH_CHECK} ${mode} ${a} ${b} WORKING_DIRECTORY ${WORK_DIR}
+    RESULT_VARIABLE mesh_rc OUTPUT_VARIABLE mesh_out ERROR_VARIABLE mesh_out)
+  message(STATUS "mesh_check ${mode} ${a} ${b}:\n${mesh_out}")
+  if(NOT mesh_rc EQUAL 0)
+    message(FATAL_ERROR "mesh_check ${mode} ${b} failed")
   endif()
 endmacro()
 
@@ -127,6 +138,66 @@ elseif(CASE STREQUAL "bad_script")
   run_viewer("step two\n")
   expect_exit(2)
   expect_in("${err}" "error: s\\.txt:1: ")
+
+elseif(CASE STREQUAL "deform")
+  # Bind, move some cage vertices, export; undo, export again: the model follows the cage and
+  # comes back exactly.
+  run_viewer([=[
+set target-edge 0.1
+run-to cage
+bind mvc
+view front
+screenshot rest.png
+select 0 1 2 3
+move 0.8 1.0 -0.5
+select 5
+move 0 1.5 0
+screenshot moved.png
+export-deformed moved.obj
+undo
+undo
+export-deformed back.obj
+bind green
+select 0 1 2
+move 1 0 0
+export-deformed green.obj
+reset-deform
+export-deformed green-back.obj
+quit
+]=])
+  expect_exit(0)
+  check_pngs(--distinct rest.png moved.png)
+  check_mesh(moved ${ASSETS}/bunny.obj moved.obj)
+  check_mesh(same ${ASSETS}/bunny.obj back.obj)
+  check_mesh(moved ${ASSETS}/bunny.obj green.obj)
+  check_mesh(same ${ASSETS}/bunny.obj green-back.obj)
+
+elseif(CASE STREQUAL "deform_errors")
+  # Each deform command fails cleanly before there is a cage or a binding, or with a bad index.
+  run_viewer([=[
+expect-error bind mvc
+expect-error select 0
+expect-error move 1 0 0
+expect-error undo
+expect-error export-deformed early.obj
+set target-edge 0.1
+run-to cage
+expect-error move 1 0 0
+expect-error export-deformed unbound.obj
+bind mvc
+expect-error select 0 100000
+expect-error move 1 0 0
+expect-error undo
+select none
+quit
+]=])
+  expect_exit(0)
+  expect_in("${err}" "out of range")
+  expect_in("${err}" "no cage yet")
+  expect_in("${err}" "not bound")
+  if(EXISTS ${WORK_DIR}/early.obj OR EXISTS ${WORK_DIR}/unbound.obj)
+    message(FATAL_ERROR "a failing export-deformed wrote a file")
+  endif()
 
 else()
   message(FATAL_ERROR "unknown CASE '${CASE}'")

@@ -1,0 +1,473 @@
+// Deform mode. The idea: cage coordinates are computed once per (model, cage) pair, after which
+// every pose of the cage gives the model's positions by one dense product (deform_into). So the
+// UI keeps only the cage's vertex positions as its state (with an undo stack of earlier poses),
+// and re-derives the model from them whenever they change. Picking projects the cage vertices
+// with the camera and works in screen space; a drag moves the selection in the plane through its
+// centroid parallel to the screen, or along one axis.
+#include "app/deform.h"
+
+#include <imgui.h>
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <glm/glm.hpp>
+
+#include "app/viewer.h"
+#include "core/errors.h"
+#include "core/mesh_io.h"
+
+namespace autocage::app {
+
+namespace {
+
+constexpr float kPickRadius = 14;   // pixels: a click this near a vertex picks it
+constexpr float kClickSlop = 4;     // pixels: a press that moves less is a click
+constexpr size_t kUndoDepth = 200;  // cage poses kept
+
+bool has_cage(const Viewer& v) { return v.snap.state.stage == Stage::Cage && v.snap.state.cage; }
+
+std::string report(Viewer& v, const std::string& error, const std::string& done) {
+  if (error.empty()) {
+    if (!done.empty()) set_status(v, done, false);
+  } else {
+    set_status(v, error, true);
+  }
+  return error;
+}
+
+std::string need_binding(const Viewer& v) {
+  if (bind_pending(v)) return "the binding is still being computed";
+  if (!v.deform.binding) {
+    return has_cage(v) ? "not bound: bind the model to the cage first (bind mvc|green)"
+                       : "there is no cage yet: run the pipeline to the cage, then bind";
+  }
+  return "";
+}
+
+void push_undo(DeformSession& d) {
+  d.undo.push_back(d.cage);
+  if (d.undo.size() > kUndoDepth) d.undo.erase(d.undo.begin());
+}
+
+// Forgets the binding and puts the undeformed model and the state's cage back on screen.
+void restore_display(Viewer& v) {
+  DeformSession& d = v.deform;
+  if (!d.showing) return;
+  if (v.snap.model) v.renderer->set_model(*v.snap.model);
+  v.renderer->set_cage_override(nullptr);
+  d.showing = false;
+}
+
+void drop_binding(Viewer& v) {
+  DeformSession& d = v.deform;
+  restore_display(v);
+  d.binding.reset();
+  d.model.reset();
+  d.cage.clear();
+  d.undo.clear();
+  d.selected.clear();
+  d.gesture = DeformGesture::None;
+}
+
+Mesh deformed_model(const DeformSession& d) {
+  Mesh m;
+  deform_into(*d.binding, d.cage, m.V);
+  m.F = d.model->F;
+  return m;
+}
+
+Mesh deformed_cage(const DeformSession& d) {
+  Mesh m;
+  m.V = d.cage;
+  m.F = d.binding->cage.F;
+  return m;
+}
+
+// Screen position (ImGui display units, y down) of a point; false if it is behind the eye.
+struct Projector {
+  glm::mat4 view_projection;
+  float width, height;
+
+  bool project(const Vec3& p, ImVec2& out) const {
+    const glm::vec4 c = view_projection * glm::vec4(glm::vec3(p.x(), p.y(), p.z()), 1.0f);
+    if (c.w <= 1e-9f) return false;
+    out = ImVec2((c.x / c.w + 1) * 0.5f * width, (1 - c.y / c.w) * 0.5f * height);
+    return true;
+  }
+};
+
+Projector make_projector(const Viewer& v) {
+  const ImVec2 size = ImGui::GetIO().DisplaySize;
+  const float aspect = v.height > 0 ? static_cast<float>(v.width) / v.height : 1.0f;
+  return Projector{v.camera.projection(aspect) * v.camera.view(), size.x, size.y};
+}
+
+// The cage vertex nearest to (x, y) on screen within kPickRadius, or -1.
+int pick_vertex(const Viewer& v, float x, float y) {
+  const Projector proj = make_projector(v);
+  int best = -1;
+  float best_d2 = kPickRadius * kPickRadius;
+  for (size_t i = 0; i < v.deform.cage.size(); ++i) {
+    ImVec2 s;
+    if (!proj.project(v.deform.cage[i], s)) continue;
+    const float d2 = (s.x - x) * (s.x - x) + (s.y - y) * (s.y - y);
+    if (d2 <= best_d2) {
+      best_d2 = d2;
+      best = static_cast<int>(i);
+    }
+  }
+  return best;
+}
+
+bool is_selected(const DeformSession& d, int i) {
+  return std::binary_search(d.selected.begin(), d.selected.end(), i);
+}
+
+void set_selection(DeformSession& d, std::vector<int> indices) {
+  std::sort(indices.begin(), indices.end());
+  indices.erase(std::unique(indices.begin(), indices.end()), indices.end());
+  d.selected = std::move(indices);
+}
+
+// The world displacement for a mouse offset (dx, dy) in pixels from the press, in the plane
+// through the selection's start centroid parallel to the screen, or along d.axis.
+Vec3 drag_delta(const Viewer& v, float dx, float dy) {
+  const DeformSession& d = v.deform;
+  Vec3 centroid = Vec3::Zero();
+  for (int i : d.selected) centroid += d.drag_start[i];
+  centroid /= std::max<size_t>(1, d.selected.size());
+  const glm::mat4 view = v.camera.view();
+  const glm::mat4 inverse = glm::inverse(view);
+  const glm::vec3 right(inverse[0]), up(inverse[1]);
+  const glm::vec4 eye_space =
+      view * glm::vec4(glm::vec3(centroid.x(), centroid.y(), centroid.z()), 1.0f);
+  const float depth = std::max(1e-6f, -eye_space.z);
+  const float height = std::max(1.0f, ImGui::GetIO().DisplaySize.y);
+  const float units_per_pixel = 2 * depth * std::tan(glm::radians(v.camera.fov_y) / 2) / height;
+  if (d.axis < 0) {
+    const glm::vec3 w = units_per_pixel * (dx * right - dy * up);
+    return Vec3(w.x, w.y, w.z);
+  }
+  glm::vec3 a(0.0f);
+  a[d.axis] = 1;
+  const float qx = glm::dot(a, right), qy = -glm::dot(a, up);  // the axis on screen, per unit
+  const float q2 = qx * qx + qy * qy;
+  if (q2 < 1e-4f) return Vec3::Zero();  // the axis points at the eye: nothing sensible to do
+  Vec3 delta = Vec3::Zero();
+  delta[d.axis] = units_per_pixel * (dx * qx + dy * qy) / q2;
+  return delta;
+}
+
+}  // namespace
+
+bool bind_pending(const Viewer& v) { return v.deform.pending.valid(); }
+
+std::string start_bind(Viewer& v, CoordinateType type) {
+  DeformSession& d = v.deform;
+  if (!has_cage(v) || !v.snap.model) {
+    return report(v, "there is no cage yet: run the pipeline to the cage, then bind", "");
+  }
+  if (bind_pending(v)) return report(v, "a binding is already being computed", "");
+  d.enabled = true;
+  d.type = type;
+  d.bind_error.clear();
+  d.pending_type = type;
+  d.pending_model_id = v.snap.model_id;
+  d.pending_revision = v.snap.revision;
+  d.pending_model = v.snap.model;
+  const std::shared_ptr<const Mesh> model = v.snap.model, cage = v.snap.state.cage;
+  d.pending = std::async(std::launch::async, [model, cage, type] {
+    return std::make_shared<const CageBinding>(bind_to_cage(model->V, *cage, type));
+  });
+  set_status(v, std::string("binding the model to the cage (") + coordinate_type_name(type) + ")",
+             false);
+  return "";
+}
+
+std::string select_cage_vertices(Viewer& v, const std::vector<int>& indices) {
+  DeformSession& d = v.deform;
+  if (!has_cage(v)) return report(v, "there is no cage yet: run the pipeline to the cage", "");
+  const int n = static_cast<int>(d.binding ? d.cage.size() : v.snap.state.cage->V.size());
+  for (int i : indices) {
+    if (i < 0 || i >= n) {
+      return report(v,
+                    "cage vertex " + std::to_string(i) + " is out of range (the cage has " +
+                        std::to_string(n) + " vertices)",
+                    "");
+    }
+  }
+  set_selection(d, indices);
+  return report(v, "", std::to_string(d.selected.size()) + " cage vertices selected");
+}
+
+std::string move_selection(Viewer& v, const Vec3& delta) {
+  DeformSession& d = v.deform;
+  std::string error = need_binding(v);
+  if (error.empty() && d.selected.empty()) error = "no cage vertex is selected";
+  if (!error.empty()) return report(v, error, "");
+  push_undo(d);
+  for (int i : d.selected) d.cage[i] += delta;
+  d.dirty = true;
+  return report(v, "", "moved " + std::to_string(d.selected.size()) + " cage vertices");
+}
+
+std::string undo_deform(Viewer& v) {
+  DeformSession& d = v.deform;
+  std::string error = need_binding(v);
+  if (error.empty() && d.undo.empty()) error = "nothing to undo";
+  if (!error.empty()) return report(v, error, "");
+  d.cage = std::move(d.undo.back());
+  d.undo.pop_back();
+  d.dirty = true;
+  return report(v, "", "undone (" + std::to_string(d.undo.size()) + " steps left)");
+}
+
+std::string reset_deform(Viewer& v) {
+  DeformSession& d = v.deform;
+  const std::string error = need_binding(v);
+  if (!error.empty()) return report(v, error, "");
+  if (d.cage != d.binding->cage.V) {
+    push_undo(d);
+    d.cage = d.binding->cage.V;
+    d.dirty = true;
+  }
+  return report(v, "", "the cage is back in its rest pose");
+}
+
+std::string export_deformed_model(Viewer& v, const std::string& path) {
+  std::string error = need_binding(v);
+  if (error.empty()) {
+    try {
+      write_mesh(path, deformed_model(v.deform));
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  }
+  return report(v, error, "wrote the deformed model to " + path);
+}
+
+std::string export_deformed_cage(Viewer& v, const std::string& path) {
+  std::string error = need_binding(v);
+  if (error.empty()) {
+    try {
+      write_mesh(path, deformed_cage(v.deform));
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  }
+  return report(v, error, "wrote the deformed cage to " + path);
+}
+
+void update_deform(Viewer& v) {
+  DeformSession& d = v.deform;
+  if (bind_pending(v) && d.pending.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+    std::shared_ptr<const CageBinding> binding;
+    try {
+      binding = d.pending.get();
+    } catch (const std::exception& e) {
+      d.bind_error = std::string("bind failed: ") + e.what();
+      set_status(v, d.bind_error, true);
+    }
+    d.pending = {};
+    const bool stale =
+        d.pending_model_id != v.snap.model_id || d.pending_revision != v.snap.revision;
+    if (binding && stale) {
+      d.bind_error = "the pipeline changed while binding: bind again";
+      set_status(v, d.bind_error, true);
+    } else if (binding) {
+      std::vector<int> selected = d.selected;  // a rebind of the same cage keeps the selection
+      const size_t old_size = d.cage.size();
+      drop_binding(v);
+      d.binding = std::move(binding);
+      if (old_size == d.binding->cage.V.size()) d.selected = std::move(selected);
+      d.model = d.pending_model;
+      d.model_id = d.pending_model_id;
+      d.revision = d.pending_revision;
+      d.cage = d.binding->cage.V;
+      d.dirty = true;
+      set_status(v,
+                 std::string("bound ") + std::to_string(d.binding->num_points()) +
+                     " points to the cage (" + coordinate_type_name(d.type) + ")",
+                 false);
+    }
+    d.pending_model.reset();
+  }
+  if (d.binding && (d.model_id != v.snap.model_id || d.revision != v.snap.revision)) {
+    drop_binding(v);  // the cage it was made for is gone
+  }
+  if (!d.enabled || !d.binding) {
+    restore_display(v);
+    return;
+  }
+  if (!d.dirty && d.showing) return;
+  try {
+    d.shown_model = deformed_model(d);
+    d.shown_cage = deformed_cage(d);
+    v.renderer->set_model(d.shown_model);
+    v.renderer->set_cage_override(&d.shown_cage);
+    d.showing = true;
+  } catch (const std::exception& e) {
+    set_status(v, e.what(), true);
+  }
+  d.dirty = false;
+}
+
+bool handle_deform_input(Viewer& v) {
+  DeformSession& d = v.deform;
+  ImGuiIO& io = ImGui::GetIO();
+  if (!d.enabled || !d.binding) {
+    d.gesture = DeformGesture::None;
+    return false;
+  }
+  if (!io.WantCaptureKeyboard) {
+    const int axis_keys[3] = {GLFW_KEY_X, GLFW_KEY_Y, GLFW_KEY_Z};
+    for (int k = 0; k < 3; ++k) {
+      if (io.KeyCtrl || !ImGui::IsKeyPressed(axis_keys[k], false)) continue;
+      d.axis = d.axis == k ? -1 : k;  // the same key again frees the axis
+    }
+    if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_Z, false)) undo_deform(v);
+  }
+
+  const ImVec2 mouse = io.MousePos;
+  if (ImGui::IsMouseClicked(0) && !io.WantCaptureMouse) {
+    d.press_x = mouse.x;
+    d.press_y = mouse.y;
+    d.drag_moved = false;
+    const int near = pick_vertex(v, mouse.x, mouse.y);
+    if (io.KeyCtrl) {
+      d.gesture = DeformGesture::Box;
+    } else if (near >= 0 && is_selected(d, near) && !io.KeyShift) {
+      d.gesture = DeformGesture::Move;
+      d.drag_start = d.cage;
+    } else {
+      d.gesture = DeformGesture::Click;
+    }
+  }
+  const float dx = mouse.x - d.press_x, dy = mouse.y - d.press_y;
+  const bool far = dx * dx + dy * dy > kClickSlop * kClickSlop;
+  if (d.gesture == DeformGesture::Move && io.MouseDown[0] && (far || d.drag_moved)) {
+    const Vec3 delta = drag_delta(v, dx, dy);
+    if (!d.drag_moved) d.undo.push_back(d.drag_start);
+    d.drag_moved = true;
+    d.cage = d.drag_start;
+    for (int i : d.selected) d.cage[i] += delta;
+    d.dirty = true;
+  }
+  if (d.gesture == DeformGesture::Click && io.MouseDown[0] && far) {
+    d.gesture = DeformGesture::None;  // a drag: the camera orbits as usual
+  }
+  if (ImGui::IsMouseReleased(0)) {
+    if (d.gesture == DeformGesture::Move && !d.drag_moved) {
+      d.gesture = DeformGesture::Click;  // a click on a selected vertex: select it alone
+    }
+    if (d.gesture == DeformGesture::Click) {
+      const int near = pick_vertex(v, mouse.x, mouse.y);
+      if (io.KeyShift) {
+        if (near >= 0) {
+          std::vector<int> s = d.selected;
+          if (is_selected(d, near)) {
+            s.erase(std::find(s.begin(), s.end(), near));
+          } else {
+            s.push_back(near);
+          }
+          set_selection(d, s);
+        }
+      } else {
+        set_selection(d, near >= 0 ? std::vector<int>{near} : std::vector<int>{});
+      }
+    } else if (d.gesture == DeformGesture::Box) {
+      const Projector proj = make_projector(v);
+      const float x0 = std::min(d.press_x, mouse.x), x1 = std::max(d.press_x, mouse.x);
+      const float y0 = std::min(d.press_y, mouse.y), y1 = std::max(d.press_y, mouse.y);
+      std::vector<int> s = io.KeyShift ? d.selected : std::vector<int>{};
+      for (size_t i = 0; i < d.cage.size(); ++i) {
+        ImVec2 p;
+        if (proj.project(d.cage[i], p) && p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1) {
+          s.push_back(static_cast<int>(i));
+        }
+      }
+      set_selection(d, s);
+    }
+    const bool took = d.gesture == DeformGesture::Move || d.gesture == DeformGesture::Box;
+    d.gesture = DeformGesture::None;
+    return took;
+  }
+  return d.gesture == DeformGesture::Move || d.gesture == DeformGesture::Box;
+}
+
+void draw_deform_overlay(Viewer& v) {
+  const DeformSession& d = v.deform;
+  if (!d.enabled || !d.binding) return;
+  ImDrawList* draw = ImGui::GetBackgroundDrawList();
+  const Projector proj = make_projector(v);
+  for (size_t i = 0; i < d.cage.size(); ++i) {
+    ImVec2 p;
+    if (!proj.project(d.cage[i], p)) continue;
+    if (is_selected(d, static_cast<int>(i))) {
+      draw->AddCircleFilled(p, 5.0f, IM_COL32(255, 150, 40, 255));
+      draw->AddCircle(p, 6.0f, IM_COL32(30, 20, 10, 255));
+    } else {
+      draw->AddCircleFilled(p, 2.5f, IM_COL32(200, 220, 255, 180));
+    }
+  }
+  if (d.gesture == DeformGesture::Box) {
+    const ImVec2 a(d.press_x, d.press_y), b = ImGui::GetIO().MousePos;
+    draw->AddRectFilled(a, b, IM_COL32(120, 170, 255, 40));
+    draw->AddRect(a, b, IM_COL32(120, 170, 255, 200));
+  }
+}
+
+void deform_panel(Viewer& v) {
+  if (!ImGui::CollapsingHeader("Deform")) return;
+  DeformSession& d = v.deform;
+  const bool cage = has_cage(v);
+  if (!cage) {
+    ImGui::TextDisabled("run the pipeline to the cage to deform the model with it");
+  }
+  ImGui::BeginDisabled(!cage);
+  if (ImGui::Checkbox("deform mode", &d.enabled) && d.enabled && !d.binding && !bind_pending(v)) {
+    start_bind(v, d.type);  // nothing to show until the model is bound
+  }
+  if (ImGui::IsItemHovered()) {
+    ImGui::SetTooltip("Show the model deformed by the cage. Off: the undeformed model.");
+  }
+  ImGui::SameLine();
+  int type = d.type == CoordinateType::Green ? 1 : 0;
+  ImGui::SetNextItemWidth(-1);
+  if (ImGui::Combo("##coords", &type, "mean value\0Green\0")) {
+    d.type = type == 1 ? CoordinateType::Green : CoordinateType::MeanValue;
+    if (d.binding) start_bind(v, d.type);  // rebind: the pose is lost with the old binding
+  }
+  ImGui::BeginDisabled(bind_pending(v));
+  if (ImGui::Button(d.binding ? "Rebind" : "Bind", ImVec2(-1, 0))) start_bind(v, d.type);
+  ImGui::EndDisabled();
+  if (ImGui::IsItemHovered()) {
+    ImGui::SetTooltip("Compute the model's coordinates in the cage (a fraction of a second).");
+  }
+  ImGui::EndDisabled();
+  if (bind_pending(v)) ImGui::TextDisabled("binding...");
+  if (!d.binding) return;
+
+  ImGui::Text("%zu of %zu cage vertices selected", d.selected.size(), d.cage.size());
+  const char* axes[] = {"view plane", "x only", "y only", "z only"};
+  int axis = d.axis + 1;
+  ImGui::SetNextItemWidth(-80);
+  if (ImGui::Combo("drag", &axis, axes, 4)) d.axis = axis - 1;
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("X, Y, Z toggle the axis constraint.");
+  const float w = (ImGui::GetContentRegionAvail().x - 2 * ImGui::GetStyle().ItemSpacing.x) / 3;
+  ImGui::BeginDisabled(d.undo.empty());
+  if (ImGui::Button("Undo", ImVec2(w, 0))) undo_deform(v);
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  if (ImGui::Button("Reset", ImVec2(w, 0))) reset_deform(v);
+  ImGui::SameLine();
+  if (ImGui::Button("Select none", ImVec2(w, 0))) d.selected.clear();
+  ImGui::TextDisabled(
+      "click: pick, shift+click: add/remove, ctrl+drag: box, drag a selected vertex: move, "
+      "ctrl+Z: undo");
+}
+
+}  // namespace autocage::app
