@@ -13,8 +13,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <glm/glm.hpp>
 
+#include "app/picking.h"
 #include "app/viewer.h"
 #include "core/errors.h"
 #include "core/mesh_io.h"
@@ -86,40 +86,9 @@ Mesh deformed_cage(const DeformSession& d) {
   return m;
 }
 
-// Screen position (ImGui display units, y down) of a point; false if it is behind the eye.
-struct Projector {
-  glm::mat4 view_projection;
-  float width, height;
-
-  bool project(const Vec3& p, ImVec2& out) const {
-    const glm::vec4 c = view_projection * glm::vec4(glm::vec3(p.x(), p.y(), p.z()), 1.0f);
-    if (c.w <= 1e-9f) return false;
-    out = ImVec2((c.x / c.w + 1) * 0.5f * width, (1 - c.y / c.w) * 0.5f * height);
-    return true;
-  }
-};
-
-Projector make_projector(const Viewer& v) {
+ScreenView screen_view(const Viewer& v) {
   const ImVec2 size = ImGui::GetIO().DisplaySize;
-  const float aspect = v.height > 0 ? static_cast<float>(v.width) / v.height : 1.0f;
-  return Projector{v.camera.projection(aspect) * v.camera.view(), size.x, size.y};
-}
-
-// The cage vertex nearest to (x, y) on screen within kPickRadius, or -1.
-int pick_vertex(const Viewer& v, float x, float y) {
-  const Projector proj = make_projector(v);
-  int best = -1;
-  float best_d2 = kPickRadius * kPickRadius;
-  for (size_t i = 0; i < v.deform.cage.size(); ++i) {
-    ImVec2 s;
-    if (!proj.project(v.deform.cage[i], s)) continue;
-    const float d2 = (s.x - x) * (s.x - x) + (s.y - y) * (s.y - y);
-    if (d2 <= best_d2) {
-      best_d2 = d2;
-      best = static_cast<int>(i);
-    }
-  }
-  return best;
+  return ScreenView::of(v.camera, size.x, size.y);
 }
 
 bool is_selected(const DeformSession& d, int i) {
@@ -132,33 +101,13 @@ void set_selection(DeformSession& d, std::vector<int> indices) {
   d.selected = std::move(indices);
 }
 
-// The world displacement for a mouse offset (dx, dy) in pixels from the press, in the plane
-// through the selection's start centroid parallel to the screen, or along d.axis.
+// The move for a mouse offset (dx, dy) from the press, anchored at the selection's centroid.
 Vec3 drag_delta(const Viewer& v, float dx, float dy) {
   const DeformSession& d = v.deform;
   Vec3 centroid = Vec3::Zero();
   for (int i : d.selected) centroid += d.drag_start[i];
-  centroid /= std::max<size_t>(1, d.selected.size());
-  const glm::mat4 view = v.camera.view();
-  const glm::mat4 inverse = glm::inverse(view);
-  const glm::vec3 right(inverse[0]), up(inverse[1]);
-  const glm::vec4 eye_space =
-      view * glm::vec4(glm::vec3(centroid.x(), centroid.y(), centroid.z()), 1.0f);
-  const float depth = std::max(1e-6f, -eye_space.z);
-  const float height = std::max(1.0f, ImGui::GetIO().DisplaySize.y);
-  const float units_per_pixel = 2 * depth * std::tan(glm::radians(v.camera.fov_y) / 2) / height;
-  if (d.axis < 0) {
-    const glm::vec3 w = units_per_pixel * (dx * right - dy * up);
-    return Vec3(w.x, w.y, w.z);
-  }
-  glm::vec3 a(0.0f);
-  a[d.axis] = 1;
-  const float qx = glm::dot(a, right), qy = -glm::dot(a, up);  // the axis on screen, per unit
-  const float q2 = qx * qx + qy * qy;
-  if (q2 < 1e-4f) return Vec3::Zero();  // the axis points at the eye: nothing sensible to do
-  Vec3 delta = Vec3::Zero();
-  delta[d.axis] = units_per_pixel * (dx * qx + dy * qy) / q2;
-  return delta;
+  centroid /= static_cast<double>(std::max<size_t>(1, d.selected.size()));
+  return drag_offset(v.camera, ImGui::GetIO().DisplaySize.y, centroid, dx, dy, d.axis);
 }
 
 }  // namespace
@@ -336,7 +285,7 @@ bool handle_deform_input(Viewer& v) {
     d.press_x = mouse.x;
     d.press_y = mouse.y;
     d.drag_moved = false;
-    const int near = pick_vertex(v, mouse.x, mouse.y);
+    const int near = pick_nearest(screen_view(v), d.cage, glm::vec2(mouse.x, mouse.y), kPickRadius);
     if (io.KeyCtrl) {
       d.gesture = DeformGesture::Box;
     } else if (near >= 0 && is_selected(d, near) && !io.KeyShift) {
@@ -364,7 +313,8 @@ bool handle_deform_input(Viewer& v) {
       d.gesture = DeformGesture::Click;  // a click on a selected vertex: select it alone
     }
     if (d.gesture == DeformGesture::Click) {
-      const int near = pick_vertex(v, mouse.x, mouse.y);
+      const int near =
+          pick_nearest(screen_view(v), d.cage, glm::vec2(mouse.x, mouse.y), kPickRadius);
       if (io.KeyShift) {
         if (near >= 0) {
           std::vector<int> s = d.selected;
@@ -379,15 +329,10 @@ bool handle_deform_input(Viewer& v) {
         set_selection(d, near >= 0 ? std::vector<int>{near} : std::vector<int>{});
       }
     } else if (d.gesture == DeformGesture::Box) {
-      const Projector proj = make_projector(v);
-      const float x0 = std::min(d.press_x, mouse.x), x1 = std::max(d.press_x, mouse.x);
-      const float y0 = std::min(d.press_y, mouse.y), y1 = std::max(d.press_y, mouse.y);
       std::vector<int> s = io.KeyShift ? d.selected : std::vector<int>{};
-      for (size_t i = 0; i < d.cage.size(); ++i) {
-        ImVec2 p;
-        if (proj.project(d.cage[i], p) && p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1) {
-          s.push_back(static_cast<int>(i));
-        }
+      for (int i : points_in_rect(screen_view(v), d.cage, glm::vec2(d.press_x, d.press_y),
+                                  glm::vec2(mouse.x, mouse.y))) {
+        s.push_back(i);
       }
       set_selection(d, s);
     }
@@ -402,10 +347,11 @@ void draw_deform_overlay(Viewer& v) {
   const DeformSession& d = v.deform;
   if (!d.enabled || !d.binding) return;
   ImDrawList* draw = ImGui::GetBackgroundDrawList();
-  const Projector proj = make_projector(v);
+  const ScreenView view = screen_view(v);
   for (size_t i = 0; i < d.cage.size(); ++i) {
-    ImVec2 p;
-    if (!proj.project(d.cage[i], p)) continue;
+    glm::vec2 s;
+    if (!view.project(d.cage[i], s)) continue;
+    const ImVec2 p(s.x, s.y);
     if (is_selected(d, static_cast<int>(i))) {
       draw->AddCircleFilled(p, 5.0f, IM_COL32(255, 150, 40, 255));
       draw->AddCircle(p, 6.0f, IM_COL32(30, 20, 10, 255));
@@ -421,7 +367,7 @@ void draw_deform_overlay(Viewer& v) {
 }
 
 void deform_panel(Viewer& v) {
-  if (!ImGui::CollapsingHeader("Deform")) return;
+  if (!ImGui::CollapsingHeader("Deform", ImGuiTreeNodeFlags_DefaultOpen)) return;
   DeformSession& d = v.deform;
   const bool cage = has_cage(v);
   if (!cage) {

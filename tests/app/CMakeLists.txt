@@ -1,6 +1,7 @@
 # The viewer's tests: the script parser and the pipeline worker as GoogleTest, and the real viewer run
 # under Xvfb by viewer_test.cmake, which writes a script, runs it and checks what it left behind.
-autocage_add_test(app_tests SOURCES script_test.cpp worker_test.cpp LIBS autocage::app_script)
+autocage_add_test(app_tests SOURCES script_test.cpp worker_test.cpp picking_test.cpp
+  LIBS autocage::app_script)
 
 if(NOT TARGET autocage-viewer)
   return()
