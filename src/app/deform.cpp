@@ -210,6 +210,13 @@ std::string export_deformed_cage(Viewer& v, const std::string& path) {
   return report(v, error, "wrote the deformed cage to " + path);
 }
 
+void drop_stale_binding(Viewer& v) {
+  DeformSession& d = v.deform;
+  if (d.binding && (d.model_id != v.snap.model_id || d.revision != v.snap.revision)) {
+    drop_binding(v);  // the cage it was made for is gone
+  }
+}
+
 void update_deform(Viewer& v) {
   DeformSession& d = v.deform;
   if (bind_pending(v) && d.pending.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
@@ -244,9 +251,7 @@ void update_deform(Viewer& v) {
     }
     d.pending_model.reset();
   }
-  if (d.binding && (d.model_id != v.snap.model_id || d.revision != v.snap.revision)) {
-    drop_binding(v);  // the cage it was made for is gone
-  }
+  drop_stale_binding(v);
   if (!d.enabled || !d.binding) {
     restore_display(v);
     return;

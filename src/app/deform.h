@@ -73,6 +73,9 @@ std::string reset_deform(Viewer& v);
 std::string export_deformed_model(Viewer& v, const std::string& path);
 std::string export_deformed_cage(Viewer& v, const std::string& path);
 
+/// Forgets the binding if the model or the pipeline state changed since it was made (and shows
+/// the undeformed model again). Called as soon as a new snapshot arrives, before any action.
+void drop_stale_binding(Viewer& v);
 /// Once a frame, before the 3D view: drops a stale binding, collects a finished one, restores
 /// the undeformed model when deform mode is left, and deforms and uploads when the cage moved.
 void update_deform(Viewer& v);

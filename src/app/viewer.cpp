@@ -89,6 +89,7 @@ void sync_snapshot(Viewer& v) {
     v.renderer->set_state(s.state);
     v.uploaded_revision = s.revision;
   }
+  drop_stale_binding(v);
   if (s.state.stage != v.scene_stage) {
     const render::Scene defaults = render::Scene::for_stage(s.state.stage);
     for (int i = 0; i < render::kLayerCount; ++i) {

@@ -173,7 +173,8 @@ quit
   check_mesh(same ${ASSETS}/bunny.obj green-back.obj)
 
 elseif(CASE STREQUAL "deform_errors")
-  # Each deform command fails cleanly before there is a cage or a binding, or with a bad index.
+  # Each deform command fails cleanly before there is a cage or a binding, or with a bad index;
+  # another pipeline state drops the binding.
   run_viewer([=[
 expect-error bind mvc
 expect-error select 0
@@ -188,6 +189,19 @@ bind mvc
 expect-error select 0 100000
 expect-error move 1 0 0
 expect-error undo
+select 0 1
+move 1 1 1
+export-deformed bound.obj
+# another pipeline state: the binding is gone and the model is back undeformed
+back
+step
+expect-stage cage
+expect-error export-deformed stale.obj
+expect-error move 1 0 0
+screenshot after-back.png
+bind mvc
+screenshot rebound.png
+export-deformed rebound.obj
 select none
 quit
 ]=])
@@ -195,7 +209,10 @@ quit
   expect_in("${err}" "out of range")
   expect_in("${err}" "no cage yet")
   expect_in("${err}" "not bound")
-  if(EXISTS ${WORK_DIR}/early.obj OR EXISTS ${WORK_DIR}/unbound.obj)
+  check_mesh(moved ${ASSETS}/bunny.obj bound.obj)
+  check_mesh(same ${ASSETS}/bunny.obj rebound.obj)  # the new binding starts at rest
+  check_pngs(after-back.png rebound.png)
+  if(EXISTS ${WORK_DIR}/early.obj OR EXISTS ${WORK_DIR}/unbound.obj OR EXISTS ${WORK_DIR}/stale.obj)
     message(FATAL_ERROR "a failing export-deformed wrote a file")
   endif()
 
