@@ -70,6 +70,8 @@ void drop_binding(Viewer& v) {
   d.undo.clear();
   d.selected.clear();
   d.gesture = DeformGesture::None;
+  d.shown_model = Mesh{};
+  d.shown_cage = Mesh{};
 }
 
 Mesh deformed_model(const DeformSession& d) {
@@ -258,8 +260,11 @@ void update_deform(Viewer& v) {
   }
   if (!d.dirty && d.showing) return;
   try {
-    d.shown_model = deformed_model(d);
-    d.shown_cage = deformed_cage(d);
+    // In place: a drag re-derives the model every frame, so keep the buffers (and faces).
+    if (d.shown_model.F.empty()) d.shown_model.F = d.model->F;
+    if (d.shown_cage.F.empty()) d.shown_cage.F = d.binding->cage.F;
+    deform_into(*d.binding, d.cage, d.shown_model.V);
+    d.shown_cage.V = d.cage;
     v.renderer->set_model(d.shown_model);
     v.renderer->set_cage_override(&d.shown_cage);
     d.showing = true;
