@@ -215,8 +215,13 @@ PipelineState Pipeline::advance(const PipelineState& from, StepReport& report) c
         }
       }
       if (!clear) {
+        // Subdivided only, with no more levels than keep it near the size the remesher aims at.
         NetOptions plain = options_.net;
         plain.remesh = false;
+        const double target_faces = std::max<double>(net.F.size(), 2.0 * s.hull->F.size());
+        int levels = 0;
+        while (levels < 6 && s.hull->F.size() * std::pow(4.0, levels + 1) <= target_faces) ++levels;
+        if (plain.subdiv_levels < 0 || plain.subdiv_levels > levels) plain.subdiv_levels = levels;
         net = build_net(*s.hull, plain, diagonal_, &s.net_stats);
       }
       s.net = std::make_shared<const Mesh>(std::move(net));
