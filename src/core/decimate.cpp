@@ -73,16 +73,6 @@ class CollapseMesh {
   }
 };
 
-double min_angle_deg(const Vec3& a, const Vec3& b, const Vec3& c) {
-  auto angle = [](const Vec3& p, const Vec3& q, const Vec3& r) {
-    const Vec3 e1 = q - p, e2 = r - p;
-    const double den = e1.norm() * e2.norm();
-    if (!(den > 0)) return 0.0;
-    return std::acos(std::clamp(e1.dot(e2) / den, -1.0, 1.0)) * 180.0 / M_PI;
-  };
-  return std::min({angle(a, b, c), angle(b, c, a), angle(c, a, b)});
-}
-
 struct Candidate {
   double cost = std::numeric_limits<double>::infinity();
   Vec3 w = Vec3::Zero();
@@ -254,7 +244,9 @@ class Decimator {
       const Vec3& a2 = old[2] == u ? old_u : V[old[2]];
       const Vec3 n_old = (a1 - a0).cross(a2 - a0);
       if (n_new.dot(n_old) <= 0) return restore();
-      if (min_angle_deg(V[t[0]], V[t[1]], V[t[2]]) < options_.min_angle_deg) return restore();
+      if (triangle_min_angle(V[t[0]], V[t[1]], V[t[2]]) * 180.0 / M_PI < options_.min_angle_deg) {
+        return restore();
+      }
       if (model_.triangle_within(V[t[0]], V[t[1]], V[t[2]], clearance_)) return restore();
     }
     // No new face may meet the rest of the cage (brute force with a box reject: cages are small).

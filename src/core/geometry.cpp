@@ -221,6 +221,14 @@ bool mesh_faces_conflict(const std::vector<Vec3>& V, const Tri& a, const Tri& b)
   return true;
 }
 
+double triangle_min_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
+  auto angle = [](const Vec3& p, const Vec3& q, const Vec3& r) {
+    const Vec3 u = q - p, v = r - p;
+    return std::atan2(u.cross(v).norm(), u.dot(v));
+  };
+  return std::min({angle(a, b, c), angle(b, c, a), angle(c, a, b)});
+}
+
 double solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 ra = a - p, rb = b - p, rc = c - p;
   const double la = ra.norm(), lb = rb.norm(), lc = rc.norm();

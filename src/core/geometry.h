@@ -34,6 +34,9 @@ bool mesh_faces_conflict(const std::vector<Vec3>& V, const Tri& a, const Tri& b)
 bool triangles_within(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0,
                       const Vec3& b1, const Vec3& b2, double r);
 
+/// Smallest interior angle of triangle (a, b, c), in radians (0 for a degenerate triangle).
+double triangle_min_angle(const Vec3& a, const Vec3& b, const Vec3& c);
+
 /// Solid angle of triangle (a, b, c) seen from p (Van Oosterom and Strackee), in [-2pi, 2pi].
 double solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
 

@@ -14,6 +14,8 @@
 // few faces with plane-distance culling).
 #include "core/net.h"
 
+#include "core/geometry.h"
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -31,30 +33,6 @@ constexpr int kMaxLevels = 8;          // subdivision levels at most
 constexpr size_t kMaxFaces = 4 << 20;  // subdivision stops before exceeding this many faces
 
 double deg(double rad) { return rad * 180.0 / M_PI; }
-
-// Closest point to p on triangle (a, b, c) (Ericson, Real-Time Collision Detection 5.1.5).
-Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return a;
-  const Vec3 bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;
-  const Vec3 cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-    return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
-  }
-  const double denom = va + vb + vc;
-  if (!(std::abs(denom) > 0)) return a;  // degenerate triangle
-  return a + ab * (vb / denom) + ac * (vc / denom);
-}
 
 Vec3 closest_on_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
   const Vec3 ab = b - a;
@@ -181,7 +159,7 @@ struct HullSurface {
       const Tri& t = hull.F[f];
       const double plane = normals[f].dot(p - hull.V[t[0]]);
       if (plane * plane >= best) continue;
-      Vec3 c = closest_on_triangle(p, hull.V[t[0]], hull.V[t[1]], hull.V[t[2]]);
+      Vec3 c = closest_point_on_triangle(p, hull.V[t[0]], hull.V[t[1]], hull.V[t[2]]);
       double d = (c - p).squaredNorm();
       if (d < best) {
         best = d, q = c;
@@ -217,14 +195,6 @@ struct Tag {
   Kind kind = Kind::Region;
   int id = 0;  // hull vertex, chain or region
 };
-
-double triangle_min_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
-  auto angle = [](const Vec3& p, const Vec3& q, const Vec3& r) {
-    Vec3 u = q - p, v = r - p;
-    return std::atan2(u.cross(v).norm(), u.dot(v));
-  };
-  return std::min({angle(a, b, c), angle(b, c, a), angle(c, a, b)});
-}
 
 Vec3 triangle_normal(const Vec3& a, const Vec3& b, const Vec3& c) { return (b - a).cross(c - a); }
 
@@ -361,7 +331,7 @@ class Remesher {
     int region = 0;
     for (int f = 0; f < static_cast<int>(h.F.size()); ++f) {
       const Tri& t = h.F[f];
-      double d = (closest_on_triangle(p, h.V[t[0]], h.V[t[1]], h.V[t[2]]) - p).squaredNorm();
+      double d = (closest_point_on_triangle(p, h.V[t[0]], h.V[t[1]], h.V[t[2]]) - p).squaredNorm();
       if (d < best) best = d, region = S_.face_region[f];
     }
     return {Kind::Region, region};
