@@ -92,7 +92,7 @@ Candidate solve_placement(const std::vector<Plane>& planes, const Vec3& g, const
   Candidate best;
   auto consider = [&](const Vec3& w) {
     if ((w - mid).norm() > 4 * scale || !feasible(w)) return;
-    const double cost = g.dot(w);
+    const double cost = g.dot(w - mid);
     // Ties (flat regions) go to the point nearest the edge's midpoint.
     const double tie = 1e-12 * scale * scale * scale;
     if (!best.feasible || cost < best.cost - tie ||
@@ -186,6 +186,9 @@ class Decimator {
     planes.reserve(around.size());
     Vec3 g = Vec3::Zero();  // gradient of the volume in w: sum over the new fan of (a x b) / 6
     double old_volume_part = 0;
+    // Volumes are taken about the edge's midpoint, not the origin: far from the origin the terms
+    // would be huge and their difference lost to rounding.
+    const Vec3 mid = 0.5 * (m_.V[u] + m_.V[v]);
     for (int f : around) {
       const Tri& t = m_.F[f];
       const Vec3 &a = m_.V[t[0]], &b = m_.V[t[1]], &c = m_.V[t[2]];
@@ -199,19 +202,18 @@ class Decimator {
         }
         if (!duplicate) planes.push_back({unit, unit.dot(a)});
       }
-      old_volume_part += a.dot(b.cross(c)) / 6.0;
+      old_volume_part += (a - mid).dot((b - mid).cross(c - mid)) / 6.0;
       if (f == shared[0] || f == shared[1]) continue;
       // The face survives with u or v replaced by w: volume term (w, p, q) = w . (p x q) / 6.
       int k = (t[0] == u || t[0] == v) ? 0 : (t[1] == u || t[1] == v) ? 1 : 2;
       const Vec3 &p = m_.V[t[(k + 1) % 3]], &q = m_.V[t[(k + 2) % 3]];
-      g += p.cross(q) / 6.0;
+      g += (p - mid).cross(q - mid) / 6.0;
     }
-    const Vec3 mid = 0.5 * (m_.V[u] + m_.V[v]);
     const double edge = (m_.V[u] - m_.V[v]).norm();
     const Candidate c =
         solve_placement(planes, g, mid, std::max(edge, 1e-12 * scale_), {m_.V[u], m_.V[v], mid});
     if (!c.feasible) return;
-    const double added = g.dot(c.w) - old_volume_part;
+    const double added = g.dot(c.w - mid) - old_volume_part;
     queue_.push({std::max(0.0, added), u, v, c.w, m_.version[u], m_.version[v]});
   }
 
