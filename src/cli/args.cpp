@@ -1,6 +1,5 @@
 #include "cli/args.h"
 
-
 #include "core/errors.h"
 #include "core/options.h"
 
@@ -58,21 +57,13 @@ std::string Args::get_or(const std::string& name, const std::string& fallback) c
 std::optional<double> Args::get_double(const std::string& name, double lo, double hi) const {
   auto v = get(name);
   if (!v) return std::nullopt;
-  return parse_double(name, *v, lo, hi);
+  return parse_number(name, *v, lo, hi);
 }
 
 std::optional<int> Args::get_int(const std::string& name, int lo, int hi) const {
   auto v = get(name);
   if (!v) return std::nullopt;
-  return parse_int(name, *v, lo, hi);
-}
-
-double parse_double(const std::string& option, const std::string& text, double lo, double hi) {
-  return parse_number(option, text, lo, hi);
-}
-
-int parse_int(const std::string& option, const std::string& text, int lo, int hi) {
-  return parse_whole(option, text, lo, hi);
+  return parse_whole(name, *v, lo, hi);
 }
 
 }  // namespace autocage::cli

@@ -33,9 +33,4 @@ class Args {
   std::set<std::string> flags_;
 };
 
-/// Parses a whole number or a finite real, raising OptionError("OPTION: ...") if it is not one or
-/// lies outside [lo, hi].
-double parse_double(const std::string& option, const std::string& text, double lo, double hi);
-int parse_int(const std::string& option, const std::string& text, int lo, int hi);
-
 }  // namespace autocage::cli

@@ -55,8 +55,8 @@ Size parse_size(const std::string& text) {
     throw OptionError("--size: '" + text + "' is not a size (allowed: " + allowed + ")");
   }
   Size s;
-  s.width = parse_int("--size width", text.substr(0, x), kMinSize, kMaxSize);
-  s.height = parse_int("--size height", text.substr(x + 1), kMinSize, kMaxSize);
+  s.width = parse_whole("--size width", text.substr(0, x), kMinSize, kMaxSize);
+  s.height = parse_whole("--size height", text.substr(x + 1), kMinSize, kMaxSize);
   return s;
 }
 

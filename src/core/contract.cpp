@@ -244,8 +244,9 @@ ContractStepResult contract_step(ContractState& state, const TriangleBvh& model,
     for (const auto& [e, k] : ranked) {
       if (e >= e0 - min_gain) break;
       const Vec3 p = net.V[v] + delta * dirs[k];
-      if ((free && faces_stay_sound(net, topo.faces[v], v, p, min_area)) ||
-          candidate_allowed(net, topo, model, v, p, options, clearance, min_area)) {
+      // A free vertex needs only the shape test; candidate_allowed would repeat it first.
+      if (free ? faces_stay_sound(net, topo.faces[v], v, p, min_area)
+               : candidate_allowed(net, topo, model, v, p, options, clearance, min_area)) {
         target[v] = p;
         moves[v] = 1;
         break;
