@@ -273,6 +273,28 @@ void parameters_panel(Viewer& v) {
   }
 
   if (ImGui::TreeNodeEx("Triangular net", ImGuiTreeNodeFlags_DefaultOpen)) {
+    int source = static_cast<int>(o.source);
+    ImGui::SetNextItemWidth(-110);
+    if (ImGui::Combo("net from", &source, "auto\0hull (paper)\0offset shell\0")) {
+      o.source = static_cast<NetSource>(source);
+      changed = true;
+    }
+    tooltip(
+        "hull: the paper's net, the convex hull of the tree's leaves subdivided and remeshed. "
+        "shell: the boundary of the voxels near the model, decimated to a net, so that it starts "
+        "inside the concavities. auto: the hull without a face budget, the shell with one.");
+    const bool shell = net_source(o) == NetSource::Shell;
+    ImGui::BeginDisabled(!shell);
+    changed |= edit_double("shell cell", &o.shell.cell, 0.002, 0.1, "%.4f", true,
+                           "Voxel size of the offset shell, as a fraction of the diagonal.");
+    changed |= edit_double("shell offset", &o.shell.offset, 0.0, 0.1, "%.4f", false,
+                           "Least distance of the shell from the model, as a fraction of the "
+                           "diagonal (at least 1.5 x the clearance is used).");
+    changed |= edit_int("shell net faces", &o.shell_faces, 0, 20000,
+                        "Faces of the net decimated from the shell (0: 4 x the face budget, at "
+                        "least 1200).");
+    ImGui::EndDisabled();
+    ImGui::BeginDisabled(shell);
     changed |= edit_int("subdiv levels", &o.net.subdiv_levels, -1, 6,
                         "1:4 midpoint subdivisions of the hull. -1: as many as it takes for "
                         "the longest edge to fall below the target edge.");
@@ -291,6 +313,7 @@ void parameters_panel(Viewer& v) {
     ImGui::SliderInt("rounds", &o.net.remesh_iterations, 0, 20);
     tooltip("Rounds of remeshing.");
     changed |= ImGui::IsItemDeactivatedAfterEdit();
+    ImGui::EndDisabled();
     ImGui::EndDisabled();
     ImGui::TreePop();
   }
@@ -425,7 +448,15 @@ void display_panel(Viewer& v) {
       "wheel zooms.");
 }
 
-const char* explanation(Stage stage) {
+const char* explanation(Stage stage, NetSource source) {
+  if (stage == Stage::Net && source == NetSource::Shell) {
+    return "Stage 4, triangular net, from the offset shell (beyond the paper). The cells of a "
+           "voxel grid that come within the offset of the model are marked, the inside and any "
+           "cavity are filled, and cells are added until the boundary is a manifold; that "
+           "boundary is closed, outward and at least the offset from the model, whatever the "
+           "model is. Edge collapses that only ever grow it (progressive hulls) coarsen it to "
+           "the net, which thus starts inside the concavities the hull would bridge.";
+  }
   switch (stage) {
     case Stage::Model:
       return "The input: a dense triangle mesh. The method wraps it in a coarse closed net that "
@@ -468,7 +499,7 @@ void explain_panel(Viewer& v) {
   const Stage stage = v.snap.state.stage;
   ImGui::TextColored(kAccent, "%s", stage == Stage::Cage ? "cage (done)" : stage_name(stage));
   ImGui::PushTextWrapPos(0);
-  ImGui::TextUnformatted(explanation(stage));
+  ImGui::TextUnformatted(explanation(stage, net_source(v.options)));
   ImGui::PopTextWrapPos();
 }
 

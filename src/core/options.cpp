@@ -67,6 +67,20 @@ const std::vector<Entry>& entries() {
                   "BV tree split plan: one axis per level, 8-way octree, or longest axis"},
                  [](PipelineOptions& o, const std::string& s) { o.tree.split = SplitPlan::parse(s); },
                  [](const PipelineOptions& o) { return o.tree.split.str(); }});
+    t.push_back({{"net", "auto, hull or shell",
+                  "where the net comes from: the paper's hull, the model's offset shell, or auto "
+                  "(hull without a face budget, shell with one)"},
+                 [](PipelineOptions& o, const std::string& s) {
+                   if (s == "auto") o.source = NetSource::Auto;
+                   else if (s == "hull") o.source = NetSource::Hull;
+                   else if (s == "shell") o.source = NetSource::Shell;
+                   else throw OptionError("net: '" + s + "' is not a net source (allowed: auto, hull, shell)");
+                 },
+                 [](const PipelineOptions& o) {
+                   return std::string(o.source == NetSource::Auto   ? "auto"
+                                      : o.source == NetSource::Hull ? "hull"
+                                                                    : "shell");
+                 }});
     t.push_back(int_option("subdiv", -1, 6, "1:4 subdivision levels of the hull (-1: until edges reach target-edge)",
                            [](PipelineOptions& o) -> int& { return o.net.subdiv_levels; }));
     t.push_back(real_option("target-edge", 1e-3, 1.0, "net edge length, relative to the model's bbox diagonal",
@@ -76,6 +90,15 @@ const std::vector<Entry>& entries() {
                  [](const PipelineOptions& o) { return std::string(o.net.remesh ? "on" : "off"); }});
     t.push_back(int_option("remesh-iterations", 0, 100, "rounds of remeshing",
                            [](PipelineOptions& o) -> int& { return o.net.remesh_iterations; }));
+    t.push_back(real_option("shell-cell", 1e-3, 0.25, "voxel size of the offset shell, relative to the diagonal",
+                            [](PipelineOptions& o) -> double& { return o.shell.cell; }));
+    t.push_back(real_option("shell-offset", 0.0, 0.25,
+                            "least distance of the shell from the model, relative to the diagonal "
+                            "(at least 1.5 x clearance is used)",
+                            [](PipelineOptions& o) -> double& { return o.shell.offset; }));
+    t.push_back(int_option("shell-faces", 0, 1000000,
+                           "faces of the net decimated from the shell (0: 4 x the face budget, at least 1200)",
+                           [](PipelineOptions& o) -> int& { return o.shell_faces; }));
     t.push_back(real_option("alpha", 1e-9, 1e9, "spring constant of the energy (scales E, not its minimum)",
                             [](PipelineOptions& o) -> double& { return o.contract.alpha; }));
     t.push_back(real_option("attraction", 0.0, 1e6,

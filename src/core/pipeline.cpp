@@ -10,6 +10,7 @@
 
 #include "core/convex_hull.h"
 #include "core/errors.h"
+#include "core/geometry.h"
 
 namespace autocage {
 
@@ -56,14 +57,31 @@ Stage parse_stage(const std::string& name) {
                     "' (stages: model, bv, tree, hull, net, contract, cage)");
 }
 
+NetSource net_source(const PipelineOptions& options) {
+  if (options.source != NetSource::Auto) return options.source;
+  return options.decimate.faces > 0 ? NetSource::Shell : NetSource::Hull;
+}
+
+int shell_net_faces(const PipelineOptions& options) {
+  if (options.shell_faces > 0) return options.shell_faces;
+  return std::max(1200, 4 * options.decimate.faces);
+}
+
 Stage first_stage_changed(const PipelineOptions& a, const PipelineOptions& b) {
   if (a.bv.type != b.bv.type) return Stage::Bv;
   if (a.tree.split.str() != b.tree.split.str()) return Stage::Tree;
   // The hull is inflated by the clearance.
   if (a.contract.clearance != b.contract.clearance) return Stage::Hull;
   const NetOptions &na = a.net, &nb = b.net;
-  if (na.subdiv_levels != nb.subdiv_levels || na.target_edge != nb.target_edge ||
-      na.remesh != nb.remesh || na.remesh_iterations != nb.remesh_iterations) {
+  const NetSource sa = net_source(a), sb = net_source(b);
+  if (sa != sb) return Stage::Net;
+  if (sa == NetSource::Shell &&
+      (a.shell.cell != b.shell.cell || a.shell.offset != b.shell.offset ||
+       shell_net_faces(a) != shell_net_faces(b))) {
+    return Stage::Net;
+  }
+  if (sa == NetSource::Hull && (na.subdiv_levels != nb.subdiv_levels || na.target_edge != nb.target_edge ||
+      na.remesh != nb.remesh || na.remesh_iterations != nb.remesh_iterations)) {
     return Stage::Net;
   }
   const ContractOptions &ca = a.contract, &cb = b.contract;
@@ -165,6 +183,58 @@ bool Pipeline::back() {
   return true;
 }
 
+Mesh Pipeline::hull_net(PipelineState& s, StepReport& report) const {
+  const double clearance = options_.contract.clearance * diagonal_;
+  Mesh net = build_net(*s.hull, options_.net, diagonal_, &s.net_stats);
+  // The contraction keeps a valid net valid, so the net must start clear of the model. The
+  // hull is 2 * clearance away from it; a remeshed net cutting a sharp hull edge could come
+  // nearer, and then the plain subdivided hull (on the hull itself) is used instead.
+  bool clear = true;
+  for (const Tri& t : net.F) {
+    if (bvh_->triangle_within(net.V[t[0]], net.V[t[1]], net.V[t[2]], clearance)) {
+      clear = false;
+      break;
+    }
+  }
+  if (!clear) {
+    // Subdivided only, with no more levels than keep it near the size the remesher aims at.
+    NetOptions plain = options_.net;
+    plain.remesh = false;
+    const double target_faces = std::max<double>(net.F.size(), 2.0 * s.hull->F.size());
+    int levels = 0;
+    while (levels < 6 && s.hull->F.size() * std::pow(4.0, levels + 1) <= target_faces) ++levels;
+    if (plain.subdiv_levels < 0 || plain.subdiv_levels > levels) plain.subdiv_levels = levels;
+    net = build_net(*s.hull, plain, diagonal_, &s.net_stats);
+  }
+  report.summary = format("net: %zu vertices, %zu faces, %d subdivision levels, min angle %.1f deg%s",
+                          net.V.size(), net.F.size(), s.net_stats.levels,
+                          s.net_stats.min_angle_deg, clear ? "" : " (not remeshed: the remeshed net came too near the model)");
+  return net;
+}
+
+Mesh Pipeline::shell_net(PipelineState& s, StepReport& report) const {
+  // The shell keeps more than the clearance from the model, so the net starts valid.
+  const double clearance = options_.contract.clearance * diagonal_;
+  ShellOptions so = options_.shell;
+  so.offset = std::max(so.offset, 1.5 * options_.contract.clearance);
+  s.shell = std::make_shared<const Mesh>(offset_shell(*bvh_, diagonal_, so, &s.shell_stats));
+  DecimateOptions d = options_.decimate;
+  d.faces = shell_net_faces(options_);
+  d.refine_iterations = 0;
+  DecimateStats stats;
+  Mesh net = decimate_cage(*s.shell, *bvh_, clearance, d, &stats);
+  s.net_stats = NetStats{};
+  double min_angle = M_PI;
+  for (const Tri& t : net.F) {
+    min_angle = std::min(min_angle, triangle_min_angle(net.V[t[0]], net.V[t[1]], net.V[t[2]]));
+  }
+  s.net_stats.min_angle_deg = min_angle * 180 / M_PI;
+  report.summary = format("net: %zu vertices, %zu faces from a %zu-face shell (%dx%dx%d cells), min angle %.1f deg",
+                          net.V.size(), net.F.size(), s.shell->F.size(), s.shell_stats.nx,
+                          s.shell_stats.ny, s.shell_stats.nz, s.net_stats.min_angle_deg);
+  return net;
+}
+
 PipelineState Pipeline::advance(const PipelineState& from, StepReport& report) const {
   PipelineState s = from;
   const Mesh& model = *model_;
@@ -203,26 +273,11 @@ PipelineState Pipeline::advance(const PipelineState& from, StepReport& report) c
       break;
     }
     case Stage::Hull: {
-      Mesh net = build_net(*s.hull, options_.net, diagonal_, &s.net_stats);
-      // The contraction keeps a valid net valid, so the net must start clear of the model. The
-      // hull is 2 * clearance away from it; a remeshed net cutting a sharp hull edge could come
-      // nearer, and then the plain subdivided hull (on the hull itself) is used instead.
-      bool clear = true;
-      for (const Tri& t : net.F) {
-        if (bvh_->triangle_within(net.V[t[0]], net.V[t[1]], net.V[t[2]], clearance)) {
-          clear = false;
-          break;
-        }
-      }
-      if (!clear) {
-        // Subdivided only, with no more levels than keep it near the size the remesher aims at.
-        NetOptions plain = options_.net;
-        plain.remesh = false;
-        const double target_faces = std::max<double>(net.F.size(), 2.0 * s.hull->F.size());
-        int levels = 0;
-        while (levels < 6 && s.hull->F.size() * std::pow(4.0, levels + 1) <= target_faces) ++levels;
-        if (plain.subdiv_levels < 0 || plain.subdiv_levels > levels) plain.subdiv_levels = levels;
-        net = build_net(*s.hull, plain, diagonal_, &s.net_stats);
+      Mesh net;
+      if (net_source(options_) == NetSource::Shell) {
+        net = shell_net(s, report);
+      } else {
+        net = hull_net(s, report);
       }
       s.net = std::make_shared<const Mesh>(std::move(net));
       s.cage = s.net;
@@ -231,9 +286,6 @@ PipelineState Pipeline::advance(const PipelineState& from, StepReport& report) c
       s.stage = Stage::Net;
       report.energy = s.contract.energy;
       report.step = s.contract.step;
-      report.summary = format("net: %zu vertices, %zu faces, %d subdivision levels, min angle %.1f deg%s",
-                              s.net->V.size(), s.net->F.size(), s.net_stats.levels,
-                              s.net_stats.min_angle_deg, clear ? "" : " (not remeshed: the remeshed net came too near the model)");
       break;
     }
     case Stage::Net:

@@ -14,6 +14,7 @@
 #include "core/decimate.h"
 #include "core/mesh.h"
 #include "core/net.h"
+#include "core/shell.h"
 
 namespace autocage {
 
@@ -24,13 +25,28 @@ const char* stage_name(Stage stage);
 /// "model", "bv", "tree", "hull", "net", "contract", "cage"; raises OptionError otherwise.
 Stage parse_stage(const std::string& name);
 
+/// Where the net that contracts comes from.
+enum class NetSource {
+  Auto,   // the hull without a face budget, the shell with one
+  Hull,   // the paper's: the convex hull of the BV tree's leaves, subdivided and remeshed
+  Shell,  // the model's offset shell (shell.h), decimated to a net: it starts in the concavities
+};
+
 struct PipelineOptions {
   BvOptions bv;
   BvTreeOptions tree;
+  NetSource source = NetSource::Auto;
   NetOptions net;
+  ShellOptions shell;
+  int shell_faces = 0;  // faces of a net made from the shell (0: 4 x the budget, at least 1200)
   ContractOptions contract;
   DecimateOptions decimate;  // the face budget: applied when the contraction has settled
 };
+
+/// Hull or Shell: what Auto means for these options.
+NetSource net_source(const PipelineOptions& options);
+/// The face count a net made from the shell is decimated to.
+int shell_net_faces(const PipelineOptions& options);
 
 /// Which stage is the first one a change from `a` to `b` invalidates (kStageCount: none).
 Stage first_stage_changed(const PipelineOptions& a, const PipelineOptions& b);
@@ -40,9 +56,11 @@ struct PipelineState {
   Box bv;                                // from Stage::Bv
   std::shared_ptr<const BvTree> tree;    // from Stage::Tree
   std::shared_ptr<const Mesh> hull;      // from Stage::Hull (inflated by the clearance)
+  std::shared_ptr<const Mesh> shell;     // from Stage::Net, with NetSource::Shell: the shell
   std::shared_ptr<const Mesh> net;       // from Stage::Net: the net before contraction
   std::shared_ptr<const Mesh> cage;      // from Stage::Net: the contracting net, then the cage
   NetStats net_stats;
+  ShellStats shell_stats;
   DecimateStats decimate_stats;          // from Stage::Cage
   ContractState contract;                // contraction bookkeeping (its .net is not kept here)
 };
@@ -102,6 +120,9 @@ class Pipeline {
 
  private:
   PipelineState advance(const PipelineState& from, StepReport& report) const;
+  // The two ways to make the net (Stage::Net): they fill s's net fields and report.summary.
+  Mesh hull_net(PipelineState& s, StepReport& report) const;
+  Mesh shell_net(PipelineState& s, StepReport& report) const;
 
   std::shared_ptr<const Mesh> model_;
   std::unique_ptr<TriangleBvh> bvh_;

@@ -1,0 +1,316 @@
+// The offset shell. A cell of a regular grid is solid if it may hold a point within `offset` of
+// the model: its centre is within offset + half its diagonal (one BVH query per cell near a
+// triangle). Empty cells reachable from the grid's border are outside; every other cell is solid,
+// which fills the model's inside and any cavity, and makes an open model or a soup of pieces as
+// good as a closed one. The boundary between solid and outside cells is then made 2-manifold by
+// filling cells: around every grid vertex the solid cells of its 2x2x2 block, and the empty ones,
+// must each be connected through faces (otherwise two solids touch along an edge or at a point
+// only, and the boundary pinches). Filling only adds solid, so the boundary keeps to empty cells,
+// which are all at least `offset` from the model. The boundary's grid faces, two triangles each,
+// are the shell.
+#include "core/shell.h"
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+#include "core/errors.h"
+
+namespace autocage {
+
+namespace {
+
+constexpr uint8_t kEmpty = 0, kSolid = 1, kOutside = 2;
+
+// Blocks of 2x2x2 cells around a grid vertex: bit (x | y << 1 | z << 2) is the cell at that
+// offset. Cells sharing a face differ in one bit.
+bool block_connected(int mask) {
+  if (mask == 0) return true;
+  int seen = mask & -mask;  // the lowest set bit
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (int b = 0; b < 8; ++b) {
+      if (!(seen >> b & 1)) continue;
+      for (int axis = 0; axis < 3; ++axis) {
+        const int n = b ^ (1 << axis);
+        if ((mask >> n & 1) && !(seen >> n & 1)) {
+          seen |= 1 << n;
+          grew = true;
+        }
+      }
+    }
+  }
+  return seen == mask;
+}
+
+bool block_manifold(int mask) { return block_connected(mask) && block_connected(~mask & 0xFF); }
+
+// For each block, the smallest superset whose boundary is a disc (itself if it is one already).
+std::array<uint8_t, 256> make_fill_table() {
+  std::array<uint8_t, 256> fill{};
+  for (int m = 0; m < 256; ++m) {
+    int best = 0xFF;
+    for (int s = 0; s < 256; ++s) {
+      if ((s & m) != m || !block_manifold(s)) continue;
+      if (__builtin_popcount(s) < __builtin_popcount(best)) best = s;
+    }
+    fill[m] = static_cast<uint8_t>(best);
+  }
+  return fill;
+}
+
+class Grid {
+ public:
+  Grid(const Aabb& box, double h) : h_(h), origin_(box.min) {
+    const Vec3 e = box.extent();
+    n_ = {static_cast<int>(std::ceil(e.x() / h)), static_cast<int>(std::ceil(e.y() / h)),
+          static_cast<int>(std::ceil(e.z() / h))};
+    for (int& n : n_) n = std::max(n, 3);
+  }
+
+  long long cells() const { return static_cast<long long>(n_[0]) * n_[1] * n_[2]; }
+  int n(int axis) const { return n_[axis]; }
+  int index(int i, int j, int k) const { return (k * n_[1] + j) * n_[0] + i; }
+  Vec3 corner(int i, int j, int k) const { return origin_ + h_ * Vec3(i, j, k); }
+  Vec3 centre(int i, int j, int k) const { return origin_ + h_ * Vec3(i + 0.5, j + 0.5, k + 0.5); }
+  // The cell holding p, clamped to the grid.
+  std::array<int, 3> locate(const Vec3& p) const {
+    std::array<int, 3> c{};
+    for (int a = 0; a < 3; ++a) {
+      const int i = static_cast<int>(std::floor((p[a] - origin_[a]) / h_));
+      c[a] = std::clamp(i, 0, n_[a] - 1);
+    }
+    return c;
+  }
+
+ private:
+  double h_;
+  Vec3 origin_;
+  std::array<int, 3> n_{};
+};
+
+// Marks as outside every non-solid cell reachable from the border through faces; returns how
+// many non-solid cells are enclosed (and turns them solid).
+int flood_outside(const Grid& g, std::vector<uint8_t>& cell) {
+  for (uint8_t& c : cell) {
+    if (c == kOutside) c = kEmpty;
+  }
+  std::vector<int> queue;
+  const int nx = g.n(0), ny = g.n(1), nz = g.n(2);
+  auto seed = [&](int i, int j, int k) {
+    const int id = g.index(i, j, k);
+    if (cell[id] == kEmpty) {
+      cell[id] = kOutside;
+      queue.push_back(id);
+    }
+  };
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      seed(i, j, 0);
+      seed(i, j, nz - 1);
+    }
+  }
+  for (int k = 0; k < nz; ++k) {
+    for (int i = 0; i < nx; ++i) {
+      seed(i, 0, k);
+      seed(i, ny - 1, k);
+    }
+    for (int j = 0; j < ny; ++j) {
+      seed(0, j, k);
+      seed(nx - 1, j, k);
+    }
+  }
+  const int stride[3] = {1, nx, nx * ny};
+  for (size_t q = 0; q < queue.size(); ++q) {
+    const int id = queue[q];
+    const int i = id % nx, j = (id / nx) % ny, k = id / (nx * ny);
+    const int at[3] = {i, j, k};
+    for (int a = 0; a < 3; ++a) {
+      for (int s = -1; s <= 1; s += 2) {
+        const int c = at[a] + s;
+        if (c < 0 || c >= g.n(a)) continue;
+        const int nid = id + s * stride[a];
+        if (cell[nid] == kEmpty) {
+          cell[nid] = kOutside;
+          queue.push_back(nid);
+        }
+      }
+    }
+  }
+  int enclosed = 0;
+  for (uint8_t& c : cell) {
+    if (c == kEmpty) {
+      c = kSolid;
+      ++enclosed;
+    }
+  }
+  return enclosed;
+}
+
+// Fills cells until every interior grid vertex's block is a disc. `dirty` lists the grid
+// vertices (as i, j, k of the block's far corner cell) to look at first; changes spread.
+int make_manifold(const Grid& g, std::vector<uint8_t>& cell, std::vector<std::array<int, 3>> dirty) {
+  static const std::array<uint8_t, 256> fill = make_fill_table();
+  int filled = 0;
+  // A grid vertex (i, j, k) with 1 <= i < nx: its block is the cells i-1..i, j-1..j, k-1..k.
+  auto inside = [&](int i, int j, int k) {
+    return i >= 1 && j >= 1 && k >= 1 && i < g.n(0) && j < g.n(1) && k < g.n(2);
+  };
+  while (!dirty.empty()) {
+    const auto [i, j, k] = dirty.back();
+    dirty.pop_back();
+    if (!inside(i, j, k)) continue;
+    int mask = 0;
+    for (int b = 0; b < 8; ++b) {
+      const int id = g.index(i - 1 + (b & 1), j - 1 + (b >> 1 & 1), k - 1 + (b >> 2 & 1));
+      if (cell[id] == kSolid) mask |= 1 << b;
+    }
+    const int add = fill[mask] & ~mask;
+    if (!add) continue;
+    for (int b = 0; b < 8; ++b) {
+      if (!(add >> b & 1)) continue;
+      const int ci = i - 1 + (b & 1), cj = j - 1 + (b >> 1 & 1), ck = k - 1 + (b >> 2 & 1);
+      cell[g.index(ci, cj, ck)] = kSolid;
+      ++filled;
+      for (int c = 0; c < 8; ++c) dirty.push_back({ci + (c & 1), cj + (c >> 1 & 1), ck + (c >> 2 & 1)});
+    }
+  }
+  return filled;
+}
+
+}  // namespace
+
+Mesh offset_shell(const TriangleBvh& bvh, double diagonal, const ShellOptions& options,
+                  ShellStats* stats) {
+  if (!(options.cell >= 1e-3 && options.cell <= 1)) {
+    throw OptionError("shell cell must be in [0.001, 1] of the diagonal");
+  }
+  if (!(options.offset >= 0 && options.offset <= 1)) {
+    throw OptionError("shell offset must be in [0, 1] of the diagonal");
+  }
+  const Mesh& model = bvh.mesh();
+  const double h = options.cell * diagonal;
+  // A cell may hold a point within `offset` of the model iff its centre is within r.
+  const double r = options.offset * diagonal + 0.5 * std::sqrt(3.0) * h;
+  Aabb box = bvh.bounds();
+  box.min -= Vec3::Constant(r + 2 * h);
+  box.max += Vec3::Constant(r + 2 * h);
+  const Grid g(box, h);
+  if (g.cells() > (16LL << 20)) {
+    throw OptionError("shell grid of " + std::to_string(g.cells()) +
+                      " cells is too fine (at most 16M): raise the cell size");
+  }
+  std::vector<uint8_t> cell(static_cast<size_t>(g.cells()), kEmpty);
+
+  // Cells near some triangle's box are candidates; one distance query each decides.
+  std::vector<int> candidates;
+  std::vector<uint8_t> marked(cell.size(), 0);
+  for (const Tri& t : model.F) {
+    Aabb tb;
+    for (int v : t) tb.extend(model.V[v]);
+    const auto lo = g.locate(tb.min - Vec3::Constant(r)), hi = g.locate(tb.max + Vec3::Constant(r));
+    for (int k = lo[2]; k <= hi[2]; ++k) {
+      for (int j = lo[1]; j <= hi[1]; ++j) {
+        for (int i = lo[0]; i <= hi[0]; ++i) {
+          const int id = g.index(i, j, k);
+          if (!marked[id]) {
+            marked[id] = 1;
+            candidates.push_back(id);
+          }
+        }
+      }
+    }
+  }
+  marked = {};
+  const int nx = g.n(0), ny = g.n(1);
+  const long long count = static_cast<long long>(candidates.size());
+#pragma omp parallel for schedule(dynamic, 256)
+  for (long long c = 0; c < count; ++c) {
+    const int id = candidates[c];
+    const Vec3 p = g.centre(id % nx, (id / nx) % ny, id / (nx * ny));
+    if (bvh.closest_point(p, r * r).face >= 0) cell[id] = kSolid;
+  }
+
+  // Fill the inside, then fill cells until the boundary is a manifold; filling can enclose
+  // empty cells, which the next flood turns solid, and so on until nothing changes.
+  flood_outside(g, cell);
+  std::vector<std::array<int, 3>> dirty;
+  for (int k = 1; k < g.n(2); ++k) {
+    for (int j = 1; j < ny; ++j) {
+      for (int i = 1; i < nx; ++i) dirty.push_back({i, j, k});
+    }
+  }
+  int filled = 0;
+  for (;;) {
+    filled += make_manifold(g, cell, std::move(dirty));
+    dirty.clear();
+    // Re-flood: cells the fill enclosed turn solid; their blocks need a new look.
+    std::vector<uint8_t> before = cell;
+    if (flood_outside(g, cell) == 0) break;
+    for (size_t id = 0; id < cell.size(); ++id) {
+      if (before[id] == kSolid || cell[id] != kSolid) continue;
+      const int i = id % nx, j = (id / nx) % ny, k = static_cast<int>(id / (nx * ny));
+      for (int c = 0; c < 8; ++c) dirty.push_back({i + (c & 1), j + (c >> 1 & 1), k + (c >> 2 & 1)});
+    }
+  }
+
+  // The boundary: a quad wherever a solid cell meets an outside one, wound outward.
+  Mesh shell;
+  const int vx = nx + 1, vy = ny + 1;
+  std::vector<int> vertex_id(static_cast<size_t>(vx) * vy * (g.n(2) + 1), -1);
+  auto vertex = [&](int i, int j, int k) {
+    int& id = vertex_id[(static_cast<size_t>(k) * vy + j) * vx + i];
+    if (id < 0) {
+      id = static_cast<int>(shell.V.size());
+      shell.V.push_back(g.corner(i, j, k));
+    }
+    return id;
+  };
+  int solid = 0;
+  for (int k = 0; k < g.n(2); ++k) {
+    for (int j = 0; j < ny; ++j) {
+      for (int i = 0; i < nx; ++i) {
+        if (cell[g.index(i, j, k)] != kSolid) continue;
+        ++solid;
+        for (int a = 0; a < 3; ++a) {
+          const int u = (a + 1) % 3, w = (a + 2) % 3;  // e_u x e_w = e_a
+          for (int s = 0; s < 2; ++s) {
+            int nb[3] = {i, j, k};
+            nb[a] += s ? 1 : -1;
+            // Cells off the grid count as outside (filling never reaches them in practice: the
+            // grid has two empty layers beyond the reach of the model).
+            const bool off = nb[a] < 0 || nb[a] >= g.n(a);
+            if (!off && cell[g.index(nb[0], nb[1], nb[2])] != kOutside) continue;
+            int base[3] = {i, j, k};
+            base[a] += s;  // the face's plane
+            int c[4][3];
+            for (int q = 0; q < 4; ++q) {
+              std::copy(base, base + 3, c[q]);
+              c[q][u] += (q == 1 || q == 2);
+              c[q][w] += (q >= 2);
+            }
+            int id[4];
+            for (int q = 0; q < 4; ++q) id[q] = vertex(c[q][0], c[q][1], c[q][2]);
+            if (s) {
+              shell.F.push_back({id[0], id[1], id[2]});
+              shell.F.push_back({id[0], id[2], id[3]});
+            } else {
+              shell.F.push_back({id[0], id[2], id[1]});
+              shell.F.push_back({id[0], id[3], id[2]});
+            }
+          }
+        }
+      }
+    }
+  }
+  if (stats) {
+    stats->nx = nx;
+    stats->ny = ny;
+    stats->nz = g.n(2);
+    stats->solid_cells = solid;
+    stats->filled_cells = filled;
+  }
+  return shell;
+}
+
+}  // namespace autocage

@@ -1,0 +1,29 @@
+// An offset shell of the model: the outer boundary of the voxels that come within a distance of
+// the model, every cavity filled. It is closed, 2-manifold, outward and at least that distance
+// from the model everywhere, whatever the model is (open, self-intersecting, several components),
+// so it is a valid cage to start from: a tight, dense net that decimation and contraction coarsen
+// and settle (see pipeline.h, NetSource::Shell).
+#pragma once
+
+#include "core/bvh.h"
+#include "core/mesh.h"
+
+namespace autocage {
+
+struct ShellOptions {
+  double cell = 1.0 / 64;  // voxel edge, relative to the model's bbox diagonal
+  double offset = 0.01;    // least distance from the model, relative to the diagonal
+};
+
+struct ShellStats {
+  int nx = 0, ny = 0, nz = 0;  // grid size in cells
+  int solid_cells = 0;         // cells inside the shell
+  int filled_cells = 0;        // of which added to make the boundary manifold
+};
+
+/// The shell around the model of `bvh` (whose bbox diagonal is `diagonal`). Raises OptionError
+/// for options out of range or a grid of more than 16M cells.
+Mesh offset_shell(const TriangleBvh& bvh, double diagonal, const ShellOptions& options,
+                  ShellStats* stats = nullptr);
+
+}  // namespace autocage

@@ -1,0 +1,116 @@
+#include "core/shell.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/check.h"
+#include "core/errors.h"
+#include "core/geometry.h"
+#include "test_meshes.h"
+
+namespace autocage {
+namespace {
+
+// The shell is a valid cage at the offset: check_cage with that clearance covers closed,
+// manifold, outward, no self-intersection, no contact within the offset, and the model inside.
+void expect_valid_shell(const Mesh& model, const ShellOptions& options, ShellStats* out = nullptr) {
+  const TriangleBvh bvh(model);
+  const double diagonal = bounding_box(model.V).diagonal();
+  ShellStats stats;
+  const Mesh shell = offset_shell(bvh, diagonal, options, &stats);
+  ASSERT_FALSE(shell.empty());
+  CheckOptions co;
+  co.clearance = 0.999 * options.offset;
+  const CageCheck check = check_cage(model, shell, co);
+  EXPECT_TRUE(check.valid()) << check.reason;
+  // Every shell vertex is a corner of an outside cell, so at least the offset away; and of a
+  // solid cell near the model (or filled next to one), so not much more.
+  for (const Vec3& v : shell.V) {
+    const double d = std::sqrt(bvh.closest_point(v).distance_sq) / diagonal;
+    EXPECT_GE(d, 0.999 * options.offset);
+    EXPECT_LE(d, options.offset + 3 * std::sqrt(3.0) * options.cell + 1e-9);
+  }
+  if (out) *out = stats;
+}
+
+TEST(Shell, ValidAroundEveryAsset) {
+  for (const std::string& name : test::asset_names()) {
+    SCOPED_TRACE(name);
+    expect_valid_shell(test::read_asset(name), {1.0 / 48, 0.01});
+  }
+}
+
+TEST(Shell, TighterThanTheHullOnAConcaveModel) {
+  const Mesh model = test::read_asset("cow.off");
+  const TriangleBvh bvh(model);
+  const double diagonal = bounding_box(model.V).diagonal();
+  const Mesh shell = offset_shell(bvh, diagonal, {1.0 / 64, 0.01});
+  const double model_volume = signed_volume(model);
+  // The cow is well under half its hull; a shell 1-4 % of the diagonal away stays near it.
+  EXPECT_GT(signed_volume(shell), model_volume);
+  EXPECT_LT(signed_volume(shell), 2.2 * model_volume);
+}
+
+TEST(Shell, FillsTheInsideOfAnOpenModel) {
+  // A box without its top face: the flood cannot get in through a gap narrower than the offset,
+  // and through a wider one it wraps the walls; either way the cage is valid.
+  Mesh box = test::make_box(Vec3::Zero(), Vec3::Ones());
+  Mesh open = box;
+  open.F.clear();
+  for (size_t f = 0; f < box.F.size(); ++f) {
+    if (face_normal(box, static_cast<int>(f)).z() < 0.5) open.F.push_back(box.F[f]);
+  }
+  ASSERT_EQ(open.F.size(), 10u);
+  expect_valid_shell(open, {1.0 / 40, 0.01});
+  expect_valid_shell(open, {1.0 / 40, 0.3});
+}
+
+TEST(Shell, WrapsOverlappingAndSeparatePieces) {
+  Mesh soup = test::make_box(Vec3::Zero(), Vec3::Ones());
+  const Mesh second = test::make_box(Vec3(0.5, 0.5, 0.5), Vec3(1.5, 1.2, 1.7));
+  const Mesh far = test::make_uv_sphere(Vec3(5, 0, 0), 0.5, 8);
+  for (const Mesh* m : {&second, &far}) {
+    const int base = static_cast<int>(soup.V.size());
+    soup.V.insert(soup.V.end(), m->V.begin(), m->V.end());
+    for (Tri t : m->F) soup.F.push_back({t[0] + base, t[1] + base, t[2] + base});
+  }
+  expect_valid_shell(soup, {1.0 / 64, 0.01});
+}
+
+TEST(Shell, ScatteredSpecksNeedFillingToStayManifold) {
+  // Tiny triangles at random: the near cells touch along edges and at corners only, which a
+  // plain voxel boundary turns into non-manifold edges and vertices.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  Mesh specks;
+  for (int i = 0; i < 400; ++i) {
+    const Vec3 p(u(rng), u(rng), u(rng));
+    const int b = static_cast<int>(specks.V.size());
+    specks.V.push_back(p);
+    specks.V.push_back(p + Vec3(1e-3, 0, 0));
+    specks.V.push_back(p + Vec3(0, 1e-3, 0));
+    specks.F.push_back({b, b + 1, b + 2});
+  }
+  ShellStats stats;
+  expect_valid_shell(specks, {1.0 / 40, 0.001}, &stats);
+  EXPECT_GT(stats.filled_cells, 0);
+}
+
+TEST(Shell, AFlatModelGetsASolidShell) {
+  Mesh tri;
+  tri.V = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};
+  tri.F = {{0, 1, 2}};
+  expect_valid_shell(tri, {1.0 / 32, 0.01});
+}
+
+TEST(Shell, RefusesBadOptions) {
+  const Mesh model = test::make_box(Vec3::Zero(), Vec3::Ones());
+  const TriangleBvh bvh(model);
+  EXPECT_THROW(offset_shell(bvh, std::sqrt(3.0), {0, 0.01}), OptionError);
+  EXPECT_THROW(offset_shell(bvh, std::sqrt(3.0), {0.01, -1}), OptionError);
+  EXPECT_THROW(offset_shell(bvh, std::sqrt(3.0), {1e-3, 0.01}), OptionError);  // 1G cells
+}
+
+}  // namespace
+}  // namespace autocage
