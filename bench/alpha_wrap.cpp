@@ -68,7 +68,8 @@ autocage::Mesh wrap_mesh(const autocage::Mesh& model, const WrapOptions& options
   for (const autocage::Vec3& p : model.V) points.emplace_back(p.x(), p.y(), p.z());
   std::vector<std::array<std::size_t, 3>> faces;
   faces.reserve(model.F.size());
-  for (const autocage::Tri& t : model.F) faces.push_back({std::size_t(t[0]), std::size_t(t[1]), std::size_t(t[2])});
+  for (const autocage::Tri& t : model.F)
+    faces.push_back({std::size_t(t[0]), std::size_t(t[1]), std::size_t(t[2])});
 
   const double diagonal = autocage::bounding_box(model.V).diagonal();
   const auto start = std::chrono::steady_clock::now();

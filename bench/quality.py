@@ -3,7 +3,9 @@
 
 Runs `autocage generate MODEL --faces N` and `autocage check MODEL CAGE --json` on each model and
 prints a Markdown table beside CGAL alpha wrapping's figures (alpha = diagonal/10, offset =
-diagonal/60, from docs/cage-quality.md).
+diagonal/60, from docs/cage-quality.md). When BUILD/bin/autocage_alpha_wrap exists (built when CGAL
+is installed), alpha wrapping also runs here on each model and its wrap goes through the same
+`autocage check`, in a row of its own under ours.
 
 usage: bench/quality.py [--faces N] [--build DIR] [-- extra generate options]
 --faces 0 runs generate with its defaults (the contracted net is the cage). Times are of the whole
@@ -35,6 +37,35 @@ def fmt(x, digits=3):
     return "n/a" if x is None else f"{x:.{digits}f}"
 
 
+def check(exe, model, cage):
+    """`autocage check MODEL CAGE --json`: (measures, valid)."""
+    chk = subprocess.run([exe, "check", model, cage, "--json"], capture_output=True, text=True)
+    j = json.loads(chk.stdout)
+    return j["measures"], j["valid"]
+
+
+def row(name, me, valid, seconds, cpu, ref_text):
+    model_faces = round(me["faces"] / me["face_ratio"])
+    return (f"| {name} | {model_faces:,} | {me['faces']} | {'yes' if valid else 'NO'} | "
+            f"{fmt(me['volume_ratio'], 2)} | {fmt(me['hull_volume_ratio'], 2)} | "
+            f"{fmt(me['hausdorff_cage_to_model'])} | {seconds:.2f} | {cpu:.2f} | {ref_text} |")
+
+
+def run_timed(cmd):
+    """Runs cmd; returns (completed process, wall seconds, CPU seconds of user + system)."""
+    start = time.monotonic()
+    cpu0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    run = subprocess.run(cmd, capture_output=True, text=True)
+    seconds = time.monotonic() - start
+    cpu1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return run, seconds, (cpu1.ru_utime - cpu0.ru_utime) + (cpu1.ru_stime - cpu0.ru_stime)
+
+
+def last_line(text):
+    lines = text.strip().splitlines()
+    return lines[-1] if lines else "no message"
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--faces", type=int, default=300)
@@ -42,6 +73,9 @@ def main():
     ap.add_argument("extra", nargs="*", help="more options for autocage generate")
     args = ap.parse_args()
     exe = os.path.join(args.build, "bin", "autocage")
+    wrapper = os.path.join(args.build, "bin", "autocage_alpha_wrap")
+    if not os.path.exists(wrapper):
+        wrapper = None
 
     print(f"`autocage generate MODEL --faces {args.faces} {' '.join(args.extra)}` then `autocage check`"
           f" ({os.cpu_count()} cores, OMP_NUM_THREADS={os.environ.get('OMP_NUM_THREADS', 'unset')},"
@@ -50,36 +84,42 @@ def main():
           " | wall s | CPU s | alpha wrap: faces, vol / hull, Hausdorff, s |")
     print("| --- | ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: | --- |")
     hulls, hausdorffs, all_valid = [], [], True
+    aw_hulls, aw_hausdorffs = [], []
     with tempfile.TemporaryDirectory() as tmp:
         for m in MODELS:
             model = os.path.join(ROOT, "assets", m)
             cage = os.path.join(tmp, m + ".obj")
-            start = time.monotonic()
-            cpu0 = resource.getrusage(resource.RUSAGE_CHILDREN)
-            gen = subprocess.run([exe, "generate", model, "-o", cage, "--faces", str(args.faces),
-                                  "--no-check", *args.extra], capture_output=True, text=True)
-            seconds = time.monotonic() - start
-            cpu1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-            cpu = (cpu1.ru_utime - cpu0.ru_utime) + (cpu1.ru_stime - cpu0.ru_stime)
+            gen, seconds, cpu = run_timed([exe, "generate", model, "-o", cage, "--faces",
+                                           str(args.faces), "--no-check", *args.extra])
             ref = ALPHA_WRAP[m]
             ref_text = f"{ref[0]}, {ref[1]:.2f}, {ref[2]:.3f}, {ref[3]:.2f}"
             if gen.returncode != 0:
                 all_valid = False
-                print(f"| {m} | | | FAILED: {gen.stderr.strip().splitlines()[-1]} | | | | | | {ref_text} |")
-                continue
-            chk = subprocess.run([exe, "check", model, cage, "--json"], capture_output=True, text=True)
-            j = json.loads(chk.stdout)
-            me = j["measures"]
-            valid = j["valid"]
-            all_valid &= valid
-            model_faces = round(me["faces"] / me["face_ratio"])
-            hulls.append(me["hull_volume_ratio"])
-            hausdorffs.append(me["hausdorff_cage_to_model"])
-            print(f"| {m} | {model_faces:,} | {me['faces']} | {'yes' if valid else 'NO'} | "
-                  f"{fmt(me['volume_ratio'], 2)} | {fmt(me['hull_volume_ratio'], 2)} | "
-                  f"{fmt(me['hausdorff_cage_to_model'])} | {seconds:.2f} | {cpu:.2f} | {ref_text} |")
+                print(f"| {m} | | | FAILED: {last_line(gen.stderr)} | | | | | | {ref_text} |")
+            else:
+                me, valid = check(exe, model, cage)
+                all_valid &= valid
+                hulls.append(me["hull_volume_ratio"])
+                hausdorffs.append(me["hausdorff_cage_to_model"])
+                print(row(m, me, valid, seconds, cpu, ref_text))
+            if wrapper:
+                # Same model, same checker, same run: alpha wrapping's row under ours.
+                wrap = os.path.join(tmp, m + ".wrap.off")
+                aw, seconds, cpu = run_timed([wrapper, model, wrap])
+                name = f"{m} alpha wrap"
+                if aw.returncode != 0:
+                    print(f"| {name} | | | FAILED: {last_line(aw.stderr)} | | | | | | {ref_text} |")
+                    continue
+                me, valid = check(exe, model, wrap)
+                aw_hulls.append(me["hull_volume_ratio"])
+                aw_hausdorffs.append(me["hausdorff_cage_to_model"])
+                print(row(name, me, valid, seconds, cpu, ref_text))
     print(f"\nmedian vol / hull {statistics.median(hulls):.3f}, median Hausdorff cage->model "
           f"{statistics.median(hausdorffs):.3f} (alpha wrapping on these models: 0.80, 0.086)")
+    if aw_hulls:
+        print(f"alpha wrapping measured in this run: median vol / hull "
+              f"{statistics.median(aw_hulls):.3f}, median Hausdorff cage->model "
+              f"{statistics.median(aw_hausdorffs):.3f}")
     return 0 if all_valid else 1
 
 

@@ -4,14 +4,16 @@
 Subdivides assets/bunny.obj 1:4 up to LEVELS times (3.7k -> 14.7k -> 59k -> 235k -> 940k faces),
 runs `autocage generate MODEL -o CAGE --faces N --report R.json` on each, and prints a Markdown
 table of faces against the time of each stage (from the report), the whole process's wall time and
-its peak memory (max resident set size).
+its peak memory (max resident set size). When BUILD/bin/autocage_alpha_wrap exists (built when
+CGAL is installed), CGAL's alpha wrapping (alpha = diagonal/10, offset = diagonal/60) also runs on
+each model and the table gains its face count, its whole process's wall time and the ratio of ours
+to it.
 
 usage: bench/scaling.py [--levels 4] [--faces 300] [--build DIR]
 """
 import argparse
 import json
 import os
-import resource
 import subprocess
 import sys
 import tempfile
@@ -54,11 +56,31 @@ def subdivide(V, F):
     return V, out
 
 
+def read_off_face_count(path):
+    with open(path) as f:
+        counts = [line.split() for line in f if line.strip() and not line.startswith("#")][1]
+    return int(counts[1])
+
+
 def write_off(path, V, F):
     with open(path, "w") as f:
         f.write(f"OFF\n{len(V)} {len(F)} 0\n")
         f.writelines(f"{x!r} {y!r} {z!r}\n" for x, y, z in V)
         f.writelines(f"3 {a} {b} {c}\n" for a, b, c in F)
+
+
+def run_measured(cmd, out_dir):
+    """Runs cmd; returns (exit code, last line of stderr, wall seconds, peak memory in KB). The
+    peak is this one child's (wait4), so processes run before it do not mask it."""
+    err_path = os.path.join(out_dir, "stderr.txt")
+    with open(err_path, "w") as err:
+        start = time.monotonic()
+        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err)
+        _, status, usage = os.wait4(proc.pid, 0)
+        wall = time.monotonic() - start
+    proc.returncode = os.waitstatus_to_exitcode(status)
+    lines = open(err_path).read().strip().splitlines()
+    return proc.returncode, lines[-1] if lines else "no message", wall, usage.ru_maxrss
 
 
 def main():
@@ -68,13 +90,20 @@ def main():
     ap.add_argument("--build", default=os.environ.get("BUILD_DIR", os.path.join(ROOT, "build")))
     args = ap.parse_args()
     exe = os.path.join(args.build, "bin", "autocage")
+    wrapper = os.path.join(args.build, "bin", "autocage_alpha_wrap")
+    if not os.path.exists(wrapper):
+        wrapper = None
     stages = ["bv", "tree", "hull", "net", "contract", "cage"]
+    aw_columns = ["alpha wrap faces", "alpha wrap s", "ratio (ours/alpha wrap)"] if wrapper else []
     print(f"`autocage generate BUNNY_k --faces {args.faces}` ({os.cpu_count()} cores, "
           f"OMP_NUM_THREADS={os.environ.get('OMP_NUM_THREADS', 'unset')}, "
-          f"load average {os.getloadavg()[0]:.1f} at the start)\n")
+          f"load average {os.getloadavg()[0]:.1f} at the start)"
+          + (", beside `autocage_alpha_wrap BUNNY_k` (CGAL, alpha = diagonal/10, offset = "
+             "diagonal/60, one thread)" if wrapper else "") + "\n")
     print("| model faces | " + " | ".join(f"{s} s" for s in stages) +
-          " | process wall s | peak memory MB | cage faces | valid |")
-    print("| ---: " * (len(stages) + 5) + "|")
+          " | process wall s | peak memory MB | cage faces | valid |" +
+          "".join(f" {c} |" for c in aw_columns))
+    print("| ---: " * (len(stages) + 5 + len(aw_columns)) + "|")
     V, F = read_obj(os.path.join(ROOT, "assets", "bunny.obj"))
     with tempfile.TemporaryDirectory() as tmp:
         for level in range(args.levels + 1):
@@ -83,22 +112,28 @@ def main():
             model = os.path.join(tmp, f"bunny{level}.off")
             write_off(model, V, F)
             cage, report = os.path.join(tmp, "cage.obj"), os.path.join(tmp, "report.json")
-            before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-            start = time.monotonic()
-            run = subprocess.run([exe, "generate", model, "-o", cage, "--faces", str(args.faces),
-                                  "--report", report], capture_output=True, text=True)
-            wall = time.monotonic() - start
-            peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-            peak_text = f"{peak / 1024:.0f}" if peak > before else f"<= {before / 1024:.0f}"
+            code, error, wall, peak = run_measured(
+                [exe, "generate", model, "-o", cage, "--faces", str(args.faces), "--report", report],
+                tmp)
+            aw_text = ""
+            if wrapper:
+                aw_code, aw_error, aw_wall, _ = run_measured([wrapper, model,
+                                                              os.path.join(tmp, "wrap.off")], tmp)
+                if aw_code != 0:
+                    aw_text = f" FAILED: {aw_error} | | |"
+                else:
+                    aw_faces = read_off_face_count(os.path.join(tmp, "wrap.off"))
+                    aw_text = f" {aw_faces} | {aw_wall:.2f} | {wall / aw_wall:.2f} |"
             if not os.path.exists(report):
-                print(f"| {len(F):,} | FAILED: {run.stderr.strip().splitlines()[-1]} |")
+                print(f"| {len(F):,} | FAILED: {error} |")
                 continue
             r = json.load(open(report))
             times = [r["stages"].get(s, {}).get("seconds", 0.0) for s in stages]
             valid = r.get("check", {}).get("valid", False)
             faces = r["stages"].get("cage", {}).get("faces", "?")
             print(f"| {len(F):,} | " + " | ".join(f"{t:.3f}" for t in times) +
-                  f" | {wall:.2f} | {peak_text} | {faces} | {'yes' if valid else 'NO'} |")
+                  f" | {wall:.2f} | {peak / 1024:.0f} | {faces} | {'yes' if valid else 'NO'} |" +
+                  aw_text)
             os.remove(report)
     return 0
 
