@@ -334,10 +334,22 @@ void parameters_panel(Viewer& v) {
     changed |= edit_double("alpha", &c.alpha, 0.01, 100, "%.3g", true,
                            "Spring constant of equation 1. It scales the energy, not where it "
                            "is lowest.");
-    changed |= edit_double("attraction", &c.attraction, 0, 100, "%.3g", false,
-                           "beta: adds beta * d(x)^2 to a vertex's energy, d its distance to the "
-                           "model, so that the net is also drawn toward the model (0: the "
-                           "paper's energy alone).");
+    if (ImGui::Checkbox("auto##attraction", &o.auto_attraction)) {
+      if (!o.auto_attraction) c.attraction = contraction_options(o).attraction;
+      changed = true;
+    }
+    tooltip("Let the net choose the attraction: 1 on the hull's net, 10 on the shell's.");
+    ImGui::SameLine();
+    ImGui::BeginDisabled(o.auto_attraction);
+    double shown = contraction_options(o).attraction;
+    if (edit_double("attraction", &shown, 0, 100, "%.3g", false,
+                    "beta: adds beta * d(x)^2 to a vertex's energy, d its distance to the "
+                    "model, so that the net is also drawn toward the model (0: the "
+                    "paper's energy alone).")) {
+      c.attraction = shown;
+      changed = true;
+    }
+    ImGui::EndDisabled();
     changed |= edit_double("clearance", &c.clearance, 0.0001, 0.05, "%.4f", true,
                            "Smallest allowed cage-model distance, as a fraction of the diagonal. "
                            "The hull is inflated by it too.");

@@ -101,9 +101,21 @@ const std::vector<Entry>& entries() {
                            [](PipelineOptions& o) -> int& { return o.shell_faces; }));
     t.push_back(real_option("alpha", 1e-9, 1e9, "spring constant of the energy (scales E, not its minimum)",
                             [](PipelineOptions& o) -> double& { return o.contract.alpha; }));
-    t.push_back(real_option("attraction", 0.0, 1e6,
-                            "beta: weight of the pull toward the model (0: the paper's energy alone)",
-                            [](PipelineOptions& o) -> double& { return o.contract.attraction; }));
+    t.push_back({{"attraction", "auto or a number in [0, 1000000]",
+                  "beta: weight of the pull toward the model (0: the paper's energy alone; auto: " +
+                      num(kHullAttraction) + " with the hull's net, " + num(kShellAttraction) +
+                      " with the shell's)"},
+                 [](PipelineOptions& o, const std::string& s) {
+                   if (s == "auto") {
+                     o.auto_attraction = true;
+                   } else {
+                     o.contract.attraction = parse_number("attraction", s, 0.0, 1e6);
+                     o.auto_attraction = false;
+                   }
+                 },
+                 [](const PipelineOptions& o) {
+                   return o.auto_attraction ? std::string("auto") : num(o.contract.attraction);
+                 }});
     t.push_back(real_option("step", 1e-5, 0.1, "delta: length of a move to the 26 neighbours, relative to the diagonal",
                             [](PipelineOptions& o) -> double& { return o.contract.step; }));
     t.push_back(real_option("min-step", 1e-5, 0.1, "delta is halved until it would fall below this",

@@ -62,6 +62,14 @@ NetSource net_source(const PipelineOptions& options) {
   return options.decimate.faces > 0 ? NetSource::Shell : NetSource::Hull;
 }
 
+ContractOptions contraction_options(const PipelineOptions& options) {
+  ContractOptions c = options.contract;
+  if (options.auto_attraction) {
+    c.attraction = net_source(options) == NetSource::Shell ? kShellAttraction : kHullAttraction;
+  }
+  return c;
+}
+
 int shell_net_faces(const PipelineOptions& options) {
   if (options.shell_faces > 0) return options.shell_faces;
   return std::max(1200, 4 * options.decimate.faces);
@@ -84,7 +92,7 @@ Stage first_stage_changed(const PipelineOptions& a, const PipelineOptions& b) {
       na.remesh != nb.remesh || na.remesh_iterations != nb.remesh_iterations)) {
     return Stage::Net;
   }
-  const ContractOptions &ca = a.contract, &cb = b.contract;
+  const ContractOptions ca = contraction_options(a), cb = contraction_options(b);
   if (ca.alpha != cb.alpha || ca.attraction != cb.attraction || ca.step != cb.step || ca.min_step != cb.min_step ||
       ca.threshold != cb.threshold || ca.patience != cb.patience || ca.max_iter != cb.max_iter ||
       ca.collision != cb.collision) {
@@ -281,7 +289,7 @@ PipelineState Pipeline::advance(const PipelineState& from, StepReport& report) c
       }
       s.net = std::make_shared<const Mesh>(std::move(net));
       s.cage = s.net;
-      s.contract = contract_begin(*s.net, *bvh_, options_.contract, diagonal_);
+      s.contract = contract_begin(*s.net, *bvh_, contraction_options(options_), diagonal_);
       s.contract.net = Mesh{};  // positions live in s.cage
       s.stage = Stage::Net;
       report.energy = s.contract.energy;
@@ -299,7 +307,7 @@ PipelineState Pipeline::advance(const PipelineState& from, StepReport& report) c
           // Coarsen to the budget, then let the coarse cage settle onto the model again.
           Mesh coarse = decimate_cage(*s.cage, *bvh_, clearance, d, &s.decimate_stats);
           if (d.refine_iterations > 0) {
-            ContractOptions refine = options_.contract;
+            ContractOptions refine = contraction_options(options_);
             refine.max_iter = d.refine_iterations;
             refine.step = std::max(refine.min_step, 0.5 * refine.step);
             ContractState c = contract_begin(coarse, *bvh_, refine, diagonal_);
@@ -317,7 +325,7 @@ PipelineState Pipeline::advance(const PipelineState& from, StepReport& report) c
       ContractState work = from.contract;
       work.net = *from.cage;
       report.step = work.step;
-      const ContractStepResult r = contract_step(work, *bvh_, options_.contract, diagonal_);
+      const ContractStepResult r = contract_step(work, *bvh_, contraction_options(options_), diagonal_);
       s.cage = std::make_shared<const Mesh>(std::move(work.net));
       work.net = Mesh{};
       s.contract = std::move(work);

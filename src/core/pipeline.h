@@ -40,11 +40,21 @@ struct PipelineOptions {
   ShellOptions shell;
   int shell_faces = 0;  // faces of a net made from the shell (0: 4 x the budget, at least 1200)
   ContractOptions contract;
+  bool auto_attraction = true;  // the pull toward the model (contract.attraction) chosen by the
+                                // net: kHullAttraction on the hull's, kShellAttraction on the
+                                // shell's; false: contract.attraction as set
   DecimateOptions decimate;  // the face budget: applied when the contraction has settled
 };
 
+/// The attraction auto_attraction picks. The hull's net starts far out, where the paper's
+/// springs do the work; the shell's starts near the model and needs the pull to settle into it.
+constexpr double kHullAttraction = 1.0;
+constexpr double kShellAttraction = 10.0;
+
 /// Hull or Shell: what Auto means for these options.
 NetSource net_source(const PipelineOptions& options);
+/// The contraction's options with the attraction resolved.
+ContractOptions contraction_options(const PipelineOptions& options);
 /// The face count a net made from the shell is decimated to.
 int shell_net_faces(const PipelineOptions& options);
 
