@@ -10,6 +10,7 @@
 
 #include "core/convex_hull.h"
 #include "core/errors.h"
+#include "core/flip.h"
 #include "core/geometry.h"
 
 namespace autocage {
@@ -303,23 +304,35 @@ PipelineState Pipeline::advance(const PipelineState& from, StepReport& report) c
         report.energy = from.contract.energy;
         report.iteration = from.contract.iteration;
         const DecimateOptions& d = options_.decimate;
-        if (d.faces > 0 && static_cast<int>(s.cage->F.size()) > d.faces) {
-          // Coarsen to the budget, then let the coarse cage settle onto the model again.
-          Mesh coarse = decimate_cage(*s.cage, *bvh_, clearance, d, &s.decimate_stats);
-          if (d.refine_iterations > 0) {
-            ContractOptions refine = contraction_options(options_);
-            refine.max_iter = d.refine_iterations;
-            refine.step = std::max(refine.min_step, 0.5 * refine.step);
-            ContractState c = contract_begin(coarse, *bvh_, refine, diagonal_);
+        if (d.faces > 0) {
+          ContractOptions refine = contraction_options(options_);
+          refine.max_iter = d.refine_iterations;
+          refine.step = std::max(refine.min_step, 0.5 * refine.step);
+          auto settle = [&](Mesh& cage) {
+            if (d.refine_iterations <= 0) return;
+            ContractState c = contract_begin(cage, *bvh_, refine, diagonal_);
             while (!c.converged) contract_step(c, *bvh_, refine, diagonal_);
-            coarse = std::move(c.net);
+            cage = std::move(c.net);
+          };
+          Mesh coarse = *s.cage;
+          if (static_cast<int>(coarse.F.size()) > d.faces) {
+            // Coarsen to the budget, then let the coarse cage settle onto the model again.
+            coarse = decimate_cage(coarse, *bvh_, clearance, d, &s.decimate_stats);
+            settle(coarse);
           }
+          // At its final face count the cage can still lose volume by edge flips; the moved
+          // connectivity then settles once more.
+          FlipOptions fo;
+          fo.min_angle_deg = d.min_angle_deg;
+          tighten_by_flips(coarse, *bvh_, clearance, fo, &s.flip_stats);
+          if (s.flip_stats.flips > 0) settle(coarse);
           s.cage = std::make_shared<const Mesh>(std::move(coarse));
         }
         report.summary = format("cage: %zu vertices, %zu faces, volume %.4g after %d iterations"
-                                " (%d collapses)",
+                                " (%d collapses, %d flips)",
                                 s.cage->V.size(), s.cage->F.size(), signed_volume(*s.cage),
-                                from.contract.iteration, s.decimate_stats.collapses);
+                                from.contract.iteration, s.decimate_stats.collapses,
+                                s.flip_stats.flips);
         break;
       }
       ContractState work = from.contract;

@@ -12,6 +12,7 @@
 #include "core/bvh.h"
 #include "core/contract.h"
 #include "core/decimate.h"
+#include "core/flip.h"
 #include "core/mesh.h"
 #include "core/net.h"
 #include "core/shell.h"
@@ -72,6 +73,7 @@ struct PipelineState {
   NetStats net_stats;
   ShellStats shell_stats;
   DecimateStats decimate_stats;          // from Stage::Cage
+  FlipStats flip_stats;                  // from Stage::Cage
   ContractState contract;                // contraction bookkeeping (its .net is not kept here)
 };
 

@@ -46,6 +46,11 @@ nlohmann::json pipeline_report(const Pipeline& pipeline) {
     stages["net"]["faces"] = s.net->F.size();
     stages["net"]["levels"] = s.net_stats.levels;
     stages["net"]["min_angle_deg"] = s.net_stats.min_angle_deg;
+    stages["net"]["source"] = s.shell ? "shell" : "hull";
+    if (s.shell) {
+      stages["net"]["shell_faces"] = s.shell->F.size();
+      stages["net"]["shell_cells"] = {s.shell_stats.nx, s.shell_stats.ny, s.shell_stats.nz};
+    }
   }
   if (s.stage >= Stage::Contract) {
     json& c = stages["contract"];
@@ -60,6 +65,8 @@ nlohmann::json pipeline_report(const Pipeline& pipeline) {
     stages["cage"]["vertices"] = s.cage->V.size();
     stages["cage"]["faces"] = s.cage->F.size();
     stages["cage"]["volume"] = signed_volume(*s.cage);
+    stages["cage"]["collapses"] = s.decimate_stats.collapses;
+    stages["cage"]["flips"] = s.flip_stats.flips;
   }
   j["stages"] = stages;
   double total = 0;

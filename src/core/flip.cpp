@@ -1,0 +1,144 @@
+// Volume-lowering edge flips. Each round ranks the edges by the volume their flip removes and
+// takes them in that order, skipping any whose faces an earlier flip of the round changed. A
+// flip is tested like a collapse in decimate.cpp: the two new triangles must keep the clearance
+// and meet no other triangle. The region it removes is the tetrahedron (a, b, c, d), bounded by
+// the old and the new triangles; no model triangle meets those, so a model triangle is either
+// wholly inside the tetrahedron or wholly outside, and testing the model's vertices for being in
+// it is enough to keep the whole model inside the cage.
+#include "core/flip.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "core/geometry.h"
+
+namespace autocage {
+
+namespace {
+
+double tet_volume(const Vec3& o, const Vec3& a, const Vec3& b, const Vec3& c) {
+  return (a - o).dot((b - o).cross(c - o)) / 6.0;
+}
+
+bool point_in_tet(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  const double v = tet_volume(a, b, c, d);
+  const double s0 = tet_volume(p, b, c, d), s1 = tet_volume(a, p, c, d), s2 = tet_volume(a, b, p, d),
+               s3 = tet_volume(a, b, c, p);
+  if (v < 0) return s0 <= 0 && s1 <= 0 && s2 <= 0 && s3 <= 0;
+  return s0 >= 0 && s1 >= 0 && s2 >= 0 && s3 >= 0;
+}
+
+struct Flip {
+  double gain;
+  int a, b, c, d;  // edge (a, b) between faces f1 = (a, b, c) and f2 = (b, a, d)
+  int f1, f2;
+};
+
+// The third vertex of face t, and whether t runs a -> b.
+bool runs(const Tri& t, int a, int b, int* third) {
+  for (int k = 0; k < 3; ++k) {
+    if (t[k] == a && t[(k + 1) % 3] == b) {
+      *third = t[(k + 2) % 3];
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+void tighten_by_flips(Mesh& cage, const TriangleBvh& model, double clearance,
+                      const FlipOptions& options, FlipStats* stats) {
+  FlipStats st;
+  const std::vector<Vec3>& V = cage.V;
+  const double scale = bounding_box(V).diagonal();
+  const double min_gain = 1e-12 * scale * scale * scale;
+  const double min_angle = options.min_angle_deg * M_PI / 180.0;
+  const Mesh& m = model.mesh();
+  for (int round = 0; round < options.rounds; ++round) {
+    // Directed edge -> face, and the undirected edges.
+    std::map<std::pair<int, int>, int> face_of;
+    for (size_t f = 0; f < cage.F.size(); ++f) {
+      const Tri& t = cage.F[f];
+      for (int k = 0; k < 3; ++k) face_of[{t[k], t[(k + 1) % 3]}] = static_cast<int>(f);
+    }
+    std::vector<Flip> flips;
+    for (const auto& [edge, f1] : face_of) {
+      const auto [a, b] = edge;
+      if (a > b) continue;
+      const auto it = face_of.find({b, a});
+      if (it == face_of.end()) continue;
+      const int f2 = it->second;
+      int c = -1, d = -1;
+      runs(cage.F[f1], a, b, &c);
+      runs(cage.F[f2], b, a, &d);
+      if (c == d || face_of.count({c, d}) || face_of.count({d, c})) continue;
+      const Vec3& o = V[a];
+      const double before = tet_volume(o, V[a], V[b], V[c]) + tet_volume(o, V[b], V[a], V[d]);
+      const double after = tet_volume(o, V[a], V[d], V[c]) + tet_volume(o, V[d], V[b], V[c]);
+      if (before - after > min_gain) flips.push_back({before - after, a, b, c, d, f1, f2});
+    }
+    std::sort(flips.begin(), flips.end(), [](const Flip& x, const Flip& y) {
+      return x.gain != y.gain ? x.gain > y.gain : std::tie(x.a, x.b) < std::tie(y.a, y.b);
+    });
+    std::set<std::pair<int, int>> edges;  // undirected, (min, max), kept up to date
+    for (const auto& [edge, f] : face_of) edges.insert(std::minmax(edge.first, edge.second));
+    std::vector<char> touched(cage.F.size(), 0);
+    int made = 0;
+    for (const Flip& fl : flips) {
+      if (touched[fl.f1] || touched[fl.f2] || edges.count(std::minmax(fl.c, fl.d))) continue;
+      const Tri n1{fl.a, fl.d, fl.c}, n2{fl.d, fl.b, fl.c};
+      bool ok = true;
+      for (const Tri& t : {n1, n2}) {
+        if (triangle_min_angle(V[t[0]], V[t[1]], V[t[2]]) < min_angle ||
+            model.triangle_within(V[t[0]], V[t[1]], V[t[2]], clearance)) {
+          ok = false;
+          break;
+        }
+      }
+      if (!ok) continue;
+      // The new pair must not fold onto itself, nor meet the rest of the cage.
+      if (mesh_faces_conflict(V, n1, n2)) continue;
+      for (const Tri& t : {n1, n2}) {
+        Aabb box;
+        for (int x : t) box.extend(V[x]);
+        for (size_t g = 0; g < cage.F.size() && ok; ++g) {
+          if (static_cast<int>(g) == fl.f1 || static_cast<int>(g) == fl.f2) continue;
+          Aabb gb;
+          for (int x : cage.F[g]) gb.extend(V[x]);
+          if (box_box_distance_sq(box, gb) > 0) continue;
+          if (mesh_faces_conflict(V, t, cage.F[g])) ok = false;
+        }
+        if (!ok) break;
+      }
+      if (!ok) continue;
+      // No model vertex in the tetrahedron the flip cuts away.
+      Aabb tet;
+      for (int x : {fl.a, fl.b, fl.c, fl.d}) tet.extend(V[x]);
+      model.for_each_near(tet, 0.0, [&](int f) {
+        for (int x : m.F[f]) {
+          if (point_in_tet(m.V[x], V[fl.a], V[fl.b], V[fl.c], V[fl.d])) {
+            ok = false;
+            return false;
+          }
+        }
+        return true;
+      });
+      if (!ok) continue;
+      cage.F[fl.f1] = n1;
+      cage.F[fl.f2] = n2;
+      touched[fl.f1] = touched[fl.f2] = 1;
+      edges.erase(std::minmax(fl.a, fl.b));
+      edges.insert(std::minmax(fl.c, fl.d));
+      ++made;
+      ++st.flips;
+      st.removed_volume += fl.gain;
+    }
+    if (made == 0) break;
+  }
+  if (stats) *stats = st;
+}
+
+}  // namespace autocage
