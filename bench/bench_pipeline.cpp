@@ -1,5 +1,6 @@
-// Benchmarks of every stage on the bunny and of the whole pipeline on subdivided bunnies
-// (3.7k -> 235k faces by default; AUTOCAGE_BENCH_LEVELS=5 goes to 3.8M). Run:
+// Benchmarks of every stage on the bunny (StageDecimateDense: a dense cage to 300 faces) and of
+// the whole pipeline on subdivided bunnies (3.7k -> 235k faces by default;
+// AUTOCAGE_BENCH_LEVELS=5 goes to 3.8M). Run:
 //   build/bin/autocage_bench --benchmark_filter=Stage
 //   build/bin/autocage_bench --benchmark_filter=Pipeline
 #include <benchmark/benchmark.h>
@@ -109,6 +110,31 @@ void StageDecimate(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(decimate_cage(*s.cage, bvh, clearance, o));
 }
 BENCHMARK(StageDecimate)->Unit(benchmark::kMillisecond);
+
+// The bunny's contracted net (1.2k faces) subdivided `levels` times: a dense valid cage whose
+// faces come in nearly coplanar groups of 4^levels (20k faces at 2 levels, 79k at 3).
+const Mesh& dense_bunny_cage(int levels) {
+  static std::map<int, Mesh> cache;
+  auto it = cache.find(levels);
+  if (it != cache.end()) return it->second;
+  Mesh m = levels == 0 ? *bunny_state(Stage::Contract).cage : subdivide_midpoint(dense_bunny_cage(levels - 1));
+  return cache.emplace(levels, std::move(m)).first->second;
+}
+
+void StageDecimateDense(benchmark::State& state) {
+  const Mesh& model = bunny();
+  const TriangleBvh bvh(model);
+  const Mesh& cage = dense_bunny_cage(static_cast<int>(state.range(0)));
+  const double clearance = 0.005 * bounding_box(model.V).diagonal();
+  DecimateOptions o;
+  o.faces = 300;
+  DecimateStats stats;
+  for (auto _ : state) benchmark::DoNotOptimize(decimate_cage(cage, bvh, clearance, o, &stats));
+  state.counters["faces"] = static_cast<double>(cage.F.size());
+  state.counters["collapses"] = stats.collapses;
+  state.counters["refused"] = stats.refused;
+}
+BENCHMARK(StageDecimateDense)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
 
 void StageValidate(benchmark::State& state) {
   const Mesh& cage = *bunny_state(Stage::Cage).cage;

@@ -7,7 +7,16 @@
 // a dozen planes the optimum is found at a vertex of the feasible region by trying plane triples.
 //
 // Edges are taken cheapest first from a priority queue with lazy invalidation (a version number
-// per vertex); the neighbourhood's costs are recomputed after each collapse.
+// per vertex); the costs of the edges touching the new fan are recomputed after each collapse.
+//
+// Dense input (tens of thousands of faces, large exactly coplanar regions) is kept fast by:
+// - a bounding volume hierarchy over the live cage faces for the self-intersection test, whose
+//   boxes only grow as faces change (a changed face widens the boxes above it) and which is
+//   rebuilt whenever half of the faces it was built on have gone;
+// - a flat fast path: when every face around the edge lies in one axis-aligned plane (exactly, as
+//   on a voxel shell), w is the edge's midpoint at zero cost and, if no new triangle flips, the
+//   new fan covers exactly the old faces, so no face of the cage can meet it (see collapse());
+// - each affected edge recomputed once per collapse, and no allocation in the loop.
 #include "core/decimate.h"
 
 #include <algorithm>
@@ -25,52 +34,140 @@ struct Plane {
   double d;  // n . x = d on the plane
 };
 
-class CollapseMesh {
+bool boxes_overlap(const Aabb& a, const Aabb& b) {
+  return (a.min.array() <= b.max.array()).all() && (b.min.array() <= a.max.array()).all();
+}
+
+Aabb triangle_box(const Vec3& a, const Vec3& b, const Vec3& c) {
+  Aabb box;
+  box.min = a.cwiseMin(b).cwiseMin(c);
+  box.max = a.cwiseMax(b).cwiseMax(c);
+  return box;
+}
+
+// Boxes of the live faces in a hierarchy (median splits, leaves of a few faces) whose node boxes
+// only grow: when a face changes, the boxes above it widen until one already holds the new box.
+// Dead faces stay in their leaves and are skipped. Rebuilt by the owner when the boxes have grown
+// loose.
+class FaceTree {
  public:
-  explicit CollapseMesh(const Mesh& m) : V(m.V), F(m.F), alive(m.F.size(), 1), vf(vertex_faces(m)) {
-    version.assign(V.size(), 0);
-    vertex_alive.assign(V.size(), 1);
-    face_count = static_cast<int>(F.size());
-  }
-
-  std::vector<Vec3> V;
-  std::vector<Tri> F;
-  std::vector<char> alive;
-  std::vector<std::vector<int>> vf;
-  std::vector<int> version;
-  std::vector<char> vertex_alive;
-  int face_count = 0;
-
-  std::vector<int> neighbours(int v) const {
-    std::vector<int> out;
-    for (int f : vf[v]) {
-      for (int x : F[f]) {
-        if (x != v) out.push_back(x);
-      }
+  void build(const std::vector<Aabb>& boxes, const std::vector<char>& alive) {
+    boxes_ = boxes;
+    alive_ = &alive;
+    items_.clear();
+    for (size_t f = 0; f < boxes.size(); ++f) {
+      if (alive[f]) items_.push_back(static_cast<int>(f));
     }
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
-    return out;
+    leaf_of_.assign(boxes.size(), -1);
+    nodes_.clear();
+    centroids_.resize(boxes.size());
+    for (int f : items_) centroids_[f] = boxes_[f].center();
+    if (!items_.empty()) build_node(0, static_cast<int>(items_.size()), -1);
   }
 
-  Mesh compact() const {
-    Mesh m;
-    std::vector<int> remap(V.size(), -1);
-    for (size_t f = 0; f < F.size(); ++f) {
-      if (!alive[f]) continue;
-      Tri t;
-      for (int k = 0; k < 3; ++k) {
-        int& r = remap[F[f][k]];
-        if (r < 0) {
-          r = static_cast<int>(m.V.size());
-          m.V.push_back(V[F[f][k]]);
+  const Aabb& box(int f) const { return boxes_[f]; }
+
+  void set_box(int f, const Aabb& box) {
+    boxes_[f] = box;
+    for (int n = leaf_of_[f]; n >= 0; n = nodes_[n].parent) {
+      Aabb& b = nodes_[n].box;
+      if ((b.min.array() <= box.min.array()).all() && (box.max.array() <= b.max.array()).all()) {
+        break;  // and so do the boxes above
+      }
+      b.extend(box);
+    }
+  }
+
+  /// Calls visit(f) for every live face whose box meets `query`; true as soon as a visit is.
+  template <class Visit>
+  bool any_of(const Aabb& query, Visit&& visit) {
+    if (nodes_.empty()) return false;
+    stack_.clear();
+    stack_.push_back(0);
+    while (!stack_.empty()) {
+      const int n = stack_.back();
+      stack_.pop_back();
+      const Node& node = nodes_[n];
+      if (!boxes_overlap(node.box, query)) continue;
+      if (node.count > 0) {
+        for (int i = node.first; i < node.first + node.count; ++i) {
+          const int f = items_[i];
+          if ((*alive_)[f] && boxes_overlap(boxes_[f], query) && visit(f)) return true;
         }
-        t[k] = r;
+      } else {
+        stack_.push_back(node.right);
+        stack_.push_back(n + 1);
       }
-      m.F.push_back(t);
     }
-    return m;
+    return false;
   }
+
+ private:
+  struct Node {
+    Aabb box;
+    int first = 0;   // leaf: first index into items_
+    int count = 0;   // leaf: number of faces; 0 for an inner node
+    int right = -1;  // inner: the right child (the left one follows the node)
+    int parent = -1;
+  };
+
+  int build_node(int begin, int end, int parent) {
+    const int index = static_cast<int>(nodes_.size());
+    nodes_.emplace_back();
+    nodes_[index].parent = parent;
+    Aabb box, centres;
+    for (int i = begin; i < end; ++i) {
+      box.extend(boxes_[items_[i]]);
+      centres.extend(centroids_[items_[i]]);
+    }
+    nodes_[index].box = box;
+    if (end - begin <= kLeafSize) {
+      nodes_[index].first = begin;
+      nodes_[index].count = end - begin;
+      for (int i = begin; i < end; ++i) leaf_of_[items_[i]] = index;
+      return index;
+    }
+    int axis;
+    centres.extent().maxCoeff(&axis);
+    const int middle = (begin + end) / 2;
+    std::nth_element(items_.begin() + begin, items_.begin() + middle, items_.begin() + end,
+                     [&](int a, int b) {
+                       const double ca = centroids_[a][axis], cb = centroids_[b][axis];
+                       return ca < cb || (ca == cb && a < b);
+                     });
+    build_node(begin, middle, index);
+    const int right = build_node(middle, end, index);
+    nodes_[index].right = right;
+    return index;
+  }
+
+  static constexpr int kLeafSize = 4;
+  std::vector<Aabb> boxes_;  // by face; may be stale for dead faces
+  const std::vector<char>* alive_ = nullptr;
+  std::vector<Vec3> centroids_;
+  std::vector<int> items_;
+  std::vector<int> leaf_of_;
+  std::vector<Node> nodes_;
+  std::vector<int> stack_;
+};
+
+// Marks on vertices or faces that are all cleared at once by moving to a new stamp.
+class Marks {
+ public:
+  explicit Marks(size_t n = 0) : stamp_(n, 0) {}
+  void clear() { ++current_; }
+  void set(int i) { stamp_[i] = current_; }
+  bool test(int i) const { return stamp_[i] == current_; }
+  // Sets the mark and says whether it was already set.
+  bool test_and_set(int i) {
+    const bool was = stamp_[i] == current_;
+    stamp_[i] = current_;
+    return was;
+  }
+
+ private:
+  std::vector<unsigned> stamp_;
+  unsigned current_ = 1;
 };
 
 struct Candidate {
@@ -81,7 +178,7 @@ struct Candidate {
 
 // The least-volume point outside all planes, or infeasible. `g` is the volume gradient.
 Candidate solve_placement(const std::vector<Plane>& planes, const Vec3& g, const Vec3& mid,
-                          double scale, const std::vector<Vec3>& fallbacks) {
+                          double scale, const Vec3 (&fallbacks)[3]) {
   const double tol = 1e-9 * scale;
   auto feasible = [&](const Vec3& w) {
     for (const Plane& p : planes) {
@@ -125,193 +222,400 @@ class Decimator {
  public:
   Decimator(const Mesh& cage, const TriangleBvh& model, double clearance,
             const DecimateOptions& options)
-      : m_(cage), model_(model), clearance_(clearance), options_(options) {
+      : V_(cage.V),
+        F_(cage.F),
+        alive_(cage.F.size(), 1),
+        vf_(vertex_faces(cage)),
+        version_(cage.V.size(), 0),
+        vertex_alive_(cage.V.size(), 1),
+        face_count_(static_cast<int>(cage.F.size())),
+        model_(model),
+        clearance_(clearance),
+        options_(options),
+        link_marks_(cage.V.size()),
+        set_marks_(cage.V.size()),
+        seen_marks_(cage.V.size()),
+        fan_marks_(cage.F.size()),
+        parked_at_(cage.V.size()) {
     scale_ = bounding_box(cage.V).diagonal();
+    tan_min_angle_ = std::tan(std::clamp(options_.min_angle_deg, 0.0, 89.0) * M_PI / 180.0);
+    rebuild_tree();
   }
 
   Mesh run(DecimateStats* stats) {
-    for (const auto& e : unique_edges(Mesh{m_.V, m_.F})) push(e[0], e[1]);
-    while (m_.face_count > options_.faces && !queue_.empty()) {
+    const std::vector<std::array<int, 2>> edges = unique_edges(Mesh{V_, F_});
+    std::vector<Entry> storage;
+    storage.reserve(4 * edges.size());
+    queue_ = std::priority_queue<Entry>(std::less<Entry>(), std::move(storage));
+    for (const auto& e : edges) push(e[0], e[1]);
+    while (face_count_ > options_.faces && !queue_.empty()) {
       const Entry e = queue_.top();
       queue_.pop();
-      if (!m_.vertex_alive[e.u] || !m_.vertex_alive[e.v]) continue;
-      if (m_.version[e.u] != e.version_u || m_.version[e.v] != e.version_v) continue;
-      if (!collapse(e.u, e.v, e.w)) {
+      if (!vertex_alive_[e.u] || !vertex_alive_[e.v]) continue;  // the edge is gone
+      if (version_[e.u] != e.version_u || version_[e.v] != e.version_v) {
+        // Its neighbourhood changed since it was priced: price it again, put it back.
+        push(e.u, e.v);
+        continue;
+      }
+      if (!collapse(e.u, e.v, e.w, e.flat)) {
         ++stats_.refused;
+        park(e.u, e.v);
         continue;
       }
       ++stats_.collapses;
       stats_.added_volume += e.cost;
+      if (face_count_ <= tree_faces_ / 2) rebuild_tree();
     }
     if (stats) *stats = stats_;
-    return m_.compact();
+    return compact();
   }
 
  private:
   struct Entry {
     double cost;
-    int u, v;
     Vec3 w;
+    int u, v;
     int version_u, version_v;
+    bool flat;  // every face around the edge in one axis-aligned plane
     bool operator<(const Entry& o) const { return cost > o.cost; }  // min-heap
   };
 
-  // Faces around u or v, the two faces on edge (u, v), and the link condition.
-  bool gather(int u, int v, std::vector<int>& around, int shared[2]) const {
-    around = m_.vf[u];
-    for (int f : m_.vf[v]) around.push_back(f);
-    std::sort(around.begin(), around.end());
-    around.erase(std::unique(around.begin(), around.end()), around.end());
+  static bool has(const Tri& t, int x) { return t[0] == x || t[1] == x || t[2] == x; }
+
+  void rebuild_tree() {
+    std::vector<Aabb> boxes(F_.size());
+    for (size_t f = 0; f < F_.size(); ++f) {
+      if (alive_[f]) boxes[f] = triangle_box(V_[F_[f][0]], V_[F_[f][1]], V_[F_[f][2]]);
+    }
+    tree_.build(boxes, alive_);
+    tree_faces_ = face_count_;
+  }
+
+  // Fills around_ (the faces around u or v, once each) and shared_ (the two faces on edge (u, v));
+  // false if the edge is not on exactly two faces or, with `link`, if the link condition fails (u
+  // and v must have exactly the two opposite vertices as common neighbours). Costs are computed
+  // without the link test: it only decides at collapse time, and the edge is tried again when its
+  // neighbourhood changes.
+  bool gather(int u, int v, bool link) {
+    around_.clear();
     int n_shared = 0;
-    for (int f : m_.vf[u]) {
-      const Tri& t = m_.F[f];
-      if (t[0] == v || t[1] == v || t[2] == v) {
+    for (int f : vf_[u]) {
+      around_.push_back(f);
+      if (has(F_[f], v)) {
         if (n_shared == 2) return false;
-        shared[n_shared++] = f;
+        shared_[n_shared++] = f;
       }
     }
     if (n_shared != 2) return false;
-    // Link condition: u and v have exactly the two opposite vertices as common neighbours.
-    const std::vector<int> nu = m_.neighbours(u), nv = m_.neighbours(v);
-    std::vector<int> common;
-    std::set_intersection(nu.begin(), nu.end(), nv.begin(), nv.end(), std::back_inserter(common));
-    return common.size() == 2 && m_.face_count > 4;
+    for (int f : vf_[v]) {
+      if (!has(F_[f], u)) around_.push_back(f);
+    }
+    if (!link) return true;
+    link_marks_.clear();
+    for (int f : vf_[u]) {
+      for (int x : F_[f]) link_marks_.set(x);
+    }
+    seen_marks_.clear();
+    int common = 0;
+    for (int f : vf_[v]) {
+      for (int x : F_[f]) {
+        if (x != u && x != v && link_marks_.test(x) && !seen_marks_.test_and_set(x)) ++common;
+      }
+    }
+    return common == 2 && face_count_ > 4;
   }
 
+  // Is every face around the edge in one axis-aligned plane, all facing the same way? Exact
+  // coordinate equality, so the midpoint lies exactly in the plane too.
+  bool flat_star(int u) const {
+    const Vec3& p = V_[u];
+    for (int k = 0; k < 3; ++k) {
+      int sign = 0;
+      bool flat = true;
+      for (int f : around_) {
+        const Tri& t = F_[f];
+        const Vec3 &a = V_[t[0]], &b = V_[t[1]], &c = V_[t[2]];
+        if (a[k] != p[k] || b[k] != p[k] || c[k] != p[k]) {
+          flat = false;
+          break;
+        }
+        const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+        const double n = (b[k1] - a[k1]) * (c[k2] - a[k2]) - (b[k2] - a[k2]) * (c[k1] - a[k1]);
+        const int s = n > 0 ? 1 : n < 0 ? -1 : 0;
+        if (s == 0 || (sign != 0 && s != sign)) {
+          flat = false;
+          break;
+        }
+        sign = s;
+      }
+      if (flat) return true;
+    }
+    return false;
+  }
+
+  // Is an angle of triangle (a, b, c) below the minimum? (alpha < min, both in [0, pi) with min
+  // acute, is cos alpha > 0 and tan alpha < tan min: no inverse trigonometry.)
+  bool has_small_angle(const Vec3& a, const Vec3& b, const Vec3& c) const {
+    auto small = [&](const Vec3& p, const Vec3& q, const Vec3& r) {
+      const Vec3 e = q - p, f = r - p;
+      const double dot = e.dot(f);
+      return dot > 0 && e.cross(f).norm() < tan_min_angle_ * dot;
+    };
+    return small(a, b, c) || small(b, c, a) || small(c, a, b);
+  }
+
+  // An edge that cannot collapse now waits, off the queue, until its neighbourhood changes.
+  void park(int u, int v) {
+    const int record = static_cast<int>(parked_.size());
+    parked_.push_back({u, v, false});
+    parked_at_[u].push_back(record);
+    parked_at_[v].push_back(record);
+  }
+
+  // Prices the parked edges at x again (each record once, though both ends list it).
+  void unpark(int x) {
+    unparking_.swap(parked_at_[x]);
+    parked_at_[x].clear();
+    for (int record : unparking_) {
+      Parked& p = parked_[record];
+      if (p.done) continue;
+      p.done = true;
+      if (vertex_alive_[p.u] && vertex_alive_[p.v]) push(p.u, p.v);
+    }
+    unparking_.clear();
+  }
+
+  // Prices edge (u, v) and queues it, or parks it if it cannot collapse.
   void push(int u, int v) {
-    std::vector<int> around;
-    int shared[2];
-    if (!gather(u, v, around, shared)) return;
-    std::vector<Plane> planes;
-    planes.reserve(around.size());
+    if (!gather(u, v, false)) return park(u, v);
+    const Vec3 mid = 0.5 * (V_[u] + V_[v]);
+    if (flat_star(u)) {
+      // The linear program's answer on a single plane: the volume is the same everywhere on it
+      // (zero added), and ties go to the midpoint.
+      queue_.push({0.0, mid, u, v, version_[u], version_[v], true});
+      return;
+    }
+    planes_.clear();
     Vec3 g = Vec3::Zero();  // gradient of the volume in w: sum over the new fan of (a x b) / 6
     double old_volume_part = 0;
     // Volumes are taken about the edge's midpoint, not the origin: far from the origin the terms
     // would be huge and their difference lost to rounding.
-    const Vec3 mid = 0.5 * (m_.V[u] + m_.V[v]);
-    for (int f : around) {
-      const Tri& t = m_.F[f];
-      const Vec3 &a = m_.V[t[0]], &b = m_.V[t[1]], &c = m_.V[t[2]];
+    for (int f : around_) {
+      const Tri& t = F_[f];
+      const Vec3 &a = V_[t[0]], &b = V_[t[1]], &c = V_[t[2]];
       const Vec3 n = (b - a).cross(c - a);
       const double len = n.norm();
       if (len > 0) {
         const Vec3 unit = n / len;
+        const double d = unit.dot(a);
         bool duplicate = false;
-        for (const Plane& p : planes) {
-          if (p.n.dot(unit) > 1 - 1e-10 && std::abs(p.d - unit.dot(a)) < 1e-9 * scale_) duplicate = true;
+        for (const Plane& p : planes_) {
+          if (p.n.dot(unit) > 1 - 1e-10 && std::abs(p.d - d) < 1e-9 * scale_) {
+            duplicate = true;
+            break;
+          }
         }
-        if (!duplicate) planes.push_back({unit, unit.dot(a)});
+        if (!duplicate) planes_.push_back({unit, d});
       }
       old_volume_part += (a - mid).dot((b - mid).cross(c - mid)) / 6.0;
-      if (f == shared[0] || f == shared[1]) continue;
+      if (f == shared_[0] || f == shared_[1]) continue;
       // The face survives with u or v replaced by w: volume term (w, p, q) = w . (p x q) / 6.
-      int k = (t[0] == u || t[0] == v) ? 0 : (t[1] == u || t[1] == v) ? 1 : 2;
-      const Vec3 &p = m_.V[t[(k + 1) % 3]], &q = m_.V[t[(k + 2) % 3]];
+      const int k = (t[0] == u || t[0] == v) ? 0 : (t[1] == u || t[1] == v) ? 1 : 2;
+      const Vec3 &p = V_[t[(k + 1) % 3]], &q = V_[t[(k + 2) % 3]];
       g += (p - mid).cross(q - mid) / 6.0;
     }
-    const double edge = (m_.V[u] - m_.V[v]).norm();
-    const Candidate c =
-        solve_placement(planes, g, mid, std::max(edge, 1e-12 * scale_), {m_.V[u], m_.V[v], mid});
-    if (!c.feasible) return;
+    const double edge = (V_[u] - V_[v]).norm();
+    const Vec3 fallbacks[3] = {V_[u], V_[v], mid};
+    const Candidate c = solve_placement(planes_, g, mid, std::max(edge, 1e-12 * scale_), fallbacks);
+    if (!c.feasible) return park(u, v);
     const double added = g.dot(c.w - mid) - old_volume_part;
-    queue_.push({std::max(0.0, added), u, v, c.w, m_.version[u], m_.version[v]});
+    queue_.push({std::max(0.0, added), c.w, u, v, version_[u], version_[v], false});
   }
 
-  bool collapse(int u, int v, const Vec3& w) {
-    std::vector<int> around;
-    int shared[2];
-    if (!gather(u, v, around, shared)) return false;
+  bool collapse(int u, int v, const Vec3& w, bool flat) {
+    if (!gather(u, v, true)) return false;
     // The new fan: every face around u or v but the two on the edge, with v renamed u and u at w.
-    std::vector<std::pair<int, Tri>> fan;
-    for (int f : around) {
-      if (f == shared[0] || f == shared[1]) continue;
-      Tri t = m_.F[f];
+    fan_.clear();
+    fan_marks_.clear();
+    fan_marks_.set(shared_[0]);
+    fan_marks_.set(shared_[1]);
+    for (int f : around_) {
+      if (f == shared_[0] || f == shared_[1]) continue;
+      Tri t = F_[f];
       for (int& x : t) {
         if (x == v) x = u;
       }
-      fan.push_back({f, t});
+      fan_.push_back({f, t});
+      fan_marks_.set(f);
     }
-    std::vector<Vec3>& V = m_.V;
-    const Vec3 old_u = V[u];
-    V[u] = w;
-    auto restore = [&] {
-      V[u] = old_u;
+    const Vec3 old_u = V_[u];
+    V_[u] = w;
+    auto refuse = [&](int& reason) {
+      V_[u] = old_u;
+      ++reason;
       return false;
     };
-    for (const auto& [f, t] : fan) {
-      const Tri& old = m_.F[f];
-      const Vec3 n_new = (V[t[1]] - V[t[0]]).cross(V[t[2]] - V[t[0]]);
-      const Vec3& a0 = old[0] == u ? old_u : V[old[0]];
-      const Vec3& a1 = old[1] == u ? old_u : V[old[1]];
-      const Vec3& a2 = old[2] == u ? old_u : V[old[2]];
+    for (const auto& [f, t] : fan_) {
+      const Tri& old = F_[f];
+      const Vec3 n_new = (V_[t[1]] - V_[t[0]]).cross(V_[t[2]] - V_[t[0]]);
+      const Vec3& a0 = old[0] == u ? old_u : V_[old[0]];
+      const Vec3& a1 = old[1] == u ? old_u : V_[old[1]];
+      const Vec3& a2 = old[2] == u ? old_u : V_[old[2]];
       const Vec3 n_old = (a1 - a0).cross(a2 - a0);
-      if (n_new.dot(n_old) <= 0) return restore();
-      if (triangle_min_angle(V[t[0]], V[t[1]], V[t[2]]) * 180.0 / M_PI < options_.min_angle_deg) {
-        return restore();
-      }
-      if (model_.triangle_within(V[t[0]], V[t[1]], V[t[2]], clearance_)) return restore();
+      if (n_new.dot(n_old) <= 0) return refuse(stats_.refused_shape);
+      if (has_small_angle(V_[t[0]], V_[t[1]], V_[t[2]])) return refuse(stats_.refused_shape);
     }
-    // No new face may meet the rest of the cage (brute force with a box reject: cages are small).
-    for (const auto& [f, t] : fan) {
-      Aabb box;
-      for (int x : t) box.extend(V[x]);
-      for (size_t g = 0; g < m_.F.size(); ++g) {
-        if (!m_.alive[g] || static_cast<int>(g) == f || g == static_cast<size_t>(shared[0]) ||
-            g == static_cast<size_t>(shared[1])) {
-          continue;
-        }
-        bool in_fan = false;
-        Tri other = m_.F[g];
-        for (const auto& [h, s] : fan) {
-          if (h == static_cast<int>(g)) {
-            in_fan = true;
-            other = s;
+    // On a flat star no new face flipped, so the fan is the cone from w over the star's boundary
+    // loop with every triangle turning the same way in the plane: w sees the whole loop, and the
+    // fan tiles the very polygon the old faces tiled. The cage as a point set is unchanged, so
+    // nothing can meet the new faces that did not meet the old ones (faces beyond the star touch
+    // it only at boundary vertices and edges, which the fan keeps), and the fan's faces meet
+    // each other only along their shared spokes. Otherwise test: fan against the rest of the
+    // cage through the tree, and fan pairs directly (the tree holds their old boxes).
+    if (!flat) {
+      fan_boxes_.clear();
+      Aabb fan_box;
+      for (const auto& [f, t] : fan_) {
+        fan_boxes_.push_back(triangle_box(V_[t[0]], V_[t[1]], V_[t[2]]));
+        fan_box.extend(fan_boxes_.back());
+      }
+      for (size_t i = 0; i < fan_.size(); ++i) {
+        for (size_t j = i + 1; j < fan_.size(); ++j) {
+          if (boxes_overlap(fan_boxes_[i], fan_boxes_[j]) &&
+              mesh_faces_conflict(V_, fan_[i].second, fan_[j].second)) {
+            return refuse(stats_.refused_crossing);
           }
         }
-        Aabb ob;
-        for (int x : other) ob.extend(V[x]);
-        if (box_box_distance_sq(box, ob) > 0) continue;
-        if (in_fan && static_cast<int>(g) < f) continue;  // each fan pair once
-        if (mesh_faces_conflict(V, t, other)) return restore();
+      }
+      // Faces beyond the star have not moved, so the tree's boxes hold them; one query for the
+      // whole fan, then each fan face against what its own box meets.
+      const bool crossing = tree_.any_of(fan_box, [&](int g) {
+        if (fan_marks_.test(g)) return false;
+        const Aabb& box = tree_.box(g);
+        for (size_t i = 0; i < fan_.size(); ++i) {
+          if (boxes_overlap(fan_boxes_[i], box) && mesh_faces_conflict(V_, fan_[i].second, F_[g])) {
+            return true;
+          }
+        }
+        return false;
+      });
+      if (crossing) return refuse(stats_.refused_crossing);
+    }
+    // Insurance: containment already keeps the model at its old distance. Far from the model the
+    // whole fan's box settles it at once.
+    Aabb fan_box;
+    for (const auto& [f, t] : fan_) {
+      for (int x : t) fan_box.extend(V_[x]);
+    }
+    if (box_box_distance_sq(fan_box, model_.bounds()) <= clearance_ * clearance_) {
+      for (const auto& [f, t] : fan_) {
+        if (model_.triangle_within(V_[t[0]], V_[t[1]], V_[t[2]], clearance_)) {
+          return refuse(stats_.refused_clearance);
+        }
       }
     }
-    // Commit.
-    for (int s : shared) {
-      m_.alive[s] = 0;
-      for (int x : m_.F[s]) {
-        auto& list = m_.vf[x];
-        list.erase(std::remove(list.begin(), list.end(), s), list.end());
-      }
-    }
-    m_.face_count -= 2;
-    for (const auto& [f, t] : fan) m_.F[f] = t;
-    for (int f : m_.vf[v]) {
-      if (m_.alive[f]) m_.vf[u].push_back(f);
-    }
-    std::sort(m_.vf[u].begin(), m_.vf[u].end());
-    m_.vf[u].erase(std::unique(m_.vf[u].begin(), m_.vf[u].end()), m_.vf[u].end());
-    m_.vf[v].clear();
-    m_.vertex_alive[v] = 0;
-    // Everything around the new vertex has new costs.
-    const std::vector<int> ring = m_.neighbours(u);
-    ++m_.version[u];
-    for (int x : ring) ++m_.version[x];
-    for (int x : ring) push(u, x);
-    for (int x : ring) {
-      for (int y : m_.neighbours(x)) {
-        if (y != u) push(x, y);
-      }
-    }
+    commit(u, v);
     return true;
   }
 
-  CollapseMesh m_;
+  // Applies the collapse that collapse() tested. Every edge keeps exactly one token, a queued
+  // entry or a parked record: the edges that changed neighbourhood (those touching u or its ring)
+  // are marked stale by their vertices' versions and priced again when they come up, parked ones
+  // are queued again now, and the edges new to u (from v's neighbours) are priced now.
+  void commit(int u, int v) {
+    // gather(u, v, true) left u's star marked in link_marks_: v's other neighbours are new to u.
+    new_neighbours_.clear();
+    seen_marks_.clear();
+    for (int f : vf_[v]) {
+      for (int y : F_[f]) {
+        if (!link_marks_.test(y) && !seen_marks_.test_and_set(y)) new_neighbours_.push_back(y);
+      }
+    }
+    for (int s : shared_) {
+      alive_[s] = 0;
+      for (int x : F_[s]) {
+        auto& list = vf_[x];
+        list.erase(std::find(list.begin(), list.end(), s));
+      }
+    }
+    face_count_ -= 2;
+    for (const auto& [f, t] : fan_) {
+      F_[f] = t;
+      tree_.set_box(f, triangle_box(V_[t[0]], V_[t[1]], V_[t[2]]));
+    }
+    // The faces left around v all become u's (none of them had u: those were the shared two).
+    vf_[u].insert(vf_[u].end(), vf_[v].begin(), vf_[v].end());
+    vf_[v].clear();
+    vertex_alive_[v] = 0;
+    ring_.clear();
+    set_marks_.clear();
+    set_marks_.set(u);
+    ring_.push_back(u);
+    for (int f : vf_[u]) {
+      for (int x : F_[f]) {
+        if (!set_marks_.test_and_set(x)) ring_.push_back(x);
+      }
+    }
+    for (int x : ring_) ++version_[x];
+    for (int x : ring_) unpark(x);
+    for (int y : new_neighbours_) push(u, y);
+  }
+
+  Mesh compact() const {
+    Mesh m;
+    std::vector<int> remap(V_.size(), -1);
+    for (size_t f = 0; f < F_.size(); ++f) {
+      if (!alive_[f]) continue;
+      Tri t;
+      for (int k = 0; k < 3; ++k) {
+        int& r = remap[F_[f][k]];
+        if (r < 0) {
+          r = static_cast<int>(m.V.size());
+          m.V.push_back(V_[F_[f][k]]);
+        }
+        t[k] = r;
+      }
+      m.F.push_back(t);
+    }
+    return m;
+  }
+
+  // The cage being collapsed: faces keep their index, dead ones are flagged.
+  std::vector<Vec3> V_;
+  std::vector<Tri> F_;
+  std::vector<char> alive_;
+  std::vector<std::vector<int>> vf_;  // live faces around each vertex
+  std::vector<int> version_;          // bumped whenever a vertex's star changes
+  std::vector<char> vertex_alive_;
+  int face_count_ = 0;
+
   const TriangleBvh& model_;
   double clearance_;
   DecimateOptions options_;
   double scale_ = 1;
+  double tan_min_angle_ = 0;
   std::priority_queue<Entry> queue_;
   DecimateStats stats_;
+
+  FaceTree tree_;
+  int tree_faces_ = 0;  // live faces when the tree was built
+
+  // Scratch, reused by every push and collapse.
+  std::vector<int> around_;
+  int shared_[2] = {-1, -1};
+  std::vector<Plane> planes_;
+  std::vector<std::pair<int, Tri>> fan_;
+  std::vector<Aabb> fan_boxes_;
+  std::vector<int> ring_, new_neighbours_, unparking_;
+
+  Marks link_marks_, set_marks_, seen_marks_, fan_marks_;
+
+  struct Parked {
+    int u, v;
+    bool done;  // queued again
+  };
+  std::vector<Parked> parked_;
+  std::vector<std::vector<int>> parked_at_;  // by vertex, indices into parked_
 };
 
 }  // namespace

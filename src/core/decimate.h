@@ -8,15 +8,18 @@
 namespace autocage {
 
 struct DecimateOptions {
-  int faces = 0;                   // target face count; 0 keeps the contracted net as the cage
-  double min_angle_deg = 3.0;      // no collapse may create a triangle with a smaller angle
-  int refine_iterations = 300;     // contraction iterations after decimation (0: none)
+  int faces = 0;                // target face count; 0 keeps the contracted net as the cage
+  double min_angle_deg = 3.0;   // no collapse may create a triangle with a smaller angle
+  int refine_iterations = 300;  // contraction iterations after decimation (0: none)
 };
 
 struct DecimateStats {
   int collapses = 0;
-  int refused = 0;         // collapses refused (infeasible, self-intersecting, poor triangles)
-  double added_volume = 0; // total volume the collapses added
+  int refused = 0;        // collapses refused, for any of the reasons below or the link condition
+  int refused_shape = 0;  // of those: a new triangle would flip or be a sliver
+  int refused_clearance = 0;  // a new triangle would come nearer the model than the clearance
+  int refused_crossing = 0;   // a new triangle would meet the rest of the cage
+  double added_volume = 0;    // total volume the collapses added
 };
 
 /// Collapses edges of `cage` (closed, manifold, outward, valid around `model`) until it has at

@@ -1,0 +1,228 @@
+#include "core/decimate.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <tuple>
+
+#include "core/bvh.h"
+#include "core/check.h"
+#include "core/geometry.h"
+#include "core/mesh_io.h"
+#include "core/pipeline.h"
+#include "test_meshes.h"
+
+namespace autocage {
+namespace {
+
+// The boundary of a union of unit voxels scaled by h: every square between a filled and an empty
+// voxel as two triangles, counter-clockwise seen from outside. `filled` must not put two voxels
+// edge to edge or corner to corner without a voxel between them (the shell is then 2-manifold).
+template <class Filled>
+Mesh voxel_shell(const Filled& filled, int nx, int ny, int nz, double h) {
+  Mesh m;
+  std::map<std::tuple<int, int, int>, int> index;
+  auto vertex = [&](int i, int j, int k) {
+    auto [it, added] = index.emplace(std::make_tuple(i, j, k), static_cast<int>(m.V.size()));
+    if (added) m.V.emplace_back(h * i, h * j, h * k);
+    return it->second;
+  };
+  auto inside = [&](int i, int j, int k) {
+    return i >= 0 && j >= 0 && k >= 0 && i < nx && j < ny && k < nz && filled(i, j, k);
+  };
+  for (int i = 0; i < nx; ++i) {
+    for (int j = 0; j < ny; ++j) {
+      for (int k = 0; k < nz; ++k) {
+        if (!inside(i, j, k)) continue;
+        for (int axis = 0; axis < 3; ++axis) {
+          for (int side = 0; side < 2; ++side) {
+            int c[3] = {i, j, k};
+            c[axis] += side ? 1 : -1;
+            if (inside(c[0], c[1], c[2])) continue;
+            // The square's corners, counter-clockwise seen from the empty voxel.
+            const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+            int p[4][3];
+            for (int q = 0; q < 4; ++q) {
+              p[q][0] = i;
+              p[q][1] = j;
+              p[q][2] = k;
+              p[q][axis] += side;
+            }
+            p[1][a1] += 1;
+            p[2][a1] += 1;
+            p[2][a2] += 1;
+            p[3][a2] += 1;
+            int v[4];
+            for (int q = 0; q < 4; ++q) v[q] = vertex(p[q][0], p[q][1], p[q][2]);
+            if (side) {
+              m.F.push_back({v[0], v[1], v[2]});
+              m.F.push_back({v[0], v[2], v[3]});
+            } else {
+              m.F.push_back({v[0], v[2], v[1]});
+              m.F.push_back({v[0], v[3], v[2]});
+            }
+          }
+        }
+      }
+    }
+  }
+  return m;
+}
+
+Mesh concatenated(const std::vector<Mesh>& parts) {
+  Mesh m;
+  for (const Mesh& p : parts) {
+    const int base = static_cast<int>(m.V.size());
+    m.V.insert(m.V.end(), p.V.begin(), p.V.end());
+    for (const Tri& t : p.F) m.F.push_back({t[0] + base, t[1] + base, t[2] + base});
+  }
+  return m;
+}
+
+// A U whose prongs climb in steps, in units of one coarse voxel: a base [0,5]x[0,1]x[0,1] and
+// two prongs x in [0,2] and [3,5], y in [1,4], as high as their step (1, 1, 2, 3), each coarse
+// voxel split into n^3. The slot between the prongs is one unit wide.
+Mesh staircase_u_shell(int n) {
+  auto filled = [n](int i, int j, int k) {
+    const int x = i / n, y = j / n, z = k / n;
+    if (y == 0) return z == 0;
+    const bool prong = x <= 1 || x >= 3;
+    return prong && z < std::max(1, y);
+  };
+  return voxel_shell(filled, 5 * n, 4 * n, 3 * n, 1.0 / n);
+}
+
+// Boxes inside staircase_u_shell, `margin` from its walls.
+Mesh staircase_u_model(double margin) {
+  const double m = margin;
+  std::vector<Mesh> parts = {test::make_box(Vec3(m, m, m), Vec3(5 - m, 1 - m, 1 - m))};
+  for (double x0 : {0.0, 3.0}) {
+    for (int y = 1; y <= 3; ++y) {
+      parts.push_back(
+          test::make_box(Vec3(x0 + m, y + m, m), Vec3(x0 + 2 - m, y + 1 - m, std::max(1, y) - m)));
+    }
+  }
+  return concatenated(parts);
+}
+
+struct Decimated {
+  Mesh cage;
+  DecimateStats stats;
+  CageCheck check;
+};
+
+// Decimates `cage` around `model` to `faces` and validates the result at the clearance.
+Decimated decimate_and_check(const Mesh& model, const Mesh& cage, double clearance, int faces) {
+  const TriangleBvh bvh(model);
+  DecimateOptions o;
+  o.faces = faces;
+  Decimated d;
+  d.cage = decimate_cage(cage, bvh, clearance, o, &d.stats);
+  CheckOptions c;
+  // check_cage's clearance is relative to the model's diagonal; a hair less for rounding.
+  c.clearance = 0.999 * clearance / bounding_box(model.V).diagonal();
+  c.cage_samples = 2000;
+  d.check = check_cage(model, d.cage, c);
+  return d;
+}
+
+// Every point of `inner` is inside `outer` or on it (distance below tol).
+int points_outside(const Mesh& outer, const std::vector<Vec3>& points, double tol) {
+  const TriangleBvh bvh(outer);
+  int outside = 0;
+  for (const Vec3& p : points) {
+    if (bvh.winding_number(p) > 0.5) continue;
+    if (bvh.closest_point(p).distance_sq <= tol * tol) continue;
+    ++outside;
+  }
+  return outside;
+}
+
+TEST(Decimate, VoxelStaircaseShellToBudget) {
+  const Mesh shell = staircase_u_shell(12);
+  ASSERT_GT(shell.F.size(), 20000u);
+  const CageCheck input = check_cage(staircase_u_model(0.1), shell, {});
+  ASSERT_TRUE(input.valid()) << input.reason;  // the builder is right
+  const Decimated d = decimate_and_check(staircase_u_model(0.1), shell, 0.05, 300);
+  EXPECT_LE(d.cage.F.size(), 300u);
+  EXPECT_GE(d.cage.F.size(), 290u);
+  EXPECT_TRUE(d.check.valid()) << d.check.reason;
+  EXPECT_EQ(d.check.vertices_outside + d.check.vertices_on_boundary, 0);
+  EXPECT_GT(d.stats.collapses, 0);
+  // Coplanar collapses add nothing: the shell's corners are enough for 300 faces.
+  EXPECT_NEAR(signed_volume(d.cage), signed_volume(shell), 1e-9 * signed_volume(shell));
+  // The new cage contains the old one.
+  EXPECT_EQ(points_outside(d.cage, shell.V, 1e-9), 0);
+}
+
+TEST(Decimate, StaircaseBelowItsCornersAddsVolumeAndStaysValid) {
+  // Fewer faces than the staircase's flat polyhedron has (it needs about 60): collapses must
+  // leave the planes.
+  const Mesh shell = staircase_u_shell(4);
+  const Decimated d = decimate_and_check(staircase_u_model(0.1), shell, 0.05, 30);
+  EXPECT_LE(d.cage.F.size(), 30u);
+  EXPECT_TRUE(d.check.valid()) << d.check.reason;
+  EXPECT_GT(signed_volume(d.cage), signed_volume(shell));
+  EXPECT_EQ(points_outside(d.cage, shell.V, 1e-9), 0);
+}
+
+TEST(Decimate, SubdividedContractedNetOfTheBunny) {
+  const Mesh bunny = read_mesh(AUTOCAGE_ASSETS "/bunny.obj");
+  PipelineOptions o;
+  o.net.target_edge = 0.12;  // a quick net: subdivision makes it dense
+  Pipeline p(bunny, o);
+  while (!(p.state().stage == Stage::Contract && p.state().contract.converged)) p.step();
+  Mesh dense = *p.state().cage;
+  while (dense.F.size() < 20000) dense = subdivide_midpoint(dense);
+  const double clearance = o.contract.clearance * p.diagonal();
+  const Decimated d = decimate_and_check(bunny, dense, clearance, 300);
+  EXPECT_LE(d.cage.F.size(), 300u);
+  EXPECT_GE(d.cage.F.size(), 290u);
+  EXPECT_TRUE(d.check.valid()) << d.check.reason;
+  EXPECT_EQ(d.check.vertices_outside + d.check.vertices_on_boundary, 0);
+  EXPECT_GE(d.check.min_distance, 0.999 * clearance);
+  EXPECT_GE(d.check.min_angle_deg, DecimateOptions{}.min_angle_deg - 1e-9);
+  EXPECT_EQ(points_outside(d.cage, dense.V, 1e-9 * p.diagonal()), 0);
+}
+
+TEST(Decimate, CagesOfTwoCloseSpheresDoNotGrowIntoEachOther) {
+  // Two dense sphere cages 0.02 apart: decimating them coarsely grows each outward, and a
+  // collapse on the facing sides would push one through the other if it were not refused.
+  const Mesh a = test::make_uv_sphere(Vec3(-1.01, 0, 0), 1.0, 20);
+  const Mesh b = test::make_uv_sphere(Vec3(1.01, 0, 0), 1.0, 20);
+  const Mesh cage = subdivide_midpoint(concatenated({a, b}));
+  const Mesh model = concatenated({test::make_uv_sphere(Vec3(-1.01, 0, 0), 0.9, 8),
+                                   test::make_uv_sphere(Vec3(1.01, 0, 0), 0.9, 8)});
+  const Decimated d = decimate_and_check(model, cage, 0.01, 48);
+  EXPECT_LE(d.cage.F.size(), 48u);
+  EXPECT_TRUE(d.check.valid()) << d.check.reason;
+  EXPECT_GT(d.stats.refused_crossing, 0);
+  EXPECT_EQ(points_outside(d.cage, cage.V, 1e-9), 0);
+}
+
+TEST(Decimate, IsDeterministic) {
+  const Mesh shell = staircase_u_shell(4);
+  const Mesh model = staircase_u_model(0.1);
+  const TriangleBvh bvh(model);
+  DecimateOptions o;
+  o.faces = 100;
+  const Mesh first = decimate_cage(shell, bvh, 0.05, o);
+  const Mesh second = decimate_cage(shell, bvh, 0.05, o);
+  EXPECT_EQ(first.F, second.F);
+  EXPECT_EQ(first.V, second.V);
+}
+
+TEST(Decimate, BudgetAboveTheFaceCountKeepsTheCage) {
+  const Mesh box = test::make_box(Vec3(-1, -1, -1), Vec3(1, 1, 1));
+  const Mesh model = test::make_uv_sphere(Vec3::Zero(), 0.5, 6);
+  const TriangleBvh bvh(model);
+  DecimateOptions o;
+  o.faces = 12;
+  DecimateStats stats;
+  const Mesh out = decimate_cage(box, bvh, 0.01, o, &stats);
+  EXPECT_EQ(out.F, box.F);
+  EXPECT_EQ(stats.collapses, 0);
+}
+
+}  // namespace
+}  // namespace autocage
