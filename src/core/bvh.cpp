@@ -5,6 +5,7 @@
 #include "core/bvh.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 
@@ -174,19 +175,65 @@ TriangleBvh::Closest TriangleBvh::closest_point(const Vec3& p, double max_distan
 bool TriangleBvh::triangle_within(const Vec3& a, const Vec3& b, const Vec3& c, double r) const {
   const Aabb query = triangle_box(a, b, c);
   const double r2 = r * r;
+  // Most triangles near the query lie wholly more than r beyond its plane (a cage triangle held
+  // off a surface it runs along). triangles_within rejects them first; the leaf test below makes
+  // that test with the same arithmetic, so it answers the same, without the call and with the
+  // plane computed once. (For r = 0 triangles_intersect is called, which works differently.)
+  const Vec3 n = (b - a).cross(c - a);
+  const double len = n.norm();
+  const bool use_plane = r > 0 && len > 0;
+  const double rl = r * len;
+  // Most of the rest lie beside the query, more than r beyond one of its edges, where
+  // triangles_within only answers after all its distance and crossing tests. Projected on the
+  // edge's outward normal m, the query spans up to hi and a triangle beyond from lo on: lo - hi >
+  // r |m| bounds their distance from below. The margin keeps rounding (1e-16 relative) from
+  // ever dropping a triangle the exact test would find: only triangles certainly further than r
+  // are dropped, so the answer does not change. Not for slivers (sine of the angle below 1e-6):
+  // the crossing test's dead zone around a sliver's ill-defined plane is wide.
+  struct EdgeAxis {
+    Vec3 m;
+    double hi, limit;
+  };
+  std::array<EdgeAxis, 3> axes;
+  if (use_plane) {
+    const double scale = query.min.cwiseAbs().cwiseMax(query.max.cwiseAbs()).sum() + 3 * r;
+    const Vec3* corners[3] = {&a, &b, &c};
+    for (int i = 0; i < 3; ++i) {
+      const Vec3& s = *corners[i];
+      EdgeAxis& e = axes[i];
+      e.m = (*corners[(i + 1) % 3] - s).cross(n);
+      e.hi = std::max({e.m.dot(a - s), e.m.dot(b - s), e.m.dot(c - s)});
+      e.limit = e.m.norm() * (r + 1e-9 * (r + scale));
+    }
+  }
   bool found = false;
-  traverse([&](const Aabb& box) { return box_box_distance_sq(query, box) <= r2; },
-           [&](int f) {
-             if (box_box_distance_sq(query, tri_boxes_[f]) > r2) return true;
-             const Tri& t = mesh_->F[f];
-             const Vec3 &p0 = mesh_->V[t[0]], &p1 = mesh_->V[t[1]], &p2 = mesh_->V[t[2]];
-             if (r > 0 ? triangles_within(a, b, c, p0, p1, p2, r)
-                       : triangles_intersect(a, b, c, p0, p1, p2)) {
-               found = true;
-               return false;
-             }
-             return true;
-           });
+  traverse(
+      [&](const Aabb& box) { return box_box_distance_sq(query, box) <= r2; },
+      [&](int f) {
+        if (box_box_distance_sq(query, tri_boxes_[f]) > r2) return true;
+        const Tri& t = mesh_->F[f];
+        const Vec3 &p0 = mesh_->V[t[0]], &p1 = mesh_->V[t[1]], &p2 = mesh_->V[t[2]];
+        if (use_plane) {
+          const double d0 = n.dot(p0 - a), d1 = n.dot(p1 - a), d2 = n.dot(p2 - a);
+          if ((d0 > rl && d1 > rl && d2 > rl) || (d0 < -rl && d1 < -rl && d2 < -rl)) return true;
+          const Vec3 e1 = p1 - p0, e2 = p2 - p0;
+          if (e1.cross(e2).squaredNorm() > 1e-12 * e1.squaredNorm() * e2.squaredNorm()) {
+            const Vec3* corners[3] = {&a, &b, &c};
+            for (int i = 0; i < 3; ++i) {
+              const EdgeAxis& e = axes[i];
+              const Vec3& s = *corners[i];
+              const double lo = std::min({e.m.dot(p0 - s), e.m.dot(p1 - s), e.m.dot(p2 - s)});
+              if (lo - e.hi > e.limit) return true;
+            }
+          }
+        }
+        if (r > 0 ? triangles_within(a, b, c, p0, p1, p2, r)
+                  : triangles_intersect(a, b, c, p0, p1, p2)) {
+          found = true;
+          return false;
+        }
+        return true;
+      });
   return found;
 }
 

@@ -28,6 +28,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <numeric>
 
 #include "core/geometry.h"
 
@@ -89,61 +91,288 @@ bool faces_stay_sound(const Mesh& net, const std::vector<int>& faces, int v, con
   return true;
 }
 
-// The per-vertex test of a candidate position p for vertex v.
-bool candidate_allowed(const Mesh& net, const NetTopology& topo, const TriangleBvh& model, int v,
-                       const Vec3& p, const ContractOptions& options, double clearance,
-                       double min_area) {
-  if (options.collision == Collision::Paper) {
-    for (int j : topo.neighbours[v]) {
-      if (model.segment_hits(p, net.V[j])) return false;
-    }
-    return true;
-  }
-  if (!faces_stay_sound(net, topo.faces[v], v, p, min_area)) return false;
-  for (int f : topo.faces[v]) {
-    const Tri& t = net.F[f];
-    if (model.triangle_within(corner(net, t, 0, v, p), corner(net, t, 1, v, p),
-                              corner(net, t, 2, v, p), clearance)) {
-      return false;
-    }
-  }
-  return true;
+// ContractCache::flags.
+constexpr unsigned char kValid = 1;    // dir, room and the other flags hold at the cached positions
+constexpr unsigned char kBlocked = 2;  // a lower-energy candidate collided
+constexpr unsigned char kTested = 4;   // the chosen move passed the model test of all its faces
+
+bool same_point(const Vec3& a, const Vec3& b) { return a[0] == b[0] && a[1] == b[1] && a[2] == b[2]; }
+
+// Slack between vertex v and the model (see contract_step). closest_sq: v's squared distance to
+// the model if known (attraction), else negative.
+double vertex_room(const Mesh& net, const NetTopology& topo, const TriangleBvh& model, int v,
+                   double delta, double clearance, double closest_sq) {
+  double r = 0;
+  for (int j : topo.neighbours[v]) r = std::max(r, (net.V[j] - net.V[v]).norm());
+  const double needed = r + 2 * delta * std::sqrt(3.0) + clearance;
+  if (closest_sq >= 0) return std::isinf(closest_sq) ? 1.0 : std::sqrt(closest_sq) - needed;
+  const auto c = model.closest_point(net.V[v], needed * needed);
+  return c.face < 0 ? 1.0 : std::sqrt(c.distance_sq) - needed;
 }
 
-// Faces of `net` that break validity among `faces` (changed ones): too close to the model,
-// degenerate, or meeting another net face. `self` indexes the whole net.
-// `room` (per vertex, see contract_step) lets faces far from the model skip the model test.
-std::vector<int> invalid_faces(const Mesh& net, const std::vector<int>& faces,
-                               const TriangleBvh& model, const TriangleBvh& self,
-                               double clearance, double min_area, const std::vector<double>& room) {
-  std::vector<char> bad(faces.size(), 0);
-#pragma omp parallel for schedule(dynamic, 16)
-  for (long i = 0; i < static_cast<long>(faces.size()); ++i) {
-    const int f = faces[i];
-    const Tri& t = net.F[f];
-    const Vec3 &a = net.V[t[0]], &b = net.V[t[1]], &c = net.V[t[2]];
-    const bool far = room[t[0]] > 0 && room[t[1]] > 0 && room[t[2]] > 0;
-    if (0.5 * (b - a).cross(c - a).norm() < min_area ||
-        (!far && model.triangle_within(a, b, c, clearance))) {
-      bad[i] = 1;
-      continue;
-    }
-    Aabb box;
-    box.extend(a);
-    box.extend(b);
-    box.extend(c);
-    self.for_each_near(box, 0.0, [&](int g) {
-      if (g != f && mesh_faces_conflict(net.V, net.F[f], net.F[g])) {
-        bad[i] = 1;
-        return false;
+struct VertexChoice {
+  int dir = -1;  // grid direction, -1: stay
+  unsigned char flags = kValid;
+};
+
+// Vertex v's move: the lowest-energy candidate that passes the per-vertex collision test. Reads
+// only v, its 1-ring, delta and the model, which is what lets contract_step reuse it.
+// blocker: v's entry of ContractCache::blocker, read and updated.
+VertexChoice choose_move(const Mesh& net, const NetTopology& topo, const TriangleBvh& model, int v,
+                         double delta, double room, const Vec3* anchor,
+                         const ContractOptions& options, double clearance, double min_area,
+                         std::array<signed char, 26>& blocker) {
+  VertexChoice choice;
+  const auto& ring = topo.neighbours[v];
+  if (ring.empty()) return choice;
+  const auto& dirs = grid_directions();
+  const RingBox box = ring_box(net, ring);
+  auto energy = [&](const Vec3& x) {
+    double e = vertex_energy(x, box, options.alpha);
+    if (anchor) e += options.attraction * (x - *anchor).squaredNorm();
+    return e;
+  };
+  const Vec3& x = net.V[v];
+  const double e0 = energy(x);
+  std::array<std::pair<double, int>, 26> ranked;
+  for (int k = 0; k < 26; ++k) ranked[k] = {energy(x + delta * dirs[k]), k};
+  std::sort(ranked.begin(), ranked.end());
+  // Only strict improvements: a move must lower E by more than rounding noise.
+  const double min_gain = 1e-12 * (e0 + delta * delta);
+  const bool strict = options.collision == Collision::Strict;
+  // Far from the model a candidate needs only the shape test.
+  const bool free = room > 0 && strict;
+  const auto& faces = topo.faces[v];
+  const int nf = static_cast<int>(faces.size());
+  int hot = 0;  // the face that collided last: the next candidate, a neighbour, likely hits too
+  for (const auto& [e, k] : ranked) {
+    if (e >= e0 - min_gain) break;
+    const Vec3 p = x + delta * dirs[k];
+    bool allowed = true;
+    if (!strict) {
+      for (int j : ring) {
+        if (model.segment_hits(p, net.V[j])) {
+          allowed = false;
+          break;
+        }
       }
-      return true;
-    });
+    } else if (blocker[k] >= 0 && !free) {
+      allowed = false;  // a face still too near the model with v at p
+    } else if (!faces_stay_sound(net, faces, v, p, min_area)) {
+      allowed = false;
+    } else if (!free) {
+      for (int i = 0; i < nf; ++i) {
+        const int slot = (hot + i) % nf;
+        const Tri& t = net.F[faces[slot]];
+        if (model.triangle_within(corner(net, t, 0, v, p), corner(net, t, 1, v, p),
+                                  corner(net, t, 2, v, p), clearance)) {
+          allowed = false;
+          hot = slot;
+          if (slot < 127) blocker[k] = static_cast<signed char>(slot);
+          break;
+        }
+      }
+    }
+    if (allowed) {
+      choice.dir = k;
+      if (strict && !free) choice.flags |= kTested;
+      return choice;
+    }
+    choice.flags |= kBlocked;
   }
-  std::vector<int> out;
-  for (size_t i = 0; i < faces.size(); ++i)
-    if (bad[i]) out.push_back(faces[i]);
-  return out;
+  return choice;
+}
+
+// Step 2 of strict mode: the moves in `moves` have been applied to `net`; undoes moves until no
+// face that moved is degenerate, too close to the model or meets another net face. Rounds: check,
+// then undo one move per offending face (the highest-numbered moving vertex, so the result does
+// not depend on the order of the checks), until a round finds nothing. A face is good in a round
+// if it was good in the one before and neither it nor a face near it moved back, so after the
+// first round only the faces that moved back are checked, against everything near them, and a
+// pair of faces is tested once. A kTested flag says v's move passed the model test of all its
+// faces with the others in place, so a face that only v moves clears the model. `room`: see
+// contract_step. Returns the number of moves undone.
+int undo_conflicting_moves(Mesh& net, const NetTopology& topo, const std::vector<Vec3>& previous,
+                           std::vector<char>& moves, const std::vector<unsigned char>& flags,
+                           const std::vector<double>& room, const TriangleBvh& model,
+                           double clearance, double min_area) {
+  const int n = static_cast<int>(net.V.size());
+  const size_t nf = net.F.size();
+  // changed: faces with a moving vertex (the ones to keep valid); query: faces to check this
+  // round (all changed faces first, then the ones that moved back).
+  std::vector<char> changed(nf, 0), query(nf, 0), model_pass(nf, 0), bad(nf, 0);
+  std::vector<int> changed_list, query_list, moved_back;
+  int undone = 0;
+  for (int round = 0;; ++round) {
+    // In the order the undo below goes through them (it matters: an undo changes which vertex a
+    // later face undoes).
+    std::fill(changed.begin(), changed.end(), 0);
+    changed_list.clear();
+    for (int v = 0; v < n; ++v) {
+      if (!moves[v]) continue;
+      for (int f : topo.faces[v]) {
+        if (!changed[f]) {
+          changed[f] = 1;
+          changed_list.push_back(f);
+        }
+      }
+    }
+    if (changed_list.empty()) break;
+    if (round == 0) {
+      query_list = changed_list;
+      for (int f : query_list) query[f] = 1;
+    }
+    for (int f : query_list) {
+      if (!changed[f] || model_pass[f]) continue;
+      int movers = 0, mover = -1;
+      for (int v : net.F[f]) {
+        if (moves[v]) {
+          ++movers;
+          mover = v;
+        }
+      }
+      if (movers == 1 && (flags[mover] & kTested)) model_pass[f] = 1;
+    }
+    const TriangleBvh self(net);
+    std::fill(bad.begin(), bad.end(), 0);
+#pragma omp parallel for schedule(dynamic, 16)
+    for (long i = 0; i < static_cast<long>(query_list.size()); ++i) {
+      const int f = query_list[i];
+      const Tri& t = net.F[f];
+      const Vec3 &a = net.V[t[0]], &b = net.V[t[1]], &c = net.V[t[2]];
+      bool f_bad = false;
+      if (changed[f]) {
+        if (0.5 * (b - a).cross(c - a).norm() < min_area) {
+          f_bad = true;
+        } else if (!model_pass[f]) {
+          const bool far = room[t[0]] > 0 && room[t[1]] > 0 && room[t[2]] > 0;
+          if (!far && model.triangle_within(a, b, c, clearance)) {
+            f_bad = true;
+          } else {
+            model_pass[f] = 1;
+          }
+        }
+      }
+      Aabb box;
+      box.extend(a);
+      box.extend(b);
+      box.extend(c);
+      self.for_each_near(box, 0.0, [&](int g) {
+        if (g == f || (query[g] && g < f)) return true;  // a pair of queries is the lower one's
+        // Two faces where they were are fine (the state before the moves was valid); a face
+        // already found bad learns nothing from a pair unless the other face can.
+        if (!changed[g] && (!changed[f] || f_bad)) return true;
+        if (mesh_faces_conflict(net.V, t, net.F[g])) {
+          if (changed[f]) f_bad = true;
+          if (changed[g]) {
+#pragma omp atomic write
+            bad[g] = 1;
+          }
+        }
+        return true;
+      });
+      if (f_bad) {
+#pragma omp atomic write
+        bad[f] = 1;
+      }
+    }
+    moved_back.clear();
+    for (int f : changed_list) {
+      if (!bad[f]) continue;
+      int undo = -1;
+      for (int v : net.F[f]) {
+        if (moves[v]) undo = std::max(undo, v);
+      }
+      if (undo >= 0 && moves[undo]) {
+        moves[undo] = 0;
+        net.V[undo] = previous[undo];
+        moved_back.push_back(undo);
+        ++undone;
+      }
+    }
+    if (moved_back.empty()) break;
+    // The next round checks the faces that moved back.
+    for (int f : query_list) query[f] = 0;
+    query_list.clear();
+    for (int v : moved_back) {
+      for (int f : topo.faces[v]) {
+        if (!query[f]) {
+          query[f] = 1;
+          query_list.push_back(f);
+        }
+        model_pass[f] = 0;
+      }
+    }
+  }
+  return undone;
+}
+
+// Sum of the squared model distances, in vertex order so that it does not depend on the threads.
+double attraction_sum(const std::vector<double>& closest_sq) {
+  double d2 = 0;
+  for (double d : closest_sq) d2 += d;
+  return d2;
+}
+
+// Forgets what ContractCache::blocker knows about faces that vertex u moved.
+void forget_blockers(ContractCache& cache, const Mesh& net, const NetTopology& topo, int u) {
+  cache.blocker[u].fill(-1);
+  for (int v : topo.neighbours[u]) {
+    for (signed char& slot : cache.blocker[v]) {
+      if (slot < 0) continue;
+      const Tri& t = net.F[topo.faces[v][slot]];
+      if (t[0] == u || t[1] == u || t[2] == u) slot = -1;
+    }
+  }
+}
+
+// The nearest model points of `vertices` at their positions in `net` (infinitely far: no model).
+void update_closest(ContractCache& cache, const TriangleBvh& model, const Mesh& net,
+                    const std::vector<int>& vertices) {
+#pragma omp parallel for schedule(dynamic, 16)
+  for (long i = 0; i < static_cast<long>(vertices.size()); ++i) {
+    const int v = vertices[i];
+    const auto c = model.closest_point(net.V[v]);
+    cache.closest[v] = c.point;
+    cache.closest_sq[v] = c.face < 0 ? std::numeric_limits<double>::infinity() : c.distance_sq;
+  }
+}
+
+// Points the cache at this run and fills the closest points (attraction) for the net's positions.
+void reset_cache(ContractCache& cache, const Mesh& net, const NetTopology& topology,
+                 const TriangleBvh& model, const ContractOptions& options, double diagonal) {
+  const int n = static_cast<int>(net.V.size());
+  cache.at = net.V;
+  cache.dir.assign(n, -1);
+  cache.flags.assign(n, 0);
+  cache.room.assign(n, -1.0);
+  std::array<signed char, 26> unknown;
+  unknown.fill(-1);
+  cache.blocker.assign(n, unknown);
+  cache.model = &model;
+  cache.topology = &topology;
+  cache.step = 0;
+  cache.alpha = options.alpha;
+  cache.attraction = options.attraction;
+  cache.clearance = options.clearance * diagonal;
+  cache.diagonal = diagonal;
+  cache.collision = options.collision;
+  const bool attract = options.attraction > 0;
+  cache.closest.assign(attract ? n : 0, Vec3::Zero());
+  cache.closest_sq.assign(attract ? n : 0, 0.0);
+  if (!attract) return;
+  std::vector<int> all(n);
+  std::iota(all.begin(), all.end(), 0);
+  update_closest(cache, model, net, all);
+}
+
+bool cache_fits(const ContractCache& cache, const Mesh& net, const NetTopology& topology,
+                const TriangleBvh& model, const ContractOptions& options, double diagonal) {
+  return cache.model == &model && cache.topology == &topology &&
+         cache.at.size() == net.V.size() && cache.alpha == options.alpha &&
+         cache.attraction == options.attraction &&
+         cache.clearance == options.clearance * diagonal && cache.diagonal == diagonal &&
+         cache.collision == options.collision;
 }
 
 }  // namespace
@@ -161,12 +390,12 @@ double contraction_energy(const Mesh& net, const NetTopology& topology, const Tr
                           const ContractOptions& options) {
   double e = net_energy(net, topology.neighbours, options.alpha);
   if (options.attraction > 0) {
-    double d2 = 0;
-#pragma omp parallel for reduction(+ : d2)
+    std::vector<double> d2(net.V.size());
+#pragma omp parallel for schedule(dynamic, 64)
     for (long v = 0; v < static_cast<long>(net.V.size()); ++v) {
-      d2 += model.closest_point(net.V[v]).distance_sq;
+      d2[v] = model.closest_point(net.V[v]).distance_sq;
     }
-    e += options.attraction * d2;
+    e += options.attraction * attraction_sum(d2);
   }
   return e;
 }
@@ -182,7 +411,10 @@ ContractState contract_begin(const Mesh& net, const TriangleBvh& model,
   const double clearance = options.clearance * diagonal;
   s.step = options.step * diagonal;
   if (options.collision == Collision::Strict) s.step = std::min(s.step, clearance);
-  s.start_energy = s.energy = s.best_energy = contraction_energy(net, *topo, model, options);
+  reset_cache(s.cache, net, *topo, model, options, diagonal);
+  double e = net_energy(net, topo->neighbours, options.alpha);
+  if (options.attraction > 0) e += options.attraction * attraction_sum(s.cache.closest_sq);
+  s.start_energy = s.energy = s.best_energy = e;
   return s;
 }
 
@@ -196,112 +428,99 @@ ContractStepResult contract_step(ContractState& state, const TriangleBvh& model,
   }
   Mesh& net = state.net;
   const NetTopology& topo = *state.topology;
+  ContractCache& cache = state.cache;
   const int n = static_cast<int>(net.V.size());
   const double clearance = options.clearance * diagonal;
   const double min_area = min_face_area(diagonal);
   const double delta = state.step;
+  const bool attract = options.attraction > 0;
+  const bool strict = options.collision == Collision::Strict;
   const auto& dirs = grid_directions();
 
-  // Far from the model nothing needs testing: if a vertex is further from the model than the
-  // reach of its faces (its longest edge plus a move) plus the clearance, every candidate passes.
-  // `room[v]` is that slack (negative: test each candidate).
-  // With attraction, `anchor[v]` is the model point nearest to v: the term beta * |x - anchor|^2
-  // stands in for beta * d(x)^2 over the candidates (exact to first order in delta).
-  const bool attract = options.attraction > 0;
-  std::vector<double> room(n, -1.0);
-  std::vector<Vec3> anchor(attract ? n : 0);
-#pragma omp parallel for schedule(dynamic, 64)
+  // 0. What the last iteration left: vertices whose neighbourhood moved since their choice was
+  // made (or whose choice was made with another delta) choose again; the rest keep it, which is
+  // what they would choose again.
+  if (!cache_fits(cache, net, topo, model, options, diagonal)) {
+    reset_cache(cache, net, topo, model, options, diagonal);
+  }
+  std::vector<char> shifted(n, 0);
+  std::vector<int> shifted_list;
   for (int v = 0; v < n; ++v) {
-    double r = 0;
-    for (int j : topo.neighbours[v]) r = std::max(r, (net.V[j] - net.V[v]).norm());
-    const double needed = r + 2 * delta * std::sqrt(3.0) + clearance;
-    const auto c = model.closest_point(net.V[v], attract ? std::numeric_limits<double>::infinity()
-                                                         : needed * needed);
-    room[v] = c.face < 0 ? 1.0 : std::sqrt(c.distance_sq) - needed;
-    if (attract) anchor[v] = c.point;
+    if (!same_point(net.V[v], cache.at[v])) {
+      shifted[v] = 1;
+      shifted_list.push_back(v);
+    }
+  }
+  std::vector<int> todo;
+  for (int v = 0; v < n; ++v) {
+    bool stale = !(cache.flags[v] & kValid) || cache.step != delta || shifted[v];
+    for (int j : topo.neighbours[v]) stale = stale || shifted[j];
+    if (stale) todo.push_back(v);
+  }
+  if (attract) update_closest(cache, model, net, shifted_list);
+  for (int v : shifted_list) {
+    cache.at[v] = net.V[v];
+    forget_blockers(cache, net, topo, v);
+  }
+  if (cache.step != delta) {
+    for (auto& b : cache.blocker) b.fill(-1);
   }
 
   // 1. Each vertex picks its move, reading the current positions only.
-  std::vector<Vec3> target(net.V);
-  std::vector<char> moves(n, 0), blocked(n, 0);
-#pragma omp parallel for schedule(dynamic, 32)
-  for (int v = 0; v < n; ++v) {
-    const auto& ring = topo.neighbours[v];
-    if (ring.empty()) continue;
-    const RingBox box = ring_box(net, ring);
-    auto energy = [&](const Vec3& x) {
-      double e = vertex_energy(x, box, options.alpha);
-      if (attract) e += options.attraction * (x - anchor[v]).squaredNorm();
-      return e;
-    };
-    const double e0 = energy(net.V[v]);
-    std::array<std::pair<double, int>, 26> ranked;
-    for (int k = 0; k < 26; ++k) ranked[k] = {energy(net.V[v] + delta * dirs[k]), k};
-    std::sort(ranked.begin(), ranked.end());
-    // Only strict improvements: a move must lower E by more than rounding noise.
-    const double min_gain = 1e-12 * (e0 + delta * delta);
-    const bool free = room[v] > 0 && options.collision == Collision::Strict;
-    for (const auto& [e, k] : ranked) {
-      if (e >= e0 - min_gain) break;
-      const Vec3 p = net.V[v] + delta * dirs[k];
-      // A free vertex needs only the shape test; candidate_allowed would repeat it first.
-      if (free ? faces_stay_sound(net, topo.faces[v], v, p, min_area)
-               : candidate_allowed(net, topo, model, v, p, options, clearance, min_area)) {
-        target[v] = p;
-        moves[v] = 1;
-        break;
-      }
-      blocked[v] = 1;
-    }
+  // Far from the model nothing needs testing: if a vertex is further from the model than the
+  // reach of its faces (its longest edge plus a move) plus the clearance, every candidate passes.
+  // `room[v]` is that slack (negative: test each candidate).
+  // With attraction, the closest model point stands in for the model in beta * d(x)^2 over the
+  // candidates: beta * |x - closest|^2 (exact to first order in delta).
+#pragma omp parallel for schedule(dynamic, 8)
+  for (long i = 0; i < static_cast<long>(todo.size()); ++i) {
+    const int v = todo[i];
+    const double room = vertex_room(net, topo, model, v, delta, clearance,
+                                    attract ? cache.closest_sq[v] : -1.0);
+    const VertexChoice c = choose_move(net, topo, model, v, delta, room,
+                                       attract ? &cache.closest[v] : nullptr, options, clearance,
+                                       min_area, cache.blocker[v]);
+    cache.room[v] = room;
+    cache.dir[v] = static_cast<signed char>(c.dir);
+    cache.flags[v] = c.flags;
   }
+  cache.step = delta;
 
   // 2. Apply all moves together; in strict mode undo the ones that conflict until consistent.
+  std::vector<char> moves(n, 0);
   const std::vector<Vec3> previous = net.V;
-  net.V = target;
-  if (options.collision == Collision::Strict) {
-    std::vector<char> face_changed(net.F.size(), 0);
-    for (;;) {
-      std::fill(face_changed.begin(), face_changed.end(), 0);
-      std::vector<int> changed;
-      for (int v = 0; v < n; ++v) {
-        if (!moves[v]) continue;
-        for (int f : topo.faces[v]) {
-          if (!face_changed[f]) {
-            face_changed[f] = 1;
-            changed.push_back(f);
-          }
-        }
-      }
-      if (changed.empty()) break;
-      const TriangleBvh self(net);
-      const std::vector<int> bad = invalid_faces(net, changed, model, self, clearance, min_area, room);
-      if (bad.empty()) break;
-      // Undo one move per offending face (the highest-numbered vertex, so the result does not
-      // depend on the order of the checks): the others may still go, and the loop re-checks.
-      for (int f : bad) {
-        int undo = -1;
-        for (int v : net.F[f]) {
-          if (moves[v]) undo = std::max(undo, v);
-        }
-        if (undo >= 0 && moves[undo]) {
-          moves[undo] = 0;
-          net.V[undo] = previous[undo];
-          ++result.rejected;
-        }
-      }
-    }
+  for (int v = 0; v < n; ++v) {
+    if (cache.dir[v] < 0) continue;
+    moves[v] = 1;
+    net.V[v] = previous[v] + delta * dirs[cache.dir[v]];
+  }
+  if (strict) {
+    result.rejected = undo_conflicting_moves(net, topo, previous, moves, cache.flags, cache.room,
+                                             model, clearance, min_area);
   }
 
+  std::vector<int> moved_list;
   for (int v = 0; v < n; ++v) {
-    if (blocked[v] && !moves[v]) ++result.blocked;
+    if ((cache.flags[v] & kBlocked) && !moves[v]) ++result.blocked;
     if (!moves[v]) continue;
+    moved_list.push_back(v);
     ++result.moved;
     result.max_move = std::max(result.max_move, (net.V[v] - previous[v]).norm());
   }
 
-  // 3. Bookkeeping and the stopping rule.
+  // 3. The cache follows the moves: choices near a moved vertex are stale, closest points move.
+  for (int v : moved_list) {
+    cache.at[v] = net.V[v];
+    cache.flags[v] &= ~kValid;
+    for (int j : topo.neighbours[v]) cache.flags[j] &= ~kValid;
+    forget_blockers(cache, net, topo, v);
+  }
+  if (attract) update_closest(cache, model, net, moved_list);
+
+  // 4. Bookkeeping and the stopping rule.
   ++state.iteration;
-  state.energy = contraction_energy(net, topo, model, options);
+  state.energy = net_energy(net, topo.neighbours, options.alpha);
+  if (attract) state.energy += options.attraction * attraction_sum(cache.closest_sq);
   result.energy = state.energy;
   const double progress = options.threshold * state.start_energy;
   if (state.energy < state.best_energy - progress) {

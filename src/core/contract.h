@@ -7,6 +7,7 @@
 // applied together (Jacobi). See contract.cpp for the stopping rule and the collision modes.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -40,6 +41,28 @@ struct NetTopology {
   std::vector<std::vector<int>> faces;       // per vertex, the faces that use it
 };
 
+/// What an iteration leaves for the next one, so that only the vertices whose neighbourhood moved
+/// are evaluated again: a vertex's choice depends only on its position, its 1-ring, delta and the
+/// fixed model. Entries hold for the positions in `at`; contract_step compares them with the net
+/// and with the parameters they were made with, so a state whose net was changed between steps
+/// (or a cache from another run) only costs time, never correctness.
+struct ContractCache {
+  std::vector<Vec3> at;           // net positions at the end of the last step
+  std::vector<signed char> dir;   // per vertex: grid direction chosen (-1: stay)
+  std::vector<unsigned char> flags;  // per vertex: valid, blocked, model-tested (see contract.cpp)
+  std::vector<double> room;       // per vertex: slack to the model (see contract_step)
+  // per vertex and grid direction: the face (index into NetTopology::faces[v]) that came too
+  // near the model with v moved there, -1: not known. Holds while v, that face and delta stay.
+  std::vector<std::array<signed char, 26>> blocker;
+  std::vector<Vec3> closest;      // per vertex (attraction only): nearest model point to at[v]
+  std::vector<double> closest_sq; // and its squared distance
+  // What the entries depend on besides positions.
+  const TriangleBvh* model = nullptr;
+  const NetTopology* topology = nullptr;
+  double step = 0, alpha = 0, attraction = 0, clearance = 0, diagonal = 0;
+  Collision collision = Collision::Strict;
+};
+
 /// The contraction in progress: positions evolve, connectivity is fixed.
 struct ContractState {
   Mesh net;                  // current positions of the net
@@ -51,6 +74,7 @@ struct ContractState {
   double best_energy = -1;   // lowest E seen at this delta
   int stall = 0;             // iterations at this delta without enough progress
   bool converged = false;
+  ContractCache cache;       // reused work (an empty cache is always correct)
 };
 
 struct ContractStepResult {
