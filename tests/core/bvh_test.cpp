@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <random>
 
 #include "core/geometry.h"
@@ -46,6 +47,83 @@ TEST(Bvh, ProximityQueries) {
   EXPECT_FALSE(bvh.segment_hits(Vec3(0, 0, 0), Vec3(0.5, 0.1, 0.1)));
   EXPECT_TRUE(bvh.segment_within(Vec3(0, 0, 0), Vec3(0.95, 0, 0), 0.1));
   EXPECT_FALSE(bvh.segment_within(Vec3(0, 0, 0), Vec3(0.5, 0, 0), 0.1));
+}
+
+// Checks triangle_within on `queries` against a brute-force loop over triangles_within, at the
+// radii given and on either side of the true distance, where a shortcut that is not exact would
+// show. Returns {hits, misses}.
+std::pair<int, int> check_triangle_within(const Mesh& m, const std::vector<std::array<Vec3, 3>>& queries,
+                                          const std::vector<double>& radii) {
+  TriangleBvh bvh(m);
+  int hits = 0, misses = 0;
+  for (size_t i = 0; i < queries.size(); ++i) {
+    const auto& [a, b, c] = queries[i];
+    double d2 = 1e300;
+    for (const Tri& t : m.F)
+      d2 = std::min(d2, triangle_triangle_distance_sq(a, b, c, m.V[t[0]], m.V[t[1]], m.V[t[2]]));
+    const double d = std::sqrt(d2);
+    std::vector<double> rs = radii;
+    for (double f : {1 - 1e-6, 1 - 1e-9, 1 + 1e-9, 1 + 1e-6}) rs.push_back(f * d);
+    for (double r : rs) {
+      if (!(r > 0)) continue;
+      bool expected = false;
+      for (const Tri& t : m.F)
+        expected = expected || triangles_within(a, b, c, m.V[t[0]], m.V[t[1]], m.V[t[2]], r);
+      EXPECT_EQ(bvh.triangle_within(a, b, c, r), expected) << "query " << i << " r " << r;
+      (expected ? hits : misses) += 1;
+    }
+  }
+  return {hits, misses};
+}
+
+TEST(Bvh, TriangleWithinMatchesBruteForce) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  {
+    // Cage-like queries: small triangles near a sphere, half of them tangent to it.
+    std::uniform_real_distribution<double> radius(0.95, 1.08), size(0.01, 0.3);
+    std::vector<std::array<Vec3, 3>> queries;
+    for (int i = 0; i < 300; ++i) {
+      const Vec3 dir = Vec3(u(rng), u(rng), u(rng)).normalized();
+      const Vec3 centre = radius(rng) * dir;
+      Vec3 e1 = dir.unitOrthogonal(), e2 = dir.cross(e1);
+      if (i % 2) e1 = Vec3(u(rng), u(rng), u(rng)), e2 = Vec3(u(rng), u(rng), u(rng));
+      const double s = size(rng);
+      auto corner = [&] { return Vec3(centre + s * (u(rng) * e1 + u(rng) * e2)); };
+      queries.push_back({corner(), corner(), corner()});
+    }
+    const auto [hits, misses] = check_triangle_within(sphere(3), queries, {0.005, 0.03});
+    EXPECT_GT(hits, 200);
+    EXPECT_GT(misses, 200);
+  }
+  {
+    // Beside a flat patch, in or near its plane: the distance is across the query's edge.
+    Mesh patch;
+    for (int y = 0; y <= 4; ++y)
+      for (int x = 0; x <= 4; ++x) patch.V.emplace_back(0.25 * x, 0.25 * y, 0);
+    for (int y = 0; y < 4; ++y) {
+      for (int x = 0; x < 4; ++x) {
+        const int v = 5 * y + x;
+        patch.F.push_back({v, v + 1, v + 6});
+        patch.F.push_back({v, v + 6, v + 5});
+      }
+    }
+    std::uniform_real_distribution<double> gap(0.001, 0.1), size(0.05, 0.4), angle(0, 2 * M_PI);
+    std::vector<std::array<Vec3, 3>> queries;
+    for (int i = 0; i < 200; ++i) {
+      // A triangle with one edge along x = -gap, reaching away from the patch, turned about it.
+      const double g = gap(rng), s = size(rng), y = 0.2 + 0.6 * (u(rng) + 1) / 2;
+      const double z = i % 3 == 0 ? 0.0 : 0.01 * u(rng), tilt = i % 2 ? 0.0 : 0.3 * u(rng);
+      const Vec3 a(-g, y, z), b(-g, y + s, z), c(-g - s * std::cos(tilt), y + 0.5 * s, z + s * std::sin(tilt));
+      const Eigen::AngleAxisd turn(0.2 * u(rng), Vec3::UnitZ());
+      const Vec3 pivot(0, 0.5, 0);
+      auto place = [&](const Vec3& p) { return Vec3(pivot + turn * (p - pivot)); };
+      queries.push_back({place(a), place(b), place(c)});
+    }
+    const auto [hits, misses] = check_triangle_within(patch, queries, {0.02});
+    EXPECT_GT(hits, 200);
+    EXPECT_GT(misses, 200);
+  }
 }
 
 TEST(Bvh, InsideTestsAgree) {

@@ -1,6 +1,9 @@
 #include "core/contract.h"
 
 #include <gtest/gtest.h>
+#include <omp.h>
+
+#include <functional>
 
 #include "core/geometry.h"
 #include "test_meshes.h"
@@ -32,6 +35,65 @@ Contraction contract_all(const Mesh& model, const Mesh& net, const ContractOptio
     run.energies.push_back(contract_step(run.state, bvh, options, diagonal).energy);
   }
   return run;
+}
+
+// Every step of a contraction, for comparing two runs exactly. `fresh`: each step starts from an
+// empty cache, so every vertex is evaluated in full. `edit` may change the state between steps.
+struct Trace {
+  std::vector<ContractStepResult> steps;
+  Mesh net;
+};
+
+Trace trace_contraction(const Mesh& model, const Mesh& net, const ContractOptions& options,
+                        bool fresh, const std::function<void(ContractState&)>& edit = nullptr) {
+  const double diagonal = bounding_box(model.V).diagonal();
+  TriangleBvh bvh(model);
+  ContractState state = contract_begin(net, bvh, options, diagonal);
+  Trace trace;
+  while (!state.converged) {
+    if (edit) edit(state);
+    if (fresh) state.cache = ContractCache{};
+    trace.steps.push_back(contract_step(state, bvh, options, diagonal));
+  }
+  trace.net = state.net;
+  return trace;
+}
+
+void expect_same_run(const Trace& a, const Trace& b) {
+  ASSERT_EQ(a.steps.size(), b.steps.size());
+  for (size_t i = 0; i < a.steps.size(); ++i) {
+    EXPECT_EQ(a.steps[i].energy, b.steps[i].energy) << "step " << i;
+    EXPECT_EQ(a.steps[i].moved, b.steps[i].moved) << "step " << i;
+    EXPECT_EQ(a.steps[i].blocked, b.steps[i].blocked) << "step " << i;
+    EXPECT_EQ(a.steps[i].rejected, b.steps[i].rejected) << "step " << i;
+  }
+  ASSERT_EQ(a.net.V.size(), b.net.V.size());
+  for (size_t v = 0; v < a.net.V.size(); ++v) EXPECT_EQ(a.net.V[v], b.net.V[v]) << "vertex " << v;
+}
+
+// Runs to compare: strict with and without attraction, and the paper's rule. Coarse steps keep
+// them short; each still halves delta twice.
+std::vector<std::pair<Mesh, ContractOptions>> comparison_runs() {
+  ContractOptions strict;
+  strict.step = strict.clearance = 0.01;
+  strict.min_step = 0.0025;
+  strict.patience = 3;
+  std::vector<std::pair<Mesh, ContractOptions>> runs;
+  runs.emplace_back(test::make_torus(1.0, 0.35, 24, 12), strict);
+  ContractOptions plain = strict;
+  plain.attraction = 0;
+  runs.emplace_back(test::make_l_shape(), plain);
+  ContractOptions paper = strict;
+  paper.collision = Collision::Paper;
+  runs.emplace_back(test::make_uv_sphere(Vec3::Zero(), 1.0, 12), paper);
+  return runs;
+}
+
+Mesh net_around(const Mesh& model) {
+  const Aabb box = bounding_box(model.V);
+  Mesh net = octasphere(0.6 * box.diagonal(), 3);
+  for (Vec3& v : net.V) v += box.center();
+  return net;
 }
 
 // Every non-adjacent pair of faces is disjoint (brute force).
@@ -105,6 +167,52 @@ TEST(Contract, PaperRuleShrinksTheNet) {
   const Contraction run = contract_all(model, net, options);
   EXPECT_LT(run.energies.back(), 0.5 * run.energies.front());
   EXPECT_LT(signed_volume(run.state.net), 0.5 * signed_volume(net));
+}
+
+TEST(Contract, ReusedChoicesGiveTheFullEvaluationsResult) {
+  // Vertices whose neighbourhood did not move keep their choice instead of choosing again; the
+  // run must be the one that evaluates every vertex at every step, to the last bit.
+  for (const auto& [model, options] : comparison_runs()) {
+    const Mesh net = net_around(model);
+    const Trace cached = trace_contraction(model, net, options, false);
+    const Trace full = trace_contraction(model, net, options, true);
+    EXPECT_GT(cached.steps.size(), 20u);
+    int halved = 0;
+    for (const auto& st : cached.steps) halved += st.halved;
+    EXPECT_EQ(halved, 2);
+    expect_same_run(cached, full);
+  }
+}
+
+TEST(Contract, CacheNoticesPositionsChangedBetweenSteps) {
+  // A viewer may hand a state back with other positions: here every 7th step the net goes back
+  // to where it was a few steps before, and vertex 0 moves a little outward.
+  const Mesh model = test::make_torus(1.0, 0.35, 24, 12);
+  const Mesh net = net_around(model);
+  ContractOptions options;
+  auto edit = [saved = std::vector<Vec3>()](ContractState& s) mutable {
+    if (s.iteration % 7 == 3) saved = s.net.V;
+    if (s.iteration % 7 == 6 && !saved.empty()) {
+      s.net.V = saved;
+      s.net.V[0] *= 1.01;
+    }
+  };
+  const Trace cached = trace_contraction(model, net, options, false, edit);
+  const Trace full = trace_contraction(model, net, options, true, edit);
+  expect_same_run(cached, full);
+}
+
+TEST(Contract, ResultsDoNotDependOnTheThreadCount) {
+  const int threads = omp_get_max_threads();
+  for (const auto& [model, options] : comparison_runs()) {
+    const Mesh net = net_around(model);
+    omp_set_num_threads(1);
+    const Trace one = trace_contraction(model, net, options, false);
+    omp_set_num_threads(2);
+    const Trace two = trace_contraction(model, net, options, false);
+    omp_set_num_threads(threads);
+    expect_same_run(one, two);
+  }
 }
 
 TEST(Contract, IterationCapStopsTheLoop) {
