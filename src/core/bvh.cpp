@@ -23,6 +23,18 @@ Aabb triangle_box(const Vec3& a, const Vec3& b, const Vec3& c) {
   return box;
 }
 
+// box_box_distance_sq and point_box_distance_sq of geometry.h, the same arithmetic, inlined in
+// the traversal loops that call them millions of times.
+inline double box_gap_sq(const Aabb& a, const Aabb& b) {
+  const Vec3 gap = (a.min - b.max).cwiseMax(b.min - a.max).cwiseMax(0.0);
+  return gap.squaredNorm();
+}
+
+inline double point_gap_sq(const Vec3& p, const Aabb& b) {
+  const Vec3 gap = (b.min - p).cwiseMax(p - b.max).cwiseMax(0.0);
+  return gap.squaredNorm();
+}
+
 // Slab test: does the ray origin + t * dir, t >= 0, meet the box? inv = 1 / dir componentwise.
 bool ray_meets_box(const Vec3& origin, const Vec3& inv, const Aabb& box) {
   double t0 = 0, t1 = std::numeric_limits<double>::infinity();
@@ -103,6 +115,25 @@ int TriangleBvh::build(int begin, int end, const std::vector<Vec3>& centroids, i
   return index;
 }
 
+void TriangleBvh::refit() {
+  for (size_t f = 0; f < tri_boxes_.size(); ++f) {
+    const Tri& t = mesh_->F[f];
+    tri_boxes_[f] = triangle_box(mesh_->V[t[0]], mesh_->V[t[1]], mesh_->V[t[2]]);
+  }
+  // Children follow their parent in the array: back to front, children are done first.
+  for (int i = static_cast<int>(nodes_.size()) - 1; i >= 0; --i) {
+    Node& node = nodes_[i];
+    Aabb box;
+    if (node.count > 0) {
+      for (int k = node.first; k < node.first + node.count; ++k) box.extend(tri_boxes_[order_[k]]);
+    } else {
+      box.extend(nodes_[i + 1].box);
+      box.extend(nodes_[node.right].box);
+    }
+    node.box = box;
+  }
+}
+
 // Walks the nodes whose box passes node_test(box); calls visit(face) for each triangle of a leaf
 // reached. visit returns false to stop the whole walk.
 template <class NodeTest, class LeafVisit>
@@ -137,7 +168,7 @@ TriangleBvh::Closest TriangleBvh::closest_point(const Vec3& p, double max_distan
   };
   Entry stack[128];
   int top = 0;
-  stack[top++] = {0, point_box_distance_sq(p, nodes_[0].box)};
+  stack[top++] = {0, point_gap_sq(p, nodes_[0].box)};
   while (top > 0) {
     const Entry e = stack[--top];
     if (e.d2 > best.distance_sq) continue;
@@ -159,8 +190,8 @@ TriangleBvh::Closest TriangleBvh::closest_point(const Vec3& p, double max_distan
       continue;
     }
     const int l = e.node + 1, r = node.right;
-    const double dl = point_box_distance_sq(p, nodes_[l].box);
-    const double dr = point_box_distance_sq(p, nodes_[r].box);
+    const double dl = point_gap_sq(p, nodes_[l].box);
+    const double dr = point_gap_sq(p, nodes_[r].box);
     if (dl <= dr) {
       stack[top++] = {r, dr};
       stack[top++] = {l, dl};
@@ -208,9 +239,9 @@ bool TriangleBvh::triangle_within(const Vec3& a, const Vec3& b, const Vec3& c, d
   }
   bool found = false;
   traverse(
-      [&](const Aabb& box) { return box_box_distance_sq(query, box) <= r2; },
+      [&](const Aabb& box) { return box_gap_sq(query, box) <= r2; },
       [&](int f) {
-        if (box_box_distance_sq(query, tri_boxes_[f]) > r2) return true;
+        if (box_gap_sq(query, tri_boxes_[f]) > r2) return true;
         const Tri& t = mesh_->F[f];
         const Vec3 &p0 = mesh_->V[t[0]], &p1 = mesh_->V[t[1]], &p2 = mesh_->V[t[2]];
         if (use_plane) {
@@ -243,7 +274,7 @@ bool TriangleBvh::segment_within(const Vec3& p, const Vec3& q, double r) const {
   query.extend(q);
   const double r2 = r * r;
   bool found = false;
-  traverse([&](const Aabb& box) { return box_box_distance_sq(query, box) <= r2; },
+  traverse([&](const Aabb& box) { return box_gap_sq(query, box) <= r2; },
            [&](int f) {
              const Tri& t = mesh_->F[f];
              const Vec3 &p0 = mesh_->V[t[0]], &p1 = mesh_->V[t[1]], &p2 = mesh_->V[t[2]];
@@ -269,7 +300,7 @@ bool TriangleBvh::segment_hits(const Vec3& p, const Vec3& q) const {
   query.extend(p);
   query.extend(q);
   bool found = false;
-  traverse([&](const Aabb& box) { return box_box_distance_sq(query, box) <= 0; },
+  traverse([&](const Aabb& box) { return box_gap_sq(query, box) <= 0; },
            [&](int f) {
              const Tri& t = mesh_->F[f];
              if (segment_intersects_triangle(p, q, mesh_->V[t[0]], mesh_->V[t[1]], mesh_->V[t[2]])) {
@@ -284,9 +315,9 @@ bool TriangleBvh::segment_hits(const Vec3& p, const Vec3& q) const {
 void TriangleBvh::for_each_near(const Aabb& box, double r,
                                 const std::function<bool(int)>& visit) const {
   const double r2 = r * r;
-  traverse([&](const Aabb& b) { return box_box_distance_sq(box, b) <= r2; },
+  traverse([&](const Aabb& b) { return box_gap_sq(box, b) <= r2; },
            [&](int f) {
-             if (box_box_distance_sq(box, tri_boxes_[f]) > r2) return true;
+             if (box_gap_sq(box, tri_boxes_[f]) > r2) return true;
              return visit(f);
            });
 }

@@ -1,6 +1,6 @@
 // A bounding volume hierarchy over a mesh's triangles (binned SAH build, flat node array), for
 // the proximity queries that collision detection and validation make against a model of up to
-// millions of triangles. Immutable after construction; queries are thread-safe.
+// millions of triangles. Immutable after construction but for refit(); queries are thread-safe.
 #pragma once
 
 #include <functional>
@@ -13,8 +13,13 @@ namespace autocage {
 class TriangleBvh {
  public:
   TriangleBvh() = default;
-  /// Keeps a reference to `mesh`: it must outlive the BVH and not change.
+  /// Keeps a reference to `mesh`: it must outlive the BVH and not change (but for positions,
+  /// followed by refit()).
   explicit TriangleBvh(const Mesh& mesh, int leaf_size = 4);
+
+  /// After the mesh's vertices moved (same triangles): recomputes the boxes, as a new BVH would
+  /// have them, keeping the tree. Queries stay exact; they slow down if vertices moved far.
+  void refit();
 
   const Mesh& mesh() const { return *mesh_; }
   const Aabb& bounds() const { return nodes_.empty() ? empty_ : nodes_[0].box; }

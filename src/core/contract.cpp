@@ -202,6 +202,7 @@ int undo_conflicting_moves(Mesh& net, const NetTopology& topo, const std::vector
   // round (all changed faces first, then the ones that moved back).
   std::vector<char> changed(nf, 0), query(nf, 0), model_pass(nf, 0), bad(nf, 0);
   std::vector<int> changed_list, query_list, moved_back;
+  TriangleBvh self;  // over the net, built once and refitted as moves are undone
   int undone = 0;
   for (int round = 0;; ++round) {
     // In the order the undo below goes through them (it matters: an undo changes which vertex a
@@ -233,7 +234,11 @@ int undo_conflicting_moves(Mesh& net, const NetTopology& topo, const std::vector
       }
       if (movers == 1 && (flags[mover] & kTested)) model_pass[f] = 1;
     }
-    const TriangleBvh self(net);
+    if (round == 0) {
+      self = TriangleBvh(net);
+    } else {
+      self.refit();
+    }
     std::fill(bad.begin(), bad.end(), 0);
 #pragma omp parallel for schedule(dynamic, 16)
     for (long i = 0; i < static_cast<long>(query_list.size()); ++i) {
