@@ -237,9 +237,23 @@ bool TriangleBvh::triangle_within(const Vec3& a, const Vec3& b, const Vec3& c, d
       e.limit = e.m.norm() * (r + 1e-9 * (r + scale));
     }
   }
+  // A node whose box lies wholly beyond the plane by more than r (and a rounding margin) holds
+  // only triangles the leaf test would drop. In doubled coordinates: centre c, extent h.
+  const Vec3 n_abs = n.cwiseAbs();
+  const Vec3 two_a = 2 * a;
+  const double slack_a = 1e-9 * (2 * rl + len * two_a.cwiseAbs().sum());
+  const double query_size = query.extent().sum();
+  auto node_beyond = [&](const Aabb& box) {
+    const Vec3 mid = box.min + box.max, h = box.max - box.min;
+    if (h.sum() > query_size) return false;  // a large box rarely lies beyond
+    const double slack = slack_a + 1e-9 * len * (mid.cwiseAbs().sum() + h.sum());
+    return std::abs(n.dot(mid - two_a)) - n_abs.dot(h) > 2 * rl + slack;
+  };
   bool found = false;
   traverse(
-      [&](const Aabb& box) { return box_gap_sq(query, box) <= r2; },
+      [&](const Aabb& box) {
+        return box_gap_sq(query, box) <= r2 && !(use_plane && node_beyond(box));
+      },
       [&](int f) {
         if (box_gap_sq(query, tri_boxes_[f]) > r2) return true;
         const Tri& t = mesh_->F[f];
