@@ -5,6 +5,7 @@
 #include "core/bvh.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 
@@ -20,6 +21,18 @@ Aabb triangle_box(const Vec3& a, const Vec3& b, const Vec3& c) {
   box.extend(b);
   box.extend(c);
   return box;
+}
+
+// box_box_distance_sq and point_box_distance_sq of geometry.h, the same arithmetic, inlined in
+// the traversal loops that call them millions of times.
+inline double box_gap_sq(const Aabb& a, const Aabb& b) {
+  const Vec3 gap = (a.min - b.max).cwiseMax(b.min - a.max).cwiseMax(0.0);
+  return gap.squaredNorm();
+}
+
+inline double point_gap_sq(const Vec3& p, const Aabb& b) {
+  const Vec3 gap = (b.min - p).cwiseMax(p - b.max).cwiseMax(0.0);
+  return gap.squaredNorm();
 }
 
 // Slab test: does the ray origin + t * dir, t >= 0, meet the box? inv = 1 / dir componentwise.
@@ -102,6 +115,25 @@ int TriangleBvh::build(int begin, int end, const std::vector<Vec3>& centroids, i
   return index;
 }
 
+void TriangleBvh::refit() {
+  for (size_t f = 0; f < tri_boxes_.size(); ++f) {
+    const Tri& t = mesh_->F[f];
+    tri_boxes_[f] = triangle_box(mesh_->V[t[0]], mesh_->V[t[1]], mesh_->V[t[2]]);
+  }
+  // Children follow their parent in the array: back to front, children are done first.
+  for (int i = static_cast<int>(nodes_.size()) - 1; i >= 0; --i) {
+    Node& node = nodes_[i];
+    Aabb box;
+    if (node.count > 0) {
+      for (int k = node.first; k < node.first + node.count; ++k) box.extend(tri_boxes_[order_[k]]);
+    } else {
+      box.extend(nodes_[i + 1].box);
+      box.extend(nodes_[node.right].box);
+    }
+    node.box = box;
+  }
+}
+
 // Walks the nodes whose box passes node_test(box); calls visit(face) for each triangle of a leaf
 // reached. visit returns false to stop the whole walk.
 template <class NodeTest, class LeafVisit>
@@ -136,7 +168,7 @@ TriangleBvh::Closest TriangleBvh::closest_point(const Vec3& p, double max_distan
   };
   Entry stack[128];
   int top = 0;
-  stack[top++] = {0, point_box_distance_sq(p, nodes_[0].box)};
+  stack[top++] = {0, point_gap_sq(p, nodes_[0].box)};
   while (top > 0) {
     const Entry e = stack[--top];
     if (e.d2 > best.distance_sq) continue;
@@ -158,8 +190,8 @@ TriangleBvh::Closest TriangleBvh::closest_point(const Vec3& p, double max_distan
       continue;
     }
     const int l = e.node + 1, r = node.right;
-    const double dl = point_box_distance_sq(p, nodes_[l].box);
-    const double dr = point_box_distance_sq(p, nodes_[r].box);
+    const double dl = point_gap_sq(p, nodes_[l].box);
+    const double dr = point_gap_sq(p, nodes_[r].box);
     if (dl <= dr) {
       stack[top++] = {r, dr};
       stack[top++] = {l, dl};
@@ -174,19 +206,79 @@ TriangleBvh::Closest TriangleBvh::closest_point(const Vec3& p, double max_distan
 bool TriangleBvh::triangle_within(const Vec3& a, const Vec3& b, const Vec3& c, double r) const {
   const Aabb query = triangle_box(a, b, c);
   const double r2 = r * r;
+  // Most triangles near the query lie wholly more than r beyond its plane (a cage triangle held
+  // off a surface it runs along). triangles_within rejects them first; the leaf test below makes
+  // that test with the same arithmetic, so it answers the same, without the call and with the
+  // plane computed once. (For r = 0 triangles_intersect is called, which works differently.)
+  const Vec3 n = (b - a).cross(c - a);
+  const double len = n.norm();
+  const bool use_plane = r > 0 && len > 0;
+  const double rl = r * len;
+  // Most of the rest lie beside the query, more than r beyond one of its edges, where
+  // triangles_within only answers after all its distance and crossing tests. Projected on the
+  // edge's outward normal m, the query spans up to hi and a triangle beyond from lo on: lo - hi >
+  // r |m| bounds their distance from below. The margin keeps rounding (1e-16 relative) from
+  // ever dropping a triangle the exact test would find: only triangles certainly further than r
+  // are dropped, so the answer does not change. Not for slivers (sine of the angle below 1e-6):
+  // the crossing test's dead zone around a sliver's ill-defined plane is wide.
+  struct EdgeAxis {
+    Vec3 m;
+    double hi, limit;
+  };
+  std::array<EdgeAxis, 3> axes;
+  if (use_plane) {
+    const double scale = query.min.cwiseAbs().cwiseMax(query.max.cwiseAbs()).sum() + 3 * r;
+    const Vec3* corners[3] = {&a, &b, &c};
+    for (int i = 0; i < 3; ++i) {
+      const Vec3& s = *corners[i];
+      EdgeAxis& e = axes[i];
+      e.m = (*corners[(i + 1) % 3] - s).cross(n);
+      e.hi = std::max({e.m.dot(a - s), e.m.dot(b - s), e.m.dot(c - s)});
+      e.limit = e.m.norm() * (r + 1e-9 * (r + scale));
+    }
+  }
+  // A node whose box lies wholly beyond the plane by more than r (and a rounding margin) holds
+  // only triangles the leaf test would drop. In doubled coordinates: centre c, extent h.
+  const Vec3 n_abs = n.cwiseAbs();
+  const Vec3 two_a = 2 * a;
+  const double slack_a = 1e-9 * (2 * rl + len * two_a.cwiseAbs().sum());
+  const double query_size = query.extent().sum();
+  auto node_beyond = [&](const Aabb& box) {
+    const Vec3 mid = box.min + box.max, h = box.max - box.min;
+    if (h.sum() > query_size) return false;  // a large box rarely lies beyond
+    const double slack = slack_a + 1e-9 * len * (mid.cwiseAbs().sum() + h.sum());
+    return std::abs(n.dot(mid - two_a)) - n_abs.dot(h) > 2 * rl + slack;
+  };
   bool found = false;
-  traverse([&](const Aabb& box) { return box_box_distance_sq(query, box) <= r2; },
-           [&](int f) {
-             if (box_box_distance_sq(query, tri_boxes_[f]) > r2) return true;
-             const Tri& t = mesh_->F[f];
-             const Vec3 &p0 = mesh_->V[t[0]], &p1 = mesh_->V[t[1]], &p2 = mesh_->V[t[2]];
-             if (r > 0 ? triangles_within(a, b, c, p0, p1, p2, r)
-                       : triangles_intersect(a, b, c, p0, p1, p2)) {
-               found = true;
-               return false;
-             }
-             return true;
-           });
+  traverse(
+      [&](const Aabb& box) {
+        return box_gap_sq(query, box) <= r2 && !(use_plane && node_beyond(box));
+      },
+      [&](int f) {
+        if (box_gap_sq(query, tri_boxes_[f]) > r2) return true;
+        const Tri& t = mesh_->F[f];
+        const Vec3 &p0 = mesh_->V[t[0]], &p1 = mesh_->V[t[1]], &p2 = mesh_->V[t[2]];
+        if (use_plane) {
+          const double d0 = n.dot(p0 - a), d1 = n.dot(p1 - a), d2 = n.dot(p2 - a);
+          if ((d0 > rl && d1 > rl && d2 > rl) || (d0 < -rl && d1 < -rl && d2 < -rl)) return true;
+          const Vec3 e1 = p1 - p0, e2 = p2 - p0;
+          if (e1.cross(e2).squaredNorm() > 1e-12 * e1.squaredNorm() * e2.squaredNorm()) {
+            const Vec3* corners[3] = {&a, &b, &c};
+            for (int i = 0; i < 3; ++i) {
+              const EdgeAxis& e = axes[i];
+              const Vec3& s = *corners[i];
+              const double lo = std::min({e.m.dot(p0 - s), e.m.dot(p1 - s), e.m.dot(p2 - s)});
+              if (lo - e.hi > e.limit) return true;
+            }
+          }
+        }
+        if (r > 0 ? triangles_within(a, b, c, p0, p1, p2, r)
+                  : triangles_intersect(a, b, c, p0, p1, p2)) {
+          found = true;
+          return false;
+        }
+        return true;
+      });
   return found;
 }
 
@@ -196,7 +288,7 @@ bool TriangleBvh::segment_within(const Vec3& p, const Vec3& q, double r) const {
   query.extend(q);
   const double r2 = r * r;
   bool found = false;
-  traverse([&](const Aabb& box) { return box_box_distance_sq(query, box) <= r2; },
+  traverse([&](const Aabb& box) { return box_gap_sq(query, box) <= r2; },
            [&](int f) {
              const Tri& t = mesh_->F[f];
              const Vec3 &p0 = mesh_->V[t[0]], &p1 = mesh_->V[t[1]], &p2 = mesh_->V[t[2]];
@@ -222,7 +314,7 @@ bool TriangleBvh::segment_hits(const Vec3& p, const Vec3& q) const {
   query.extend(p);
   query.extend(q);
   bool found = false;
-  traverse([&](const Aabb& box) { return box_box_distance_sq(query, box) <= 0; },
+  traverse([&](const Aabb& box) { return box_gap_sq(query, box) <= 0; },
            [&](int f) {
              const Tri& t = mesh_->F[f];
              if (segment_intersects_triangle(p, q, mesh_->V[t[0]], mesh_->V[t[1]], mesh_->V[t[2]])) {
@@ -237,9 +329,9 @@ bool TriangleBvh::segment_hits(const Vec3& p, const Vec3& q) const {
 void TriangleBvh::for_each_near(const Aabb& box, double r,
                                 const std::function<bool(int)>& visit) const {
   const double r2 = r * r;
-  traverse([&](const Aabb& b) { return box_box_distance_sq(box, b) <= r2; },
+  traverse([&](const Aabb& b) { return box_gap_sq(box, b) <= r2; },
            [&](int f) {
-             if (box_box_distance_sq(box, tri_boxes_[f]) > r2) return true;
+             if (box_gap_sq(box, tri_boxes_[f]) > r2) return true;
              return visit(f);
            });
 }
