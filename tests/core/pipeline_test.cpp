@@ -72,12 +72,56 @@ TEST(Pipeline, FaceBudgetGivesAValidCageNearTheBudget) {
   PipelineOptions o = quick_options();
   o.net.target_edge = 0.08;
   o.decimate.faces = 200;
+  o.shell_faces = 400;
   Pipeline p(read_mesh(AUTOCAGE_ASSETS "/cow.off"), o);
   p.run();
   const CageCheck c = check_cage(p.model(), *p.state().cage);
   EXPECT_TRUE(c.valid()) << c.reason;
   EXPECT_LE(c.faces, 220);
   EXPECT_GE(c.faces, 180);
+}
+
+TEST(Pipeline, AutoNetIsTheHullWithoutABudgetAndTheShellWithOne) {
+  PipelineOptions o;
+  EXPECT_EQ(net_source(o), NetSource::Hull);
+  EXPECT_EQ(contraction_options(o).attraction, kHullAttraction);
+  PipelineOptions b = o;
+  b.decimate.faces = 300;
+  EXPECT_EQ(net_source(b), NetSource::Shell);
+  EXPECT_EQ(contraction_options(b).attraction, kShellAttraction);
+  EXPECT_EQ(shell_net_faces(b), 1200);
+  // The budget changes the net only when it changes where the net comes from.
+  EXPECT_EQ(first_stage_changed(o, b), Stage::Net);
+  o.source = b.source = NetSource::Hull;
+  EXPECT_EQ(first_stage_changed(o, b), Stage::Cage);
+  set_option(b, "attraction", "2");
+  EXPECT_EQ(contraction_options(b).attraction, 2.0);
+  EXPECT_EQ(get_option(b, "attraction"), "2");
+  set_option(b, "attraction", "auto");
+  EXPECT_EQ(contraction_options(b).attraction, kHullAttraction);
+  EXPECT_THROW(set_option(b, "net", "sphere"), OptionError);
+}
+
+TEST(Pipeline, ShellNetGivesATighterValidCageThanTheHullNet) {
+  // The cow's legs: the hull's net bridges them, the shell's starts between them.
+  const Mesh cow = read_mesh(AUTOCAGE_ASSETS "/cow.off");
+  double volume[2];
+  for (NetSource source : {NetSource::Hull, NetSource::Shell}) {
+    PipelineOptions o;
+    o.source = source;
+    o.decimate.faces = 200;
+    o.shell_faces = 400;
+    Pipeline p(cow, o);
+    p.run();
+    ASSERT_TRUE(p.done());
+    EXPECT_EQ(static_cast<bool>(p.state().shell), source == NetSource::Shell);
+    const CageCheck c = check_cage(p.model(), *p.state().cage);
+    EXPECT_TRUE(c.valid()) << c.reason;
+    EXPECT_LE(c.faces, 200);
+    EXPECT_GE(c.faces, 180);
+    volume[source == NetSource::Shell] = c.cage_volume;
+  }
+  EXPECT_LT(volume[1], 0.92 * volume[0]);
 }
 
 TEST(Pipeline, BackAndForthReplaysTheHistory) {
@@ -143,6 +187,8 @@ TEST(Options, JsonRoundTrip) {
   set_option(o, "bv", "obb");
   set_option(o, "faces", "300");
   set_option(o, "threshold", "0.001");
+  set_option(o, "net", "shell");
+  set_option(o, "shell-cell", "0.02");
   const PipelineOptions back = options_from_json(options_to_json(o));
   EXPECT_EQ(options_to_json(back), options_to_json(o));
   EXPECT_THROW(options_from_json(nlohmann::json::parse(R"({"step": "x"})")), OptionError);
