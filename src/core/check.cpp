@@ -23,6 +23,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <numeric>
 #include <random>
 
@@ -254,6 +255,80 @@ Where locate_point(const TriangleBvh& cage_bvh, const Vec3& p, double distance, 
   return winding % 2 ? Where::Inside : Where::Outside;
 }
 
+// Model points (vertices and surface samples) against the cage, grouped: a box of points whose
+// circumscribed ball lies inside a cage-free ball is wholly on one side of the cage, so one of its
+// points decides the side of all, and their distances to the cage are bounded by the centre's.
+struct ModelPoint {
+  Vec3 p;
+  int index;  // into the caller's arrays
+};
+
+struct ModelPointQuery {
+  const TriangleBvh& cage_bvh;
+  bool locate;  // the cage's edges pair up: inside is defined
+  double on_surface, near_surface;
+  double slack;  // absolute: covers rounding in centres, radii and distances
+  std::vector<ModelPoint>& points;
+  // Outputs by ModelPoint::index. dist is NaN where a group only bounds it by upper.
+  std::vector<double>& dist;
+  std::vector<double>& upper;
+  std::vector<Where>& where;
+};
+
+// Groups of this many points or fewer are tested point by point.
+constexpr int kGroupMin = 8;
+// Groups larger than this are split in parallel tasks.
+constexpr int kTaskMin = 8192;
+
+void locate_one(const ModelPointQuery& q, const ModelPoint& m) {
+  const double d = std::sqrt(q.cage_bvh.closest_point(m.p).distance_sq);
+  q.dist[m.index] = d;
+  if (q.locate) q.where[m.index] = locate_point(q.cage_bvh, m.p, d, q.on_surface, q.near_surface);
+}
+
+// Points [begin, end) of q.points; reorders them (deterministically: by their coordinates only).
+void locate_group(const ModelPointQuery& q, int begin, int end, int depth) {
+  Aabb box;
+  for (int i = begin; i < end; ++i) box.extend(q.points[i].p);
+  if (end - begin > kGroupMin && depth < 64) {
+    const Vec3 centre = box.center();
+    const double radius = 0.5 * box.diagonal();
+    const double d = std::sqrt(q.cage_bvh.closest_point(centre).distance_sq);
+    if (d > radius + q.on_surface + q.slack) {
+      // The ball of radius d about the centre holds no cage point and contains the box: every
+      // point of the box is on the side of its first one, and farther than on_surface.
+      const ModelPoint& first = q.points[begin];
+      locate_one(q, first);
+      for (int i = begin + 1; i < end; ++i) {
+        const int k = q.points[i].index;
+        q.upper[k] = d + radius;
+        if (q.locate) q.where[k] = q.where[first.index];
+      }
+      return;
+    }
+    int axis = 0;
+    box.extent().maxCoeff(&axis);
+    const double split = centre[axis];
+    const int mid =
+        static_cast<int>(std::partition(q.points.begin() + begin, q.points.begin() + end,
+                                        [&](const ModelPoint& m) { return m.p[axis] < split; }) -
+                         q.points.begin());
+    if (mid > begin && mid < end) {
+      if (end - begin > kTaskMin) {
+#pragma omp task default(shared)
+        locate_group(q, begin, mid, depth + 1);
+        locate_group(q, mid, end, depth + 1);
+#pragma omp taskwait
+      } else {
+        locate_group(q, begin, mid, depth + 1);
+        locate_group(q, mid, end, depth + 1);
+      }
+      return;
+    }
+  }
+  for (int i = begin; i < end; ++i) locate_one(q, q.points[i]);
+}
+
 // Portable uniform double in [0, 1) from a 64-bit Mersenne twister (the standard distributions
 // differ between library implementations; this does not).
 double uniform01(std::mt19937_64& rng) { return (rng() >> 11) * (1.0 / 9007199254740992.0); }
@@ -422,7 +497,11 @@ bool CageCheck::valid() const {
                      [](CheckStatus s) { return s == CheckStatus::Passed; });
 }
 
-CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& options) {
+namespace {
+
+// given_bvh: over the model, or null to build one.
+CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh& cage,
+                     const CheckOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   if (model.V.empty()) throw InputError("", "the model has no vertices");
   if (cage.F.empty()) throw InputError("", "the cage has no faces");
@@ -510,38 +589,93 @@ CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& op
   lap("self_intersection");
 
   // Distances from the cage to the model (Hausdorff, mean), which also bound the minimum distance.
-  const TriangleBvh model_bvh(model);
+  std::unique_ptr<TriangleBvh> own_bvh;
+  if (!given_bvh) own_bvh = std::make_unique<TriangleBvh>(model);
+  const TriangleBvh& model_bvh = given_bvh ? *given_bvh : *own_bvh;
   lap("model_bvh");
   std::vector<Vec3> cage_points;
   std::vector<int> offsets;
   sample_faces(cage, options.cage_samples, cage_points, offsets);
   std::vector<double> cage_dist(cage_points.size(), kInf);
+  // Far above the rounding error of a distance, a box centre or a radius, far below anything
+  // measured.
+  Aabb both = bounding_box(model.V);
+  both.extend(cage_bvh.bounds());
+  const double rounding =
+      1e-9 * (diagonal + both.min.cwiseAbs().cwiseMax(both.max.cwiseAbs()).maxCoeff());
   if (!model.F.empty()) {
-    const int n = static_cast<int>(cage_points.size());
-#pragma omp parallel for schedule(dynamic, 256) if (n > kParallelMin)
-    for (int i = 0; i < n; ++i) {
-      cage_dist[i] = std::sqrt(model_bvh.closest_point(cage_points[i]).distance_sq);
+    // A lattice point's distance is at most its neighbour's plus the step between them: that
+    // bound prunes the model BVH from the first node, and the closest point found is the same.
+#pragma omp parallel for schedule(dynamic, \
+                                  1) if (static_cast <int>(cage_points.size()) > kParallelMin)
+    for (int f = 0; f < nf; ++f) {
+      const int count = offsets[f + 1] - offsets[f];
+      int n = 0;
+      while ((n + 1) * (n + 2) / 2 < count) ++n;
+      int k = offsets[f], row_start = -1;
+      for (int i = 0; i <= n; ++i) {
+        for (int j = 0; j <= n - i; ++j, ++k) {
+          const int ref =
+              j > 0 ? k - 1 : row_start;  // the previous point, or the row below's first
+          double limit_sq = kInf;
+          if (ref >= 0) {
+            const double reach =
+                cage_dist[ref] + (cage_points[k] - cage_points[ref]).norm() + rounding;
+            limit_sq = reach * reach;
+          }
+          TriangleBvh::Closest c = model_bvh.closest_point(cage_points[k], limit_sq);
+          if (c.face < 0) c = model_bvh.closest_point(cage_points[k]);
+          cage_dist[k] = std::sqrt(c.distance_sq);
+        }
+        row_start = k - (n + 1 - i);
+      }
     }
   }
 
   lap("cage_to_model");
   // 6, 7 and the distances from the model to the cage.
   const std::vector<Vec3> samples = sample_surface(model, options.surface_samples, options.seed);
-  std::vector<Vec3> model_points = model.V;
-  model_points.insert(model_points.end(), samples.begin(), samples.end());
-  const int nm = static_cast<int>(model_points.size());
-  std::vector<double> model_dist(nm);
+  const int nv = static_cast<int>(model.V.size());
+  const int nm = nv + static_cast<int>(samples.size());
+  std::vector<double> model_dist(nm, kNaN), upper(nm);
   std::vector<Where> where(nm, Where::Inside);
   const double on_surface = kOnSurface * diagonal, near_surface = kNearSurface * diagonal;
-#pragma omp parallel for schedule(dynamic, 256) if (nm > kParallelMin)
+  {
+    std::vector<ModelPoint> points(nm);
+    for (int i = 0; i < nm; ++i) points[i] = {i < nv ? model.V[i] : samples[i - nv], i};
+    const ModelPointQuery query{cage_bvh, cage_closed, on_surface, near_surface, rounding,
+                                points,   model_dist,  upper,      where};
+#pragma omp parallel if (nm > kParallelMin)
+#pragma omp single
+    locate_group(query, 0, nm, 0);
+  }
+  // Exact distances where a group's bound leaves the largest open: a point left out is provably
+  // (with room for rounding) no farther than the largest distance known, so that is the largest
+  // of all points. (The smallest needs no such care: any point's distance bounds the search for
+  // the exact minimum below.)
+  double farthest = -kInf, nearest = kInf;
+  for (double d : model_dist) {
+    if (std::isnan(d)) continue;
+    farthest = std::max(farthest, d);
+    nearest = std::min(nearest, d);
+  }
+  std::vector<int> open;
   for (int i = 0; i < nm; ++i) {
-    model_dist[i] = std::sqrt(cage_bvh.closest_point(model_points[i]).distance_sq);
-    if (cage_closed) {
-      where[i] = locate_point(cage_bvh, model_points[i], model_dist[i], on_surface, near_surface);
+    if (std::isnan(model_dist[i]) && upper[i] + rounding > farthest) open.push_back(i);
+  }
+  {
+    const int n = static_cast<int>(open.size());
+#pragma omp parallel for schedule(dynamic, 256) if (n > kParallelMin)
+    for (int k = 0; k < n; ++k) {
+      const Vec3& p = open[k] < nv ? model.V[open[k]] : samples[open[k] - nv];
+      model_dist[open[k]] = std::sqrt(cage_bvh.closest_point(p).distance_sq);
     }
   }
+  for (int i : open) {
+    farthest = std::max(farthest, model_dist[i]);
+    nearest = std::min(nearest, model_dist[i]);
+  }
   lap("model_to_cage_and_inside");
-  const int nv = static_cast<int>(model.V.size());
   out.samples = static_cast<int>(samples.size());
   for (int i = 0; i < nm; ++i) {
     if (where[i] == Where::Inside) continue;
@@ -573,7 +707,7 @@ CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& op
   const double clearance = options.clearance * diagonal;
   double bound = kInf;
   for (double d : cage_dist) bound = std::min(bound, d);
-  for (int i = 0; i < nm; ++i) bound = std::min(bound, model_dist[i]);
+  bound = std::min(bound, nearest);
   std::vector<double> face_min(nf, kInf);
   if (!model.F.empty()) {
     const double radius = std::max(bound, clearance), slack = 1e-9 * diagonal;
@@ -632,7 +766,7 @@ CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& op
     out.hausdorff_cage_to_model = hausdorff / diagonal;
     out.mean_distance_cage_to_model = area_sum > 0 ? weighted / area_sum / diagonal : kNaN;
   }
-  out.hausdorff_model_to_cage = *std::max_element(model_dist.begin(), model_dist.end()) / diagonal;
+  out.hausdorff_model_to_cage = farthest / diagonal;
   measure_triangle_shapes(cage, out);
 
   const EdgeCounts model_edges = count_edges(model);
@@ -657,6 +791,18 @@ CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& op
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
+}
+
+}  // namespace
+
+CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& options) {
+  return run_checks(model, nullptr, cage, options);
+}
+
+CageCheck check_cage(const Mesh& model, const TriangleBvh& model_bvh, const Mesh& cage,
+                     const CheckOptions& options) {
+  if (&model_bvh.mesh() != &model) throw Error("check_cage: the BVH is not over the model");
+  return run_checks(model, &model_bvh, cage, options);
 }
 
 nlohmann::json check_to_json(const CageCheck& c) {

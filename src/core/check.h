@@ -16,6 +16,8 @@
 
 namespace autocage {
 
+class TriangleBvh;
+
 /// The checks of cage-quality.md, in the order they run.
 enum class CheckKind {
   Closed,              // every edge in exactly two faces (no boundary edge)
@@ -106,6 +108,9 @@ struct CageCheck {
 /// indices and finite coordinates; raises InputError("", ...) if the model has no vertices or the
 /// cage no faces. Deterministic: results do not depend on the thread count.
 CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& options = {});
+/// The same with a BVH over `model` already built (the pipeline's), which saves building one.
+CageCheck check_cage(const Mesh& model, const TriangleBvh& model_bvh, const Mesh& cage,
+                     const CheckOptions& options = {});
 
 /// Everything in CageCheck; NaN measures become null.
 nlohmann::json check_to_json(const CageCheck& check);
