@@ -12,9 +12,17 @@
 //   triangle-triangle distances for the model triangles within that bound of each cage face.
 // - Inside: ray parity against the cage BVH along two fixed skew directions; when they disagree
 //   or the point is very near the cage, the exact winding number (sum of solid angles) decides.
+//   The model's points are taken in groups split along their widest axis: the ball about a
+//   group's centre with radius the centre's distance to the cage holds no cage point, so the
+//   centre's side is the side of every point in it. Only points near the cage go one by one.
 // - Distances: closest points on BVHs from a barycentric lattice on every cage face (corners
-//   included) and from the model's vertices plus random surface samples. Every parallel loop
-//   writes per-item results that are then reduced serially, so results do not depend on threads.
+//   included) and from the model's vertices plus random surface samples. Of the latter only the
+//   largest is reported: a point in a ball is within its offset of the centre's distance, and the
+//   points that may be the farthest by those bounds are measured exactly.
+// - The convex hull of the model's vertices by qhull, after dropping the vertices strictly inside
+//   the hull of a few dozen extreme ones (which leaves the hull unchanged).
+// Every parallel loop or task writes per-item results that are then reduced serially, and groups
+// depend on coordinates only, so results do not depend on the number of threads.
 #include "core/check.h"
 
 #include <omp.h>
@@ -255,9 +263,10 @@ Where locate_point(const TriangleBvh& cage_bvh, const Vec3& p, double distance, 
   return winding % 2 ? Where::Inside : Where::Outside;
 }
 
-// Model points (vertices and surface samples) against the cage, grouped: a box of points whose
-// circumscribed ball lies inside a cage-free ball is wholly on one side of the cage, so one of its
-// points decides the side of all, and their distances to the cage are bounded by the centre's.
+// Model points (vertices and surface samples) against the cage, in groups: the ball about a
+// group's centre c of radius dist(c, cage) holds no cage point, so every point inside it is on
+// c's side of the cage (one connected cage-free region) and its distance is within |p - c| of
+// c's. Points outside the ball are split into smaller groups; small groups go point by point.
 struct ModelPoint {
   Vec3 p;
   int index;  // into the caller's arrays
@@ -267,10 +276,11 @@ struct ModelPointQuery {
   const TriangleBvh& cage_bvh;
   bool locate;  // the cage's edges pair up: inside is defined
   double on_surface, near_surface;
-  double slack;  // absolute: covers rounding in centres, radii and distances
+  double rounding;  // absolute: covers rounding in centres, radii and distances
   std::vector<ModelPoint>& points;
-  // Outputs by ModelPoint::index. dist is NaN where a group only bounds it by upper.
+  // Outputs by ModelPoint::index. dist is NaN where a ball only bounds it in [lower, upper].
   std::vector<double>& dist;
+  std::vector<double>& lower;
   std::vector<double>& upper;
   std::vector<Where>& where;
 };
@@ -280,53 +290,133 @@ constexpr int kGroupMin = 8;
 // Groups larger than this are split in parallel tasks.
 constexpr int kTaskMin = 8192;
 
-void locate_one(const ModelPointQuery& q, const ModelPoint& m) {
-  const double d = std::sqrt(q.cage_bvh.closest_point(m.p).distance_sq);
-  q.dist[m.index] = d;
-  if (q.locate) q.where[m.index] = locate_point(q.cage_bvh, m.p, d, q.on_surface, q.near_surface);
+// Reorders points [begin, end) into [those keep() says | the others with p[axis] < split | the
+// rest], and returns the two boundaries and the tight boxes of the last two parts: one pass.
+struct Split {
+  int left, right;  // the second part starts at left, the third at right
+  Aabb left_box, right_box;
+};
+template <class Keep>
+Split split_points(std::vector<ModelPoint>& points, int begin, int end, Keep&& keep, int axis,
+                   double split) {
+  Split out;
+  int lo = begin, i = begin, hi = end;
+  while (i < hi) {
+    const Vec3& p = points[i].p;
+    if (keep(p)) {
+      std::swap(points[lo++], points[i++]);  // what comes back from lo is already in the middle
+    } else if (p[axis] < split) {
+      out.left_box.extend(p);
+      ++i;
+    } else {
+      out.right_box.extend(p);
+      std::swap(points[i], points[--hi]);
+    }
+  }
+  out.left = lo;
+  out.right = hi;
+  return out;
 }
 
-// Points [begin, end) of q.points; reorders them (deterministically: by their coordinates only).
-void locate_group(const ModelPointQuery& q, int begin, int end, int depth) {
-  Aabb box;
-  for (int i = begin; i < end; ++i) box.extend(q.points[i].p);
+// Points [begin, end) of q.points, whose bounding box is `box`; reorders them (deterministically,
+// by their coordinates only).
+void locate_group(const ModelPointQuery& q, int begin, int end, const Aabb& box, int depth) {
   if (end - begin > kGroupMin && depth < 64) {
     const Vec3 centre = box.center();
     const double radius = 0.5 * box.diagonal();
     const double d = std::sqrt(q.cage_bvh.closest_point(centre).distance_sq);
-    if (d > radius + q.on_surface + q.slack) {
-      // The ball of radius d about the centre holds no cage point and contains the box: every
-      // point of the box is on the side of its first one, and farther than on_surface.
-      const ModelPoint& first = q.points[begin];
-      locate_one(q, first);
-      for (int i = begin + 1; i < end; ++i) {
+    // Points nearer the centre than this are in its cage-free ball, and not on the cage.
+    const double reach = d - q.on_surface - q.rounding;
+    int axis = 0;
+    box.extent().maxCoeff(&axis);
+    Split parts;
+    if (reach > radius) {
+      parts.left = parts.right = end;  // the whole box is in the ball
+    } else if (reach > 0.25 * radius) {
+      parts = split_points(
+          q.points, begin, end,
+          [&](const Vec3& p) { return (p - centre).squaredNorm() < reach * reach; }, axis,
+          centre[axis]);
+    } else {
+      parts = split_points(
+          q.points, begin, end, [](const Vec3&) { return false; }, axis, centre[axis]);
+    }
+    if (parts.left > begin) {
+      const Where side = q.locate
+                             ? locate_point(q.cage_bvh, centre, d, q.on_surface, q.near_surface)
+                             : Where::Inside;
+      for (int i = begin; i < parts.left; ++i) {
         const int k = q.points[i].index;
-        q.upper[k] = d + radius;
-        if (q.locate) q.where[k] = q.where[first.index];
+        const double offset = (q.points[i].p - centre).norm();
+        q.lower[k] = d - offset;
+        q.upper[k] = d + offset;
+        q.where[k] = side;
+      }
+    }
+    if (parts.left == end) return;
+    if (parts.right > parts.left && parts.right < end) {
+      // Both halves non-empty: recurse. (Otherwise the remaining points are all equal along the
+      // widest axis of a box they do not span, or few: point by point below.)
+      if (end - parts.left > kTaskMin) {
+#pragma omp task default(shared)
+        locate_group(q, parts.left, parts.right, parts.left_box, depth + 1);
+        locate_group(q, parts.right, end, parts.right_box, depth + 1);
+#pragma omp taskwait
+      } else {
+        locate_group(q, parts.left, parts.right, parts.left_box, depth + 1);
+        locate_group(q, parts.right, end, parts.right_box, depth + 1);
       }
       return;
     }
+    begin = parts.left;
+  }
+  for (int i = begin; i < end; ++i) {
+    const ModelPoint& m = q.points[i];
+    const double d = std::sqrt(q.cage_bvh.closest_point(m.p).distance_sq);
+    q.dist[m.index] = d;
+    if (q.locate) q.where[m.index] = locate_point(q.cage_bvh, m.p, d, q.on_surface, q.near_surface);
+  }
+}
+
+// Exact distances to the cage of those points [begin, end) that may be farther than `floor`:
+// a group whose ball about its centre c, of radius r, has dist(c) + r below the floor (with room
+// for rounding) holds none.
+void measure_farthest(const TriangleBvh& cage_bvh, std::vector<ModelPoint>& points, int begin,
+                      int end, double floor, double rounding, std::vector<double>& dist,
+                      int depth) {
+  if (end - begin > kGroupMin && depth < 64) {
+    Aabb box;
+    for (int i = begin; i < end; ++i) box.extend(points[i].p);
+    const Vec3 centre = box.center();
+    double radius_sq = 0;
+    for (int i = begin; i < end; ++i) {
+      radius_sq = std::max(radius_sq, (points[i].p - centre).squaredNorm());
+    }
+    const double d = std::sqrt(cage_bvh.closest_point(centre).distance_sq);
+    if (d + std::sqrt(radius_sq) + rounding <= floor) return;
     int axis = 0;
     box.extent().maxCoeff(&axis);
     const double split = centre[axis];
     const int mid =
-        static_cast<int>(std::partition(q.points.begin() + begin, q.points.begin() + end,
+        static_cast<int>(std::partition(points.begin() + begin, points.begin() + end,
                                         [&](const ModelPoint& m) { return m.p[axis] < split; }) -
-                         q.points.begin());
+                         points.begin());
     if (mid > begin && mid < end) {
       if (end - begin > kTaskMin) {
 #pragma omp task default(shared)
-        locate_group(q, begin, mid, depth + 1);
-        locate_group(q, mid, end, depth + 1);
+        measure_farthest(cage_bvh, points, begin, mid, floor, rounding, dist, depth + 1);
+        measure_farthest(cage_bvh, points, mid, end, floor, rounding, dist, depth + 1);
 #pragma omp taskwait
       } else {
-        locate_group(q, begin, mid, depth + 1);
-        locate_group(q, mid, end, depth + 1);
+        measure_farthest(cage_bvh, points, begin, mid, floor, rounding, dist, depth + 1);
+        measure_farthest(cage_bvh, points, mid, end, floor, rounding, dist, depth + 1);
       }
       return;
     }
   }
-  for (int i = begin; i < end; ++i) locate_one(q, q.points[i]);
+  for (int i = begin; i < end; ++i) {
+    dist[points[i].index] = std::sqrt(cage_bvh.closest_point(points[i].p).distance_sq);
+  }
 }
 
 // Portable uniform double in [0, 1) from a 64-bit Mersenne twister (the standard distributions
@@ -334,12 +424,12 @@ void locate_group(const ModelPointQuery& q, int begin, int end, int depth) {
 double uniform01(std::mt19937_64& rng) { return (rng() >> 11) * (1.0 / 9007199254740992.0); }
 
 std::vector<Vec3> sample_surface(const Mesh& mesh, int count, uint32_t seed) {
-  std::vector<double> cumulative(mesh.F.size());
-  double total = 0;
-  for (int f = 0; f < static_cast<int>(mesh.F.size()); ++f) {
-    total += face_area(mesh, f);
-    cumulative[f] = total;
-  }
+  const int nf = static_cast<int>(mesh.F.size());
+  std::vector<double> cumulative(nf);
+#pragma omp parallel for schedule(static) if (nf > 16 * kParallelMin)
+  for (int f = 0; f < nf; ++f) cumulative[f] = face_area(mesh, f);
+  double total = 0;  // summed in order: the same total on any number of threads
+  for (int f = 0; f < nf; ++f) cumulative[f] = total += cumulative[f];
   std::vector<Vec3> points;
   if (!(total > 0) || count <= 0) return points;
   points.reserve(count);
@@ -382,6 +472,94 @@ void sample_faces(const Mesh& mesh, int target, std::vector<Vec3>& points,
     }
     offsets[f + 1] = static_cast<int>(points.size());
   }
+}
+
+// The points that may be vertices of their convex hull: those not strictly inside (by more than
+// `margin`) the hull of their extreme points along a few dozen directions. Dropping points inside
+// the hull leaves the hull as it was, and qhull has far fewer points to sort out. The cells of a
+// grid wholly inside drop their points at once; only points in the other cells are tested. All
+// points if the extremes are flat.
+std::vector<Vec3> hull_candidates(const std::vector<Vec3>& points, double margin) {
+  // Directions spread evenly over a half sphere (a Fibonacci spiral), each searched both ways.
+  constexpr int kDirs = 32;
+  std::vector<Vec3> dirs;
+  for (int k = 0; k < kDirs; ++k) {
+    const double z = (k + 0.5) / kDirs, r = std::sqrt(1 - z * z), phi = k * 2.399963229728653;
+    dirs.emplace_back(r * std::cos(phi), r * std::sin(phi), z);
+  }
+  const int np = static_cast<int>(points.size());
+  std::array<int, 2 * kDirs> extreme{};
+  std::array<double, 2 * kDirs> value;
+  value.fill(-kInf);
+  // Any points make an inner hull: every fourth is as good and a quarter of the work.
+  for (int i = 0; i < np; i += 4) {
+    for (int k = 0; k < kDirs; ++k) {
+      const double v = dirs[k].dot(points[i]);
+      if (v > value[2 * k]) value[2 * k] = v, extreme[2 * k] = i;
+      if (-v > value[2 * k + 1]) value[2 * k + 1] = -v, extreme[2 * k + 1] = i;
+    }
+  }
+  std::vector<Vec3> corners;
+  for (int i : extreme) corners.push_back(points[i]);
+  Mesh inner;
+  try {
+    inner = convex_hull(corners);
+  } catch (const Error&) {
+    return points;
+  }
+  std::vector<Vec3> normals;
+  std::vector<double> offsets;
+  for (const Tri& t : inner.F) {
+    const Vec3 &a = inner.V[t[0]], &b = inner.V[t[1]], &c = inner.V[t[2]];
+    const Vec3 n = (b - a).cross(c - a);
+    const double longest_sq =
+        std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+    // A sliver's plane is not to be trusted; without it the test would drop points outside.
+    if (!(n.norm() > 1e-6 * longest_sq)) return points;
+    normals.push_back(n.normalized());
+    offsets.push_back(normals.back().dot(a) - margin);
+  }
+  const int nf = static_cast<int>(normals.size());
+  auto strictly_inside = [&](const Vec3& p) {
+    for (int f = 0; f < nf; ++f) {
+      if (!(normals[f].dot(p) < offsets[f])) return false;
+    }
+    return true;
+  };
+  // A cell is inside when its corner farthest along each normal is.
+  constexpr int kCells = 32;
+  const Aabb box = bounding_box(points);
+  const Vec3 size = box.extent() / kCells;
+  auto cell_of = [&](const Vec3& p, int axis) {
+    return size[axis] > 0
+               ? std::clamp(static_cast<int>((p[axis] - box.min[axis]) / size[axis]), 0, kCells - 1)
+               : 0;
+  };
+  std::vector<char> cell_inside(kCells * kCells * kCells);
+#pragma omp parallel for schedule(dynamic, 16) if (np > 16 * kParallelMin)
+  for (int c = 0; c < kCells * kCells * kCells; ++c) {
+    const Vec3 lo =
+        box.min + size.cwiseProduct(Vec3(c % kCells, c / kCells % kCells, c / kCells / kCells));
+    bool inside = true;
+    for (int f = 0; f < nf && inside; ++f) {
+      const Vec3& n = normals[f];
+      const Vec3 far(n.x() > 0 ? size.x() : 0, n.y() > 0 ? size.y() : 0, n.z() > 0 ? size.z() : 0);
+      inside = n.dot(lo + far) < offsets[f] - margin;  // the margin covers the cell's rounding
+    }
+    cell_inside[c] = inside;
+  }
+  std::vector<char> keep(np);
+#pragma omp parallel for schedule(static) if (np > 16 * kParallelMin)
+  for (int i = 0; i < np; ++i) {
+    const Vec3& p = points[i];
+    const int c = cell_of(p, 0) + kCells * (cell_of(p, 1) + kCells * cell_of(p, 2));
+    keep[i] = !cell_inside[c] && !strictly_inside(p);
+  }
+  std::vector<Vec3> out = inner.V;  // the hull's own vertices are not kept by the test
+  for (int i = 0; i < np; ++i) {
+    if (keep[i]) out.push_back(points[i]);
+  }
+  return out;
 }
 
 void measure_triangle_shapes(const Mesh& mesh, CageCheck& out) {
@@ -637,43 +815,50 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
   const std::vector<Vec3> samples = sample_surface(model, options.surface_samples, options.seed);
   const int nv = static_cast<int>(model.V.size());
   const int nm = nv + static_cast<int>(samples.size());
-  std::vector<double> model_dist(nm, kNaN), upper(nm);
+  std::vector<double> model_dist(nm, kNaN), lower(nm), upper(nm);
   std::vector<Where> where(nm, Where::Inside);
   const double on_surface = kOnSurface * diagonal, near_surface = kNearSurface * diagonal;
   {
     std::vector<ModelPoint> points(nm);
     for (int i = 0; i < nm; ++i) points[i] = {i < nv ? model.V[i] : samples[i - nv], i};
     const ModelPointQuery query{cage_bvh, cage_closed, on_surface, near_surface, rounding,
-                                points,   model_dist,  upper,      where};
+                                points,   model_dist,  lower,      upper,        where};
+    Aabb box;
+    for (const ModelPoint& m : points) box.extend(m.p);
 #pragma omp parallel if (nm > kParallelMin)
 #pragma omp single
-    locate_group(query, 0, nm, 0);
+    locate_group(query, 0, nm, box, 0);
   }
-  // Exact distances where a group's bound leaves the largest open: a point left out is provably
-  // (with room for rounding) no farther than the largest distance known, so that is the largest
-  // of all points. (The smallest needs no such care: any point's distance bounds the search for
-  // the exact minimum below.)
-  double farthest = -kInf, nearest = kInf;
+  // Exact distances where a ball's bounds leave the largest open. The largest lower bound is at
+  // most the largest distance, so a point whose upper bound is below it (with room for rounding)
+  // cannot be the farthest, and every point that can be is measured. (The smallest needs no such
+  // care: any point's distance bounds the search for the exact minimum below.)
+  double threshold = -kInf, nearest = kInf;
+  for (int i = 0; i < nm; ++i) {
+    if (std::isnan(model_dist[i])) {
+      threshold = std::max(threshold, lower[i]);
+    } else {
+      threshold = std::max(threshold, model_dist[i]);
+      nearest = std::min(nearest, model_dist[i]);
+    }
+  }
+  {
+    std::vector<ModelPoint> open;
+    for (int i = 0; i < nm; ++i) {
+      if (std::isnan(model_dist[i]) && upper[i] + rounding > threshold) {
+        open.push_back({i < nv ? model.V[i] : samples[i - nv], i});
+      }
+    }
+    const int n = static_cast<int>(open.size());
+#pragma omp parallel if (n > kParallelMin)
+#pragma omp single
+    measure_farthest(cage_bvh, open, 0, n, threshold, rounding, model_dist, 0);
+  }
+  double farthest = -kInf;
   for (double d : model_dist) {
     if (std::isnan(d)) continue;
     farthest = std::max(farthest, d);
     nearest = std::min(nearest, d);
-  }
-  std::vector<int> open;
-  for (int i = 0; i < nm; ++i) {
-    if (std::isnan(model_dist[i]) && upper[i] + rounding > farthest) open.push_back(i);
-  }
-  {
-    const int n = static_cast<int>(open.size());
-#pragma omp parallel for schedule(dynamic, 256) if (n > kParallelMin)
-    for (int k = 0; k < n; ++k) {
-      const Vec3& p = open[k] < nv ? model.V[open[k]] : samples[open[k] - nv];
-      model_dist[open[k]] = std::sqrt(cage_bvh.closest_point(p).distance_sq);
-    }
-  }
-  for (int i : open) {
-    farthest = std::max(farthest, model_dist[i]);
-    nearest = std::min(nearest, model_dist[i]);
   }
   lap("model_to_cage_and_inside");
   out.samples = static_cast<int>(samples.size());
@@ -775,7 +960,7 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
     const double model_volume = std::abs(signed_volume(model));
     if (out.model_closed && model_volume > 0) out.volume_ratio = out.cage_volume / model_volume;
     try {
-      const double hull_volume = signed_volume(convex_hull(model.V));
+      const double hull_volume = signed_volume(convex_hull(hull_candidates(model.V, rounding)));
       if (hull_volume > 0) out.hull_volume_ratio = out.cage_volume / hull_volume;
     } catch (const Error&) {
       // A flat model has no hull volume: the ratio stays NaN.

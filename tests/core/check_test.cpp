@@ -5,7 +5,10 @@
 
 #include <cmath>
 
+#include "core/bvh.h"
+#include "core/convex_hull.h"
 #include "core/errors.h"
+#include "core/geometry.h"
 #include "core/mesh_io.h"
 
 namespace autocage {
@@ -388,6 +391,102 @@ TEST(Check, ResultsDoNotDependOnTheThreadCount) {
   EXPECT_EQ(one.mean_distance_cage_to_model, two.mean_distance_cage_to_model);
   EXPECT_EQ(one.min_distance, two.min_distance);
   EXPECT_EQ(one.reason, two.reason);
+}
+
+// Point by point, without any structure: is p inside the closed mesh (odd winding number), and
+// how far is it from the surface?
+bool inside_by_winding(const Mesh& cage, const Vec3& p) {
+  double sum = 0;
+  for (const Tri& t : cage.F) sum += solid_angle(p, cage.V[t[0]], cage.V[t[1]], cage.V[t[2]]);
+  return std::lround(sum / (4 * M_PI)) % 2 != 0;
+}
+double distance_to(const Mesh& mesh, const Vec3& p) {
+  double best = INFINITY;
+  for (const Tri& t : mesh.F) {
+    best = std::min(best, point_triangle_distance_sq(p, mesh.V[t[0]], mesh.V[t[1]], mesh.V[t[2]]));
+  }
+  return std::sqrt(best);
+}
+
+TEST(Check, GroupedInsideTestAgreesWithEveryPointAlone) {
+  // A lattice of 27000 model vertices filling space around a cube with one corner pushed deep
+  // inside (not convex): groups far from the cage, points near it, inside and outside.
+  Mesh cage = cube(1.5);
+  cage.V[7] = Vec3(0.2, 0.3, 0.1);
+  Mesh model;
+  const int n = 30;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      for (int k = 0; k < n; ++k) {
+        // Irrational-looking steps and offsets keep every point off the cage's planes.
+        model.V.emplace_back(-1.9 + 3.7 * i / (n - 1) + 0.00123, -1.8 + 3.6 * j / (n - 1) + 0.00457,
+                             -1.85 + 3.7 * k / (n - 1) + 0.00789);
+      }
+    }
+  }
+  model.F = {{0, 1, n}};  // one small face in a corner, outside the cage
+  int outside = 0;
+  double farthest = 0;
+  for (const Vec3& p : model.V) {
+    outside += !inside_by_winding(cage, p);
+    farthest = std::max(farthest, distance_to(cage, p));
+  }
+  ASSERT_GT(outside, 1000);
+  ASSERT_LT(outside, 26000);
+  CheckOptions options;
+  options.surface_samples = 0;  // the vertices alone, to count by hand
+  const int threads = omp_get_max_threads();
+  for (int t : {1, 2}) {
+    omp_set_num_threads(t);
+    const CageCheck c = check_cage(model, cage, options);
+    EXPECT_EQ(c.vertices_outside, outside) << t << " threads";
+    EXPECT_EQ(c.vertices_on_boundary, 0);
+    EXPECT_NEAR(c.hausdorff_model_to_cage * c.diagonal, farthest, 1e-12 * farthest);
+  }
+  omp_set_num_threads(threads);
+}
+
+TEST(Check, LargestModelDistanceIsThatOfTheFarthestPoint) {
+  // A dense sphere in a cage that hugs one side and leaves room on the other: the farthest
+  // vertex is in one place, among thousands the groups bound but do not measure.
+  const Mesh model = sphere(5);  // 8k faces
+  Mesh cage = sphere(2, 1.2, Vec3(0.15, 0, 0));
+  double farthest = 0;
+  for (const Vec3& p : model.V) farthest = std::max(farthest, distance_to(cage, p));
+  CheckOptions options;
+  options.surface_samples = 0;
+  const CageCheck c = check_cage(model, cage, options);
+  EXPECT_TRUE(c.valid()) << c.reason;
+  EXPECT_NEAR(c.hausdorff_model_to_cage * c.diagonal, farthest, 1e-12 * farthest);
+}
+
+TEST(Check, HullRatioIsThatOfEveryVertex) {
+  // The hull of the dense bunny's vertices, from qhull on all of them, against check's, which
+  // gives qhull only those that can be on the hull.
+  const Mesh bunny = subdivide_midpoint(read_mesh(AUTOCAGE_ASSETS "/bunny.obj"));
+  const Aabb b = bounding_box(bunny.V);
+  const Vec3 pad = Vec3::Constant(0.05 * b.diagonal());
+  const Mesh cage = box(b.min - pad, b.max + pad);
+  const CageCheck c = check_cage(bunny, cage);
+  const double hull_volume = signed_volume(convex_hull(bunny.V));
+  EXPECT_NEAR(c.hull_volume_ratio, c.cage_volume / hull_volume, 1e-12 * c.hull_volume_ratio);
+}
+
+TEST(Check, GivenModelBvhGivesTheSameResults) {
+  const Mesh model = sphere(3);
+  Mesh cage = sphere(2, 1.1);
+  cage.V[5] = Vec3(0.5, 0, 0);
+  const TriangleBvh bvh(model);
+  const CageCheck a = check_cage(model, cage), b = check_cage(model, bvh, cage);
+  EXPECT_EQ(a.reason, b.reason);
+  EXPECT_EQ(a.vertices_outside, b.vertices_outside);
+  EXPECT_EQ(a.contact_faces, b.contact_faces);
+  EXPECT_EQ(a.min_distance, b.min_distance);
+  EXPECT_EQ(a.hausdorff_cage_to_model, b.hausdorff_cage_to_model);
+  EXPECT_EQ(a.hausdorff_model_to_cage, b.hausdorff_model_to_cage);
+  EXPECT_EQ(a.mean_distance_cage_to_model, b.mean_distance_cage_to_model);
+  const Mesh other = sphere(2);
+  EXPECT_THROW(check_cage(other, bvh, cage), Error);
 }
 
 TEST(Check, JsonAndTextReports) {
