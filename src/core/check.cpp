@@ -535,9 +535,16 @@ std::vector<Vec3> hull_candidates(const std::vector<Vec3>& points, double margin
                ? std::clamp(static_cast<int>((p[axis] - box.min[axis]) / size[axis]), 0, kCells - 1)
                : 0;
   };
-  std::vector<char> cell_inside(kCells * kCells * kCells);
-#pragma omp parallel for schedule(dynamic, 16) if (np > 16 * kParallelMin)
+  std::vector<int> cell(np);
+  std::vector<char> cell_inside(kCells * kCells * kCells, 0);  // 1 if used, then 2 if inside
+  for (int i = 0; i < np; ++i) {
+    const Vec3& p = points[i];
+    cell[i] = cell_of(p, 0) + kCells * (cell_of(p, 1) + kCells * cell_of(p, 2));
+    cell_inside[cell[i]] = 1;
+  }
+#pragma omp parallel for schedule(dynamic, 64) if (np > 16 * kParallelMin)
   for (int c = 0; c < kCells * kCells * kCells; ++c) {
+    if (!cell_inside[c]) continue;
     const Vec3 lo =
         box.min + size.cwiseProduct(Vec3(c % kCells, c / kCells % kCells, c / kCells / kCells));
     bool inside = true;
@@ -546,15 +553,11 @@ std::vector<Vec3> hull_candidates(const std::vector<Vec3>& points, double margin
       const Vec3 far(n.x() > 0 ? size.x() : 0, n.y() > 0 ? size.y() : 0, n.z() > 0 ? size.z() : 0);
       inside = n.dot(lo + far) < offsets[f] - margin;  // the margin covers the cell's rounding
     }
-    cell_inside[c] = inside;
+    if (inside) cell_inside[c] = 2;
   }
   std::vector<char> keep(np);
 #pragma omp parallel for schedule(static) if (np > 16 * kParallelMin)
-  for (int i = 0; i < np; ++i) {
-    const Vec3& p = points[i];
-    const int c = cell_of(p, 0) + kCells * (cell_of(p, 1) + kCells * cell_of(p, 2));
-    keep[i] = !cell_inside[c] && !strictly_inside(p);
-  }
+  for (int i = 0; i < np; ++i) keep[i] = cell_inside[cell[i]] != 2 && !strictly_inside(points[i]);
   std::vector<Vec3> out = inner.V;  // the hull's own vertices are not kept by the test
   for (int i = 0; i < np; ++i) {
     if (keep[i]) out.push_back(points[i]);
@@ -902,19 +905,31 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
       const Vec3 &a = cage.V[t[0]], &b = cage.V[t[1]], &c = cage.V[t[2]];
       // Model triangles entirely farther than the best distance from the face's plane, on one
       // side, cannot be closer: most candidates of a tight cage go that way, before any exact test.
+      // Nor can those entirely beyond one of the planes through an edge, square to the face, by
+      // more than that: the ones where the face's plane cuts the model beside the face.
       Vec3 n = (b - a).cross(c - a);
       if (n.norm() > 0) n.normalize();  // a degenerate face prunes nothing
+      const Vec3* corner[3] = {&a, &b, &c};
+      Vec3 side[3];  // outward in the face's plane, square to each edge
+      for (int k = 0; k < 3; ++k) {
+        side[k] = (*corner[(k + 1) % 3] - *corner[k]).cross(n);
+        if (side[k].norm() > 0) side[k].normalize();
+      }
       double best_sq = radius * radius, best = radius;
       bool found = false;
       model_bvh.for_each_near(face_box(cage, t), radius, [&](int g) {
         const Tri& s = model.F[g];
-        const double h0 = n.dot(model.V[s[0]] - a), h1 = n.dot(model.V[s[1]] - a),
-                     h2 = n.dot(model.V[s[2]] - a);
+        const Vec3 &p0 = model.V[s[0]], &p1 = model.V[s[1]], &p2 = model.V[s[2]];
+        const double h0 = n.dot(p0 - a), h1 = n.dot(p1 - a), h2 = n.dot(p2 - a);
         // (With slack: rounding must not prune a triangle the exact test calls touching.)
         const double reach = best + slack;
         if (std::min({h0, h1, h2}) > reach || std::max({h0, h1, h2}) < -reach) return true;
-        const double d_sq =
-            triangle_triangle_distance_sq(a, b, c, model.V[s[0]], model.V[s[1]], model.V[s[2]]);
+        for (int k = 0; k < 3; ++k) {
+          const Vec3& m = side[k];
+          const Vec3& o = *corner[k];
+          if (m.dot(p0 - o) > reach && m.dot(p1 - o) > reach && m.dot(p2 - o) > reach) return true;
+        }
+        const double d_sq = triangle_triangle_distance_sq(a, b, c, p0, p1, p2);
         if (d_sq <= best_sq) {
           found = true;
           best_sq = d_sq;
