@@ -354,21 +354,20 @@ void locate_group(const ModelPointQuery& q, int begin, int end, const Aabb& box,
       }
     }
     if (parts.left == end) return;
-    if (parts.right > parts.left && parts.right < end) {
-      // Both halves non-empty: recurse. (Otherwise the remaining points are all equal along the
-      // widest axis of a box they do not span, or few: point by point below.)
-      if (end - parts.left > kTaskMin) {
+    if (parts.right == parts.left || parts.right == end) {
+      // The points outside the ball are all on one side of the centre: their own box is smaller.
+      const Aabb& rest = parts.right == end ? parts.left_box : parts.right_box;
+      locate_group(q, parts.left, end, rest, depth + 1);
+    } else if (end - parts.left > kTaskMin) {
 #pragma omp task default(shared)
-        locate_group(q, parts.left, parts.right, parts.left_box, depth + 1);
-        locate_group(q, parts.right, end, parts.right_box, depth + 1);
+      locate_group(q, parts.left, parts.right, parts.left_box, depth + 1);
+      locate_group(q, parts.right, end, parts.right_box, depth + 1);
 #pragma omp taskwait
-      } else {
-        locate_group(q, parts.left, parts.right, parts.left_box, depth + 1);
-        locate_group(q, parts.right, end, parts.right_box, depth + 1);
-      }
-      return;
+    } else {
+      locate_group(q, parts.left, parts.right, parts.left_box, depth + 1);
+      locate_group(q, parts.right, end, parts.right_box, depth + 1);
     }
-    begin = parts.left;
+    return;
   }
   for (int i = begin; i < end; ++i) {
     const ModelPoint& m = q.points[i];
