@@ -108,7 +108,8 @@ struct CageCheck {
 /// indices and finite coordinates; raises InputError("", ...) if the model has no vertices or the
 /// cage no faces. Deterministic: results do not depend on the thread count.
 CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& options = {});
-/// The same with a BVH over `model` already built (the pipeline's), which saves building one.
+/// The same with a BVH built over `model` itself (the pipeline's, say), which saves building one
+/// (most of the time on a large model). Raises Error if model_bvh is over another mesh.
 CageCheck check_cage(const Mesh& model, const TriangleBvh& model_bvh, const Mesh& cage,
                      const CheckOptions& options = {});
 
