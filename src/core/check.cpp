@@ -479,8 +479,9 @@ void sample_faces(const Mesh& mesh, int target, std::vector<Vec3>& points,
 // grid wholly inside drop their points at once; only points in the other cells are tested. All
 // points if the extremes are flat.
 std::vector<Vec3> hull_candidates(const std::vector<Vec3>& points, double margin) {
+  if (static_cast<int>(points.size()) < kParallelMin) return points;  // qhull is quick enough
   // Directions spread evenly over a half sphere (a Fibonacci spiral), each searched both ways.
-  constexpr int kDirs = 32;
+  constexpr int kDirs = 48;
   std::vector<Vec3> dirs;
   for (int k = 0; k < kDirs; ++k) {
     const double z = (k + 0.5) / kDirs, r = std::sqrt(1 - z * z), phi = k * 2.399963229728653;
@@ -526,7 +527,7 @@ std::vector<Vec3> hull_candidates(const std::vector<Vec3>& points, double margin
     return true;
   };
   // A cell is inside when its corner farthest along each normal is.
-  constexpr int kCells = 32;
+  constexpr int kCells = 64;
   const Aabb box = bounding_box(points);
   const Vec3 size = box.extent() / kCells;
   auto cell_of = [&](const Vec3& p, int axis) {
