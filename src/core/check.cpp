@@ -527,26 +527,27 @@ std::vector<Vec3> hull_candidates(const std::vector<Vec3>& points, double margin
     return true;
   };
   // A cell is inside when its corner farthest along each normal is.
-  constexpr int kCells = 64;
+  // About four points a cell if they filled the box; a surface fills far fewer cells.
+  const int cells = std::clamp(static_cast<int>(std::cbrt(np / 4.0)), 16, 64);
   const Aabb box = bounding_box(points);
-  const Vec3 size = box.extent() / kCells;
+  const Vec3 size = box.extent() / cells;
   auto cell_of = [&](const Vec3& p, int axis) {
     return size[axis] > 0
-               ? std::clamp(static_cast<int>((p[axis] - box.min[axis]) / size[axis]), 0, kCells - 1)
+               ? std::clamp(static_cast<int>((p[axis] - box.min[axis]) / size[axis]), 0, cells - 1)
                : 0;
   };
   std::vector<int> cell(np);
-  std::vector<char> cell_inside(kCells * kCells * kCells, 0);  // 1 if used, then 2 if inside
+  std::vector<char> cell_inside(cells * cells * cells, 0);  // 1 if used, then 2 if inside
   for (int i = 0; i < np; ++i) {
     const Vec3& p = points[i];
-    cell[i] = cell_of(p, 0) + kCells * (cell_of(p, 1) + kCells * cell_of(p, 2));
+    cell[i] = cell_of(p, 0) + cells * (cell_of(p, 1) + cells * cell_of(p, 2));
     cell_inside[cell[i]] = 1;
   }
 #pragma omp parallel for schedule(dynamic, 64) if (np > 16 * kParallelMin)
-  for (int c = 0; c < kCells * kCells * kCells; ++c) {
+  for (int c = 0; c < cells * cells * cells; ++c) {
     if (!cell_inside[c]) continue;
     const Vec3 lo =
-        box.min + size.cwiseProduct(Vec3(c % kCells, c / kCells % kCells, c / kCells / kCells));
+        box.min + size.cwiseProduct(Vec3(c % cells, c / cells % cells, c / cells / cells));
     bool inside = true;
     for (int f = 0; f < nf && inside; ++f) {
       const Vec3& n = normals[f];
