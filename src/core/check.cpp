@@ -9,7 +9,8 @@
 //   is a test on the line where their planes cross. Pairs sharing an edge can only meet beyond it
 //   when they are coplanar on the same side (a fold).
 // - Contact and the minimum distance: an upper bound from point distances, then exact
-//   triangle-triangle distances for the model triangles within that bound of each cage face.
+//   triangle-triangle distances for the model triangles within that bound of each cage face
+//   (those farther than it from the face's plane or beyond an edge's plane need none).
 // - Inside: ray parity against the cage BVH along two fixed skew directions; when they disagree
 //   or the point is very near the cage, the exact winding number (sum of solid angles) decides.
 //   The model's points are taken in groups split along their widest axis: the ball about a
