@@ -9,12 +9,21 @@
 //   is a test on the line where their planes cross. Pairs sharing an edge can only meet beyond it
 //   when they are coplanar on the same side (a fold).
 // - Contact and the minimum distance: an upper bound from point distances, then exact
-//   triangle-triangle distances for the model triangles within that bound of each cage face.
+//   triangle-triangle distances for the model triangles within that bound of each cage face
+//   (those farther than it from the face's plane or beyond an edge's plane need none).
 // - Inside: ray parity against the cage BVH along two fixed skew directions; when they disagree
 //   or the point is very near the cage, the exact winding number (sum of solid angles) decides.
+//   The model's points are taken in groups split along their widest axis: the ball about a
+//   group's centre with radius the centre's distance to the cage holds no cage point, so the
+//   centre's side is the side of every point in it. Only points near the cage go one by one.
 // - Distances: closest points on BVHs from a barycentric lattice on every cage face (corners
-//   included) and from the model's vertices plus random surface samples. Every parallel loop
-//   writes per-item results that are then reduced serially, so results do not depend on threads.
+//   included) and from the model's vertices plus random surface samples. Of the latter only the
+//   largest is reported: a point in a ball is within its offset of the centre's distance, and the
+//   points that may be the farthest by those bounds are measured exactly.
+// - The convex hull of the model's vertices by qhull, after dropping the vertices strictly inside
+//   the hull of a few dozen extreme ones (which leaves the hull unchanged).
+// Every parallel loop or task writes per-item results that are then reduced serially, and groups
+// depend on coordinates only, so results do not depend on the number of threads.
 #include "core/check.h"
 
 #include <omp.h>
@@ -23,6 +32,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <numeric>
 #include <random>
 
@@ -254,17 +264,172 @@ Where locate_point(const TriangleBvh& cage_bvh, const Vec3& p, double distance, 
   return winding % 2 ? Where::Inside : Where::Outside;
 }
 
+// Model points (vertices and surface samples) against the cage, in groups: the ball about a
+// group's centre c of radius dist(c, cage) holds no cage point, so every point inside it is on
+// c's side of the cage (one connected cage-free region) and its distance is within |p - c| of
+// c's. Points outside the ball are split into smaller groups; small groups go point by point.
+struct ModelPoint {
+  Vec3 p;
+  int index;  // into the caller's arrays
+};
+
+struct ModelPointQuery {
+  const TriangleBvh& cage_bvh;
+  bool locate;  // the cage's edges pair up: inside is defined
+  double on_surface, near_surface;
+  double rounding;  // absolute: covers rounding in centres, radii and distances
+  std::vector<ModelPoint>& points;
+  // Outputs by ModelPoint::index. dist is NaN where a ball only bounds it in [lower, upper].
+  std::vector<double>& dist;
+  std::vector<double>& lower;
+  std::vector<double>& upper;
+  std::vector<Where>& where;
+};
+
+// Groups of this many points or fewer are tested point by point.
+constexpr int kGroupMin = 8;
+// Groups larger than this are split in parallel tasks.
+constexpr int kTaskMin = 8192;
+
+// Reorders points [begin, end) into [those keep() says | the others with p[axis] < split | the
+// rest], and returns the two boundaries and the tight boxes of the last two parts: one pass.
+struct Split {
+  int left, right;  // the second part starts at left, the third at right
+  Aabb left_box, right_box;
+};
+template <class Keep>
+Split split_points(std::vector<ModelPoint>& points, int begin, int end, Keep&& keep, int axis,
+                   double split) {
+  Split out;
+  int lo = begin, i = begin, hi = end;
+  while (i < hi) {
+    const Vec3& p = points[i].p;
+    if (keep(p)) {
+      std::swap(points[lo++], points[i++]);  // what comes back from lo is already in the middle
+    } else if (p[axis] < split) {
+      out.left_box.extend(p);
+      ++i;
+    } else {
+      out.right_box.extend(p);
+      std::swap(points[i], points[--hi]);
+    }
+  }
+  out.left = lo;
+  out.right = hi;
+  return out;
+}
+
+// Points [begin, end) of q.points, whose bounding box is `box`; reorders them (deterministically,
+// by their coordinates only).
+void locate_group(const ModelPointQuery& q, int begin, int end, const Aabb& box, int depth) {
+  if (end - begin > kGroupMin && depth < 64) {
+    const Vec3 centre = box.center();
+    const double radius = 0.5 * box.diagonal();
+    const double d = std::sqrt(q.cage_bvh.closest_point(centre).distance_sq);
+    // Points nearer the centre than this are in its cage-free ball, and not on the cage.
+    const double reach = d - q.on_surface - q.rounding;
+    int axis = 0;
+    box.extent().maxCoeff(&axis);
+    Split parts;
+    if (reach > radius) {
+      parts.left = parts.right = end;  // the whole box is in the ball
+    } else if (reach > 0.25 * radius) {
+      parts = split_points(
+          q.points, begin, end,
+          [&](const Vec3& p) { return (p - centre).squaredNorm() < reach * reach; }, axis,
+          centre[axis]);
+    } else {
+      parts = split_points(
+          q.points, begin, end, [](const Vec3&) { return false; }, axis, centre[axis]);
+    }
+    if (parts.left > begin) {
+      const Where side = q.locate
+                             ? locate_point(q.cage_bvh, centre, d, q.on_surface, q.near_surface)
+                             : Where::Inside;
+      for (int i = begin; i < parts.left; ++i) {
+        const int k = q.points[i].index;
+        const double offset = (q.points[i].p - centre).norm();
+        q.lower[k] = d - offset;
+        q.upper[k] = d + offset;
+        q.where[k] = side;
+      }
+    }
+    if (parts.left == end) return;
+    if (parts.right == parts.left || parts.right == end) {
+      // The points outside the ball are all on one side of the centre: their own box is smaller.
+      const Aabb& rest = parts.right == end ? parts.left_box : parts.right_box;
+      locate_group(q, parts.left, end, rest, depth + 1);
+    } else if (end - parts.left > kTaskMin) {
+#pragma omp task default(shared)
+      locate_group(q, parts.left, parts.right, parts.left_box, depth + 1);
+      locate_group(q, parts.right, end, parts.right_box, depth + 1);
+#pragma omp taskwait
+    } else {
+      locate_group(q, parts.left, parts.right, parts.left_box, depth + 1);
+      locate_group(q, parts.right, end, parts.right_box, depth + 1);
+    }
+    return;
+  }
+  for (int i = begin; i < end; ++i) {
+    const ModelPoint& m = q.points[i];
+    const double d = std::sqrt(q.cage_bvh.closest_point(m.p).distance_sq);
+    q.dist[m.index] = d;
+    if (q.locate) q.where[m.index] = locate_point(q.cage_bvh, m.p, d, q.on_surface, q.near_surface);
+  }
+}
+
+// Exact distances to the cage of those points [begin, end) that may be farther than `floor`:
+// a group whose ball about its centre c, of radius r, has dist(c) + r below the floor (with room
+// for rounding) holds none.
+void measure_farthest(const TriangleBvh& cage_bvh, std::vector<ModelPoint>& points, int begin,
+                      int end, double floor, double rounding, std::vector<double>& dist,
+                      int depth) {
+  if (end - begin > kGroupMin && depth < 64) {
+    Aabb box;
+    for (int i = begin; i < end; ++i) box.extend(points[i].p);
+    const Vec3 centre = box.center();
+    double radius_sq = 0;
+    for (int i = begin; i < end; ++i) {
+      radius_sq = std::max(radius_sq, (points[i].p - centre).squaredNorm());
+    }
+    const double d = std::sqrt(cage_bvh.closest_point(centre).distance_sq);
+    if (d + std::sqrt(radius_sq) + rounding <= floor) return;
+    int axis = 0;
+    box.extent().maxCoeff(&axis);
+    const double split = centre[axis];
+    const int mid =
+        static_cast<int>(std::partition(points.begin() + begin, points.begin() + end,
+                                        [&](const ModelPoint& m) { return m.p[axis] < split; }) -
+                         points.begin());
+    if (mid > begin && mid < end) {
+      if (end - begin > kTaskMin) {
+#pragma omp task default(shared)
+        measure_farthest(cage_bvh, points, begin, mid, floor, rounding, dist, depth + 1);
+        measure_farthest(cage_bvh, points, mid, end, floor, rounding, dist, depth + 1);
+#pragma omp taskwait
+      } else {
+        measure_farthest(cage_bvh, points, begin, mid, floor, rounding, dist, depth + 1);
+        measure_farthest(cage_bvh, points, mid, end, floor, rounding, dist, depth + 1);
+      }
+      return;
+    }
+  }
+  for (int i = begin; i < end; ++i) {
+    dist[points[i].index] = std::sqrt(cage_bvh.closest_point(points[i].p).distance_sq);
+  }
+}
+
 // Portable uniform double in [0, 1) from a 64-bit Mersenne twister (the standard distributions
 // differ between library implementations; this does not).
 double uniform01(std::mt19937_64& rng) { return (rng() >> 11) * (1.0 / 9007199254740992.0); }
 
 std::vector<Vec3> sample_surface(const Mesh& mesh, int count, uint32_t seed) {
-  std::vector<double> cumulative(mesh.F.size());
-  double total = 0;
-  for (int f = 0; f < static_cast<int>(mesh.F.size()); ++f) {
-    total += face_area(mesh, f);
-    cumulative[f] = total;
-  }
+  const int nf = static_cast<int>(mesh.F.size());
+  std::vector<double> cumulative(nf);
+#pragma omp parallel for schedule(static) if (nf > 16 * kParallelMin)
+  for (int f = 0; f < nf; ++f) cumulative[f] = face_area(mesh, f);
+  double total = 0;  // summed in order: the same total on any number of threads
+  for (int f = 0; f < nf; ++f) cumulative[f] = total += cumulative[f];
   std::vector<Vec3> points;
   if (!(total > 0) || count <= 0) return points;
   points.reserve(count);
@@ -307,6 +472,99 @@ void sample_faces(const Mesh& mesh, int target, std::vector<Vec3>& points,
     }
     offsets[f + 1] = static_cast<int>(points.size());
   }
+}
+
+// The points that may be vertices of their convex hull: those not strictly inside (by more than
+// `margin`) the hull of their extreme points along a few dozen directions. Dropping points inside
+// the hull leaves the hull as it was, and qhull has far fewer points to sort out. The cells of a
+// grid wholly inside drop their points at once; only points in the other cells are tested. All
+// points if the extremes are flat.
+std::vector<Vec3> hull_candidates(const std::vector<Vec3>& points, double margin) {
+  if (static_cast<int>(points.size()) < kParallelMin) return points;  // qhull is quick enough
+  // Directions spread evenly over a half sphere (a Fibonacci spiral), each searched both ways.
+  constexpr int kDirs = 48;
+  std::vector<Vec3> dirs;
+  for (int k = 0; k < kDirs; ++k) {
+    const double z = (k + 0.5) / kDirs, r = std::sqrt(1 - z * z), phi = k * 2.399963229728653;
+    dirs.emplace_back(r * std::cos(phi), r * std::sin(phi), z);
+  }
+  const int np = static_cast<int>(points.size());
+  std::array<int, 2 * kDirs> extreme{};
+  std::array<double, 2 * kDirs> value;
+  value.fill(-kInf);
+  // Any points make an inner hull: every fourth is as good and a quarter of the work.
+  for (int i = 0; i < np; i += 4) {
+    for (int k = 0; k < kDirs; ++k) {
+      const double v = dirs[k].dot(points[i]);
+      if (v > value[2 * k]) value[2 * k] = v, extreme[2 * k] = i;
+      if (-v > value[2 * k + 1]) value[2 * k + 1] = -v, extreme[2 * k + 1] = i;
+    }
+  }
+  std::vector<Vec3> corners;
+  for (int i : extreme) corners.push_back(points[i]);
+  Mesh inner;
+  try {
+    inner = convex_hull(corners);
+  } catch (const Error&) {
+    return points;
+  }
+  std::vector<Vec3> normals;
+  std::vector<double> offsets;
+  for (const Tri& t : inner.F) {
+    const Vec3 &a = inner.V[t[0]], &b = inner.V[t[1]], &c = inner.V[t[2]];
+    const Vec3 n = (b - a).cross(c - a);
+    const double longest_sq =
+        std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+    // A sliver's plane is not to be trusted; without it the test would drop points outside.
+    if (!(n.norm() > 1e-6 * longest_sq)) return points;
+    normals.push_back(n.normalized());
+    offsets.push_back(normals.back().dot(a) - margin);
+  }
+  const int nf = static_cast<int>(normals.size());
+  auto strictly_inside = [&](const Vec3& p) {
+    for (int f = 0; f < nf; ++f) {
+      if (!(normals[f].dot(p) < offsets[f])) return false;
+    }
+    return true;
+  };
+  // A cell is inside when its corner farthest along each normal is.
+  // About four points a cell if they filled the box; a surface fills far fewer cells.
+  const int cells = std::clamp(static_cast<int>(std::cbrt(np / 4.0)), 16, 64);
+  const Aabb box = bounding_box(points);
+  const Vec3 size = box.extent() / cells;
+  auto cell_of = [&](const Vec3& p, int axis) {
+    return size[axis] > 0
+               ? std::clamp(static_cast<int>((p[axis] - box.min[axis]) / size[axis]), 0, cells - 1)
+               : 0;
+  };
+  std::vector<int> cell(np);
+  std::vector<char> cell_inside(cells * cells * cells, 0);  // 1 if used, then 2 if inside
+  for (int i = 0; i < np; ++i) {
+    const Vec3& p = points[i];
+    cell[i] = cell_of(p, 0) + cells * (cell_of(p, 1) + cells * cell_of(p, 2));
+    cell_inside[cell[i]] = 1;
+  }
+#pragma omp parallel for schedule(dynamic, 64) if (np > 16 * kParallelMin)
+  for (int c = 0; c < cells * cells * cells; ++c) {
+    if (!cell_inside[c]) continue;
+    const Vec3 lo =
+        box.min + size.cwiseProduct(Vec3(c % cells, c / cells % cells, c / cells / cells));
+    bool inside = true;
+    for (int f = 0; f < nf && inside; ++f) {
+      const Vec3& n = normals[f];
+      const Vec3 far(n.x() > 0 ? size.x() : 0, n.y() > 0 ? size.y() : 0, n.z() > 0 ? size.z() : 0);
+      inside = n.dot(lo + far) < offsets[f] - margin;  // the margin covers the cell's rounding
+    }
+    if (inside) cell_inside[c] = 2;
+  }
+  std::vector<char> keep(np);
+#pragma omp parallel for schedule(static) if (np > 16 * kParallelMin)
+  for (int i = 0; i < np; ++i) keep[i] = cell_inside[cell[i]] != 2 && !strictly_inside(points[i]);
+  std::vector<Vec3> out = inner.V;  // the hull's own vertices are not kept by the test
+  for (int i = 0; i < np; ++i) {
+    if (keep[i]) out.push_back(points[i]);
+  }
+  return out;
 }
 
 void measure_triangle_shapes(const Mesh& mesh, CageCheck& out) {
@@ -422,7 +680,11 @@ bool CageCheck::valid() const {
                      [](CheckStatus s) { return s == CheckStatus::Passed; });
 }
 
-CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& options) {
+namespace {
+
+// given_bvh: over the model, or null to build one.
+CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh& cage,
+                     const CheckOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   if (model.V.empty()) throw InputError("", "the model has no vertices");
   if (cage.F.empty()) throw InputError("", "the cage has no faces");
@@ -510,38 +772,100 @@ CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& op
   lap("self_intersection");
 
   // Distances from the cage to the model (Hausdorff, mean), which also bound the minimum distance.
-  const TriangleBvh model_bvh(model);
+  std::unique_ptr<TriangleBvh> own_bvh;
+  if (!given_bvh) own_bvh = std::make_unique<TriangleBvh>(model);
+  const TriangleBvh& model_bvh = given_bvh ? *given_bvh : *own_bvh;
   lap("model_bvh");
   std::vector<Vec3> cage_points;
   std::vector<int> offsets;
   sample_faces(cage, options.cage_samples, cage_points, offsets);
   std::vector<double> cage_dist(cage_points.size(), kInf);
+  // Far above the rounding error of a distance, a box centre or a radius, far below anything
+  // measured.
+  Aabb both = bounding_box(model.V);
+  both.extend(cage_bvh.bounds());
+  const double rounding =
+      1e-9 * (diagonal + both.min.cwiseAbs().cwiseMax(both.max.cwiseAbs()).maxCoeff());
   if (!model.F.empty()) {
-    const int n = static_cast<int>(cage_points.size());
-#pragma omp parallel for schedule(dynamic, 256) if (n > kParallelMin)
-    for (int i = 0; i < n; ++i) {
-      cage_dist[i] = std::sqrt(model_bvh.closest_point(cage_points[i]).distance_sq);
+    // A lattice point's distance is at most its neighbour's plus the step between them: that
+    // bound prunes the model BVH from the first node, and the closest point found is the same.
+#pragma omp parallel for schedule(dynamic, \
+                                  1) if (static_cast <int>(cage_points.size()) > kParallelMin)
+    for (int f = 0; f < nf; ++f) {
+      const int count = offsets[f + 1] - offsets[f];
+      int n = 0;
+      while ((n + 1) * (n + 2) / 2 < count) ++n;
+      int k = offsets[f], row_start = -1;
+      for (int i = 0; i <= n; ++i) {
+        for (int j = 0; j <= n - i; ++j, ++k) {
+          const int ref =
+              j > 0 ? k - 1 : row_start;  // the previous point, or the row below's first
+          double limit_sq = kInf;
+          if (ref >= 0) {
+            const double reach =
+                cage_dist[ref] + (cage_points[k] - cage_points[ref]).norm() + rounding;
+            limit_sq = reach * reach;
+          }
+          TriangleBvh::Closest c = model_bvh.closest_point(cage_points[k], limit_sq);
+          if (c.face < 0) c = model_bvh.closest_point(cage_points[k]);
+          cage_dist[k] = std::sqrt(c.distance_sq);
+        }
+        row_start = k - (n + 1 - i);
+      }
     }
   }
 
   lap("cage_to_model");
   // 6, 7 and the distances from the model to the cage.
   const std::vector<Vec3> samples = sample_surface(model, options.surface_samples, options.seed);
-  std::vector<Vec3> model_points = model.V;
-  model_points.insert(model_points.end(), samples.begin(), samples.end());
-  const int nm = static_cast<int>(model_points.size());
-  std::vector<double> model_dist(nm);
+  const int nv = static_cast<int>(model.V.size());
+  const int nm = nv + static_cast<int>(samples.size());
+  std::vector<double> model_dist(nm, kNaN), lower(nm), upper(nm);
   std::vector<Where> where(nm, Where::Inside);
   const double on_surface = kOnSurface * diagonal, near_surface = kNearSurface * diagonal;
-#pragma omp parallel for schedule(dynamic, 256) if (nm > kParallelMin)
+  {
+    std::vector<ModelPoint> points(nm);
+    for (int i = 0; i < nm; ++i) points[i] = {i < nv ? model.V[i] : samples[i - nv], i};
+    const ModelPointQuery query{cage_bvh, cage_closed, on_surface, near_surface, rounding,
+                                points,   model_dist,  lower,      upper,        where};
+    Aabb box;
+    for (const ModelPoint& m : points) box.extend(m.p);
+#pragma omp parallel if (nm > kParallelMin)
+#pragma omp single
+    locate_group(query, 0, nm, box, 0);
+  }
+  // Exact distances where a ball's bounds leave the largest open. The largest lower bound is at
+  // most the largest distance, so a point whose upper bound is below it (with room for rounding)
+  // cannot be the farthest, and every point that can be is measured. (The smallest needs no such
+  // care: any point's distance bounds the search for the exact minimum below.)
+  double threshold = -kInf, nearest = kInf;
   for (int i = 0; i < nm; ++i) {
-    model_dist[i] = std::sqrt(cage_bvh.closest_point(model_points[i]).distance_sq);
-    if (cage_closed) {
-      where[i] = locate_point(cage_bvh, model_points[i], model_dist[i], on_surface, near_surface);
+    if (std::isnan(model_dist[i])) {
+      threshold = std::max(threshold, lower[i]);
+    } else {
+      threshold = std::max(threshold, model_dist[i]);
+      nearest = std::min(nearest, model_dist[i]);
     }
   }
+  {
+    std::vector<ModelPoint> open;
+    for (int i = 0; i < nm; ++i) {
+      if (std::isnan(model_dist[i]) && upper[i] + rounding > threshold) {
+        open.push_back({i < nv ? model.V[i] : samples[i - nv], i});
+      }
+    }
+    const int n = static_cast<int>(open.size());
+#pragma omp parallel if (n > kParallelMin)
+#pragma omp single
+    measure_farthest(cage_bvh, open, 0, n, threshold, rounding, model_dist, 0);
+  }
+  double farthest = -kInf;
+  for (double d : model_dist) {
+    if (std::isnan(d)) continue;
+    farthest = std::max(farthest, d);
+    nearest = std::min(nearest, d);
+  }
   lap("model_to_cage_and_inside");
-  const int nv = static_cast<int>(model.V.size());
   out.samples = static_cast<int>(samples.size());
   for (int i = 0; i < nm; ++i) {
     if (where[i] == Where::Inside) continue;
@@ -573,7 +897,7 @@ CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& op
   const double clearance = options.clearance * diagonal;
   double bound = kInf;
   for (double d : cage_dist) bound = std::min(bound, d);
-  for (int i = 0; i < nm; ++i) bound = std::min(bound, model_dist[i]);
+  bound = std::min(bound, nearest);
   std::vector<double> face_min(nf, kInf);
   if (!model.F.empty()) {
     const double radius = std::max(bound, clearance), slack = 1e-9 * diagonal;
@@ -583,19 +907,31 @@ CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& op
       const Vec3 &a = cage.V[t[0]], &b = cage.V[t[1]], &c = cage.V[t[2]];
       // Model triangles entirely farther than the best distance from the face's plane, on one
       // side, cannot be closer: most candidates of a tight cage go that way, before any exact test.
+      // Nor can those entirely beyond one of the planes through an edge, square to the face, by
+      // more than that: the ones where the face's plane cuts the model beside the face.
       Vec3 n = (b - a).cross(c - a);
       if (n.norm() > 0) n.normalize();  // a degenerate face prunes nothing
+      const Vec3* corner[3] = {&a, &b, &c};
+      Vec3 side[3];  // outward in the face's plane, square to each edge
+      for (int k = 0; k < 3; ++k) {
+        side[k] = (*corner[(k + 1) % 3] - *corner[k]).cross(n);
+        if (side[k].norm() > 0) side[k].normalize();
+      }
       double best_sq = radius * radius, best = radius;
       bool found = false;
       model_bvh.for_each_near(face_box(cage, t), radius, [&](int g) {
         const Tri& s = model.F[g];
-        const double h0 = n.dot(model.V[s[0]] - a), h1 = n.dot(model.V[s[1]] - a),
-                     h2 = n.dot(model.V[s[2]] - a);
+        const Vec3 &p0 = model.V[s[0]], &p1 = model.V[s[1]], &p2 = model.V[s[2]];
+        const double h0 = n.dot(p0 - a), h1 = n.dot(p1 - a), h2 = n.dot(p2 - a);
         // (With slack: rounding must not prune a triangle the exact test calls touching.)
         const double reach = best + slack;
         if (std::min({h0, h1, h2}) > reach || std::max({h0, h1, h2}) < -reach) return true;
-        const double d_sq =
-            triangle_triangle_distance_sq(a, b, c, model.V[s[0]], model.V[s[1]], model.V[s[2]]);
+        for (int k = 0; k < 3; ++k) {
+          const Vec3& m = side[k];
+          const Vec3& o = *corner[k];
+          if (m.dot(p0 - o) > reach && m.dot(p1 - o) > reach && m.dot(p2 - o) > reach) return true;
+        }
+        const double d_sq = triangle_triangle_distance_sq(a, b, c, p0, p1, p2);
         if (d_sq <= best_sq) {
           found = true;
           best_sq = d_sq;
@@ -632,7 +968,7 @@ CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& op
     out.hausdorff_cage_to_model = hausdorff / diagonal;
     out.mean_distance_cage_to_model = area_sum > 0 ? weighted / area_sum / diagonal : kNaN;
   }
-  out.hausdorff_model_to_cage = *std::max_element(model_dist.begin(), model_dist.end()) / diagonal;
+  out.hausdorff_model_to_cage = farthest / diagonal;
   measure_triangle_shapes(cage, out);
 
   const EdgeCounts model_edges = count_edges(model);
@@ -641,7 +977,7 @@ CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& op
     const double model_volume = std::abs(signed_volume(model));
     if (out.model_closed && model_volume > 0) out.volume_ratio = out.cage_volume / model_volume;
     try {
-      const double hull_volume = signed_volume(convex_hull(model.V));
+      const double hull_volume = signed_volume(convex_hull(hull_candidates(model.V, rounding)));
       if (hull_volume > 0) out.hull_volume_ratio = out.cage_volume / hull_volume;
     } catch (const Error&) {
       // A flat model has no hull volume: the ratio stays NaN.
@@ -657,6 +993,18 @@ CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& op
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
+}
+
+}  // namespace
+
+CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& options) {
+  return run_checks(model, nullptr, cage, options);
+}
+
+CageCheck check_cage(const Mesh& model, const TriangleBvh& model_bvh, const Mesh& cage,
+                     const CheckOptions& options) {
+  if (&model_bvh.mesh() != &model) throw Error("check_cage: the BVH is not over the model");
+  return run_checks(model, &model_bvh, cage, options);
 }
 
 nlohmann::json check_to_json(const CageCheck& c) {

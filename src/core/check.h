@@ -16,6 +16,8 @@
 
 namespace autocage {
 
+class TriangleBvh;
+
 /// The checks of cage-quality.md, in the order they run.
 enum class CheckKind {
   Closed,              // every edge in exactly two faces (no boundary edge)
@@ -106,6 +108,10 @@ struct CageCheck {
 /// indices and finite coordinates; raises InputError("", ...) if the model has no vertices or the
 /// cage no faces. Deterministic: results do not depend on the thread count.
 CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& options = {});
+/// The same with a BVH built over `model` itself (the pipeline's, say), which saves building one
+/// (most of the time on a large model). Raises Error if model_bvh is over another mesh.
+CageCheck check_cage(const Mesh& model, const TriangleBvh& model_bvh, const Mesh& cage,
+                     const CheckOptions& options = {});
 
 /// Everything in CageCheck; NaN measures become null.
 nlohmann::json check_to_json(const CageCheck& check);
