@@ -446,6 +446,18 @@ void display_panel(Viewer& v) {
   tooltip(
       "Fit the model in the view (F). Left drag orbits, right or middle drag pans, the "
       "wheel zooms.");
+
+  // Refreshed every 30 frames so that the numbers can be read; a sleeping (idle) viewer shows a
+  // low rate, which is not slowness.
+  if (v.frame % 30 == 0 || v.shown_rate.frames == 0) {
+    v.shown_rate = summarize_frames(recent_frames(v.frame_times));
+    v.shown_work = summarize_frames(recent_frames(v.frame_work));
+  }
+  ImGui::TextDisabled("%.1f fps (p5 %.1f), %.1f ms of work a frame", v.shown_rate.mean_fps,
+                      v.shown_rate.p5_fps, v.shown_work.mean_ms);
+  tooltip(
+      "Frame rate over the last 120 frames: the mean and the rate 95% of the frames reach. "
+      "The work is the time a frame takes before the loop sleeps to stay near 60 fps.");
 }
 
 const char* explanation(Stage stage, NetSource source) {

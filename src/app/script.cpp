@@ -102,6 +102,8 @@ const std::map<std::string, Syntax>& syntax_table() {
       {"undo", {CommandKind::Undo, 0, 0, "undo"}},
       {"reset-deform", {CommandKind::ResetDeform, 0, 0, "reset-deform"}},
       {"export-deformed", {CommandKind::ExportDeformed, 1, 1, "export-deformed PATH"}},
+      {"measure-fps", {CommandKind::MeasureFps, 1, 2, "measure-fps FRAMES [PATH]"}},
+      {"expect-fps", {CommandKind::ExpectFps, 1, 1, "expect-fps MIN"}},
   };
   return table;
 }
@@ -204,6 +206,17 @@ ScriptCommand parse_command(std::vector<std::string> words) {
       }
       break;
     }
+    case CommandKind::MeasureFps:
+      cmd.count = parse_count(cmd.args[0]);
+      if (cmd.count < 1) throw OptionError("measure-fps: needs at least 1 frame");
+      if (cmd.args.size() > 1 && lower_extension(cmd.args[1]) != "json") {
+        throw OptionError("measure-fps: '" + cmd.args[1] + "' must end in .json");
+      }
+      break;
+    case CommandKind::ExpectFps:
+      cmd.number = parse_number(cmd.args[0]);
+      if (cmd.number <= 0) throw OptionError("expect-fps: '" + cmd.args[0] + "' is not positive");
+      break;
     default:
       break;
   }

@@ -20,6 +20,9 @@
 //   undo                    undo the last cage move
 //   reset-deform            the cage back to its rest pose (can be undone)
 //   export-deformed PATH    .obj/.off: the deformed model
+//   measure-fps N [PATH]    times the next N frames; prints the mean fps and the 5th-percentile
+//                           fps (95th-percentile frame time) and, with PATH (.json), writes them
+//   expect-fps MIN          fails unless the last measure-fps had a mean of at least MIN fps
 //   quit                    exit (0 unless a command failed)
 // '#' starts a comment; blank lines are ignored; a PATH with spaces may be "quoted".
 #pragma once
@@ -53,14 +56,17 @@ enum class CommandKind {
   Move,
   Undo,
   ResetDeform,
-  ExportDeformed
+  ExportDeformed,
+  MeasureFps,
+  ExpectFps
 };
 
 struct ScriptCommand {
   CommandKind kind = CommandKind::Quit;
   int line = 0;                    // 1-based line in the script file
   std::vector<std::string> args;   // the words after the command (flags removed)
-  int count = 1;                   // step, back, wait-frames
+  int count = 1;                   // step, back, wait-frames, measure-fps
+  double number = 0;               // expect-fps
   Stage stage = Stage::Model;      // run-to, expect-stage
   bool on = false;                 // show: on/off; screenshot: --ui
   bool expect_error = false;       // written as "expect-error COMMAND"

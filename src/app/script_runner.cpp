@@ -1,12 +1,14 @@
 // Executes a parsed --script between frames. A command either completes at once (show, view,
 // export, expect-*, select, move, undo, reset-deform, export-deformed) or waits: for its worker
-// request's ticket (open, set, run-to, step, back, play, pause), for frames, for the screenshot
-// taken later in the same frame, or for the binding (bind).
+// request's ticket (open, set, run-to, step, back, play, pause), for frames (wait-frames,
+// measure-fps), for the screenshot taken later in the same frame, or for the binding (bind).
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 
 #include "app/viewer.h"
 #include "core/errors.h"
+#include "core/mesh_io.h"
 #include "core/options.h"
 
 namespace autocage::app {
@@ -52,6 +54,41 @@ std::string check_expectation(const Viewer& v, const ScriptCommand& cmd) {
   return "";
 }
 
+std::string check_fps(const Viewer& v, const ScriptCommand& cmd) {
+  char text[160];
+  if (!v.script.last_fps) return "expect-fps needs a measure-fps before it";
+  if (v.script.last_fps->mean_fps >= cmd.number) return "";
+  std::snprintf(text, sizeof text, "expected at least %g fps, but measure-fps gave a mean of %.1f",
+                cmd.number, v.script.last_fps->mean_fps);
+  return text;
+}
+
+// The measured frames are in: prints the summary, writes it if asked, keeps it for expect-fps.
+std::string report_fps(Viewer& v, const ScriptCommand& cmd) {
+  ScriptRunner& s = v.script;
+  const FrameStats stats = summarize_frames(s.measured);
+  s.last_fps = stats;
+  const std::string line = "fps: " + describe_frames(stats) + ", " +
+                           std::to_string(s.measured_playing) + " while playing, at " +
+                           std::to_string(v.width) + "x" + std::to_string(v.height);
+  std::cout << line << std::endl;
+  set_status(v, line, false);
+  if (cmd.args.size() < 2) return "";
+  char json[512];
+  std::snprintf(json, sizeof json,
+                "{\n  \"frames\": %d,\n  \"playing_frames\": %d,\n  \"width\": %d,\n"
+                "  \"height\": %d,\n  \"mean_fps\": %.3f,\n  \"mean_ms\": %.3f,\n"
+                "  \"p5_fps\": %.3f,\n  \"p95_ms\": %.3f,\n  \"max_ms\": %.3f\n}\n",
+                stats.frames, s.measured_playing, v.width, v.height, stats.mean_fps, stats.mean_ms,
+                stats.p5_fps, stats.p95_ms, stats.max_ms);
+  try {
+    write_file_atomic(cmd.args[1], json);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
 void start(Viewer& v, const ScriptCommand& cmd) {
   ScriptRunner& s = v.script;
   s.running = &cmd;
@@ -89,6 +126,14 @@ void start(Viewer& v, const ScriptCommand& cmd) {
         return;
       case CommandKind::WaitFrames:
         s.frames_left = cmd.count;
+        return;
+      case CommandKind::MeasureFps:
+        s.measured.clear();
+        s.measured.reserve(static_cast<size_t>(cmd.count));
+        s.measured_playing = 0;
+        return;
+      case CommandKind::ExpectFps:
+        complete(v, cmd, check_fps(v, cmd));
         return;
       case CommandKind::Screenshot:
         request_screenshot(v, cmd.args[0], cmd.on);
@@ -170,6 +215,11 @@ bool finish(Viewer& v) {
     complete(v, cmd, v.deform.bind_error);
     return true;
   }
+  if (cmd.kind == CommandKind::MeasureFps) {
+    if (s.measured.size() < static_cast<size_t>(cmd.count)) return false;
+    complete(v, cmd, report_fps(v, cmd));
+    return true;
+  }
   if (cmd.kind == CommandKind::WaitFrames) {
     if (s.frames_left-- > 0) return false;
     complete(v, cmd, "");
@@ -198,6 +248,14 @@ void advance_script(Viewer& v) {
     return;
   }
   start(v, s.script.commands[s.next++]);
+}
+
+void record_script_frame(Viewer& v, double seconds) {
+  ScriptRunner& s = v.script;
+  if (!s.active || !s.running || s.running->kind != CommandKind::MeasureFps) return;
+  if (s.measured.size() >= static_cast<size_t>(s.running->count)) return;
+  s.measured.push_back(seconds);
+  if (v.snap.playing) ++s.measured_playing;
 }
 
 }  // namespace autocage::app

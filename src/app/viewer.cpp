@@ -20,6 +20,9 @@
 #include <fstream>
 #include <iostream>
 #include <thread>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include "core/errors.h"
 #include "core/mesh_io.h"
@@ -30,7 +33,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int kInitialWidth = 1280, kInitialHeight = 800;
 constexpr size_t kRecentCount = 8;
 constexpr int kPanelsWidth = 340 + 320;  // panels.cpp's two columns
 
@@ -287,6 +289,14 @@ std::string next_screenshot_path(Viewer& v) {
 }
 
 int run_viewer(const ViewerArgs& args) {
+#ifdef __GLIBC__
+  // A software rasteriser (llvmpipe) bins each frame's triangles into tens of megabytes it
+  // allocates and frees again; glibc would hand that back to the kernel every frame and the next
+  // frame would pay the page faults anew, which doubled the frame time of a 50k-face model.
+  // Keeping freed memory in the process costs only what the largest frame needed.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+#endif
   Viewer v;
   if (!args.script.empty()) {
     try {
@@ -312,7 +322,7 @@ int run_viewer(const ViewerArgs& args) {
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
   glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-  v.window = glfwCreateWindow(kInitialWidth, kInitialHeight, "autocage", nullptr, nullptr);
+  v.window = glfwCreateWindow(args.width, args.height, "autocage", nullptr, nullptr);
   if (!v.window) {
     std::cerr << "error: cannot create an OpenGL 3.3 core window\n";
     glfwTerminate();
@@ -380,11 +390,17 @@ int run_viewer(const ViewerArgs& args) {
       }
       glfwSwapBuffers(v.window);
       ++v.frame;
+      const auto worked = Clock::now();
 
       // Xvfb has no vsync: cap the loop at about 60 frames per second on the shared cores.
       const auto next = last_frame + std::chrono::milliseconds(16);
       std::this_thread::sleep_until(next);
-      last_frame = Clock::now();
+      const auto now = Clock::now();
+      const double interval = std::chrono::duration<double>(now - last_frame).count();
+      record_frame(v.frame_times, interval);
+      record_frame(v.frame_work, std::chrono::duration<double>(worked - last_frame).count());
+      record_script_frame(v, interval);
+      last_frame = now;
     }
     if (v.script.exit_code > 0) code = v.script.exit_code;
   } catch (const std::exception& e) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "app/deform.h"
+#include "app/frame_stats.h"
 #include "app/script.h"
 #include "app/worker.h"
 #include "core/pipeline.h"
@@ -21,8 +22,9 @@ struct GLFWwindow;
 namespace autocage::app {
 
 struct ViewerArgs {
-  std::string model;   // empty: the default bunny if it can be found
-  std::string script;  // --script FILE
+  std::string model;               // empty: the default bunny if it can be found
+  std::string script;              // --script FILE
+  int width = 1280, height = 800;  // --size WxH: the window's initial size
 };
 
 /// A screenshot asked for this frame: taken after the 3D view (or after the panels with `ui`).
@@ -42,7 +44,10 @@ struct ScriptRunner {
   bool waiting_screenshot = false;
   bool waiting_bind = false;
   std::optional<std::string> screenshot_error;
-  int exit_code = -1;  // >= 0: leave with this code
+  std::vector<double> measured;        // measure-fps: the frame intervals so far (seconds)
+  int measured_playing = 0;            // how many of them were while the contraction played
+  std::optional<FrameStats> last_fps;  // the last finished measure-fps, for expect-fps
+  int exit_code = -1;                  // >= 0: leave with this code
 };
 
 struct Viewer {
@@ -83,7 +88,10 @@ struct Viewer {
   std::optional<ScreenshotRequest> screenshot;
   int screenshot_count = 0;
   int frame = 0;
-  int width = 0, height = 0;  // framebuffer size
+  FrameHistory frame_times;  // intervals between the starts of the last frames
+  FrameHistory frame_work;   // the part of each spent working (before the frame-rate cap's sleep)
+  FrameStats shown_rate, shown_work;  // what the Display panel shows, refreshed twice a second
+  int width = 0, height = 0;          // framebuffer size
 
   DeformSession deform;
   ScriptRunner script;
@@ -110,5 +118,7 @@ void draw_panels(Viewer& v);
 
 // Script (script_runner.cpp): starts or finishes at most one command per frame.
 void advance_script(Viewer& v);
+/// After each frame: gives a running measure-fps the frame's interval (seconds).
+void record_script_frame(Viewer& v, double seconds);
 
 }  // namespace autocage::app

@@ -6,6 +6,11 @@
 
 #include <algorithm>
 #include <filesystem>
+#ifdef __linux__
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
 
 #include "core/errors.h"
 #include "core/mesh_io.h"
@@ -18,6 +23,17 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr auto kPublishPeriod = std::chrono::milliseconds(40);
+constexpr int kWorkerNice = 10;  // below the window's thread (see lower_priority)
+
+// The pipeline is background work: the frames come first. A contraction step keeps every core
+// busy (OpenMP, whose idle threads also spin), which on a software rasteriser took the cores the
+// frame needed and halved the frame rate while playing. Linux keeps the nice value per thread and
+// threads inherit it, so this covers the OpenMP team the worker starts and nothing else.
+void lower_priority() {
+#ifdef __linux__
+  setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), kWorkerNice);
+#endif
+}
 
 bool is_closed(const Mesh& mesh) {
   std::vector<std::pair<int, int>> edges;
@@ -112,6 +128,7 @@ bool Worker::interrupted() const {
 }
 
 void Worker::loop() {
+  lower_priority();
   for (;;) {
     uint64_t ticket = 0;
     Request request;

@@ -6,6 +6,13 @@
 //      behind it, and the back half of a cage shows through its front half.
 // With Scene::msaa the frame is drawn into a 4x multisample framebuffer and resolved with a blit
 // into whichever framebuffer was bound when draw() was called.
+//
+// Pass 1 is kept: while the contraction plays only the translucent cage changes, and on a software
+// rasteriser (llvmpipe) the dense opaque model is most of a frame. Once two frames in a row had the
+// same pass-1 inputs (camera, size, the opaque layers' styles and data), pass 1 is copied into a
+// second multisample framebuffer, and later frames with those inputs copy it back (colour and
+// depth, sample for sample) instead of drawing it. Passes 2 and 3 then draw over exactly what they
+// would have drawn over, so the image is the same.
 #include "render/renderer.h"
 
 #include <algorithm>
@@ -112,6 +119,29 @@ bool same_box(const Box& a, const Box& b) {
   return a.center == b.center && a.axes == b.axes && a.half == b.half;
 }
 
+/// Everything pass 1 (the opaque surfaces) depends on; equal inputs give an equal pass 1.
+struct OpaqueKey {
+  glm::mat4 view{0.0f}, projection{0.0f};
+  int width = 0, height = 0, samples = 0;
+  glm::vec3 background{0.0f};
+  bool lighting = false;
+  std::array<bool, kLayerCount> drawn{};       // the layer is in pass 1
+  std::array<glm::vec3, kLayerCount> color{};  // its colour (only meaningful when drawn)
+  std::array<uint64_t, kLayerCount> data{};    // its upload generation (idem)
+
+  bool operator==(const OpaqueKey& o) const {
+    if (view != o.view || projection != o.projection || width != o.width || height != o.height ||
+        samples != o.samples || background != o.background || lighting != o.lighting ||
+        drawn != o.drawn) {
+      return false;
+    }
+    for (int i = 0; i < kLayerCount; ++i) {
+      if (drawn[i] && (color[i] != o.color[i] || data[i] != o.data[i])) return false;
+    }
+    return true;
+  }
+};
+
 /// One layer's geometry on the GPU. Mesh layers build their edge set on first use: the dense
 /// model's wireframe is rarely asked for and costs a sort of all its edges.
 struct LayerGpu {
@@ -134,7 +164,11 @@ struct LayerGpu {
 struct Renderer::Impl {
   gl::Program surface_program, line_program, point_program;
   std::array<LayerGpu, kLayerCount> layers;
+  std::array<uint64_t, kLayerCount> generation{};  // bumped by every upload of the layer
   gl::Framebuffer msaa;
+  gl::Framebuffer opaque;  // pass 1 of the frame described by opaque_key (see the top)
+  bool opaque_valid = false;
+  OpaqueKey opaque_key, last_key;  // last_key: the previous frame's, to see the inputs settle
   int max_samples = 0;
   float line_width_range[2] = {1, 1};
   size_t uploads = 0;
@@ -148,10 +182,17 @@ struct Renderer::Impl {
 
   LayerGpu& layer(Layer l) { return layers[static_cast<int>(l)]; }
 
-  void upload_mesh(Layer l, std::shared_ptr<const Mesh> mesh, bool smooth) {
+  // Empties a layer before new data goes in.
+  LayerGpu& replace(Layer l) {
     LayerGpu& gpu = layer(l);
     gpu.clear();
+    ++generation[static_cast<int>(l)];
     ++uploads;
+    return gpu;
+  }
+
+  void upload_mesh(Layer l, std::shared_ptr<const Mesh> mesh, bool smooth) {
+    LayerGpu& gpu = replace(l);
     if (!mesh || mesh->empty()) return;
     gpu.surface = upload(smooth ? smooth_surface(*mesh) : faceted_surface(*mesh));
     gpu.mesh = std::move(mesh);
@@ -161,8 +202,37 @@ struct Renderer::Impl {
     upload_mesh(Layer::Cage, cage_override ? cage_override : state_cage, false);
   }
 
-  void draw_layers(const Scene& scene, const glm::mat4& view, const glm::mat4& projection);
+  bool in_opaque_pass(const Scene& scene, Layer l) {
+    const LayerStyle& s = scene[l];
+    return s.visible && s.solid && s.opacity >= 1.0f && bool(layer(l).surface);
+  }
+  OpaqueKey opaque_inputs(const Scene& scene, const glm::mat4& view, const glm::mat4& projection,
+                          int width, int height, int samples);
+  void draw_surfaces(const Scene& scene, const glm::mat4& view, const glm::mat4& projection,
+                     bool translucent);
+  void draw_layers(const Scene& scene, const glm::mat4& view, const glm::mat4& projection,
+                   bool opaque_done);
 };
+
+OpaqueKey Renderer::Impl::opaque_inputs(const Scene& scene, const glm::mat4& view,
+                                        const glm::mat4& projection, int width, int height,
+                                        int samples) {
+  OpaqueKey key;
+  key.view = view;
+  key.projection = projection;
+  key.width = width;
+  key.height = height;
+  key.samples = samples;
+  key.background = scene.background;
+  key.lighting = scene.lighting;
+  for (int i = 0; i < kLayerCount; ++i) {
+    const Layer l = static_cast<Layer>(i);
+    key.drawn[i] = in_opaque_pass(scene, l);
+    key.color[i] = scene[l].color;
+    key.data[i] = generation[i];
+  }
+  return key;
+}
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
   auto program = [](const char* name, const char* vertex, const char* fragment) {
@@ -190,9 +260,7 @@ void Renderer::set_state(const PipelineState& state) {
   if (state.stage >= Stage::Bv) bv = state.bv;
   if (bv.has_value() != m.bv.has_value() || (bv && !same_box(*bv, *m.bv))) {
     m.bv = bv;
-    LayerGpu& gpu = m.layer(Layer::Bv);
-    gpu.clear();
-    ++m.uploads;
+    LayerGpu& gpu = m.replace(Layer::Bv);
     if (bv) {
       SurfaceData surface;
       LineData lines;
@@ -205,9 +273,7 @@ void Renderer::set_state(const PipelineState& state) {
   if (state.tree.get() != m.tree) {
     m.tree = state.tree.get();
     m.tree_owner = state.tree;
-    LayerGpu& gpu = m.layer(Layer::Tree);
-    gpu.clear();
-    ++m.uploads;
+    LayerGpu& gpu = m.replace(Layer::Tree);
     if (state.tree) {
       SurfaceData surface;
       LineData lines;
@@ -240,8 +306,25 @@ void Renderer::set_cage_override(const Mesh* cage) {
 
 size_t Renderer::upload_count() const { return impl_->uploads; }
 
+void Renderer::Impl::draw_surfaces(const Scene& scene, const glm::mat4& view,
+                                   const glm::mat4& projection, bool translucent) {
+  surface_program.use();
+  surface_program.set("u_view", view);
+  surface_program.set("u_projection", projection);
+  surface_program.set("u_lighting", scene.lighting);
+  for (int i = 0; i < kLayerCount; ++i) {
+    const Layer l = static_cast<Layer>(i);
+    const LayerStyle& s = scene[l];
+    if (!translucent && !in_opaque_pass(scene, l)) continue;
+    if (translucent && (!s.visible || !s.solid || s.opacity >= 1.0f || s.opacity <= 0)) continue;
+    if (!layer(l).surface) continue;
+    surface_program.set("u_color", glm::vec4(s.color, std::min(s.opacity, 1.0f)));
+    layer(l).surface.draw();
+  }
+}
+
 void Renderer::Impl::draw_layers(const Scene& scene, const glm::mat4& view,
-                                 const glm::mat4& projection) {
+                                 const glm::mat4& projection, bool opaque_done) {
   // Which layers have something to draw, and how their lines are tinted: the tree keeps its
   // depth palette (tinted by its colour), the others take their wire colour.
   auto shown = [&](Layer l) { return scene[l].visible && layer(l).present(); };
@@ -252,26 +335,14 @@ void Renderer::Impl::draw_layers(const Scene& scene, const glm::mat4& view,
     const bool box = l == Layer::Bv || l == Layer::Tree;
     return s.wire || (box && !s.solid);
   };
-
   auto draw_surfaces = [&](bool translucent) {
-    surface_program.use();
-    surface_program.set("u_view", view);
-    surface_program.set("u_projection", projection);
-    surface_program.set("u_lighting", scene.lighting);
-    for (int i = 0; i < kLayerCount; ++i) {
-      const Layer l = static_cast<Layer>(i);
-      const LayerStyle& s = scene[l];
-      if (!shown(l) || !s.solid || (s.opacity < 1.0f) != translucent || s.opacity <= 0) continue;
-      if (!layer(l).surface) continue;
-      surface_program.set("u_color", glm::vec4(s.color, std::min(s.opacity, 1.0f)));
-      layer(l).surface.draw();
-    }
+    this->draw_surfaces(scene, view, projection, translucent);
   };
 
-  // 1. Opaque surfaces.
+  // 1. Opaque surfaces (unless they were copied in already).
   glEnable(GL_POLYGON_OFFSET_FILL);
   glPolygonOffset(1.0f, 1.0f);
-  draw_surfaces(false);
+  if (!opaque_done) draw_surfaces(false);
 
   // 2. Lines and points.
   const float width = std::clamp(scene.line_width, line_width_range[0], line_width_range[1]);
@@ -344,12 +415,44 @@ void Renderer::draw(const Scene& scene, const Camera& camera, int width, int hei
   glDepthMask(GL_TRUE);
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   glDisable(GL_BLEND);
-  glClearColor(scene.background.r, scene.background.g, scene.background.b, 1.0f);
-  glClearDepth(1.0);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 
   const float aspect = static_cast<float>(width) / static_cast<float>(height);
-  m.draw_layers(scene, camera.view(), camera.projection(aspect));
+  const glm::mat4 view = camera.view(), projection = camera.projection(aspect);
+  // Only our own multisample framebuffer is cached: its copy has the same format and samples.
+  const OpaqueKey key =
+      m.opaque_inputs(scene, view, projection, width, height, resolve ? samples : 0);
+  const bool reuse = resolve && m.opaque_valid && key == m.opaque_key;
+  const bool keep = resolve && !reuse && key == m.last_key;  // settled: worth a copy
+  m.last_key = key;
+  auto copy = [&](GLuint from, GLuint to) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, from);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
+    glBlitFramebuffer(0, 0, width, height, 0, 0, width, height,
+                      GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_FRAMEBUFFER, m.msaa.id());
+  };
+
+  if (reuse) {
+    copy(m.opaque.id(), m.msaa.id());
+  } else {
+    glClearColor(scene.background.r, scene.background.g, scene.background.b, 1.0f);
+    glClearDepth(1.0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  }
+  if (keep) {
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(1.0f, 1.0f);
+    m.draw_surfaces(scene, view, projection, false);
+    if (!m.opaque || m.opaque.width() != width || m.opaque.height() != height ||
+        m.opaque.samples() != samples) {
+      m.opaque = gl::Framebuffer();
+      m.opaque = gl::Framebuffer(width, height, samples);
+    }
+    copy(m.msaa.id(), m.opaque.id());
+    m.opaque_key = key;
+    m.opaque_valid = true;
+  }
+  m.draw_layers(scene, view, projection, reuse || keep);
 
   if (resolve) {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, m.msaa.id());

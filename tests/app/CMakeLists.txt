@@ -1,6 +1,7 @@
 # The viewer's tests: the script parser and the pipeline worker as GoogleTest, and the real viewer run
 # under Xvfb by viewer_test.cmake, which writes a script, runs it and checks what it left behind.
 autocage_add_test(app_tests SOURCES script_test.cpp worker_test.cpp picking_test.cpp
+  frame_stats_test.cpp
   LIBS autocage::app_script)
 
 if(NOT TARGET autocage-viewer)
@@ -21,7 +22,8 @@ if(NOT XVFB_RUN)
   return()
 endif()
 
-foreach(name walkthrough bad_model failing_command must_show bad_script deform deform_errors)
+foreach(name walkthrough bad_model failing_command must_show bad_script deform deform_errors
+    fps)
   add_test(NAME viewer_${name}
     COMMAND ${CMAKE_COMMAND}
       -DCASE=${name}

@@ -182,6 +182,44 @@ TEST(ScriptParser, DeformMistakesNameTheFileAndLine) {
   }
 }
 
+TEST(ScriptParser, ReadsTheFrameRateCommands) {
+  const Script s = parse_script(
+      "measure-fps 300\n"
+      "measure-fps 1 out/fps.json\n"
+      "expect-fps 29.5\n"
+      "expect-error expect-fps 1000\n",
+      "demo.txt");
+  ASSERT_EQ(s.commands.size(), 4u);
+  EXPECT_EQ(s.commands[0].kind, CommandKind::MeasureFps);
+  EXPECT_EQ(s.commands[0].count, 300);
+  EXPECT_EQ(s.commands[0].args, std::vector<std::string>{"300"});
+  EXPECT_EQ(s.commands[1].count, 1);
+  EXPECT_EQ(s.commands[1].args, (std::vector<std::string>{"1", "out/fps.json"}));
+  EXPECT_EQ(s.commands[2].kind, CommandKind::ExpectFps);
+  EXPECT_DOUBLE_EQ(s.commands[2].number, 29.5);
+  EXPECT_TRUE(s.commands[3].expect_error);
+  EXPECT_DOUBLE_EQ(s.commands[3].number, 1000);
+}
+
+TEST(ScriptParser, FrameRateMistakesNameTheFileAndLine) {
+  const std::vector<std::string> bad = {
+      "measure-fps",                 // no frame count
+      "measure-fps 0",               // nothing to measure
+      "measure-fps -5",              // negative
+      "measure-fps many",            // not a count
+      "measure-fps 10 fps.txt",      // JSON only
+      "measure-fps 10 a.json more",  // one path
+      "expect-fps",                  // no minimum
+      "expect-fps 0",                // not positive
+      "expect-fps fast",             // not a number
+      "expect-fps 30 300",           // one number
+  };
+  for (const std::string& line : bad) {
+    const std::string error = parse_error("quit\n" + line + "\n");
+    EXPECT_EQ(error.rfind("demo.txt:2: ", 0), 0u) << line << " -> '" << error << "'";
+  }
+}
+
 TEST(ScriptParser, ReadScriptReportsAMissingFile) {
   EXPECT_THROW(read_script("/nonexistent/dir/script.txt"), IoError);
 }

@@ -4,11 +4,12 @@
 file(REMOVE_RECURSE ${WORK_DIR})
 file(MAKE_DIRECTORY ${WORK_DIR})
 
-# run_viewer(SCRIPT_TEXT): runs it; sets rc, out, err in the caller.
+# run_viewer(SCRIPT_TEXT): runs it (with ${viewer_args} if set); sets rc, out, err in the caller.
 macro(run_viewer text)
   file(WRITE ${WORK_DIR}/s.txt "${text}")
   execute_process(
     COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24" ${VIEWER} ${ASSETS}/bunny.obj --script s.txt
+      ${viewer_args}
     WORKING_DIRECTORY ${WORK_DIR}
     RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 540)
   message(STATUS "exit code ${rc}\nstdout:\n${out}\nstderr:\n${err}")
@@ -215,6 +216,32 @@ quit
   if(EXISTS ${WORK_DIR}/early.obj OR EXISTS ${WORK_DIR}/unbound.obj OR EXISTS ${WORK_DIR}/stale.obj)
     message(FATAL_ERROR "a failing export-deformed wrote a file")
   endif()
+
+elseif(CASE STREQUAL "fps")
+  # measure-fps times frames while the contraction plays and reports a positive rate at the
+  # window's size; expect-fps checks it (no real threshold: the machine is shared).
+  set(viewer_args --size 640x480)
+  run_viewer([=[
+expect-error expect-fps 1
+run-to net
+play
+measure-fps 40 fps.json
+expect-fps 0.01
+expect-error expect-fps 100000
+quit
+]=])
+  expect_exit(0)
+  expect_in("${out}" "fps: mean [0-9.]+ fps \\([0-9.]+ ms\\), p5 [0-9.]+ fps")
+  expect_in("${out}" "40 frames, [0-9]+ while playing, at 640x480")
+  expect_in("${err}" "expected at least 100000 fps, but measure-fps gave a mean of")
+  file(READ ${WORK_DIR}/fps.json fps)
+  expect_in("${fps}" "\"frames\": 40,")
+  expect_in("${fps}" "\"width\": 640,")
+  expect_in("${fps}" "\"mean_fps\": [1-9][0-9]*\\.|\"mean_fps\": 0\\.0*[1-9]")
+  # A rate that is not reached fails the script like any expectation.
+  run_viewer("measure-fps 5\nexpect-fps 100000\nquit\n")
+  expect_exit(1)
+  expect_in("${err}" "error: s\\.txt:2: expected at least 100000 fps")
 
 else()
   message(FATAL_ERROR "unknown CASE '${CASE}'")

@@ -329,6 +329,50 @@ TEST(Renderer, DrawsIdenticallyTwice) {
   EXPECT_EQ(a.rgba, b.rgba);
 }
 
+// What a renderer that has drawn nothing before makes of this frame.
+Image fresh_render(const Mesh& model, const PipelineState& state, const Scene& scene,
+                   const Camera& cam, int w, int h) {
+  Renderer r;
+  r.set_model(model);
+  r.set_state(state);
+  return render(r, scene, cam, w, h);
+}
+
+TEST(Renderer, KeptOpaquePassGivesTheSameImagesAsDrawingAfresh) {
+  // Repeated frames reuse the opaque pass (the model) while the translucent cage changes; each
+  // frame must equal a first draw, also after the model, the camera or a style changes.
+  HeadlessContext ctx(96, 72);
+  Renderer r;
+  Mesh model = sphere_mesh({0, 0, 0}, 1, 12, 24);
+  r.set_model(model);
+  PipelineState state;
+  state.stage = Stage::Contract;
+  Scene scene = Scene::for_stage(Stage::Contract);
+  Camera cam = framed(model, "iso", 96, 72);
+  for (int frame = 0; frame < 9; ++frame) {
+    if (frame % 2 == 0) {  // the contraction's next iteration: a smaller cage
+      const double s = 1.6 - 0.08 * frame;
+      state.cage = std::make_shared<Mesh>(box_mesh({-s, -s, -s}, {s, s, s}));
+      r.set_state(state);
+    }
+    if (frame == 5) {  // deformation: the model's positions change in place
+      for (Vec3& p : model.V) p.x() *= 1.3;
+      r.set_model(model);
+    }
+    if (frame == 6) cam.orbit(25, 10);
+    if (frame == 7) scene[Layer::Model].color = {0.3f, 0.6f, 0.9f};
+    const Image kept = render(r, scene, cam, 96, 72);
+    const Image first = fresh_render(model, state, scene, cam, 96, 72);
+    EXPECT_EQ(kept.rgba, first.rgba) << "frame " << frame;
+  }
+  // Without multisampling nothing is kept, and the images still agree.
+  scene.msaa = false;
+  for (int frame = 0; frame < 3; ++frame) {
+    EXPECT_EQ(render(r, scene, cam, 96, 72).rgba,
+              fresh_render(model, state, scene, cam, 96, 72).rgba);
+  }
+}
+
 // Golden images: fixed views of meshes built here. Regenerate with AUTOCAGE_UPDATE_GOLDEN=1.
 TEST(Golden, Box) {
   HeadlessContext ctx(160, 120);
