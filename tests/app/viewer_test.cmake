@@ -231,17 +231,17 @@ expect-error expect-fps 100000
 quit
 ]=])
   expect_exit(0)
-  expect_in("${out}" "fps: mean [0-9.]+ fps \\([0-9.]+ ms\\), p5 [0-9.]+ fps")
+  expect_in("${out}" "fps: mean [0-9.]+ fps [(][0-9.]+ ms[)], p5 [0-9.]+ fps")
   expect_in("${out}" "40 frames, [0-9]+ while playing, at 640x480")
   expect_in("${err}" "expected at least 100000 fps, but measure-fps gave a mean of")
   file(READ ${WORK_DIR}/fps.json fps)
   expect_in("${fps}" "\"frames\": 40,")
   expect_in("${fps}" "\"width\": 640,")
-  expect_in("${fps}" "\"mean_fps\": [1-9][0-9]*\\.|\"mean_fps\": 0\\.0*[1-9]")
+  expect_in("${fps}" "\"mean_fps\": ([1-9][0-9]*[.]|0[.]0*[1-9])")
   # A rate that is not reached fails the script like any expectation.
   run_viewer("measure-fps 5\nexpect-fps 100000\nquit\n")
   expect_exit(1)
-  expect_in("${err}" "error: s\\.txt:2: expected at least 100000 fps")
+  expect_in("${err}" "error: s[.]txt:2: expected at least 100000 fps")
 
 else()
   message(FATAL_ERROR "unknown CASE '${CASE}'")
