@@ -88,15 +88,17 @@ def main():
         try:
             print(f"autocage-viewer at {args.size} on Xvfb ({display}), {len(F)}-face model, "
                   f"{args.frames} frames per case\n")
-            print("| case | mean fps | p5 fps | p95 frame ms | slowest ms | frames playing |")
-            print("|---|---:|---:|---:|---:|---:|")
+            print("| case | mean fps | p5 fps | p95 frame ms | slowest ms | frames playing "
+                  "| new states shown |")
+            print("|---|---:|---:|---:|---:|---:|---:|")
             for name, setup, play in CASES:
                 r, error = run_case(viewer, model, args.size, args.frames, setup, play, tmp, env)
                 if r is None:
-                    print(f"| {name} | failed: {error} | | | | |")
+                    print(f"| {name} | failed: {error} | | | | | |")
                     continue
                 print(f"| {name} | {r['mean_fps']:.1f} | {r['p5_fps']:.1f} | {r['p95_ms']:.1f} | "
-                      f"{r['max_ms']:.1f} | {r['playing_frames']}/{r['frames']} |", flush=True)
+                      f"{r['max_ms']:.1f} | {r['playing_frames']}/{r['frames']} | {r['new_states']} |",
+                      flush=True)
         finally:
             xvfb.terminate()
             xvfb.wait()

@@ -4,7 +4,7 @@ add_library(autocage_app_script STATIC script.cpp worker.cpp picking.cpp frame_s
 add_library(autocage::app_script ALIAS autocage_app_script)
 target_link_libraries(autocage_app_script
   PUBLIC autocage::core autocage::render
-  PRIVATE autocage_warnings)
+  PRIVATE OpenMP::OpenMP_CXX autocage_warnings)
 
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/script.cpp

@@ -69,18 +69,20 @@ std::string report_fps(Viewer& v, const ScriptCommand& cmd) {
   const FrameStats stats = summarize_frames(s.measured);
   s.last_fps = stats;
   const std::string line = "fps: " + describe_frames(stats) + ", " +
-                           std::to_string(s.measured_playing) + " while playing, at " +
+                           std::to_string(s.measured_playing) + " while playing, " +
+                           std::to_string(s.measured_states) + " new states, at " +
                            std::to_string(v.width) + "x" + std::to_string(v.height);
   std::cout << line << std::endl;
   set_status(v, line, false);
   if (cmd.args.size() < 2) return "";
   char json[512];
   std::snprintf(json, sizeof json,
-                "{\n  \"frames\": %d,\n  \"playing_frames\": %d,\n  \"width\": %d,\n"
+                "{\n  \"frames\": %d,\n  \"playing_frames\": %d,\n  \"new_states\": %d,\n"
+                "  \"width\": %d,\n"
                 "  \"height\": %d,\n  \"mean_fps\": %.3f,\n  \"mean_ms\": %.3f,\n"
                 "  \"p5_fps\": %.3f,\n  \"p95_ms\": %.3f,\n  \"max_ms\": %.3f\n}\n",
-                stats.frames, s.measured_playing, v.width, v.height, stats.mean_fps, stats.mean_ms,
-                stats.p5_fps, stats.p95_ms, stats.max_ms);
+                stats.frames, s.measured_playing, s.measured_states, v.width, v.height,
+                stats.mean_fps, stats.mean_ms, stats.p5_fps, stats.p95_ms, stats.max_ms);
   try {
     write_file_atomic(cmd.args[1], json);
   } catch (const std::exception& e) {
@@ -131,6 +133,8 @@ void start(Viewer& v, const ScriptCommand& cmd) {
         s.measured.clear();
         s.measured.reserve(static_cast<size_t>(cmd.count));
         s.measured_playing = 0;
+        s.measured_states = 0;
+        s.measured_revision = v.snap.revision;
         return;
       case CommandKind::ExpectFps:
         complete(v, cmd, check_fps(v, cmd));
@@ -256,6 +260,8 @@ void record_script_frame(Viewer& v, double seconds) {
   if (s.measured.size() >= static_cast<size_t>(s.running->count)) return;
   s.measured.push_back(seconds);
   if (v.snap.playing) ++s.measured_playing;
+  if (v.snap.revision != s.measured_revision) ++s.measured_states;
+  s.measured_revision = v.snap.revision;
 }
 
 }  // namespace autocage::app

@@ -44,8 +44,10 @@ struct ScriptRunner {
   bool waiting_screenshot = false;
   bool waiting_bind = false;
   std::optional<std::string> screenshot_error;
-  std::vector<double> measured;        // measure-fps: the frame intervals so far (seconds)
-  int measured_playing = 0;            // how many of them were while the contraction played
+  std::vector<double> measured;  // measure-fps: the frame intervals so far (seconds)
+  int measured_playing = 0;      // how many of them were while the contraction played
+  int measured_states = 0;       // how many new pipeline states (revisions) they showed
+  uint64_t measured_revision = 0;
   std::optional<FrameStats> last_fps;  // the last finished measure-fps, for expect-fps
   int exit_code = -1;                  // >= 0: leave with this code
 };

@@ -4,13 +4,10 @@
 // and elapsed time meanwhile. Snapshots are published at most every 40 ms during a run.
 #include "app/worker.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <filesystem>
-#ifdef __linux__
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
-#endif
 
 #include "core/errors.h"
 #include "core/mesh_io.h"
@@ -23,16 +20,14 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr auto kPublishPeriod = std::chrono::milliseconds(40);
-constexpr int kWorkerNice = 10;  // below the window's thread (see lower_priority)
-
-// The pipeline is background work: the frames come first. A contraction step keeps every core
-// busy (OpenMP, whose idle threads also spin), which on a software rasteriser took the cores the
-// frame needed and halved the frame rate while playing. Linux keeps the nice value per thread and
-// threads inherit it, so this covers the OpenMP team the worker starts and nothing else.
-void lower_priority() {
-#ifdef __linux__
-  setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), kWorkerNice);
-#endif
+// The pipeline is background work: the frames come first. A contraction step otherwise keeps
+// every core busy (OpenMP, whose idle threads also spin between loops), which on a software
+// rasteriser took the cores the frame needed and halved the frame rate while playing. So the
+// worker's OpenMP team (the setting is per thread: a bind's threads keep theirs) leaves one core
+// free whenever there is more than one.
+void leave_a_core_to_the_window() {
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  omp_set_num_threads(std::max(1, cores - 1));
 }
 
 bool is_closed(const Mesh& mesh) {
@@ -128,7 +123,7 @@ bool Worker::interrupted() const {
 }
 
 void Worker::loop() {
-  lower_priority();
+  leave_a_core_to_the_window();
   for (;;) {
     uint64_t ticket = 0;
     Request request;

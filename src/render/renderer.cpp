@@ -13,6 +13,10 @@
 // second multisample framebuffer, and later frames with those inputs copy it back (colour and
 // depth, sample for sample) instead of drawing it. Passes 2 and 3 then draw over exactly what they
 // would have drawn over, so the image is the same.
+//
+// The finished frame is kept too (resolved, single-sampled): between two iterations of a playing
+// contraction nothing in the 3D view moves, and a frame whose inputs all equal the last one's is
+// that copy. Both caches only apply to the multisample path, where the renderer owns the buffers.
 #include "render/renderer.h"
 
 #include <algorithm>
@@ -142,6 +146,37 @@ struct OpaqueKey {
   }
 };
 
+// Every field of a style and a scene (the static_asserts catch a field added without a compare).
+bool same_style(const LayerStyle& a, const LayerStyle& b) {
+  static_assert(sizeof(LayerStyle) == 44, "compare the new LayerStyle field here");
+  return a.visible == b.visible && a.color == b.color && a.opacity == b.opacity &&
+         a.solid == b.solid && a.wire == b.wire && a.wire_color == b.wire_color &&
+         a.points == b.points && a.point_size == b.point_size;
+}
+
+bool same_scene(const Scene& a, const Scene& b) {
+  static_assert(sizeof(Scene) == kLayerCount * sizeof(LayerStyle) + 24,
+                "compare the new Scene field here");
+  for (int i = 0; i < kLayerCount; ++i) {
+    if (!same_style(a.layers[i], b.layers[i])) return false;
+  }
+  return a.background == b.background && a.lighting == b.lighting && a.line_width == b.line_width &&
+         a.msaa == b.msaa;
+}
+
+/// Everything a whole frame depends on.
+struct FrameKey {
+  Scene scene;
+  glm::mat4 view{0.0f}, projection{0.0f};
+  int width = 0, height = 0, samples = 0;
+  std::array<uint64_t, kLayerCount> data{};  // upload generations of every layer
+
+  bool operator==(const FrameKey& o) const {
+    return same_scene(scene, o.scene) && view == o.view && projection == o.projection &&
+           width == o.width && height == o.height && samples == o.samples && data == o.data;
+  }
+};
+
 /// One layer's geometry on the GPU. Mesh layers build their edge set on first use: the dense
 /// model's wireframe is rarely asked for and costs a sort of all its edges.
 struct LayerGpu {
@@ -169,6 +204,9 @@ struct Renderer::Impl {
   gl::Framebuffer opaque;  // pass 1 of the frame described by opaque_key (see the top)
   bool opaque_valid = false;
   OpaqueKey opaque_key, last_key;  // last_key: the previous frame's, to see the inputs settle
+  gl::Framebuffer frame;           // the last resolved frame, described by frame_key
+  bool frame_valid = false;
+  FrameKey frame_key;
   int max_samples = 0;
   float line_width_range[2] = {1, 1};
   size_t uploads = 0;
@@ -398,7 +436,25 @@ void Renderer::draw(const Scene& scene, const Camera& camera, int width, int hei
   glGetIntegerv(GL_SAMPLE_BUFFERS, &target_samples);
   const int samples = std::min(kWantedSamples, m.max_samples);
   const bool resolve = scene.msaa && samples > 1 && target_samples == 0;
+  const float aspect = static_cast<float>(width) / static_cast<float>(height);
+  const glm::mat4 view = camera.view(), projection = camera.projection(aspect);
+  glDisable(GL_SCISSOR_TEST);  // it would clip the blits too
+  FrameKey frame_key;
   if (resolve) {
+    frame_key.scene = scene;
+    frame_key.view = view;
+    frame_key.projection = projection;
+    frame_key.width = width;
+    frame_key.height = height;
+    frame_key.samples = samples;
+    frame_key.data = m.generation;
+    if (m.frame_valid && frame_key == m.frame_key) {
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, m.frame.id());
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target_draw);
+      glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, target_read);
+      return;
+    }
     if (!m.msaa || m.msaa.width() != width || m.msaa.height() != height ||
         m.msaa.samples() != samples) {
       m.msaa = gl::Framebuffer();  // free the old one first: the new one may be large
@@ -408,7 +464,6 @@ void Renderer::draw(const Scene& scene, const Camera& camera, int width, int hei
   }
 
   glViewport(0, 0, width, height);
-  glDisable(GL_SCISSOR_TEST);
   glDisable(GL_CULL_FACE);  // two-sided: open meshes and the inside of a cage are seen
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LEQUAL);
@@ -416,8 +471,6 @@ void Renderer::draw(const Scene& scene, const Camera& camera, int width, int hei
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   glDisable(GL_BLEND);
 
-  const float aspect = static_cast<float>(width) / static_cast<float>(height);
-  const glm::mat4 view = camera.view(), projection = camera.projection(aspect);
   // Only our own multisample framebuffer is cached: its copy has the same format and samples.
   const OpaqueKey key =
       m.opaque_inputs(scene, view, projection, width, height, resolve ? samples : 0);
@@ -455,9 +508,20 @@ void Renderer::draw(const Scene& scene, const Camera& camera, int width, int hei
   m.draw_layers(scene, view, projection, reuse || keep);
 
   if (resolve) {
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, m.msaa.id());
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target_draw);
-    glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    // Resolve into the kept frame, then copy it out: the same pixels as resolving directly.
+    if (!m.frame || m.frame.width() != width || m.frame.height() != height) {
+      m.frame = gl::Framebuffer();
+      m.frame = gl::Framebuffer(width, height, 0);
+    }
+    auto blit = [&](GLuint from, GLuint to) {
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, from);
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
+      glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    };
+    blit(m.msaa.id(), m.frame.id());
+    blit(m.frame.id(), target_draw);
+    m.frame_key = frame_key;
+    m.frame_valid = true;
   }
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target_draw);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, target_read);

@@ -232,7 +232,7 @@ quit
 ]=])
   expect_exit(0)
   expect_in("${out}" "fps: mean [0-9.]+ fps [(][0-9.]+ ms[)], p5 [0-9.]+ fps")
-  expect_in("${out}" "40 frames, [0-9]+ while playing, at 640x480")
+  expect_in("${out}" "40 frames, [0-9]+ while playing, [0-9]+ new states, at 640x480")
   expect_in("${err}" "expected at least 100000 fps, but measure-fps gave a mean of")
   file(READ ${WORK_DIR}/fps.json fps)
   expect_in("${fps}" "\"frames\": 40,")

@@ -339,8 +339,9 @@ Image fresh_render(const Mesh& model, const PipelineState& state, const Scene& s
 }
 
 TEST(Renderer, KeptOpaquePassGivesTheSameImagesAsDrawingAfresh) {
-  // Repeated frames reuse the opaque pass (the model) while the translucent cage changes; each
-  // frame must equal a first draw, also after the model, the camera or a style changes.
+  // Repeated frames reuse the opaque pass (the model) while the translucent cage changes, and
+  // the whole frame when nothing changed (odd frames); each frame must equal a first draw, also
+  // after the model, the camera or a style changes.
   HeadlessContext ctx(96, 72);
   Renderer r;
   Mesh model = sphere_mesh({0, 0, 0}, 1, 12, 24);
@@ -349,8 +350,8 @@ TEST(Renderer, KeptOpaquePassGivesTheSameImagesAsDrawingAfresh) {
   state.stage = Stage::Contract;
   Scene scene = Scene::for_stage(Stage::Contract);
   Camera cam = framed(model, "iso", 96, 72);
-  for (int frame = 0; frame < 9; ++frame) {
-    if (frame % 2 == 0) {  // the contraction's next iteration: a smaller cage
+  for (int frame = 0; frame < 10; ++frame) {
+    if (frame % 2 == 0 && frame != 8) {  // the contraction's next iteration: a smaller cage
       const double s = 1.6 - 0.08 * frame;
       state.cage = std::make_shared<Mesh>(box_mesh({-s, -s, -s}, {s, s, s}));
       r.set_state(state);
@@ -361,6 +362,7 @@ TEST(Renderer, KeptOpaquePassGivesTheSameImagesAsDrawingAfresh) {
     }
     if (frame == 6) cam.orbit(25, 10);
     if (frame == 7) scene[Layer::Model].color = {0.3f, 0.6f, 0.9f};
+    if (frame == 8) scene[Layer::Cage].wire_color = {0.9f, 0.9f, 0.1f};  // only the last pass
     const Image kept = render(r, scene, cam, 96, 72);
     const Image first = fresh_render(model, state, scene, cam, 96, 72);
     EXPECT_EQ(kept.rgba, first.rgba) << "frame " << frame;
