@@ -1,7 +1,9 @@
 // The OpenGL 3.3 core renderer. It draws into whatever context is current (a GLFW window or an
 // OSMesa buffer), so the viewer and the headless CLI share all of it. Meshes are uploaded once per
 // revision; draw() renders a Scene through a 4x multisample framebuffer and resolves it into the
-// framebuffer that was bound when it was called.
+// framebuffer that was bound when it was called. On that path it keeps the opaque pass and the
+// last frame (two more framebuffers of the window's size) and reuses them while their inputs are
+// unchanged, with identical pixels: a playing contraction redraws only the cage.
 #pragma once
 
 #include <cstdint>
