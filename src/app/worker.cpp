@@ -4,6 +4,8 @@
 // and elapsed time meanwhile. Snapshots are published at most every 40 ms during a run.
 #include "app/worker.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <filesystem>
 
@@ -18,6 +20,15 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr auto kPublishPeriod = std::chrono::milliseconds(40);
+// The pipeline is background work: the frames come first. A contraction step otherwise keeps
+// every core busy (OpenMP, whose idle threads also spin between loops), which on a software
+// rasteriser took the cores the frame needed and halved the frame rate while playing. So the
+// worker's OpenMP team (the setting is per thread: a bind's threads keep theirs) leaves one core
+// free whenever there is more than one.
+void leave_a_core_to_the_window() {
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  omp_set_num_threads(std::max(1, cores - 1));
+}
 
 bool is_closed(const Mesh& mesh) {
   std::vector<std::pair<int, int>> edges;
@@ -112,6 +123,7 @@ bool Worker::interrupted() const {
 }
 
 void Worker::loop() {
+  leave_a_core_to_the_window();
   for (;;) {
     uint64_t ticket = 0;
     Request request;
