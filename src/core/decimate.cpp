@@ -6,17 +6,21 @@
 // w (its gradient is the vector area of the fan's boundary), the constraints are half-spaces. With
 // a dozen planes the optimum is found at a vertex of the feasible region by trying plane triples.
 //
-// Edges are taken cheapest first from a priority queue with lazy invalidation (a version number
-// per vertex); the costs of the edges touching the new fan are recomputed after each collapse.
+// Edges are taken cheapest first from a priority queue. Every edge holds one token: a queued
+// entry, priced with its vertices' version numbers, or a parked record (the edge could not
+// collapse: no feasible w, or refused). A collapse bumps the versions of the new vertex and its
+// ring; their queued entries are priced again only when they come up (lazily: an edge touched by
+// many collapses is priced once), parked edges there are queued again, and the edges new to the
+// vertex are priced at once.
 //
 // Dense input (tens of thousands of faces, large exactly coplanar regions) is kept fast by:
 // - a bounding volume hierarchy over the live cage faces for the self-intersection test, whose
 //   boxes only grow as faces change (a changed face widens the boxes above it) and which is
-//   rebuilt whenever half of the faces it was built on have gone;
+//   rebuilt whenever half of the faces it was built on have gone; one query per collapse;
 // - a flat fast path: when every face around the edge lies in one axis-aligned plane (exactly, as
 //   on a voxel shell), w is the edge's midpoint at zero cost and, if no new triangle flips, the
 //   new fan covers exactly the old faces, so no face of the cage can meet it (see collapse());
-// - each affected edge recomputed once per collapse, and no allocation in the loop.
+// - no allocation in the loop: scratch buffers and stamp marks are reused.
 #include "core/decimate.h"
 
 #include <algorithm>
