@@ -18,8 +18,12 @@
 //   boxes only grow as faces change (a changed face widens the boxes above it) and which is
 //   rebuilt whenever half of the faces it was built on have gone; one query per collapse;
 // - a flat fast path: when every face around the edge lies in one axis-aligned plane (exactly, as
-//   on a voxel shell), w is the edge's midpoint at zero cost and, if no new triangle flips, the
-//   new fan covers exactly the old faces, so no face of the cage can meet it (see collapse());
+//   on a voxel shell), w is the edge's midpoint at zero cost without the linear program and, if
+//   no new triangle flips, the new fan covers exactly the old faces, so no face of the cage can
+//   meet it and the crossing test is skipped (see collapse()); so is it for a collapse onto one
+//   end whose other end's faces lie in one such plane (a crease vertex taking a flat neighbour);
+// - an edge proven stuck (two faces of its star facing apart) stays parked, unpriced, until one
+//   of those faces changes;
 // - no allocation in the loop: scratch buffers and stamp marks are reused.
 #include "core/decimate.h"
 
@@ -240,7 +244,8 @@ class Decimator {
         set_marks_(cage.V.size()),
         seen_marks_(cage.V.size()),
         fan_marks_(cage.F.size()),
-        parked_at_(cage.V.size()) {
+        parked_at_(cage.V.size()),
+        face_version_(cage.F.size(), 0) {
     scale_ = bounding_box(cage.V).diagonal();
     tan_min_angle_ = std::tan(std::clamp(options_.min_angle_deg, 0.0, 89.0) * M_PI / 180.0);
     rebuild_tree();
@@ -280,7 +285,7 @@ class Decimator {
     Vec3 w;
     int u, v;
     int version_u, version_v;
-    bool flat;  // every face around the edge in one axis-aligned plane
+    bool flat;  // the collapse leaves the surface as it was (a flat star, or a flat half-edge)
     bool operator<(const Entry& o) const { return cost > o.cost; }  // min-heap
   };
 
@@ -329,14 +334,13 @@ class Decimator {
     return common == 2 && face_count_ > 4;
   }
 
-  // Is every face around the edge in one axis-aligned plane, all facing the same way? Exact
-  // coordinate equality, so the midpoint lies exactly in the plane too.
-  bool flat_star(int u) const {
-    const Vec3& p = V_[u];
+  // Do `faces` all lie in one axis-aligned plane through p, all facing the same way? Exact
+  // coordinate equality: a midpoint of two of their vertices lies exactly in the plane too.
+  bool in_one_plane(const std::vector<int>& faces, const Vec3& p) const {
     for (int k = 0; k < 3; ++k) {
       int sign = 0;
       bool flat = true;
-      for (int f : around_) {
+      for (int f : faces) {
         const Tri& t = F_[f];
         const Vec3 &a = V_[t[0]], &b = V_[t[1]], &c = V_[t[2]];
         if (a[k] != p[k] || b[k] != p[k] || c[k] != p[k]) {
@@ -369,9 +373,17 @@ class Decimator {
   }
 
   // An edge that cannot collapse now waits, off the queue, until its neighbourhood changes.
-  void park(int u, int v) {
+  // A parked edge may keep a proof that it cannot collapse: two faces of its star whose planes
+  // face apart with nothing outside both (see push()). While neither face changes, the proof holds
+  // however the rest of the star changes, and the edge stays parked without being priced.
+  void park(int u, int v, int proof_f = -1, int proof_g = -1) {
     const int record = static_cast<int>(parked_.size());
-    parked_.push_back({u, v, false});
+    Parked p{u, v, false, proof_f, proof_g, 0, 0};
+    if (proof_f >= 0) {
+      p.version_f = face_version_[proof_f];
+      p.version_g = face_version_[proof_g];
+    }
+    parked_.push_back(p);
     parked_at_[u].push_back(record);
     parked_at_[v].push_back(record);
   }
@@ -384,7 +396,13 @@ class Decimator {
       Parked& p = parked_[record];
       if (p.done) continue;
       p.done = true;
-      if (vertex_alive_[p.u] && vertex_alive_[p.v]) push(p.u, p.v);
+      if (!vertex_alive_[p.u] || !vertex_alive_[p.v]) continue;
+      if (p.proof_f >= 0 && alive_[p.proof_f] && alive_[p.proof_g] &&
+          face_version_[p.proof_f] == p.version_f && face_version_[p.proof_g] == p.version_g) {
+        park(p.u, p.v, p.proof_f, p.proof_g);  // p may move: parked_ grows
+        continue;
+      }
+      push(p.u, p.v);
     }
     unparking_.clear();
   }
@@ -393,13 +411,14 @@ class Decimator {
   void push(int u, int v) {
     if (!gather(u, v, false)) return park(u, v);
     const Vec3 mid = 0.5 * (V_[u] + V_[v]);
-    if (flat_star(u)) {
+    if (in_one_plane(around_, V_[u])) {
       // The linear program's answer on a single plane: the volume is the same everywhere on it
       // (zero added), and ties go to the midpoint.
       queue_.push({0.0, mid, u, v, version_[u], version_[v], true});
       return;
     }
     planes_.clear();
+    plane_faces_.clear();
     Vec3 g = Vec3::Zero();  // gradient of the volume in w: sum over the new fan of (a x b) / 6
     double old_volume_part = 0;
     // Volumes are taken about the edge's midpoint, not the origin: far from the origin the terms
@@ -419,7 +438,10 @@ class Decimator {
             break;
           }
         }
-        if (!duplicate) planes_.push_back({unit, d});
+        if (!duplicate) {
+          planes_.push_back({unit, d});
+          plane_faces_.push_back(f);
+        }
       }
       old_volume_part += (a - mid).dot((b - mid).cross(c - mid)) / 6.0;
       if (f == shared_[0] || f == shared_[1]) continue;
@@ -429,11 +451,32 @@ class Decimator {
       g += (p - mid).cross(q - mid) / 6.0;
     }
     const double edge = (V_[u] - V_[v]).norm();
+    const double scale = std::max(edge, 1e-12 * scale_);
+    // Two planes facing apart leave nothing outside both: with n_j ~ -n_i, n_i . w >= d_i and
+    // n_j . w >= d_j need d_i - n_i . mid <= -(d_j - n_j . mid) up to the placement's tolerance
+    // and the normals' mismatch over its reach (4 edge lengths). The proof spares the program,
+    // and keeps the edge parked while both faces stay as they are.
+    for (size_t i = 0; i < planes_.size(); ++i) {
+      for (size_t j = i + 1; j < planes_.size(); ++j) {
+        const Plane &a = planes_[i], &b = planes_[j];
+        if (a.n.dot(b.n) > -0.5) continue;
+        const double gap = (a.d - a.n.dot(mid)) + (b.d - b.n.dot(mid));
+        if (gap > 2e-9 * scale + 4 * scale * (a.n + b.n).norm() + 1e-6 * scale) {
+          return park(u, v, plane_faces_[i], plane_faces_[j]);
+        }
+      }
+    }
     const Vec3 fallbacks[3] = {V_[u], V_[v], mid};
-    const Candidate c = solve_placement(planes_, g, mid, std::max(edge, 1e-12 * scale_), fallbacks);
+    const Candidate c = solve_placement(planes_, g, mid, scale, fallbacks);
     if (!c.feasible) return park(u, v);
     const double added = g.dot(c.w - mid) - old_volume_part;
-    queue_.push({std::max(0.0, added), c.w, u, v, version_[u], version_[v], false});
+    // A half-edge collapse (w at one end) whose other end's faces lie in one axis-aligned plane
+    // leaves the surface as it was, as a flat star does (see collapse()): the other end's disk is
+    // refanned from a point of its boundary.
+    const bool at_u = c.w == V_[u], at_v = c.w == V_[v];
+    const bool flat =
+        (at_u && in_one_plane(vf_[v], V_[v])) || (at_v && in_one_plane(vf_[u], V_[u]));
+    queue_.push({std::max(0.0, added), c.w, u, v, version_[u], version_[v], flat});
   }
 
   bool collapse(int u, int v, const Vec3& w, bool flat) {
@@ -471,11 +514,14 @@ class Decimator {
     }
     // On a flat star no new face flipped, so the fan is the cone from w over the star's boundary
     // loop with every triangle turning the same way in the plane: w sees the whole loop, and the
-    // fan tiles the very polygon the old faces tiled. The cage as a point set is unchanged, so
+    // fan tiles the very polygon the old faces tiled. The same holds for a flat half-edge
+    // collapse, the cone now from a vertex of the removed end's disk over the rest of its
+    // boundary (the kept end's faces do not move). The cage as a point set is unchanged, so
     // nothing can meet the new faces that did not meet the old ones (faces beyond the star touch
     // it only at boundary vertices and edges, which the fan keeps), and the fan's faces meet
-    // each other only along their shared spokes. Otherwise test: fan against the rest of the
-    // cage through the tree, and fan pairs directly (the tree holds their old boxes).
+    // each other only along their shared spokes. The flip and angle tests above still decide:
+    // they are what makes the argument hold. Otherwise test: fan against the rest of the cage
+    // through the tree, and fan pairs directly (the tree holds their old boxes).
     if (!flat) {
       fan_boxes_.clear();
       Aabb fan_box;
@@ -546,6 +592,7 @@ class Decimator {
     for (const auto& [f, t] : fan_) {
       F_[f] = t;
       tree_.set_box(f, triangle_box(V_[t[0]], V_[t[1]], V_[t[2]]));
+      ++face_version_[f];
     }
     // The faces left around v all become u's (none of them had u: those were the shared two).
     vf_[u].insert(vf_[u].end(), vf_[v].begin(), vf_[v].end());
@@ -608,6 +655,7 @@ class Decimator {
   std::vector<int> around_;
   int shared_[2] = {-1, -1};
   std::vector<Plane> planes_;
+  std::vector<int> plane_faces_;  // the face each plane came from
   std::vector<std::pair<int, Tri>> fan_;
   std::vector<Aabb> fan_boxes_;
   std::vector<int> ring_, new_neighbours_, unparking_;
@@ -616,10 +664,13 @@ class Decimator {
 
   struct Parked {
     int u, v;
-    bool done;  // queued again
+    bool done;             // queued again
+    int proof_f, proof_g;  // faces that prove the edge cannot collapse, or -1
+    int version_f, version_g;
   };
   std::vector<Parked> parked_;
   std::vector<std::vector<int>> parked_at_;  // by vertex, indices into parked_
+  std::vector<int> face_version_;            // bumped whenever a face changes
 };
 
 }  // namespace
