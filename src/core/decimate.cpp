@@ -6,12 +6,12 @@
 // w (its gradient is the vector area of the fan's boundary), the constraints are half-spaces. With
 // a dozen planes the optimum is found at a vertex of the feasible region by trying plane triples.
 //
-// Edges are taken cheapest first from a priority queue. Every edge holds one token: a queued
+// Edges are taken cheapest first from a priority queue. Every edge holds one live token: a queued
 // entry, priced with its vertices' version numbers, or a parked record (the edge could not
 // collapse: no feasible w, or refused). A collapse bumps the versions of the new vertex and its
-// ring; their queued entries are priced again only when they come up (lazily: an edge touched by
-// many collapses is priced once), parked edges there are queued again, and the edges new to the
-// vertex are priced at once.
+// ring. The edges at the new vertex are priced at once; the ring's other edges, whose cost moves
+// less, are priced again only when their stale entry comes up (an edge touched by many
+// collapses is priced once), and parked edges there are queued again.
 //
 // Dense input (tens of thousands of faces, large exactly coplanar regions) is kept fast by:
 // - a bounding volume hierarchy over the live cage faces for the self-intersection test, whose
@@ -245,7 +245,8 @@ class Decimator {
         seen_marks_(cage.V.size()),
         fan_marks_(cage.F.size()),
         parked_at_(cage.V.size()),
-        face_version_(cage.F.size(), 0) {
+        face_version_(cage.F.size(), 0),
+        priced_all_at_(cage.V.size(), -1) {
     scale_ = bounding_box(cage.V).diagonal();
     tan_min_angle_ = std::tan(std::clamp(options_.min_angle_deg, 0.0, 89.0) * M_PI / 180.0);
     rebuild_tree();
@@ -262,8 +263,9 @@ class Decimator {
       queue_.pop();
       if (!vertex_alive_[e.u] || !vertex_alive_[e.v]) continue;  // the edge is gone
       if (version_[e.u] != e.version_u || version_[e.v] != e.version_v) {
-        // Its neighbourhood changed since it was priced: price it again, put it back.
-        push(e.u, e.v);
+        // Its neighbourhood changed since it was priced: price it again, put it back, unless a
+        // newer entry replaced it when all edges at one of its ends were priced.
+        if (e.epoch >= priced_all_at_[e.u] && e.epoch >= priced_all_at_[e.v]) push(e.u, e.v);
         continue;
       }
       if (!collapse(e.u, e.v, e.w, e.flat)) {
@@ -285,6 +287,7 @@ class Decimator {
     Vec3 w;
     int u, v;
     int version_u, version_v;
+    int epoch;  // collapses made when it was priced
     bool flat;  // the collapse leaves the surface as it was (a flat star, or a flat half-edge)
     bool operator<(const Entry& o) const { return cost > o.cost; }  // min-heap
   };
@@ -389,14 +392,14 @@ class Decimator {
   }
 
   // Prices the parked edges at x again (each record once, though both ends list it).
-  void unpark(int x) {
+  void unpark(int x, bool price) {
     unparking_.swap(parked_at_[x]);
     parked_at_[x].clear();
     for (int record : unparking_) {
       Parked& p = parked_[record];
       if (p.done) continue;
       p.done = true;
-      if (!vertex_alive_[p.u] || !vertex_alive_[p.v]) continue;
+      if (!price || !vertex_alive_[p.u] || !vertex_alive_[p.v]) continue;
       if (p.proof_f >= 0 && alive_[p.proof_f] && alive_[p.proof_g] &&
           face_version_[p.proof_f] == p.version_f && face_version_[p.proof_g] == p.version_g) {
         park(p.u, p.v, p.proof_f, p.proof_g);  // p may move: parked_ grows
@@ -414,7 +417,7 @@ class Decimator {
     if (in_one_plane(around_, V_[u])) {
       // The linear program's answer on a single plane: the volume is the same everywhere on it
       // (zero added), and ties go to the midpoint.
-      queue_.push({0.0, mid, u, v, version_[u], version_[v], true});
+      queue_.push({0.0, mid, u, v, version_[u], version_[v], epoch_, true});
       return;
     }
     planes_.clear();
@@ -476,7 +479,7 @@ class Decimator {
     const bool at_u = c.w == V_[u], at_v = c.w == V_[v];
     const bool flat =
         (at_u && in_one_plane(vf_[v], V_[v])) || (at_v && in_one_plane(vf_[u], V_[u]));
-    queue_.push({std::max(0.0, added), c.w, u, v, version_[u], version_[v], flat});
+    queue_.push({std::max(0.0, added), c.w, u, v, version_[u], version_[v], epoch_, flat});
   }
 
   bool collapse(int u, int v, const Vec3& w, bool flat) {
@@ -568,19 +571,11 @@ class Decimator {
     return true;
   }
 
-  // Applies the collapse that collapse() tested. Every edge keeps exactly one token, a queued
-  // entry or a parked record: the edges that changed neighbourhood (those touching u or its ring)
-  // are marked stale by their vertices' versions and priced again when they come up, parked ones
-  // are queued again now, and the edges new to u (from v's neighbours) are priced now.
+  // Applies the collapse that collapse() tested. Every edge keeps one live token, a queued entry
+  // or a parked record: the edges at u (all of them new or changed) are priced now, superseding
+  // their older entries; the ring's other edges are marked stale by their vertices' versions and
+  // priced again when they come up; parked edges there are queued again.
   void commit(int u, int v) {
-    // gather(u, v, true) left u's star marked in link_marks_: v's other neighbours are new to u.
-    new_neighbours_.clear();
-    seen_marks_.clear();
-    for (int f : vf_[v]) {
-      for (int y : F_[f]) {
-        if (!link_marks_.test(y) && !seen_marks_.test_and_set(y)) new_neighbours_.push_back(y);
-      }
-    }
     for (int s : shared_) {
       alive_[s] = 0;
       for (int x : F_[s]) {
@@ -608,8 +603,13 @@ class Decimator {
       }
     }
     for (int x : ring_) ++version_[x];
-    for (int x : ring_) unpark(x);
-    for (int y : new_neighbours_) push(u, y);
+    // The edges at u change most: price them all now (their older entries are superseded, their
+    // parked records dropped). The ring's other edges wait until they come up.
+    ++epoch_;
+    priced_all_at_[u] = epoch_;
+    unpark(u, false);
+    for (size_t i = 1; i < ring_.size(); ++i) unpark(ring_[i], true);
+    for (size_t i = 1; i < ring_.size(); ++i) push(u, ring_[i]);
   }
 
   Mesh compact() const {
@@ -658,7 +658,7 @@ class Decimator {
   std::vector<int> plane_faces_;  // the face each plane came from
   std::vector<std::pair<int, Tri>> fan_;
   std::vector<Aabb> fan_boxes_;
-  std::vector<int> ring_, new_neighbours_, unparking_;
+  std::vector<int> ring_, unparking_;
 
   Marks link_marks_, set_marks_, seen_marks_, fan_marks_;
 
@@ -670,7 +670,10 @@ class Decimator {
   };
   std::vector<Parked> parked_;
   std::vector<std::vector<int>> parked_at_;  // by vertex, indices into parked_
-  std::vector<int> face_version_;            // bumped whenever a face changes
+  std::vector<int> face_version_;
+  int epoch_ = 0;                   // collapses made
+  std::vector<int> priced_all_at_;  // by vertex: epoch when all its edges were last priced //
+                                    // bumped whenever a face changes
 };
 
 }  // namespace
