@@ -1,6 +1,5 @@
 // Benchmarks of every stage on the bunny (StageDecimateDense, StageDecimateVoxelShell: dense cages
-// to 300 faces) and of
-// the whole pipeline on subdivided bunnies (3.7k -> 235k faces by default;
+// to 300 faces) and of the whole pipeline on subdivided bunnies (3.7k -> 235k faces by default;
 // AUTOCAGE_BENCH_LEVELS=5 goes to 3.8M). Run:
 //   build/bin/autocage_bench --benchmark_filter=Stage
 //   build/bin/autocage_bench --benchmark_filter=Pipeline
@@ -29,8 +28,7 @@ const Mesh& bunny(int levels = 0) {
   static std::map<int, Mesh> cache;
   auto it = cache.find(levels);
   if (it != cache.end()) return it->second;
-  Mesh m =
-      levels == 0 ? read_mesh(AUTOCAGE_ASSETS "/bunny.obj") : subdivide_midpoint(bunny(levels - 1));
+  Mesh m = levels == 0 ? read_mesh(AUTOCAGE_ASSETS "/bunny.obj") : subdivide_midpoint(bunny(levels - 1));
   return cache.emplace(levels, std::move(m)).first->second;
 }
 
@@ -98,8 +96,7 @@ void StageCollisionQuery(benchmark::State& state) {
   const double r = 0.005 * bounding_box(model.V).diagonal();
   for (auto _ : state) {
     int hits = 0;
-    for (const Tri& t : net.F)
-      hits += bvh.triangle_within(net.V[t[0]], net.V[t[1]], net.V[t[2]], r);
+    for (const Tri& t : net.F) hits += bvh.triangle_within(net.V[t[0]], net.V[t[1]], net.V[t[2]], r);
     benchmark::DoNotOptimize(hits);
   }
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(net.F.size()));
@@ -280,7 +277,7 @@ Mesh voxel_offset_shell(const Mesh& model, double h, double offset) {
 }
 
 // The bunny's voxel offset shell (voxels of 1/80 or 1/120 of the diagonal, 2.5% of it away): a
-// dense cage of axis-aligned staircases, 19k or 44k faces, mostly in exactly coplanar groups.
+// dense cage of axis-aligned staircases, 21k or 48k faces, in exactly coplanar groups.
 const Mesh& bunny_voxel_shell(int voxels_per_diagonal) {
   static std::map<int, Mesh> cache;
   auto it = cache.find(voxels_per_diagonal);
@@ -324,9 +321,7 @@ void PipelineFaces300(benchmark::State& state) {
   state.counters["faces"] = static_cast<double>(m.F.size());
 }
 BENCHMARK(PipelineFaces300)
-    ->DenseRange(0, std::getenv("AUTOCAGE_BENCH_LEVELS")
-                        ? std::atoi(std::getenv("AUTOCAGE_BENCH_LEVELS"))
-                        : 3)
+    ->DenseRange(0, std::getenv("AUTOCAGE_BENCH_LEVELS") ? std::atoi(std::getenv("AUTOCAGE_BENCH_LEVELS")) : 3)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
