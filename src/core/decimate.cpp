@@ -6,17 +6,25 @@
 // w (its gradient is the vector area of the fan's boundary), the constraints are half-spaces. With
 // a dozen planes the optimum is found at a vertex of the feasible region by trying plane triples.
 //
-// Edges are taken cheapest first from a priority queue with lazy invalidation (a version number
-// per vertex); the costs of the edges touching the new fan are recomputed after each collapse.
+// Edges are taken cheapest first from a priority queue. Every edge holds one live token: a queued
+// entry, priced with its vertices' version numbers, or a parked record (the edge could not
+// collapse: no feasible w, or refused). A collapse bumps the versions of the new vertex and its
+// ring. The edges at the new vertex are priced at once; the ring's other edges, whose cost moves
+// less, are priced again only when their stale entry comes up (an edge touched by many
+// collapses is priced once), and parked edges there are queued again.
 //
 // Dense input (tens of thousands of faces, large exactly coplanar regions) is kept fast by:
 // - a bounding volume hierarchy over the live cage faces for the self-intersection test, whose
 //   boxes only grow as faces change (a changed face widens the boxes above it) and which is
-//   rebuilt whenever half of the faces it was built on have gone;
+//   rebuilt whenever half of the faces it was built on have gone; one query per collapse;
 // - a flat fast path: when every face around the edge lies in one axis-aligned plane (exactly, as
-//   on a voxel shell), w is the edge's midpoint at zero cost and, if no new triangle flips, the
-//   new fan covers exactly the old faces, so no face of the cage can meet it (see collapse());
-// - each affected edge recomputed once per collapse, and no allocation in the loop.
+//   on a voxel shell), w is the edge's midpoint at zero cost without the linear program and, if
+//   no new triangle flips, the new fan covers exactly the old faces, so no face of the cage can
+//   meet it and the crossing test is skipped (see collapse()); so is it for a collapse onto one
+//   end whose other end's faces lie in one such plane (a crease vertex taking a flat neighbour);
+// - an edge proven stuck (two faces of its star facing apart) stays parked, unpriced, until one
+//   of those faces changes;
+// - no allocation in the loop: scratch buffers and stamp marks are reused.
 #include "core/decimate.h"
 
 #include <algorithm>
@@ -236,7 +244,9 @@ class Decimator {
         set_marks_(cage.V.size()),
         seen_marks_(cage.V.size()),
         fan_marks_(cage.F.size()),
-        parked_at_(cage.V.size()) {
+        parked_at_(cage.V.size()),
+        face_version_(cage.F.size(), 0),
+        priced_all_at_(cage.V.size(), -1) {
     scale_ = bounding_box(cage.V).diagonal();
     tan_min_angle_ = std::tan(std::clamp(options_.min_angle_deg, 0.0, 89.0) * M_PI / 180.0);
     rebuild_tree();
@@ -253,8 +263,9 @@ class Decimator {
       queue_.pop();
       if (!vertex_alive_[e.u] || !vertex_alive_[e.v]) continue;  // the edge is gone
       if (version_[e.u] != e.version_u || version_[e.v] != e.version_v) {
-        // Its neighbourhood changed since it was priced: price it again, put it back.
-        push(e.u, e.v);
+        // Its neighbourhood changed since it was priced: price it again, put it back, unless a
+        // newer entry replaced it when all edges at one of its ends were priced.
+        if (e.epoch >= priced_all_at_[e.u] && e.epoch >= priced_all_at_[e.v]) push(e.u, e.v);
         continue;
       }
       if (!collapse(e.u, e.v, e.w, e.flat)) {
@@ -276,7 +287,8 @@ class Decimator {
     Vec3 w;
     int u, v;
     int version_u, version_v;
-    bool flat;  // every face around the edge in one axis-aligned plane
+    int epoch;  // collapses made when it was priced
+    bool flat;  // the collapse leaves the surface as it was (a flat star, or a flat half-edge)
     bool operator<(const Entry& o) const { return cost > o.cost; }  // min-heap
   };
 
@@ -325,14 +337,13 @@ class Decimator {
     return common == 2 && face_count_ > 4;
   }
 
-  // Is every face around the edge in one axis-aligned plane, all facing the same way? Exact
-  // coordinate equality, so the midpoint lies exactly in the plane too.
-  bool flat_star(int u) const {
-    const Vec3& p = V_[u];
+  // Do `faces` all lie in one axis-aligned plane through p, all facing the same way? Exact
+  // coordinate equality: a midpoint of two of their vertices lies exactly in the plane too.
+  bool in_one_plane(const std::vector<int>& faces, const Vec3& p) const {
     for (int k = 0; k < 3; ++k) {
       int sign = 0;
       bool flat = true;
-      for (int f : around_) {
+      for (int f : faces) {
         const Tri& t = F_[f];
         const Vec3 &a = V_[t[0]], &b = V_[t[1]], &c = V_[t[2]];
         if (a[k] != p[k] || b[k] != p[k] || c[k] != p[k]) {
@@ -365,22 +376,36 @@ class Decimator {
   }
 
   // An edge that cannot collapse now waits, off the queue, until its neighbourhood changes.
-  void park(int u, int v) {
+  // A parked edge may keep a proof that it cannot collapse: two faces of its star whose planes
+  // face apart with nothing outside both (see push()). While neither face changes, the proof holds
+  // however the rest of the star changes, and the edge stays parked without being priced.
+  void park(int u, int v, int proof_f = -1, int proof_g = -1) {
     const int record = static_cast<int>(parked_.size());
-    parked_.push_back({u, v, false});
+    Parked p{u, v, false, proof_f, proof_g, 0, 0};
+    if (proof_f >= 0) {
+      p.version_f = face_version_[proof_f];
+      p.version_g = face_version_[proof_g];
+    }
+    parked_.push_back(p);
     parked_at_[u].push_back(record);
     parked_at_[v].push_back(record);
   }
 
   // Prices the parked edges at x again (each record once, though both ends list it).
-  void unpark(int x) {
+  void unpark(int x, bool price) {
     unparking_.swap(parked_at_[x]);
     parked_at_[x].clear();
     for (int record : unparking_) {
       Parked& p = parked_[record];
       if (p.done) continue;
       p.done = true;
-      if (vertex_alive_[p.u] && vertex_alive_[p.v]) push(p.u, p.v);
+      if (!price || !vertex_alive_[p.u] || !vertex_alive_[p.v]) continue;
+      if (p.proof_f >= 0 && alive_[p.proof_f] && alive_[p.proof_g] &&
+          face_version_[p.proof_f] == p.version_f && face_version_[p.proof_g] == p.version_g) {
+        park(p.u, p.v, p.proof_f, p.proof_g);  // p may move: parked_ grows
+        continue;
+      }
+      push(p.u, p.v);
     }
     unparking_.clear();
   }
@@ -389,13 +414,14 @@ class Decimator {
   void push(int u, int v) {
     if (!gather(u, v, false)) return park(u, v);
     const Vec3 mid = 0.5 * (V_[u] + V_[v]);
-    if (flat_star(u)) {
+    if (in_one_plane(around_, V_[u])) {
       // The linear program's answer on a single plane: the volume is the same everywhere on it
       // (zero added), and ties go to the midpoint.
-      queue_.push({0.0, mid, u, v, version_[u], version_[v], true});
+      queue_.push({0.0, mid, u, v, version_[u], version_[v], epoch_, true});
       return;
     }
     planes_.clear();
+    plane_faces_.clear();
     Vec3 g = Vec3::Zero();  // gradient of the volume in w: sum over the new fan of (a x b) / 6
     double old_volume_part = 0;
     // Volumes are taken about the edge's midpoint, not the origin: far from the origin the terms
@@ -415,7 +441,10 @@ class Decimator {
             break;
           }
         }
-        if (!duplicate) planes_.push_back({unit, d});
+        if (!duplicate) {
+          planes_.push_back({unit, d});
+          plane_faces_.push_back(f);
+        }
       }
       old_volume_part += (a - mid).dot((b - mid).cross(c - mid)) / 6.0;
       if (f == shared_[0] || f == shared_[1]) continue;
@@ -425,11 +454,32 @@ class Decimator {
       g += (p - mid).cross(q - mid) / 6.0;
     }
     const double edge = (V_[u] - V_[v]).norm();
+    const double scale = std::max(edge, 1e-12 * scale_);
+    // Two planes facing apart leave nothing outside both: with n_j ~ -n_i, n_i . w >= d_i and
+    // n_j . w >= d_j need d_i - n_i . mid <= -(d_j - n_j . mid) up to the placement's tolerance
+    // and the normals' mismatch over its reach (4 edge lengths). The proof spares the program,
+    // and keeps the edge parked while both faces stay as they are.
+    for (size_t i = 0; i < planes_.size(); ++i) {
+      for (size_t j = i + 1; j < planes_.size(); ++j) {
+        const Plane &a = planes_[i], &b = planes_[j];
+        if (a.n.dot(b.n) > -0.5) continue;
+        const double gap = (a.d - a.n.dot(mid)) + (b.d - b.n.dot(mid));
+        if (gap > 2e-9 * scale + 4 * scale * (a.n + b.n).norm() + 1e-6 * scale) {
+          return park(u, v, plane_faces_[i], plane_faces_[j]);
+        }
+      }
+    }
     const Vec3 fallbacks[3] = {V_[u], V_[v], mid};
-    const Candidate c = solve_placement(planes_, g, mid, std::max(edge, 1e-12 * scale_), fallbacks);
+    const Candidate c = solve_placement(planes_, g, mid, scale, fallbacks);
     if (!c.feasible) return park(u, v);
     const double added = g.dot(c.w - mid) - old_volume_part;
-    queue_.push({std::max(0.0, added), c.w, u, v, version_[u], version_[v], false});
+    // A half-edge collapse (w at one end) whose other end's faces lie in one axis-aligned plane
+    // leaves the surface as it was, as a flat star does (see collapse()): the other end's disk is
+    // refanned from a point of its boundary.
+    const bool at_u = c.w == V_[u], at_v = c.w == V_[v];
+    const bool flat =
+        (at_u && in_one_plane(vf_[v], V_[v])) || (at_v && in_one_plane(vf_[u], V_[u]));
+    queue_.push({std::max(0.0, added), c.w, u, v, version_[u], version_[v], epoch_, flat});
   }
 
   bool collapse(int u, int v, const Vec3& w, bool flat) {
@@ -467,11 +517,14 @@ class Decimator {
     }
     // On a flat star no new face flipped, so the fan is the cone from w over the star's boundary
     // loop with every triangle turning the same way in the plane: w sees the whole loop, and the
-    // fan tiles the very polygon the old faces tiled. The cage as a point set is unchanged, so
+    // fan tiles the very polygon the old faces tiled. The same holds for a flat half-edge
+    // collapse, the cone now from a vertex of the removed end's disk over the rest of its
+    // boundary (the kept end's faces do not move). The cage as a point set is unchanged, so
     // nothing can meet the new faces that did not meet the old ones (faces beyond the star touch
     // it only at boundary vertices and edges, which the fan keeps), and the fan's faces meet
-    // each other only along their shared spokes. Otherwise test: fan against the rest of the
-    // cage through the tree, and fan pairs directly (the tree holds their old boxes).
+    // each other only along their shared spokes. The flip and angle tests above still decide:
+    // they are what makes the argument hold. Otherwise test: fan against the rest of the cage
+    // through the tree, and fan pairs directly (the tree holds their old boxes).
     if (!flat) {
       fan_boxes_.clear();
       Aabb fan_box;
@@ -518,19 +571,11 @@ class Decimator {
     return true;
   }
 
-  // Applies the collapse that collapse() tested. Every edge keeps exactly one token, a queued
-  // entry or a parked record: the edges that changed neighbourhood (those touching u or its ring)
-  // are marked stale by their vertices' versions and priced again when they come up, parked ones
-  // are queued again now, and the edges new to u (from v's neighbours) are priced now.
+  // Applies the collapse that collapse() tested. Every edge keeps one live token, a queued entry
+  // or a parked record: the edges at u (all of them new or changed) are priced now, superseding
+  // their older entries; the ring's other edges are marked stale by their vertices' versions and
+  // priced again when they come up; parked edges there are queued again.
   void commit(int u, int v) {
-    // gather(u, v, true) left u's star marked in link_marks_: v's other neighbours are new to u.
-    new_neighbours_.clear();
-    seen_marks_.clear();
-    for (int f : vf_[v]) {
-      for (int y : F_[f]) {
-        if (!link_marks_.test(y) && !seen_marks_.test_and_set(y)) new_neighbours_.push_back(y);
-      }
-    }
     for (int s : shared_) {
       alive_[s] = 0;
       for (int x : F_[s]) {
@@ -542,6 +587,7 @@ class Decimator {
     for (const auto& [f, t] : fan_) {
       F_[f] = t;
       tree_.set_box(f, triangle_box(V_[t[0]], V_[t[1]], V_[t[2]]));
+      ++face_version_[f];
     }
     // The faces left around v all become u's (none of them had u: those were the shared two).
     vf_[u].insert(vf_[u].end(), vf_[v].begin(), vf_[v].end());
@@ -557,8 +603,13 @@ class Decimator {
       }
     }
     for (int x : ring_) ++version_[x];
-    for (int x : ring_) unpark(x);
-    for (int y : new_neighbours_) push(u, y);
+    // The edges at u change most: price them all now (their older entries are superseded, their
+    // parked records dropped). The ring's other edges wait until they come up.
+    ++epoch_;
+    priced_all_at_[u] = epoch_;
+    unpark(u, false);
+    for (size_t i = 1; i < ring_.size(); ++i) unpark(ring_[i], true);
+    for (size_t i = 1; i < ring_.size(); ++i) push(u, ring_[i]);
   }
 
   Mesh compact() const {
@@ -604,18 +655,25 @@ class Decimator {
   std::vector<int> around_;
   int shared_[2] = {-1, -1};
   std::vector<Plane> planes_;
+  std::vector<int> plane_faces_;  // the face each plane came from
   std::vector<std::pair<int, Tri>> fan_;
   std::vector<Aabb> fan_boxes_;
-  std::vector<int> ring_, new_neighbours_, unparking_;
+  std::vector<int> ring_, unparking_;
 
   Marks link_marks_, set_marks_, seen_marks_, fan_marks_;
 
   struct Parked {
     int u, v;
-    bool done;  // queued again
+    bool done;             // queued again
+    int proof_f, proof_g;  // faces that prove the edge cannot collapse, or -1
+    int version_f, version_g;
   };
   std::vector<Parked> parked_;
   std::vector<std::vector<int>> parked_at_;  // by vertex, indices into parked_
+  std::vector<int> face_version_;
+  int epoch_ = 0;                   // collapses made
+  std::vector<int> priced_all_at_;  // by vertex: epoch when all its edges were last priced //
+                                    // bumped whenever a face changes
 };
 
 }  // namespace
