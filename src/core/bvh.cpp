@@ -314,15 +314,16 @@ bool TriangleBvh::segment_hits(const Vec3& p, const Vec3& q) const {
   query.extend(p);
   query.extend(q);
   bool found = false;
-  traverse([&](const Aabb& box) { return box_gap_sq(query, box) <= 0; },
-           [&](int f) {
-             const Tri& t = mesh_->F[f];
-             if (segment_intersects_triangle(p, q, mesh_->V[t[0]], mesh_->V[t[1]], mesh_->V[t[2]])) {
-               found = true;
-               return false;
-             }
-             return true;
-           });
+  traverse(
+      [&](const Aabb& box) { return box_gap_sq(query, box) <= 0; },
+      [&](int f) {
+        const Tri& t = mesh_->F[f];
+        if (segment_intersects_triangle(p, q, mesh_->V[t[0]], mesh_->V[t[1]], mesh_->V[t[2]])) {
+          found = true;
+          return false;
+        }
+        return true;
+      });
   return found;
 }
 
@@ -352,7 +353,8 @@ int TriangleBvh::count_ray_hits(const Vec3& origin, const Vec3& dir) const {
 
 double TriangleBvh::winding_number(const Vec3& p) const {
   double sum = 0;
-  for (const Tri& t : mesh_->F) sum += solid_angle(p, mesh_->V[t[0]], mesh_->V[t[1]], mesh_->V[t[2]]);
+  for (const Tri& t : mesh_->F)
+    sum += solid_angle(p, mesh_->V[t[0]], mesh_->V[t[1]], mesh_->V[t[2]]);
   return sum / (4.0 * M_PI);
 }
 

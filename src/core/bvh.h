@@ -41,7 +41,8 @@ class TriangleBvh {
   /// Does segment [p, q] cross any mesh triangle?
   bool segment_hits(const Vec3& p, const Vec3& q) const;
 
-  /// Calls visit(face) for every triangle whose box meets `box` grown by r; stop by returning false.
+  /// Calls visit(face) for every triangle whose box meets `box` grown by r; stop by returning
+  /// false.
   void for_each_near(const Aabb& box, double r, const std::function<bool(int)>& visit) const;
 
   /// Number of mesh triangles a ray from `origin` along `dir` crosses (for parity tests).

@@ -23,6 +23,15 @@
 //
 // Stopping rule: at each delta, iterate until nothing moves, or E stops falling by more than
 // threshold * E_start for `patience` iterations; then halve delta, down to min_step.
+//
+// Reuse (the result is bit for bit that of evaluating everything every iteration): a vertex's
+// choice reads only its position, its 1-ring, delta and the fixed model, so only vertices next
+// to a move choose again; the others keep their choice (ContractState::cache). Near the model
+// most vertices are blocked and stay, so late iterations evaluate a few dozen vertices. The cache
+// also keeps each vertex's closest model point (for the attraction term and the energy) and, per
+// candidate, the face that collided, valid while that face does not move. The joint re-check
+// tests a face against the model only when no single vertex's test already covers it, and after
+// its first round only re-checks the faces that moved back.
 #include "core/contract.h"
 
 #include <algorithm>
@@ -82,7 +91,8 @@ bool faces_stay_sound(const Mesh& net, const std::vector<int>& faces, int v, con
                       double min_area) {
   for (int f : faces) {
     const Tri& t = net.F[f];
-    const Vec3 &a = corner(net, t, 0, v, p), &b = corner(net, t, 1, v, p), &c = corner(net, t, 2, v, p);
+    const Vec3 &a = corner(net, t, 0, v, p), &b = corner(net, t, 1, v, p),
+               &c = corner(net, t, 2, v, p);
     const Vec3 n_new = (b - a).cross(c - a);
     const Vec3 n_old = (net.V[t[1]] - net.V[t[0]]).cross(net.V[t[2]] - net.V[t[0]]);
     if (0.5 * n_new.norm() < min_area) return false;
@@ -96,7 +106,9 @@ constexpr unsigned char kValid = 1;    // dir, room and the other flags hold at 
 constexpr unsigned char kBlocked = 2;  // a lower-energy candidate collided
 constexpr unsigned char kTested = 4;   // the chosen move passed the model test of all its faces
 
-bool same_point(const Vec3& a, const Vec3& b) { return a[0] == b[0] && a[1] == b[1] && a[2] == b[2]; }
+bool same_point(const Vec3& a, const Vec3& b) {
+  return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
+}
 
 // Slack between vertex v and the model (see contract_step). closest_sq: v's squared distance to
 // the model if known (attraction), else negative.
@@ -373,9 +385,8 @@ void reset_cache(ContractCache& cache, const Mesh& net, const NetTopology& topol
 
 bool cache_fits(const ContractCache& cache, const Mesh& net, const NetTopology& topology,
                 const TriangleBvh& model, const ContractOptions& options, double diagonal) {
-  return cache.model == &model && cache.topology == &topology &&
-         cache.at.size() == net.V.size() && cache.alpha == options.alpha &&
-         cache.attraction == options.attraction &&
+  return cache.model == &model && cache.topology == &topology && cache.at.size() == net.V.size() &&
+         cache.alpha == options.alpha && cache.attraction == options.attraction &&
          cache.clearance == options.clearance * diagonal && cache.diagonal == diagonal &&
          cache.collision == options.collision;
 }
@@ -480,11 +491,11 @@ ContractStepResult contract_step(ContractState& state, const TriangleBvh& model,
 #pragma omp parallel for schedule(dynamic, 8)
   for (long i = 0; i < static_cast<long>(todo.size()); ++i) {
     const int v = todo[i];
-    const double room = vertex_room(net, topo, model, v, delta, clearance,
-                                    attract ? cache.closest_sq[v] : -1.0);
-    const VertexChoice c = choose_move(net, topo, model, v, delta, room,
-                                       attract ? &cache.closest[v] : nullptr, options, clearance,
-                                       min_area, cache.blocker[v]);
+    const double room =
+        vertex_room(net, topo, model, v, delta, clearance, attract ? cache.closest_sq[v] : -1.0);
+    const VertexChoice c =
+        choose_move(net, topo, model, v, delta, room, attract ? &cache.closest[v] : nullptr,
+                    options, clearance, min_area, cache.blocker[v]);
     cache.room[v] = room;
     cache.dir[v] = static_cast<signed char>(c.dir);
     cache.flags[v] = c.flags;

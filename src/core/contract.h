@@ -43,19 +43,20 @@ struct NetTopology {
 
 /// What an iteration leaves for the next one, so that only the vertices whose neighbourhood moved
 /// are evaluated again: a vertex's choice depends only on its position, its 1-ring, delta and the
-/// fixed model. Entries hold for the positions in `at`; contract_step compares them with the net
+/// fixed model. Entries hold for the positions in `at` (choices only where flagged valid: a move
+/// next to them makes them stale); contract_step compares `at` with the net
 /// and with the parameters they were made with, so a state whose net was changed between steps
 /// (or a cache from another run) only costs time, never correctness.
 struct ContractCache {
-  std::vector<Vec3> at;           // net positions at the end of the last step
-  std::vector<signed char> dir;   // per vertex: grid direction chosen (-1: stay)
+  std::vector<Vec3> at;              // net positions at the end of the last step
+  std::vector<signed char> dir;      // per vertex: grid direction chosen (-1: stay)
   std::vector<unsigned char> flags;  // per vertex: valid, blocked, model-tested (see contract.cpp)
-  std::vector<double> room;       // per vertex: slack to the model (see contract_step)
+  std::vector<double> room;          // per vertex: slack to the model (see contract_step)
   // per vertex and grid direction: the face (index into NetTopology::faces[v]) that came too
   // near the model with v moved there, -1: not known. Holds while v, that face and delta stay.
   std::vector<std::array<signed char, 26>> blocker;
-  std::vector<Vec3> closest;      // per vertex (attraction only): nearest model point to at[v]
-  std::vector<double> closest_sq; // and its squared distance
+  std::vector<Vec3> closest;       // per vertex (attraction only): nearest model point to at[v]
+  std::vector<double> closest_sq;  // and its squared distance
   // What the entries depend on besides positions.
   const TriangleBvh* model = nullptr;
   const NetTopology* topology = nullptr;
@@ -65,7 +66,7 @@ struct ContractCache {
 
 /// The contraction in progress: positions evolve, connectivity is fixed.
 struct ContractState {
-  Mesh net;                  // current positions of the net
+  Mesh net;  // current positions of the net
   std::shared_ptr<const NetTopology> topology;
   double step = 0;           // current delta (absolute)
   int iteration = 0;         // iterations done
@@ -74,7 +75,7 @@ struct ContractState {
   double best_energy = -1;   // lowest E seen at this delta
   int stall = 0;             // iterations at this delta without enough progress
   bool converged = false;
-  ContractCache cache;       // reused work (an empty cache is always correct)
+  ContractCache cache;  // reused work (an empty cache is always correct)
 };
 
 struct ContractStepResult {

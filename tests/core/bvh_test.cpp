@@ -13,7 +13,8 @@ namespace {
 // A unit sphere: an octahedron subdivided and projected.
 Mesh sphere(int levels) {
   Mesh m;
-  m.V = {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)};
+  m.V = {Vec3(1, 0, 0),  Vec3(-1, 0, 0), Vec3(0, 1, 0),
+         Vec3(0, -1, 0), Vec3(0, 0, 1),  Vec3(0, 0, -1)};
   m.F = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
   for (int i = 0; i < levels; ++i) m = subdivide_midpoint(m);
   for (Vec3& v : m.V) v.normalize();
@@ -28,7 +29,8 @@ TEST(Bvh, ClosestPointMatchesBruteForce) {
   for (int i = 0; i < 200; ++i) {
     Vec3 p(u(rng), u(rng), u(rng));
     double brute = 1e300;
-    for (const Tri& t : m.F) brute = std::min(brute, point_triangle_distance_sq(p, m.V[t[0]], m.V[t[1]], m.V[t[2]]));
+    for (const Tri& t : m.F)
+      brute = std::min(brute, point_triangle_distance_sq(p, m.V[t[0]], m.V[t[1]], m.V[t[2]]));
     EXPECT_NEAR(bvh.closest_point(p).distance_sq, brute, 1e-12);
   }
 }
@@ -52,7 +54,8 @@ TEST(Bvh, ProximityQueries) {
 // Checks triangle_within on `queries` against a brute-force loop over triangles_within, at the
 // radii given and on either side of the true distance, where a shortcut that is not exact would
 // show. Returns {hits, misses}.
-std::pair<int, int> check_triangle_within(const Mesh& m, const std::vector<std::array<Vec3, 3>>& queries,
+std::pair<int, int> check_triangle_within(const Mesh& m,
+                                          const std::vector<std::array<Vec3, 3>>& queries,
                                           const std::vector<double>& radii) {
   TriangleBvh bvh(m);
   int hits = 0, misses = 0;
@@ -114,7 +117,8 @@ TEST(Bvh, TriangleWithinMatchesBruteForce) {
       // A triangle with one edge along x = -gap, reaching away from the patch, turned about it.
       const double g = gap(rng), s = size(rng), y = 0.2 + 0.6 * (u(rng) + 1) / 2;
       const double z = i % 3 == 0 ? 0.0 : 0.01 * u(rng), tilt = i % 2 ? 0.0 : 0.3 * u(rng);
-      const Vec3 a(-g, y, z), b(-g, y + s, z), c(-g - s * std::cos(tilt), y + 0.5 * s, z + s * std::sin(tilt));
+      const Vec3 a(-g, y, z), b(-g, y + s, z),
+          c(-g - s * std::cos(tilt), y + 0.5 * s, z + s * std::sin(tilt));
       const Eigen::AngleAxisd turn(0.2 * u(rng), Vec3::UnitZ());
       const Vec3 pivot(0, 0.5, 0);
       auto place = [&](const Vec3& p) { return Vec3(pivot + turn * (p - pivot)); };

@@ -14,7 +14,8 @@ namespace {
 // A sphere of radius r made of an octahedron subdivided `levels` times and projected.
 Mesh octasphere(double r, int levels) {
   Mesh m;
-  m.V = {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)};
+  m.V = {Vec3(1, 0, 0),  Vec3(-1, 0, 0), Vec3(0, 1, 0),
+         Vec3(0, -1, 0), Vec3(0, 0, 1),  Vec3(0, 0, -1)};
   m.F = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
   for (int i = 0; i < levels; ++i) m = subdivide_midpoint(m);
   for (Vec3& v : m.V) v = r * v.normalized();
@@ -106,7 +107,8 @@ int intersecting_pairs(const Mesh& m) {
       for (int i : a)
         for (int j : b) adjacent |= i == j;
       if (adjacent) continue;
-      count += triangles_intersect(m.V[a[0]], m.V[a[1]], m.V[a[2]], m.V[b[0]], m.V[b[1]], m.V[b[2]]);
+      count +=
+          triangles_intersect(m.V[a[0]], m.V[a[1]], m.V[a[2]], m.V[b[0]], m.V[b[1]], m.V[b[2]]);
     }
   }
   return count;
@@ -115,7 +117,8 @@ int intersecting_pairs(const Mesh& m) {
 void expect_valid_cage(const Mesh& model, const Mesh& cage, double clearance) {
   TriangleBvh model_bvh(model);
   for (const Tri& t : cage.F) {
-    ASSERT_FALSE(model_bvh.triangle_within(cage.V[t[0]], cage.V[t[1]], cage.V[t[2]], clearance * 0.999));
+    ASSERT_FALSE(
+        model_bvh.triangle_within(cage.V[t[0]], cage.V[t[1]], cage.V[t[2]], clearance * 0.999));
   }
   TriangleBvh cage_bvh(cage);
   for (const Vec3& v : model.V) ASSERT_NEAR(cage_bvh.winding_number(v), 1.0, 1e-6);
