@@ -6,7 +6,10 @@ runs autocage-viewer at SIZE with a --script that opens the model, runs it to th
 contraction and times FRAMES frames with measure-fps; once with the default options and once with
 `set faces 300`, after a still case (the model alone, nothing playing) for reference. Prints a
 Markdown table of the mean fps, the 5th-percentile fps (the rate 95% of the frames reach) and the
-95th-percentile frame time. The viewer caps itself near 60 fps, so 60 is the ceiling.
+95th-percentile frame time. The viewer caps itself near 60 fps, so 60 is the ceiling. "new states
+shown" counts the pipeline states (contraction iterations) that reached the screen during the
+measurement: a high rate with few new states means the contraction barely moved. The machine's
+load changes everything here: run it on a quiet machine and give `uptime` with the numbers.
 
 usage: bench/viewer_fps.py [--frames 300] [--size 1024x768] [--levels 2] [--build DIR]
 """
