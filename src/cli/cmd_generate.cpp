@@ -99,7 +99,7 @@ int cmd_generate(const Argv& argv) {
   const Mesh& cage = *pipeline.state().cage;
   nlohmann::json report = pipeline_report(pipeline);
   if (!args.has("--no-check")) {
-    const CageCheck check = check_cage(pipeline.model(), cage);
+    const CageCheck check = check_cage(pipeline.model(), pipeline.model_bvh(), cage);
     report["check"] = check_to_json(check);
     std::fprintf(stderr,
                  "check: %s; %d faces, volume ratio %.3f (to hull %.3f), Hausdorff %.4f (%.3f s)\n",
