@@ -316,7 +316,8 @@ void Worker::publish(bool force) {
       const PipelineState& state = pipeline_->state();
       if (state.stage == Stage::Cage && state.cage) {
         if (state.cage != checked_cage_) {
-          check = std::make_shared<const CageCheck>(check_cage(pipeline_->model(), pipeline_->model_bvh(), *state.cage));
+          check = std::make_shared<const CageCheck>(
+              check_cage(pipeline_->model(), pipeline_->model_bvh(), *state.cage));
           checked_cage_ = state.cage;
         }
         metrics_.check = check;

@@ -20,7 +20,8 @@ namespace {
 void print_help() {
   std::printf(
       "usage: autocage generate MODEL -o CAGE.obj|.off [options]\n\n"
-      "Builds a cage around MODEL: bounding volume, BV tree, convex hull of the leaves, triangular\n"
+      "Builds a cage around MODEL: bounding volume, BV tree, convex hull of the leaves, "
+      "triangular\n"
       "net, elastic contraction. One line per stage goes to stderr.\n\n"
       "  -o, --output FILE   the cage (.obj or .off), written atomically\n"
       "  --params FILE.json  parameters as a JSON object {\"name\": value}; flags override it\n"
@@ -28,7 +29,8 @@ void print_help() {
       "  -v, --verbose       one line per contraction iteration\n"
       "  --no-check          skip the final validation (see autocage check)\n\n"
       "The cage is validated at the end (closed, manifold, outward, no self-intersection, no\n"
-      "contact, the model inside); if it is not valid nothing is written and the exit code is 1.\n\n"
+      "contact, the model inside); if it is not valid nothing is written and the exit code is "
+      "1.\n\n"
       "pipeline options (relative lengths are fractions of the model's bbox diagonal):\n");
   for (const OptionInfo& o : option_list()) {
     std::printf("  --%-18s %s\n  %-20s (%s; default %s)\n", o.name.c_str(), o.help.c_str(), "",
@@ -81,8 +83,8 @@ int cmd_generate(const Argv& argv) {
       if (verbose) {
         std::fprintf(stderr, "%s (%.3f s)\n", r.summary.c_str(), r.seconds);
       } else if (tty && r.iteration % 10 == 0) {
-        std::fprintf(stderr, "\rcontract: iteration %d, E %.6g, moved %d   ", r.iteration,
-                     r.energy, r.moved);
+        std::fprintf(stderr, "\rcontract: iteration %d, E %.6g, moved %d   ", r.iteration, r.energy,
+                     r.moved);
       }
       return true;
     }

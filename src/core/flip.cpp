@@ -24,8 +24,8 @@ double tet_volume(const Vec3& o, const Vec3& a, const Vec3& b, const Vec3& c) {
 
 bool point_in_tet(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const double v = tet_volume(a, b, c, d);
-  const double s0 = tet_volume(p, b, c, d), s1 = tet_volume(a, p, c, d), s2 = tet_volume(a, b, p, d),
-               s3 = tet_volume(a, b, c, p);
+  const double s0 = tet_volume(p, b, c, d), s1 = tet_volume(a, p, c, d),
+               s2 = tet_volume(a, b, p, d), s3 = tet_volume(a, b, c, p);
   if (v < 0) return s0 <= 0 && s1 <= 0 && s2 <= 0 && s3 <= 0;
   return s0 >= 0 && s1 >= 0 && s2 >= 0 && s3 >= 0;
 }

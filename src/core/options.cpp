@@ -6,9 +6,8 @@
 #include <cstdlib>
 #include <fstream>
 #include <functional>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "core/errors.h"
 
@@ -38,19 +37,21 @@ struct Entry {
 template <class Getter>
 Entry real_option(std::string name, double lo, double hi, std::string help, Getter field) {
   std::string allowed = "a number in [" + num(lo) + ", " + num(hi) + "]";
-  return {{name, allowed, help},
-          [=](PipelineOptions& o, const std::string& t) { field(o) = parse_number(name, t, lo, hi); },
-          [=](const PipelineOptions& o) { return num(field(const_cast<PipelineOptions&>(o))); }};
+  return {
+      {name, allowed, help},
+      [=](PipelineOptions& o, const std::string& t) { field(o) = parse_number(name, t, lo, hi); },
+      [=](const PipelineOptions& o) { return num(field(const_cast<PipelineOptions&>(o))); }};
 }
 
 template <class Getter>
 Entry int_option(std::string name, int lo, int hi, std::string help, Getter field) {
   std::string allowed = "a whole number from " + std::to_string(lo) + " to " + std::to_string(hi);
-  return {{name, allowed, help},
-          [=](PipelineOptions& o, const std::string& t) { field(o) = parse_whole(name, t, lo, hi); },
-          [=](const PipelineOptions& o) {
-            return std::to_string(field(const_cast<PipelineOptions&>(o)));
-          }};
+  return {
+      {name, allowed, help},
+      [=](PipelineOptions& o, const std::string& t) { field(o) = parse_whole(name, t, lo, hi); },
+      [=](const PipelineOptions& o) {
+        return std::to_string(field(const_cast<PipelineOptions&>(o)));
+      }};
 }
 
 const std::vector<Entry>& entries() {
@@ -58,48 +59,66 @@ const std::vector<Entry>& entries() {
     std::vector<Entry> t;
     t.push_back({{"bv", "aabb or obb", "bounding volume: axis-aligned, or oriented by PCA"},
                  [](PipelineOptions& o, const std::string& s) {
-                   if (s == "aabb") o.bv.type = BvType::Aabb;
-                   else if (s == "obb") o.bv.type = BvType::Obb;
-                   else throw OptionError("bv: '" + s + "' is not a bounding volume (allowed: aabb, obb)");
+                   if (s == "aabb")
+                     o.bv.type = BvType::Aabb;
+                   else if (s == "obb")
+                     o.bv.type = BvType::Obb;
+                   else
+                     throw OptionError("bv: '" + s +
+                                       "' is not a bounding volume (allowed: aabb, obb)");
                  },
-                 [](const PipelineOptions& o) { return std::string(o.bv.type == BvType::Aabb ? "aabb" : "obb"); }});
-    t.push_back({{"split", "an axis list like y,y,x,x, octree:D or longest:D",
-                  "BV tree split plan: one axis per level, 8-way octree, or longest axis"},
-                 [](PipelineOptions& o, const std::string& s) { o.tree.split = SplitPlan::parse(s); },
-                 [](const PipelineOptions& o) { return o.tree.split.str(); }});
+                 [](const PipelineOptions& o) {
+                   return std::string(o.bv.type == BvType::Aabb ? "aabb" : "obb");
+                 }});
+    t.push_back(
+        {{"split", "an axis list like y,y,x,x, octree:D or longest:D",
+          "BV tree split plan: one axis per level, 8-way octree, or longest axis"},
+         [](PipelineOptions& o, const std::string& s) { o.tree.split = SplitPlan::parse(s); },
+         [](const PipelineOptions& o) { return o.tree.split.str(); }});
     t.push_back({{"net", "auto, hull or shell",
                   "where the net comes from: the paper's hull, the model's offset shell, or auto "
                   "(hull without a face budget, shell with one)"},
                  [](PipelineOptions& o, const std::string& s) {
-                   if (s == "auto") o.source = NetSource::Auto;
-                   else if (s == "hull") o.source = NetSource::Hull;
-                   else if (s == "shell") o.source = NetSource::Shell;
-                   else throw OptionError("net: '" + s + "' is not a net source (allowed: auto, hull, shell)");
+                   if (s == "auto")
+                     o.source = NetSource::Auto;
+                   else if (s == "hull")
+                     o.source = NetSource::Hull;
+                   else if (s == "shell")
+                     o.source = NetSource::Shell;
+                   else
+                     throw OptionError("net: '" + s +
+                                       "' is not a net source (allowed: auto, hull, shell)");
                  },
                  [](const PipelineOptions& o) {
                    return std::string(o.source == NetSource::Auto   ? "auto"
                                       : o.source == NetSource::Hull ? "hull"
                                                                     : "shell");
                  }});
-    t.push_back(int_option("subdiv", -1, 6, "1:4 subdivision levels of the hull (-1: until edges reach target-edge)",
+    t.push_back(int_option("subdiv", -1, 6,
+                           "1:4 subdivision levels of the hull (-1: until edges reach target-edge)",
                            [](PipelineOptions& o) -> int& { return o.net.subdiv_levels; }));
-    t.push_back(real_option("target-edge", 1e-3, 1.0, "net edge length, relative to the model's bbox diagonal",
+    t.push_back(real_option("target-edge", 1e-3, 1.0,
+                            "net edge length, relative to the model's bbox diagonal",
                             [](PipelineOptions& o) -> double& { return o.net.target_edge; }));
-    t.push_back({{"remesh", "on or off", "remesh the subdivided hull toward near-equilateral triangles"},
-                 [](PipelineOptions& o, const std::string& s) { o.net.remesh = parse_bool("remesh", s); },
-                 [](const PipelineOptions& o) { return std::string(o.net.remesh ? "on" : "off"); }});
+    t.push_back(
+        {{"remesh", "on or off", "remesh the subdivided hull toward near-equilateral triangles"},
+         [](PipelineOptions& o, const std::string& s) { o.net.remesh = parse_bool("remesh", s); },
+         [](const PipelineOptions& o) { return std::string(o.net.remesh ? "on" : "off"); }});
     t.push_back(int_option("remesh-iterations", 0, 100, "rounds of remeshing",
                            [](PipelineOptions& o) -> int& { return o.net.remesh_iterations; }));
-    t.push_back(real_option("shell-cell", 1e-3, 0.25, "voxel size of the offset shell, relative to the diagonal",
+    t.push_back(real_option("shell-cell", 1e-3, 0.25,
+                            "voxel size of the offset shell, relative to the diagonal",
                             [](PipelineOptions& o) -> double& { return o.shell.cell; }));
     t.push_back(real_option("shell-offset", 0.0, 0.25,
                             "least distance of the shell from the model, relative to the diagonal "
                             "(at least 1.5 x clearance is used)",
                             [](PipelineOptions& o) -> double& { return o.shell.offset; }));
-    t.push_back(int_option("shell-faces", 0, 1000000,
-                           "faces of the net decimated from the shell (0: 4 x the face budget, at least 1200)",
-                           [](PipelineOptions& o) -> int& { return o.shell_faces; }));
-    t.push_back(real_option("alpha", 1e-9, 1e9, "spring constant of the energy (scales E, not its minimum)",
+    t.push_back(int_option(
+        "shell-faces", 0, 1000000,
+        "faces of the net decimated from the shell (0: 4 x the face budget, at least 1200)",
+        [](PipelineOptions& o) -> int& { return o.shell_faces; }));
+    t.push_back(real_option("alpha", 1e-9, 1e9,
+                            "spring constant of the energy (scales E, not its minimum)",
                             [](PipelineOptions& o) -> double& { return o.contract.alpha; }));
     t.push_back({{"attraction", "auto or a number in [0, 1000000]",
                   "beta: weight of the pull toward the model (0: the paper's energy alone; auto: " +
@@ -116,32 +135,44 @@ const std::vector<Entry>& entries() {
                  [](const PipelineOptions& o) {
                    return o.auto_attraction ? std::string("auto") : num(o.contract.attraction);
                  }});
-    t.push_back(real_option("step", 1e-5, 0.1, "delta: length of a move to the 26 neighbours, relative to the diagonal",
-                            [](PipelineOptions& o) -> double& { return o.contract.step; }));
+    t.push_back(real_option(
+        "step", 1e-5, 0.1, "delta: length of a move to the 26 neighbours, relative to the diagonal",
+        [](PipelineOptions& o) -> double& { return o.contract.step; }));
     t.push_back(real_option("min-step", 1e-5, 0.1, "delta is halved until it would fall below this",
                             [](PipelineOptions& o) -> double& { return o.contract.min_step; }));
-    t.push_back(real_option("threshold", 0.0, 0.5, "a delta ends when the energy stops falling by this fraction of its start",
-                            [](PipelineOptions& o) -> double& { return o.contract.threshold; }));
-    t.push_back(int_option("patience", 1, 10000, "iterations without progress before delta is halved",
+    t.push_back(
+        real_option("threshold", 0.0, 0.5,
+                    "a delta ends when the energy stops falling by this fraction of its start",
+                    [](PipelineOptions& o) -> double& { return o.contract.threshold; }));
+    t.push_back(int_option("patience", 1, 10000,
+                           "iterations without progress before delta is halved",
                            [](PipelineOptions& o) -> int& { return o.contract.patience; }));
     t.push_back(int_option("max-iter", 0, 1000000, "cap on contraction iterations",
                            [](PipelineOptions& o) -> int& { return o.contract.max_iter; }));
-    t.push_back(real_option("clearance", 1e-5, 0.1, "minimum cage-model distance, relative to the diagonal",
+    t.push_back(real_option("clearance", 1e-5, 0.1,
+                            "minimum cage-model distance, relative to the diagonal",
                             [](PipelineOptions& o) -> double& { return o.contract.clearance; }));
-    t.push_back({{"collision", "strict or paper",
-                  "strict: triangles kept at clearance, no self-intersection; paper: net edges must not cross model faces"},
-                 [](PipelineOptions& o, const std::string& s) {
-                   if (s == "strict") o.contract.collision = Collision::Strict;
-                   else if (s == "paper") o.contract.collision = Collision::Paper;
-                   else throw OptionError("collision: '" + s + "' is not a mode (allowed: strict, paper)");
-                 },
-                 [](const PipelineOptions& o) {
-                   return std::string(o.contract.collision == Collision::Strict ? "strict" : "paper");
-                 }});
-    t.push_back(int_option("faces", 0, 1000000, "face budget of the cage (0: the contracted net as it is)",
+    t.push_back(
+        {{"collision", "strict or paper",
+          "strict: triangles kept at clearance, no self-intersection; paper: net edges must not "
+          "cross model faces"},
+         [](PipelineOptions& o, const std::string& s) {
+           if (s == "strict")
+             o.contract.collision = Collision::Strict;
+           else if (s == "paper")
+             o.contract.collision = Collision::Paper;
+           else
+             throw OptionError("collision: '" + s + "' is not a mode (allowed: strict, paper)");
+         },
+         [](const PipelineOptions& o) {
+           return std::string(o.contract.collision == Collision::Strict ? "strict" : "paper");
+         }});
+    t.push_back(int_option("faces", 0, 1000000,
+                           "face budget of the cage (0: the contracted net as it is)",
                            [](PipelineOptions& o) -> int& { return o.decimate.faces; }));
-    t.push_back(int_option("refine-iterations", 0, 100000, "contraction iterations after decimation",
-                           [](PipelineOptions& o) -> int& { return o.decimate.refine_iterations; }));
+    t.push_back(
+        int_option("refine-iterations", 0, 100000, "contraction iterations after decimation",
+                   [](PipelineOptions& o) -> int& { return o.decimate.refine_iterations; }));
     return t;
   }();
   return table;

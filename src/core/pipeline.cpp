@@ -84,19 +84,19 @@ Stage first_stage_changed(const PipelineOptions& a, const PipelineOptions& b) {
   const NetOptions &na = a.net, &nb = b.net;
   const NetSource sa = net_source(a), sb = net_source(b);
   if (sa != sb) return Stage::Net;
-  if (sa == NetSource::Shell &&
-      (a.shell.cell != b.shell.cell || a.shell.offset != b.shell.offset ||
-       shell_net_faces(a) != shell_net_faces(b))) {
+  if (sa == NetSource::Shell && (a.shell.cell != b.shell.cell || a.shell.offset != b.shell.offset ||
+                                 shell_net_faces(a) != shell_net_faces(b))) {
     return Stage::Net;
   }
-  if (sa == NetSource::Hull && (na.subdiv_levels != nb.subdiv_levels || na.target_edge != nb.target_edge ||
-      na.remesh != nb.remesh || na.remesh_iterations != nb.remesh_iterations)) {
+  if (sa == NetSource::Hull &&
+      (na.subdiv_levels != nb.subdiv_levels || na.target_edge != nb.target_edge ||
+       na.remesh != nb.remesh || na.remesh_iterations != nb.remesh_iterations)) {
     return Stage::Net;
   }
   const ContractOptions ca = contraction_options(a), cb = contraction_options(b);
-  if (ca.alpha != cb.alpha || ca.attraction != cb.attraction || ca.step != cb.step || ca.min_step != cb.min_step ||
-      ca.threshold != cb.threshold || ca.patience != cb.patience || ca.max_iter != cb.max_iter ||
-      ca.collision != cb.collision) {
+  if (ca.alpha != cb.alpha || ca.attraction != cb.attraction || ca.step != cb.step ||
+      ca.min_step != cb.min_step || ca.threshold != cb.threshold || ca.patience != cb.patience ||
+      ca.max_iter != cb.max_iter || ca.collision != cb.collision) {
     return Stage::Contract;
   }
   const DecimateOptions &da = a.decimate, &db = b.decimate;
@@ -215,9 +215,10 @@ Mesh Pipeline::hull_net(PipelineState& s, StepReport& report) const {
     if (plain.subdiv_levels < 0 || plain.subdiv_levels > levels) plain.subdiv_levels = levels;
     net = build_net(*s.hull, plain, diagonal_, &s.net_stats);
   }
-  report.summary = format("net: %zu vertices, %zu faces, %d subdivision levels, min angle %.1f deg%s",
-                          net.V.size(), net.F.size(), s.net_stats.levels,
-                          s.net_stats.min_angle_deg, clear ? "" : " (not remeshed: the remeshed net came too near the model)");
+  report.summary =
+      format("net: %zu vertices, %zu faces, %d subdivision levels, min angle %.1f deg%s",
+             net.V.size(), net.F.size(), s.net_stats.levels, s.net_stats.min_angle_deg,
+             clear ? "" : " (not remeshed: the remeshed net came too near the model)");
   return net;
 }
 
@@ -238,9 +239,10 @@ Mesh Pipeline::shell_net(PipelineState& s, StepReport& report) const {
     min_angle = std::min(min_angle, triangle_min_angle(net.V[t[0]], net.V[t[1]], net.V[t[2]]));
   }
   s.net_stats.min_angle_deg = min_angle * 180 / M_PI;
-  report.summary = format("net: %zu vertices, %zu faces from a %zu-face shell (%dx%dx%d cells), min angle %.1f deg",
-                          net.V.size(), net.F.size(), s.shell->F.size(), s.shell_stats.nx,
-                          s.shell_stats.ny, s.shell_stats.nz, s.net_stats.min_angle_deg);
+  report.summary = format(
+      "net: %zu vertices, %zu faces from a %zu-face shell (%dx%dx%d cells), min angle %.1f deg",
+      net.V.size(), net.F.size(), s.shell->F.size(), s.shell_stats.nx, s.shell_stats.ny,
+      s.shell_stats.nz, s.net_stats.min_angle_deg);
   return net;
 }
 
@@ -253,16 +255,16 @@ PipelineState Pipeline::advance(const PipelineState& from, StepReport& report) c
       s.bv = fit_box(model.V, {}, options_.bv.type);
       s.stage = Stage::Bv;
       report.summary = format("bv: %s, extents %.4g x %.4g x %.4g",
-                              options_.bv.type == BvType::Aabb ? "AABB" : "OBB",
-                              2 * s.bv.half.x(), 2 * s.bv.half.y(), 2 * s.bv.half.z());
+                              options_.bv.type == BvType::Aabb ? "AABB" : "OBB", 2 * s.bv.half.x(),
+                              2 * s.bv.half.y(), 2 * s.bv.half.z());
       break;
     }
     case Stage::Bv: {
       s.tree = std::make_shared<const BvTree>(build_bv_tree(model.V, options_.bv, options_.tree));
       s.stage = Stage::Tree;
-      report.summary = format("tree: split %s, %zu nodes, %zu leaves",
-                              options_.tree.split.str().c_str(), s.tree->nodes.size(),
-                              s.tree->leaves.size());
+      report.summary =
+          format("tree: split %s, %zu nodes, %zu leaves", options_.tree.split.str().c_str(),
+                 s.tree->nodes.size(), s.tree->leaves.size());
       break;
     }
     case Stage::Tree: {
@@ -328,17 +330,18 @@ PipelineState Pipeline::advance(const PipelineState& from, StepReport& report) c
           if (s.flip_stats.flips > 0) settle(coarse);
           s.cage = std::make_shared<const Mesh>(std::move(coarse));
         }
-        report.summary = format("cage: %zu vertices, %zu faces, volume %.4g after %d iterations"
-                                " (%d collapses, %d flips)",
-                                s.cage->V.size(), s.cage->F.size(), signed_volume(*s.cage),
-                                from.contract.iteration, s.decimate_stats.collapses,
-                                s.flip_stats.flips);
+        report.summary = format(
+            "cage: %zu vertices, %zu faces, volume %.4g after %d iterations"
+            " (%d collapses, %d flips)",
+            s.cage->V.size(), s.cage->F.size(), signed_volume(*s.cage), from.contract.iteration,
+            s.decimate_stats.collapses, s.flip_stats.flips);
         break;
       }
       ContractState work = from.contract;
       work.net = *from.cage;
       report.step = work.step;
-      const ContractStepResult r = contract_step(work, *bvh_, contraction_options(options_), diagonal_);
+      const ContractStepResult r =
+          contract_step(work, *bvh_, contraction_options(options_), diagonal_);
       s.cage = std::make_shared<const Mesh>(std::move(work.net));
       work.net = Mesh{};
       s.contract = std::move(work);

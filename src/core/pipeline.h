@@ -44,7 +44,7 @@ struct PipelineOptions {
   bool auto_attraction = true;  // the pull toward the model (contract.attraction) chosen by the
                                 // net: kHullAttraction on the hull's, kShellAttraction on the
                                 // shell's; false: contract.attraction as set
-  DecimateOptions decimate;  // the face budget: applied when the contraction has settled
+  DecimateOptions decimate;     // the face budget: applied when the contraction has settled
 };
 
 /// The attraction auto_attraction picks. The hull's net starts far out, where the paper's
@@ -64,17 +64,17 @@ Stage first_stage_changed(const PipelineOptions& a, const PipelineOptions& b);
 
 struct PipelineState {
   Stage stage = Stage::Model;
-  Box bv;                                // from Stage::Bv
-  std::shared_ptr<const BvTree> tree;    // from Stage::Tree
-  std::shared_ptr<const Mesh> hull;      // from Stage::Hull (inflated by the clearance)
-  std::shared_ptr<const Mesh> shell;     // from Stage::Net, with NetSource::Shell: the shell
-  std::shared_ptr<const Mesh> net;       // from Stage::Net: the net before contraction
-  std::shared_ptr<const Mesh> cage;      // from Stage::Net: the contracting net, then the cage
+  Box bv;                              // from Stage::Bv
+  std::shared_ptr<const BvTree> tree;  // from Stage::Tree
+  std::shared_ptr<const Mesh> hull;    // from Stage::Hull (inflated by the clearance)
+  std::shared_ptr<const Mesh> shell;   // from Stage::Net, with NetSource::Shell: the shell
+  std::shared_ptr<const Mesh> net;     // from Stage::Net: the net before contraction
+  std::shared_ptr<const Mesh> cage;    // from Stage::Net: the contracting net, then the cage
   NetStats net_stats;
   ShellStats shell_stats;
-  DecimateStats decimate_stats;          // from Stage::Cage
-  FlipStats flip_stats;                  // from Stage::Cage
-  ContractState contract;                // contraction bookkeeping (its .net is not kept here)
+  DecimateStats decimate_stats;  // from Stage::Cage
+  FlipStats flip_stats;          // from Stage::Cage
+  ContractState contract;        // contraction bookkeeping (its .net is not kept here)
 };
 
 /// What one step() did.

@@ -149,7 +149,8 @@ int flood_outside(const Grid& g, std::vector<uint8_t>& cell) {
 
 // Fills cells until every interior grid vertex's block is a disc. `dirty` lists the grid
 // vertices (as i, j, k of the block's far corner cell) to look at first; changes spread.
-int make_manifold(const Grid& g, std::vector<uint8_t>& cell, std::vector<std::array<int, 3>> dirty) {
+int make_manifold(const Grid& g, std::vector<uint8_t>& cell,
+                  std::vector<std::array<int, 3>> dirty) {
   static const std::array<uint8_t, 256> fill = make_fill_table();
   int filled = 0;
   // A grid vertex (i, j, k) with 1 <= i < nx: its block is the cells i-1..i, j-1..j, k-1..k.
@@ -172,7 +173,8 @@ int make_manifold(const Grid& g, std::vector<uint8_t>& cell, std::vector<std::ar
       const int ci = i - 1 + (b & 1), cj = j - 1 + (b >> 1 & 1), ck = k - 1 + (b >> 2 & 1);
       cell[g.index(ci, cj, ck)] = kSolid;
       ++filled;
-      for (int c = 0; c < 8; ++c) dirty.push_back({ci + (c & 1), cj + (c >> 1 & 1), ck + (c >> 2 & 1)});
+      for (int c = 0; c < 8; ++c)
+        dirty.push_back({ci + (c & 1), cj + (c >> 1 & 1), ck + (c >> 2 & 1)});
     }
   }
   return filled;
@@ -250,7 +252,8 @@ Mesh offset_shell(const TriangleBvh& bvh, double diagonal, const ShellOptions& o
     for (size_t id = 0; id < cell.size(); ++id) {
       if (before[id] == kSolid || cell[id] != kSolid) continue;
       const int i = id % nx, j = (id / nx) % ny, k = static_cast<int>(id / (nx * ny));
-      for (int c = 0; c < 8; ++c) dirty.push_back({i + (c & 1), j + (c >> 1 & 1), k + (c >> 2 & 1)});
+      for (int c = 0; c < 8; ++c)
+        dirty.push_back({i + (c & 1), j + (c >> 1 & 1), k + (c >> 2 & 1)});
     }
   }
 

@@ -12,7 +12,8 @@ namespace {
 // off it through the centre.
 Mesh octahedron() {
   Mesh m;
-  m.V = {Vec3(2, 0, 0), Vec3(-2, 0, 0), Vec3(0, 2, 0), Vec3(0, -2, 0), Vec3(0, 0, 2), Vec3(0, 0, -2)};
+  m.V = {Vec3(2, 0, 0),  Vec3(-2, 0, 0), Vec3(0, 2, 0),
+         Vec3(0, -2, 0), Vec3(0, 0, 2),  Vec3(0, 0, -2)};
   m.F = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
   return m;
 }
