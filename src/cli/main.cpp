@@ -1,5 +1,8 @@
 // autocage: automatic cage generation (Kanaya et al.), from the command line.
+#include <unistd.h>
+
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <string>
@@ -30,6 +33,13 @@ Exit codes: 0 success, 1 failure (including an invalid cage), 2 bad input or usa
 
 int main(int argc, char** argv) {
   using namespace autocage;
+  // OpenMP threads that spin while they wait for work steal the other core from whatever else
+  // the machine runs, and the contraction's short parallel loops then wait for them in turn (on
+  // a busy 2-core machine two threads took 1.8x the wall time of passive ones). The runtime reads
+  // the policy when it loads, before main, so the process starts again once with it set.
+  if (!std::getenv("OMP_WAIT_POLICY") && setenv("OMP_WAIT_POLICY", "passive", 1) == 0) {
+    execv("/proc/self/exe", argv);  // returns only if it failed: then carry on as we are
+  }
   if (argc < 2 || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "--help")) {
     std::fputs(kUsage, argc < 2 ? stderr : stdout);
     return argc < 2 ? 2 : 0;
