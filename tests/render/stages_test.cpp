@@ -47,7 +47,10 @@ TEST(Stages, EachStageOfTheBunnyLooksDifferent) {
 
 // Runs the CLI with no DISPLAY; returns its exit code and leaves its stderr in *err.
 int run_cli(const std::string& args, std::string* err) {
-  const std::string err_path = kOut + "/cli_stderr.txt";
+  // One file per test: ctest runs the tests of this file side by side.
+  const std::string err_path =
+      kOut + "/cli_stderr_" + ::testing::UnitTest::GetInstance()->current_test_info()->name() +
+      ".txt";
   const std::string cmd =
       "env -u DISPLAY '" + std::string(AUTOCAGE_CLI) + "' render " + args + " 2>'" + err_path + "'";
   const int status = std::system(cmd.c_str());
