@@ -12,6 +12,7 @@
 #include "core/geometry.h"
 #include "core/mesh_io.h"
 #include "core/pipeline.h"
+#include "core/shell.h"
 #include "test_meshes.h"
 
 namespace autocage {
@@ -69,88 +70,6 @@ Mesh voxel_shell(const Filled& filled, int nx, int ny, int nz, double h) {
     }
   }
   return m;
-}
-
-// The voxels (edge h) within `offset` of the model or enclosed by those, their boundary as a
-// cage: the kind of dense offset surface the pipeline can feed decimation. A 2x2x2 block whose
-// filled or empty voxels fall apart (they would meet at an edge or a corner only) is filled whole,
-// until none is left, so the shell is 2-manifold.
-Mesh voxel_offset_shell(const Mesh& model, double h, double offset) {
-  const TriangleBvh bvh(model);
-  Aabb box = bounding_box(model.V);
-  const Vec3 origin = box.min - Vec3::Constant(offset + 2 * h);
-  const Vec3 size = box.extent() + Vec3::Constant(2 * offset + 4 * h);
-  const int nx = static_cast<int>(std::ceil(size.x() / h)),
-            ny = static_cast<int>(std::ceil(size.y() / h)),
-            nz = static_cast<int>(std::ceil(size.z() / h));
-  auto id = [&](int i, int j, int k) { return (static_cast<size_t>(k) * ny + j) * nx + i; };
-  std::vector<char> filled(static_cast<size_t>(nx) * ny * nz, 0);  // 1: near the model
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        const Vec3 c = origin + h * Vec3(i + 0.5, j + 0.5, k + 0.5);
-        filled[id(i, j, k)] = bvh.closest_point(c, offset * offset).face >= 0;
-      }
-  // Everything not reachable from the grid's border through far voxels is filled.
-  std::vector<char> outside(filled.size(), 0);
-  std::vector<std::array<int, 3>> stack = {{0, 0, 0}};
-  outside[0] = 1;
-  while (!stack.empty()) {
-    const auto [i, j, k] = stack.back();
-    stack.pop_back();
-    const int step[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-    for (const auto& d : step) {
-      const int a = i + d[0], b = j + d[1], c = k + d[2];
-      if (a < 0 || b < 0 || c < 0 || a >= nx || b >= ny || c >= nz) continue;
-      const size_t n = id(a, b, c);
-      if (filled[n] || outside[n]) continue;
-      outside[n] = 1;
-      stack.push_back({a, b, c});
-    }
-  }
-  for (size_t n = 0; n < filled.size(); ++n) filled[n] = !outside[n];
-  auto block_falls_apart = [](int bits) {
-    for (int value = 0; value < 2; ++value) {
-      int members = 0, first = -1;
-      for (int b = 0; b < 8; ++b) {
-        if (((bits >> b) & 1) == value) {
-          ++members;
-          if (first < 0) first = b;
-        }
-      }
-      if (members == 0) continue;
-      int reached = 1 << first, grown = 0;
-      while (grown != reached) {
-        grown = reached;
-        for (int b = 0; b < 8; ++b) {
-          if (!((reached >> b) & 1)) continue;
-          for (int axis = 0; axis < 3; ++axis) {
-            const int o = b ^ (1 << axis);
-            if (((bits >> o) & 1) == value) reached |= 1 << o;
-          }
-        }
-      }
-      if (__builtin_popcount(reached) != members) return true;
-    }
-    return false;
-  };
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (int k = 0; k + 1 < nz; ++k)
-      for (int j = 0; j + 1 < ny; ++j)
-        for (int i = 0; i + 1 < nx; ++i) {
-          int bits = 0;
-          for (int b = 0; b < 8; ++b)
-            bits |= filled[id(i + (b & 1), j + (b >> 1 & 1), k + (b >> 2))] << b;
-          if (bits == 0 || bits == 255 || !block_falls_apart(bits)) continue;
-          for (int b = 0; b < 8; ++b) filled[id(i + (b & 1), j + (b >> 1 & 1), k + (b >> 2))] = 1;
-          changed = true;
-        }
-  }
-  Mesh shell =
-      voxel_shell([&](int i, int j, int k) { return filled[id(i, j, k)] != 0; }, nx, ny, nz, h);
-  for (Vec3& v : shell.V) v += origin;
-  return shell;
 }
 
 Mesh concatenated(const std::vector<Mesh>& parts) {
@@ -243,7 +162,7 @@ TEST(Decimate, VoxelOffsetShellOfTheBunny) {
   const Mesh bunny = read_mesh(AUTOCAGE_ASSETS "/bunny.obj");
   const double diagonal = bounding_box(bunny.V).diagonal();
   const double clearance = 0.005 * diagonal;
-  const Mesh shell = voxel_offset_shell(bunny, 0.012 * diagonal, 0.02 * diagonal);
+  const Mesh shell = offset_shell(TriangleBvh(bunny), diagonal, {0.012, 0.02});
   ASSERT_GT(shell.F.size(), 20000u);
   CheckOptions c;
   c.clearance = 0.005;
