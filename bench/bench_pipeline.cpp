@@ -26,7 +26,8 @@ const Mesh& bunny(int levels = 0) {
   static std::map<int, Mesh> cache;
   auto it = cache.find(levels);
   if (it != cache.end()) return it->second;
-  Mesh m = levels == 0 ? read_mesh(AUTOCAGE_ASSETS "/bunny.obj") : subdivide_midpoint(bunny(levels - 1));
+  Mesh m =
+      levels == 0 ? read_mesh(AUTOCAGE_ASSETS "/bunny.obj") : subdivide_midpoint(bunny(levels - 1));
   return cache.emplace(levels, std::move(m)).first->second;
 }
 
@@ -94,7 +95,8 @@ void StageCollisionQuery(benchmark::State& state) {
   const double r = 0.005 * bounding_box(model.V).diagonal();
   for (auto _ : state) {
     int hits = 0;
-    for (const Tri& t : net.F) hits += bvh.triangle_within(net.V[t[0]], net.V[t[1]], net.V[t[2]], r);
+    for (const Tri& t : net.F)
+      hits += bvh.triangle_within(net.V[t[0]], net.V[t[1]], net.V[t[2]], r);
     benchmark::DoNotOptimize(hits);
   }
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(net.F.size()));
@@ -177,7 +179,9 @@ void PipelineFaces300(benchmark::State& state) {
   state.counters["faces"] = static_cast<double>(m.F.size());
 }
 BENCHMARK(PipelineFaces300)
-    ->DenseRange(0, std::getenv("AUTOCAGE_BENCH_LEVELS") ? std::atoi(std::getenv("AUTOCAGE_BENCH_LEVELS")) : 3)
+    ->DenseRange(0, std::getenv("AUTOCAGE_BENCH_LEVELS")
+                        ? std::atoi(std::getenv("AUTOCAGE_BENCH_LEVELS"))
+                        : 3)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 

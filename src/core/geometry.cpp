@@ -56,8 +56,7 @@ double point_triangle_distance_sq(const Vec3& p, const Vec3& a, const Vec3& b, c
   return (closest_point_on_triangle(p, a, b, c) - p).squaredNorm();
 }
 
-double segment_segment_distance_sq(const Vec3& p0, const Vec3& p1, const Vec3& q0,
-                                   const Vec3& q1) {
+double segment_segment_distance_sq(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1) {
   const Vec3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
   const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
   const double eps = 1e-300;
@@ -103,7 +102,8 @@ int orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
 // Coplanar case: does segment [p, q] meet triangle (a, b, c), all in one plane? Distance-based.
 bool coplanar_segment_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b,
                                const Vec3& c) {
-  const double scale = std::max({(b - a).squaredNorm(), (c - a).squaredNorm(), (q - p).squaredNorm()});
+  const double scale =
+      std::max({(b - a).squaredNorm(), (c - a).squaredNorm(), (q - p).squaredNorm()});
   const double tol = 1e-20 * scale;
   if (point_triangle_distance_sq(p, a, b, c) <= tol) return true;
   if (point_triangle_distance_sq(q, a, b, c) <= tol) return true;
@@ -177,8 +177,8 @@ bool triangles_within(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3
   return triangles_intersect(a0, a1, a2, b0, b1, b2);
 }
 
-double triangle_triangle_distance_sq(const Vec3& a0, const Vec3& a1, const Vec3& a2,
-                                     const Vec3& b0, const Vec3& b1, const Vec3& b2) {
+double triangle_triangle_distance_sq(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0,
+                                     const Vec3& b1, const Vec3& b2) {
   if (triangles_intersect(a0, a1, a2, b0, b1, b2)) return 0;
   // Disjoint: the closest pair is vertex-face or edge-edge.
   double d = point_triangle_distance_sq(a0, b0, b1, b2);
@@ -227,6 +227,14 @@ double triangle_min_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
     return std::atan2(u.cross(v).norm(), u.dot(v));
   };
   return std::min({angle(a, b, c), angle(b, c, a), angle(c, a, b)});
+}
+
+double mesh_min_angle(const Mesh& mesh) {
+  double m = M_PI;
+  for (const Tri& t : mesh.F) {
+    m = std::min(m, triangle_min_angle(mesh.V[t[0]], mesh.V[t[1]], mesh.V[t[2]]));
+  }
+  return m;
 }
 
 double solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {

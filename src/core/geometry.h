@@ -22,8 +22,8 @@ bool triangles_intersect(const Vec3& a0, const Vec3& a1, const Vec3& a2, const V
                          const Vec3& b1, const Vec3& b2);
 
 /// Squared distance between two triangles (0 when they meet).
-double triangle_triangle_distance_sq(const Vec3& a0, const Vec3& a1, const Vec3& a2,
-                                     const Vec3& b0, const Vec3& b1, const Vec3& b2);
+double triangle_triangle_distance_sq(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0,
+                                     const Vec3& b1, const Vec3& b2);
 
 /// Do triangles a and b of a mesh with positions V overlap beyond the vertices they share?
 /// Disjoint faces must not meet; faces sharing a vertex must not meet elsewhere; faces sharing an
@@ -36,6 +36,8 @@ bool triangles_within(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3
 
 /// Smallest interior angle of triangle (a, b, c), in radians (0 for a degenerate triangle).
 double triangle_min_angle(const Vec3& a, const Vec3& b, const Vec3& c);
+/// Smallest interior angle over the mesh's triangles, in radians (pi for a mesh without faces).
+double mesh_min_angle(const Mesh& mesh);
 
 /// Solid angle of triangle (a, b, c) seen from p (Van Oosterom and Strackee), in [-2pi, 2pi].
 double solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);

@@ -14,8 +14,6 @@
 // few faces with plane-distance culling).
 #include "core/net.h"
 
-#include "core/geometry.h"
-
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -23,6 +21,7 @@
 #include <numeric>
 
 #include "core/errors.h"
+#include "core/geometry.h"
 
 namespace autocage {
 
@@ -684,10 +683,7 @@ Mesh build_net(const Mesh& hull, const NetOptions& options, double diagonal, Net
     st.remesh_flips = r.flips_;
     net = r.result();
   }
-  double m = M_PI;
-  for (const Tri& t : net.F)
-    m = std::min(m, triangle_min_angle(net.V[t[0]], net.V[t[1]], net.V[t[2]]));
-  st.min_angle_deg = deg(m);
+  st.min_angle_deg = deg(mesh_min_angle(net));
   if (stats) *stats = st;
   return net;
 }

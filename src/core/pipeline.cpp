@@ -234,11 +234,7 @@ Mesh Pipeline::shell_net(PipelineState& s, StepReport& report) const {
   DecimateStats stats;
   Mesh net = decimate_cage(*s.shell, *bvh_, clearance, d, &stats);
   s.net_stats = NetStats{};
-  double min_angle = M_PI;
-  for (const Tri& t : net.F) {
-    min_angle = std::min(min_angle, triangle_min_angle(net.V[t[0]], net.V[t[1]], net.V[t[2]]));
-  }
-  s.net_stats.min_angle_deg = min_angle * 180 / M_PI;
+  s.net_stats.min_angle_deg = mesh_min_angle(net) * 180 / M_PI;
   report.summary = format(
       "net: %zu vertices, %zu faces from a %zu-face shell (%dx%dx%d cells), min angle %.1f deg",
       net.V.size(), net.F.size(), s.shell->F.size(), s.shell_stats.nx, s.shell_stats.ny,
