@@ -15,7 +15,10 @@ add_custom_command(
 
 add_library(autocage_render STATIC ${RENDER_SOURCES} ${EMBEDDED_SHADERS})
 add_library(autocage::render ALIAS autocage_render)
+# OSMesa is opened at run time (headless.cpp): only its header is needed here.
 target_link_libraries(autocage_render
-  PUBLIC autocage::core glm::glm glad PkgConfig::OSMESA
-  PRIVATE PkgConfig::STB autocage_warnings)
+  PUBLIC autocage::core glm::glm glad
+  PRIVATE PkgConfig::STB autocage_warnings ${CMAKE_DL_LIBS})
+target_include_directories(autocage_render
+  PRIVATE $<TARGET_PROPERTY:PkgConfig::OSMESA,INTERFACE_INCLUDE_DIRECTORIES>)
 target_compile_definitions(autocage_render PUBLIC GLM_FORCE_CXX17)
