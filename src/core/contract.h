@@ -31,7 +31,7 @@ struct ContractOptions {
                              // more than threshold * E_start over `patience` iterations
   int patience = 8;          // iterations without enough progress before delta is halved
   int max_iter = 4000;       // cap on iterations over all deltas
-  double clearance = 0.005;  // minimum cage-model distance, relative to the bbox diagonal
+  double clearance = 0.0025;  // minimum cage-model distance, relative to the bbox diagonal
   Collision collision = Collision::Strict;
 };
 

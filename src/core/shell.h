@@ -11,8 +11,8 @@
 namespace autocage {
 
 struct ShellOptions {
-  double cell = 1.0 / 64;  // voxel edge, relative to the model's bbox diagonal
-  double offset = 0.01;    // least distance from the model, relative to the diagonal
+  double cell = 1.0 / 48;  // voxel edge, relative to the model's bbox diagonal
+  double offset = 0.0075;  // least distance from the model, relative to the diagonal
 };
 
 struct ShellStats {
