@@ -324,6 +324,14 @@ int undo_conflicting_moves(Mesh& net, const NetTopology& topo, const std::vector
   return undone;
 }
 
+// The sum of the positions of v and its 1-ring, which identifies the neighbourhood a waiting
+// vertex (ContractState::undone_at) was undone in.
+Vec3 ring_sum(const std::vector<Vec3>& positions, const NetTopology& topo, int v) {
+  Vec3 s = positions[v];
+  for (int j : topo.neighbours[v]) s += positions[j];
+  return s;
+}
+
 // Sum of the squared model distances, in vertex order so that it does not depend on the threads.
 double attraction_sum(const std::vector<double>& closest_sq) {
   double d2 = 0;
@@ -505,14 +513,30 @@ ContractStepResult contract_step(ContractState& state, const TriangleBvh& model,
   // 2. Apply all moves together; in strict mode undo the ones that conflict until consistent.
   std::vector<char> moves(n, 0);
   const std::vector<Vec3> previous = net.V;
+  // A move the joint check undid, in the same neighbourhood at the same delta, would mostly be
+  // undone again, at the cost of the check (on thin parts, half the vertices every iteration):
+  // it waits until its neighbourhood or delta changes.
+  if (state.undone_at.size() != net.V.size() || state.undone_step != delta) {
+    state.undone_at.assign(n, Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
+    state.undone_step = delta;
+  }
   for (int v = 0; v < n; ++v) {
     if (cache.dir[v] < 0) continue;
+    if (!std::isnan(state.undone_at[v].x())) {
+      if (ring_sum(previous, topo, v) == state.undone_at[v]) continue;
+      state.undone_at[v].x() = std::numeric_limits<double>::quiet_NaN();
+    }
     moves[v] = 1;
     net.V[v] = previous[v] + delta * dirs[cache.dir[v]];
   }
   if (strict) {
     result.rejected = undo_conflicting_moves(net, topo, previous, moves, cache.flags, cache.room,
                                              model, clearance, min_area);
+    for (int v = 0; v < n; ++v) {
+      if (cache.dir[v] >= 0 && !moves[v] && std::isnan(state.undone_at[v].x())) {
+        state.undone_at[v] = ring_sum(previous, topo, v);
+      }
+    }
   }
 
   std::vector<int> moved_list;

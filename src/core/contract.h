@@ -75,6 +75,11 @@ struct ContractState {
   double best_energy = -1;   // lowest E seen at this delta
   int stall = 0;             // iterations at this delta without enough progress
   bool converged = false;
+  // Vertices whose move the joint check undid wait: while delta and the positions of the vertex
+  // and its 1-ring are as they were (their sum is kept; NaN: not waiting), the move is not made
+  // again. Part of the state, not of the cache: it changes which moves are made.
+  std::vector<Vec3> undone_at;
+  double undone_step = 0;
   ContractCache cache;  // reused work (an empty cache is always correct)
 };
 
