@@ -6,6 +6,8 @@
 #include <functional>
 
 #include "core/geometry.h"
+#include "core/mesh_io.h"
+#include "core/pipeline.h"
 #include "test_meshes.h"
 
 namespace autocage {
@@ -224,6 +226,46 @@ TEST(Contract, IterationCapStopsTheLoop) {
   options.max_iter = 5;
   const Contraction run = contract_all(model, octasphere(1.6, 2), options);
   EXPECT_EQ(run.state.iteration, 5);
+}
+
+TEST(Contract, UndoneMovesWaitUntilTheirNeighbourhoodChanges) {
+  // The mushroom's cap is a thin open sheet: the shell's net wraps both sides of it close
+  // together, and many moves that pass on their own are undone by the joint check. Such a move
+  // is not made again while the vertex, its ring and delta stay as they were, so the joint check
+  // stops undoing the same moves every iteration.
+  PipelineOptions o;
+  o.decimate.faces = 300;
+  Pipeline p(read_mesh(AUTOCAGE_ASSETS "/mushroom.off"), o);
+  p.run_to(Stage::Net);
+  const ContractOptions options = contraction_options(o);
+  const double diagonal = bounding_box(p.model().V).diagonal();
+  ContractState state = contract_begin(*p.state().net, p.model_bvh(), options, diagonal);
+  const NetTopology& topo = *state.topology;
+  auto ring_sum = [&](const std::vector<Vec3>& V, int v) {
+    Vec3 s = V[v];
+    for (int j : topo.neighbours[v]) s += V[j];
+    return s;
+  };
+  long moved = 0, undone = 0, waits = 0;
+  while (!state.converged) {
+    const std::vector<Vec3> before = state.net.V;
+    const std::vector<Vec3> waiting = state.undone_at;
+    const bool same_step = state.undone_step == state.step;  // else the waits are forgotten
+    const ContractStepResult r = contract_step(state, p.model_bvh(), options, diagonal);
+    moved += r.moved;
+    undone += r.rejected;
+    if (waiting.size() != before.size() || !same_step) continue;
+    for (size_t v = 0; v < before.size(); ++v) {
+      if (std::isnan(waiting[v].x())) continue;
+      if (ring_sum(before, static_cast<int>(v)) != waiting[v]) continue;
+      ++waits;
+      EXPECT_EQ(state.net.V[v], before[v]) << "vertex " << v << " moved while waiting";
+    }
+  }
+  EXPECT_GT(waits, 100);
+  // Retried every iteration, undone moves outnumbered the moves made about 3 to 1.
+  EXPECT_LT(undone, moved) << moved << " moves made, " << undone << " undone";
+  expect_valid_cage(p.model(), state.net, options.clearance * diagonal);
 }
 
 }  // namespace
