@@ -76,6 +76,15 @@ int shell_net_faces(const PipelineOptions& options) {
   return std::max(1200, 4 * options.decimate.faces);
 }
 
+ShellOptions shell_options(const PipelineOptions& options) {
+  ShellOptions so = options.shell;
+  // The shell keeps more than the clearance from the model, so the net starts valid.
+  so.offset = std::max(so.offset, 1.5 * options.contract.clearance);
+  // About two dozen faces per piece at least: pieces beyond that are joined.
+  if (options.decimate.faces > 0) so.max_components = std::max(1, options.decimate.faces / 24);
+  return so;
+}
+
 Stage first_stage_changed(const PipelineOptions& a, const PipelineOptions& b) {
   if (a.bv.type != b.bv.type) return Stage::Bv;
   if (a.tree.split.str() != b.tree.split.str()) return Stage::Tree;
@@ -84,8 +93,10 @@ Stage first_stage_changed(const PipelineOptions& a, const PipelineOptions& b) {
   const NetOptions &na = a.net, &nb = b.net;
   const NetSource sa = net_source(a), sb = net_source(b);
   if (sa != sb) return Stage::Net;
-  if (sa == NetSource::Shell && (a.shell.cell != b.shell.cell || a.shell.offset != b.shell.offset ||
-                                 shell_net_faces(a) != shell_net_faces(b))) {
+  const ShellOptions ha = shell_options(a), hb = shell_options(b);
+  if (sa == NetSource::Shell &&
+      (ha.cell != hb.cell || ha.offset != hb.offset || ha.max_components != hb.max_components ||
+       shell_net_faces(a) != shell_net_faces(b))) {
     return Stage::Net;
   }
   if (sa == NetSource::Hull &&
@@ -223,11 +234,9 @@ Mesh Pipeline::hull_net(PipelineState& s, StepReport& report) const {
 }
 
 Mesh Pipeline::shell_net(PipelineState& s, StepReport& report) const {
-  // The shell keeps more than the clearance from the model, so the net starts valid.
   const double clearance = options_.contract.clearance * diagonal_;
-  ShellOptions so = options_.shell;
-  so.offset = std::max(so.offset, 1.5 * options_.contract.clearance);
-  s.shell = std::make_shared<const Mesh>(offset_shell(*bvh_, diagonal_, so, &s.shell_stats));
+  s.shell = std::make_shared<const Mesh>(
+      offset_shell(*bvh_, diagonal_, shell_options(options_), &s.shell_stats));
   DecimateOptions d = options_.decimate;
   d.faces = shell_net_faces(options_);
   d.refine_iterations = 0;
@@ -235,10 +244,17 @@ Mesh Pipeline::shell_net(PipelineState& s, StepReport& report) const {
   Mesh net = decimate_cage(*s.shell, *bvh_, clearance, d, &stats);
   s.net_stats = NetStats{};
   s.net_stats.min_angle_deg = mesh_min_angle(net) * 180 / M_PI;
+  std::string pieces;
+  const ShellStats& st = s.shell_stats;
+  if (st.components > 1 || st.genus > 0 || st.closing > 0) {
+    pieces = format(", %d %s, %d %s", st.components, st.components == 1 ? "piece" : "pieces",
+                    st.genus, st.genus == 1 ? "handle" : "handles");
+    if (st.closing > 0) pieces += format(", gaps up to %d cells closed", 2 * st.closing);
+  }
   report.summary = format(
-      "net: %zu vertices, %zu faces from a %zu-face shell (%dx%dx%d cells), min angle %.1f deg",
+      "net: %zu vertices, %zu faces from a %zu-face shell (%dx%dx%d cells%s), min angle %.1f deg",
       net.V.size(), net.F.size(), s.shell->F.size(), s.shell_stats.nx, s.shell_stats.ny,
-      s.shell_stats.nz, s.net_stats.min_angle_deg);
+      s.shell_stats.nz, pieces.c_str(), s.net_stats.min_angle_deg);
   return net;
 }
 

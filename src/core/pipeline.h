@@ -58,6 +58,9 @@ NetSource net_source(const PipelineOptions& options);
 ContractOptions contraction_options(const PipelineOptions& options);
 /// The face count a net made from the shell is decimated to.
 int shell_net_faces(const PipelineOptions& options);
+/// The shell's options as the pipeline uses them: an offset of at least 1.5 x the clearance, and
+/// with a face budget N at most N / 24 separate pieces.
+ShellOptions shell_options(const PipelineOptions& options);
 
 /// Which stage is the first one a change from `a` to `b` invalidates (kStageCount: none).
 Stage first_stage_changed(const PipelineOptions& a, const PipelineOptions& b);

@@ -8,6 +8,13 @@
 // only, and the boundary pinches). Filling only adds solid, so the boundary keeps to empty cells,
 // which are all at least `offset` from the model. The boundary's grid faces, two triangles each,
 // are the shell.
+//
+// Many separate pieces (ShellOptions::max_components): the solid is closed morphologically before
+// the flood, with a cube of 2k+1 cells. The near cells are grown by k, the cells outside that
+// growth are found from the border, and they are grown back by k over the cells that are not
+// near the model. A gap narrower than about 2k cells between two pieces stays solid, so the
+// pieces join, and the boundary still only runs along cells that are not near the model. k
+// doubles until the pieces are few enough.
 #include "core/shell.h"
 
 #include <array>
@@ -180,61 +187,11 @@ int make_manifold(const Grid& g, std::vector<uint8_t>& cell,
   return filled;
 }
 
-}  // namespace
-
-Mesh offset_shell(const TriangleBvh& bvh, double diagonal, const ShellOptions& options,
-                  ShellStats* stats) {
-  if (!(options.cell >= 1e-3 && options.cell <= 1)) {
-    throw OptionError("shell cell must be in [0.001, 1] of the diagonal");
-  }
-  if (!(options.offset >= 0 && options.offset <= 1)) {
-    throw OptionError("shell offset must be in [0, 1] of the diagonal");
-  }
-  const Mesh& model = bvh.mesh();
-  const double h = options.cell * diagonal;
-  // A cell may hold a point within `offset` of the model iff its centre is within r.
-  const double r = options.offset * diagonal + 0.5 * std::sqrt(3.0) * h;
-  Aabb box = bvh.bounds();
-  box.min -= Vec3::Constant(r + 2 * h);
-  box.max += Vec3::Constant(r + 2 * h);
-  const Grid g(box, h);
-  if (g.cells() > (16LL << 20)) {
-    throw OptionError("shell grid of " + std::to_string(g.cells()) +
-                      " cells is too fine (at most 16M): raise the cell size");
-  }
-  std::vector<uint8_t> cell(static_cast<size_t>(g.cells()), kEmpty);
-
-  // Cells near some triangle's box are candidates; one distance query each decides.
-  std::vector<int> candidates;
-  std::vector<uint8_t> marked(cell.size(), 0);
-  for (const Tri& t : model.F) {
-    Aabb tb;
-    for (int v : t) tb.extend(model.V[v]);
-    const auto lo = g.locate(tb.min - Vec3::Constant(r)), hi = g.locate(tb.max + Vec3::Constant(r));
-    for (int k = lo[2]; k <= hi[2]; ++k) {
-      for (int j = lo[1]; j <= hi[1]; ++j) {
-        for (int i = lo[0]; i <= hi[0]; ++i) {
-          const int id = g.index(i, j, k);
-          if (!marked[id]) {
-            marked[id] = 1;
-            candidates.push_back(id);
-          }
-        }
-      }
-    }
-  }
-  marked = {};
+// Fills the inside, then fills cells until the boundary is a manifold; filling can enclose
+// empty cells, which the next flood turns solid, and so on until nothing changes. Returns the
+// cells filled for the manifold.
+int fill_and_flood(const Grid& g, std::vector<uint8_t>& cell) {
   const int nx = g.n(0), ny = g.n(1);
-  const long long count = static_cast<long long>(candidates.size());
-#pragma omp parallel for schedule(dynamic, 256)
-  for (long long c = 0; c < count; ++c) {
-    const int id = candidates[c];
-    const Vec3 p = g.centre(id % nx, (id / nx) % ny, id / (nx * ny));
-    if (bvh.closest_point(p, r * r).face >= 0) cell[id] = kSolid;
-  }
-
-  // Fill the inside, then fill cells until the boundary is a manifold; filling can enclose
-  // empty cells, which the next flood turns solid, and so on until nothing changes.
   flood_outside(g, cell);
   std::vector<std::array<int, 3>> dirty;
   for (int k = 1; k < g.n(2); ++k) {
@@ -256,8 +213,13 @@ Mesh offset_shell(const TriangleBvh& bvh, double diagonal, const ShellOptions& o
         dirty.push_back({i + (c & 1), j + (c >> 1 & 1), k + (c >> 2 & 1)});
     }
   }
+  return filled;
+}
 
-  // The boundary: a quad wherever a solid cell meets an outside one, wound outward.
+// The boundary: a quad wherever a solid cell meets an outside one, wound outward. `solid`: the
+// solid cells counted.
+Mesh boundary_mesh(const Grid& g, const std::vector<uint8_t>& cell, int* solid_cells) {
+  const int nx = g.n(0), ny = g.n(1);
   Mesh shell;
   const int vx = nx + 1, vy = ny + 1;
   std::vector<int> vertex_id(static_cast<size_t>(vx) * vy * (g.n(2) + 1), -1);
@@ -306,12 +268,166 @@ Mesh offset_shell(const TriangleBvh& bvh, double diagonal, const ShellOptions& o
       }
     }
   }
+  *solid_cells = solid;
+  return shell;
+}
+
+// Grows `mask` (1: set) by k cells along each axis in turn: a cube of 2k+1 cells.
+void dilate(const Grid& g, std::vector<uint8_t>& mask, int k) {
+  const int n[3] = {g.n(0), g.n(1), g.n(2)};
+  const int stride[3] = {1, n[0], n[0] * n[1]};
+  std::vector<int> sum;
+  std::vector<uint8_t> line;
+  for (int a = 0; a < 3; ++a) {
+    const int u = (a + 1) % 3, w = (a + 2) % 3;
+    sum.assign(n[a] + 1, 0);
+    line.assign(n[a], 0);
+    for (int y = 0; y < n[w]; ++y) {
+      for (int x = 0; x < n[u]; ++x) {
+        const int base = x * stride[u] + y * stride[w];
+        for (int i = 0; i < n[a]; ++i) sum[i + 1] = sum[i] + mask[base + i * stride[a]];
+        for (int i = 0; i < n[a]; ++i) {
+          const int lo = std::max(0, i - k), hi = std::min(n[a], i + k + 1);
+          line[i] = sum[hi] - sum[lo] > 0;
+        }
+        for (int i = 0; i < n[a]; ++i) mask[base + i * stride[a]] = line[i];
+      }
+    }
+  }
+}
+
+// Morphological closing of the solid (the near cells) by a cube of 2k+1 cells; see the top.
+void close_gaps(const Grid& g, std::vector<uint8_t>& cell, int k) {
+  std::vector<uint8_t> grown(cell.size());
+  for (size_t id = 0; id < cell.size(); ++id) grown[id] = cell[id] == kSolid;
+  dilate(g, grown, k);
+  std::vector<uint8_t> state(cell.size());
+  for (size_t id = 0; id < cell.size(); ++id) state[id] = grown[id] ? kSolid : kEmpty;
+  flood_outside(g, state);
+  std::vector<uint8_t> outside(cell.size());
+  for (size_t id = 0; id < cell.size(); ++id) outside[id] = state[id] == kOutside;
+  dilate(g, outside, k);
+  for (size_t id = 0; id < cell.size(); ++id) {
+    if (cell[id] != kSolid) cell[id] = outside[id] ? kEmpty : kSolid;
+  }
+}
+
+// Pieces of the solid, through faces.
+int count_components(const Grid& g, const std::vector<uint8_t>& cell) {
+  const int nx = g.n(0), ny = g.n(1);
+  const int stride[3] = {1, nx, nx * ny};
+  std::vector<uint8_t> seen(cell.size(), 0);
+  std::vector<int> queue;
+  int pieces = 0;
+  for (size_t start = 0; start < cell.size(); ++start) {
+    if (cell[start] != kSolid || seen[start]) continue;
+    ++pieces;
+    seen[start] = 1;
+    queue.assign(1, static_cast<int>(start));
+    for (size_t q = 0; q < queue.size(); ++q) {
+      const int id = queue[q];
+      const int at[3] = {id % nx, (id / nx) % ny, id / (nx * ny)};
+      for (int a = 0; a < 3; ++a) {
+        for (int s = -1; s <= 1; s += 2) {
+          const int c = at[a] + s;
+          if (c < 0 || c >= g.n(a)) continue;
+          const int nid = id + s * stride[a];
+          if (cell[nid] == kSolid && !seen[nid]) {
+            seen[nid] = 1;
+            queue.push_back(nid);
+          }
+        }
+      }
+    }
+  }
+  return pieces;
+}
+
+}  // namespace
+
+Mesh offset_shell(const TriangleBvh& bvh, double diagonal, const ShellOptions& options,
+                  ShellStats* stats) {
+  if (!(options.cell >= 1e-3 && options.cell <= 1)) {
+    throw OptionError("shell cell must be in [0.001, 1] of the diagonal");
+  }
+  if (!(options.offset >= 0 && options.offset <= 1)) {
+    throw OptionError("shell offset must be in [0, 1] of the diagonal");
+  }
+  const Mesh& model = bvh.mesh();
+  const double h = options.cell * diagonal;
+  // A cell may hold a point within `offset` of the model iff its centre is within r.
+  const double r = options.offset * diagonal + 0.5 * std::sqrt(3.0) * h;
+  if (options.max_components < 0) throw OptionError("shell max_components must be at least 0");
+  // Two empty layers beyond the model's reach, and room for the closing to grow into.
+  const double pad = r + (2 + (options.max_components > 0 ? kMaxShellClosing : 0)) * h;
+  Aabb box = bvh.bounds();
+  box.min -= Vec3::Constant(pad);
+  box.max += Vec3::Constant(pad);
+  const Grid g(box, h);
+  if (g.cells() > (16LL << 20)) {
+    throw OptionError("shell grid of " + std::to_string(g.cells()) +
+                      " cells is too fine (at most 16M): raise the cell size");
+  }
+  std::vector<uint8_t> cell(static_cast<size_t>(g.cells()), kEmpty);
+
+  // Cells near some triangle's box are candidates; one distance query each decides.
+  std::vector<int> candidates;
+  std::vector<uint8_t> marked(cell.size(), 0);
+  for (const Tri& t : model.F) {
+    Aabb tb;
+    for (int v : t) tb.extend(model.V[v]);
+    const auto lo = g.locate(tb.min - Vec3::Constant(r)), hi = g.locate(tb.max + Vec3::Constant(r));
+    for (int k = lo[2]; k <= hi[2]; ++k) {
+      for (int j = lo[1]; j <= hi[1]; ++j) {
+        for (int i = lo[0]; i <= hi[0]; ++i) {
+          const int id = g.index(i, j, k);
+          if (!marked[id]) {
+            marked[id] = 1;
+            candidates.push_back(id);
+          }
+        }
+      }
+    }
+  }
+  marked = {};
+  const int nx = g.n(0), ny = g.n(1);
+  const long long count = static_cast<long long>(candidates.size());
+#pragma omp parallel for schedule(dynamic, 256)
+  for (long long c = 0; c < count; ++c) {
+    const int id = candidates[c];
+    const Vec3 p = g.centre(id % nx, (id / nx) % ny, id / (nx * ny));
+    if (bvh.closest_point(p, r * r).face >= 0) cell[id] = kSolid;
+  }
+
+  const std::vector<uint8_t> near = cell;
+  int closing = 0, components = 0, genus = 0, filled = 0, solid = 0;
+  Mesh shell;
+  for (;;) {
+    cell = near;
+    if (closing > 0) close_gaps(g, cell, closing);
+    filled = fill_and_flood(g, cell);
+    shell = boundary_mesh(g, cell, &solid);
+    components = count_components(g, cell);
+    // Closed triangle mesh: E = 3F/2, and V - E + F = 2 (pieces - handles).
+    const long long euler = static_cast<long long>(shell.V.size()) -
+                            static_cast<long long>(shell.F.size()) / 2;
+    genus = static_cast<int>(components - euler / 2);
+    // A handle needs faces as a piece does.
+    if (options.max_components <= 0 || components + genus <= options.max_components ||
+        closing >= kMaxShellClosing) {
+      break;
+    }
+    closing = closing == 0 ? 1 : 2 * closing;
+  }
   if (stats) {
     stats->nx = nx;
     stats->ny = ny;
     stats->nz = g.n(2);
     stats->solid_cells = solid;
     stats->filled_cells = filled;
+    stats->components = components;
+    stats->genus = genus;
+    stats->closing = closing;
   }
   return shell;
 }

@@ -13,12 +13,22 @@ namespace autocage {
 struct ShellOptions {
   double cell = 1.0 / 48;  // voxel edge, relative to the model's bbox diagonal
   double offset = 0.0075;  // least distance from the model, relative to the diagonal
+  // At most this many pieces plus handles (0: as many as the model makes): gaps between pieces
+  // and holes through them are bridged, the narrowest first, by closing the solid with a cube of
+  // 2k+1 cells, k = 1, 2, 4, ... up to kMaxShellClosing. A cage of N faces cannot give each of
+  // many pieces or handles a fair share.
+  int max_components = 0;
 };
+
+constexpr int kMaxShellClosing = 8;  // cells
 
 struct ShellStats {
   int nx = 0, ny = 0, nz = 0;  // grid size in cells
   int solid_cells = 0;         // cells inside the shell
   int filled_cells = 0;        // of which added to make the boundary manifold
+  int components = 0;          // separate pieces of the shell
+  int genus = 0;               // its handles, over all pieces
+  int closing = 0;             // k of the closing that bridged gaps (0: none)
 };
 
 /// The shell around the model of `bvh` (whose bbox diagonal is `diagonal`). Raises OptionError

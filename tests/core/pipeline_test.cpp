@@ -126,6 +126,22 @@ TEST(Pipeline, ShellNetGivesATighterValidCageThanTheHullNet) {
   EXPECT_LT(hausdorff[1], 0.9 * hausdorff[0]);
 }
 
+TEST(Pipeline, ManySeparatePiecesStillGetTheBudget) {
+  // 27 separate balls: 27 cages of 11 faces cannot be made (each stalls near 12, with spikes
+  // reaching 0.4 of the diagonal out), so the shell joins the balls first.
+  PipelineOptions o;
+  o.decimate.faces = 300;
+  Pipeline p(test::make_ball_lattice(3, 3.0), o);
+  p.run();
+  ASSERT_TRUE(p.done());
+  EXPECT_GT(p.state().shell_stats.closing, 0);
+  const CageCheck c = check_cage(p.model(), *p.state().cage);
+  EXPECT_TRUE(c.valid()) << c.reason;
+  EXPECT_GE(c.faces, 270);
+  EXPECT_LE(c.faces, 330);
+  EXPECT_LT(c.hausdorff_cage_to_model, 0.15);
+}
+
 TEST(Pipeline, BackAndForthReplaysTheHistory) {
   Pipeline p(test::make_uv_sphere(Vec3::Zero(), 1.0, 10), quick_options());
   p.run_to(Stage::Contract);

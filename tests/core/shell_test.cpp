@@ -97,6 +97,35 @@ TEST(Shell, ScatteredSpecksNeedFillingToStayManifold) {
   EXPECT_GT(stats.filled_cells, 0);
 }
 
+TEST(Shell, JoinsManyPiecesAndFillsTheirHolesWhenAskedTo) {
+  // 27 balls on a 3x3x3 lattice, a radius apart: 27 pieces. Asked for at most 4 pieces and
+  // handles, the closing joins the balls; joined only where they are nearest, the lattice would
+  // have tunnels (28 handles), which the next closing fills.
+  const Mesh balls = test::make_ball_lattice(3, 3.0);
+  const TriangleBvh bvh(balls);
+  const double diagonal = bounding_box(balls.V).diagonal();
+  ShellStats apart;
+  offset_shell(bvh, diagonal, {1.0 / 48, 0.0075}, &apart);
+  EXPECT_EQ(apart.components, 27);
+  EXPECT_EQ(apart.genus, 0);
+  EXPECT_EQ(apart.closing, 0);
+
+  ShellStats joined;
+  const Mesh shell = offset_shell(bvh, diagonal, {1.0 / 48, 0.0075, 4}, &joined);
+  EXPECT_GT(joined.closing, 0);
+  EXPECT_LE(joined.components + joined.genus, 4);
+  // The counts are the mesh's: V - E + F = 2 (pieces - handles), E = 3F / 2.
+  EXPECT_EQ(static_cast<long>(shell.V.size()) - static_cast<long>(shell.F.size()) / 2,
+            2L * (joined.components - joined.genus));
+  CheckOptions co;
+  co.clearance = 0.999 * 0.0075;
+  const CageCheck check = check_cage(balls, shell, co);
+  EXPECT_TRUE(check.valid()) << check.reason;
+  for (const Vec3& v : shell.V) {
+    EXPECT_GE(std::sqrt(bvh.closest_point(v).distance_sq) / diagonal, 0.999 * 0.0075);
+  }
+}
+
 TEST(Shell, AFlatModelGetsASolidShell) {
   Mesh tri;
   tri.V = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};

@@ -60,6 +60,17 @@ Mesh make_uv_sphere(const Vec3& center, double r, int n) {
   return m;
 }
 
+Mesh make_ball_lattice(int n, double spacing) {
+  Mesh balls;
+  for (int i = 0; i < n * n * n; ++i) {
+    const Mesh b = make_uv_sphere(spacing * Vec3(i % n, i / n % n, i / (n * n)), 1.0, 12);
+    const int base = static_cast<int>(balls.V.size());
+    balls.V.insert(balls.V.end(), b.V.begin(), b.V.end());
+    for (Tri t : b.F) balls.F.push_back({t[0] + base, t[1] + base, t[2] + base});
+  }
+  return balls;
+}
+
 Mesh make_torus(double R, double r, int n, int m) {
   assert(n >= 3 && m >= 3);
   Mesh t;

@@ -17,6 +17,9 @@ Mesh make_box(const Vec3& min, const Vec3& max);
 /// meridians; poles are single vertices.
 Mesh make_uv_sphere(const Vec3& center, double r, int n);
 
+/// n x n x n separate unit balls (uv spheres of resolution 12), their centres `spacing` apart.
+Mesh make_ball_lattice(int n, double spacing);
+
 /// Torus around the z axis: tube centre radius R, tube radius r, n >= 3 segments around z, m >= 3
 /// around the tube.
 Mesh make_torus(double R, double r, int n, int m);
