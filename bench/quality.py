@@ -84,6 +84,7 @@ def main():
           " | wall s | CPU s | alpha wrap: faces, vol / hull, Hausdorff, s |")
     print("| --- | ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: | --- |")
     hulls, hausdorffs, all_valid = [], [], True
+    ratios = []  # per model: our vol / hull over alpha wrapping's reference figure
     aw_hulls, aw_hausdorffs = [], []
     with tempfile.TemporaryDirectory() as tmp:
         for m in MODELS:
@@ -101,6 +102,7 @@ def main():
                 all_valid &= valid
                 hulls.append(me["hull_volume_ratio"])
                 hausdorffs.append(me["hausdorff_cage_to_model"])
+                ratios.append(me["hull_volume_ratio"] / ref[1])
                 print(row(m, me, valid, seconds, cpu, ref_text))
             if wrapper:
                 # Same model, same checker, same run: alpha wrapping's row under ours.
@@ -116,6 +118,10 @@ def main():
                 print(row(name, me, valid, seconds, cpu, ref_text))
     print(f"\nmedian vol / hull {statistics.median(hulls):.3f}, median Hausdorff cage->model "
           f"{statistics.median(hausdorffs):.3f} (alpha wrapping on these models: 0.80, 0.086)")
+    if ratios:
+        # What the other models' alpha wrapping figures (docs/cage-quality.md) would suggest.
+        print(f"ours / alpha wrapping's vol / hull, per model: median {statistics.median(ratios):.2f}"
+              f" (range {min(ratios):.2f}-{max(ratios):.2f})")
     if aw_hulls:
         print(f"alpha wrapping measured in this run: median vol / hull "
               f"{statistics.median(aw_hulls):.3f}, median Hausdorff cage->model "
