@@ -249,37 +249,65 @@ bool TriangleBvh::triangle_within(const Vec3& a, const Vec3& b, const Vec3& c, d
     const double slack = slack_a + 1e-9 * len * (mid.cwiseAbs().sum() + h.sum());
     return std::abs(n.dot(mid - two_a)) - n_abs.dot(h) > 2 * rl + slack;
   };
-  bool found = false;
-  traverse(
-      [&](const Aabb& box) {
-        return box_gap_sq(query, box) <= r2 && !(use_plane && node_beyond(box));
-      },
-      [&](int f) {
-        if (box_gap_sq(query, tri_boxes_[f]) > r2) return true;
-        const Tri& t = mesh_->F[f];
-        const Vec3 &p0 = mesh_->V[t[0]], &p1 = mesh_->V[t[1]], &p2 = mesh_->V[t[2]];
-        if (use_plane) {
-          const double d0 = n.dot(p0 - a), d1 = n.dot(p1 - a), d2 = n.dot(p2 - a);
-          if ((d0 > rl && d1 > rl && d2 > rl) || (d0 < -rl && d1 < -rl && d2 < -rl)) return true;
-          const Vec3 e1 = p1 - p0, e2 = p2 - p0;
-          if (e1.cross(e2).squaredNorm() > 1e-12 * e1.squaredNorm() * e2.squaredNorm()) {
-            const Vec3* corners[3] = {&a, &b, &c};
-            for (int i = 0; i < 3; ++i) {
-              const EdgeAxis& e = axes[i];
-              const Vec3& s = *corners[i];
-              const double lo = std::min({e.m.dot(p0 - s), e.m.dot(p1 - s), e.m.dot(p2 - s)});
-              if (lo - e.hi > e.limit) return true;
-            }
-          }
+  // Can triangle f lie within r? The cheap rejections first, then the exact test.
+  auto leaf_hit = [&](int f) {
+    if (box_gap_sq(query, tri_boxes_[f]) > r2) return false;
+    const Tri& t = mesh_->F[f];
+    const Vec3 &p0 = mesh_->V[t[0]], &p1 = mesh_->V[t[1]], &p2 = mesh_->V[t[2]];
+    if (use_plane) {
+      const double d0 = n.dot(p0 - a), d1 = n.dot(p1 - a), d2 = n.dot(p2 - a);
+      if ((d0 > rl && d1 > rl && d2 > rl) || (d0 < -rl && d1 < -rl && d2 < -rl)) return false;
+      const Vec3 e1 = p1 - p0, e2 = p2 - p0;
+      if (e1.cross(e2).squaredNorm() > 1e-12 * e1.squaredNorm() * e2.squaredNorm()) {
+        const Vec3* corners[3] = {&a, &b, &c};
+        for (int i = 0; i < 3; ++i) {
+          const EdgeAxis& e = axes[i];
+          const Vec3& s = *corners[i];
+          const double lo = std::min({e.m.dot(p0 - s), e.m.dot(p1 - s), e.m.dot(p2 - s)});
+          if (lo - e.hi > e.limit) return false;
         }
-        if (r > 0 ? triangles_within(a, b, c, p0, p1, p2, r)
-                  : triangles_intersect(a, b, c, p0, p1, p2)) {
-          found = true;
-          return false;
-        }
-        return true;
-      });
-  return found;
+      }
+    }
+    return r > 0 ? triangles_within(a, b, c, p0, p1, p2, r)
+                 : triangles_intersect(a, b, c, p0, p1, p2);
+  };
+  // The answer is whether any triangle passes, whatever the order: children are tested before
+  // they are stacked (a failing one costs no stack round trip) and the nearer one is walked
+  // first, where a triangle within r is likelier, so that the walk stops sooner.
+  auto node_passes = [&](const Aabb& box, double gap_sq) {
+    return gap_sq <= r2 && !(use_plane && node_beyond(box));
+  };
+  if (nodes_.empty() || !node_passes(nodes_[0].box, box_gap_sq(query, nodes_[0].box))) {
+    return false;
+  }
+  int stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const int index = stack[--top];
+    const Node& node = nodes_[index];
+    if (node.count > 0) {
+      for (int i = node.first; i < node.first + node.count; ++i) {
+        if (leaf_hit(order_[i])) return true;
+      }
+      continue;
+    }
+    const int left = index + 1, right = node.right;
+    const double gap_left = box_gap_sq(query, nodes_[left].box);
+    const double gap_right = box_gap_sq(query, nodes_[right].box);
+    const bool pass_left = node_passes(nodes_[left].box, gap_left);
+    const bool pass_right = node_passes(nodes_[right].box, gap_right);
+    if (pass_left && pass_right) {
+      const bool right_first = gap_right < gap_left;
+      stack[top++] = right_first ? left : right;
+      stack[top++] = right_first ? right : left;
+    } else if (pass_left) {
+      stack[top++] = left;
+    } else if (pass_right) {
+      stack[top++] = right;
+    }
+  }
+  return false;
 }
 
 bool TriangleBvh::segment_within(const Vec3& p, const Vec3& q, double r) const {

@@ -195,17 +195,23 @@ Candidate solve_placement(const std::vector<Plane>& planes, const Vec3& g, const
     return true;
   };
   Candidate best;
+  // Ties (flat regions) go to the point nearest the edge's midpoint.
+  const double tie = 1e-12 * scale * scale * scale;
+  const double reach = 4 * scale;
+  // |w - mid| > reach without the square root where the squared length settles it either way
+  // (the relative margins dwarf rounding), so the answer is the square root's.
+  const double far_sq = reach * reach * (1 + 1e-9), near_sq = reach * reach * (1 - 1e-9);
   auto consider = [&](const Vec3& w) {
-    if ((w - mid).norm() > 4 * scale || !feasible(w)) return;
+    const double off_sq = (w - mid).squaredNorm();
+    if (off_sq > far_sq || (off_sq >= near_sq && (w - mid).norm() > reach)) return;
     const double cost = g.dot(w - mid);
-    // Ties (flat regions) go to the point nearest the edge's midpoint.
-    const double tie = 1e-12 * scale * scale * scale;
-    if (!best.feasible || cost < best.cost - tie ||
-        (cost <= best.cost + tie && (w - mid).squaredNorm() < (best.w - mid).squaredNorm())) {
-      best.cost = cost;
-      best.w = w;
-      best.feasible = true;
-    }
+    const bool better = !best.feasible || cost < best.cost - tie ||
+                        (cost <= best.cost + tie && off_sq < (best.w - mid).squaredNorm());
+    // The feasibility test (a pass over all planes) only for a point that would win.
+    if (!better || !feasible(w)) return;
+    best.cost = cost;
+    best.w = w;
+    best.feasible = true;
   };
   for (const Vec3& w : fallbacks) consider(w);
   const size_t n = planes.size();

@@ -89,15 +89,27 @@ double segment_segment_distance_sq(const Vec3& p0, const Vec3& p1, const Vec3& q
 
 namespace {
 
-// Sign of the volume of tetrahedron (a, b, c, d), with a relative dead zone treated as zero.
-int orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-  const Vec3 ab = b - a, ac = c - a, ad = d - a;
+// orient3d(a, b, c, d): the sign of the volume of tetrahedron (a, b, c, d), with a relative dead
+// zone treated as zero: det = ab . (ac x ad), zero when det^2 <= 1e-24 |ab|^2 |ac|^2 |ad|^2
+// (|ab| |ac| |ad| compared squared to avoid square roots). Callers that share a, b (and c) hand
+// in the differences, and the product of their squared lengths, computed once: the same
+// operations in the same order as computing each from scratch, so the same signs.
+inline int orient_sign(const Vec3& ab, const Vec3& ac, const Vec3& ad, double ab2_ac2) {
   const double det = ab.dot(ac.cross(ad));
-  // Relative dead zone |det| <= 1e-12 |ab| |ac| |ad|, compared squared to avoid square roots.
-  const double scale2 = ab.squaredNorm() * ac.squaredNorm() * ad.squaredNorm();
+  const double scale2 = ab2_ac2 * ad.squaredNorm();
   if (det * det <= 1e-24 * scale2) return 0;
   return det > 0 ? 1 : -1;
 }
+
+// The plane of triangle (a, b, c) for orient3d(a, b, c, x) on many x.
+struct OrientPlane {
+  const Vec3& a;
+  Vec3 ab, ac;
+  double ab2_ac2;
+  OrientPlane(const Vec3& a, const Vec3& b, const Vec3& c)
+      : a(a), ab(b - a), ac(c - a), ab2_ac2(ab.squaredNorm() * ac.squaredNorm()) {}
+  int side(const Vec3& x) const { return orient_sign(ab, ac, x - a, ab2_ac2); }
+};
 
 // Coplanar case: does segment [p, q] meet triangle (a, b, c), all in one plane? Distance-based.
 bool coplanar_segment_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b,
@@ -112,16 +124,19 @@ bool coplanar_segment_triangle(const Vec3& p, const Vec3& q, const Vec3& a, cons
          segment_segment_distance_sq(p, q, c, a) <= tol;
 }
 
-}  // namespace
-
-bool segment_intersects_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b,
-                                 const Vec3& c) {
-  const int sp = orient3d(a, b, c, p), sq = orient3d(a, b, c, q);
+// segment_intersects_triangle with sp = orient3d(a, b, c, p) and sq = orient3d(a, b, c, q) given.
+bool segment_meets_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b,
+                            const Vec3& c, int sp, int sq) {
   if (sp == 0 && sq == 0) return coplanar_segment_triangle(p, q, a, b, c);
   if (sp == sq) return false;  // both strictly on one side
   // The segment crosses (or touches) the plane: it meets the triangle iff the crossing point is
-  // inside, i.e. the three edge orientations around the segment agree (zeros allowed).
-  const int s1 = orient3d(p, q, a, b), s2 = orient3d(p, q, b, c), s3 = orient3d(p, q, c, a);
+  // inside, i.e. the three edge orientations around the segment agree (zeros allowed). These are
+  // orient3d(p, q, a, b), orient3d(p, q, b, c), orient3d(p, q, c, a).
+  const Vec3 pq = q - p, pa = a - p, pb = b - p, pc = c - p;
+  const double pq2 = pq.squaredNorm(), pa2 = pa.squaredNorm(), pb2 = pb.squaredNorm(),
+               pc2 = pc.squaredNorm();
+  const int s1 = orient_sign(pq, pa, pb, pq2 * pa2), s2 = orient_sign(pq, pb, pc, pq2 * pb2),
+            s3 = orient_sign(pq, pc, pa, pq2 * pc2);
   const bool has_pos = s1 > 0 || s2 > 0 || s3 > 0;
   const bool has_neg = s1 < 0 || s2 < 0 || s3 < 0;
   if (has_pos && has_neg) return false;
@@ -132,16 +147,31 @@ bool segment_intersects_triangle(const Vec3& p, const Vec3& q, const Vec3& a, co
   return true;
 }
 
+}  // namespace
+
+bool segment_intersects_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b,
+                                 const Vec3& c) {
+  const OrientPlane plane(a, b, c);
+  return segment_meets_triangle(p, q, a, b, c, plane.side(p), plane.side(q));
+}
+
 bool triangles_intersect(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0,
                          const Vec3& b1, const Vec3& b2) {
   // Two triangles meet iff an edge of one meets the other (this covers the coplanar case too:
-  // containment puts a vertex, hence its edges, inside the other triangle).
-  return segment_intersects_triangle(a0, a1, b0, b1, b2) ||
-         segment_intersects_triangle(a1, a2, b0, b1, b2) ||
-         segment_intersects_triangle(a2, a0, b0, b1, b2) ||
-         segment_intersects_triangle(b0, b1, a0, a1, a2) ||
-         segment_intersects_triangle(b1, b2, a0, a1, a2) ||
-         segment_intersects_triangle(b2, b0, a0, a1, a2);
+  // containment puts a vertex, hence its edges, inside the other triangle). Each vertex's side of
+  // the other triangle's plane serves both its edges.
+  const OrientPlane plane_b(b0, b1, b2);
+  const int sa0 = plane_b.side(a0), sa1 = plane_b.side(a1), sa2 = plane_b.side(a2);
+  if (segment_meets_triangle(a0, a1, b0, b1, b2, sa0, sa1) ||
+      segment_meets_triangle(a1, a2, b0, b1, b2, sa1, sa2) ||
+      segment_meets_triangle(a2, a0, b0, b1, b2, sa2, sa0)) {
+    return true;
+  }
+  const OrientPlane plane_a(a0, a1, a2);
+  const int sb0 = plane_a.side(b0), sb1 = plane_a.side(b1), sb2 = plane_a.side(b2);
+  return segment_meets_triangle(b0, b1, a0, a1, a2, sb0, sb1) ||
+         segment_meets_triangle(b1, b2, a0, a1, a2, sb1, sb2) ||
+         segment_meets_triangle(b2, b0, a0, a1, a2, sb2, sb0);
 }
 
 bool triangles_within(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0,
@@ -167,8 +197,25 @@ bool triangles_within(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3
     if (point_triangle_distance_sq(*A[i], b0, b1, b2) <= r2) return true;
     if (point_triangle_distance_sq(*B[i], a0, a1, a2) <= r2) return true;
   }
+  // An edge pair whose boxes lie further apart than r needs no distance: the closest points the
+  // distance takes lie on the segments (parameters clamped to [0, 1]), so within the boxes but
+  // for rounding (1e-16 relative), which the margin (1e-9 relative) dwarfs; such a pair's
+  // distance is certainly above r, and skipping it leaves the answer as it was.
+  const Vec3 magnitude = a0.cwiseAbs().cwiseMax(a1.cwiseAbs()).cwiseMax(a2.cwiseAbs()).cwiseMax(
+      b0.cwiseAbs().cwiseMax(b1.cwiseAbs()).cwiseMax(b2.cwiseAbs()));
+  const double reach = r + 1e-9 * (r + magnitude.sum());
+  const double reach_sq = reach * reach;
+  Vec3 a_lo[3], a_hi[3], b_lo[3], b_hi[3];
+  for (int i = 0; i < 3; ++i) {
+    a_lo[i] = A[i]->cwiseMin(*A[(i + 1) % 3]);
+    a_hi[i] = A[i]->cwiseMax(*A[(i + 1) % 3]);
+    b_lo[i] = B[i]->cwiseMin(*B[(i + 1) % 3]);
+    b_hi[i] = B[i]->cwiseMax(*B[(i + 1) % 3]);
+  }
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
+      const Vec3 gap = (a_lo[i] - b_hi[j]).cwiseMax(b_lo[j] - a_hi[i]).cwiseMax(0.0);
+      if (gap.squaredNorm() > reach_sq) continue;
       if (segment_segment_distance_sq(*A[i], *A[(i + 1) % 3], *B[j], *B[(j + 1) % 3]) <= r2) {
         return true;
       }
