@@ -1,7 +1,9 @@
 // Bounding volume hierarchy over triangles. Built top-down by splitting the centroids at the
 // median of their widest axis (nth_element: O(n log n), balanced, depth ~log2(n / leaf)); nodes
-// are stored depth-first so a traversal walks memory mostly forwards. Queries use an explicit
-// stack and prune with box distances before any exact triangle test.
+// are stored depth-first so a traversal walks memory mostly forwards, and the leaves' triangles
+// (box and corners, copied from the mesh: 120 bytes a triangle) in leaf order, so that a leaf
+// reads consecutive memory instead of chasing the mesh's indices. Queries use an explicit stack
+// and prune with box distances before any exact triangle test.
 #include "core/bvh.h"
 
 #include <algorithm>
@@ -87,6 +89,18 @@ TriangleBvh::TriangleBvh(const Mesh& mesh, int leaf_size) : mesh_(&mesh) {
   std::iota(order_.begin(), order_.end(), 0);
   nodes_.reserve(2 * (n / std::max(1, leaf_size)) + 1);
   build(0, n, centroids, std::max(1, leaf_size));
+  fill_leaf_slots();
+}
+
+void TriangleBvh::fill_leaf_slots() {
+  const size_t n = order_.size();
+  tri_boxes_.resize(n);
+  corners_.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const Tri& t = mesh_->F[order_[i]];
+    corners_[i] = {mesh_->V[t[0]], mesh_->V[t[1]], mesh_->V[t[2]]};
+    tri_boxes_[i] = triangle_box(corners_[i][0], corners_[i][1], corners_[i][2]);
+  }
 }
 
 int TriangleBvh::build(int begin, int end, const std::vector<Vec3>& centroids, int leaf_size) {
@@ -116,16 +130,13 @@ int TriangleBvh::build(int begin, int end, const std::vector<Vec3>& centroids, i
 }
 
 void TriangleBvh::refit() {
-  for (size_t f = 0; f < tri_boxes_.size(); ++f) {
-    const Tri& t = mesh_->F[f];
-    tri_boxes_[f] = triangle_box(mesh_->V[t[0]], mesh_->V[t[1]], mesh_->V[t[2]]);
-  }
+  fill_leaf_slots();
   // Children follow their parent in the array: back to front, children are done first.
   for (int i = static_cast<int>(nodes_.size()) - 1; i >= 0; --i) {
     Node& node = nodes_[i];
     Aabb box;
     if (node.count > 0) {
-      for (int k = node.first; k < node.first + node.count; ++k) box.extend(tri_boxes_[order_[k]]);
+      for (int k = node.first; k < node.first + node.count; ++k) box.extend(tri_boxes_[k]);
     } else {
       box.extend(nodes_[i + 1].box);
       box.extend(nodes_[node.right].box);
@@ -134,8 +145,8 @@ void TriangleBvh::refit() {
   }
 }
 
-// Walks the nodes whose box passes node_test(box); calls visit(face) for each triangle of a leaf
-// reached. visit returns false to stop the whole walk.
+// Walks the nodes whose box passes node_test(box); calls visit(i) for each leaf slot i (triangle
+// order_[i]) of a leaf reached. visit returns false to stop the whole walk.
 template <class NodeTest, class LeafVisit>
 void TriangleBvh::traverse(NodeTest&& node_test, LeafVisit&& visit) const {
   if (nodes_.empty()) return;
@@ -147,7 +158,7 @@ void TriangleBvh::traverse(NodeTest&& node_test, LeafVisit&& visit) const {
     if (!node_test(node.box)) continue;
     if (node.count > 0) {
       for (int i = node.first; i < node.first + node.count; ++i) {
-        if (!visit(order_[i])) return;
+        if (!visit(i)) return;
       }
       continue;
     }
@@ -176,8 +187,8 @@ TriangleBvh::Closest TriangleBvh::closest_point(const Vec3& p, double max_distan
     if (node.count > 0) {
       for (int i = node.first; i < node.first + node.count; ++i) {
         const int f = order_[i];
-        const Tri& t = mesh_->F[f];
-        const Vec3 q = closest_point_on_triangle(p, mesh_->V[t[0]], mesh_->V[t[1]], mesh_->V[t[2]]);
+        const std::array<Vec3, 3>& t = corners_[i];
+        const Vec3 q = closest_point_on_triangle(p, t[0], t[1], t[2]);
         const double d2 = (q - p).squaredNorm();
         if (d2 < best.distance_sq || best.face < 0) {
           if (d2 <= best.distance_sq) {
@@ -250,10 +261,9 @@ bool TriangleBvh::triangle_within(const Vec3& a, const Vec3& b, const Vec3& c, d
     return std::abs(n.dot(mid - two_a)) - n_abs.dot(h) > 2 * rl + slack;
   };
   // Can triangle f lie within r? The cheap rejections first, then the exact test.
-  auto leaf_hit = [&](int f) {
-    if (box_gap_sq(query, tri_boxes_[f]) > r2) return false;
-    const Tri& t = mesh_->F[f];
-    const Vec3 &p0 = mesh_->V[t[0]], &p1 = mesh_->V[t[1]], &p2 = mesh_->V[t[2]];
+  auto leaf_hit = [&](int slot) {
+    if (box_gap_sq(query, tri_boxes_[slot]) > r2) return false;
+    const Vec3 &p0 = corners_[slot][0], &p1 = corners_[slot][1], &p2 = corners_[slot][2];
     if (use_plane) {
       const double d0 = n.dot(p0 - a), d1 = n.dot(p1 - a), d2 = n.dot(p2 - a);
       if ((d0 > rl && d1 > rl && d2 > rl) || (d0 < -rl && d1 < -rl && d2 < -rl)) return false;
@@ -288,7 +298,7 @@ bool TriangleBvh::triangle_within(const Vec3& a, const Vec3& b, const Vec3& c, d
     const Node& node = nodes_[index];
     if (node.count > 0) {
       for (int i = node.first; i < node.first + node.count; ++i) {
-        if (leaf_hit(order_[i])) return true;
+        if (leaf_hit(i)) return true;
       }
       continue;
     }
@@ -317,9 +327,8 @@ bool TriangleBvh::segment_within(const Vec3& p, const Vec3& q, double r) const {
   const double r2 = r * r;
   bool found = false;
   traverse([&](const Aabb& box) { return box_gap_sq(query, box) <= r2; },
-           [&](int f) {
-             const Tri& t = mesh_->F[f];
-             const Vec3 &p0 = mesh_->V[t[0]], &p1 = mesh_->V[t[1]], &p2 = mesh_->V[t[2]];
+           [&](int i) {
+             const Vec3 &p0 = corners_[i][0], &p1 = corners_[i][1], &p2 = corners_[i][2];
              double d2 = 0;
              if (!segment_intersects_triangle(p, q, p0, p1, p2)) {
                d2 = std::min({point_triangle_distance_sq(p, p0, p1, p2),
@@ -342,16 +351,15 @@ bool TriangleBvh::segment_hits(const Vec3& p, const Vec3& q) const {
   query.extend(p);
   query.extend(q);
   bool found = false;
-  traverse(
-      [&](const Aabb& box) { return box_gap_sq(query, box) <= 0; },
-      [&](int f) {
-        const Tri& t = mesh_->F[f];
-        if (segment_intersects_triangle(p, q, mesh_->V[t[0]], mesh_->V[t[1]], mesh_->V[t[2]])) {
-          found = true;
-          return false;
-        }
-        return true;
-      });
+  traverse([&](const Aabb& box) { return box_gap_sq(query, box) <= 0; },
+           [&](int i) {
+             const std::array<Vec3, 3>& t = corners_[i];
+             if (segment_intersects_triangle(p, q, t[0], t[1], t[2])) {
+               found = true;
+               return false;
+             }
+             return true;
+           });
   return found;
 }
 
@@ -359,9 +367,9 @@ void TriangleBvh::for_each_near(const Aabb& box, double r,
                                 const std::function<bool(int)>& visit) const {
   const double r2 = r * r;
   traverse([&](const Aabb& b) { return box_gap_sq(box, b) <= r2; },
-           [&](int f) {
-             if (box_gap_sq(box, tri_boxes_[f]) > r2) return true;
-             return visit(f);
+           [&](int i) {
+             if (box_gap_sq(box, tri_boxes_[i]) > r2) return true;
+             return visit(order_[i]);
            });
 }
 
@@ -369,9 +377,9 @@ int TriangleBvh::count_ray_hits(const Vec3& origin, const Vec3& dir) const {
   const Vec3 inv = dir.cwiseInverse();
   int hits = 0;
   traverse([&](const Aabb& box) { return ray_meets_box(origin, inv, box); },
-           [&](int f) {
-             const Tri& t = mesh_->F[f];
-             if (ray_hits_triangle(origin, dir, mesh_->V[t[0]], mesh_->V[t[1]], mesh_->V[t[2]])) {
+           [&](int i) {
+             const std::array<Vec3, 3>& t = corners_[i];
+             if (ray_hits_triangle(origin, dir, t[0], t[1], t[2])) {
                ++hits;
              }
              return true;

@@ -3,6 +3,7 @@
 // millions of triangles. Immutable after construction but for refit(); queries are thread-safe.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <vector>
 
@@ -60,13 +61,17 @@ class TriangleBvh {
     int right = -1;  // inner: index of the right child
   };
   int build(int begin, int end, const std::vector<Vec3>& centroids, int leaf_size);
+  void fill_leaf_slots();
   template <class NodeTest, class LeafVisit>
   void traverse(NodeTest&& node_test, LeafVisit&& visit) const;
 
   const Mesh* mesh_ = nullptr;
   std::vector<Node> nodes_;
-  std::vector<int> order_;       // triangle indices, leaves own contiguous ranges
-  std::vector<Aabb> tri_boxes_;  // per triangle
+  std::vector<int> order_;  // triangle indices, leaves own contiguous ranges
+  // Per leaf slot i (the triangle order_[i]): its box and corners, stored in leaf order so that a
+  // leaf's triangles are read from consecutive memory rather than through the mesh's indices.
+  std::vector<Aabb> tri_boxes_;
+  std::vector<std::array<Vec3, 3>> corners_;
   Aabb empty_;
 };
 

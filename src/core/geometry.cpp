@@ -201,8 +201,11 @@ bool triangles_within(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3
   // distance takes lie on the segments (parameters clamped to [0, 1]), so within the boxes but
   // for rounding (1e-16 relative), which the margin (1e-9 relative) dwarfs; such a pair's
   // distance is certainly above r, and skipping it leaves the answer as it was.
-  const Vec3 magnitude = a0.cwiseAbs().cwiseMax(a1.cwiseAbs()).cwiseMax(a2.cwiseAbs()).cwiseMax(
-      b0.cwiseAbs().cwiseMax(b1.cwiseAbs()).cwiseMax(b2.cwiseAbs()));
+  const Vec3 magnitude =
+      a0.cwiseAbs()
+          .cwiseMax(a1.cwiseAbs())
+          .cwiseMax(a2.cwiseAbs())
+          .cwiseMax(b0.cwiseAbs().cwiseMax(b1.cwiseAbs()).cwiseMax(b2.cwiseAbs()));
   const double reach = r + 1e-9 * (r + magnitude.sum());
   const double reach_sq = reach * reach;
   Vec3 a_lo[3], a_hi[3], b_lo[3], b_hi[3];
