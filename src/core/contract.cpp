@@ -29,9 +29,10 @@
 // to a move choose again; the others keep their choice (ContractState::cache). Near the model
 // most vertices are blocked and stay, so late iterations evaluate a few dozen vertices. The cache
 // also keeps each vertex's closest model point (for the attraction term and the energy) and, per
-// candidate, the face that collided, valid while that face does not move. The joint re-check
-// tests a face against the model only when no single vertex's test already covers it, and after
-// its first round only re-checks the faces that moved back.
+// candidate, the face that collided and the faces that passed, valid while those faces do not
+// move: a vertex chooses again because a neighbour moved, which changes only the faces they share.
+// The joint re-check tests a face against the model only when no single vertex's test already
+// covers it, and after its first round only re-checks the faces that moved back.
 #include "core/contract.h"
 
 #include <algorithm>
@@ -133,7 +134,7 @@ struct VertexChoice {
 VertexChoice choose_move(const Mesh& net, const NetTopology& topo, const TriangleBvh& model, int v,
                          double delta, double room, const Vec3* anchor,
                          const ContractOptions& options, double clearance, double min_area,
-                         std::array<signed char, 26>& blocker) {
+                         std::array<signed char, 26>& blocker, std::array<uint32_t, 26>& clear) {
   VertexChoice choice;
   const auto& ring = topo.neighbours[v];
   if (ring.empty()) return choice;
@@ -175,6 +176,8 @@ VertexChoice choose_move(const Mesh& net, const NetTopology& topo, const Triangl
     } else if (!free) {
       for (int i = 0; i < nf; ++i) {
         const int slot = (hot + i) % nf;
+        const uint32_t bit = slot < 32 ? uint32_t{1} << slot : 0;
+        if (clear[k] & bit) continue;  // passed before, and nothing it depends on moved
         const Tri& t = net.F[faces[slot]];
         if (model.triangle_within(corner(net, t, 0, v, p), corner(net, t, 1, v, p),
                                   corner(net, t, 2, v, p), clearance)) {
@@ -183,6 +186,7 @@ VertexChoice choose_move(const Mesh& net, const NetTopology& topo, const Triangl
           if (slot < 127) blocker[k] = static_cast<signed char>(slot);
           break;
         }
+        clear[k] |= bit;
       }
     }
     if (allowed) {
@@ -331,15 +335,25 @@ double attraction_sum(const std::vector<double>& closest_sq) {
   return d2;
 }
 
-// Forgets what ContractCache::blocker knows about faces that vertex u moved.
+// Forgets what ContractCache::blocker and ContractCache::clear know about faces that vertex u
+// moved.
 void forget_blockers(ContractCache& cache, const Mesh& net, const NetTopology& topo, int u) {
   cache.blocker[u].fill(-1);
+  cache.clear[u].fill(0);
   for (int v : topo.neighbours[u]) {
     for (signed char& slot : cache.blocker[v]) {
       if (slot < 0) continue;
       const Tri& t = net.F[topo.faces[v][slot]];
       if (t[0] == u || t[1] == u || t[2] == u) slot = -1;
     }
+    uint32_t moved = 0;  // v's faces that have u
+    const auto& faces = topo.faces[v];
+    for (size_t slot = 0; slot < faces.size() && slot < 32; ++slot) {
+      const Tri& t = net.F[faces[slot]];
+      if (t[0] == u || t[1] == u || t[2] == u) moved |= uint32_t{1} << slot;
+    }
+    if (moved == 0) continue;
+    for (uint32_t& bits : cache.clear[v]) bits &= ~moved;
   }
 }
 
@@ -366,6 +380,7 @@ void reset_cache(ContractCache& cache, const Mesh& net, const NetTopology& topol
   std::array<signed char, 26> unknown;
   unknown.fill(-1);
   cache.blocker.assign(n, unknown);
+  cache.clear.assign(n, std::array<uint32_t, 26>{});
   cache.model = &model;
   cache.topology = &topology;
   cache.step = 0;
@@ -480,6 +495,7 @@ ContractStepResult contract_step(ContractState& state, const TriangleBvh& model,
   }
   if (cache.step != delta) {
     for (auto& b : cache.blocker) b.fill(-1);
+    for (auto& c : cache.clear) c.fill(0);
   }
 
   // 1. Each vertex picks its move, reading the current positions only.
@@ -495,7 +511,7 @@ ContractStepResult contract_step(ContractState& state, const TriangleBvh& model,
         vertex_room(net, topo, model, v, delta, clearance, attract ? cache.closest_sq[v] : -1.0);
     const VertexChoice c =
         choose_move(net, topo, model, v, delta, room, attract ? &cache.closest[v] : nullptr,
-                    options, clearance, min_area, cache.blocker[v]);
+                    options, clearance, min_area, cache.blocker[v], cache.clear[v]);
     cache.room[v] = room;
     cache.dir[v] = static_cast<signed char>(c.dir);
     cache.flags[v] = c.flags;

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -55,6 +56,9 @@ struct ContractCache {
   // per vertex and grid direction: the face (index into NetTopology::faces[v]) that came too
   // near the model with v moved there, -1: not known. Holds while v, that face and delta stay.
   std::vector<std::array<signed char, 26>> blocker;
+  // per vertex and grid direction: bit i set when face i (of NetTopology::faces[v], i < 32)
+  // passed the model test with v moved there. Holds while v, that face and delta stay.
+  std::vector<std::array<uint32_t, 26>> clear;
   std::vector<Vec3> closest;       // per vertex (attraction only): nearest model point to at[v]
   std::vector<double> closest_sq;  // and its squared distance
   // What the entries depend on besides positions.
