@@ -17,11 +17,21 @@
 // The finished frame is kept too (resolved, single-sampled): between two iterations of a playing
 // contraction nothing in the 3D view moves, and a frame whose inputs all equal the last one's is
 // that copy. Both caches only apply to the multisample path, where the renderer owns the buffers.
+//
+// A new iteration changes only the cage, which is not in pass 1, so most of the kept frame is still
+// right: outside the screen rectangle that holds the old and the new cage (their boxes projected,
+// widened by the line width and point size) the new frame has the same pixels as the kept one.
+// Such a frame restores pass 1, draws passes 2 and 3 and resolves only inside that rectangle (the
+// scissor clips draws and blits alike), into the kept frame, which is then copied out whole. On a
+// software rasteriser restoring and resolving the whole multisample buffer was most of the work of
+// the frames that show a new contraction state.
 #include "render/renderer.h"
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstring>
+#include <limits>
 #include <optional>
 
 #include "core/errors.h"
@@ -123,6 +133,60 @@ bool same_box(const Box& a, const Box& b) {
   return a.center == b.center && a.axes == b.axes && a.half == b.half;
 }
 
+/// Pixels of a frame, [x0, x1) x [y0, y1) with y up as in glScissor. `full`: somewhere the
+/// rectangle could not be bounded (a corner behind the eye), so the whole frame.
+struct PixelRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool full = false;
+
+  bool empty() const { return !full && (x1 <= x0 || y1 <= y0); }
+  void add(const PixelRect& o) {
+    if (o.full) full = true;
+    if (full || o.empty()) return;
+    if (empty()) {
+      *this = o;
+      return;
+    }
+    x0 = std::min(x0, o.x0);
+    y0 = std::min(y0, o.y0);
+    x1 = std::max(x1, o.x1);
+    y1 = std::max(y1, o.y1);
+  }
+};
+
+// Where the box [lo, hi] can land on screen, widened by `pad` pixels and clipped to the frame.
+// With every corner in front of the eye the projection of the box lies in the hull of the
+// projected corners.
+PixelRect screen_rect(const glm::vec3& lo, const glm::vec3& hi, const glm::mat4& view_projection,
+                      int width, int height, int pad) {
+  PixelRect rect;
+  if (lo.x > hi.x) return rect;  // nothing there
+  float min_x = std::numeric_limits<float>::max(), min_y = min_x;
+  float max_x = -min_x, max_y = -min_x;
+  for (int i = 0; i < 8; ++i) {
+    const glm::vec4 corner(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z, 1.0f);
+    const glm::vec4 clip = view_projection * corner;
+    if (!(clip.w > 1e-6f)) {
+      rect.full = true;
+      return rect;
+    }
+    const float x = (clip.x / clip.w * 0.5f + 0.5f) * static_cast<float>(width);
+    const float y = (clip.y / clip.w * 0.5f + 0.5f) * static_cast<float>(height);
+    min_x = std::min(min_x, x);
+    max_x = std::max(max_x, x);
+    min_y = std::min(min_y, y);
+    max_y = std::max(max_y, y);
+  }
+  const auto clamp = [](float value, int limit) {
+    return static_cast<int>(std::clamp(value, -1.0f, static_cast<float>(limit) + 1.0f));
+  };
+  rect.x0 = std::max(0, clamp(std::floor(min_x), width) - pad);
+  rect.y0 = std::max(0, clamp(std::floor(min_y), height) - pad);
+  rect.x1 = std::min(width, clamp(std::ceil(max_x), width) + pad);
+  rect.y1 = std::min(height, clamp(std::ceil(max_y), height) + pad);
+  return rect;
+}
+
 /// Everything pass 1 (the opaque surfaces) depends on; equal inputs give an equal pass 1.
 struct OpaqueKey {
   glm::mat4 view{0.0f}, projection{0.0f};
@@ -184,8 +248,13 @@ struct LayerGpu {
   GpuSurface surface;
   GpuLines lines;
   bool lines_ready = false;
+  glm::vec3 lo{std::numeric_limits<float>::max()}, hi{-std::numeric_limits<float>::max()};
 
   bool present() const { return bool(surface) || bool(lines) || mesh; }
+  void extend(const glm::vec3& p) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
   void clear() { *this = LayerGpu(); }
   const GpuLines& edges() {
     if (!lines_ready && mesh) lines = upload(mesh_edges(*mesh));
@@ -207,6 +276,8 @@ struct Renderer::Impl {
   gl::Framebuffer frame;           // the last resolved frame, described by frame_key
   bool frame_valid = false;
   FrameKey frame_key;
+  OpaqueKey frame_opaque;                          // the pass 1 under it
+  std::array<PixelRect, kLayerCount> frame_rects;  // where each layer's data lay in it
   int max_samples = 0;
   float line_width_range[2] = {1, 1};
   size_t uploads = 0;
@@ -233,6 +304,10 @@ struct Renderer::Impl {
     LayerGpu& gpu = replace(l);
     if (!mesh || mesh->empty()) return;
     gpu.surface = upload(smooth ? smooth_surface(*mesh) : faceted_surface(*mesh));
+    for (const Vec3& p : mesh->V) {
+      gpu.extend(glm::vec3(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                           static_cast<float>(p.z())));
+    }
     gpu.mesh = std::move(mesh);
   }
 
@@ -306,6 +381,8 @@ void Renderer::set_state(const PipelineState& state) {
       gpu.surface = upload(surface);
       gpu.lines = upload(lines);
       gpu.lines_ready = true;
+      for (const SurfaceVertex& p : surface.vertices) gpu.extend(p.position);
+      for (const LineVertex& p : lines.vertices) gpu.extend(p.position);
     }
   }
   if (state.tree.get() != m.tree) {
@@ -319,6 +396,8 @@ void Renderer::set_state(const PipelineState& state) {
       gpu.surface = upload(surface);
       gpu.lines = upload(lines);
       gpu.lines_ready = true;
+      for (const SurfaceVertex& p : surface.vertices) gpu.extend(p.position);
+      for (const LineVertex& p : lines.vertices) gpu.extend(p.position);
     }
   }
   if (state.hull != m.hull) {
@@ -477,6 +556,29 @@ void Renderer::draw(const Scene& scene, const Camera& camera, int width, int hei
   const bool reuse = resolve && m.opaque_valid && key == m.opaque_key;
   const bool keep = resolve && !reuse && key == m.last_key;  // settled: worth a copy
   m.last_key = key;
+
+  // Where each layer's data lands now; a point or a wide line reaches past its vertices.
+  float reach = std::clamp(scene.line_width, m.line_width_range[0], m.line_width_range[1]);
+  for (const LayerStyle& style : scene.layers) reach = std::max(reach, style.point_size);
+  const int pad = static_cast<int>(std::ceil(reach / 2)) + 2;
+  const glm::mat4 view_projection = projection * view;
+  std::array<PixelRect, kLayerCount> rects;
+  for (int i = 0; i < kLayerCount; ++i) {
+    rects[i] = screen_rect(m.layers[i].lo, m.layers[i].hi, view_projection, width, height, pad);
+  }
+  // The kept frame is right outside `changed` when only layers outside pass 1 changed since.
+  PixelRect changed;
+  bool partial = reuse && m.frame_valid && key == m.frame_opaque &&
+                 same_scene(scene, m.frame_key.scene) && view == m.frame_key.view &&
+                 projection == m.frame_key.projection && width == m.frame_key.width &&
+                 height == m.frame_key.height && samples == m.frame_key.samples;
+  for (int i = 0; partial && i < kLayerCount; ++i) {
+    if (m.generation[i] == m.frame_key.data[i] || !scene.layers[i].visible) continue;
+    changed.add(m.frame_rects[i]);
+    changed.add(rects[i]);
+  }
+  partial = partial && !changed.full;
+
   auto copy = [&](GLuint from, GLuint to) {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, from);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
@@ -484,6 +586,30 @@ void Renderer::draw(const Scene& scene, const Camera& camera, int width, int hei
                       GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
     glBindFramebuffer(GL_FRAMEBUFFER, m.msaa.id());
   };
+  auto blit = [&](GLuint from, GLuint to) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, from);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
+    glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  };
+
+  if (partial) {
+    if (!changed.empty()) {
+      glEnable(GL_SCISSOR_TEST);
+      glScissor(changed.x0, changed.y0, changed.x1 - changed.x0, changed.y1 - changed.y0);
+      copy(m.opaque.id(), m.msaa.id());
+      m.draw_layers(scene, view, projection, true);
+      blit(m.msaa.id(), m.frame.id());
+      glDisable(GL_SCISSOR_TEST);
+    }
+    blit(m.frame.id(), target_draw);
+    m.frame_key = frame_key;
+    m.frame_rects = rects;
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target_draw);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, target_read);
+    glBindVertexArray(0);
+    glUseProgram(0);
+    return;
+  }
 
   if (reuse) {
     copy(m.opaque.id(), m.msaa.id());
@@ -513,14 +639,11 @@ void Renderer::draw(const Scene& scene, const Camera& camera, int width, int hei
       m.frame = gl::Framebuffer();
       m.frame = gl::Framebuffer(width, height, 0);
     }
-    auto blit = [&](GLuint from, GLuint to) {
-      glBindFramebuffer(GL_READ_FRAMEBUFFER, from);
-      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
-      glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-    };
     blit(m.msaa.id(), m.frame.id());
     blit(m.frame.id(), target_draw);
     m.frame_key = frame_key;
+    m.frame_opaque = key;
+    m.frame_rects = rects;
     m.frame_valid = true;
   }
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target_draw);

@@ -375,6 +375,39 @@ TEST(Renderer, KeptOpaquePassGivesTheSameImagesAsDrawingAfresh) {
   }
 }
 
+TEST(Renderer, RedrawingOnlyAroundAMovedCageGivesTheSameImagesAsDrawingAfresh) {
+  // A small cage that jumps across the model: each new one is drawn into the kept frame only
+  // around the old and the new cage, so a stale cage left behind or a cut-off new one (wide
+  // lines, big points) would differ from a first draw.
+  const int w = 160, h = 120;
+  HeadlessContext ctx(w, h);
+  Renderer r;
+  const Mesh model = sphere_mesh({0, 0, 0}, 1, 16, 32);
+  r.set_model(model);
+  PipelineState state;
+  state.stage = Stage::Contract;
+  Scene scene = Scene::for_stage(Stage::Contract);
+  scene[Layer::Cage].points = true;
+  scene[Layer::Cage].point_size = 7;
+  scene.line_width = 3;
+  const Camera cam = framed(model, "iso", w, h);
+  const Vec3 centres[] = {{-0.8, 0.5, 0.4}, {-0.7, 0.45, 0.4}, {0.9, -0.6, 0},   {0.9, -0.6, 0},
+                          {0.1, 0.9, -0.5}, {0.0, 0.0, 1.2},   {-0.9, -0.8, 0.3}};
+  Image previous;
+  for (size_t frame = 0; frame < std::size(centres); ++frame) {
+    const Vec3 c = centres[frame], half(0.25, 0.2, 0.3);
+    state.cage = std::make_shared<Mesh>(box_mesh(c - half, c + half));
+    r.set_state(state);
+    const Image kept = render(r, scene, cam, w, h);
+    const Image first = fresh_render(model, state, scene, cam, w, h);
+    EXPECT_EQ(kept.rgba, first.rgba) << "frame " << frame;
+    if (frame > 0 && frame != 3) {
+      EXPECT_NE(kept.rgba, previous.rgba) << "frame " << frame;
+    }
+    previous = kept;
+  }
+}
+
 // Golden images: fixed views of meshes built here. Regenerate with AUTOCAGE_UPDATE_GOLDEN=1.
 TEST(Golden, Box) {
   HeadlessContext ctx(160, 120);
