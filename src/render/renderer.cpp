@@ -21,8 +21,8 @@
 // A new iteration changes only the cage, which is not in pass 1, so most of the kept frame is still
 // right: outside the screen rectangle that holds the old and the new cage (their boxes projected,
 // widened by the line width and point size) the new frame has the same pixels as the kept one.
-// Such a frame restores pass 1, draws passes 2 and 3 and resolves only inside that rectangle (the
-// scissor clips draws and blits alike), into the kept frame, which is then copied out whole. On a
+// Such a frame restores pass 1, draws passes 2 and 3 (scissored) and resolves only inside that
+// rectangle, into the kept frame, which is then copied out whole. On a
 // software rasteriser restoring and resolving the whole multisample buffer was most of the work of
 // the frames that show a new contraction state.
 #include "render/renderer.h"
@@ -579,29 +579,33 @@ void Renderer::draw(const Scene& scene, const Camera& camera, int width, int hei
   }
   partial = partial && !changed.full;
 
-  auto copy = [&](GLuint from, GLuint to) {
+  // Blits of a rectangle to the same place: with the scissor off, an unscaled copy between equal
+  // formats can be a plain memory copy, where a scissored one is drawn sample by sample.
+  const PixelRect whole{0, 0, width, height};
+  auto copy = [&](GLuint from, GLuint to, const PixelRect& r) {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, from);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
-    glBlitFramebuffer(0, 0, width, height, 0, 0, width, height,
+    glBlitFramebuffer(r.x0, r.y0, r.x1, r.y1, r.x0, r.y0, r.x1, r.y1,
                       GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
     glBindFramebuffer(GL_FRAMEBUFFER, m.msaa.id());
   };
-  auto blit = [&](GLuint from, GLuint to) {
+  auto blit = [&](GLuint from, GLuint to, const PixelRect& r) {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, from);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
-    glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBlitFramebuffer(r.x0, r.y0, r.x1, r.y1, r.x0, r.y0, r.x1, r.y1, GL_COLOR_BUFFER_BIT,
+                      GL_NEAREST);
   };
 
   if (partial) {
     if (!changed.empty()) {
+      copy(m.opaque.id(), m.msaa.id(), changed);
       glEnable(GL_SCISSOR_TEST);
       glScissor(changed.x0, changed.y0, changed.x1 - changed.x0, changed.y1 - changed.y0);
-      copy(m.opaque.id(), m.msaa.id());
       m.draw_layers(scene, view, projection, true);
-      blit(m.msaa.id(), m.frame.id());
       glDisable(GL_SCISSOR_TEST);
+      blit(m.msaa.id(), m.frame.id(), changed);
     }
-    blit(m.frame.id(), target_draw);
+    blit(m.frame.id(), target_draw, whole);
     m.frame_key = frame_key;
     m.frame_rects = rects;
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target_draw);
@@ -612,7 +616,7 @@ void Renderer::draw(const Scene& scene, const Camera& camera, int width, int hei
   }
 
   if (reuse) {
-    copy(m.opaque.id(), m.msaa.id());
+    copy(m.opaque.id(), m.msaa.id(), whole);
   } else {
     glClearColor(scene.background.r, scene.background.g, scene.background.b, 1.0f);
     glClearDepth(1.0);
@@ -627,7 +631,7 @@ void Renderer::draw(const Scene& scene, const Camera& camera, int width, int hei
       m.opaque = gl::Framebuffer();
       m.opaque = gl::Framebuffer(width, height, samples);
     }
-    copy(m.msaa.id(), m.opaque.id());
+    copy(m.msaa.id(), m.opaque.id(), whole);
     m.opaque_key = key;
     m.opaque_valid = true;
   }
@@ -639,8 +643,8 @@ void Renderer::draw(const Scene& scene, const Camera& camera, int width, int hei
       m.frame = gl::Framebuffer();
       m.frame = gl::Framebuffer(width, height, 0);
     }
-    blit(m.msaa.id(), m.frame.id());
-    blit(m.frame.id(), target_draw);
+    blit(m.msaa.id(), m.frame.id(), whole);
+    blit(m.frame.id(), target_draw, whole);
     m.frame_key = frame_key;
     m.frame_opaque = key;
     m.frame_rects = rects;
