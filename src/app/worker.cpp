@@ -49,7 +49,32 @@ bool is_closed(const Mesh& mesh) {
   return !edges.empty();
 }
 
-Metrics measure(const PipelineState& state, const Pipeline& pipeline) {
+// The largest squared distance from a vertex of `mesh` to the model. With attraction the
+// contraction keeps every net vertex's closest model point for the positions it left, found by the
+// same query on the same tree: when those positions are the mesh's, their largest distance is the
+// answer, and the queries are saved: on the 59k-face bunny they took 10 ms a state, beside a step
+// of 20 to 40 ms, on the cores the frames need.
+double farthest_sq(const Mesh& mesh, const PipelineState& state, const Pipeline& pipeline) {
+  const ContractCache& cache = state.contract.cache;
+  const size_t n = mesh.V.size();
+  bool known =
+      cache.model == &pipeline.model_bvh() && cache.at.size() == n && cache.closest_sq.size() == n;
+  for (size_t v = 0; known && v < n; ++v) {
+    known = cache.at[v].x() == mesh.V[v].x() && cache.at[v].y() == mesh.V[v].y() &&
+            cache.at[v].z() == mesh.V[v].z();
+  }
+  double far_sq = 0;
+  if (known) {
+    for (double d : cache.closest_sq) far_sq = std::max(far_sq, d);
+    return far_sq;
+  }
+  for (const Vec3& v : mesh.V) {
+    far_sq = std::max(far_sq, pipeline.model_bvh().closest_point(v).distance_sq);
+  }
+  return far_sq;
+}
+
+Metrics measure(const PipelineState& state, const Pipeline& pipeline, double model_volume) {
   Metrics m;
   const Mesh* mesh = nullptr;
   if (state.cage) {
@@ -65,13 +90,9 @@ Metrics measure(const PipelineState& state, const Pipeline& pipeline) {
   if (!mesh) return m;
   m.faces = static_cast<int>(mesh->F.size());
   m.vertices = static_cast<int>(mesh->V.size());
-  const double model_volume = signed_volume(pipeline.model());
   const double volume = signed_volume(*mesh);
   m.volume_ratio = model_volume != 0 ? volume / model_volume : 0;
-  double far_sq = 0;
-  for (const Vec3& v : mesh->V) {
-    far_sq = std::max(far_sq, pipeline.model_bvh().closest_point(v).distance_sq);
-  }
+  const double far_sq = farthest_sq(*mesh, state, pipeline);
   m.distance = pipeline.diagonal() > 0 ? std::sqrt(far_sq) / pipeline.diagonal() : 0;
   m.closed = is_closed(*mesh);
   m.outward = volume > 0;
@@ -202,6 +223,7 @@ void Worker::handle(const Request& request) {
     model_path_ = request.path;
     options_ = request.options;
     ++model_id_;
+    model_volume_ = signed_volume(pipeline_->model());
     playing_ = false;
     checked_cage_.reset();
     metrics_ = Metrics{};
@@ -310,7 +332,7 @@ void Worker::publish(bool force) {
   if (pipeline_) {
     if (pipeline_->revision() != metrics_revision_) {
       std::shared_ptr<const CageCheck> check = metrics_.check;
-      metrics_ = measure(pipeline_->state(), *pipeline_);
+      metrics_ = measure(pipeline_->state(), *pipeline_, model_volume_);
       metrics_revision_ = pipeline_->revision();
       // The full validation takes a while: only for a finished cage, once per cage.
       const PipelineState& state = pipeline_->state();

@@ -113,6 +113,7 @@ class Worker {
   std::shared_ptr<const Mesh> model_;
   std::string model_path_;
   uint64_t model_id_ = 0;
+  double model_volume_ = 0;  // signed_volume(model): measured once, not per published state
   PipelineOptions options_;
   bool playing_ = false;
   double rate_ = 10;

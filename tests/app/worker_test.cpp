@@ -4,11 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <thread>
 
+#include "core/bvh.h"
 #include "core/options.h"
 
 namespace autocage::app {
@@ -154,6 +157,44 @@ TEST(Worker, PlayStepsByItselfAndPauseStopsIt) {
   const size_t history = s.history_size;
   std::this_thread::sleep_for(100ms);
   EXPECT_EQ(worker.snapshot().history_size, history);
+}
+
+TEST(Worker, ContractingMetricsEqualAFreshMeasurement) {
+  // While contracting, the distance to the model comes from the contraction's own closest points
+  // (with attraction): it must equal asking the model's tree about every vertex, also after a
+  // step back, where the state's positions are older than the ones the contraction left.
+  Worker worker;
+  wait_for(worker, worker.post(open_request(kBunny)));
+  Request run = make(Request::Kind::RunTo);
+  run.stage = Stage::Net;
+  Snapshot s = wait_for(worker, worker.post(run));
+  ASSERT_EQ(s.state.stage, Stage::Net) << s.error;
+  Request step = make(Request::Kind::Step);
+  step.count = 4;
+  s = wait_for(worker, worker.post(step));
+  ASSERT_EQ(s.state.stage, Stage::Contract) << s.error;
+  ASSERT_GT(contraction_options(s.options).attraction, 0);
+  const TriangleBvh bvh(*s.model);
+  const auto fresh_distance = [&](const Mesh& mesh) {
+    double far_sq = 0;
+    for (const Vec3& v : mesh.V) far_sq = std::max(far_sq, bvh.closest_point(v).distance_sq);
+    return std::sqrt(far_sq) / s.diagonal;
+  };
+  ASSERT_TRUE(s.state.cage);
+  EXPECT_EQ(s.metrics.of, "cage");
+  EXPECT_GT(s.metrics.distance, 0);
+  EXPECT_DOUBLE_EQ(s.metrics.distance, fresh_distance(*s.state.cage));
+  const double contracted = s.metrics.distance;
+
+  s = wait_for(worker, worker.post(make(Request::Kind::Back)));
+  ASSERT_EQ(s.state.stage, Stage::Contract);
+  EXPECT_DOUBLE_EQ(s.metrics.distance, fresh_distance(*s.state.cage));
+  s = wait_for(worker, worker.post(make(Request::Kind::Back)));
+  s = wait_for(worker, worker.post(make(Request::Kind::Back)));
+  ASSERT_EQ(s.state.stage, Stage::Contract);
+  EXPECT_EQ(s.state.contract.iteration, 1);
+  EXPECT_DOUBLE_EQ(s.metrics.distance, fresh_distance(*s.state.cage));
+  EXPECT_NE(s.metrics.distance, contracted);
 }
 
 }  // namespace
