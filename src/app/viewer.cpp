@@ -1,6 +1,8 @@
 // The window, the frame loop and the actions shared by panels, keys and scripts. Frame order:
 // events -> worker snapshot -> uploads -> script -> ImGui panels -> 3D view -> (3D screenshot) ->
-// panels drawn -> (UI screenshot) -> swap. Shutdown mirrors init: worker, renderer, ImGui, window.
+// panels drawn -> (UI screenshot) -> swap; a frame equal to the last one copies the kept window
+// instead of drawing the view and the panels. Shutdown mirrors init: worker, renderer, ImGui,
+// window.
 #include "app/viewer.h"
 
 #include <glad/gl.h>
@@ -26,6 +28,7 @@
 
 #include "core/errors.h"
 #include "core/mesh_io.h"
+#include "render/gl.h"
 
 namespace autocage::app {
 
@@ -164,6 +167,73 @@ void take_screenshot(Viewer& v) {
     set_status(v, e.what(), true);
     if (v.script.waiting_screenshot) v.script.screenshot_error = e.what();
   }
+}
+
+// The bytes of ImGui's draw data for this frame: equal bytes draw equal pixels.
+void serialize_panels(const ImDrawData* data, std::vector<char>* out) {
+  out->clear();
+  if (!data) return;
+  const auto append = [out](const void* p, size_t bytes) {
+    const char* c = static_cast<const char*>(p);
+    out->insert(out->end(), c, c + bytes);
+  };
+  append(&data->DisplayPos, sizeof data->DisplayPos);
+  append(&data->DisplaySize, sizeof data->DisplaySize);
+  append(&data->FramebufferScale, sizeof data->FramebufferScale);
+  for (int n = 0; n < data->CmdListsCount; ++n) {
+    const ImDrawList* list = data->CmdLists[n];
+    const int counts[3] = {list->VtxBuffer.Size, list->IdxBuffer.Size, list->CmdBuffer.Size};
+    append(counts, sizeof counts);
+    append(list->VtxBuffer.Data, sizeof(ImDrawVert) * list->VtxBuffer.Size);
+    append(list->IdxBuffer.Data, sizeof(ImDrawIdx) * list->IdxBuffer.Size);
+    for (const ImDrawCmd& cmd : list->CmdBuffer) {
+      append(&cmd.ClipRect, sizeof cmd.ClipRect);
+      append(&cmd.TextureId, sizeof cmd.TextureId);
+      append(&cmd.VtxOffset, sizeof cmd.VtxOffset);
+      append(&cmd.IdxOffset, sizeof cmd.IdxOffset);
+      append(&cmd.ElemCount, sizeof cmd.ElemCount);
+      append(&cmd.UserCallback, sizeof cmd.UserCallback);
+      append(&cmd.UserCallbackData, sizeof cmd.UserCallbackData);
+    }
+  }
+}
+
+// The 3D view, then the panels over it. A frame whose view and panels both equal the last frame's
+// has the last frame's pixels: the second such frame keeps a copy of the window, and the ones after
+// it copy that back instead of drawing the panels again, which on a software rasteriser cost more
+// than the 3D view (between two iterations of a playing contraction nothing moves).
+void draw_window(Viewer& v) {
+  WindowCache& c = v.window_cache;
+  const bool same_view = v.renderer->unchanged(v.scene, v.camera, v.width, v.height);
+  serialize_panels(ImGui::GetDrawData(), &c.next_panels);
+  // A screenshot of the 3D view alone needs it drawn; one with the panels reads the window.
+  const bool same = same_view && c.next_panels == c.panels && !(v.screenshot && !v.screenshot->ui);
+  c.panels.swap(c.next_panels);
+  const auto copy = [&](GLuint from, GLuint to) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, from);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
+    glBlitFramebuffer(0, 0, v.width, v.height, 0, 0, v.width, v.height, GL_COLOR_BUFFER_BIT,
+                      GL_NEAREST);
+    render::gl::bind_default_framebuffer();
+  };
+  if (same && c.valid) {
+    copy(c.pixels->id(), 0);
+    if (v.screenshot) take_screenshot(v);
+    return;
+  }
+  v.renderer->draw(v.scene, v.camera, v.width, v.height);
+  if (v.screenshot && !v.screenshot->ui) take_screenshot(v);
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  if (v.screenshot && v.screenshot->ui) take_screenshot(v);
+  c.valid = false;
+  if (!same) return;
+  if (!c.pixels || c.pixels->width() != v.width || c.pixels->height() != v.height) {
+    c.pixels.reset();
+    c.pixels = std::make_shared<render::gl::Framebuffer>(v.width, v.height, 0);
+  }
+  glDisable(GL_SCISSOR_TEST);  // it would clip the copy
+  copy(0, c.pixels->id());
+  c.valid = true;
 }
 
 void on_drop(GLFWwindow* window, int count, const char** paths) {
@@ -382,12 +452,7 @@ int run_viewer(const ViewerArgs& args) {
         set_status(v, "no screenshot: the window has no size", true);
         if (v.script.waiting_screenshot) v.script.screenshot_error = v.status;
       }
-      if (v.width > 0 && v.height > 0) {
-        v.renderer->draw(v.scene, v.camera, v.width, v.height);
-        if (v.screenshot && !v.screenshot->ui) take_screenshot(v);
-        ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-        if (v.screenshot && v.screenshot->ui) take_screenshot(v);
-      }
+      if (v.width > 0 && v.height > 0) draw_window(v);
       glfwSwapBuffers(v.window);
       ++v.frame;
       const auto worked = Clock::now();
@@ -410,6 +475,7 @@ int run_viewer(const ViewerArgs& args) {
 
   if (v.deform.pending.valid()) v.deform.pending.wait();  // the bind thread reads the model
   v.worker.reset();
+  v.window_cache = WindowCache();  // GL objects: while the context lives
   v.renderer.reset();
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplGlfw_Shutdown();

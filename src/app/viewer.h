@@ -19,6 +19,10 @@
 
 struct GLFWwindow;
 
+namespace autocage::render::gl {
+class Framebuffer;
+}
+
 namespace autocage::app {
 
 struct ViewerArgs {
@@ -50,6 +54,13 @@ struct ScriptRunner {
   uint64_t measured_revision = 0;
   std::optional<FrameStats> last_fps;  // the last finished measure-fps, for expect-fps
   int exit_code = -1;                  // >= 0: leave with this code
+};
+
+/// The last finished window (3D view and panels) and the panels' draw data it was made from.
+struct WindowCache {
+  std::shared_ptr<render::gl::Framebuffer> pixels;  // a GL object: freed with the context
+  bool valid = false;  // pixels hold the window as the last frame left it
+  std::vector<char> panels, next_panels;
 };
 
 struct Viewer {
@@ -97,6 +108,7 @@ struct Viewer {
 
   DeformSession deform;
   ScriptRunner script;
+  WindowCache window_cache;
 };
 
 /// Runs the window until it closes or the script quits; returns the exit code.

@@ -321,6 +321,8 @@ struct Renderer::Impl {
   }
   OpaqueKey opaque_inputs(const Scene& scene, const glm::mat4& view, const glm::mat4& projection,
                           int width, int height, int samples);
+  std::optional<FrameKey> frame_inputs(const Scene& scene, const Camera& camera, int width,
+                                       int height) const;
   void draw_surfaces(const Scene& scene, const glm::mat4& view, const glm::mat4& projection,
                      bool translucent);
   void draw_layers(const Scene& scene, const glm::mat4& view, const glm::mat4& projection,
@@ -503,30 +505,48 @@ void Renderer::Impl::draw_layers(const Scene& scene, const glm::mat4& view,
   glDisable(GL_POLYGON_OFFSET_FILL);
 }
 
+// The inputs of a frame drawn through our multisample buffer; nullopt when it is drawn directly
+// (no multisampling, or a target that has samples of its own) and nothing is kept.
+std::optional<FrameKey> Renderer::Impl::frame_inputs(const Scene& scene, const Camera& camera,
+                                                     int width, int height) const {
+  // A target that is multisampled already (a window asked for samples) is drawn into directly:
+  // a blit between multisample buffers needs equal sample counts.
+  GLint target_samples = 0;
+  glGetIntegerv(GL_SAMPLE_BUFFERS, &target_samples);
+  const int samples = std::min(kWantedSamples, max_samples);
+  if (!scene.msaa || samples <= 1 || target_samples != 0) return std::nullopt;
+  FrameKey key;
+  key.scene = scene;
+  key.view = camera.view();
+  key.projection = camera.projection(static_cast<float>(width) / static_cast<float>(height));
+  key.width = width;
+  key.height = height;
+  key.samples = samples;
+  key.data = generation;
+  return key;
+}
+
+bool Renderer::unchanged(const Scene& scene, const Camera& camera, int width, int height) const {
+  if (width <= 0 || height <= 0) return false;
+  const std::optional<FrameKey> key = impl_->frame_inputs(scene, camera, width, height);
+  return key && impl_->frame_valid && *key == impl_->frame_key;
+}
+
 void Renderer::draw(const Scene& scene, const Camera& camera, int width, int height) {
   if (width <= 0 || height <= 0) return;
   Impl& m = *impl_;
   const GLuint target_draw = gl::bound_draw_framebuffer();
   const GLuint target_read = gl::bound_read_framebuffer();
 
-  // A target that is multisampled already (a window asked for samples) is drawn into directly:
-  // a blit between multisample buffers needs equal sample counts.
-  GLint target_samples = 0;
-  glGetIntegerv(GL_SAMPLE_BUFFERS, &target_samples);
+  const std::optional<FrameKey> inputs = m.frame_inputs(scene, camera, width, height);
+  const bool resolve = inputs.has_value();
   const int samples = std::min(kWantedSamples, m.max_samples);
-  const bool resolve = scene.msaa && samples > 1 && target_samples == 0;
   const float aspect = static_cast<float>(width) / static_cast<float>(height);
   const glm::mat4 view = camera.view(), projection = camera.projection(aspect);
   glDisable(GL_SCISSOR_TEST);  // it would clip the blits too
   FrameKey frame_key;
   if (resolve) {
-    frame_key.scene = scene;
-    frame_key.view = view;
-    frame_key.projection = projection;
-    frame_key.width = width;
-    frame_key.height = height;
-    frame_key.samples = samples;
-    frame_key.data = m.generation;
+    frame_key = *inputs;
     if (m.frame_valid && frame_key == m.frame_key) {
       glBindFramebuffer(GL_READ_FRAMEBUFFER, m.frame.id());
       glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target_draw);

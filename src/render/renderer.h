@@ -49,6 +49,9 @@ class Renderer {
 
   /// Renders into the currently bound framebuffer, viewport (0, 0, width, height).
   void draw(const Scene& scene, const Camera& camera, int width, int height);
+  /// Whether draw() with these inputs would give the image of the last draw() again (it would copy
+  /// the kept frame): a caller can then reuse what it drew over that image too.
+  bool unchanged(const Scene& scene, const Camera& camera, int width, int height) const;
   /// Reads the currently bound framebuffer back (call after draw, before a swap).
   Image read_pixels(int width, int height) const;
 
