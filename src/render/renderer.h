@@ -3,7 +3,8 @@
 // revision; draw() renders a Scene through a 4x multisample framebuffer and resolves it into the
 // framebuffer that was bound when it was called. On that path it keeps the opaque pass and the
 // last frame (two more framebuffers of the window's size) and reuses them while their inputs are
-// unchanged, with identical pixels: a playing contraction redraws only the cage.
+// unchanged, with identical pixels: a playing contraction redraws only the cage, and only in the
+// screen rectangle of the old and the new cage.
 #pragma once
 
 #include <cstdint>
