@@ -3,7 +3,8 @@
 // revision; draw() renders a Scene through a 4x multisample framebuffer and resolves it into the
 // framebuffer that was bound when it was called. On that path it keeps the opaque pass and the
 // last frame (two more framebuffers of the window's size) and reuses them while their inputs are
-// unchanged, with identical pixels: a playing contraction redraws only the cage.
+// unchanged, with identical pixels: a playing contraction redraws only the cage, and only in the
+// screen rectangle of the old and the new cage.
 #pragma once
 
 #include <cstdint>
@@ -49,6 +50,9 @@ class Renderer {
 
   /// Renders into the currently bound framebuffer, viewport (0, 0, width, height).
   void draw(const Scene& scene, const Camera& camera, int width, int height);
+  /// Whether draw() with these inputs would give the image of the last draw() again (it would copy
+  /// the kept frame): a caller can then reuse what it drew over that image too.
+  bool unchanged(const Scene& scene, const Camera& camera, int width, int height) const;
   /// Reads the currently bound framebuffer back (call after draw, before a swap).
   Image read_pixels(int width, int height) const;
 
