@@ -14,7 +14,8 @@
 // growth are found from the border, and they are grown back by k over the cells that are not
 // near the model. A gap narrower than about 2k cells between two pieces stays solid, so the
 // pieces join, and the boundary still only runs along cells that are not near the model. k
-// doubles until the pieces are few enough.
+// doubles until the pieces are few enough. The first closing grows the grid by the largest k, so
+// that no growth meets the border; the cells keep their places, so nothing is measured again.
 #include "core/shell.h"
 
 #include <array>
@@ -73,6 +74,14 @@ class Grid {
     n_ = {static_cast<int>(std::ceil(e.x() / h)), static_cast<int>(std::ceil(e.y() / h)),
           static_cast<int>(std::ceil(e.z() / h))};
     for (int& n : n_) n = std::max(n, 3);
+  }
+
+  // This grid with p more cells on every side: the same cells, shifted in index by p.
+  Grid grown(int p) const {
+    Grid g = *this;
+    g.origin_ -= Vec3::Constant(p * h_);
+    for (int& n : g.n_) n += 2 * p;
+    return g;
   }
 
   long long cells() const { return static_cast<long long>(n_[0]) * n_[1] * n_[2]; }
@@ -312,6 +321,18 @@ void close_gaps(const Grid& g, std::vector<uint8_t>& cell, int k) {
   }
 }
 
+// The cells of grid `g` placed in g.grown(p); the new cells are empty.
+std::vector<uint8_t> grow_cells(const Grid& g, const std::vector<uint8_t>& cell, int p) {
+  const Grid big = g.grown(p);
+  std::vector<uint8_t> out(static_cast<size_t>(big.cells()), kEmpty);
+  for (int k = 0; k < g.n(2); ++k) {
+    for (int j = 0; j < g.n(1); ++j) {
+      for (int i = 0; i < g.n(0); ++i) out[big.index(i + p, j + p, k + p)] = cell[g.index(i, j, k)];
+    }
+  }
+  return out;
+}
+
 // Pieces of the solid, through faces.
 int count_components(const Grid& g, const std::vector<uint8_t>& cell) {
   const int nx = g.n(0), ny = g.n(1);
@@ -358,12 +379,11 @@ Mesh offset_shell(const TriangleBvh& bvh, double diagonal, const ShellOptions& o
   // A cell may hold a point within `offset` of the model iff its centre is within r.
   const double r = options.offset * diagonal + 0.5 * std::sqrt(3.0) * h;
   if (options.max_components < 0) throw OptionError("shell max_components must be at least 0");
-  // Two empty layers beyond the model's reach, and room for the closing to grow into.
-  const double pad = r + (2 + (options.max_components > 0 ? kMaxShellClosing : 0)) * h;
+  // Two empty layers beyond the model's reach (a closing grows the grid by its reach).
   Aabb box = bvh.bounds();
-  box.min -= Vec3::Constant(pad);
-  box.max += Vec3::Constant(pad);
-  const Grid g(box, h);
+  box.min -= Vec3::Constant(r + 2 * h);
+  box.max += Vec3::Constant(r + 2 * h);
+  Grid g(box, h);
   if (g.cells() > (16LL << 20)) {
     throw OptionError("shell grid of " + std::to_string(g.cells()) +
                       " cells is too fine (at most 16M): raise the cell size");
@@ -399,18 +419,23 @@ Mesh offset_shell(const TriangleBvh& bvh, double diagonal, const ShellOptions& o
     if (bvh.closest_point(p, r * r).face >= 0) cell[id] = kSolid;
   }
 
-  const std::vector<uint8_t> near = cell;
+  std::vector<uint8_t> near = cell;
   int closing = 0, components = 0, genus = 0, filled = 0, solid = 0;
   Mesh shell;
   for (;;) {
+    if (closing == 1) {
+      // Room for every closing to come: the grown solid must not reach the border.
+      near = grow_cells(g, near, kMaxShellClosing);
+      g = g.grown(kMaxShellClosing);
+    }
     cell = near;
     if (closing > 0) close_gaps(g, cell, closing);
     filled = fill_and_flood(g, cell);
     shell = boundary_mesh(g, cell, &solid);
     components = count_components(g, cell);
     // Closed triangle mesh: E = 3F/2, and V - E + F = 2 (pieces - handles).
-    const long long euler = static_cast<long long>(shell.V.size()) -
-                            static_cast<long long>(shell.F.size()) / 2;
+    const long long euler =
+        static_cast<long long>(shell.V.size()) - static_cast<long long>(shell.F.size()) / 2;
     genus = static_cast<int>(components - euler / 2);
     // A handle needs faces as a piece does.
     if (options.max_components <= 0 || components + genus <= options.max_components ||
@@ -420,8 +445,8 @@ Mesh offset_shell(const TriangleBvh& bvh, double diagonal, const ShellOptions& o
     closing = closing == 0 ? 1 : 2 * closing;
   }
   if (stats) {
-    stats->nx = nx;
-    stats->ny = ny;
+    stats->nx = g.n(0);
+    stats->ny = g.n(1);
     stats->nz = g.n(2);
     stats->solid_cells = solid;
     stats->filled_cells = filled;
