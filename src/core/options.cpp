@@ -8,6 +8,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <utility>
 
 #include "core/errors.h"
 
@@ -54,46 +55,53 @@ Entry int_option(std::string name, int lo, int hi, std::string help, Getter fiel
       }};
 }
 
+// An option naming one of a few values; `what` says what they are in the error message.
+template <class E, class Getter>
+Entry choice_option(std::string name, std::vector<std::pair<std::string, E>> choices,
+                    std::string what, std::string help, Getter field) {
+  std::string allowed, list;
+  for (size_t i = 0; i < choices.size(); ++i) {
+    const std::string& c = choices[i].first;
+    allowed += (i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ") + c;
+    list += (i == 0 ? "" : ", ") + c;
+  }
+  return {{name, allowed, help},
+          [=](PipelineOptions& o, const std::string& t) {
+            for (const auto& [text, value] : choices) {
+              if (t == text) {
+                field(o) = value;
+                return;
+              }
+            }
+            throw OptionError(name + ": '" + t + "' is not " + what + " (allowed: " + list + ")");
+          },
+          [=](const PipelineOptions& o) {
+            const E value = field(const_cast<PipelineOptions&>(o));
+            for (const auto& [text, v] : choices) {
+              if (v == value) return text;
+            }
+            return std::string();
+          }};
+}
+
 const std::vector<Entry>& entries() {
   static const std::vector<Entry> table = [] {
     std::vector<Entry> t;
-    t.push_back({{"bv", "aabb or obb", "bounding volume: axis-aligned, or oriented by PCA"},
-                 [](PipelineOptions& o, const std::string& s) {
-                   if (s == "aabb")
-                     o.bv.type = BvType::Aabb;
-                   else if (s == "obb")
-                     o.bv.type = BvType::Obb;
-                   else
-                     throw OptionError("bv: '" + s +
-                                       "' is not a bounding volume (allowed: aabb, obb)");
-                 },
-                 [](const PipelineOptions& o) {
-                   return std::string(o.bv.type == BvType::Aabb ? "aabb" : "obb");
-                 }});
+    t.push_back(choice_option<BvType>("bv", {{"aabb", BvType::Aabb}, {"obb", BvType::Obb}},
+                                      "a bounding volume",
+                                      "bounding volume: axis-aligned, or oriented by PCA",
+                                      [](PipelineOptions& o) -> BvType& { return o.bv.type; }));
     t.push_back(
         {{"split", "an axis list like y,y,x,x, octree:D or longest:D",
           "BV tree split plan: one axis per level, 8-way octree, or longest axis"},
          [](PipelineOptions& o, const std::string& s) { o.tree.split = SplitPlan::parse(s); },
          [](const PipelineOptions& o) { return o.tree.split.str(); }});
-    t.push_back({{"net", "auto, hull or shell",
-                  "where the net comes from: the paper's hull, the model's offset shell, or auto "
-                  "(hull without a face budget, shell with one)"},
-                 [](PipelineOptions& o, const std::string& s) {
-                   if (s == "auto")
-                     o.source = NetSource::Auto;
-                   else if (s == "hull")
-                     o.source = NetSource::Hull;
-                   else if (s == "shell")
-                     o.source = NetSource::Shell;
-                   else
-                     throw OptionError("net: '" + s +
-                                       "' is not a net source (allowed: auto, hull, shell)");
-                 },
-                 [](const PipelineOptions& o) {
-                   return std::string(o.source == NetSource::Auto   ? "auto"
-                                      : o.source == NetSource::Hull ? "hull"
-                                                                    : "shell");
-                 }});
+    t.push_back(choice_option<NetSource>(
+        "net", {{"auto", NetSource::Auto}, {"hull", NetSource::Hull}, {"shell", NetSource::Shell}},
+        "a net source",
+        "where the net comes from: the paper's hull, the model's offset shell, or auto "
+        "(hull without a face budget, shell with one)",
+        [](PipelineOptions& o) -> NetSource& { return o.source; }));
     t.push_back(int_option("subdiv", -1, 6,
                            "1:4 subdivision levels of the hull (-1: until edges reach target-edge)",
                            [](PipelineOptions& o) -> int& { return o.net.subdiv_levels; }));
@@ -152,21 +160,11 @@ const std::vector<Entry>& entries() {
     t.push_back(real_option("clearance", 1e-5, 0.1,
                             "minimum cage-model distance, relative to the diagonal",
                             [](PipelineOptions& o) -> double& { return o.contract.clearance; }));
-    t.push_back(
-        {{"collision", "strict or paper",
-          "strict: triangles kept at clearance, no self-intersection; paper: net edges must not "
-          "cross model faces"},
-         [](PipelineOptions& o, const std::string& s) {
-           if (s == "strict")
-             o.contract.collision = Collision::Strict;
-           else if (s == "paper")
-             o.contract.collision = Collision::Paper;
-           else
-             throw OptionError("collision: '" + s + "' is not a mode (allowed: strict, paper)");
-         },
-         [](const PipelineOptions& o) {
-           return std::string(o.contract.collision == Collision::Strict ? "strict" : "paper");
-         }});
+    t.push_back(choice_option<Collision>(
+        "collision", {{"strict", Collision::Strict}, {"paper", Collision::Paper}}, "a mode",
+        "strict: triangles kept at clearance, no self-intersection; paper: net edges must not "
+        "cross model faces",
+        [](PipelineOptions& o) -> Collision& { return o.contract.collision; }));
     t.push_back(int_option("faces", 0, 1000000,
                            "face budget of the cage (0: the contracted net as it is)",
                            [](PipelineOptions& o) -> int& { return o.decimate.faces; }));
