@@ -91,6 +91,17 @@ const std::vector<CheckKind> kAll = {CheckKind::Closed,       CheckKind::Manifol
                                      CheckKind::NoContact,    CheckKind::VerticesInside,
                                      CheckKind::SamplesInside};
 
+// Two checks of the same cage found the same: reason, counts and distances.
+void expect_same_findings(const CageCheck& a, const CageCheck& b) {
+  EXPECT_EQ(a.reason, b.reason);
+  EXPECT_EQ(a.vertices_outside, b.vertices_outside);
+  EXPECT_EQ(a.contact_faces, b.contact_faces);
+  EXPECT_EQ(a.min_distance, b.min_distance);
+  EXPECT_EQ(a.hausdorff_cage_to_model, b.hausdorff_cage_to_model);
+  EXPECT_EQ(a.hausdorff_model_to_cage, b.hausdorff_model_to_cage);
+  EXPECT_EQ(a.mean_distance_cage_to_model, b.mean_distance_cage_to_model);
+}
+
 TEST(Check, BoxAroundSphereIsValid) {
   const Mesh model = sphere(2);
   const CageCheck c = check_cage(model, cube(1.5));
@@ -382,15 +393,9 @@ TEST(Check, ResultsDoNotDependOnTheThreadCount) {
   EXPECT_EQ(one.threads, 1);
   EXPECT_EQ(two.threads, 2);
   EXPECT_GT(one.vertices_outside, 0);
-  EXPECT_EQ(one.vertices_outside, two.vertices_outside);
+  expect_same_findings(one, two);
   EXPECT_EQ(one.samples_outside, two.samples_outside);
-  EXPECT_EQ(one.contact_faces, two.contact_faces);
   EXPECT_EQ(one.intersecting_pairs, two.intersecting_pairs);
-  EXPECT_EQ(one.hausdorff_cage_to_model, two.hausdorff_cage_to_model);
-  EXPECT_EQ(one.hausdorff_model_to_cage, two.hausdorff_model_to_cage);
-  EXPECT_EQ(one.mean_distance_cage_to_model, two.mean_distance_cage_to_model);
-  EXPECT_EQ(one.min_distance, two.min_distance);
-  EXPECT_EQ(one.reason, two.reason);
 }
 
 // Point by point, without any structure: is p inside the closed mesh (odd winding number), and
@@ -478,13 +483,7 @@ TEST(Check, GivenModelBvhGivesTheSameResults) {
   cage.V[5] = Vec3(0.5, 0, 0);
   const TriangleBvh bvh(model);
   const CageCheck a = check_cage(model, cage), b = check_cage(model, bvh, cage);
-  EXPECT_EQ(a.reason, b.reason);
-  EXPECT_EQ(a.vertices_outside, b.vertices_outside);
-  EXPECT_EQ(a.contact_faces, b.contact_faces);
-  EXPECT_EQ(a.min_distance, b.min_distance);
-  EXPECT_EQ(a.hausdorff_cage_to_model, b.hausdorff_cage_to_model);
-  EXPECT_EQ(a.hausdorff_model_to_cage, b.hausdorff_model_to_cage);
-  EXPECT_EQ(a.mean_distance_cage_to_model, b.mean_distance_cage_to_model);
+  expect_same_findings(a, b);
   const Mesh other = sphere(2);
   EXPECT_THROW(check_cage(other, bvh, cage), Error);
 }
