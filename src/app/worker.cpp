@@ -57,12 +57,8 @@ bool is_closed(const Mesh& mesh) {
 double farthest_sq(const Mesh& mesh, const PipelineState& state, const Pipeline& pipeline) {
   const ContractCache& cache = state.contract.cache;
   const size_t n = mesh.V.size();
-  bool known =
-      cache.model == &pipeline.model_bvh() && cache.at.size() == n && cache.closest_sq.size() == n;
-  for (size_t v = 0; known && v < n; ++v) {
-    known = cache.at[v].x() == mesh.V[v].x() && cache.at[v].y() == mesh.V[v].y() &&
-            cache.at[v].z() == mesh.V[v].z();
-  }
+  const bool known =
+      cache.model == &pipeline.model_bvh() && cache.closest_sq.size() == n && cache.at == mesh.V;
   double far_sq = 0;
   if (known) {
     for (double d : cache.closest_sq) far_sq = std::max(far_sq, d);

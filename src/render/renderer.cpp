@@ -235,10 +235,12 @@ struct FrameKey {
   int width = 0, height = 0, samples = 0;
   std::array<uint64_t, kLayerCount> data{};  // upload generations of every layer
 
-  bool operator==(const FrameKey& o) const {
+  // Everything but the layers' data.
+  bool same_view(const FrameKey& o) const {
     return same_scene(scene, o.scene) && view == o.view && projection == o.projection &&
-           width == o.width && height == o.height && samples == o.samples && data == o.data;
+           width == o.width && height == o.height && samples == o.samples;
   }
+  bool operator==(const FrameKey& o) const { return same_view(o) && data == o.data; }
 };
 
 /// One layer's geometry on the GPU. Mesh layers build their edge set on first use: the dense
@@ -588,10 +590,8 @@ void Renderer::draw(const Scene& scene, const Camera& camera, int width, int hei
   }
   // The kept frame is right outside `changed` when only layers outside pass 1 changed since.
   PixelRect changed;
-  bool partial = reuse && m.frame_valid && key == m.frame_opaque &&
-                 same_scene(scene, m.frame_key.scene) && view == m.frame_key.view &&
-                 projection == m.frame_key.projection && width == m.frame_key.width &&
-                 height == m.frame_key.height && samples == m.frame_key.samples;
+  bool partial =
+      reuse && m.frame_valid && key == m.frame_opaque && frame_key.same_view(m.frame_key);
   for (int i = 0; partial && i < kLayerCount; ++i) {
     if (m.generation[i] == m.frame_key.data[i] || !scene.layers[i].visible) continue;
     changed.add(m.frame_rects[i]);
