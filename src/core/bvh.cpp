@@ -78,18 +78,24 @@ bool ray_hits_triangle(const Vec3& origin, const Vec3& dir, const Vec3& a, const
 TriangleBvh::TriangleBvh(const Mesh& mesh, int leaf_size) : mesh_(&mesh) {
   const int n = static_cast<int>(mesh.F.size());
   if (n == 0) return;
-  tri_boxes_.resize(n);
-  std::vector<Vec3> centroids(n);
+  // The build reorders centroids with their triangle's index side by side, so that splitting a
+  // range reads consecutive memory rather than chasing indices into a centroid array (on a
+  // million triangles the chase was most of the build).
+  std::vector<BuildItem> items(n);
   for (int f = 0; f < n; ++f) {
     const Tri& t = mesh.F[f];
-    tri_boxes_[f] = triangle_box(mesh.V[t[0]], mesh.V[t[1]], mesh.V[t[2]]);
-    centroids[f] = tri_boxes_[f].center();
+    items[f] = {triangle_box(mesh.V[t[0]], mesh.V[t[1]], mesh.V[t[2]]).center(), f};
   }
+  // Median splits down to leaves of leaf_size / 2 to leaf_size triangles: fewer than 4n / leaf
+  // nodes (+1 for the root).
+  leaf_size = std::max(1, leaf_size);
+  nodes_.reserve(4 * (n / leaf_size) + 3);
+  build(items.data(), 0, n, leaf_size);
   order_.resize(n);
-  std::iota(order_.begin(), order_.end(), 0);
-  nodes_.reserve(2 * (n / std::max(1, leaf_size)) + 1);
-  build(0, n, centroids, std::max(1, leaf_size));
+  for (int i = 0; i < n; ++i) order_[i] = items[i].face;
   fill_leaf_slots();
+  // Boxes bottom-up: children follow their parent, so back to front children come first.
+  refit_boxes();
 }
 
 void TriangleBvh::fill_leaf_slots() {
@@ -103,15 +109,11 @@ void TriangleBvh::fill_leaf_slots() {
   }
 }
 
-int TriangleBvh::build(int begin, int end, const std::vector<Vec3>& centroids, int leaf_size) {
+int TriangleBvh::build(BuildItem* items, int begin, int end, int leaf_size) {
   const int index = static_cast<int>(nodes_.size());
   nodes_.emplace_back();
-  Aabb box, cbox;
-  for (int i = begin; i < end; ++i) {
-    box.extend(tri_boxes_[order_[i]]);
-    cbox.extend(centroids[order_[i]]);
-  }
-  nodes_[index].box = box;
+  Aabb cbox;
+  for (int i = begin; i < end; ++i) cbox.extend(items[i].centroid);
   const Vec3 ext = cbox.extent();
   if (end - begin <= leaf_size || ext.maxCoeff() <= 0) {
     nodes_[index].first = begin;
@@ -121,16 +123,27 @@ int TriangleBvh::build(int begin, int end, const std::vector<Vec3>& centroids, i
   int axis = 0;
   ext.maxCoeff(&axis);
   const int mid = begin + (end - begin) / 2;
-  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
-                   [&](int a, int b) { return centroids[a][axis] < centroids[b][axis]; });
-  build(begin, mid, centroids, leaf_size);
-  const int right = build(mid, end, centroids, leaf_size);
+  std::nth_element(items + begin, items + mid, items + end,
+                   [axis](const BuildItem& a, const BuildItem& b) {
+                     return a.centroid[axis] < b.centroid[axis];
+                   });
+  build(items, begin, mid, leaf_size);
+  const int right = build(items, mid, end, leaf_size);
   nodes_[index].right = right;
   return index;
 }
 
 void TriangleBvh::refit() {
   fill_leaf_slots();
+  refit_boxes();
+}
+
+void TriangleBvh::refit(const Mesh& mesh) {
+  mesh_ = &mesh;
+  refit();
+}
+
+void TriangleBvh::refit_boxes() {
   // Children follow their parent in the array: back to front, children are done first.
   for (int i = static_cast<int>(nodes_.size()) - 1; i >= 0; --i) {
     Node& node = nodes_[i];

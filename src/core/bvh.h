@@ -21,10 +21,14 @@ class TriangleBvh {
   /// After the mesh's vertices moved (same triangles): recomputes the boxes, as a new BVH would
   /// have them, keeping the tree. Queries stay exact; they slow down if vertices moved far.
   void refit();
+  /// The same for another mesh with the same triangles (a copy of the first one with its vertices
+  /// moved), which the BVH refers to from then on.
+  void refit(const Mesh& mesh);
 
   const Mesh& mesh() const { return *mesh_; }
   const Aabb& bounds() const { return nodes_.empty() ? empty_ : nodes_[0].box; }
   bool empty() const { return nodes_.empty(); }
+  size_t triangles() const { return order_.size(); }
 
   struct Closest {
     int face = -1;
@@ -60,8 +64,13 @@ class TriangleBvh {
     int count = 0;   // leaf: number of triangles; 0 for an inner node
     int right = -1;  // inner: index of the right child
   };
-  int build(int begin, int end, const std::vector<Vec3>& centroids, int leaf_size);
+  struct BuildItem {
+    Vec3 centroid;  // of the triangle's box
+    int face;
+  };
+  int build(BuildItem* items, int begin, int end, int leaf_size);
   void fill_leaf_slots();
+  void refit_boxes();
   template <class NodeTest, class LeafVisit>
   void traverse(NodeTest&& node_test, LeafVisit&& visit) const;
 
