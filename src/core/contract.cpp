@@ -211,14 +211,13 @@ VertexChoice choose_move(const Mesh& net, const NetTopology& topo, const Triangl
 int undo_conflicting_moves(Mesh& net, const NetTopology& topo, const std::vector<Vec3>& previous,
                            std::vector<char>& moves, const std::vector<unsigned char>& flags,
                            const std::vector<double>& room, const TriangleBvh& model,
-                           double clearance, double min_area) {
+                           double clearance, double min_area, TriangleBvh& self) {
   const int n = static_cast<int>(net.V.size());
   const size_t nf = net.F.size();
   // changed: faces with a moving vertex (the ones to keep valid); query: faces to check this
   // round (all changed faces first, then the ones that moved back).
   std::vector<char> changed(nf, 0), query(nf, 0), model_pass(nf, 0), bad(nf, 0);
   std::vector<int> changed_list, query_list, moved_back;
-  TriangleBvh self;  // over the net, built once and refitted as moves are undone
   int undone = 0;
   for (int round = 0;; ++round) {
     // In the order the undo below goes through them (it matters: an undo changes which vertex a
@@ -250,10 +249,12 @@ int undo_conflicting_moves(Mesh& net, const NetTopology& topo, const std::vector
       }
       if (movers == 1 && (flags[mover] & kTested)) model_pass[f] = 1;
     }
-    if (round == 0) {
+    if (round > 0) {
+      self.refit();
+    } else if (self.triangles() != nf) {
       self = TriangleBvh(net);
     } else {
-      self.refit();
+      self.refit(net);
     }
     std::fill(bad.begin(), bad.end(), 0);
 #pragma omp parallel for schedule(dynamic, 16)
@@ -398,6 +399,7 @@ void reset_cache(ContractCache& cache, const Mesh& net, const NetTopology& topol
   cache.diagonal = diagonal;
   cache.collision = options.collision;
   const bool attract = options.attraction > 0;
+  cache.self = TriangleBvh();
   cache.closest.assign(attract ? n : 0, Vec3::Zero());
   cache.closest_sq.assign(attract ? n : 0, 0.0);
   if (!attract) return;
@@ -547,7 +549,7 @@ ContractStepResult contract_step(ContractState& state, const TriangleBvh& model,
   }
   if (strict) {
     result.rejected = undo_conflicting_moves(net, topo, previous, moves, cache.flags, cache.room,
-                                             model, clearance, min_area);
+                                             model, clearance, min_area, cache.self);
     for (int v = 0; v < n; ++v) {
       if (cache.dir[v] >= 0 && !moves[v] && std::isnan(state.undone_at[v].x())) {
         state.undone_at[v] = ring_sum(previous, topo, v);

@@ -61,6 +61,9 @@ struct ContractCache {
   std::vector<std::array<uint32_t, 26>> clear;
   std::vector<Vec3> closest;       // per vertex (attraction only): nearest model point to at[v]
   std::vector<double> closest_sq;  // and its squared distance
+  // Over the net's faces, for the joint check; refitted to the net's positions before each use
+  // rather than built again every iteration (its shape only affects the speed of the queries).
+  TriangleBvh self;
   // What the entries depend on besides positions.
   const TriangleBvh* model = nullptr;
   const NetTopology* topology = nullptr;

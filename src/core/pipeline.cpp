@@ -164,6 +164,9 @@ StepReport Pipeline::step() {
   const auto t0 = std::chrono::steady_clock::now();
   PipelineState next = advance(history_[cursor_], report);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Only the newest state's contraction cache is read again (an empty one is always correct):
+  // the history need not keep a copy per iteration.
+  history_[cursor_].contract.cache = ContractCache{};
   report.stage = next.stage;
   history_.push_back(std::move(next));
   reports_.push_back(report);
