@@ -73,6 +73,9 @@ bool ray_hits_triangle(const Vec3& origin, const Vec3& dir, const Vec3& a, const
   return e2.dot(q) * inv > 0;
 }
 
+// Models from this many triangles up are built in threads.
+constexpr int kParallelBuild = 1 << 16;
+
 }  // namespace
 
 TriangleBvh::TriangleBvh(const Mesh& mesh, int leaf_size) : mesh_(&mesh) {
@@ -82,6 +85,7 @@ TriangleBvh::TriangleBvh(const Mesh& mesh, int leaf_size) : mesh_(&mesh) {
   // range reads consecutive memory rather than chasing indices into a centroid array (on a
   // million triangles the chase was most of the build).
   std::vector<BuildItem> items(n);
+#pragma omp parallel for schedule(static) if (n >= kParallelBuild)
   for (int f = 0; f < n; ++f) {
     const Tri& t = mesh.F[f];
     items[f] = {triangle_box(mesh.V[t[0]], mesh.V[t[1]], mesh.V[t[2]]).center(), f};
@@ -90,7 +94,11 @@ TriangleBvh::TriangleBvh(const Mesh& mesh, int leaf_size) : mesh_(&mesh) {
   // nodes (+1 for the root).
   leaf_size = std::max(1, leaf_size);
   nodes_.reserve(4 * (n / leaf_size) + 3);
-  build(items.data(), 0, n, leaf_size);
+  if (n >= kParallelBuild) {
+    build_parallel(items.data(), n, leaf_size);
+  } else {
+    build(items.data(), 0, n, leaf_size, nodes_);
+  }
   order_.resize(n);
   for (int i = 0; i < n; ++i) order_[i] = items[i].face;
   fill_leaf_slots();
@@ -99,27 +107,22 @@ TriangleBvh::TriangleBvh(const Mesh& mesh, int leaf_size) : mesh_(&mesh) {
 }
 
 void TriangleBvh::fill_leaf_slots() {
-  const size_t n = order_.size();
+  const long n = static_cast<long>(order_.size());
   tri_boxes_.resize(n);
   corners_.resize(n);
-  for (size_t i = 0; i < n; ++i) {
+#pragma omp parallel for schedule(static) if (n >= kParallelBuild)
+  for (long i = 0; i < n; ++i) {
     const Tri& t = mesh_->F[order_[i]];
     corners_[i] = {mesh_->V[t[0]], mesh_->V[t[1]], mesh_->V[t[2]]};
     tri_boxes_[i] = triangle_box(corners_[i][0], corners_[i][1], corners_[i][2]);
   }
 }
 
-int TriangleBvh::build(BuildItem* items, int begin, int end, int leaf_size) {
-  const int index = static_cast<int>(nodes_.size());
-  nodes_.emplace_back();
+int TriangleBvh::split_items(BuildItem* items, int begin, int end, int leaf_size) {
   Aabb cbox;
   for (int i = begin; i < end; ++i) cbox.extend(items[i].centroid);
   const Vec3 ext = cbox.extent();
-  if (end - begin <= leaf_size || ext.maxCoeff() <= 0) {
-    nodes_[index].first = begin;
-    nodes_[index].count = end - begin;
-    return index;
-  }
+  if (end - begin <= leaf_size || ext.maxCoeff() <= 0) return -1;
   int axis = 0;
   ext.maxCoeff(&axis);
   const int mid = begin + (end - begin) / 2;
@@ -127,10 +130,69 @@ int TriangleBvh::build(BuildItem* items, int begin, int end, int leaf_size) {
                    [axis](const BuildItem& a, const BuildItem& b) {
                      return a.centroid[axis] < b.centroid[axis];
                    });
-  build(items, begin, mid, leaf_size);
-  const int right = build(items, mid, end, leaf_size);
-  nodes_[index].right = right;
+  return mid;
+}
+
+int TriangleBvh::build(BuildItem* items, int begin, int end, int leaf_size,
+                       std::vector<Node>& out) {
+  const int index = static_cast<int>(out.size());
+  out.emplace_back();
+  const int mid = split_items(items, begin, end, leaf_size);
+  if (mid < 0) {
+    out[index].first = begin;
+    out[index].count = end - begin;
+    return index;
+  }
+  build(items, begin, mid, leaf_size, out);
+  const int right = build(items, mid, end, leaf_size, out);
+  out[index].right = right;
   return index;
+}
+
+// The tree build() makes, in threads: the top levels are split here, the subtrees below them are
+// built apart into their own arrays, then copied in depth-first order with their child indices
+// shifted. The splits are the same, so the tree is the same.
+void TriangleBvh::build_parallel(BuildItem* items, int n, int leaf_size) {
+  constexpr int kTopLevels = 4;  // 16 subtrees for the threads to share
+  struct Range {
+    int begin, end;
+  };
+  std::vector<Range> tasks;
+  std::vector<char> inner;  // the top walk in depth-first order: split here, or left to a task
+  auto split_top = [&](auto&& self, int begin, int end, int depth) -> void {
+    const int mid = depth < kTopLevels ? split_items(items, begin, end, leaf_size) : -1;
+    inner.push_back(mid >= 0);
+    if (mid < 0) {
+      tasks.push_back({begin, end});
+      return;
+    }
+    self(self, begin, mid, depth + 1);
+    self(self, mid, end, depth + 1);
+  };
+  split_top(split_top, 0, n, 0);
+  std::vector<std::vector<Node>> subtrees(tasks.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long i = 0; i < static_cast<long>(tasks.size()); ++i) {
+    build(items, tasks[i].begin, tasks[i].end, leaf_size, subtrees[i]);
+  }
+  size_t next_inner = 0, next_task = 0;
+  auto emit = [&](auto&& self) -> void {
+    if (!inner[next_inner++]) {
+      const int base = static_cast<int>(nodes_.size());
+      for (Node node : subtrees[next_task++]) {
+        if (node.count == 0) node.right += base;
+        nodes_.push_back(node);
+      }
+      return;
+    }
+    const int index = static_cast<int>(nodes_.size());
+    nodes_.emplace_back();
+    self(self);
+    const int right = static_cast<int>(nodes_.size());
+    self(self);
+    nodes_[index].right = right;
+  };
+  emit(emit);
 }
 
 void TriangleBvh::refit() {

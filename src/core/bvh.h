@@ -68,7 +68,9 @@ class TriangleBvh {
     Vec3 centroid;  // of the triangle's box
     int face;
   };
-  int build(BuildItem* items, int begin, int end, int leaf_size);
+  static int split_items(BuildItem* items, int begin, int end, int leaf_size);
+  static int build(BuildItem* items, int begin, int end, int leaf_size, std::vector<Node>& out);
+  void build_parallel(BuildItem* items, int n, int leaf_size);
   void fill_leaf_slots();
   void refit_boxes();
   template <class NodeTest, class LeafVisit>

@@ -1,6 +1,7 @@
 #include "core/bvh.h"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <array>
 #include <random>
@@ -127,6 +128,47 @@ TEST(Bvh, TriangleWithinMatchesBruteForce) {
     const auto [hits, misses] = check_triangle_within(patch, queries, {0.02});
     EXPECT_GT(hits, 200);
     EXPECT_GT(misses, 200);
+  }
+}
+
+TEST(Bvh, LargeMeshesBuiltInThreadsAnswerExactlyAndAlike) {
+  // 131k triangles: past the size from which the build runs in threads.
+  const Mesh m = sphere(7);
+  ASSERT_GT(m.F.size(), 100000u);
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const TriangleBvh one(m);
+  omp_set_num_threads(2);
+  const TriangleBvh two(m);
+  omp_set_num_threads(threads);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.2, 1.2);
+  for (int i = 0; i < 40; ++i) {
+    const Vec3 p(u(rng), u(rng), u(rng));
+    int brute_face = -1;
+    double brute = 1e300;
+    for (size_t f = 0; f < m.F.size(); ++f) {
+      const Tri& t = m.F[f];
+      const double d2 = point_triangle_distance_sq(p, m.V[t[0]], m.V[t[1]], m.V[t[2]]);
+      if (d2 < brute) brute = d2, brute_face = static_cast<int>(f);
+    }
+    const auto a = one.closest_point(p), b = two.closest_point(p);
+    EXPECT_NEAR(a.distance_sq, brute, 1e-12);
+    EXPECT_GE(a.face, 0);
+    EXPECT_GE(brute_face, 0);
+    // The same tree, walked the same way: the same face, bit for bit the same point.
+    EXPECT_EQ(a.face, b.face);
+    EXPECT_EQ(a.point, b.point);
+    // A small triangle about p, at its distance from the sphere, hits and misses alike.
+    const double d = std::sqrt(brute);
+    const Vec3 q = p + Vec3(0.01, 0, 0), r = p + Vec3(0, 0.01, 0);
+    for (double radius : {0.5 * d, d + 0.02}) {
+      EXPECT_EQ(one.triangle_within(p, q, r, radius), two.triangle_within(p, q, r, radius));
+    }
+    EXPECT_TRUE(one.triangle_within(p, q, r, d + 1e-9));
+    if (d > 0.03) {
+      EXPECT_FALSE(one.triangle_within(p, q, r, 0.9 * (d - 0.015)));
+    }
   }
 }
 
