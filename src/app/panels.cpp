@@ -353,8 +353,23 @@ void parameters_panel(Viewer& v) {
     changed |= edit_double("clearance", &c.clearance, 0.0001, 0.05, "%.4f", true,
                            "Smallest allowed cage-model distance, as a fraction of the diagonal. "
                            "The hull is inflated by it too.");
-    changed |= edit_int("iteration cap", &c.max_iter, 10, 20000,
-                        "Most contraction iterations, over all deltas.");
+    if (ImGui::Checkbox("auto##max_iter", &o.auto_max_iter)) {
+      if (!o.auto_max_iter) c.max_iter = contraction_options(o).max_iter;
+      changed = true;
+    }
+    tooltip(("Let the net choose the cap: " + std::to_string(kSettleIterations) +
+             " on the shell's net when a face budget decimates it afterwards, " +
+             std::to_string(ContractOptions{}.max_iter) + " otherwise.")
+                .c_str());
+    ImGui::SameLine();
+    ImGui::BeginDisabled(o.auto_max_iter);
+    int cap = contraction_options(o).max_iter;
+    if (edit_int("iteration cap", &cap, 10, 20000,
+                 "Most contraction iterations, over all deltas.")) {
+      c.max_iter = cap;
+      changed = true;
+    }
+    ImGui::EndDisabled();
     int mode = c.collision == Collision::Paper ? 1 : 0;
     ImGui::SetNextItemWidth(-110);
     if (ImGui::Combo("collision", &mode, "strict\0paper\0")) {

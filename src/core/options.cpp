@@ -155,8 +155,22 @@ const std::vector<Entry>& entries() {
     t.push_back(int_option("patience", 1, 10000,
                            "iterations without progress before delta is halved",
                            [](PipelineOptions& o) -> int& { return o.contract.patience; }));
-    t.push_back(int_option("max-iter", 0, 1000000, "cap on contraction iterations",
-                           [](PipelineOptions& o) -> int& { return o.contract.max_iter; }));
+    t.push_back({{"max-iter", "auto or a whole number from 0 to 1000000",
+                  "cap on contraction iterations (auto: " + std::to_string(kSettleIterations) +
+                      " when the shell's net is decimated to a face budget afterwards, " +
+                      std::to_string(ContractOptions{}.max_iter) + " otherwise)"},
+                 [](PipelineOptions& o, const std::string& s) {
+                   if (s == "auto") {
+                     o.auto_max_iter = true;
+                   } else {
+                     o.contract.max_iter = parse_whole("max-iter", s, 0, 1000000);
+                     o.auto_max_iter = false;
+                   }
+                 },
+                 [](const PipelineOptions& o) {
+                   return o.auto_max_iter ? std::string("auto")
+                                          : std::to_string(o.contract.max_iter);
+                 }});
     t.push_back(real_option("clearance", 1e-5, 0.1,
                             "minimum cage-model distance, relative to the diagonal",
                             [](PipelineOptions& o) -> double& { return o.contract.clearance; }));

@@ -65,8 +65,11 @@ NetSource net_source(const PipelineOptions& options) {
 
 ContractOptions contraction_options(const PipelineOptions& options) {
   ContractOptions c = options.contract;
-  if (options.auto_attraction) {
-    c.attraction = net_source(options) == NetSource::Shell ? kShellAttraction : kHullAttraction;
+  const bool shell = net_source(options) == NetSource::Shell;
+  if (options.auto_attraction) c.attraction = shell ? kShellAttraction : kHullAttraction;
+  if (options.auto_max_iter) {
+    c.max_iter =
+        shell && options.decimate.faces > 0 ? kSettleIterations : ContractOptions{}.max_iter;
   }
   return c;
 }

@@ -44,6 +44,9 @@ struct PipelineOptions {
   bool auto_attraction = true;  // the pull toward the model (contract.attraction) chosen by the
                                 // net: kHullAttraction on the hull's, kShellAttraction on the
                                 // shell's; false: contract.attraction as set
+  bool auto_max_iter = true;    // the contraction's iteration cap (contract.max_iter) chosen by the
+                                // net: kSettleIterations on a shell's net that a face budget
+                                // decimates afterwards; false: contract.max_iter as set
   DecimateOptions decimate;     // the face budget: applied when the contraction has settled
 };
 
@@ -52,9 +55,16 @@ struct PipelineOptions {
 constexpr double kHullAttraction = 1.0;
 constexpr double kShellAttraction = 10.0;
 
+/// The iteration cap auto_max_iter picks for a shell's net that is decimated afterwards. That net
+/// starts near the model, and what it gains after its first iterations (vertices sliding along
+/// the model) the decimation to the budget undoes: over the seven assets at 300 faces, capping at
+/// 20 to 40 iterations left the median volume and Hausdorff distance as they were and saved
+/// about half of the contraction.
+constexpr int kSettleIterations = 30;
+
 /// Hull or Shell: what Auto means for these options.
 NetSource net_source(const PipelineOptions& options);
-/// The contraction's options with the attraction resolved.
+/// The contraction's options with the attraction and the iteration cap resolved.
 ContractOptions contraction_options(const PipelineOptions& options);
 /// The face count a net made from the shell is decimated to.
 int shell_net_faces(const PipelineOptions& options);
