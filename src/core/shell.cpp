@@ -390,24 +390,29 @@ Mesh offset_shell(const TriangleBvh& bvh, double diagonal, const ShellOptions& o
   }
   std::vector<uint8_t> cell(static_cast<size_t>(g.cells()), kEmpty);
 
-  // Cells near some triangle's box are candidates; one distance query each decides.
-  std::vector<int> candidates;
+  // Cells near some triangle's box are candidates; one distance query each decides. (Marked in
+  // threads: a million triangles take a while; every thread writes the same 1.)
   std::vector<uint8_t> marked(cell.size(), 0);
-  for (const Tri& t : model.F) {
+  const long triangles = static_cast<long>(model.F.size());
+#pragma omp parallel for schedule(static)
+  for (long f = 0; f < triangles; ++f) {
+    const Tri& t = model.F[f];
     Aabb tb;
     for (int v : t) tb.extend(model.V[v]);
     const auto lo = g.locate(tb.min - Vec3::Constant(r)), hi = g.locate(tb.max + Vec3::Constant(r));
     for (int k = lo[2]; k <= hi[2]; ++k) {
       for (int j = lo[1]; j <= hi[1]; ++j) {
         for (int i = lo[0]; i <= hi[0]; ++i) {
-          const int id = g.index(i, j, k);
-          if (!marked[id]) {
-            marked[id] = 1;
-            candidates.push_back(id);
-          }
+          uint8_t& m = marked[g.index(i, j, k)];
+#pragma omp atomic write
+          m = 1;
         }
       }
     }
+  }
+  std::vector<int> candidates;
+  for (size_t id = 0; id < marked.size(); ++id) {
+    if (marked[id]) candidates.push_back(static_cast<int>(id));
   }
   marked = {};
   const int nx = g.n(0), ny = g.n(1);
