@@ -6,11 +6,15 @@
 // allocation is sized by a count read from the file before the data is there: reservations are
 // capped by what the file's size can hold.
 //
-// OBJ goes through tinyobjloader for faces and triangulation, but tinyobjloader is permissive (it
-// reads "nan" or "abc" as 0, skips faces with bad indices) and its number parser is not correctly
-// rounded (about half of the %.17g values written by write_mesh come back one ulp off), so each
-// 'v' and 'f' line is validated first, positions come from std::from_chars, and tinyobjloader
-// only ever sees the lines that passed.
+// OBJ and OFF are read in one forward pass over the file's bytes (read() into one buffer): the
+// plain element lines, nearly all of a real file, are parsed where they stand, and any other line
+// is read again by the token-splitting code that owns the error messages (see "The fast path").
+// Positions come from std::from_chars, correctly rounded.
+// tinyobjloader is permissive (it reads "nan" or "abc" as 0, skips faces with bad indices) and its
+// number parser is not correctly rounded (about half of the %.17g values written by write_mesh
+// come back one ulp off), so each 'v' and 'f' line is validated by us. A triangle 'f' line is
+// taken as it stands (tinyobjloader would pass it on unchanged); tinyobjloader triangulates the
+// faces of more than 3 corners, and sees only those (see triangulate_polygons).
 // STL has no indices: identical positions are merged in order of first appearance.
 // Writers produce the shortest text that reads back to the same doubles (std::to_chars) and go
 // through write_file_atomic, so a failure never leaves a half-written file behind.
@@ -18,6 +22,7 @@
 
 #include <fcntl.h>
 #include <locale.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <tiny_obj_loader.h>
 #include <unistd.h>
@@ -33,6 +38,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <string_view>
 #include <unordered_map>
 
@@ -150,6 +156,7 @@ class LineReader {
     return true;
   }
   long number() const { return number_; }
+  size_t position() const { return pos_; }
 
  private:
   std::string_view text_;
@@ -177,9 +184,25 @@ bool is_control(unsigned char c) {
 }
 
 // A text format holding control bytes is binary data or corruption (and tinyobjloader would stop
-// reading a line at a NUL).
+// reading a line at a NUL). Every byte of the file goes through here, so blocks of 64 are tested
+// without a branch per byte (the compiler makes vector code of that) and only a block that holds
+// a bad byte is searched for it.
 void reject_binary(std::string_view text, const std::string& name, const char* format) {
-  auto bad = std::find_if(text.begin(), text.end(),
+  const auto* bytes = reinterpret_cast<const uint8_t*>(text.data());
+  constexpr size_t kBlock = 64;
+  size_t from = 0;
+  for (; from + kBlock <= text.size(); from += kBlock) {
+    // is_control without branches, in byte arithmetic so that a vector lane is one byte: below
+    // '\t', from 0x0e to 0x1f, or DEL.
+    uint8_t bad = 0;
+    for (size_t i = from; i < from + kBlock; ++i) {
+      const uint8_t c = bytes[i];
+      bad |= static_cast<uint8_t>(c < 0x09) | static_cast<uint8_t>(uint8_t(c - 0x0e) < 0x12) |
+             static_cast<uint8_t>(c == 0x7f);
+    }
+    if (bad) break;
+  }
+  auto bad = std::find_if(text.begin() + from, text.end(),
                           [](char c) { return is_control(static_cast<unsigned char>(c)); });
   if (bad == text.end()) return;
   char byte[8];
@@ -187,6 +210,43 @@ void reject_binary(std::string_view text, const std::string& name, const char* f
   throw InputError(name,
                    std::string("binary data (byte ") + byte + ") in a text " + format + " file",
                    line_of(text, static_cast<size_t>(bad - text.begin())));
+}
+
+// Memory a reader fills at once is asked for in 2 MB pages and populated in one call: a fresh
+// 4 KB page costs a fault on first touch, about 13 us on the virtual machines we measure on, so
+// faults on the 40 MB of a 1M-face OFF file and the 22 MB of its mesh took longer (0.25 s) than
+// parsing them. Both are hints to the kernel, which changes nothing else; small blocks are left
+// alone.
+void back_at_once(void* data, size_t bytes) {
+#if defined(MADV_HUGEPAGE) && defined(MADV_POPULATE_WRITE)
+  constexpr uintptr_t kPage = 4096;
+  const uintptr_t begin = (reinterpret_cast<uintptr_t>(data) + kPage - 1) & ~(kPage - 1);
+  const uintptr_t end = (reinterpret_cast<uintptr_t>(data) + bytes) & ~(kPage - 1);
+  if (end < begin + (1u << 20)) return;
+  ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+  ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_WRITE);
+#else
+  (void)data;
+  (void)bytes;
+#endif
+}
+
+// vector::reserve with the new block backed at once.
+template <class T>
+void reserve_backed(std::vector<T>& v, size_t n) {
+  if (n <= v.capacity()) return;
+  std::vector<T> larger;
+  larger.reserve(n);
+  back_at_once(larger.data(), n * sizeof(T));
+  larger.insert(larger.end(), v.begin(), v.end());
+  v.swap(larger);
+}
+
+// vector::push_back for a vector of unknown final size, growing through reserve_backed.
+template <class T>
+void push_back_backed(std::vector<T>& v, const T& x) {
+  if (v.size() == v.capacity()) reserve_backed(v, std::max<size_t>(1024, 2 * v.capacity()));
+  v.push_back(x);
 }
 
 Vec3 read_position(const std::vector<std::string_view>& tokens, size_t first,
@@ -228,6 +288,101 @@ Mesh finish_mesh(Mesh mesh, const std::string& name) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// The fast path for OBJ and OFF element lines
+//
+// A 'v' or 'f' line (OBJ) or a vertex or face line (OFF) is read by a pointer moving forward over
+// the text: numbers are parsed where they stand, with no token list and no copy. It accepts only
+// lines of the plain shape (numbers where numbers belong, finite coordinates, indices in range)
+// and gives up on anything else, which the token-splitting code then reads again from the start
+// of the line: that code owns every error message and every unusual case (a leading '+', an
+// underflow to zero, a huge index), so both paths read every line the same way.
+
+bool is_eol(char c) { return c == '\n' || c == '\r'; }
+
+// What separates tokens: OBJ splits at space and tab only (as tinyobjloader does); OFF also at
+// \v and \f, and a '#' ends its tokens for the rest of the line.
+struct ObjSyntax {
+  static bool is_space(char c) { return c == ' ' || c == '\t'; }
+  static bool ends_token(char c) { return is_space(c) || is_eol(c); }
+};
+struct OffSyntax {
+  static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\v' || c == '\f'; }
+  static bool ends_token(char c) { return is_space(c) || is_eol(c) || c == '#'; }
+};
+
+// A cursor over lines numbered as LineReader numbers them.
+struct LineCursor {
+  const char* p;      // inside the current line
+  const char* end;    // of the text
+  const char* start;  // of the current line
+  long number;        // of the current line
+
+  LineCursor(std::string_view text, size_t pos, long lines_before)
+      : p(text.data() + pos), end(text.data() + text.size()), start(p), number(lines_before) {}
+
+  // Moves to the line at p; false at the end of the text.
+  bool begin_line() {
+    if (p == end) return false;
+    start = p;
+    ++number;
+    return true;
+  }
+  // Moves p past the current line's end ("\n", "\r\n" or "\r").
+  void end_line() {
+    while (p != end && !is_eol(*p)) ++p;
+    if (p == end) return;
+    if (*p++ == '\r' && p != end && *p == '\n') ++p;
+  }
+  std::string_view line() const {
+    const char* stop = start;
+    while (stop != end && !is_eol(*stop)) ++stop;
+    return std::string_view(start, static_cast<size_t>(stop - start));
+  }
+  template <class Syntax>
+  void skip_spaces() {
+    while (p != end && Syntax::is_space(*p)) ++p;
+  }
+  template <class Syntax>
+  bool at_token_end() const {
+    return p == end || Syntax::ends_token(*p);
+  }
+};
+
+// A finite coordinate that parse_real would read the same way, p moved past it; false for
+// anything else. from_chars may be given the rest of the text: no token end is part of a number.
+template <class Syntax>
+bool scan_real(LineCursor& in, double& value) {
+  const char* begin = in.p;
+  if (*begin == '+' && begin + 1 != in.end && begin[1] != '-' && !Syntax::ends_token(begin[1]))
+    ++begin;
+  const auto [stop, ec] = std::from_chars(begin, in.end, value);
+  if (ec != std::errc() || !std::isfinite(value)) return false;
+  in.p = stop;
+  return in.at_token_end<Syntax>();
+}
+
+// The next token's first three coordinates, p moved past them; false if the line has fewer
+// tokens or one of them is not a plain finite number.
+template <class Syntax>
+bool scan_position(LineCursor& in, Vec3& position) {
+  for (int k = 0; k < 3; ++k) {
+    in.skip_spaces<Syntax>();
+    if (in.at_token_end<Syntax>() || !scan_real<Syntax>(in, position[k])) return false;
+  }
+  return true;
+}
+
+// 1 to 9 decimal digits (so below int's range), p moved past them.
+bool scan_digits(LineCursor& in, long& value) {
+  const char* first = in.p;
+  long v = 0;
+  while (in.p != in.end && static_cast<unsigned char>(*in.p - '0') < 10 && in.p - first < 10)
+    v = 10 * v + (*in.p++ - '0');
+  value = v;
+  return in.p != first && in.p - first <= 9;
+}
+
+// ---------------------------------------------------------------------------------------------
 // OBJ
 
 // Resolves one OBJ index (1-based, or negative relative to the `count` elements read so far).
@@ -260,117 +415,251 @@ void check_attribute_index(std::string_view token, const char* what, const std::
     throw InputError(name, std::string(what) + " index " + quote(token) + " is too large", line);
 }
 
-Mesh parse_obj(std::string_view text, const std::string& name) {
-  reject_binary(text, name, "OBJ");
-  text = strip_bom(text);
-
-  Mesh mesh;
-  // What tinyobjloader gets: the checked 'v' and 'f' lines, every other line left blank so line
-  // numbers still match. It never sees the elements we ignore, some of which it mishandles: each
-  // 't' line allocates up to 8192 ints, reals and strings that stay alive, so a 380 KB file of
-  // them was measured to need more than 6 GB.
-  std::string checked;
-  checked.reserve(text.size() + 1);
-  std::vector<std::string_view> tokens, parts;
-  LineReader lines(text);
-  std::string_view line;
-  while (lines.next(line)) {
-    const long n = lines.number();
-    if (n > 1) checked += '\n';
-    // Same tokenisation as tinyobjloader: only space and tab separate.
-    split(line, " \t", tokens);
-    if (tokens.empty() || tokens[0][0] == '#') continue;
-    const std::string_view key = tokens[0];
-    if (key == "v") {
-      if (static_cast<long>(mesh.V.size()) >= kMaxElements)
-        throw InputError(name, "too many vertices", n);
-      mesh.V.push_back(read_position(tokens, 1, name, n));
-      checked += line;
-    } else if (key == "f") {
-      if (tokens.size() < 4)
-        throw InputError(
-            name,
-            "face with " + std::to_string(tokens.size() - 1) + " vertices (at least 3 needed)", n);
-      const long vertices = static_cast<long>(mesh.V.size());
-      for (size_t k = 1; k < tokens.size(); ++k) {
-        // v, v/vt, v//vn or v/vt/vn.
-        parts.clear();
-        std::string_view rest = tokens[k];
-        for (;;) {
-          size_t slash = rest.find('/');
-          parts.push_back(rest.substr(0, slash));
-          if (slash == std::string_view::npos) break;
-          rest.remove_prefix(slash + 1);
-        }
-        if (parts.size() > 3)
-          throw InputError(name, "face corner " + quote(tokens[k]) + " has more than 3 indices", n);
-        resolve_obj_index(parts[0], vertices, "vertex", name, n);
-        // "v//vn" leaves the texture index empty; any other empty index is an error.
-        if (parts.size() >= 2 && !(parts[1].empty() && parts.size() == 3))
-          check_attribute_index(parts[1], "texture", name, n);
-        if (parts.size() == 3) check_attribute_index(parts[2], "normal", name, n);
-      }
-      checked += line;
+// The corners of the 'f' line split into `tokens` (the "f" first), as indices into the `vertices`
+// read so far; raises InputError for anything tinyobjloader would misread.
+void read_obj_face(const std::vector<std::string_view>& tokens, long vertices,
+                   const std::string& name, long line, std::vector<int>& corners) {
+  if (tokens.size() < 4)
+    throw InputError(
+        name, "face with " + std::to_string(tokens.size() - 1) + " vertices (at least 3 needed)",
+        line);
+  corners.clear();
+  std::vector<std::string_view> parts;
+  for (size_t k = 1; k < tokens.size(); ++k) {
+    // v, v/vt, v//vn or v/vt/vn.
+    std::string_view rest = tokens[k];
+    for (;;) {
+      size_t slash = rest.find('/');
+      parts.push_back(rest.substr(0, slash));
+      if (slash == std::string_view::npos) break;
+      rest.remove_prefix(slash + 1);
     }
-    // Everything else (groups, materials, smoothing, lines, points, tags) carries no geometry we
-    // use.
+    if (parts.size() > 3)
+      throw InputError(name, "face corner " + quote(tokens[k]) + " has more than 3 indices", line);
+    corners.push_back(
+        static_cast<int>(resolve_obj_index(parts[0], vertices, "vertex", name, line)));
+    // "v//vn" leaves the texture index empty; any other empty index is an error.
+    if (parts.size() >= 2 && !(parts[1].empty() && parts.size() == 3))
+      check_attribute_index(parts[1], "texture", name, line);
+    if (parts.size() == 3) check_attribute_index(parts[2], "normal", name, line);
+    parts.clear();
+  }
+}
+
+enum class ObjLine { Vertex, Face, Other };
+
+// The kind of line whose first token starts at in.p (spaces skipped).
+ObjLine obj_line_kind(const LineCursor& in) {
+  if (in.at_token_end<ObjSyntax>() || (in.p + 1 != in.end && !ObjSyntax::ends_token(in.p[1])))
+    return ObjLine::Other;
+  return *in.p == 'v' ? ObjLine::Vertex : *in.p == 'f' ? ObjLine::Face : ObjLine::Other;
+}
+
+// An OBJ texture or normal index that check_attribute_index accepts: nonzero, below int's range.
+bool scan_attribute_index(LineCursor& in) {
+  if (in.p != in.end && *in.p == '-') ++in.p;
+  long i = 0;
+  return scan_digits(in, i) && i != 0;
+}
+
+// The rest of an 'f' line after the "f" (at in.p) as indices into the `vertices` read so far, when
+// every corner is v, v/vt, v//vn or v/vt/vn with plain indices in range; false otherwise.
+bool scan_obj_face(LineCursor& in, long vertices, std::vector<int>& corners) {
+  corners.clear();
+  ++in.p;
+  for (;;) {
+    in.skip_spaces<ObjSyntax>();
+    if (in.p == in.end || is_eol(*in.p)) break;
+    const bool relative = *in.p == '-';
+    if (relative) ++in.p;
+    long i = 0;
+    if (!scan_digits(in, i) || i == 0) return false;
+    const long v = relative ? vertices - i : i - 1;
+    if (v < 0 || v >= vertices) return false;
+    if (in.p != in.end && *in.p == '/') {
+      ++in.p;
+      const bool no_texture = in.p != in.end && *in.p == '/';
+      if (no_texture) ++in.p;
+      if (!scan_attribute_index(in)) return false;
+      if (!no_texture && in.p != in.end && *in.p == '/') {
+        ++in.p;
+        if (!scan_attribute_index(in)) return false;
+      }
+    }
+    if (!in.at_token_end<ObjSyntax>()) return false;
+    corners.push_back(static_cast<int>(v));
+  }
+  return corners.size() >= 3;
+}
+
+// A face of more than 3 corners, to be triangulated by tinyobjloader. Its triangles go before
+// triangle `at` of the direct ones; its corners are corners[first, first + count).
+struct ObjPolygon {
+  size_t at, first, count;
+};
+
+// The triangles tinyobjloader makes of the polygons, in file order, merged with the `triangles`
+// read directly. tinyobjloader gets a text of its own: per polygon, a copy of each corner's 'v'
+// line (the file's own text, so it reads the very same numbers) and the polygon over those
+// copies. How it cuts a face depends on that face's corners alone (a quad along its shorter
+// diagonal, larger polygons by ear clipping), so the triangles are those it makes from the whole
+// file, at a cost that grows with the polygons only: feeding it the whole file took two thirds of
+// the time to read a triangle mesh, for triangles it passes on unchanged.
+std::vector<Tri> triangulate_polygons(std::string_view text,
+                                      const std::vector<ObjPolygon>& polygons,
+                                      const std::vector<int>& corners, std::vector<Tri> triangles,
+                                      const std::string& name) {
+  // The text of every 'v' line, found again the way parse_obj finds them.
+  std::vector<std::string_view> vertex_lines;
+  LineCursor in(text, 0, 0);
+  while (in.begin_line()) {
+    in.skip_spaces<ObjSyntax>();
+    if (obj_line_kind(in) == ObjLine::Vertex) vertex_lines.push_back(in.line());
+    in.end_line();
+  }
+  std::string obj;
+  for (const ObjPolygon& polygon : polygons) {
+    for (size_t k = 0; k < polygon.count; ++k)
+      (obj += vertex_lines[static_cast<size_t>(corners[polygon.first + k])]) += '\n';
+    obj += 'f';
+    for (size_t k = 0; k < polygon.count; ++k)
+      (obj += ' ') += std::to_string(polygon.first + k + 1);
+    obj += '\n';
   }
 
   tinyobj::ObjReaderConfig config;
   config.triangulate = true;
   config.vertex_color = false;
   tinyobj::ObjReader reader;
-  if (!reader.ParseFromString(checked, std::string(), config)) {
+  if (!reader.ParseFromString(obj, std::string(), config)) {
     std::string why = reader.Error();
     why = why.substr(0, why.find('\n'));
     throw InputError(name, "OBJ parser: " + (why.empty() ? std::string("failed") : why));
   }
-  if (reader.GetAttrib().vertices.size() != 3 * mesh.V.size())
-    throw InputError(
-        name, "OBJ parser read " + std::to_string(reader.GetAttrib().vertices.size() / 3) +
-                  " vertices where " + std::to_string(mesh.V.size()) + " 'v' lines were checked");
-  const int nv = static_cast<int>(mesh.V.size());
+  if (reader.GetAttrib().vertices.size() != 3 * corners.size())
+    throw InputError(name, "OBJ parser read " +
+                               std::to_string(reader.GetAttrib().vertices.size() / 3) +
+                               " vertices where " + std::to_string(corners.size()) +
+                               " polygon corners were given");
+  // Each copied vertex belongs to one polygon, which tells where its triangles go.
+  std::vector<Tri> out;
+  out.reserve(triangles.size() + corners.size());
+  size_t next_triangle = 0, polygon = 0;
+  const long copies = static_cast<long>(corners.size());
   for (const tinyobj::shape_t& shape : reader.GetShapes()) {
     const std::vector<tinyobj::index_t>& idx = shape.mesh.indices;
     size_t offset = 0;
-    for (unsigned char corners : shape.mesh.num_face_vertices) {
-      if (offset + corners > idx.size()) break;
+    for (unsigned char count : shape.mesh.num_face_vertices) {
+      if (offset + count > idx.size()) break;
       // After triangulation every face has 3 corners; fan anything else rather than trust it.
-      for (size_t k = 1; k + 1 < corners; ++k) {
-        Tri t = {idx[offset].vertex_index, idx[offset + k].vertex_index,
-                 idx[offset + k + 1].vertex_index};
-        for (int v : t) {
-          if (v < 0 || v >= nv) throw InputError(name, "OBJ parser returned a bad vertex index");
+      for (size_t k = 1; k + 1 < count; ++k) {
+        const int copy[3] = {idx[offset].vertex_index, idx[offset + k].vertex_index,
+                             idx[offset + k + 1].vertex_index};
+        for (int c : copy) {
+          if (c < 0 || c >= copies)
+            throw InputError(name, "OBJ parser returned a bad vertex index");
         }
-        mesh.F.push_back(t);
+        // The polygon holding the copies: the same for all three, and never an earlier one.
+        while (polygon + 1 < polygons.size() &&
+               polygons[polygon + 1].first <= static_cast<size_t>(copy[0]))
+          ++polygon;
+        const ObjPolygon& p = polygons[polygon];
+        for (int c : copy) {
+          if (static_cast<size_t>(c) < p.first || static_cast<size_t>(c) >= p.first + p.count)
+            throw InputError(name, "OBJ parser returned a bad vertex index");
+        }
+        while (next_triangle < p.at) out.push_back(triangles[next_triangle++]);
+        out.push_back({corners[copy[0]], corners[copy[1]], corners[copy[2]]});
       }
-      offset += corners;
+      offset += count;
     }
   }
+  while (next_triangle < triangles.size()) out.push_back(triangles[next_triangle++]);
+  return out;
+}
+
+Mesh parse_obj(std::string_view text, const std::string& name) {
+  reject_binary(text, name, "OBJ");
+  text = strip_bom(text);
+
+  // Only 'v' and 'f' lines matter. Everything else (groups, materials, smoothing, lines, points,
+  // tags) carries no geometry we use, and tinyobjloader never sees it: it mishandles some of it
+  // (each 't' line allocates up to 8192 ints, reals and strings that stay alive, so a 380 KB file
+  // of them was measured to need more than 6 GB).
+  Mesh mesh;
+  std::vector<ObjPolygon> polygons;
+  std::vector<int> corners, polygon_corners;
+  std::vector<std::string_view> tokens;
+  LineCursor in(text, 0, 0);
+  while (in.begin_line()) {
+    in.skip_spaces<ObjSyntax>();
+    const ObjLine kind = obj_line_kind(in);
+    if (kind == ObjLine::Vertex) {
+      if (static_cast<long>(mesh.V.size()) >= kMaxElements)
+        throw InputError(name, "too many vertices", in.number);
+      Vec3 p;
+      ++in.p;
+      if (!scan_position<ObjSyntax>(in, p)) {
+        split(in.line(), " \t", tokens);
+        p = read_position(tokens, 1, name, in.number);
+      }
+      push_back_backed(mesh.V, p);
+    } else if (kind == ObjLine::Face) {
+      const long vertices = static_cast<long>(mesh.V.size());
+      if (!scan_obj_face(in, vertices, corners)) {
+        split(in.line(), " \t", tokens);
+        read_obj_face(tokens, vertices, name, in.number, corners);
+      }
+      if (corners.size() == 3) {
+        push_back_backed(mesh.F, Tri{corners[0], corners[1], corners[2]});
+      } else {
+        polygons.push_back({mesh.F.size(), polygon_corners.size(), corners.size()});
+        polygon_corners.insert(polygon_corners.end(), corners.begin(), corners.end());
+      }
+    }
+    in.end_line();
+  }
+  if (!polygons.empty())
+    mesh.F = triangulate_polygons(text, polygons, polygon_corners, std::move(mesh.F), name);
   return finish_mesh(std::move(mesh), name);
 }
 
 // ---------------------------------------------------------------------------------------------
 // OFF
 
-// Lines with '#' comments removed, split into tokens; blank lines are skipped.
+// An OFF line's tokens: '#' starts a comment.
+void split_off_line(std::string_view line, std::vector<std::string_view>& tokens) {
+  split(line.substr(0, line.find('#')), " \t\v\f", tokens);
+}
+
+// Lines split into tokens; blank lines are skipped.
 class OffLines {
  public:
   explicit OffLines(std::string_view text) : lines_(text) {}
   bool next(std::vector<std::string_view>& tokens) {
     std::string_view line;
     while (lines_.next(line)) {
-      line = line.substr(0, line.find('#'));
-      split(line, " \t\v\f", tokens);
+      split_off_line(line, tokens);
       if (!tokens.empty()) return true;
     }
     return false;
   }
   long number() const { return lines_.number(); }
+  size_t position() const { return lines_.position(); }
 
  private:
   LineReader lines_;
 };
+
+// Moves to the next line with a token, in.p on that token; false at the end of the text.
+bool next_off_line(LineCursor& in) {
+  while (in.begin_line()) {
+    in.skip_spaces<OffSyntax>();
+    if (!in.at_token_end<OffSyntax>()) return true;
+    in.end_line();
+  }
+  return false;
+}
 
 // OFF, COFF, NOFF, CNOFF, STOFF... (ST = texture, C = colour, N = normal). 4OFF and nOFF are
 // higher-dimensional and refused.
@@ -381,6 +670,52 @@ bool is_off_keyword(std::string_view t) {
   if (!prefix.empty() && prefix[0] == 'C') prefix.remove_prefix(1);
   if (!prefix.empty() && prefix[0] == 'N') prefix.remove_prefix(1);
   return prefix.empty();
+}
+
+// The corners of the face line split into `tokens`, which index the `nv` vertices.
+void read_off_face(const std::vector<std::string_view>& tokens, long nv, const std::string& name,
+                   long line, std::vector<int>& corners) {
+  long size = 0;
+  if (!parse_integer(tokens[0], size))
+    throw InputError(name, "face size " + quote(tokens[0]) + " is not an integer", line);
+  if (size < 3)
+    throw InputError(name, "face with " + std::to_string(size) + " vertices (at least 3 needed)",
+                     line);
+  if (static_cast<long>(tokens.size()) - 1 < size)
+    throw InputError(name,
+                     "face lists " + std::to_string(size) + " vertices but has " +
+                         std::to_string(tokens.size() - 1) + " indices",
+                     line);
+  corners.clear();
+  for (long k = 1; k <= size; ++k) {
+    long index = 0;
+    if (!parse_integer(tokens[k], index))
+      throw InputError(name, "vertex index " + quote(tokens[k]) + " is not an integer", line);
+    if (index < 0 || index >= nv)
+      throw InputError(
+          name,
+          "vertex index " + quote(tokens[k]) + " out of range [0, " + std::to_string(nv) + ")",
+          line);
+    corners.push_back(static_cast<int>(index));
+  }
+  // Tokens after the indices are a colour, which is ignored.
+}
+
+// The face at in.p when its size and indices are plain numbers, the indices in range; false
+// otherwise.
+bool scan_off_face(LineCursor& in, long nv, std::vector<int>& corners) {
+  long size = 0;
+  if (!scan_digits(in, size) || !in.at_token_end<OffSyntax>() || size < 3) return false;
+  corners.clear();
+  for (long k = 0; k < size; ++k) {
+    in.skip_spaces<OffSyntax>();
+    long index = 0;
+    if (in.at_token_end<OffSyntax>() || !scan_digits(in, index) || !in.at_token_end<OffSyntax>() ||
+        index >= nv)
+      return false;
+    corners.push_back(static_cast<int>(index));
+  }
+  return true;
 }
 
 Mesh parse_off(std::string_view text, const std::string& name) {
@@ -426,49 +761,36 @@ Mesh parse_off(std::string_view text, const std::string& name) {
   Mesh mesh;
   // A vertex line takes at least 6 bytes ("0 0 0\n") and a face line 8, so a lying count cannot
   // make us reserve more than the file could hold.
-  mesh.V.reserve(static_cast<size_t>(std::min<long>(nv, text.size() / 6 + 1)));
-  mesh.F.reserve(static_cast<size_t>(std::min<long>(nf, text.size() / 8 + 1)));
+  reserve_backed(mesh.V, static_cast<size_t>(std::min<long>(nv, text.size() / 6 + 1)));
+  reserve_backed(mesh.F, static_cast<size_t>(std::min<long>(nf, text.size() / 8 + 1)));
+  LineCursor in(text, lines.position(), lines.number());
   for (long i = 0; i < nv; ++i) {
-    if (!lines.next(tokens))
+    if (!next_off_line(in))
       throw InputError(
           name, "file ends after " + std::to_string(i) + " of " + std::to_string(nv) + " vertices",
-          lines.number());
+          in.number);
     // Anything after x y z (normals, colours, texture coordinates) is ignored.
-    mesh.V.push_back(read_position(tokens, 0, name, lines.number()));
+    Vec3 p;
+    if (!scan_position<OffSyntax>(in, p)) {
+      split_off_line(in.line(), tokens);
+      p = read_position(tokens, 0, name, in.number);
+    }
+    mesh.V.push_back(p);
+    in.end_line();
   }
   std::vector<int> corners;
   for (long i = 0; i < nf; ++i) {
-    if (!lines.next(tokens))
+    if (!next_off_line(in))
       throw InputError(
           name, "file ends after " + std::to_string(i) + " of " + std::to_string(nf) + " faces",
-          lines.number());
-    const long n = lines.number();
-    long size = 0;
-    if (!parse_integer(tokens[0], size))
-      throw InputError(name, "face size " + quote(tokens[0]) + " is not an integer", n);
-    if (size < 3)
-      throw InputError(name, "face with " + std::to_string(size) + " vertices (at least 3 needed)",
-                       n);
-    if (static_cast<long>(tokens.size()) - 1 < size)
-      throw InputError(name,
-                       "face lists " + std::to_string(size) + " vertices but has " +
-                           std::to_string(tokens.size() - 1) + " indices",
-                       n);
-    corners.clear();
-    for (long k = 1; k <= size; ++k) {
-      long index = 0;
-      if (!parse_integer(tokens[k], index))
-        throw InputError(name, "vertex index " + quote(tokens[k]) + " is not an integer", n);
-      if (index < 0 || index >= nv)
-        throw InputError(
-            name,
-            "vertex index " + quote(tokens[k]) + " out of range [0, " + std::to_string(nv) + ")",
-            n);
-      corners.push_back(static_cast<int>(index));
+          in.number);
+    if (!scan_off_face(in, nv, corners)) {
+      split_off_line(in.line(), tokens);
+      read_off_face(tokens, nv, name, in.number, corners);
     }
-    // Tokens after the indices are a colour, which is ignored.
     for (size_t k = 1; k + 1 < corners.size(); ++k)
       mesh.F.push_back({corners[0], corners[k], corners[k + 1]});
+    in.end_line();
   }
   return finish_mesh(std::move(mesh), name);
 }
@@ -508,7 +830,7 @@ class VertexMerger {
 
 Mesh parse_stl_binary(std::string_view data, uint32_t count, const std::string& name) {
   Mesh mesh;
-  mesh.F.reserve(count);
+  reserve_backed(mesh.F, count);
   VertexMerger merger(mesh);
   for (uint32_t i = 0; i < count; ++i) {
     const char* record = data.data() + 84 + 50 * static_cast<size_t>(i);
@@ -714,9 +1036,49 @@ std::string extension_of(const std::string& path) {
 
 std::string system_error_text(int error) { return std::strerror(error); }
 
-}  // namespace
+// The whole file in one buffer: sized from fstat and filled by read(), with no copy through a
+// stream buffer and no zeroing. It may still grow if the file grows while it is read.
+struct FileBytes {
+  std::unique_ptr<char[]> data;
+  size_t size = 0;
+};
 
-Mesh parse_mesh(const std::string& data, const std::string& format, const std::string& name) {
+FileBytes read_file_bytes(const std::string& path) {
+  struct Descriptor {
+    int fd;
+    ~Descriptor() {
+      if (fd >= 0) ::close(fd);
+    }
+  } file{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
+  if (file.fd < 0) throw InputError(path, "cannot open: " + system_error_text(errno));
+  struct stat info;
+  if (::fstat(file.fd, &info) != 0)
+    throw InputError(path, "cannot read: " + system_error_text(errno));
+  // One byte more than the size, so that the read which finds the end needs no second buffer.
+  size_t capacity = static_cast<size_t>(std::max<off_t>(info.st_size, 0)) + 1;
+  FileBytes bytes;
+  bytes.data.reset(new char[capacity]);
+  back_at_once(bytes.data.get(), capacity);
+  for (;;) {
+    if (bytes.size == capacity) {
+      capacity *= 2;
+      std::unique_ptr<char[]> larger(new char[capacity]);
+      std::memcpy(larger.get(), bytes.data.get(), bytes.size);
+      bytes.data = std::move(larger);
+    }
+    const ssize_t n = ::read(file.fd, bytes.data.get() + bytes.size, capacity - bytes.size);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw InputError(path, "cannot read: " + system_error_text(errno));
+    }
+    if (n == 0) break;
+    bytes.size += static_cast<size_t>(n);
+  }
+  return bytes;
+}
+
+// parse_mesh on text that need not be a std::string.
+Mesh parse_mesh_text(std::string_view data, const std::string& format, const std::string& name) {
   const std::string f = lower(format);
   if (f != "obj" && f != "off" && f != "stl")
     throw OptionError("unknown mesh format '" + format + "' (allowed: obj, off, stl)");
@@ -724,6 +1086,12 @@ Mesh parse_mesh(const std::string& data, const std::string& format, const std::s
   if (f == "obj") return parse_obj(data, name);
   if (f == "off") return parse_off(data, name);
   return parse_stl(data, name);
+}
+
+}  // namespace
+
+Mesh parse_mesh(const std::string& data, const std::string& format, const std::string& name) {
+  return parse_mesh_text(data, format, name);
 }
 
 Mesh read_mesh(const std::string& path) {
@@ -739,16 +1107,8 @@ Mesh read_mesh(const std::string& path) {
   if (ext != ".obj" && ext != ".off" && ext != ".stl")
     throw InputError(path, "unknown mesh extension '" + fs::path(path).extension().string() +
                                "' (allowed: .obj, .off, .stl)");
-
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "cannot open: " + system_error_text(errno));
-  std::string data;
-  const auto size = fs::file_size(path, ec);
-  if (!ec) data.reserve(static_cast<size_t>(size));
-  char buf[1 << 16];
-  while (in.read(buf, sizeof buf) || in.gcount() > 0) data.append(buf, in.gcount());
-  if (in.bad()) throw InputError(path, "cannot read: " + system_error_text(errno));
-  return parse_mesh(data, ext.substr(1), path);
+  const FileBytes bytes = read_file_bytes(path);
+  return parse_mesh_text(std::string_view(bytes.data.get(), bytes.size), ext.substr(1), path);
 }
 
 std::string format_mesh(const Mesh& mesh, const std::string& format) {
