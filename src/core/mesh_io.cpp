@@ -28,6 +28,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cerrno>
 #include <charconv>
 #include <clocale>
@@ -498,13 +499,15 @@ struct ObjPolygon {
   size_t at, first, count;
 };
 
-// The triangles tinyobjloader makes of the polygons, in file order, merged with the `triangles`
-// read directly. tinyobjloader gets a text of its own: per polygon, a copy of each corner's 'v'
-// line (the file's own text, so it reads the very same numbers) and the polygon over those
-// copies. How it cuts a face depends on that face's corners alone (a quad along its shorter
-// diagonal, larger polygons by ear clipping), so the triangles are those it makes from the whole
-// file, at a cost that grows with the polygons only: feeding it the whole file took two thirds of
-// the time to read a triangle mesh, for triangles it passes on unchanged.
+// The triangles tinyobjloader makes of the polygons, merged in file order with the `triangles`
+// read directly. tinyobjloader is given a text of its own: the 'v' lines of the polygons' corners
+// (the file's own text, so it reads the very same numbers), then each polygon over them followed
+// by a separator triangle on an extra vertex, which it passes on unchanged and which tells where
+// a polygon's triangles end (a polygon may give fewer than count - 2, or none). How it cuts a
+// face depends on the positions of that face's corners alone (a quad along its shorter diagonal,
+// larger polygons by ear clipping), so these are the triangles it makes from the whole file. A
+// file of triangles needs no tinyobjloader at all: reading one whole with it took two thirds of
+// the time, for faces it passes on unchanged.
 std::vector<Tri> triangulate_polygons(std::string_view text,
                                       const std::vector<ObjPolygon>& polygons,
                                       const std::vector<int>& corners, std::vector<Tri> triangles,
@@ -517,14 +520,26 @@ std::vector<Tri> triangulate_polygons(std::string_view text,
     if (obj_line_kind(in) == ObjLine::Vertex) vertex_lines.push_back(in.line());
     in.end_line();
   }
-  std::string obj;
+  // Vertex 1 is the separator's; original[i] is the file's vertex behind tinyobjloader's i.
+  std::string obj = "v 0 0 0\n";
+  // Room for the copied lines and the faces, short of renumbered indices outgrowing the originals.
+  obj.reserve(text.size() + 8 * polygons.size() + 64);
+  back_at_once(obj.data(), obj.capacity());
+  std::vector<int> original = {-1}, copy_of(vertex_lines.size(), -1);
+  std::string face;
   for (const ObjPolygon& polygon : polygons) {
-    for (size_t k = 0; k < polygon.count; ++k)
-      (obj += vertex_lines[static_cast<size_t>(corners[polygon.first + k])]) += '\n';
-    obj += 'f';
-    for (size_t k = 0; k < polygon.count; ++k)
-      (obj += ' ') += std::to_string(polygon.first + k + 1);
-    obj += '\n';
+    face = "f";
+    for (size_t k = polygon.first; k < polygon.first + polygon.count; ++k) {
+      const int v = corners[k];
+      assert(static_cast<size_t>(v) < vertex_lines.size());
+      if (copy_of[v] < 0) {
+        copy_of[v] = static_cast<int>(original.size());
+        original.push_back(v);
+        (obj += vertex_lines[v]) += '\n';
+      }
+      (face += ' ') += std::to_string(copy_of[v] + 1);
+    }
+    (obj += face) += "\nf 1 1 1\n";
   }
 
   tinyobj::ObjReaderConfig config;
@@ -536,16 +551,14 @@ std::vector<Tri> triangulate_polygons(std::string_view text,
     why = why.substr(0, why.find('\n'));
     throw InputError(name, "OBJ parser: " + (why.empty() ? std::string("failed") : why));
   }
-  if (reader.GetAttrib().vertices.size() != 3 * corners.size())
-    throw InputError(name, "OBJ parser read " +
-                               std::to_string(reader.GetAttrib().vertices.size() / 3) +
-                               " vertices where " + std::to_string(corners.size()) +
-                               " polygon corners were given");
-  // Each copied vertex belongs to one polygon, which tells where its triangles go.
+  if (reader.GetAttrib().vertices.size() != 3 * original.size())
+    throw InputError(name,
+                     "OBJ parser read " + std::to_string(reader.GetAttrib().vertices.size() / 3) +
+                         " vertices where " + std::to_string(original.size()) + " were given");
   std::vector<Tri> out;
   out.reserve(triangles.size() + corners.size());
   size_t next_triangle = 0, polygon = 0;
-  const long copies = static_cast<long>(corners.size());
+  const int copies = static_cast<int>(original.size());
   for (const tinyobj::shape_t& shape : reader.GetShapes()) {
     const std::vector<tinyobj::index_t>& idx = shape.mesh.indices;
     size_t offset = 0;
@@ -555,21 +568,16 @@ std::vector<Tri> triangulate_polygons(std::string_view text,
       for (size_t k = 1; k + 1 < count; ++k) {
         const int copy[3] = {idx[offset].vertex_index, idx[offset + k].vertex_index,
                              idx[offset + k + 1].vertex_index};
-        for (int c : copy) {
-          if (c < 0 || c >= copies)
-            throw InputError(name, "OBJ parser returned a bad vertex index");
-        }
-        // The polygon holding the copies: the same for all three, and never an earlier one.
-        while (polygon + 1 < polygons.size() &&
-               polygons[polygon + 1].first <= static_cast<size_t>(copy[0]))
+        if (copy[0] == 0 && copy[1] == 0 && copy[2] == 0) {
           ++polygon;
-        const ObjPolygon& p = polygons[polygon];
+          continue;
+        }
         for (int c : copy) {
-          if (static_cast<size_t>(c) < p.first || static_cast<size_t>(c) >= p.first + p.count)
+          if (c < 1 || c >= copies || polygon >= polygons.size())
             throw InputError(name, "OBJ parser returned a bad vertex index");
         }
-        while (next_triangle < p.at) out.push_back(triangles[next_triangle++]);
-        out.push_back({corners[copy[0]], corners[copy[1]], corners[copy[2]]});
+        while (next_triangle < polygons[polygon].at) out.push_back(triangles[next_triangle++]);
+        out.push_back({original[copy[0]], original[copy[1]], original[copy[2]]});
       }
       offset += count;
     }
