@@ -1,11 +1,14 @@
 // Benchmarks of every stage on the bunny (StageDecimateDense, StageDecimateVoxelShell: dense cages
 // to 300 faces) and of the whole pipeline on subdivided bunnies (3.7k -> 235k faces by default;
-// AUTOCAGE_BENCH_LEVELS=5 goes to 3.8M). Run:
+// AUTOCAGE_BENCH_LEVELS=5 goes to 3.8M), and LoadMesh: read_mesh of subdivided bunnies written
+// to a temporary OFF (format 0) or OBJ (1) file (levels 2 and 4: 58k and 940k faces). Run:
 //   build/bin/autocage_bench --benchmark_filter=Stage
+//   build/bin/autocage_bench --benchmark_filter=LoadMesh
 //   build/bin/autocage_bench --benchmark_filter=Pipeline
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 
 #include "core/bv_tree.h"
@@ -165,6 +168,23 @@ void StageValidate(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(check_cage(bunny(), cage));
 }
 BENCHMARK(StageValidate)->Unit(benchmark::kMillisecond);
+
+// read_mesh of bunny(levels) from a file written once; the page cache holds it, so this is the
+// parsing, not the disk.
+void LoadMesh(benchmark::State& state) {
+  const int levels = static_cast<int>(state.range(0));
+  const std::string format = state.range(1) == 0 ? "off" : "obj";
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("autocage_bench_bunny" + std::to_string(levels) + "." + format))
+                               .string();
+  write_mesh(path, bunny(levels));
+  for (auto _ : state) benchmark::DoNotOptimize(read_mesh(path));
+  state.counters["faces"] = static_cast<double>(bunny(levels).F.size());
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations()) *
+                          static_cast<int64_t>(std::filesystem::file_size(path)));
+  std::filesystem::remove(path);
+}
+BENCHMARK(LoadMesh)->ArgsProduct({{2, 4}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 // generate --faces 300, whole pipeline from a loaded mesh to the cage.
 void PipelineFaces300(benchmark::State& state) {
