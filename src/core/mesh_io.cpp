@@ -349,6 +349,33 @@ struct LineCursor {
   }
 };
 
+// Powers of ten that doubles hold exactly.
+constexpr double kExactPowersOfTen[] = {1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                        1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
+
+// A decimal with no exponent and at most 15 digits (as coordinates are mostly written), end moved
+// past it; false for anything else. Its value is m / 10^k with m < 10^15 < 2^53 and k <= 15, both
+// exact doubles, so one division, correctly rounded, gives the correctly rounded value: the very
+// double from_chars gives (Clinger's fast path), for a third of the time.
+bool parse_short_decimal(const char*& p, const char* end, double& value) {
+  const char* q = p;
+  const bool negative = q != end && *q == '-';
+  if (negative) ++q;
+  uint64_t m = 0;
+  int digits = 0, fraction = 0;
+  for (; q != end && static_cast<unsigned char>(*q - '0') < 10; ++q, ++digits)
+    m = 10 * m + static_cast<uint64_t>(*q - '0');
+  if (q != end && *q == '.') {
+    for (++q; q != end && static_cast<unsigned char>(*q - '0') < 10; ++q, ++digits, ++fraction)
+      m = 10 * m + static_cast<uint64_t>(*q - '0');
+  }
+  if (digits == 0 || digits > 15 || (q != end && (*q == 'e' || *q == 'E'))) return false;
+  const double v = static_cast<double>(m) / kExactPowersOfTen[fraction];
+  value = negative ? -v : v;
+  p = q;
+  return true;
+}
+
 // A finite coordinate that parse_real would read the same way, p moved past it; false for
 // anything else. from_chars may be given the rest of the text: no token end is part of a number.
 template <class Syntax>
@@ -356,6 +383,10 @@ bool scan_real(LineCursor& in, double& value) {
   const char* begin = in.p;
   if (*begin == '+' && begin + 1 != in.end && begin[1] != '-' && !Syntax::ends_token(begin[1]))
     ++begin;
+  if (parse_short_decimal(begin, in.end, value)) {
+    in.p = begin;
+    return in.at_token_end<Syntax>();
+  }
   const auto [stop, ec] = std::from_chars(begin, in.end, value);
   if (ec != std::errc() || !std::isfinite(value)) return false;
   in.p = stop;
@@ -372,6 +403,9 @@ bool scan_position(LineCursor& in, Vec3& position) {
   }
   return true;
 }
+
+// Faces with more corners than this are left to the token-splitting code.
+constexpr int kFastCorners = 16;
 
 // 1 to 9 decimal digits (so below int's range), p moved past them.
 bool scan_digits(LineCursor& in, long& value) {
@@ -466,7 +500,8 @@ bool scan_attribute_index(LineCursor& in) {
 // The rest of an 'f' line after the "f" (at in.p) as indices into the `vertices` read so far, when
 // every corner is v, v/vt, v//vn or v/vt/vn with plain indices in range; false otherwise.
 bool scan_obj_face(LineCursor& in, long vertices, std::vector<int>& corners) {
-  corners.clear();
+  int found[kFastCorners];
+  int count = 0;
   ++in.p;
   for (;;) {
     in.skip_spaces<ObjSyntax>();
@@ -488,9 +523,11 @@ bool scan_obj_face(LineCursor& in, long vertices, std::vector<int>& corners) {
       }
     }
     if (!in.at_token_end<ObjSyntax>()) return false;
-    corners.push_back(static_cast<int>(v));
+    if (count == kFastCorners) return false;
+    found[count++] = static_cast<int>(v);
   }
-  return corners.size() >= 3;
+  corners.assign(found, found + count);
+  return count >= 3;
 }
 
 // A face of more than 3 corners, to be triangulated by tinyobjloader. Its triangles go before
@@ -713,15 +750,16 @@ void read_off_face(const std::vector<std::string_view>& tokens, long nv, const s
 // otherwise.
 bool scan_off_face(LineCursor& in, long nv, std::vector<int>& corners) {
   long size = 0;
-  if (!scan_digits(in, size) || !in.at_token_end<OffSyntax>() || size < 3) return false;
-  corners.clear();
-  for (long k = 0; k < size; ++k) {
+  if (!scan_digits(in, size) || !in.at_token_end<OffSyntax>() || size < 3 || size > kFastCorners)
+    return false;
+  corners.resize(static_cast<size_t>(size));
+  for (int& corner : corners) {
     in.skip_spaces<OffSyntax>();
     long index = 0;
     if (in.at_token_end<OffSyntax>() || !scan_digits(in, index) || !in.at_token_end<OffSyntax>() ||
         index >= nv)
       return false;
-    corners.push_back(static_cast<int>(index));
+    corner = static_cast<int>(index);
   }
   return true;
 }

@@ -6,10 +6,12 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -87,6 +89,41 @@ TEST(MeshIoFastPath, WrittenMeshesReadBackExactly) {
     SCOPED_TRACE(format);
     expect_identical(parse_mesh(format_mesh(m, format), format, "g"), m);
   }
+}
+
+TEST(MeshIoFastPath, CoordinatesAreWhatFromCharsGives) {
+  // Decimals of 1 to 18 digits with the point anywhere (the reader divides those of up to 15 by a
+  // power of ten itself), some with an exponent, against from_chars on the same text.
+  std::mt19937 rng(7);
+  std::vector<std::string> numbers;
+  for (int i = 0; i < 30000; ++i) {
+    std::string d = rng() % 2 ? "-" : "";
+    const int digits = 1 + static_cast<int>(rng() % 18), point = static_cast<int>(rng() % 20);
+    for (int k = 0; k < digits; ++k) {
+      if (k == point) d += '.';
+      d += static_cast<char>('0' + rng() % 10);
+    }
+    if (point == digits) d += '.';
+    if (rng() % 10 == 0) d += "e" + std::to_string(static_cast<int>(rng() % 60) - 30);
+    numbers.push_back(d);
+  }
+  std::string obj, off = "OFF\n" + std::to_string(numbers.size() / 3) + " 0 0\n";
+  for (size_t i = 0; i + 2 < numbers.size(); i += 3) {
+    obj += "v " + numbers[i] + " " + numbers[i + 1] + " " + numbers[i + 2] + "\n";
+    off += numbers[i] + " " + numbers[i + 1] + " " + numbers[i + 2] + "\n";
+  }
+  obj += "f 1 2 3\n";
+  // An OFF with no faces is refused, so the OBJ is read for the values and the OFF for its
+  // message, which proves it read every vertex line.
+  const Mesh m = parse_mesh(obj, "obj", "n.obj");
+  ASSERT_EQ(m.V.size(), numbers.size() / 3);
+  for (size_t i = 0; i < m.V.size() * 3; ++i) {
+    double expected = 0;
+    std::from_chars(numbers[i].data(), numbers[i].data() + numbers[i].size(), expected);
+    const double got = m.V[i / 3][static_cast<int>(i % 3)];
+    EXPECT_EQ(std::memcmp(&got, &expected, sizeof got), 0) << numbers[i] << " read as " << got;
+  }
+  EXPECT_EQ(error_of(off, "off"), "m: no faces (" + std::to_string(m.V.size()) + " vertices only)");
 }
 
 TEST(MeshIoFastPath, ErrorsKeepTheirWordsAndLines) {
