@@ -41,7 +41,6 @@
 #include <limits>
 #include <memory>
 #include <string_view>
-#include <unordered_map>
 
 #include "core/errors.h"
 
@@ -62,8 +61,9 @@ std::string lower(std::string_view s) {
 bool iequals(std::string_view a, std::string_view b) {
   if (a.size() != b.size()) return false;
   for (size_t i = 0; i < a.size(); ++i) {
-    if (std::tolower(static_cast<unsigned char>(a[i])) !=
-        std::tolower(static_cast<unsigned char>(b[i])))
+    // Equal bytes need no tolower, a call into the C library per byte.
+    if (a[i] != b[i] && std::tolower(static_cast<unsigned char>(a[i])) !=
+                            std::tolower(static_cast<unsigned char>(b[i])))
       return false;
   }
   return true;
@@ -87,6 +87,33 @@ std::string quote(std::string_view token) {
   return out + "'";
 }
 
+// Powers of ten that doubles hold exactly.
+constexpr double kExactPowersOfTen[] = {1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                        1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
+
+// A decimal with no exponent and at most 15 digits (as coordinates are mostly written), end moved
+// past it; false for anything else. Its value is m / 10^k with m < 10^15 < 2^53 and k <= 15, both
+// exact doubles, so one division, correctly rounded, gives the correctly rounded value: the very
+// double from_chars gives (Clinger's fast path), for a third of the time.
+bool parse_short_decimal(const char*& p, const char* end, double& value) {
+  const char* q = p;
+  const bool negative = q != end && *q == '-';
+  if (negative) ++q;
+  uint64_t m = 0;
+  int digits = 0, fraction = 0;
+  for (; q != end && static_cast<unsigned char>(*q - '0') < 10; ++q, ++digits)
+    m = 10 * m + static_cast<uint64_t>(*q - '0');
+  if (q != end && *q == '.') {
+    for (++q; q != end && static_cast<unsigned char>(*q - '0') < 10; ++q, ++digits, ++fraction)
+      m = 10 * m + static_cast<uint64_t>(*q - '0');
+  }
+  if (digits == 0 || digits > 15 || (q != end && (*q == 'e' || *q == 'E'))) return false;
+  const double v = static_cast<double>(m) / kExactPowersOfTen[fraction];
+  value = negative ? -v : v;
+  p = q;
+  return true;
+}
+
 enum class Number { Ok, NotANumber, OutOfRange };
 
 Number parse_real(std::string_view token, double& value) {
@@ -94,6 +121,8 @@ Number parse_real(std::string_view token, double& value) {
   const char* end = begin + token.size();
   // from_chars rejects a leading '+', which OBJ and OFF writers do emit.
   if (begin != end && *begin == '+' && end - begin > 1 && begin[1] != '-') ++begin;
+  const char* stop = begin;
+  if (parse_short_decimal(stop, end, value) && stop == end) return Number::Ok;
   auto [ptr, ec] = std::from_chars(begin, end, value);
   if (ptr != end || begin == end) return Number::NotANumber;
   if (ec == std::errc::result_out_of_range) {
@@ -184,11 +213,10 @@ bool is_control(unsigned char c) {
   return (c < 0x20 && c != '\t' && c != '\n' && c != '\r' && c != '\v' && c != '\f') || c == 0x7f;
 }
 
-// A text format holding control bytes is binary data or corruption (and tinyobjloader would stop
-// reading a line at a NUL). Every byte of the file goes through here, so blocks of 64 are tested
-// without a branch per byte (the compiler makes vector code of that) and only a block that holds
-// a bad byte is searched for it.
-void reject_binary(std::string_view text, const std::string& name, const char* format) {
+// Where the first control byte (is_control) is, or the text's size. Every byte of a file goes
+// through here, so blocks of 64 are tested without a branch per byte (the compiler makes vector
+// code of that) and only a block that holds a bad byte is searched for it.
+size_t first_control(std::string_view text) {
   const auto* bytes = reinterpret_cast<const uint8_t*>(text.data());
   constexpr size_t kBlock = 64;
   size_t from = 0;
@@ -203,14 +231,20 @@ void reject_binary(std::string_view text, const std::string& name, const char* f
     }
     if (bad) break;
   }
-  auto bad = std::find_if(text.begin() + from, text.end(),
-                          [](char c) { return is_control(static_cast<unsigned char>(c)); });
-  if (bad == text.end()) return;
+  while (from < text.size() && !is_control(bytes[from])) ++from;
+  return from;
+}
+
+// A text format holding control bytes is binary data or corruption (and tinyobjloader would stop
+// reading a line at a NUL).
+void reject_binary(std::string_view text, const std::string& name, const char* format) {
+  const size_t bad = first_control(text);
+  if (bad == text.size()) return;
   char byte[8];
-  std::snprintf(byte, sizeof byte, "0x%02x", static_cast<unsigned char>(*bad));
+  std::snprintf(byte, sizeof byte, "0x%02x", static_cast<unsigned char>(text[bad]));
   throw InputError(name,
                    std::string("binary data (byte ") + byte + ") in a text " + format + " file",
-                   line_of(text, static_cast<size_t>(bad - text.begin())));
+                   line_of(text, bad));
 }
 
 // Memory a reader fills at once is asked for in 2 MB pages and populated in one call: a fresh
@@ -348,33 +382,6 @@ struct LineCursor {
     return p == end || Syntax::ends_token(*p);
   }
 };
-
-// Powers of ten that doubles hold exactly.
-constexpr double kExactPowersOfTen[] = {1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
-                                        1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
-
-// A decimal with no exponent and at most 15 digits (as coordinates are mostly written), end moved
-// past it; false for anything else. Its value is m / 10^k with m < 10^15 < 2^53 and k <= 15, both
-// exact doubles, so one division, correctly rounded, gives the correctly rounded value: the very
-// double from_chars gives (Clinger's fast path), for a third of the time.
-bool parse_short_decimal(const char*& p, const char* end, double& value) {
-  const char* q = p;
-  const bool negative = q != end && *q == '-';
-  if (negative) ++q;
-  uint64_t m = 0;
-  int digits = 0, fraction = 0;
-  for (; q != end && static_cast<unsigned char>(*q - '0') < 10; ++q, ++digits)
-    m = 10 * m + static_cast<uint64_t>(*q - '0');
-  if (q != end && *q == '.') {
-    for (++q; q != end && static_cast<unsigned char>(*q - '0') < 10; ++q, ++digits, ++fraction)
-      m = 10 * m + static_cast<uint64_t>(*q - '0');
-  }
-  if (digits == 0 || digits > 15 || (q != end && (*q == 'e' || *q == 'E'))) return false;
-  const double v = static_cast<double>(m) / kExactPowersOfTen[fraction];
-  value = negative ? -v : v;
-  p = q;
-  return true;
-}
 
 // A finite coordinate that parse_real would read the same way, p moved past it; false for
 // anything else. from_chars may be given the rest of the text: no token end is part of a number.
@@ -844,34 +851,51 @@ Mesh parse_off(std::string_view text, const std::string& name) {
 // ---------------------------------------------------------------------------------------------
 // STL
 
-// Gives each distinct position one index, in order of first appearance.
+// Gives each distinct position one index, in order of first appearance. An open-addressing table
+// of indices into the mesh's positions, at most half full: no allocation per position, which made
+// a hash map take a second for the 2.8M corners of a 940k-triangle file.
 class VertexMerger {
  public:
-  explicit VertexMerger(Mesh& mesh) : mesh_(mesh) {}
+  explicit VertexMerger(Mesh& mesh) : mesh_(mesh), slots_(1024, -1) {}
   int index(const Vec3& p) {
-    // +0.0 turns -0.0 into 0.0, so both land on the same key.
-    Key key = {p.x() + 0.0, p.y() + 0.0, p.z() + 0.0};
-    auto [it, inserted] = ids_.emplace(key, static_cast<int>(mesh_.V.size()));
-    if (inserted) mesh_.V.push_back(p);
-    return it->second;
+    const size_t mask = slots_.size() - 1;
+    for (size_t s = hash(p) & mask;; s = (s + 1) & mask) {
+      if (slots_[s] < 0) {
+        slots_[s] = static_cast<int>(mesh_.V.size());
+        push_back_backed(mesh_.V, p);
+        if (2 * mesh_.V.size() > slots_.size()) grow();
+        return static_cast<int>(mesh_.V.size()) - 1;
+      }
+      // == holds for -0.0 against 0.0, and coordinates are finite.
+      const Vec3& q = mesh_.V[static_cast<size_t>(slots_[s])];
+      if (q.x() == p.x() && q.y() == p.y() && q.z() == p.z()) return slots_[s];
+    }
   }
 
  private:
-  using Key = std::array<double, 3>;
-  struct Hash {
-    size_t operator()(const Key& k) const {
-      uint64_t h = 1469598103934665603ull;
-      for (double d : k) {
-        uint64_t bits;
-        std::memcpy(&bits, &d, sizeof bits);
-        h = (h ^ bits) * 1099511628211ull;
-        h ^= h >> 29;
-      }
-      return static_cast<size_t>(h);
+  static size_t hash(const Vec3& p) {
+    uint64_t h = 0;
+    for (int k = 0; k < 3; ++k) {
+      // +0.0 turns -0.0 into 0.0, so both land in the same place.
+      const double d = p[k] + 0.0;
+      uint64_t bits;
+      std::memcpy(&bits, &d, sizeof bits);
+      h = (h ^ bits) * 0x9e3779b97f4a7c15ull;
+      h ^= h >> 32;
     }
-  };
+    return static_cast<size_t>(h);
+  }
+  void grow() {
+    slots_.assign(2 * slots_.size(), -1);
+    const size_t mask = slots_.size() - 1;
+    for (size_t v = 0; v < mesh_.V.size(); ++v) {
+      size_t s = hash(mesh_.V[v]) & mask;
+      while (slots_[s] >= 0) s = (s + 1) & mask;
+      slots_[s] = static_cast<int>(v);
+    }
+  }
   Mesh& mesh_;
-  std::unordered_map<Key, int, Hash> ids_;
+  std::vector<int> slots_;  // -1 where empty
 };
 
 Mesh parse_stl_binary(std::string_view data, uint32_t count, const std::string& name) {
@@ -898,24 +922,28 @@ Mesh parse_stl_binary(std::string_view data, uint32_t count, const std::string& 
 // ASCII STL, read as a stream of whitespace-separated tokens that remember their line.
 class StlTokens {
  public:
-  explicit StlTokens(std::string_view text) : lines_(text) {}
+  explicit StlTokens(std::string_view text) : in_(text, 0, 0) {}
   bool next(std::string_view& token) {
-    while (index_ >= tokens_.size()) {
-      std::string_view line;
-      if (!lines_.next(line)) return false;
-      split(line, " \t\v\f", tokens_);
-      index_ = 0;
+    for (;;) {
+      if (!in_line_ && !(in_line_ = in_.begin_line())) return false;
+      in_.skip_spaces<OffSyntax>();
+      if (in_.p != in_.end && !is_eol(*in_.p)) break;
+      in_.end_line();
+      in_line_ = false;
     }
-    token = tokens_[index_++];
+    const char* first = in_.p;
+    while (in_.p != in_.end && !OffSyntax::is_space(*in_.p) && !is_eol(*in_.p)) ++in_.p;
+    token = std::string_view(first, static_cast<size_t>(in_.p - first));
     return true;
   }
-  void skip_line() { index_ = tokens_.size(); }
-  long line() const { return lines_.number(); }
+  void skip_line() {
+    while (in_.p != in_.end && !is_eol(*in_.p)) ++in_.p;
+  }
+  long line() const { return in_.number; }
 
  private:
-  LineReader lines_;
-  std::vector<std::string_view> tokens_;
-  size_t index_ = 0;
+  LineCursor in_;
+  bool in_line_ = false;  // a line has begun and its end not been passed
 };
 
 Mesh parse_stl_ascii(std::string_view text, const std::string& name) {
@@ -998,8 +1026,7 @@ Mesh parse_stl(std::string_view data, const std::string& name) {
     if (expected == data.size()) return parse_stl_binary(data, count, name);
     std::string_view start = strip_bom(data);
     start.remove_prefix(std::min(start.find_first_not_of(" \t\r\n"), start.size()));
-    const bool text = std::none_of(
-        data.begin(), data.end(), [](char c) { return is_control(static_cast<unsigned char>(c)); });
+    const bool text = first_control(data) == data.size();
     if (!(iequals(start.substr(0, 5), "solid") && text))
       throw InputError(name, "binary STL declares " + std::to_string(count) + " triangles (" +
                                  std::to_string(expected) + " bytes) but the file has " +
