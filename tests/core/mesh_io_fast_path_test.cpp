@@ -6,11 +6,14 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <string>
 #include <vector>
@@ -231,6 +234,63 @@ TEST(MeshIoFastPath, PolygonCornersSharedOrRepeatedReadTheSame) {
   EXPECT_EQ(shared.F, copied.F);
   ASSERT_EQ(shared.F.size(), 6u);
   for (size_t f = 0; f < 4; ++f) EXPECT_GT(face_area(shared, static_cast<int>(f)), 0.0) << f;
+}
+
+// A binary STL of the mesh's triangles, corners as floats.
+std::string binary_stl_of(const Mesh& m) {
+  std::string s(80, ' ');
+  const uint32_t n = static_cast<uint32_t>(m.F.size());
+  s.append(reinterpret_cast<const char*>(&n), 4);
+  for (const Tri& t : m.F) {
+    float record[12] = {0, 0, 1};
+    for (int c = 0; c < 3; ++c) {
+      for (int k = 0; k < 3; ++k) record[3 + 3 * c + k] = static_cast<float>(m.V[t[c]][k]);
+    }
+    s.append(reinterpret_cast<const char*>(record), sizeof record);
+    s.append(2, '\0');
+  }
+  return s;
+}
+
+TEST(MeshIoFastPath, StlMergesEqualPositionsInOrderOfFirstAppearance) {
+  // Enough corners to make the merging table grow several times.
+  Mesh m = grid_mesh(120);
+  // Positions that floats hold, so that the file keeps them all apart.
+  for (int i = 0; i <= 120; ++i) {
+    for (int j = 0; j <= 120; ++j)
+      m.V[static_cast<size_t>(i * 121 + j)] = Vec3(0.25 * i, 0.125 * j, 0.5 * ((i * j) % 7));
+  }
+  const Mesh read = parse_mesh(binary_stl_of(m), "stl", "g.stl");
+  // The reference: number positions as the triangles first reach them.
+  std::map<std::array<double, 3>, int> seen;
+  std::vector<Vec3> order;
+  std::vector<Tri> faces;
+  for (const Tri& t : m.F) {
+    Tri f;
+    for (int c = 0; c < 3; ++c) {
+      const Vec3& p = m.V[t[c]];
+      auto [it, inserted] =
+          seen.emplace(std::array<double, 3>{p.x(), p.y(), p.z()}, static_cast<int>(order.size()));
+      if (inserted) order.push_back(p);
+      f[c] = it->second;
+    }
+    faces.push_back(f);
+  }
+  ASSERT_EQ(read.V.size(), m.V.size());
+  ASSERT_EQ(order.size(), m.V.size());
+  for (size_t i = 0; i < order.size(); ++i) ASSERT_EQ(read.V[i], order[i]) << i;
+  EXPECT_EQ(read.F, faces);
+
+  // -0.0 and 0.0 are one position, which keeps the bits it first came with.
+  const std::string stl =
+      "solid s\nfacet normal 0 0 1\nouter loop\nvertex -0 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
+      "endloop\nendfacet\nfacet normal 0 0 1\nouter loop\nvertex 0 -0 0\nvertex 0 1 0\n"
+      "vertex 1 0 -0.0\nendloop\nendfacet\nendsolid s\n";
+  const Mesh z = parse_mesh(stl, "stl", "z.stl");
+  ASSERT_EQ(z.V.size(), 3u);
+  EXPECT_EQ(z.F, (std::vector<Tri>{{0, 1, 2}, {0, 2, 1}}));
+  EXPECT_TRUE(std::signbit(z.V[0].x()));
+  EXPECT_FALSE(std::signbit(z.V[1].z()));
 }
 
 // A file larger than the reader's 1 MB threshold for backing memory at once.
