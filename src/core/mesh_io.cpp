@@ -254,9 +254,9 @@ void reject_binary(std::string_view text, const std::string& name, const char* f
 // alone.
 void back_at_once(void* data, size_t bytes) {
 #if defined(MADV_HUGEPAGE) && defined(MADV_POPULATE_WRITE)
-  constexpr uintptr_t kPage = 4096;
-  const uintptr_t begin = (reinterpret_cast<uintptr_t>(data) + kPage - 1) & ~(kPage - 1);
-  const uintptr_t end = (reinterpret_cast<uintptr_t>(data) + bytes) & ~(kPage - 1);
+  static const uintptr_t page = static_cast<uintptr_t>(::sysconf(_SC_PAGESIZE));
+  const uintptr_t begin = (reinterpret_cast<uintptr_t>(data) + page - 1) & ~(page - 1);
+  const uintptr_t end = (reinterpret_cast<uintptr_t>(data) + bytes) & ~(page - 1);
   if (end < begin + (1u << 20)) return;
   ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
   ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_WRITE);
@@ -266,13 +266,13 @@ void back_at_once(void* data, size_t bytes) {
 #endif
 }
 
-// vector::reserve with the new block backed at once.
+// vector::reserve with the first `backed` elements of the new block backed at once.
 template <class T>
-void reserve_backed(std::vector<T>& v, size_t n) {
+void reserve_backed(std::vector<T>& v, size_t n, size_t backed) {
   if (n <= v.capacity()) return;
   std::vector<T> larger;
   larger.reserve(n);
-  back_at_once(larger.data(), n * sizeof(T));
+  back_at_once(larger.data(), std::min(n, backed) * sizeof(T));
   larger.insert(larger.end(), v.begin(), v.end());
   v.swap(larger);
 }
@@ -280,7 +280,10 @@ void reserve_backed(std::vector<T>& v, size_t n) {
 // vector::push_back for a vector of unknown final size, growing through reserve_backed.
 template <class T>
 void push_back_backed(std::vector<T>& v, const T& x) {
-  if (v.size() == v.capacity()) reserve_backed(v, std::max<size_t>(1024, 2 * v.capacity()));
+  if (v.size() == v.capacity()) {
+    const size_t n = std::max<size_t>(1024, 2 * v.capacity());
+    reserve_backed(v, n, n);
+  }
   v.push_back(x);
 }
 
@@ -329,8 +332,8 @@ Mesh finish_mesh(Mesh mesh, const std::string& name) {
 // the text: numbers are parsed where they stand, with no token list and no copy. It accepts only
 // lines of the plain shape (numbers where numbers belong, finite coordinates, indices in range)
 // and gives up on anything else, which the token-splitting code then reads again from the start
-// of the line: that code owns every error message and every unusual case (a leading '+', an
-// underflow to zero, a huge index), so both paths read every line the same way.
+// of the line: that code owns every error message and every unusual case (an underflow to zero,
+// a huge index, a face of many corners), so both paths read every line the same way.
 
 bool is_eol(char c) { return c == '\n' || c == '\r'; }
 
@@ -814,8 +817,12 @@ Mesh parse_off(std::string_view text, const std::string& name) {
   Mesh mesh;
   // A vertex line takes at least 6 bytes ("0 0 0\n") and a face line 8, so a lying count cannot
   // make us reserve more than the file could hold.
-  reserve_backed(mesh.V, static_cast<size_t>(std::min<long>(nv, text.size() / 6 + 1)));
-  reserve_backed(mesh.F, static_cast<size_t>(std::min<long>(nf, text.size() / 8 + 1)));
+  // Backed only as far as 16-byte lines would fill them, so that a count that lies costs no more
+  // memory than the file itself.
+  reserve_backed(mesh.V, static_cast<size_t>(std::min<long>(nv, text.size() / 6 + 1)),
+                 text.size() / 16);
+  reserve_backed(mesh.F, static_cast<size_t>(std::min<long>(nf, text.size() / 8 + 1)),
+                 text.size() / 16);
   LineCursor in(text, lines.position(), lines.number());
   for (long i = 0; i < nv; ++i) {
     if (!next_off_line(in))
@@ -900,7 +907,7 @@ class VertexMerger {
 
 Mesh parse_stl_binary(std::string_view data, uint32_t count, const std::string& name) {
   Mesh mesh;
-  reserve_backed(mesh.F, count);
+  reserve_backed(mesh.F, count, count);
   VertexMerger merger(mesh);
   for (uint32_t i = 0; i < count; ++i) {
     const char* record = data.data() + 84 + 50 * static_cast<size_t>(i);
