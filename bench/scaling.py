@@ -9,7 +9,10 @@ CGAL is installed), CGAL's alpha wrapping (alpha = diagonal/10, offset = diagona
 each model and the table gains its face count, its whole process's wall time and the ratio of ours
 to it.
 
-usage: bench/scaling.py [--levels 4] [--faces 300] [--build DIR]
+With --models, the given model files are measured instead, a row each; with --repeat R, each
+program runs R times per model and the fastest run is shown.
+
+usage: bench/scaling.py [--levels 4] [--faces 300] [--models FILE ...] [--repeat R] [--build DIR]
 """
 import argparse
 import json
@@ -83,10 +86,39 @@ def run_measured(cmd, out_dir):
     return proc.returncode, lines[-1] if lines else "no message", wall, usage.ru_maxrss
 
 
+def bunny_levels(levels, tmp):
+    """Yields (label, path) for assets/bunny.obj subdivided 0..levels times, written as OFF."""
+    V, F = read_obj(os.path.join(ROOT, "assets", "bunny.obj"))
+    for level in range(levels + 1):
+        if level > 0:
+            V, F = subdivide(V, F)
+        model = os.path.join(tmp, f"bunny{level}.off")
+        write_off(model, V, F)
+        yield f"{len(F):,}", model
+
+
+def best_of(repeat, cmd, tmp, report=None):
+    """run_measured `repeat` times; the run with the least wall time (a shared machine only ever
+    slows a run down), with the JSON `report` that run wrote (None if it wrote none)."""
+    best, best_report = None, None
+    for _ in range(repeat):
+        run = run_measured(cmd, tmp)
+        if best is None or run[2] < best[2]:
+            best = run
+            best_report = json.load(open(report)) if report and os.path.exists(report) else None
+        if report and os.path.exists(report):
+            os.remove(report)
+    return best, best_report
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--levels", type=int, default=4)
     ap.add_argument("--faces", type=int, default=300)
+    ap.add_argument("--models", nargs="+", metavar="MODEL",
+                    help="these model files instead of the subdivided bunny")
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="runs of each program per model; the fastest is shown")
     ap.add_argument("--build", default=os.environ.get("BUILD_DIR", os.path.join(ROOT, "build")))
     args = ap.parse_args()
     exe = os.path.join(args.build, "bin", "autocage")
@@ -95,46 +127,44 @@ def main():
         wrapper = None
     stages = ["bv", "tree", "hull", "net", "contract", "cage"]
     aw_columns = ["alpha wrap faces", "alpha wrap s", "ratio (ours/alpha wrap)"] if wrapper else []
-    print(f"`autocage generate BUNNY_k --faces {args.faces}` ({os.cpu_count()} cores, "
+    what = "MODEL" if args.models else "BUNNY_k"
+    print(f"`autocage generate {what} --faces {args.faces}` ({os.cpu_count()} cores, "
           f"OMP_NUM_THREADS={os.environ.get('OMP_NUM_THREADS', 'unset')}, "
-          f"load average {os.getloadavg()[0]:.1f} at the start)"
-          + (", beside `autocage_alpha_wrap BUNNY_k` (CGAL, alpha = diagonal/10, offset = "
+          f"load average {os.getloadavg()[0]:.1f} at the start"
+          + (f", best of {args.repeat} runs" if args.repeat > 1 else "") + ")"
+          + (f", beside `autocage_alpha_wrap {what}` (CGAL, alpha = diagonal/10, offset = "
              "diagonal/60, one thread)" if wrapper else "") + "\n")
-    print("| model faces | " + " | ".join(f"{s} s" for s in stages) +
+    print(f"| {'model' if args.models else 'model faces'} | " + " | ".join(f"{s} s" for s in stages) +
           " | process wall s | peak memory MB | cage faces | valid |" +
           "".join(f" {c} |" for c in aw_columns))
     print("| ---: " * (len(stages) + 5 + len(aw_columns)) + "|")
-    V, F = read_obj(os.path.join(ROOT, "assets", "bunny.obj"))
     with tempfile.TemporaryDirectory() as tmp:
-        for level in range(args.levels + 1):
-            if level > 0:
-                V, F = subdivide(V, F)
-            model = os.path.join(tmp, f"bunny{level}.off")
-            write_off(model, V, F)
+        models = ([(os.path.basename(m), m) for m in args.models] if args.models
+                  else bunny_levels(args.levels, tmp))
+        for label, model in models:
             cage, report = os.path.join(tmp, "cage.obj"), os.path.join(tmp, "report.json")
-            code, error, wall, peak = run_measured(
+            (code, error, wall, peak), r = best_of(
+                args.repeat,
                 [exe, "generate", model, "-o", cage, "--faces", str(args.faces), "--report", report],
-                tmp)
+                tmp, report)
             aw_text = ""
             if wrapper:
-                aw_code, aw_error, aw_wall, _ = run_measured([wrapper, model,
-                                                              os.path.join(tmp, "wrap.off")], tmp)
+                (aw_code, aw_error, aw_wall, _), _ = best_of(
+                    args.repeat, [wrapper, model, os.path.join(tmp, "wrap.off")], tmp)
                 if aw_code != 0:
                     aw_text = f" FAILED: {aw_error} | | |"
                 else:
                     aw_faces = read_off_face_count(os.path.join(tmp, "wrap.off"))
                     aw_text = f" {aw_faces} | {aw_wall:.2f} | {wall / aw_wall:.2f} |"
-            if not os.path.exists(report):
-                print(f"| {len(F):,} | FAILED: {error} |")
+            if code != 0 or r is None:
+                print(f"| {label} | FAILED: {error} |")
                 continue
-            r = json.load(open(report))
             times = [r["stages"].get(s, {}).get("seconds", 0.0) for s in stages]
             valid = r.get("check", {}).get("valid", False)
             faces = r["stages"].get("cage", {}).get("faces", "?")
-            print(f"| {len(F):,} | " + " | ".join(f"{t:.3f}" for t in times) +
+            print(f"| {label} | " + " | ".join(f"{t:.3f}" for t in times) +
                   f" | {wall:.2f} | {peak / 1024:.0f} | {faces} | {'yes' if valid else 'NO'} |" +
                   aw_text)
-            os.remove(report)
     return 0
 
 

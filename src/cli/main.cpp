@@ -33,12 +33,23 @@ Exit codes: 0 success, 1 failure (including an invalid cage), 2 bad input or usa
 
 int main(int argc, char** argv) {
   using namespace autocage;
-  // OpenMP threads that spin while they wait for work steal the other core from whatever else
-  // the machine runs, and the contraction's short parallel loops then wait for them in turn (on
-  // a busy 2-core machine two threads took 1.8x the wall time of passive ones). The runtime reads
-  // the policy when it loads, before main, so the process starts again once with it set.
-  if (!std::getenv("OMP_WAIT_POLICY") && setenv("OMP_WAIT_POLICY", "passive", 1) == 0) {
-    execv("/proc/self/exe", argv);  // returns only if it failed: then carry on as we are
+  // Two settings the runtimes read when they load, before main, so the process starts again once
+  // with them set (unless the caller chose otherwise):
+  // - OpenMP threads that spin while they wait for work steal the other core from whatever else
+  //   the machine runs, and the contraction's short parallel loops then wait for them in turn (on
+  //   a busy 2-core machine two threads took 1.8x the wall time of passive ones);
+  // - malloc asks for transparent huge pages: a million-face model's arrays otherwise take about
+  //   70k page faults, a tenth of the process's time on a virtual machine.
+  const char* tunables = std::getenv("GLIBC_TUNABLES");
+  const bool has_policy = std::getenv("OMP_WAIT_POLICY") != nullptr;
+  const bool has_huge = tunables && std::strstr(tunables, "glibc.malloc.hugetlb");
+  if (!has_policy || !has_huge) {
+    const std::string huge = tunables && *tunables
+                                 ? std::string(tunables) + ":glibc.malloc.hugetlb=1"
+                                 : std::string("glibc.malloc.hugetlb=1");
+    const bool set = (has_policy || setenv("OMP_WAIT_POLICY", "passive", 1) == 0) &&
+                     (has_huge || setenv("GLIBC_TUNABLES", huge.c_str(), 1) == 0);
+    if (set) execv("/proc/self/exe", argv);  // returns only if it failed: then carry on as we are
   }
   if (argc < 2 || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "--help")) {
     std::fputs(kUsage, argc < 2 ? stderr : stdout);
@@ -51,7 +62,8 @@ int main(int argc, char** argv) {
     if (command == "check") return cli::cmd_check(args);
     if (command == "render") return cli::cmd_render(args);
     if (command == "deform") return cli::cmd_deform(args);
-    std::fprintf(stderr, "error: unknown command '%s' (commands: generate, check, render, deform)\n",
+    std::fprintf(stderr,
+                 "error: unknown command '%s' (commands: generate, check, render, deform)\n",
                  command.c_str());
     return 2;
   } catch (const InputError& e) {
