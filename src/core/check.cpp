@@ -16,10 +16,23 @@
 //   The model's points are taken in groups split along their widest axis: the ball about a
 //   group's centre with radius the centre's distance to the cage holds no cage point, so the
 //   centre's side is the side of every point in it. Only points near the cage go one by one.
-// - Distances: closest points on BVHs from a barycentric lattice on every cage face (corners
-//   included) and from the model's vertices plus random surface samples. Of the latter only the
-//   largest is reported: a point in a ball is within its offset of the centre's distance, and the
-//   points that may be the farthest by those bounds are measured exactly.
+// - Hausdorff cage->model: branch and bound over 1:4 subdivisions of the cage's faces. The
+//   distance d to the model is 1-Lipschitz and at most the distance to any one model triangle
+//   (convex, so largest at a corner of a piece): over a piece with centroid c whose closest model
+//   triangle is g, max d <= min(d(c) + R, max over its corners of dist(corner, g)), R the
+//   centroid's distance to its farthest corner. The largest d found (at the cage's vertices and
+//   the pieces' centroids) is a lower bound L; a piece whose bound exceeds L by more than the
+//   tolerance (1e-4 of the diagonal) is split, the others are done. The value reported is L: at
+//   most the tolerance below the true maximum, never above it. Levels are measured one at a time
+//   and decided in order, so the pieces do not depend on the threads.
+// - Mean distance cage->model: the same search splits every face first into about
+//   CheckOptions::cage_samples pieces of equal area (4096); the mean is the area-weighted mean of
+//   d at the centroids of the final pieces (the midpoint rule; on the 58k-face bunny's 300-face
+//   cage 1.1 % below the limit, where the old 44k-point lattice was 1.9 % above it).
+// - Hausdorff model->cage: closest points on the cage's BVH from the model's vertices plus random
+//   surface samples, of which only the largest is reported: a point in a ball is within its
+//   offset of the centre's distance, and the points that may be the farthest by those bounds are
+//   measured exactly.
 // - The convex hull of the model's vertices by qhull, after dropping the vertices strictly inside
 //   the hull of a few dozen extreme ones (which leaves the hull unchanged).
 // Every parallel loop or task writes per-item results that are then reduced serially, and groups
@@ -59,6 +72,11 @@ constexpr double kOnSurface = 1e-10;
 constexpr double kNearSurface = 1e-6;
 // Loops over fewer point queries than this stay on one thread: starting threads costs more.
 constexpr int kParallelMin = 4096;
+// The distance cage->model: a face is split evenly at most this many times for the mean (4^8
+// pieces), and no level of the search holds more pieces than kMaxPieces (then the search stops
+// with what it found, which no real cage comes near: a few thousand pieces are usual).
+constexpr int kMaxEvenLevel = 8;
+constexpr int kMaxPieces = 1 << 20;
 
 void validate_mesh(const Mesh& mesh, const char* what) {
   const int n = static_cast<int>(mesh.V.size());
@@ -450,28 +468,116 @@ std::vector<Vec3> sample_surface(const Mesh& mesh, int count, uint32_t seed) {
 // ---------------------------------------------------------------------------------------------
 // Measures
 
-// Points of a barycentric lattice of n intervals per edge on every face, corners included;
-// offsets[f]..offsets[f+1] are face f's points.
-void sample_faces(const Mesh& mesh, int target, std::vector<Vec3>& points,
-                  std::vector<int>& offsets) {
-  const double area = surface_area(mesh);
-  // A lattice of spacing h holds about 1.15 area / h^2 points on a well-shaped triangle.
-  const double h = target > 0 && area > 0 ? std::sqrt(1.15 * area / target) : 0;
-  offsets.assign(mesh.F.size() + 1, 0);
-  points.clear();
-  for (size_t f = 0; f < mesh.F.size(); ++f) {
-    const Tri& t = mesh.F[f];
-    const Vec3 &a = mesh.V[t[0]], &b = mesh.V[t[1]], &c = mesh.V[t[2]];
-    const double longest =
-        std::sqrt(std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()}));
-    const int n = h > 0 ? std::clamp(static_cast<int>(std::ceil(longest / h)), 2, 32) : 2;
-    for (int i = 0; i <= n; ++i) {
-      for (int j = 0; j <= n - i; ++j) {
-        points.push_back((i * a + j * b + (n - i - j) * c) / n);
+// Distances from the cage to the model by branch and bound over 1:4 subdivisions of the cage's
+// faces. The distance to the model, d, is 1-Lipschitz, and at most the distance to any one model
+// triangle, a convex function whose largest value over a triangle is at a corner. So over a
+// piece with centroid c, whose closest model triangle is g, max d <= min(d(c) + R, max over the
+// corners of dist(corner, g)), R the largest corner distance from c. The second bound grows only
+// quadratically with the piece where the closest points lie square to it (around an interior
+// maximum) and is 0 on a piece lying on the model.
+struct CageDistances {
+  double farthest = -kInf;  // largest distance found: within the tolerance below the true one
+  double mean = kNaN;       // area-weighted, over the final pieces' centroids
+  double nearest = kInf;    // smallest distance found (an upper bound on the surfaces' distance)
+  long evaluations = 0;     // closest-point queries made
+};
+
+// A triangle of a subdivided cage face, waiting to be measured.
+struct Piece {
+  std::array<Vec3, 3> corner;
+  double reach;  // an upper bound on its centroid's distance (the parent's), or infinity
+  int face;      // of the cage
+  int level;     // of subdivision: the face itself is 0
+};
+
+// tolerance: absolute. target: about this many pieces in all for the mean (faces are split
+// evenly to that density first, whatever their distance). rounding: absolute.
+CageDistances measure_cage_to_model(const Mesh& cage, const TriangleBvh& model_bvh, int target,
+                                    double tolerance, double rounding) {
+  CageDistances out;
+  const Mesh& model = model_bvh.mesh();
+  const int nf = static_cast<int>(cage.F.size()), ncv = static_cast<int>(cage.V.size());
+  // The cage's vertices first: the farthest point is often one of them, and a good lower bound
+  // from the start prunes most pieces at once.
+  {
+    std::vector<double> d(ncv, kInf);
+#pragma omp parallel for schedule(static) if (ncv > kParallelMin)
+    for (int v = 0; v < ncv; ++v) d[v] = std::sqrt(model_bvh.closest_point(cage.V[v]).distance_sq);
+    for (double x : d) {
+      out.farthest = std::max(out.farthest, x);
+      out.nearest = std::min(out.nearest, x);
+    }
+    out.evaluations += ncv;
+  }
+  const double total_area = surface_area(cage);
+  std::vector<int> even_level(nf, 0);  // split this often regardless of the bounds
+  for (int f = 0; f < nf; ++f) {
+    const double share = total_area > 0 ? face_area(cage, f) * target / total_area : 0;
+    if (share > 1)
+      even_level[f] =
+          std::min(kMaxEvenLevel, static_cast<int>(std::lround(std::log(share) / std::log(4.0))));
+  }
+  std::vector<Piece> active(nf);
+  for (int f = 0; f < nf; ++f) {
+    const Tri& t = cage.F[f];
+    active[f] = {{cage.V[t[0]], cage.V[t[1]], cage.V[t[2]]}, kInf, f, 0};
+  }
+  std::vector<double> dist, bound;
+  std::vector<Piece> next;
+  double weighted = 0, area_sum = 0;
+  while (!active.empty()) {
+    const int n = static_cast<int>(active.size());
+    dist.assign(n, 0);
+    bound.assign(n, 0);
+#pragma omp parallel for schedule(dynamic, 64) if (n > kParallelMin / 4)
+    for (int i = 0; i < n; ++i) {
+      const Piece& piece = active[i];
+      const auto& [a, b, c] = piece.corner;
+      const Vec3 centre = (a + b + c) / 3;
+      TriangleBvh::Closest near;
+      if (piece.reach < kInf) near = model_bvh.closest_point(centre, piece.reach * piece.reach);
+      if (near.face < 0) near = model_bvh.closest_point(centre);
+      dist[i] = std::sqrt(near.distance_sq);
+      const Tri& g = model.F[near.face];
+      const Vec3 &p = model.V[g[0]], &q = model.V[g[1]], &r = model.V[g[2]];
+      double corner_sq = 0, radius_sq = 0;
+      for (const Vec3& x : piece.corner) {
+        corner_sq = std::max(corner_sq, point_triangle_distance_sq(x, p, q, r));
+        radius_sq = std::max(radius_sq, (x - centre).squaredNorm());
+      }
+      bound[i] = std::min(std::sqrt(corner_sq), dist[i] + std::sqrt(radius_sq)) + rounding;
+    }
+    out.evaluations += n;
+    // In order, on one thread: the pieces kept, and so every result, do not depend on the threads.
+    for (int i = 0; i < n; ++i) {
+      out.farthest = std::max(out.farthest, dist[i]);
+      out.nearest = std::min(out.nearest, dist[i]);
+    }
+    next.clear();
+    const bool refine = n <= kMaxPieces / 4;
+    for (int i = 0; i < n; ++i) {
+      const Piece& piece = active[i];
+      const auto& [a, b, c] = piece.corner;
+      if (refine && (piece.level < even_level[piece.face] || bound[i] > out.farthest + tolerance)) {
+        // A child's centroid is within |child centroid - centroid| of this centroid's distance.
+        const Vec3 centre = (a + b + c) / 3;
+        const Vec3 ab = (a + b) / 2, bc = (b + c) / 2, ca = (c + a) / 2;
+        for (const std::array<Vec3, 3>& t :
+             {std::array<Vec3, 3>{a, ab, ca}, std::array<Vec3, 3>{ab, b, bc},
+              std::array<Vec3, 3>{ca, bc, c}, std::array<Vec3, 3>{bc, ca, ab}}) {
+          const double step = ((t[0] + t[1] + t[2]) / 3 - centre).norm();
+          next.push_back({t, dist[i] + step + rounding, piece.face, piece.level + 1});
+        }
+      } else {
+        const double area = 0.5 * (b - a).cross(c - a).norm();
+        weighted += area * dist[i];
+        area_sum += area;
       }
     }
-    offsets[f + 1] = static_cast<int>(points.size());
+    std::swap(active, next);
   }
+  out.mean = area_sum > 0 ? weighted / area_sum : kNaN;
+  return out;
 }
 
 // The points that may be vertices of their convex hull: those not strictly inside (by more than
@@ -776,43 +882,16 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
   if (!given_bvh) own_bvh = std::make_unique<TriangleBvh>(model);
   const TriangleBvh& model_bvh = given_bvh ? *given_bvh : *own_bvh;
   lap("model_bvh");
-  std::vector<Vec3> cage_points;
-  std::vector<int> offsets;
-  sample_faces(cage, options.cage_samples, cage_points, offsets);
-  std::vector<double> cage_dist(cage_points.size(), kInf);
   // Far above the rounding error of a distance, a box centre or a radius, far below anything
   // measured.
   Aabb both = bounding_box(model.V);
   both.extend(cage_bvh.bounds());
   const double rounding =
       1e-9 * (diagonal + both.min.cwiseAbs().cwiseMax(both.max.cwiseAbs()).maxCoeff());
+  CageDistances cage_dist;
   if (!model.F.empty()) {
-    // A lattice point's distance is at most its neighbour's plus the step between them: that
-    // bound prunes the model BVH from the first node, and the closest point found is the same.
-#pragma omp parallel for schedule(dynamic, \
-                                  1) if (static_cast <int>(cage_points.size()) > kParallelMin)
-    for (int f = 0; f < nf; ++f) {
-      const int count = offsets[f + 1] - offsets[f];
-      int n = 0;
-      while ((n + 1) * (n + 2) / 2 < count) ++n;
-      int k = offsets[f], row_start = -1;
-      for (int i = 0; i <= n; ++i) {
-        for (int j = 0; j <= n - i; ++j, ++k) {
-          const int ref =
-              j > 0 ? k - 1 : row_start;  // the previous point, or the row below's first
-          double limit_sq = kInf;
-          if (ref >= 0) {
-            const double reach =
-                cage_dist[ref] + (cage_points[k] - cage_points[ref]).norm() + rounding;
-            limit_sq = reach * reach;
-          }
-          TriangleBvh::Closest c = model_bvh.closest_point(cage_points[k], limit_sq);
-          if (c.face < 0) c = model_bvh.closest_point(cage_points[k]);
-          cage_dist[k] = std::sqrt(c.distance_sq);
-        }
-        row_start = k - (n + 1 - i);
-      }
-    }
+    cage_dist = measure_cage_to_model(cage, model_bvh, options.cage_samples,
+                                      options.hausdorff_tolerance * diagonal, rounding);
   }
 
   lap("cage_to_model");
@@ -895,9 +974,7 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
   // 5: contact, with the exact minimum distance. Point distances give an upper bound d0 on the
   // distance between the surfaces; a closer pair of triangles must lie within d0 of each other.
   const double clearance = options.clearance * diagonal;
-  double bound = kInf;
-  for (double d : cage_dist) bound = std::min(bound, d);
-  bound = std::min(bound, nearest);
+  const double bound = std::min(cage_dist.nearest, nearest);
   std::vector<double> face_min(nf, kInf);
   if (!model.F.empty()) {
     const double radius = std::max(bound, clearance), slack = 1e-9 * diagonal;
@@ -954,19 +1031,8 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
   lap("contact");
   // Measures.
   if (!model.F.empty()) {
-    double hausdorff = 0, weighted = 0, area_sum = 0;
-    for (int f = 0; f < nf; ++f) {
-      double sum = 0;
-      for (int i = offsets[f]; i < offsets[f + 1]; ++i) {
-        hausdorff = std::max(hausdorff, cage_dist[i]);
-        sum += cage_dist[i];
-      }
-      const double area = face_area(cage, f);
-      weighted += area * sum / (offsets[f + 1] - offsets[f]);
-      area_sum += area;
-    }
-    out.hausdorff_cage_to_model = hausdorff / diagonal;
-    out.mean_distance_cage_to_model = area_sum > 0 ? weighted / area_sum / diagonal : kNaN;
+    out.hausdorff_cage_to_model = cage_dist.farthest / diagonal;
+    out.mean_distance_cage_to_model = cage_dist.mean / diagonal;
   }
   out.hausdorff_model_to_cage = farthest / diagonal;
   measure_triangle_shapes(cage, out);

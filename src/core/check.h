@@ -45,8 +45,10 @@ struct CheckOptions {
                                // 0: only touching or crossing counts as contact
   int surface_samples = 4096;  // random model surface points for check 7 and Hausdorff model->cage
   uint32_t seed = 1;           // of the surface samples: same seed, same points
-  int cage_samples = 20000;    // about this many cage surface points (at least the vertices and a
-                               // few per face) for Hausdorff and mean distance cage->model
+  int cage_samples = 4096;     // about this many pieces of the cage's faces (split 1:4 evenly)
+                               // whose centroids give the mean distance cage->model
+  double hausdorff_tolerance = 1e-4;  // of the diagonal: the Hausdorff distance cage->model found
+                                      // is at most this much below the true one
 };
 
 /// What check_cage found. Counts are of the offending elements (0 when the check passed).
@@ -84,9 +86,9 @@ struct CageCheck {
   bool model_closed = false;              // every model edge in an even, non-zero number of faces
   double volume_ratio = kNaN;             // vol(cage) / vol(model); NaN unless both are closed
   double hull_volume_ratio = kNaN;        // vol(cage) / vol(convex hull of the model's vertices)
-  double hausdorff_cage_to_model = kNaN;  // max over cage samples of the distance to the model
+  double hausdorff_cage_to_model = kNaN;  // max over the cage (within the tolerance, below)
   double hausdorff_model_to_cage = kNaN;  // max over model vertices and samples
-  double mean_distance_cage_to_model = kNaN;  // area-weighted over the cage
+  double mean_distance_cage_to_model = kNaN;  // area-weighted over the cage (midpoint rule)
   double min_angle_deg = kNaN;                // smallest angle of a cage triangle
   double max_aspect_ratio = kNaN;  // largest longest-edge / (2 sqrt 3 inradius): 1 if equilateral
   double min_distance = kNaN;      // smallest cage-model distance, absolute (0 if they meet)

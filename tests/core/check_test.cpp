@@ -129,6 +129,52 @@ TEST(Check, BoxAroundSphereIsValid) {
   EXPECT_NEAR(c.max_aspect_ratio, (2 * std::sqrt(2.0) + 2) / (2 * std::sqrt(3.0)), 1e-9);
 }
 
+TEST(Check, HausdorffIsTheFarthestPointInsideAFace) {
+  // Eight small cubes (half size s) near the corners of the cage, shifted by delta along y and
+  // epsilon along z: a point of a cage side is farthest from them at the centre of their four
+  // nearest, at 0.75 from each along both axes in the side and dy from them across it. The -y
+  // side is the farthest (dy = 0.25 + delta): its centre (0, -1.5, epsilon) lies on no edge of
+  // the two triangles, far from any vertex, where samples would fall short.
+  const double s = 0.25, delta = 0.1, epsilon = 0.05;
+  Mesh model;
+  for (int i = 0; i < 8; ++i) {
+    const Vec3 c(i & 1 ? 1 : -1, (i & 2 ? 1 : -1) + delta, (i & 4 ? 1 : -1) + epsilon);
+    model = merge(model, box(c - Vec3::Constant(s), c + Vec3::Constant(s)));
+  }
+  const double exact = std::sqrt((0.5 - s + delta) * (0.5 - s + delta) + 2 * 0.75 * 0.75);
+  const CageCheck c = check_cage(model, cube(1.5));
+  ASSERT_TRUE(c.valid()) << c.reason;
+  const double found = c.hausdorff_cage_to_model * c.diagonal;
+  const double tolerance = CheckOptions{}.hausdorff_tolerance * c.diagonal;
+  EXPECT_LE(found, exact + 1e-9);
+  EXPECT_GE(found, exact - tolerance);
+  // A coarser tolerance stays within its own bound.
+  CheckOptions coarse;
+  coarse.hausdorff_tolerance = 0.01;
+  const double rough = check_cage(model, cube(1.5), coarse).hausdorff_cage_to_model * c.diagonal;
+  EXPECT_LE(rough, exact + 1e-9);
+  EXPECT_GE(rough, exact - 0.01 * c.diagonal);
+}
+
+TEST(Check, MeanDistanceIsTheAreaWeightedMean) {
+  // A cube cage of half size 1.5 around the cube of half size 1: a side point (y, z) is
+  // sqrt(0.25 + max(|y| - 1, 0)^2 + max(|z| - 1, 0)^2) from the model, the same on every side.
+  // The reference is a fine midpoint sum over one side.
+  const int n = 1500;
+  double sum = 0;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const double y = -1.5 + 3.0 * (i + 0.5) / n, z = -1.5 + 3.0 * (j + 0.5) / n;
+      const double dy = std::max(std::abs(y) - 1, 0.0), dz = std::max(std::abs(z) - 1, 0.0);
+      sum += std::sqrt(0.25 + dy * dy + dz * dz);
+    }
+  }
+  const double exact = sum / (double(n) * n);
+  const CageCheck c = check_cage(cube(1), cube(1.5));
+  EXPECT_NEAR(c.mean_distance_cage_to_model * c.diagonal, exact, 0.002 * exact);
+  EXPECT_NEAR(c.hausdorff_cage_to_model * c.diagonal, 0.5 * std::sqrt(3.0), 1e-9);
+}
+
 TEST(Check, SphereAroundSphereIsValidAndTight) {
   const Mesh model = sphere(3);
   const CageCheck c = check_cage(model, sphere(2, 1.2));
