@@ -125,20 +125,28 @@ EdgeCounts count_edges(const Mesh& mesh) {
       if (p != q) upper[fill[std::min(p, q)]++] = 2 * std::max(p, q) + (p < q);
     }
   }
-  EdgeCounts counts;
+  // Integer sums and an "and": the same on any number of threads.
+  int boundary = 0, nonmanifold = 0, misoriented = 0, odd = 0;
+#pragma omp parallel for schedule(static) reduction(+ : boundary, nonmanifold, misoriented, odd) \
+    if (nv > 16 * kParallelMin)
   for (int a = 0; a < nv; ++a) {
     std::sort(upper.begin() + start[a], upper.begin() + start[a + 1]);
     for (int i = start[a]; i < start[a + 1];) {
       int j = i, forward = 0;
       while (j < start[a + 1] && upper[j] / 2 == upper[i] / 2) forward += upper[j++] & 1;
       const int n = j - i;
-      if (n == 1) ++counts.boundary;
-      if (n > 2) ++counts.nonmanifold;
-      if (n % 2) counts.paired = false;
-      if (n >= 2 && 2 * forward != n) ++counts.misoriented;
+      boundary += n == 1;
+      nonmanifold += n > 2;
+      odd += n % 2;
+      misoriented += n >= 2 && 2 * forward != n;
       i = j;
     }
   }
+  EdgeCounts counts;
+  counts.boundary = boundary;
+  counts.nonmanifold = nonmanifold;
+  counts.misoriented = misoriented;
+  counts.paired = odd == 0;
   return counts;
 }
 
@@ -337,13 +345,47 @@ Split split_points(std::vector<ModelPoint>& points, int begin, int end, Keep&& k
   return out;
 }
 
+// A point whose side of the cage is known: its cage-free ball (radius its distance d) and that of
+// a point p overlapping join them without crossing the cage, so p is on the same side; that saves
+// p's ray casts. Also p is at most d + |p - anchor| from the cage, which bounds its search.
+struct Anchor {
+  Vec3 p;
+  double d;
+  Where side;  // Inside or Outside
+};
+
+// Distance of p to the cage, with the anchor (or null) bounding the search.
+double distance_from(const ModelPointQuery& q, const Vec3& p, const Anchor* anchor) {
+  TriangleBvh::Closest c;
+  if (anchor) {
+    const double reach = anchor->d + (p - anchor->p).norm() + q.rounding;
+    c = q.cage_bvh.closest_point(p, reach * reach);
+  }
+  if (c.face < 0) c = q.cage_bvh.closest_point(p);
+  return std::sqrt(c.distance_sq);
+}
+
+// Does p, at distance d from the cage, share the anchor's side by their overlapping balls?
+bool joined(const ModelPointQuery& q, const Vec3& p, double d, const Anchor* anchor) {
+  return anchor && d > q.on_surface &&
+         (p - anchor->p).norm() < d + anchor->d - 2 * (q.on_surface + q.rounding);
+}
+
+// The side of p, at distance d from the cage: the anchor's if their balls overlap.
+Where side_from(const ModelPointQuery& q, const Vec3& p, double d, const Anchor* anchor) {
+  if (!q.locate) return Where::Inside;
+  if (joined(q, p, d, anchor)) return anchor->side;
+  return locate_point(q.cage_bvh, p, d, q.on_surface, q.near_surface);
+}
+
 // Points [begin, end) of q.points, whose bounding box is `box`; reorders them (deterministically,
-// by their coordinates only).
-void locate_group(const ModelPointQuery& q, int begin, int end, const Aabb& box, int depth) {
+// by their coordinates only). anchor: the last point located on the way here, or null.
+void locate_group(const ModelPointQuery& q, int begin, int end, const Aabb& box, int depth,
+                  const Anchor* anchor) {
   if (end - begin > kGroupMin && depth < 64) {
     const Vec3 centre = box.center();
     const double radius = 0.5 * box.diagonal();
-    const double d = std::sqrt(q.cage_bvh.closest_point(centre).distance_sq);
+    const double d = distance_from(q, centre, anchor);
     // Points nearer the centre than this are in its cage-free ball, and not on the cage.
     const double reach = d - q.on_surface - q.rounding;
     int axis = 0;
@@ -360,39 +402,48 @@ void locate_group(const ModelPointQuery& q, int begin, int end, const Aabb& box,
       parts = split_points(
           q.points, begin, end, [](const Vec3&) { return false; }, axis, centre[axis]);
     }
-    if (parts.left > begin) {
-      const Where side = q.locate
-                             ? locate_point(q.cage_bvh, centre, d, q.on_surface, q.near_surface)
-                             : Where::Inside;
-      for (int i = begin; i < parts.left; ++i) {
-        const int k = q.points[i].index;
-        const double offset = (q.points[i].p - centre).norm();
-        q.lower[k] = d - offset;
-        q.upper[k] = d + offset;
-        q.where[k] = side;
-      }
+    // The centre's side when points need it, or when it comes for free: it anchors the rest.
+    Anchor here{centre, d, Where::Inside};
+    if (q.locate && (parts.left > begin || joined(q, centre, d, anchor))) {
+      here.side = side_from(q, centre, d, anchor);
+      if (d > q.on_surface) anchor = &here;
+    }
+    for (int i = begin; i < parts.left; ++i) {
+      const int k = q.points[i].index;
+      const double offset = (q.points[i].p - centre).norm();
+      q.lower[k] = d - offset;
+      q.upper[k] = d + offset;
+      q.where[k] = here.side;
     }
     if (parts.left == end) return;
     if (parts.right == parts.left || parts.right == end) {
       // The points outside the ball are all on one side of the centre: their own box is smaller.
       const Aabb& rest = parts.right == end ? parts.left_box : parts.right_box;
-      locate_group(q, parts.left, end, rest, depth + 1);
+      locate_group(q, parts.left, end, rest, depth + 1, anchor);
     } else if (end - parts.left > kTaskMin) {
+      // (`here` outlives the task: this frame waits for it.)
 #pragma omp task default(shared)
-      locate_group(q, parts.left, parts.right, parts.left_box, depth + 1);
-      locate_group(q, parts.right, end, parts.right_box, depth + 1);
+      locate_group(q, parts.left, parts.right, parts.left_box, depth + 1, anchor);
+      locate_group(q, parts.right, end, parts.right_box, depth + 1, anchor);
 #pragma omp taskwait
     } else {
-      locate_group(q, parts.left, parts.right, parts.left_box, depth + 1);
-      locate_group(q, parts.right, end, parts.right_box, depth + 1);
+      locate_group(q, parts.left, parts.right, parts.left_box, depth + 1, anchor);
+      locate_group(q, parts.right, end, parts.right_box, depth + 1, anchor);
     }
     return;
   }
+  // Point by point, each anchoring the next.
+  Anchor last;
   for (int i = begin; i < end; ++i) {
     const ModelPoint& m = q.points[i];
-    const double d = std::sqrt(q.cage_bvh.closest_point(m.p).distance_sq);
+    const double d = distance_from(q, m.p, anchor);
+    const Where side = side_from(q, m.p, d, anchor);
     q.dist[m.index] = d;
-    if (q.locate) q.where[m.index] = locate_point(q.cage_bvh, m.p, d, q.on_surface, q.near_surface);
+    q.where[m.index] = side;
+    if (q.locate && d > q.on_surface) {
+      last = {m.p, d, side};
+      anchor = &last;
+    }
   }
 }
 
@@ -673,6 +724,95 @@ std::vector<Vec3> hull_candidates(const std::vector<Vec3>& points, double margin
   return out;
 }
 
+// hull_candidates' idea once more, much finer: the points not strictly inside (by more than
+// `margin`) the hull of an even subsample of them, plus that hull's vertices. A point is inside a
+// convex hull about an interior point o exactly when it is below the plane of the facet whose cone
+// from o holds it. That facet is found by walking across facets from the last one found (points
+// come in mesh order, near each other), and a point is dropped only when it is below that facet's
+// and its three neighbours' planes by the margin: a walk that rounding ends beside the right facet
+// keeps the point rather than drop it. Fixed chunks of points start from facet 0, so the result
+// does not depend on the threads.
+std::vector<Vec3> drop_inside_sample_hull(const std::vector<Vec3>& points, double margin) {
+  constexpr int kSample = 4096;
+  const int np = static_cast<int>(points.size());
+  if (np < 4 * kSample) return points;
+  std::vector<Vec3> sample;
+  for (int i = 0; i < np; i += np / kSample) sample.push_back(points[i]);
+  Mesh hull;
+  try {
+    hull = convex_hull(sample);
+  } catch (const Error&) {
+    return points;
+  }
+  const int nf = static_cast<int>(hull.F.size()), nv = static_cast<int>(hull.V.size());
+  Vec3 o = Vec3::Zero();
+  for (const Vec3& v : hull.V) o += v;
+  o /= nv;
+  std::vector<Vec3> normal(nf);
+  std::vector<double> offset(nf);
+  std::vector<std::array<Vec3, 3>> side(nf);  // side[f][k] . w >= 0: w beside edge k, inward
+  std::vector<std::array<int, 3>> across(nf, {-1, -1, -1});
+  std::vector<std::pair<int64_t, int>> edges;  // (directed edge key, 3 f + k)
+  for (int f = 0; f < nf; ++f) {
+    const Tri& t = hull.F[f];
+    const Vec3 &a = hull.V[t[0]], &b = hull.V[t[1]], &c = hull.V[t[2]];
+    const Vec3 n = (b - a).cross(c - a);
+    const double longest_sq =
+        std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+    if (!(n.norm() > 1e-6 * longest_sq)) return points;  // as in hull_candidates: no slivers
+    normal[f] = n.normalized();
+    offset[f] = normal[f].dot(a) - margin;
+    for (int k = 0; k < 3; ++k) {
+      side[f][k] = (hull.V[t[k]] - o).cross(hull.V[t[(k + 1) % 3]] - o);
+      edges.push_back({int64_t(t[k]) * nv + t[(k + 1) % 3], 3 * f + k});
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  for (int f = 0; f < nf; ++f) {
+    const Tri& t = hull.F[f];
+    for (int k = 0; k < 3; ++k) {
+      const int64_t twin = int64_t(t[(k + 1) % 3]) * nv + t[k];
+      auto it = std::lower_bound(edges.begin(), edges.end(), std::make_pair(twin, -1));
+      if (it == edges.end() || it->first != twin) return points;  // not closed: keep all
+      across[f][k] = it->second / 3;
+    }
+  }
+  auto below = [&](int f, const Vec3& p) { return normal[f].dot(p) < offset[f]; };
+  std::vector<char> keep(np, 1);
+  constexpr int kChunk = 4096;
+  const int chunks = (np + kChunk - 1) / kChunk;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int chunk = 0; chunk < chunks; ++chunk) {
+    int f = 0;
+    for (int i = chunk * kChunk; i < std::min(np, (chunk + 1) * kChunk); ++i) {
+      const Vec3& p = points[i];
+      const Vec3 w = p - o;
+      bool found = false;
+      for (int step = 0; step < nf && !found; ++step) {
+        int worst = -1;
+        double worst_value = 0;
+        for (int k = 0; k < 3; ++k) {
+          const double g = side[f][k].dot(w);
+          if (g < worst_value) worst_value = g, worst = k;
+        }
+        if (worst < 0) {
+          found = true;
+        } else {
+          f = across[f][worst];
+        }
+      }
+      if (!found) continue;  // kept
+      keep[i] = !(below(f, p) && below(across[f][0], p) && below(across[f][1], p) &&
+                  below(across[f][2], p));
+    }
+  }
+  std::vector<Vec3> out = hull.V;
+  for (int i = 0; i < np; ++i) {
+    if (keep[i]) out.push_back(points[i]);
+  }
+  return out;
+}
+
 void measure_triangle_shapes(const Mesh& mesh, CageCheck& out) {
   double min_angle = kInf, max_aspect = 0;
   for (const Tri& t : mesh.F) {
@@ -911,7 +1051,7 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
     for (const ModelPoint& m : points) box.extend(m.p);
 #pragma omp parallel if (nm > kParallelMin)
 #pragma omp single
-    locate_group(query, 0, nm, box, 0);
+    locate_group(query, 0, nm, box, 0, nullptr);
   }
   // Exact distances where a ball's bounds leave the largest open. The largest lower bound is at
   // most the largest distance, so a point whose upper bound is below it (with room for rounding)
@@ -982,6 +1122,10 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
     for (int f = 0; f < nf; ++f) {
       const Tri& t = cage.F[f];
       const Vec3 &a = cage.V[t[0]], &b = cage.V[t[1]], &c = cage.V[t[2]];
+      // Most faces are farther than the radius from all of the model (one of them is at the best
+      // distance found): the BVH's own test says so with plane bounds on whole nodes, far sooner
+      // than the search below, which would visit every model triangle in the face's grown box.
+      if (!model_bvh.triangle_within(a, b, c, radius + slack)) continue;
       // Model triangles entirely farther than the best distance from the face's plane, on one
       // side, cannot be closer: most candidates of a tight cage go that way, before any exact test.
       // Nor can those entirely beyond one of the planes through an edge, square to the face, by
@@ -1043,7 +1187,8 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
     const double model_volume = std::abs(signed_volume(model));
     if (out.model_closed && model_volume > 0) out.volume_ratio = out.cage_volume / model_volume;
     try {
-      const double hull_volume = signed_volume(convex_hull(hull_candidates(model.V, rounding)));
+      const double hull_volume = signed_volume(
+          convex_hull(drop_inside_sample_hull(hull_candidates(model.V, rounding), rounding)));
       if (hull_volume > 0) out.hull_volume_ratio = out.cage_volume / hull_volume;
     } catch (const Error&) {
       // A flat model has no hull volume: the ratio stays NaN.

@@ -523,6 +523,20 @@ TEST(Check, HullRatioIsThatOfEveryVertex) {
   EXPECT_NEAR(c.hull_volume_ratio, c.cage_volume / hull_volume, 1e-12 * c.hull_volume_ratio);
 }
 
+TEST(Check, HullRatioOfABumpySphereIsThatOfEveryVertex) {
+  // 65k vertices at radii between 0.9 and 1: enough hull candidates for the second, finer
+  // culling pass (against the hull of a subsample), and many of them inside the hull.
+  Mesh model = sphere(7);
+  uint32_t state = 12345;
+  for (Vec3& v : model.V) {
+    state = state * 1664525u + 1013904223u;
+    v *= 0.9 + 0.1 * (state >> 8) / double(1 << 24);
+  }
+  const CageCheck c = check_cage(model, cube(1.5));
+  const double hull_volume = signed_volume(convex_hull(model.V));
+  EXPECT_NEAR(c.hull_volume_ratio, c.cage_volume / hull_volume, 1e-12 * c.hull_volume_ratio);
+}
+
 TEST(Check, GivenModelBvhGivesTheSameResults) {
   const Mesh model = sphere(3);
   Mesh cage = sphere(2, 1.1);
