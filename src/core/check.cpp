@@ -8,35 +8,44 @@
 //   at v share a direction (both triangles are convex and coincide with their cones near v), which
 //   is a test on the line where their planes cross. Pairs sharing an edge can only meet beyond it
 //   when they are coplanar on the same side (a fold).
-// - Contact and the minimum distance: an upper bound from point distances, then exact
-//   triangle-triangle distances for the model triangles within that bound of each cage face
-//   (those farther than it from the face's plane or beyond an edge's plane need none).
+// - Contact and the minimum distance: an upper bound from point distances (the smallest found by
+//   the two searches below), then exact triangle-triangle distances for the model triangles within
+//   that bound of each cage face (those farther than it from the face's plane or beyond an edge's
+//   plane need none). A face the BVH's plane-pruned proximity test finds farther than the bound
+//   from all of the model needs no search at all: most of them.
 // - Inside: ray parity against the cage BVH along two fixed skew directions; when they disagree
 //   or the point is very near the cage, the exact winding number (sum of solid angles) decides.
 //   The model's points are taken in groups split along their widest axis: the ball about a
 //   group's centre with radius the centre's distance to the cage holds no cage point, so the
 //   centre's side is the side of every point in it. Only points near the cage go one by one.
-// - Hausdorff cage->model: branch and bound over 1:4 subdivisions of the cage's faces. The
-//   distance d to the model is 1-Lipschitz and at most the distance to any one model triangle
-//   (convex, so largest at a corner of a piece): over a piece with centroid c whose closest model
-//   triangle is g, max d <= min(d(c) + R, max over its corners of dist(corner, g)), R the
-//   centroid's distance to its farthest corner. The largest d found (at the cage's vertices and
-//   the pieces' centroids) is a lower bound L; a piece whose bound exceeds L by more than the
-//   tolerance (1e-4 of the diagonal) is split, the others are done. The value reported is L: at
-//   most the tolerance below the true maximum, never above it. Levels are measured one at a time
-//   and decided in order, so the pieces do not depend on the threads.
-// - Mean distance cage->model: the same search splits every face first into about
-//   CheckOptions::cage_samples pieces of equal area (4096); the mean is the area-weighted mean of
-//   d at the centroids of the final pieces (the midpoint rule; on the 58k-face bunny's 300-face
-//   cage 1.1 % below the limit, where the old 44k-point lattice was 1.9 % above it).
+//   Two such balls that overlap join their centres without crossing the cage, so a point (or a
+//   group's centre) whose ball overlaps that of the last point located takes its side without
+//   casting rays; that last point also bounds the closest-point search (d is 1-Lipschitz).
+// - Hausdorff cage->model, in one pass: branch and bound over 1:4 subdivisions of the cage's
+//   faces. The distance d to the model is 1-Lipschitz and at most the distance to any one model
+//   triangle (convex, so largest at a corner of a piece): over a piece with centroid c whose
+//   closest model triangle is g, max d <= min(d(c) + R, max over its corners of dist(corner, g)),
+//   R the centroid's distance to its farthest corner. The largest d found (at the cage's
+//   vertices and the pieces' centroids) is a lower bound L; a piece whose bound exceeds L by more
+//   than the tolerance (CheckOptions::hausdorff_tolerance, 1e-4 of the diagonal) is split, the
+//   others are done. The value reported is L: at most the tolerance below the true maximum,
+//   never above it. Levels are measured one at a time and decided in order, so the pieces do not
+//   depend on the threads. The search starts from pieces of equal area, about
+//   CheckOptions::cage_samples (4096) of them.
+// - Mean distance cage->model: the area-weighted mean of d at the centroids of the final pieces
+//   of that search (the midpoint rule). On the 58k-face bunny's 300-face cage it is 1.1 % below
+//   its limit (measured with 1M pieces), where the former 44k-point lattice, which weighted its
+//   points equally, was 1.9 % above it.
 // - Hausdorff model->cage: closest points on the cage's BVH from the model's vertices plus random
 //   surface samples, of which only the largest is reported: a point in a ball is within its
 //   offset of the centre's distance, and the points that may be the farthest by those bounds are
 //   measured exactly.
 // - The convex hull of the model's vertices by qhull, after dropping the vertices strictly inside
-//   the hull of a few dozen extreme ones (which leaves the hull unchanged).
-// Every parallel loop or task writes per-item results that are then reduced serially, and groups
-// depend on coordinates only, so results do not depend on the number of threads.
+//   the hull of a few dozen extreme ones, then those strictly inside the hull of a subsample of
+//   the rest (each leaves the hull unchanged).
+// Every parallel loop or task writes per-item results that are then reduced serially (or are
+// integer sums), and groups depend on coordinates only, so results do not depend on the number of
+// threads.
 #include "core/check.h"
 
 #include <omp.h>
@@ -536,9 +545,7 @@ struct CageDistances {
 // A triangle of a subdivided cage face, waiting to be measured.
 struct Piece {
   std::array<Vec3, 3> corner;
-  double reach;  // an upper bound on its centroid's distance (the parent's), or infinity
-  int face;      // of the cage
-  int level;     // of subdivision: the face itself is 0
+  double reach;  // an upper bound on its centroid's distance
 };
 
 // tolerance: absolute. target: about this many pieces in all for the mean (faces are split
@@ -550,16 +557,16 @@ CageDistances measure_cage_to_model(const Mesh& cage, const TriangleBvh& model_b
   const int nf = static_cast<int>(cage.F.size()), ncv = static_cast<int>(cage.V.size());
   // The cage's vertices first: the farthest point is often one of them, and a good lower bound
   // from the start prunes most pieces at once.
-  {
-    std::vector<double> d(ncv, kInf);
+  std::vector<double> vertex_dist(ncv, kInf);
 #pragma omp parallel for schedule(static) if (ncv > kParallelMin)
-    for (int v = 0; v < ncv; ++v) d[v] = std::sqrt(model_bvh.closest_point(cage.V[v]).distance_sq);
-    for (double x : d) {
-      out.farthest = std::max(out.farthest, x);
-      out.nearest = std::min(out.nearest, x);
-    }
-    out.evaluations += ncv;
+  for (int v = 0; v < ncv; ++v) {
+    vertex_dist[v] = std::sqrt(model_bvh.closest_point(cage.V[v]).distance_sq);
   }
+  for (double x : vertex_dist) {
+    out.farthest = std::max(out.farthest, x);
+    out.nearest = std::min(out.nearest, x);
+  }
+  out.evaluations += ncv;
   const double total_area = surface_area(cage);
   std::vector<int> even_level(nf, 0);  // split this often regardless of the bounds
   for (int f = 0; f < nf; ++f) {
@@ -568,10 +575,29 @@ CageDistances measure_cage_to_model(const Mesh& cage, const TriangleBvh& model_b
       even_level[f] =
           std::min(kMaxEvenLevel, static_cast<int>(std::lround(std::log(share) / std::log(4.0))));
   }
-  std::vector<Piece> active(nf);
+  // The search starts from the even pieces, whose distances the corners' bound: no coarser piece
+  // needs measuring for the mean, nor would it prune any of them.
+  std::vector<Piece> active;
+  std::vector<std::array<Vec3, 3>> split, finer;
   for (int f = 0; f < nf; ++f) {
     const Tri& t = cage.F[f];
-    active[f] = {{cage.V[t[0]], cage.V[t[1]], cage.V[t[2]]}, kInf, f, 0};
+    split.assign(1, {cage.V[t[0]], cage.V[t[1]], cage.V[t[2]]});
+    for (int level = 0; level < even_level[f]; ++level) {
+      finer.clear();
+      for (const auto& [a, b, c] : split) {
+        const Vec3 ab = (a + b) / 2, bc = (b + c) / 2, ca = (c + a) / 2;
+        finer.insert(finer.end(), {{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {bc, ca, ab}});
+      }
+      std::swap(split, finer);
+    }
+    for (const std::array<Vec3, 3>& piece : split) {
+      const Vec3 centre = (piece[0] + piece[1] + piece[2]) / 3;
+      double reach = kInf;
+      for (int k = 0; k < 3; ++k) {
+        reach = std::min(reach, vertex_dist[t[k]] + (centre - cage.V[t[k]]).norm());
+      }
+      active.push_back({piece, reach + rounding});
+    }
   }
   std::vector<double> dist, bound;
   std::vector<Piece> next;
@@ -609,7 +635,7 @@ CageDistances measure_cage_to_model(const Mesh& cage, const TriangleBvh& model_b
     for (int i = 0; i < n; ++i) {
       const Piece& piece = active[i];
       const auto& [a, b, c] = piece.corner;
-      if (refine && (piece.level < even_level[piece.face] || bound[i] > out.farthest + tolerance)) {
+      if (refine && bound[i] > out.farthest + tolerance) {
         // A child's centroid is within |child centroid - centroid| of this centroid's distance.
         const Vec3 centre = (a + b + c) / 3;
         const Vec3 ab = (a + b) / 2, bc = (b + c) / 2, ca = (c + a) / 2;
@@ -617,7 +643,7 @@ CageDistances measure_cage_to_model(const Mesh& cage, const TriangleBvh& model_b
              {std::array<Vec3, 3>{a, ab, ca}, std::array<Vec3, 3>{ab, b, bc},
               std::array<Vec3, 3>{ca, bc, c}, std::array<Vec3, 3>{bc, ca, ab}}) {
           const double step = ((t[0] + t[1] + t[2]) / 3 - centre).norm();
-          next.push_back({t, dist[i] + step + rounding, piece.face, piece.level + 1});
+          next.push_back({t, dist[i] + step + rounding});
         }
       } else {
         const double area = 0.5 * (b - a).cross(c - a).norm();
