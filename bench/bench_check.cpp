@@ -1,11 +1,14 @@
 // Benchmark of check_cage on large models: the bunny subdivided 1:4 once to four times (15k to
 // 940k faces) against one 300-face cage made by the pipeline on the plain bunny. Midpoint
-// subdivision keeps the surface, so that cage wraps every level. Run:
+// subdivision keeps the surface, so that cage wraps every level. CheckSubdividedBunny builds the
+// model's BVH inside the check (as `autocage check` does); CheckSubdividedBunnyGivenBvh is given
+// one (as `autocage generate` gives the pipeline's), which leaves the check's own work. Run:
 //   build/bin/autocage_bench --benchmark_filter=Check
 #include <benchmark/benchmark.h>
 
 #include <map>
 
+#include "core/bvh.h"
 #include "core/check.h"
 #include "core/mesh_io.h"
 #include "core/pipeline.h"
@@ -46,6 +49,22 @@ void CheckSubdividedBunny(benchmark::State& state) {
   for (const auto& [phase, seconds] : check.phase_seconds) state.counters[phase] = seconds;
 }
 BENCHMARK(CheckSubdividedBunny)->DenseRange(1, 4)->Unit(benchmark::kMillisecond);
+
+void CheckSubdividedBunnyGivenBvh(benchmark::State& state) {
+  const Mesh& model = subdivided_bunny(static_cast<int>(state.range(0)));
+  const TriangleBvh bvh(model);
+  const Mesh& cage = bunny_cage();
+  CageCheck check;
+  for (auto _ : state) {
+    check = check_cage(model, bvh, cage);
+    benchmark::DoNotOptimize(check);
+  }
+  state.counters["faces"] = static_cast<double>(model.F.size());
+  state.counters["valid"] = check.valid();
+  state.counters["hausdorff"] = check.hausdorff_cage_to_model;
+  for (const auto& [phase, seconds] : check.phase_seconds) state.counters[phase] = seconds;
+}
+BENCHMARK(CheckSubdividedBunnyGivenBvh)->DenseRange(1, 4)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace autocage
