@@ -42,7 +42,8 @@
 //   measured exactly.
 // - The convex hull of the model's vertices by qhull, after dropping the vertices strictly inside
 //   the hull of a few dozen extreme ones, then those strictly inside the hull of a subsample of
-//   the rest (each leaves the hull unchanged).
+//   the rest (each leaves the hull unchanged). It depends on the model alone and qhull is serial,
+//   so it runs on a thread of its own beside the other checks.
 // Every parallel loop or task writes per-item results that are then reduced serially (or are
 // integer sums), and groups depend on coordinates only, so results do not depend on the number of
 // threads.
@@ -54,6 +55,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <future>
 #include <memory>
 #include <numeric>
 #include <random>
@@ -974,7 +976,8 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
   out.faces = static_cast<int>(cage.F.size());
   out.vertices = static_cast<int>(cage.V.size());
   out.face_ratio = model.F.empty() ? kNaN : double(cage.F.size()) / double(model.F.size());
-  out.diagonal = bounding_box(model.V).diagonal();
+  const Aabb model_box = bounding_box(model.V);
+  out.diagonal = model_box.diagonal();
   const double diagonal = out.diagonal > 0 ? out.diagonal : 1.0;  // a single-point model
   auto set = [&](CheckKind kind, bool ok, std::string detail) {
     out.status[static_cast<int>(kind)] = ok ? CheckStatus::Passed : CheckStatus::Failed;
@@ -1012,6 +1015,24 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
   }
 
   lap("topology");
+  // The hull of the model's vertices depends on the model alone, and qhull runs on one thread:
+  // it runs beside the checks below, which leave a core idle now and then.
+  std::future<double> hull_volume;
+  if (cage_closed) {
+    hull_volume = std::async(std::launch::async, [&model, &model_box, diagonal] {
+      try {
+        // Above the rounding of a plane test (which grows with the coordinates): a point is
+        // dropped only when certainly inside.
+        const double margin =
+            1e-9 *
+            (diagonal + model_box.min.cwiseAbs().cwiseMax(model_box.max.cwiseAbs()).maxCoeff());
+        return signed_volume(
+            convex_hull(drop_inside_sample_hull(hull_candidates(model.V, margin), margin)));
+      } catch (const Error&) {
+        return kNaN;  // a flat model has no hull volume: the ratio stays NaN
+      }
+    });
+  }
 
   // 4: degenerate faces and intersecting pairs.
   const TriangleBvh cage_bvh(cage);
@@ -1050,7 +1071,7 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
   lap("model_bvh");
   // Far above the rounding error of a distance, a box centre or a radius, far below anything
   // measured.
-  Aabb both = bounding_box(model.V);
+  Aabb both = model_box;
   both.extend(cage_bvh.bounds());
   const double rounding =
       1e-9 * (diagonal + both.min.cwiseAbs().cwiseMax(both.max.cwiseAbs()).maxCoeff());
@@ -1212,13 +1233,8 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
   if (cage_closed) {
     const double model_volume = std::abs(signed_volume(model));
     if (out.model_closed && model_volume > 0) out.volume_ratio = out.cage_volume / model_volume;
-    try {
-      const double hull_volume = signed_volume(
-          convex_hull(drop_inside_sample_hull(hull_candidates(model.V, rounding), rounding)));
-      if (hull_volume > 0) out.hull_volume_ratio = out.cage_volume / hull_volume;
-    } catch (const Error&) {
-      // A flat model has no hull volume: the ratio stays NaN.
-    }
+    const double volume = hull_volume.get();
+    if (volume > 0) out.hull_volume_ratio = out.cage_volume / volume;
   }
 
   lap("measures");
