@@ -84,8 +84,8 @@ constexpr double kNearSurface = 1e-6;
 // Loops over fewer point queries than this stay on one thread: starting threads costs more.
 constexpr int kParallelMin = 4096;
 // The distance cage->model: a face is split evenly at most this many times for the mean (4^8
-// pieces), and no level of the search holds more pieces than kMaxPieces (then the search stops
-// with what it found, which no real cage comes near: a few thousand pieces are usual).
+// pieces), and no level of the search splits into more than kMaxPieces pieces (then the search
+// stops with what it found, which no real cage comes near: a few hundred are usual).
 constexpr int kMaxEvenLevel = 8;
 constexpr int kMaxPieces = 1 << 20;
 
@@ -633,7 +633,9 @@ CageDistances measure_cage_to_model(const Mesh& cage, const TriangleBvh& model_b
       out.nearest = std::min(out.nearest, dist[i]);
     }
     next.clear();
-    const bool refine = n <= kMaxPieces / 4;
+    int open = 0;
+    for (int i = 0; i < n; ++i) open += bound[i] > out.farthest + tolerance;
+    const bool refine = open <= kMaxPieces / 4;
     for (int i = 0; i < n; ++i) {
       const Piece& piece = active[i];
       const auto& [a, b, c] = piece.corner;

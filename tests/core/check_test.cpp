@@ -148,6 +148,12 @@ TEST(Check, HausdorffIsTheFarthestPointInsideAFace) {
   const double tolerance = CheckOptions{}.hausdorff_tolerance * c.diagonal;
   EXPECT_LE(found, exact + 1e-9);
   EXPECT_GE(found, exact - tolerance);
+  // The search finds it from the whole faces too, without the even split for the mean.
+  CheckOptions whole;
+  whole.cage_samples = 0;
+  const double unsplit = check_cage(model, cube(1.5), whole).hausdorff_cage_to_model * c.diagonal;
+  EXPECT_LE(unsplit, exact + 1e-9);
+  EXPECT_GE(unsplit, exact - tolerance);
   // A coarser tolerance stays within its own bound.
   CheckOptions coarse;
   coarse.hausdorff_tolerance = 0.01;
