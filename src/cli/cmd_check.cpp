@@ -34,7 +34,7 @@ options:
   --clearance C     contact distance relative to the model's bbox diagonal, in [0, 1]
                     (default 0: only touching or crossing counts as contact)
   --samples N       random model surface points tested for check 7 (default 4096)
-  --cage-samples N  about this many cage surface points for the distances (default 20000)
+  --cage-samples N  about this many equal pieces of the cage for its mean distance (default 4096)
   --seed S          seed of the surface samples (default 1)
   -h, --help        show this help
 

@@ -569,6 +569,8 @@ CageDistances measure_cage_to_model(const Mesh& cage, const TriangleBvh& model_b
     out.nearest = std::min(out.nearest, x);
   }
   out.evaluations += ncv;
+  // Rounding to powers of 4 may double it, and every piece may need splitting once.
+  target = std::min(target, kMaxPieces / 8);
   const double total_area = surface_area(cage);
   std::vector<int> even_level(nf, 0);  // split this often regardless of the bounds
   for (int f = 0; f < nf; ++f) {
