@@ -541,7 +541,6 @@ struct CageDistances {
   double farthest = -kInf;  // largest distance found: within the tolerance below the true one
   double mean = kNaN;       // area-weighted, over the final pieces' centroids
   double nearest = kInf;    // smallest distance found (an upper bound on the surfaces' distance)
-  long evaluations = 0;     // closest-point queries made
 };
 
 // A triangle of a subdivided cage face, waiting to be measured.
@@ -568,7 +567,6 @@ CageDistances measure_cage_to_model(const Mesh& cage, const TriangleBvh& model_b
     out.farthest = std::max(out.farthest, x);
     out.nearest = std::min(out.nearest, x);
   }
-  out.evaluations += ncv;
   // Rounding to powers of 4 may double it, and every piece may need splitting once.
   target = std::min(target, kMaxPieces / 8);
   const double total_area = surface_area(cage);
@@ -579,8 +577,8 @@ CageDistances measure_cage_to_model(const Mesh& cage, const TriangleBvh& model_b
       even_level[f] =
           std::min(kMaxEvenLevel, static_cast<int>(std::lround(std::log(share) / std::log(4.0))));
   }
-  // The search starts from the even pieces, whose distances the corners' bound: no coarser piece
-  // needs measuring for the mean, nor would it prune any of them.
+  // The search starts from the even pieces, each with a bound from its face's corner distances:
+  // the mean needs no coarser piece measured, and no coarser piece would prune any of them.
   std::vector<Piece> active;
   std::vector<std::array<Vec3, 3>> split, finer;
   for (int f = 0; f < nf; ++f) {
@@ -628,7 +626,6 @@ CageDistances measure_cage_to_model(const Mesh& cage, const TriangleBvh& model_b
       }
       bound[i] = std::min(std::sqrt(corner_sq), dist[i] + std::sqrt(radius_sq)) + rounding;
     }
-    out.evaluations += n;
     // In order, on one thread: the pieces kept, and so every result, do not depend on the threads.
     for (int i = 0; i < n; ++i) {
       out.farthest = std::max(out.farthest, dist[i]);
