@@ -8,22 +8,45 @@
 //   at v share a direction (both triangles are convex and coincide with their cones near v), which
 //   is a test on the line where their planes cross. Pairs sharing an edge can only meet beyond it
 //   when they are coplanar on the same side (a fold).
-// - Contact and the minimum distance: an upper bound from point distances, then exact
-//   triangle-triangle distances for the model triangles within that bound of each cage face
-//   (those farther than it from the face's plane or beyond an edge's plane need none).
+// - Contact and the minimum distance: an upper bound from point distances (the smallest found by
+//   the two searches below), then exact triangle-triangle distances for the model triangles within
+//   that bound of each cage face (those farther than it from the face's plane or beyond an edge's
+//   plane need none). A face the BVH's plane-pruned proximity test finds farther than the bound
+//   from all of the model needs no search at all: most of them.
 // - Inside: ray parity against the cage BVH along two fixed skew directions; when they disagree
 //   or the point is very near the cage, the exact winding number (sum of solid angles) decides.
 //   The model's points are taken in groups split along their widest axis: the ball about a
 //   group's centre with radius the centre's distance to the cage holds no cage point, so the
 //   centre's side is the side of every point in it. Only points near the cage go one by one.
-// - Distances: closest points on BVHs from a barycentric lattice on every cage face (corners
-//   included) and from the model's vertices plus random surface samples. Of the latter only the
-//   largest is reported: a point in a ball is within its offset of the centre's distance, and the
-//   points that may be the farthest by those bounds are measured exactly.
+//   Two such balls that overlap join their centres without crossing the cage, so a point (or a
+//   group's centre) whose ball overlaps that of the last point located takes its side without
+//   casting rays; that last point also bounds the closest-point search (d is 1-Lipschitz).
+// - Hausdorff cage->model, in one pass: branch and bound over 1:4 subdivisions of the cage's
+//   faces. The distance d to the model is 1-Lipschitz and at most the distance to any one model
+//   triangle (convex, so largest at a corner of a piece): over a piece with centroid c whose
+//   closest model triangle is g, max d <= min(d(c) + R, max over its corners of dist(corner, g)),
+//   R the centroid's distance to its farthest corner. The largest d found (at the cage's
+//   vertices and the pieces' centroids) is a lower bound L; a piece whose bound exceeds L by more
+//   than the tolerance (CheckOptions::hausdorff_tolerance, 1e-4 of the diagonal) is split, the
+//   others are done. The value reported is L: at most the tolerance below the true maximum,
+//   never above it. Levels are measured one at a time and decided in order, so the pieces do not
+//   depend on the threads. The search starts from pieces of equal area, about
+//   CheckOptions::cage_samples (4096) of them.
+// - Mean distance cage->model: the area-weighted mean of d at the centroids of the final pieces
+//   of that search (the midpoint rule). On the 58k-face bunny's 300-face cage it is 1.1 % below
+//   its limit (measured with 1M pieces), where the former 44k-point lattice, which weighted its
+//   points equally, was 1.9 % above it.
+// - Hausdorff model->cage: closest points on the cage's BVH from the model's vertices plus random
+//   surface samples, of which only the largest is reported: a point in a ball is within its
+//   offset of the centre's distance, and the points that may be the farthest by those bounds are
+//   measured exactly.
 // - The convex hull of the model's vertices by qhull, after dropping the vertices strictly inside
-//   the hull of a few dozen extreme ones (which leaves the hull unchanged).
-// Every parallel loop or task writes per-item results that are then reduced serially, and groups
-// depend on coordinates only, so results do not depend on the number of threads.
+//   the hull of a few dozen extreme ones, then those strictly inside the hull of a subsample of
+//   the rest (each leaves the hull unchanged). It depends on the model alone and qhull is serial,
+//   so it runs on a thread of its own beside the other checks.
+// Every parallel loop or task writes per-item results that are then reduced serially (or are
+// integer sums), and groups depend on coordinates only, so results do not depend on the number of
+// threads.
 #include "core/check.h"
 
 #include <omp.h>
@@ -32,6 +55,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <future>
 #include <memory>
 #include <numeric>
 #include <random>
@@ -59,6 +83,11 @@ constexpr double kOnSurface = 1e-10;
 constexpr double kNearSurface = 1e-6;
 // Loops over fewer point queries than this stay on one thread: starting threads costs more.
 constexpr int kParallelMin = 4096;
+// The distance cage->model: a face is split evenly at most this many times for the mean (4^8
+// pieces), and no level of the search splits into more than kMaxPieces pieces (then the search
+// stops with what it found, which no real cage comes near: a few hundred are usual).
+constexpr int kMaxEvenLevel = 8;
+constexpr int kMaxPieces = 1 << 20;
 
 void validate_mesh(const Mesh& mesh, const char* what) {
   const int n = static_cast<int>(mesh.V.size());
@@ -107,20 +136,28 @@ EdgeCounts count_edges(const Mesh& mesh) {
       if (p != q) upper[fill[std::min(p, q)]++] = 2 * std::max(p, q) + (p < q);
     }
   }
-  EdgeCounts counts;
+  // Integer sums and an "and": the same on any number of threads.
+  int boundary = 0, nonmanifold = 0, misoriented = 0, odd = 0;
+#pragma omp parallel for schedule(static) reduction(+ : boundary, nonmanifold, misoriented, odd) \
+    if (nv > 16 * kParallelMin)
   for (int a = 0; a < nv; ++a) {
     std::sort(upper.begin() + start[a], upper.begin() + start[a + 1]);
     for (int i = start[a]; i < start[a + 1];) {
       int j = i, forward = 0;
       while (j < start[a + 1] && upper[j] / 2 == upper[i] / 2) forward += upper[j++] & 1;
       const int n = j - i;
-      if (n == 1) ++counts.boundary;
-      if (n > 2) ++counts.nonmanifold;
-      if (n % 2) counts.paired = false;
-      if (n >= 2 && 2 * forward != n) ++counts.misoriented;
+      boundary += n == 1;
+      nonmanifold += n > 2;
+      odd += n % 2;
+      misoriented += n >= 2 && 2 * forward != n;
       i = j;
     }
   }
+  EdgeCounts counts;
+  counts.boundary = boundary;
+  counts.nonmanifold = nonmanifold;
+  counts.misoriented = misoriented;
+  counts.paired = odd == 0;
   return counts;
 }
 
@@ -319,13 +356,47 @@ Split split_points(std::vector<ModelPoint>& points, int begin, int end, Keep&& k
   return out;
 }
 
+// A point whose side of the cage is known: its cage-free ball (radius its distance d) and that of
+// a point p overlapping join them without crossing the cage, so p is on the same side; that saves
+// p's ray casts. Also p is at most d + |p - anchor| from the cage, which bounds its search.
+struct Anchor {
+  Vec3 p;
+  double d;
+  Where side;  // Inside or Outside
+};
+
+// Distance of p to the cage, with the anchor (or null) bounding the search.
+double distance_from(const ModelPointQuery& q, const Vec3& p, const Anchor* anchor) {
+  TriangleBvh::Closest c;
+  if (anchor) {
+    const double reach = anchor->d + (p - anchor->p).norm() + q.rounding;
+    c = q.cage_bvh.closest_point(p, reach * reach);
+  }
+  if (c.face < 0) c = q.cage_bvh.closest_point(p);
+  return std::sqrt(c.distance_sq);
+}
+
+// Does p, at distance d from the cage, share the anchor's side by their overlapping balls?
+bool joined(const ModelPointQuery& q, const Vec3& p, double d, const Anchor* anchor) {
+  return anchor && d > q.on_surface &&
+         (p - anchor->p).norm() < d + anchor->d - 2 * (q.on_surface + q.rounding);
+}
+
+// The side of p, at distance d from the cage: the anchor's if their balls overlap.
+Where side_from(const ModelPointQuery& q, const Vec3& p, double d, const Anchor* anchor) {
+  if (!q.locate) return Where::Inside;
+  if (joined(q, p, d, anchor)) return anchor->side;
+  return locate_point(q.cage_bvh, p, d, q.on_surface, q.near_surface);
+}
+
 // Points [begin, end) of q.points, whose bounding box is `box`; reorders them (deterministically,
-// by their coordinates only).
-void locate_group(const ModelPointQuery& q, int begin, int end, const Aabb& box, int depth) {
+// by their coordinates only). anchor: the last point located on the way here, or null.
+void locate_group(const ModelPointQuery& q, int begin, int end, const Aabb& box, int depth,
+                  const Anchor* anchor) {
   if (end - begin > kGroupMin && depth < 64) {
     const Vec3 centre = box.center();
     const double radius = 0.5 * box.diagonal();
-    const double d = std::sqrt(q.cage_bvh.closest_point(centre).distance_sq);
+    const double d = distance_from(q, centre, anchor);
     // Points nearer the centre than this are in its cage-free ball, and not on the cage.
     const double reach = d - q.on_surface - q.rounding;
     int axis = 0;
@@ -342,39 +413,48 @@ void locate_group(const ModelPointQuery& q, int begin, int end, const Aabb& box,
       parts = split_points(
           q.points, begin, end, [](const Vec3&) { return false; }, axis, centre[axis]);
     }
-    if (parts.left > begin) {
-      const Where side = q.locate
-                             ? locate_point(q.cage_bvh, centre, d, q.on_surface, q.near_surface)
-                             : Where::Inside;
-      for (int i = begin; i < parts.left; ++i) {
-        const int k = q.points[i].index;
-        const double offset = (q.points[i].p - centre).norm();
-        q.lower[k] = d - offset;
-        q.upper[k] = d + offset;
-        q.where[k] = side;
-      }
+    // The centre's side when points need it, or when it comes for free: it anchors the rest.
+    Anchor here{centre, d, Where::Inside};
+    if (q.locate && (parts.left > begin || joined(q, centre, d, anchor))) {
+      here.side = side_from(q, centre, d, anchor);
+      if (d > q.on_surface) anchor = &here;
+    }
+    for (int i = begin; i < parts.left; ++i) {
+      const int k = q.points[i].index;
+      const double offset = (q.points[i].p - centre).norm();
+      q.lower[k] = d - offset;
+      q.upper[k] = d + offset;
+      q.where[k] = here.side;
     }
     if (parts.left == end) return;
     if (parts.right == parts.left || parts.right == end) {
       // The points outside the ball are all on one side of the centre: their own box is smaller.
       const Aabb& rest = parts.right == end ? parts.left_box : parts.right_box;
-      locate_group(q, parts.left, end, rest, depth + 1);
+      locate_group(q, parts.left, end, rest, depth + 1, anchor);
     } else if (end - parts.left > kTaskMin) {
+      // (`here` outlives the task: this frame waits for it.)
 #pragma omp task default(shared)
-      locate_group(q, parts.left, parts.right, parts.left_box, depth + 1);
-      locate_group(q, parts.right, end, parts.right_box, depth + 1);
+      locate_group(q, parts.left, parts.right, parts.left_box, depth + 1, anchor);
+      locate_group(q, parts.right, end, parts.right_box, depth + 1, anchor);
 #pragma omp taskwait
     } else {
-      locate_group(q, parts.left, parts.right, parts.left_box, depth + 1);
-      locate_group(q, parts.right, end, parts.right_box, depth + 1);
+      locate_group(q, parts.left, parts.right, parts.left_box, depth + 1, anchor);
+      locate_group(q, parts.right, end, parts.right_box, depth + 1, anchor);
     }
     return;
   }
+  // Point by point, each anchoring the next.
+  Anchor last;
   for (int i = begin; i < end; ++i) {
     const ModelPoint& m = q.points[i];
-    const double d = std::sqrt(q.cage_bvh.closest_point(m.p).distance_sq);
+    const double d = distance_from(q, m.p, anchor);
+    const Where side = side_from(q, m.p, d, anchor);
     q.dist[m.index] = d;
-    if (q.locate) q.where[m.index] = locate_point(q.cage_bvh, m.p, d, q.on_surface, q.near_surface);
+    q.where[m.index] = side;
+    if (q.locate && d > q.on_surface) {
+      last = {m.p, d, side};
+      anchor = &last;
+    }
   }
 }
 
@@ -450,28 +530,134 @@ std::vector<Vec3> sample_surface(const Mesh& mesh, int count, uint32_t seed) {
 // ---------------------------------------------------------------------------------------------
 // Measures
 
-// Points of a barycentric lattice of n intervals per edge on every face, corners included;
-// offsets[f]..offsets[f+1] are face f's points.
-void sample_faces(const Mesh& mesh, int target, std::vector<Vec3>& points,
-                  std::vector<int>& offsets) {
-  const double area = surface_area(mesh);
-  // A lattice of spacing h holds about 1.15 area / h^2 points on a well-shaped triangle.
-  const double h = target > 0 && area > 0 ? std::sqrt(1.15 * area / target) : 0;
-  offsets.assign(mesh.F.size() + 1, 0);
-  points.clear();
-  for (size_t f = 0; f < mesh.F.size(); ++f) {
-    const Tri& t = mesh.F[f];
-    const Vec3 &a = mesh.V[t[0]], &b = mesh.V[t[1]], &c = mesh.V[t[2]];
-    const double longest =
-        std::sqrt(std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()}));
-    const int n = h > 0 ? std::clamp(static_cast<int>(std::ceil(longest / h)), 2, 32) : 2;
-    for (int i = 0; i <= n; ++i) {
-      for (int j = 0; j <= n - i; ++j) {
-        points.push_back((i * a + j * b + (n - i - j) * c) / n);
+// Distances from the cage to the model by branch and bound over 1:4 subdivisions of the cage's
+// faces. The distance to the model, d, is 1-Lipschitz, and at most the distance to any one model
+// triangle, a convex function whose largest value over a triangle is at a corner. So over a
+// piece with centroid c, whose closest model triangle is g, max d <= min(d(c) + R, max over the
+// corners of dist(corner, g)), R the largest corner distance from c. The second bound grows only
+// quadratically with the piece where the closest points lie square to it (around an interior
+// maximum) and is 0 on a piece lying on the model.
+struct CageDistances {
+  double farthest = -kInf;  // largest distance found: within the tolerance below the true one
+  double mean = kNaN;       // area-weighted, over the final pieces' centroids
+  double nearest = kInf;    // smallest distance found (an upper bound on the surfaces' distance)
+};
+
+// A triangle of a subdivided cage face, waiting to be measured.
+struct Piece {
+  std::array<Vec3, 3> corner;
+  double reach;  // an upper bound on its centroid's distance
+};
+
+// tolerance: absolute. target: about this many pieces in all for the mean (faces are split
+// evenly to that density first, whatever their distance). rounding: absolute.
+CageDistances measure_cage_to_model(const Mesh& cage, const TriangleBvh& model_bvh, int target,
+                                    double tolerance, double rounding) {
+  CageDistances out;
+  const Mesh& model = model_bvh.mesh();
+  const int nf = static_cast<int>(cage.F.size()), ncv = static_cast<int>(cage.V.size());
+  // The cage's vertices first: the farthest point is often one of them, and a good lower bound
+  // from the start prunes most pieces at once.
+  std::vector<double> vertex_dist(ncv, kInf);
+#pragma omp parallel for schedule(static) if (ncv > kParallelMin)
+  for (int v = 0; v < ncv; ++v) {
+    vertex_dist[v] = std::sqrt(model_bvh.closest_point(cage.V[v]).distance_sq);
+  }
+  for (double x : vertex_dist) {
+    out.farthest = std::max(out.farthest, x);
+    out.nearest = std::min(out.nearest, x);
+  }
+  // Rounding to powers of 4 may double it, and every piece may need splitting once.
+  target = std::min(target, kMaxPieces / 8);
+  const double total_area = surface_area(cage);
+  std::vector<int> even_level(nf, 0);  // split this often regardless of the bounds
+  for (int f = 0; f < nf; ++f) {
+    const double share = total_area > 0 ? face_area(cage, f) * target / total_area : 0;
+    if (share > 1)
+      even_level[f] =
+          std::min(kMaxEvenLevel, static_cast<int>(std::lround(std::log(share) / std::log(4.0))));
+  }
+  // The search starts from the even pieces, each with a bound from its face's corner distances:
+  // the mean needs no coarser piece measured, and no coarser piece would prune any of them.
+  std::vector<Piece> active;
+  std::vector<std::array<Vec3, 3>> split, finer;
+  for (int f = 0; f < nf; ++f) {
+    const Tri& t = cage.F[f];
+    split.assign(1, {cage.V[t[0]], cage.V[t[1]], cage.V[t[2]]});
+    for (int level = 0; level < even_level[f]; ++level) {
+      finer.clear();
+      for (const auto& [a, b, c] : split) {
+        const Vec3 ab = (a + b) / 2, bc = (b + c) / 2, ca = (c + a) / 2;
+        finer.insert(finer.end(), {{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {bc, ca, ab}});
+      }
+      std::swap(split, finer);
+    }
+    for (const std::array<Vec3, 3>& piece : split) {
+      const Vec3 centre = (piece[0] + piece[1] + piece[2]) / 3;
+      double reach = kInf;
+      for (int k = 0; k < 3; ++k) {
+        reach = std::min(reach, vertex_dist[t[k]] + (centre - cage.V[t[k]]).norm());
+      }
+      active.push_back({piece, reach + rounding});
+    }
+  }
+  std::vector<double> dist, bound;
+  std::vector<Piece> next;
+  double weighted = 0, area_sum = 0;
+  while (!active.empty()) {
+    const int n = static_cast<int>(active.size());
+    dist.assign(n, 0);
+    bound.assign(n, 0);
+#pragma omp parallel for schedule(dynamic, 64) if (n > kParallelMin / 4)
+    for (int i = 0; i < n; ++i) {
+      const Piece& piece = active[i];
+      const auto& [a, b, c] = piece.corner;
+      const Vec3 centre = (a + b + c) / 3;
+      TriangleBvh::Closest near;
+      if (piece.reach < kInf) near = model_bvh.closest_point(centre, piece.reach * piece.reach);
+      if (near.face < 0) near = model_bvh.closest_point(centre);
+      dist[i] = std::sqrt(near.distance_sq);
+      const Tri& g = model.F[near.face];
+      const Vec3 &p = model.V[g[0]], &q = model.V[g[1]], &r = model.V[g[2]];
+      double corner_sq = 0, radius_sq = 0;
+      for (const Vec3& x : piece.corner) {
+        corner_sq = std::max(corner_sq, point_triangle_distance_sq(x, p, q, r));
+        radius_sq = std::max(radius_sq, (x - centre).squaredNorm());
+      }
+      bound[i] = std::min(std::sqrt(corner_sq), dist[i] + std::sqrt(radius_sq)) + rounding;
+    }
+    // In order, on one thread: the pieces kept, and so every result, do not depend on the threads.
+    for (int i = 0; i < n; ++i) {
+      out.farthest = std::max(out.farthest, dist[i]);
+      out.nearest = std::min(out.nearest, dist[i]);
+    }
+    next.clear();
+    int open = 0;
+    for (int i = 0; i < n; ++i) open += bound[i] > out.farthest + tolerance;
+    const bool refine = open <= kMaxPieces / 4;
+    for (int i = 0; i < n; ++i) {
+      const Piece& piece = active[i];
+      const auto& [a, b, c] = piece.corner;
+      if (refine && bound[i] > out.farthest + tolerance) {
+        // A child's centroid is within |child centroid - centroid| of this centroid's distance.
+        const Vec3 centre = (a + b + c) / 3;
+        const Vec3 ab = (a + b) / 2, bc = (b + c) / 2, ca = (c + a) / 2;
+        for (const std::array<Vec3, 3>& t :
+             {std::array<Vec3, 3>{a, ab, ca}, std::array<Vec3, 3>{ab, b, bc},
+              std::array<Vec3, 3>{ca, bc, c}, std::array<Vec3, 3>{bc, ca, ab}}) {
+          const double step = ((t[0] + t[1] + t[2]) / 3 - centre).norm();
+          next.push_back({t, dist[i] + step + rounding});
+        }
+      } else {
+        const double area = 0.5 * (b - a).cross(c - a).norm();
+        weighted += area * dist[i];
+        area_sum += area;
       }
     }
-    offsets[f + 1] = static_cast<int>(points.size());
+    std::swap(active, next);
   }
+  out.mean = area_sum > 0 ? weighted / area_sum : kNaN;
+  return out;
 }
 
 // The points that may be vertices of their convex hull: those not strictly inside (by more than
@@ -561,6 +747,95 @@ std::vector<Vec3> hull_candidates(const std::vector<Vec3>& points, double margin
 #pragma omp parallel for schedule(static) if (np > 16 * kParallelMin)
   for (int i = 0; i < np; ++i) keep[i] = cell_inside[cell[i]] != 2 && !strictly_inside(points[i]);
   std::vector<Vec3> out = inner.V;  // the hull's own vertices are not kept by the test
+  for (int i = 0; i < np; ++i) {
+    if (keep[i]) out.push_back(points[i]);
+  }
+  return out;
+}
+
+// hull_candidates' idea once more, much finer: the points not strictly inside (by more than
+// `margin`) the hull of an even subsample of them, plus that hull's vertices. A point is inside a
+// convex hull about an interior point o exactly when it is below the plane of the facet whose cone
+// from o holds it. That facet is found by walking across facets from the last one found (points
+// come in mesh order, near each other), and a point is dropped only when it is below that facet's
+// and its three neighbours' planes by the margin: a walk that rounding ends beside the right facet
+// keeps the point rather than drop it. Fixed chunks of points start from facet 0, so the result
+// does not depend on the threads.
+std::vector<Vec3> drop_inside_sample_hull(const std::vector<Vec3>& points, double margin) {
+  constexpr int kSample = 4096;
+  const int np = static_cast<int>(points.size());
+  if (np < 4 * kSample) return points;
+  std::vector<Vec3> sample;
+  for (int i = 0; i < np; i += np / kSample) sample.push_back(points[i]);
+  Mesh hull;
+  try {
+    hull = convex_hull(sample);
+  } catch (const Error&) {
+    return points;
+  }
+  const int nf = static_cast<int>(hull.F.size()), nv = static_cast<int>(hull.V.size());
+  Vec3 o = Vec3::Zero();
+  for (const Vec3& v : hull.V) o += v;
+  o /= nv;
+  std::vector<Vec3> normal(nf);
+  std::vector<double> offset(nf);
+  std::vector<std::array<Vec3, 3>> side(nf);  // side[f][k] . w >= 0: w beside edge k, inward
+  std::vector<std::array<int, 3>> across(nf, {-1, -1, -1});
+  std::vector<std::pair<int64_t, int>> edges;  // (directed edge key, 3 f + k)
+  for (int f = 0; f < nf; ++f) {
+    const Tri& t = hull.F[f];
+    const Vec3 &a = hull.V[t[0]], &b = hull.V[t[1]], &c = hull.V[t[2]];
+    const Vec3 n = (b - a).cross(c - a);
+    const double longest_sq =
+        std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+    if (!(n.norm() > 1e-6 * longest_sq)) return points;  // as in hull_candidates: no slivers
+    normal[f] = n.normalized();
+    offset[f] = normal[f].dot(a) - margin;
+    for (int k = 0; k < 3; ++k) {
+      side[f][k] = (hull.V[t[k]] - o).cross(hull.V[t[(k + 1) % 3]] - o);
+      edges.push_back({int64_t(t[k]) * nv + t[(k + 1) % 3], 3 * f + k});
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  for (int f = 0; f < nf; ++f) {
+    const Tri& t = hull.F[f];
+    for (int k = 0; k < 3; ++k) {
+      const int64_t twin = int64_t(t[(k + 1) % 3]) * nv + t[k];
+      auto it = std::lower_bound(edges.begin(), edges.end(), std::make_pair(twin, -1));
+      if (it == edges.end() || it->first != twin) return points;  // not closed: keep all
+      across[f][k] = it->second / 3;
+    }
+  }
+  auto below = [&](int f, const Vec3& p) { return normal[f].dot(p) < offset[f]; };
+  std::vector<char> keep(np, 1);
+  constexpr int kChunk = 4096;
+  const int chunks = (np + kChunk - 1) / kChunk;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int chunk = 0; chunk < chunks; ++chunk) {
+    int f = 0;
+    for (int i = chunk * kChunk; i < std::min(np, (chunk + 1) * kChunk); ++i) {
+      const Vec3& p = points[i];
+      const Vec3 w = p - o;
+      bool found = false;
+      for (int step = 0; step < nf && !found; ++step) {
+        int worst = -1;
+        double worst_value = 0;
+        for (int k = 0; k < 3; ++k) {
+          const double g = side[f][k].dot(w);
+          if (g < worst_value) worst_value = g, worst = k;
+        }
+        if (worst < 0) {
+          found = true;
+        } else {
+          f = across[f][worst];
+        }
+      }
+      if (!found) continue;  // kept
+      keep[i] = !(below(f, p) && below(across[f][0], p) && below(across[f][1], p) &&
+                  below(across[f][2], p));
+    }
+  }
+  std::vector<Vec3> out = hull.V;
   for (int i = 0; i < np; ++i) {
     if (keep[i]) out.push_back(points[i]);
   }
@@ -702,7 +977,8 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
   out.faces = static_cast<int>(cage.F.size());
   out.vertices = static_cast<int>(cage.V.size());
   out.face_ratio = model.F.empty() ? kNaN : double(cage.F.size()) / double(model.F.size());
-  out.diagonal = bounding_box(model.V).diagonal();
+  const Aabb model_box = bounding_box(model.V);
+  out.diagonal = model_box.diagonal();
   const double diagonal = out.diagonal > 0 ? out.diagonal : 1.0;  // a single-point model
   auto set = [&](CheckKind kind, bool ok, std::string detail) {
     out.status[static_cast<int>(kind)] = ok ? CheckStatus::Passed : CheckStatus::Failed;
@@ -740,6 +1016,24 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
   }
 
   lap("topology");
+  // The hull of the model's vertices depends on the model alone, and qhull runs on one thread:
+  // it runs beside the checks below, which leave a core idle now and then.
+  std::future<double> hull_volume;
+  if (cage_closed) {
+    hull_volume = std::async(std::launch::async, [&model, &model_box, diagonal] {
+      try {
+        // Above the rounding of a plane test (which grows with the coordinates): a point is
+        // dropped only when certainly inside.
+        const double margin =
+            1e-9 *
+            (diagonal + model_box.min.cwiseAbs().cwiseMax(model_box.max.cwiseAbs()).maxCoeff());
+        return signed_volume(
+            convex_hull(drop_inside_sample_hull(hull_candidates(model.V, margin), margin)));
+      } catch (const Error&) {
+        return kNaN;  // a flat model has no hull volume: the ratio stays NaN
+      }
+    });
+  }
 
   // 4: degenerate faces and intersecting pairs.
   const TriangleBvh cage_bvh(cage);
@@ -776,43 +1070,16 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
   if (!given_bvh) own_bvh = std::make_unique<TriangleBvh>(model);
   const TriangleBvh& model_bvh = given_bvh ? *given_bvh : *own_bvh;
   lap("model_bvh");
-  std::vector<Vec3> cage_points;
-  std::vector<int> offsets;
-  sample_faces(cage, options.cage_samples, cage_points, offsets);
-  std::vector<double> cage_dist(cage_points.size(), kInf);
   // Far above the rounding error of a distance, a box centre or a radius, far below anything
   // measured.
-  Aabb both = bounding_box(model.V);
+  Aabb both = model_box;
   both.extend(cage_bvh.bounds());
   const double rounding =
       1e-9 * (diagonal + both.min.cwiseAbs().cwiseMax(both.max.cwiseAbs()).maxCoeff());
+  CageDistances cage_dist;
   if (!model.F.empty()) {
-    // A lattice point's distance is at most its neighbour's plus the step between them: that
-    // bound prunes the model BVH from the first node, and the closest point found is the same.
-#pragma omp parallel for schedule(dynamic, \
-                                  1) if (static_cast <int>(cage_points.size()) > kParallelMin)
-    for (int f = 0; f < nf; ++f) {
-      const int count = offsets[f + 1] - offsets[f];
-      int n = 0;
-      while ((n + 1) * (n + 2) / 2 < count) ++n;
-      int k = offsets[f], row_start = -1;
-      for (int i = 0; i <= n; ++i) {
-        for (int j = 0; j <= n - i; ++j, ++k) {
-          const int ref =
-              j > 0 ? k - 1 : row_start;  // the previous point, or the row below's first
-          double limit_sq = kInf;
-          if (ref >= 0) {
-            const double reach =
-                cage_dist[ref] + (cage_points[k] - cage_points[ref]).norm() + rounding;
-            limit_sq = reach * reach;
-          }
-          TriangleBvh::Closest c = model_bvh.closest_point(cage_points[k], limit_sq);
-          if (c.face < 0) c = model_bvh.closest_point(cage_points[k]);
-          cage_dist[k] = std::sqrt(c.distance_sq);
-        }
-        row_start = k - (n + 1 - i);
-      }
-    }
+    cage_dist = measure_cage_to_model(cage, model_bvh, options.cage_samples,
+                                      options.hausdorff_tolerance * diagonal, rounding);
   }
 
   lap("cage_to_model");
@@ -832,7 +1099,7 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
     for (const ModelPoint& m : points) box.extend(m.p);
 #pragma omp parallel if (nm > kParallelMin)
 #pragma omp single
-    locate_group(query, 0, nm, box, 0);
+    locate_group(query, 0, nm, box, 0, nullptr);
   }
   // Exact distances where a ball's bounds leave the largest open. The largest lower bound is at
   // most the largest distance, so a point whose upper bound is below it (with room for rounding)
@@ -895,9 +1162,7 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
   // 5: contact, with the exact minimum distance. Point distances give an upper bound d0 on the
   // distance between the surfaces; a closer pair of triangles must lie within d0 of each other.
   const double clearance = options.clearance * diagonal;
-  double bound = kInf;
-  for (double d : cage_dist) bound = std::min(bound, d);
-  bound = std::min(bound, nearest);
+  const double bound = std::min(cage_dist.nearest, nearest);
   std::vector<double> face_min(nf, kInf);
   if (!model.F.empty()) {
     const double radius = std::max(bound, clearance), slack = 1e-9 * diagonal;
@@ -905,6 +1170,10 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
     for (int f = 0; f < nf; ++f) {
       const Tri& t = cage.F[f];
       const Vec3 &a = cage.V[t[0]], &b = cage.V[t[1]], &c = cage.V[t[2]];
+      // Most faces are farther than the radius from all of the model (one of them is at the best
+      // distance found): the BVH's own test says so with plane bounds on whole nodes, far sooner
+      // than the search below, which would visit every model triangle in the face's grown box.
+      if (!model_bvh.triangle_within(a, b, c, radius + slack)) continue;
       // Model triangles entirely farther than the best distance from the face's plane, on one
       // side, cannot be closer: most candidates of a tight cage go that way, before any exact test.
       // Nor can those entirely beyond one of the planes through an edge, square to the face, by
@@ -954,19 +1223,8 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
   lap("contact");
   // Measures.
   if (!model.F.empty()) {
-    double hausdorff = 0, weighted = 0, area_sum = 0;
-    for (int f = 0; f < nf; ++f) {
-      double sum = 0;
-      for (int i = offsets[f]; i < offsets[f + 1]; ++i) {
-        hausdorff = std::max(hausdorff, cage_dist[i]);
-        sum += cage_dist[i];
-      }
-      const double area = face_area(cage, f);
-      weighted += area * sum / (offsets[f + 1] - offsets[f]);
-      area_sum += area;
-    }
-    out.hausdorff_cage_to_model = hausdorff / diagonal;
-    out.mean_distance_cage_to_model = area_sum > 0 ? weighted / area_sum / diagonal : kNaN;
+    out.hausdorff_cage_to_model = cage_dist.farthest / diagonal;
+    out.mean_distance_cage_to_model = cage_dist.mean / diagonal;
   }
   out.hausdorff_model_to_cage = farthest / diagonal;
   measure_triangle_shapes(cage, out);
@@ -976,12 +1234,8 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
   if (cage_closed) {
     const double model_volume = std::abs(signed_volume(model));
     if (out.model_closed && model_volume > 0) out.volume_ratio = out.cage_volume / model_volume;
-    try {
-      const double hull_volume = signed_volume(convex_hull(hull_candidates(model.V, rounding)));
-      if (hull_volume > 0) out.hull_volume_ratio = out.cage_volume / hull_volume;
-    } catch (const Error&) {
-      // A flat model has no hull volume: the ratio stays NaN.
-    }
+    const double volume = hull_volume.get();
+    if (volume > 0) out.hull_volume_ratio = out.cage_volume / volume;
   }
 
   lap("measures");
