@@ -10,7 +10,11 @@ namespace autocage {
 struct DecimateOptions {
   int faces = 0;                // target face count; 0 keeps the contracted net as the cage
   double min_angle_deg = 3.0;   // no collapse may create a triangle with a smaller angle
-  int refine_iterations = 300;  // contraction iterations after decimation (0: none)
+  // Most contraction iterations that settle the coarse cage after decimation, and again after
+  // the flips (0: none). Over the seven assets at 300 faces, caps of 20 and 30 gave the median
+  // volume and Hausdorff distance that 300 gave; on 51k to 73k-face models the stage took from
+  // as long to a third less time.
+  int refine_iterations = 30;
 };
 
 struct DecimateStats {
