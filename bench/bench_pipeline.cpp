@@ -107,13 +107,10 @@ void StageCollisionQuery(benchmark::State& state) {
 BENCHMARK(StageCollisionQuery)->Unit(benchmark::kMillisecond);
 
 void StageDecimate(benchmark::State& state) {
-  const Mesh& model = bunny();
-  const TriangleBvh bvh(model);
   const PipelineState& s = bunny_state(Stage::Contract);
-  const double clearance = 0.005 * bounding_box(model.V).diagonal();
   DecimateOptions o;
   o.faces = 300;
-  for (auto _ : state) benchmark::DoNotOptimize(decimate_cage(*s.cage, bvh, clearance, o));
+  for (auto _ : state) benchmark::DoNotOptimize(decimate_cage(*s.cage, o));
 }
 BENCHMARK(StageDecimate)->Unit(benchmark::kMillisecond);
 
@@ -130,13 +127,10 @@ const Mesh& dense_bunny_cage(int levels) {
 
 // Decimation of a dense cage around the bunny to 300 faces.
 void decimate_bunny_cage(benchmark::State& state, const Mesh& cage) {
-  const Mesh& model = bunny();
-  const TriangleBvh bvh(model);
-  const double clearance = 0.005 * bounding_box(model.V).diagonal();
   DecimateOptions o;
   o.faces = 300;
   DecimateStats stats;
-  for (auto _ : state) benchmark::DoNotOptimize(decimate_cage(cage, bvh, clearance, o, &stats));
+  for (auto _ : state) benchmark::DoNotOptimize(decimate_cage(cage, o, &stats));
   state.counters["faces"] = static_cast<double>(cage.F.size());
   state.counters["collapses"] = stats.collapses;
   state.counters["refused"] = stats.refused;

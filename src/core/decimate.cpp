@@ -234,8 +234,7 @@ Candidate solve_placement(const std::vector<Plane>& planes, const Vec3& g, const
 
 class Decimator {
  public:
-  Decimator(const Mesh& cage, const TriangleBvh& model, double clearance,
-            const DecimateOptions& options)
+  Decimator(const Mesh& cage, const DecimateOptions& options)
       : V_(cage.V),
         F_(cage.F),
         alive_(cage.F.size(), 1),
@@ -243,8 +242,6 @@ class Decimator {
         version_(cage.V.size(), 0),
         vertex_alive_(cage.V.size(), 1),
         face_count_(static_cast<int>(cage.F.size())),
-        model_(model),
-        clearance_(clearance),
         options_(options),
         link_marks_(cage.V.size()),
         set_marks_(cage.V.size()),
@@ -560,19 +557,6 @@ class Decimator {
       });
       if (crossing) return refuse(stats_.refused_crossing);
     }
-    // Insurance: containment already keeps the model at its old distance. Far from the model the
-    // whole fan's box settles it at once.
-    Aabb fan_box;
-    for (const auto& [f, t] : fan_) {
-      for (int x : t) fan_box.extend(V_[x]);
-    }
-    if (box_box_distance_sq(fan_box, model_.bounds()) <= clearance_ * clearance_) {
-      for (const auto& [f, t] : fan_) {
-        if (model_.triangle_within(V_[t[0]], V_[t[1]], V_[t[2]], clearance_)) {
-          return refuse(stats_.refused_clearance);
-        }
-      }
-    }
     commit(u, v);
     return true;
   }
@@ -646,8 +630,6 @@ class Decimator {
   std::vector<char> vertex_alive_;
   int face_count_ = 0;
 
-  const TriangleBvh& model_;
-  double clearance_;
   DecimateOptions options_;
   double scale_ = 1;
   double tan_min_angle_ = 0;
@@ -684,13 +666,12 @@ class Decimator {
 
 }  // namespace
 
-Mesh decimate_cage(const Mesh& cage, const TriangleBvh& model, double clearance,
-                   const DecimateOptions& options, DecimateStats* stats) {
+Mesh decimate_cage(const Mesh& cage, const DecimateOptions& options, DecimateStats* stats) {
   if (options.faces <= 0 || static_cast<int>(cage.F.size()) <= options.faces) {
     if (stats) *stats = {};
     return cage;
   }
-  return Decimator(cage, model, clearance, options).run(stats);
+  return Decimator(cage, options).run(stats);
 }
 
 }  // namespace autocage

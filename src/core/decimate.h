@@ -2,7 +2,6 @@
 // progressive hulls (Sander, Gu, Gortler, Hoppe, Snyder 2000).
 #pragma once
 
-#include "core/bvh.h"
 #include "core/mesh.h"
 
 namespace autocage {
@@ -21,19 +20,18 @@ struct DecimateStats {
   int collapses = 0;
   int refused = 0;        // collapses refused, for any of the reasons below or the link condition
   int refused_shape = 0;  // of those: a new triangle would flip or be a sliver
-  int refused_clearance = 0;  // a new triangle would come nearer the model than the clearance
   int refused_crossing = 0;   // a new triangle would meet the rest of the cage
   double added_volume = 0;    // total volume the collapses added
 };
 
-/// Collapses edges of `cage` (closed, manifold, outward, valid around `model`) until it has at
+/// Collapses edges of `cage` (closed, manifold, outward, valid around a model) until it has at
 /// most `options.faces` faces or no collapse is allowed. Each collapse puts the new vertex on the
 /// outer side of every plane of the faces it replaces, at the place that adds the least volume
 /// (a 3D linear program), so the new cage contains the old one: the model stays inside and no
-/// nearer than it was. A collapse is refused if it would break manifoldness, make a triangle meet
-/// another or create a sliver; as insurance the new triangles are also kept at `clearance` from
-/// the model. The result is closed, manifold and outward.
-Mesh decimate_cage(const Mesh& cage, const TriangleBvh& model, double clearance,
-                   const DecimateOptions& options, DecimateStats* stats = nullptr);
+/// nearer than it was (a path from the model to a new face crosses the old cage), so the model
+/// itself is never consulted. A collapse is refused if it would break manifoldness, make a
+/// triangle meet another or create a sliver. The result is closed, manifold and outward.
+Mesh decimate_cage(const Mesh& cage, const DecimateOptions& options,
+                   DecimateStats* stats = nullptr);
 
 }  // namespace autocage

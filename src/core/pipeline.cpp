@@ -240,14 +240,13 @@ Mesh Pipeline::hull_net(PipelineState& s, StepReport& report) const {
 }
 
 Mesh Pipeline::shell_net(PipelineState& s, StepReport& report) const {
-  const double clearance = options_.contract.clearance * diagonal_;
   s.shell = std::make_shared<const Mesh>(
       offset_shell(*bvh_, diagonal_, shell_options(options_), &s.shell_stats));
   DecimateOptions d = options_.decimate;
   d.faces = shell_net_faces(options_);
   d.refine_iterations = 0;
   DecimateStats stats;
-  Mesh net = decimate_cage(*s.shell, *bvh_, clearance, d, &stats);
+  Mesh net = decimate_cage(*s.shell, d, &stats);
   s.net_stats = NetStats{};
   s.net_stats.min_angle_deg = mesh_min_angle(net) * 180 / M_PI;
   std::string pieces;
@@ -337,7 +336,7 @@ PipelineState Pipeline::advance(const PipelineState& from, StepReport& report) c
           Mesh coarse = *s.cage;
           if (static_cast<int>(coarse.F.size()) > d.faces) {
             // Coarsen to the budget, then let the coarse cage settle onto the model again.
-            coarse = decimate_cage(coarse, *bvh_, clearance, d, &s.decimate_stats);
+            coarse = decimate_cage(coarse, d, &s.decimate_stats);
             settle(coarse);
           }
           // At its final face count the cage can still lose volume by edge flips; the moved

@@ -116,11 +116,10 @@ struct Decimated {
 
 // Decimates `cage` around `model` to `faces` and validates the result at the clearance.
 Decimated decimate_and_check(const Mesh& model, const Mesh& cage, double clearance, int faces) {
-  const TriangleBvh bvh(model);
   DecimateOptions o;
   o.faces = faces;
   Decimated d;
-  d.cage = decimate_cage(cage, bvh, clearance, o, &d.stats);
+  d.cage = decimate_cage(cage, o, &d.stats);
   CheckOptions c;
   // check_cage's clearance is relative to the model's diagonal; a hair less for rounding.
   c.clearance = 0.999 * clearance / bounding_box(model.V).diagonal();
@@ -224,24 +223,20 @@ TEST(Decimate, CagesOfTwoCloseSpheresDoNotGrowIntoEachOther) {
 
 TEST(Decimate, IsDeterministic) {
   const Mesh shell = staircase_u_shell(4);
-  const Mesh model = staircase_u_model(0.1);
-  const TriangleBvh bvh(model);
   DecimateOptions o;
   o.faces = 100;
-  const Mesh first = decimate_cage(shell, bvh, 0.05, o);
-  const Mesh second = decimate_cage(shell, bvh, 0.05, o);
+  const Mesh first = decimate_cage(shell, o);
+  const Mesh second = decimate_cage(shell, o);
   EXPECT_EQ(first.F, second.F);
   EXPECT_EQ(first.V, second.V);
 }
 
 TEST(Decimate, BudgetAboveTheFaceCountKeepsTheCage) {
   const Mesh box = test::make_box(Vec3(-1, -1, -1), Vec3(1, 1, 1));
-  const Mesh model = test::make_uv_sphere(Vec3::Zero(), 0.5, 6);
-  const TriangleBvh bvh(model);
   DecimateOptions o;
   o.faces = 12;
   DecimateStats stats;
-  const Mesh out = decimate_cage(box, bvh, 0.01, o, &stats);
+  const Mesh out = decimate_cage(box, o, &stats);
   EXPECT_EQ(out.F, box.F);
   EXPECT_EQ(stats.collapses, 0);
 }
