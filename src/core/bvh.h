@@ -16,7 +16,7 @@ class TriangleBvh {
   TriangleBvh() = default;
   /// Keeps a reference to `mesh`: it must outlive the BVH and not change (but for positions,
   /// followed by refit()).
-  explicit TriangleBvh(const Mesh& mesh, int leaf_size = 4);
+  explicit TriangleBvh(const Mesh& mesh, int leaf_size = 8);
 
   /// After the mesh's vertices moved (same triangles): recomputes the boxes, as a new BVH would
   /// have them, keeping the tree. Queries stay exact; they slow down if vertices moved far.
