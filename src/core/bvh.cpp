@@ -1,9 +1,10 @@
 // Bounding volume hierarchy over triangles. Built top-down by splitting the centroids at the
 // median of their widest axis (nth_element: O(n log n), balanced, depth ~log2(n / leaf)); nodes
 // are stored depth-first so a traversal walks memory mostly forwards, and the leaves' triangles
-// (box and corners, copied from the mesh: 120 bytes a triangle) in leaf order, so that a leaf
-// reads consecutive memory instead of chasing the mesh's indices. Queries use an explicit stack
-// and prune with box distances before any exact triangle test.
+// (corners, copied from the mesh: 72 bytes a triangle; their boxes are made from them when
+// needed, which costs less than reading stored ones) in leaf order, so that a leaf reads
+// consecutive memory instead of chasing the mesh's indices. Queries use an explicit stack and
+// prune with box distances before any exact triangle test.
 #include "core/bvh.h"
 
 #include <algorithm>
@@ -108,13 +109,11 @@ TriangleBvh::TriangleBvh(const Mesh& mesh, int leaf_size) : mesh_(&mesh) {
 
 void TriangleBvh::fill_leaf_slots() {
   const long n = static_cast<long>(order_.size());
-  tri_boxes_.resize(n);
   corners_.resize(n);
 #pragma omp parallel for schedule(static) if (n >= kParallelBuild)
   for (long i = 0; i < n; ++i) {
     const Tri& t = mesh_->F[order_[i]];
     corners_[i] = {mesh_->V[t[0]], mesh_->V[t[1]], mesh_->V[t[2]]};
-    tri_boxes_[i] = triangle_box(corners_[i][0], corners_[i][1], corners_[i][2]);
   }
 }
 
@@ -211,7 +210,7 @@ void TriangleBvh::refit_boxes() {
     Node& node = nodes_[i];
     Aabb box;
     if (node.count > 0) {
-      for (int k = node.first; k < node.first + node.count; ++k) box.extend(tri_boxes_[k]);
+      for (int k = node.first; k < node.first + node.count; ++k) box.extend(slot_box(k));
     } else {
       box.extend(nodes_[i + 1].box);
       box.extend(nodes_[node.right].box);
@@ -337,7 +336,7 @@ bool TriangleBvh::triangle_within(const Vec3& a, const Vec3& b, const Vec3& c, d
   };
   // Can triangle f lie within r? The cheap rejections first, then the exact test.
   auto leaf_hit = [&](int slot) {
-    if (box_gap_sq(query, tri_boxes_[slot]) > r2) return false;
+    if (box_gap_sq(query, slot_box(slot)) > r2) return false;
     const Vec3 &p0 = corners_[slot][0], &p1 = corners_[slot][1], &p2 = corners_[slot][2];
     if (use_plane) {
       const double d0 = n.dot(p0 - a), d1 = n.dot(p1 - a), d2 = n.dot(p2 - a);
@@ -443,7 +442,7 @@ void TriangleBvh::for_each_near(const Aabb& box, double r,
   const double r2 = r * r;
   traverse([&](const Aabb& b) { return box_gap_sq(box, b) <= r2; },
            [&](int i) {
-             if (box_gap_sq(box, tri_boxes_[i]) > r2) return true;
+             if (box_gap_sq(box, slot_box(i)) > r2) return true;
              return visit(order_[i]);
            });
 }

@@ -79,10 +79,13 @@ class TriangleBvh {
   const Mesh* mesh_ = nullptr;
   std::vector<Node> nodes_;
   std::vector<int> order_;  // triangle indices, leaves own contiguous ranges
-  // Per leaf slot i (the triangle order_[i]): its box and corners, stored in leaf order so that a
-  // leaf's triangles are read from consecutive memory rather than through the mesh's indices.
-  std::vector<Aabb> tri_boxes_;
+  // Per leaf slot i (the triangle order_[i]): its corners, stored in leaf order so that a leaf's
+  // triangles are read from consecutive memory rather than through the mesh's indices.
   std::vector<std::array<Vec3, 3>> corners_;
+  Aabb slot_box(int i) const {
+    const auto& c = corners_[i];
+    return {c[0].cwiseMin(c[1]).cwiseMin(c[2]), c[0].cwiseMax(c[1]).cwiseMax(c[2])};
+  }
   Aabb empty_;
 };
 
