@@ -172,6 +172,7 @@ void TriangleBvh::build_parallel(BuildItem* items, int n, int leaf_size) {
   std::vector<std::vector<Node>> subtrees(tasks.size());
 #pragma omp parallel for schedule(dynamic, 1)
   for (long i = 0; i < static_cast<long>(tasks.size()); ++i) {
+    subtrees[i].reserve(4 * ((tasks[i].end - tasks[i].begin) / leaf_size) + 3);
     build(items, tasks[i].begin, tasks[i].end, leaf_size, subtrees[i]);
   }
   size_t next_inner = 0, next_task = 0;
