@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <numeric>
 
 #include "core/geometry.h"
 
@@ -77,6 +76,10 @@ bool ray_hits_triangle(const Vec3& origin, const Vec3& dir, const Vec3& a, const
 // Models from this many triangles up are built in threads.
 constexpr int kParallelBuild = 1 << 16;
 
+// Median splits end in leaves of leaf_size / 2 to leaf_size triangles: fewer than 4n / leaf_size
+// nodes (+1 for the root).
+size_t most_nodes(int triangles, int leaf_size) { return 4 * (triangles / leaf_size) + 3; }
+
 }  // namespace
 
 TriangleBvh::TriangleBvh(const Mesh& mesh, int leaf_size) : mesh_(&mesh) {
@@ -91,10 +94,8 @@ TriangleBvh::TriangleBvh(const Mesh& mesh, int leaf_size) : mesh_(&mesh) {
     const Tri& t = mesh.F[f];
     items[f] = {triangle_box(mesh.V[t[0]], mesh.V[t[1]], mesh.V[t[2]]).center(), f};
   }
-  // Median splits down to leaves of leaf_size / 2 to leaf_size triangles: fewer than 4n / leaf
-  // nodes (+1 for the root).
   leaf_size = std::max(1, leaf_size);
-  nodes_.reserve(4 * (n / leaf_size) + 3);
+  nodes_.reserve(most_nodes(n, leaf_size));
   if (n >= kParallelBuild) {
     build_parallel(items.data(), n, leaf_size);
   } else {
@@ -172,7 +173,7 @@ void TriangleBvh::build_parallel(BuildItem* items, int n, int leaf_size) {
   std::vector<std::vector<Node>> subtrees(tasks.size());
 #pragma omp parallel for schedule(dynamic, 1)
   for (long i = 0; i < static_cast<long>(tasks.size()); ++i) {
-    subtrees[i].reserve(4 * ((tasks[i].end - tasks[i].begin) / leaf_size) + 3);
+    subtrees[i].reserve(most_nodes(tasks[i].end - tasks[i].begin, leaf_size));
     build(items, tasks[i].begin, tasks[i].end, leaf_size, subtrees[i]);
   }
   size_t next_inner = 0, next_task = 0;
