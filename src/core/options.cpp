@@ -55,6 +55,25 @@ Entry int_option(std::string name, int lo, int hi, std::string help, Getter fiel
       }};
 }
 
+// An option that is "auto" (the pipeline chooses; `automatic` says so) or a value `parse` reads
+// and `print` writes; `allowed` describes the value.
+template <class Flag, class Parse, class Print>
+Entry auto_option(std::string name, std::string allowed, std::string help, Flag automatic,
+                  Parse parse, Print print) {
+  return {{name, "auto or " + allowed, help},
+          [=](PipelineOptions& o, const std::string& t) {
+            if (t == "auto") {
+              automatic(o) = true;
+              return;
+            }
+            parse(o, t);
+            automatic(o) = false;
+          },
+          [=](const PipelineOptions& o) {
+            return automatic(const_cast<PipelineOptions&>(o)) ? std::string("auto") : print(o);
+          }};
+}
+
 // An option naming one of a few values; `what` says what they are in the error message.
 template <class E, class Getter>
 Entry choice_option(std::string name, std::vector<std::pair<std::string, E>> choices,
@@ -128,21 +147,16 @@ const std::vector<Entry>& entries() {
     t.push_back(real_option("alpha", 1e-9, 1e9,
                             "spring constant of the energy (scales E, not its minimum)",
                             [](PipelineOptions& o) -> double& { return o.contract.alpha; }));
-    t.push_back({{"attraction", "auto or a number in [0, 1000000]",
-                  "beta: weight of the pull toward the model (0: the paper's energy alone; auto: " +
-                      num(kHullAttraction) + " with the hull's net, " + num(kShellAttraction) +
-                      " with the shell's)"},
-                 [](PipelineOptions& o, const std::string& s) {
-                   if (s == "auto") {
-                     o.auto_attraction = true;
-                   } else {
-                     o.contract.attraction = parse_number("attraction", s, 0.0, 1e6);
-                     o.auto_attraction = false;
-                   }
-                 },
-                 [](const PipelineOptions& o) {
-                   return o.auto_attraction ? std::string("auto") : num(o.contract.attraction);
-                 }});
+    t.push_back(auto_option(
+        "attraction", "a number in [0, 1000000]",
+        "beta: weight of the pull toward the model (0: the paper's energy alone; auto: " +
+            num(kHullAttraction) + " with the hull's net, " + num(kShellAttraction) +
+            " with the shell's)",
+        [](PipelineOptions& o) -> bool& { return o.auto_attraction; },
+        [](PipelineOptions& o, const std::string& s) {
+          o.contract.attraction = parse_number("attraction", s, 0.0, 1e6);
+        },
+        [](const PipelineOptions& o) { return num(o.contract.attraction); }));
     t.push_back(real_option(
         "step", 1e-5, 0.1, "delta: length of a move to the 26 neighbours, relative to the diagonal",
         [](PipelineOptions& o) -> double& { return o.contract.step; }));
@@ -155,22 +169,16 @@ const std::vector<Entry>& entries() {
     t.push_back(int_option("patience", 1, 10000,
                            "iterations without progress before delta is halved",
                            [](PipelineOptions& o) -> int& { return o.contract.patience; }));
-    t.push_back({{"max-iter", "auto or a whole number from 0 to 1000000",
-                  "cap on contraction iterations (auto: " + std::to_string(kSettleIterations) +
-                      " when the shell's net is decimated to a face budget afterwards, " +
-                      std::to_string(ContractOptions{}.max_iter) + " otherwise)"},
-                 [](PipelineOptions& o, const std::string& s) {
-                   if (s == "auto") {
-                     o.auto_max_iter = true;
-                   } else {
-                     o.contract.max_iter = parse_whole("max-iter", s, 0, 1000000);
-                     o.auto_max_iter = false;
-                   }
-                 },
-                 [](const PipelineOptions& o) {
-                   return o.auto_max_iter ? std::string("auto")
-                                          : std::to_string(o.contract.max_iter);
-                 }});
+    t.push_back(auto_option(
+        "max-iter", "a whole number from 0 to 1000000",
+        "cap on contraction iterations (auto: " + std::to_string(kSettleIterations) +
+            " when the shell's net is decimated to a face budget afterwards, " +
+            std::to_string(ContractOptions{}.max_iter) + " otherwise)",
+        [](PipelineOptions& o) -> bool& { return o.auto_max_iter; },
+        [](PipelineOptions& o, const std::string& s) {
+          o.contract.max_iter = parse_whole("max-iter", s, 0, 1000000);
+        },
+        [](const PipelineOptions& o) { return std::to_string(o.contract.max_iter); }));
     t.push_back(real_option("clearance", 1e-5, 0.1,
                             "minimum cage-model distance, relative to the diagonal",
                             [](PipelineOptions& o) -> double& { return o.contract.clearance; }));
