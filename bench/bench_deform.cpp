@@ -11,24 +11,6 @@ namespace {
 
 using namespace autocage;
 
-// Icosahedron subdivided twice, on the unit sphere: 162 vertices, 320 faces.
-Mesh icosphere_cage() {
-  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  Mesh m;
-  m.V = {Vec3(-1, t, 0), Vec3(1, t, 0), Vec3(-1, -t, 0), Vec3(1, -t, 0),
-         Vec3(0, -1, t), Vec3(0, 1, t), Vec3(0, -1, -t), Vec3(0, 1, -t),
-         Vec3(t, 0, -1), Vec3(t, 0, 1), Vec3(-t, 0, -1), Vec3(-t, 0, 1)};
-  m.F = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-         {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-         {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
-  for (Vec3& v : m.V) v.normalize();
-  for (int i = 0; i < 2; ++i) {
-    m = subdivide_midpoint(m);
-    for (Vec3& v : m.V) v.normalize();
-  }
-  return m;
-}
-
 // Uniform random points in the ball of radius 0.9 (inside the cage, which has inradius > 0.95).
 std::vector<Vec3> points_in_ball(int count) {
   std::mt19937 rng(42);
@@ -57,7 +39,7 @@ constexpr int kPoints = 50000;
 
 void BM_DeformBind(benchmark::State& state) {
   const auto type = static_cast<CoordinateType>(state.range(0));
-  const Mesh cage = icosphere_cage();
+  const Mesh cage = make_icosphere(2);
   const auto pts = points_in_ball(kPoints);
   for (auto _ : state) {
     CageBinding b = bind_to_cage(pts, cage, type);
@@ -76,7 +58,7 @@ BENCHMARK(BM_DeformBind)
 
 void BM_DeformApply(benchmark::State& state) {
   const auto type = static_cast<CoordinateType>(state.range(0));
-  const Mesh cage = icosphere_cage();
+  const Mesh cage = make_icosphere(2);
   const CageBinding b = bind_to_cage(points_in_ball(kPoints), cage, type);
   const std::vector<Vec3> moved = twisted(cage, 0.8);
   std::vector<Vec3> out(kPoints);
@@ -96,5 +78,3 @@ BENCHMARK(BM_DeformApply)
     ->UseRealTime();
 
 }  // namespace
-
-

@@ -1,6 +1,7 @@
 #include "core/mesh.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 
 namespace autocage {
@@ -94,6 +95,23 @@ Mesh subdivide_midpoint(const Mesh& mesh) {
     out.F.push_back({ab, bc, ca});
   }
   return out;
+}
+
+Mesh make_icosphere(int levels) {
+  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+  Mesh m;
+  m.V = {Vec3(-1, t, 0), Vec3(1, t, 0), Vec3(-1, -t, 0), Vec3(1, -t, 0),
+         Vec3(0, -1, t), Vec3(0, 1, t), Vec3(0, -1, -t), Vec3(0, 1, -t),
+         Vec3(t, 0, -1), Vec3(t, 0, 1), Vec3(-t, 0, -1), Vec3(-t, 0, 1)};
+  m.F = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+         {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+         {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+  for (Vec3& v : m.V) v.normalize();
+  for (int i = 0; i < levels; ++i) {
+    m = subdivide_midpoint(m);
+    for (Vec3& v : m.V) v.normalize();
+  }
+  return m;
 }
 
 }  // namespace autocage

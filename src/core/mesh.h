@@ -3,7 +3,6 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-
 #include <array>
 #include <limits>
 #include <vector>
@@ -65,5 +64,9 @@ std::vector<std::vector<int>> vertex_faces(const Mesh& mesh);
 
 /// 1:4 midpoint subdivision: each triangle into four, new vertices shared along edges.
 Mesh subdivide_midpoint(const Mesh& mesh);
+
+/// The unit sphere as an icosahedron subdivided `levels` times, every vertex pushed onto the
+/// sphere after each level (level 2: 162 vertices, 320 faces). Outward, closed, 2-manifold.
+Mesh make_icosphere(int levels);
 
 }  // namespace autocage

@@ -7,23 +7,13 @@
 #include <random>
 
 #include "core/geometry.h"
+#include "test_meshes.h"
 
 namespace autocage {
 namespace {
 
-// A unit sphere: an octahedron subdivided and projected.
-Mesh sphere(int levels) {
-  Mesh m;
-  m.V = {Vec3(1, 0, 0),  Vec3(-1, 0, 0), Vec3(0, 1, 0),
-         Vec3(0, -1, 0), Vec3(0, 0, 1),  Vec3(0, 0, -1)};
-  m.F = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
-  for (int i = 0; i < levels; ++i) m = subdivide_midpoint(m);
-  for (Vec3& v : m.V) v.normalize();
-  return m;
-}
-
 TEST(Bvh, ClosestPointMatchesBruteForce) {
-  Mesh m = sphere(4);
+  Mesh m = test::make_octahedron_sphere(4);
   TriangleBvh bvh(m);
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-1.5, 1.5);
@@ -37,7 +27,7 @@ TEST(Bvh, ClosestPointMatchesBruteForce) {
 }
 
 TEST(Bvh, ProximityQueries) {
-  Mesh m = sphere(3);
+  Mesh m = test::make_octahedron_sphere(3);
   TriangleBvh bvh(m);
   // A small triangle at radius 1.1 is 0.1 away (minus the polygonal sag), not within 0.05.
   const Vec3 a(1.1, 0, 0), b(1.1, 0.01, 0), c(1.1, 0, 0.01);
@@ -96,7 +86,8 @@ TEST(Bvh, TriangleWithinMatchesBruteForce) {
       auto corner = [&] { return Vec3(centre + s * (u(rng) * e1 + u(rng) * e2)); };
       queries.push_back({corner(), corner(), corner()});
     }
-    const auto [hits, misses] = check_triangle_within(sphere(3), queries, {0.005, 0.03});
+    const auto [hits, misses] =
+        check_triangle_within(test::make_octahedron_sphere(3), queries, {0.005, 0.03});
     EXPECT_GT(hits, 200);
     EXPECT_GT(misses, 200);
   }
@@ -133,7 +124,7 @@ TEST(Bvh, TriangleWithinMatchesBruteForce) {
 
 TEST(Bvh, LargeMeshesBuiltInThreadsAnswerExactlyAndAlike) {
   // 131k triangles: past the size from which the build runs in threads.
-  const Mesh m = sphere(7);
+  const Mesh m = test::make_octahedron_sphere(7);
   ASSERT_GT(m.F.size(), 100000u);
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
@@ -173,7 +164,7 @@ TEST(Bvh, LargeMeshesBuiltInThreadsAnswerExactlyAndAlike) {
 }
 
 TEST(Bvh, InsideTestsAgree) {
-  Mesh m = sphere(3);
+  Mesh m = test::make_octahedron_sphere(3);
   TriangleBvh bvh(m);
   const Vec3 dir = Vec3(0.31, 0.77, 0.56).normalized();
   EXPECT_EQ(bvh.count_ray_hits(Vec3(0.1, 0.2, -0.3), dir) % 2, 1);

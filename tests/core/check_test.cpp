@@ -10,6 +10,7 @@
 #include "core/errors.h"
 #include "core/geometry.h"
 #include "core/mesh_io.h"
+#include "test_meshes.h"
 
 namespace autocage {
 namespace {
@@ -26,17 +27,6 @@ Mesh box(const Vec3& lo, const Vec3& hi) {
 }
 
 Mesh cube(double half) { return box(Vec3::Constant(-half), Vec3::Constant(half)); }
-
-// A sphere of the given radius and centre: an octahedron subdivided and projected.
-Mesh sphere(int levels, double radius = 1, const Vec3& centre = Vec3::Zero()) {
-  Mesh m;
-  m.V = {Vec3(1, 0, 0),  Vec3(-1, 0, 0), Vec3(0, 1, 0),
-         Vec3(0, -1, 0), Vec3(0, 0, 1),  Vec3(0, 0, -1)};
-  m.F = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
-  for (int i = 0; i < levels; ++i) m = subdivide_midpoint(m);
-  for (Vec3& v : m.V) v = centre + radius * v.normalized();
-  return m;
-}
 
 // A box whose +x side is four triangles around a centre vertex (the last vertex), so that the
 // centre can be moved without touching anything else.
@@ -103,7 +93,7 @@ void expect_same_findings(const CageCheck& a, const CageCheck& b) {
 }
 
 TEST(Check, BoxAroundSphereIsValid) {
-  const Mesh model = sphere(2);
+  const Mesh model = test::make_octahedron_sphere(2);
   const CageCheck c = check_cage(model, cube(1.5));
   expect_passes(c, kAll);
   EXPECT_TRUE(c.valid());
@@ -182,8 +172,8 @@ TEST(Check, MeanDistanceIsTheAreaWeightedMean) {
 }
 
 TEST(Check, SphereAroundSphereIsValidAndTight) {
-  const Mesh model = sphere(3);
-  const CageCheck c = check_cage(model, sphere(2, 1.2));
+  const Mesh model = test::make_octahedron_sphere(3);
+  const CageCheck c = check_cage(model, test::make_octahedron_sphere(2, 1.2));
   expect_passes(c, kAll);
   EXPECT_NEAR(c.hausdorff_cage_to_model, 0.2 / c.diagonal, 0.01);
   EXPECT_GT(c.volume_ratio, 1.0);
@@ -217,7 +207,7 @@ TEST(Check, InflatedBoundingBoxOfBunnyIsValid) {
 }
 
 TEST(Check, CornerPushedThroughTheModelLeavesVerticesOutside) {
-  const Mesh model = sphere(2);
+  const Mesh model = test::make_octahedron_sphere(2);
   Mesh cage = cube(1.5);
   cage.V[7] = Vec3(0.5, 0.5, 0.5);  // inside the sphere: the dent cuts through it
   const CageCheck c = check_cage(model, cage);
@@ -234,7 +224,7 @@ TEST(Check, CornerPushedThroughTheModelLeavesVerticesOutside) {
 }
 
 TEST(Check, VertexFoldedThroughTheOppositeSideSelfIntersects) {
-  const Mesh model = sphere(2, 0.3);
+  const Mesh model = test::make_octahedron_sphere(2, 0.3);
   Mesh cage = cube(1.5);
   cage.V[7] = Vec3(-2.5, -2.5, -2.5);  // corner (1.5, 1.5, 1.5) past the opposite corner
   const CageCheck c = check_cage(model, cage);
@@ -248,7 +238,7 @@ TEST(Check, VertexFoldedThroughTheOppositeSideSelfIntersects) {
 TEST(Check, OverlappingShellsSelfIntersectOnly) {
   // A second small box crossing the +x side of the cage, away from the model: the model is still
   // inside (odd parity) and untouched, only check 4 fails.
-  const Mesh model = sphere(2);
+  const Mesh model = test::make_octahedron_sphere(2);
   const Mesh cage = merge(cube(2), box(Vec3(1.8, -0.3, -0.3), Vec3(2.5, 0.3, 0.3)));
   const CageCheck c = check_cage(model, cage);
   EXPECT_TRUE(c.failed(CheckKind::NoSelfIntersection));
@@ -259,7 +249,7 @@ TEST(Check, OverlappingShellsSelfIntersectOnly) {
 }
 
 TEST(Check, MissingFaceIsNotClosed) {
-  const Mesh model = sphere(2);
+  const Mesh model = test::make_octahedron_sphere(2);
   Mesh cage = cube(1.5);
   cage.F.pop_back();
   const CageCheck c = check_cage(model, cage);
@@ -274,7 +264,7 @@ TEST(Check, MissingFaceIsNotClosed) {
 }
 
 TEST(Check, ReversedFacesPointInward) {
-  const Mesh model = sphere(2);
+  const Mesh model = test::make_octahedron_sphere(2);
   Mesh cage = cube(1.5);
   for (Tri& t : cage.F) std::swap(t[1], t[2]);
   const CageCheck c = check_cage(model, cage);
@@ -287,7 +277,7 @@ TEST(Check, ReversedFacesPointInward) {
 }
 
 TEST(Check, OneFlippedFaceDisagreesWithItsNeighbours) {
-  const Mesh model = sphere(2);
+  const Mesh model = test::make_octahedron_sphere(2);
   Mesh cage = cube(1.5);
   std::swap(cage.F[4][1], cage.F[4][2]);
   const CageCheck c = check_cage(model, cage);
@@ -332,7 +322,7 @@ TEST(Check, ClearanceTurnsANearMissIntoContact) {
 }
 
 TEST(Check, BoxesSharingAnEdgeAreNotManifold) {
-  const Mesh model = sphere(2, 0.3, Vec3(0.5, 0.5, 0.5));
+  const Mesh model = test::make_octahedron_sphere(2, 0.3, Vec3(0.5, 0.5, 0.5));
   const Mesh cage = glue(box(Vec3(0, 0, 0), Vec3(1, 1, 1)), box(Vec3(1, 1, 0), Vec3(2, 2, 1)));
   ASSERT_EQ(cage.V.size(), 14u);
   const CageCheck c = check_cage(model, cage);
@@ -345,7 +335,7 @@ TEST(Check, BoxesSharingAnEdgeAreNotManifold) {
 }
 
 TEST(Check, BoxesSharingAVertexMakeABowTie) {
-  const Mesh model = sphere(2, 0.3, Vec3(0.5, 0.5, 0.5));
+  const Mesh model = test::make_octahedron_sphere(2, 0.3, Vec3(0.5, 0.5, 0.5));
   const Mesh cage = glue(box(Vec3(0, 0, 0), Vec3(1, 1, 1)), box(Vec3(1, 1, 1), Vec3(2, 2, 2)));
   ASSERT_EQ(cage.V.size(), 15u);
   const CageCheck c = check_cage(model, cage);
@@ -359,7 +349,7 @@ TEST(Check, BoxesSharingAVertexMakeABowTie) {
 
 TEST(Check, ZeroAreaFaceIsReported) {
   // The fan centre moved onto the middle of the side's top edge: one fan triangle is flat.
-  const Mesh model = sphere(2);
+  const Mesh model = test::make_octahedron_sphere(2);
   Mesh cage = box_with_fan(2);
   cage.V[8] = Vec3(2, 0, 2);
   const CageCheck c = check_cage(model, cage);
@@ -374,7 +364,7 @@ TEST(Check, ZeroAreaFaceIsReported) {
 TEST(Check, FlatFanAndSharpCornersDoNotSelfIntersect) {
   // A subdivided box has flat fans (coplanar triangles sharing one vertex) and faces meeting at
   // right angles along its edges: none of them may count as intersecting.
-  const Mesh model = sphere(2);
+  const Mesh model = test::make_octahedron_sphere(2);
   const Mesh cage = subdivide_midpoint(subdivide_midpoint(cube(1.5)));
   const CageCheck c = check_cage(model, cage);
   EXPECT_EQ(c.intersecting_pairs, 0);
@@ -393,8 +383,8 @@ TEST(Check, OpenModelHasNoVolumeRatioButAHullRatio) {
 }
 
 TEST(Check, SamplesAreReproducible) {
-  const Mesh model = sphere(3);
-  Mesh cage = sphere(1, 1.05);
+  const Mesh model = test::make_octahedron_sphere(3);
+  Mesh cage = test::make_octahedron_sphere(1, 1.05);
   CheckOptions options;
   options.surface_samples = 500;
   const CageCheck a = check_cage(model, cage, options), b = check_cage(model, cage, options);
@@ -433,8 +423,8 @@ TEST(Check, RayThroughAnEdgeStillFindsTheInside) {
 }
 
 TEST(Check, ResultsDoNotDependOnTheThreadCount) {
-  const Mesh model = sphere(3);
-  Mesh cage = sphere(2, 1.1);
+  const Mesh model = test::make_octahedron_sphere(3);
+  Mesh cage = test::make_octahedron_sphere(2, 1.1);
   cage.V[5] = Vec3(0.5, 0, 0);  // some vertices outside, some contact, to count
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
@@ -506,8 +496,8 @@ TEST(Check, GroupedInsideTestAgreesWithEveryPointAlone) {
 TEST(Check, LargestModelDistanceIsThatOfTheFarthestPoint) {
   // A dense sphere in a cage that hugs one side and leaves room on the other: the farthest
   // vertex is in one place, among thousands the groups bound but do not measure.
-  const Mesh model = sphere(5);  // 8k faces
-  Mesh cage = sphere(2, 1.2, Vec3(0.15, 0, 0));
+  const Mesh model = test::make_octahedron_sphere(5);  // 8k faces
+  Mesh cage = test::make_octahedron_sphere(2, 1.2, Vec3(0.15, 0, 0));
   double farthest = 0;
   for (const Vec3& p : model.V) farthest = std::max(farthest, distance_to(cage, p));
   CheckOptions options;
@@ -532,7 +522,7 @@ TEST(Check, HullRatioIsThatOfEveryVertex) {
 TEST(Check, HullRatioOfABumpySphereIsThatOfEveryVertex) {
   // 65k vertices at radii between 0.9 and 1: enough hull candidates for the second, finer
   // culling pass (against the hull of a subsample), and many of them inside the hull.
-  Mesh model = sphere(7);
+  Mesh model = test::make_octahedron_sphere(7);
   uint32_t state = 12345;
   for (Vec3& v : model.V) {
     state = state * 1664525u + 1013904223u;
@@ -544,18 +534,18 @@ TEST(Check, HullRatioOfABumpySphereIsThatOfEveryVertex) {
 }
 
 TEST(Check, GivenModelBvhGivesTheSameResults) {
-  const Mesh model = sphere(3);
-  Mesh cage = sphere(2, 1.1);
+  const Mesh model = test::make_octahedron_sphere(3);
+  Mesh cage = test::make_octahedron_sphere(2, 1.1);
   cage.V[5] = Vec3(0.5, 0, 0);
   const TriangleBvh bvh(model);
   const CageCheck a = check_cage(model, cage), b = check_cage(model, bvh, cage);
   expect_same_findings(a, b);
-  const Mesh other = sphere(2);
+  const Mesh other = test::make_octahedron_sphere(2);
   EXPECT_THROW(check_cage(other, bvh, cage), Error);
 }
 
 TEST(Check, JsonAndTextReports) {
-  const Mesh model = sphere(2);
+  const Mesh model = test::make_octahedron_sphere(2);
   Mesh cage = cube(1.5);
   cage.F.pop_back();
   const CageCheck c = check_cage(model, cage);
@@ -583,9 +573,9 @@ TEST(Check, JsonAndTextReports) {
 TEST(Check, RejectsUnusableInput) {
   Mesh cage = cube(1.5);
   EXPECT_THROW(check_cage(Mesh{}, cage), InputError);
-  EXPECT_THROW(check_cage(sphere(1), Mesh{}), InputError);
+  EXPECT_THROW(check_cage(test::make_octahedron_sphere(1), Mesh{}), InputError);
   cage.F[0][0] = 99;
-  EXPECT_THROW(check_cage(sphere(1), cage), InputError);
+  EXPECT_THROW(check_cage(test::make_octahedron_sphere(1), cage), InputError);
 }
 
 }  // namespace

@@ -35,36 +35,9 @@ Mesh box_cage(const Vec3& lo, const Vec3& hi) {
   return m;
 }
 
-Mesh octahedron_cage() {
-  Mesh m;
-  m.V = {Vec3(1, 0, 0),  Vec3(-1, 0, 0), Vec3(0, 1, 0),
-         Vec3(0, -1, 0), Vec3(0, 0, 1),  Vec3(0, 0, -1)};
-  m.F = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
-  return m;
-}
-
-// Icosahedron subdivided `levels` times with vertices pushed onto the unit sphere
-// (level 2: 162 vertices, 320 faces).
-Mesh icosphere_cage(int levels) {
-  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  Mesh m;
-  m.V = {Vec3(-1, t, 0), Vec3(1, t, 0), Vec3(-1, -t, 0), Vec3(1, -t, 0),
-         Vec3(0, -1, t), Vec3(0, 1, t), Vec3(0, -1, -t), Vec3(0, 1, -t),
-         Vec3(t, 0, -1), Vec3(t, 0, 1), Vec3(-t, 0, -1), Vec3(-t, 0, 1)};
-  m.F = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-         {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-         {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
-  for (Vec3& v : m.V) v.normalize();
-  for (int i = 0; i < levels; ++i) {
-    m = subdivide_midpoint(m);
-    for (Vec3& v : m.V) v.normalize();
-  }
-  return m;
-}
-
 // A non-convex star: the level-1 icosphere with its original 12 vertices pushed out to radius 2.
 Mesh spiky_cage() {
-  Mesh m = icosphere_cage(1);
+  Mesh m = make_icosphere(1);
   for (int i = 0; i < 12; ++i) m.V[i] *= 2.0;
   return m;
 }
@@ -167,8 +140,8 @@ struct NamedCage {
 
 std::vector<NamedCage> test_cages() {
   return {{"box", box_cage(Vec3(-1, -0.5, -2), Vec3(2, 1.5, 1))},
-          {"octahedron", octahedron_cage()},
-          {"icosphere2", icosphere_cage(2)},
+          {"octahedron", test::make_octahedron_sphere(0)},
+          {"icosphere2", make_icosphere(2)},
           {"spiky (non-convex)", spiky_cage()},
           {"L-shape (non-convex)", test::make_l_shape()}};
 }
@@ -243,7 +216,7 @@ TEST(MeanValueCoordinates, PointsOnOrNearTheCageAreFiniteAndReproduced) {
 }
 
 TEST(MeanValueCoordinates, PointAtACageVertexTakesThatVertex) {
-  const Mesh cage = octahedron_cage();
+  const Mesh cage = test::make_octahedron_sphere(0);
   const CageBinding b = bind_to_cage({cage.V[2]}, cage, CoordinateType::MeanValue);
   EXPECT_EQ(b.weights(0, 2), 1.0);
   EXPECT_EQ(b.weights.row(0).cwiseAbs().sum(), 1.0);
@@ -283,7 +256,7 @@ TEST(GreenCoordinates, ReproduceIdentityAndSimilarities) {
 TEST(GreenCoordinates, DoNotReproduceAGeneralAffineMap) {
   // Green coordinates trade affine invariance for shape preservation: a shear of the cage does
   // not shear the interior exactly. This guards against degenerate coordinates that would.
-  const Mesh cage = icosphere_cage(1);
+  const Mesh cage = make_icosphere(1);
   const auto pts = random_points_inside(cage, 100, 6);
   const CageBinding b = bind_to_cage(pts, cage, CoordinateType::Green);
   const Mat3 a = some_affine();
@@ -293,7 +266,7 @@ TEST(GreenCoordinates, DoNotReproduceAGeneralAffineMap) {
 }
 
 TEST(GreenCoordinates, StretchFactorIsTheUniformScale) {
-  const Mesh cage = icosphere_cage(1);
+  const Mesh cage = make_icosphere(1);
   for (double s :
        green_stretch_factors(cage, transformed(cage, some_similarity(), Vec3(1, 1, 1)).V)) {
     EXPECT_NEAR(s, 1.7, 1e-12);
@@ -318,7 +291,7 @@ TEST(GreenCoordinates, PointsOnOrNearTheCageAreFiniteAndReproduced) {
 // ---- both ----
 
 TEST(CageBinding, WeightsDoNotDependOnTheThreadCount) {
-  const Mesh cage = icosphere_cage(2);
+  const Mesh cage = make_icosphere(2);
   const auto pts = random_points_inside(cage, 2000, 7);
   for (CoordinateType type : {CoordinateType::MeanValue, CoordinateType::Green}) {
     const int threads = omp_get_max_threads();
@@ -335,7 +308,7 @@ TEST(CageBinding, WeightsDoNotDependOnTheThreadCount) {
 }
 
 TEST(CageBinding, DeformRejectsACageWithOtherVerticesOrFaces) {
-  const Mesh cage = octahedron_cage();
+  const Mesh cage = test::make_octahedron_sphere(0);
   const CageBinding b = bind_to_cage({Vec3(0.1, 0.2, 0.1)}, cage, CoordinateType::Green);
   Mesh more = cage;
   more.V.push_back(Vec3(5, 5, 5));
@@ -349,26 +322,27 @@ TEST(CageBinding, DeformRejectsACageWithOtherVerticesOrFaces) {
 
 TEST(CageBinding, RejectsOpenNonManifoldAndDegenerateCages) {
   const std::vector<Vec3> pts = {Vec3(0, 0, 0)};
-  Mesh open = octahedron_cage();
+  Mesh open = test::make_octahedron_sphere(0);
   open.F.pop_back();
   EXPECT_THROW(bind_to_cage(pts, open, CoordinateType::MeanValue), InputError);
-  Mesh flipped = octahedron_cage();
+  Mesh flipped = test::make_octahedron_sphere(0);
   std::swap(flipped.F[0][1], flipped.F[0][2]);
   EXPECT_THROW(bind_to_cage(pts, flipped, CoordinateType::Green), InputError);
-  Mesh bad_index = octahedron_cage();
+  Mesh bad_index = test::make_octahedron_sphere(0);
   bad_index.F[3][1] = 17;
   EXPECT_THROW(bind_to_cage(pts, bad_index, CoordinateType::MeanValue), InputError);
-  Mesh degenerate = octahedron_cage();
+  Mesh degenerate = test::make_octahedron_sphere(0);
   degenerate.V[4] = Vec3(0, 0, 0);  // the upper four faces become flat... and stay closed
   degenerate.V[0] = Vec3(0, 0, 0);
   EXPECT_THROW(bind_to_cage(pts, degenerate, CoordinateType::Green), InputError);
   EXPECT_THROW(bind_to_cage(pts, Mesh{}, CoordinateType::Green), InputError);
-  EXPECT_THROW(bind_to_cage({Vec3(NAN, 0, 0)}, octahedron_cage(), CoordinateType::Green),
-               OptionError);
+  EXPECT_THROW(
+      bind_to_cage({Vec3(NAN, 0, 0)}, test::make_octahedron_sphere(0), CoordinateType::Green),
+      OptionError);
 }
 
 TEST(CageBinding, DeformIntoReusesTheOutputAndMatchesDeform) {
-  const Mesh cage = icosphere_cage(1);
+  const Mesh cage = make_icosphere(1);
   const auto pts = random_points_inside(cage, 200, 8);
   const CageBinding b = bind_to_cage(pts, cage, CoordinateType::Green);
   std::vector<Vec3> out(pts.size());
@@ -382,9 +356,10 @@ TEST(CageBinding, DeformIntoReusesTheOutputAndMatchesDeform) {
 }
 
 TEST(CageBinding, EmptyPointSetGivesEmptyResult) {
-  const CageBinding b = bind_to_cage({}, octahedron_cage(), CoordinateType::MeanValue);
+  const CageBinding b =
+      bind_to_cage({}, test::make_octahedron_sphere(0), CoordinateType::MeanValue);
   EXPECT_EQ(b.num_points(), 0);
-  EXPECT_TRUE(deform(b, octahedron_cage()).empty());
+  EXPECT_TRUE(deform(b, test::make_octahedron_sphere(0)).empty());
 }
 
 // ---- binding file ----
@@ -420,7 +395,7 @@ TEST(BindingFile, RoundTripsBothTypes) {
 }
 
 TEST(BindingFile, RejectsTruncatedCorruptAndForeignFiles) {
-  const Mesh cage = octahedron_cage();
+  const Mesh cage = test::make_octahedron_sphere(0);
   const CageBinding b =
       bind_to_cage(random_points_inside(cage, 20, 10), cage, CoordinateType::Green);
   const std::string path = temp_path("bad");
@@ -460,7 +435,7 @@ TEST(BindingFile, RejectsTruncatedCorruptAndForeignFiles) {
 // A level-2 icosphere around the model's bbox, with room to spare: every vertex is inside.
 Mesh enclosing_cage(const std::vector<Vec3>& points) {
   const Aabb box = bounding_box(points);
-  Mesh cage = icosphere_cage(2);
+  Mesh cage = make_icosphere(2);
   for (Vec3& v : cage.V) v = box.center() + 0.6 * box.diagonal() * v;
   return cage;
 }

@@ -60,6 +60,16 @@ Mesh make_uv_sphere(const Vec3& center, double r, int n) {
   return m;
 }
 
+Mesh make_octahedron_sphere(int levels, double r, const Vec3& center) {
+  Mesh m;
+  m.V = {Vec3(1, 0, 0),  Vec3(-1, 0, 0), Vec3(0, 1, 0),
+         Vec3(0, -1, 0), Vec3(0, 0, 1),  Vec3(0, 0, -1)};
+  m.F = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  for (int i = 0; i < levels; ++i) m = subdivide_midpoint(m);
+  for (Vec3& v : m.V) v = center + r * v.normalized();
+  return m;
+}
+
 Mesh make_ball_lattice(int n, double spacing) {
   Mesh balls;
   for (int i = 0; i < n * n * n; ++i) {

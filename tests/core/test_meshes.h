@@ -17,6 +17,10 @@ Mesh make_box(const Vec3& min, const Vec3& max);
 /// meridians; poles are single vertices.
 Mesh make_uv_sphere(const Vec3& center, double r, int n);
 
+/// A sphere of radius r about `center`: an octahedron subdivided `levels` times, its vertices
+/// then pushed onto the sphere (level 0: the octahedron itself).
+Mesh make_octahedron_sphere(int levels, double r = 1, const Vec3& center = Vec3::Zero());
+
 /// n x n x n separate unit balls (uv spheres of resolution 12), their centres `spacing` apart.
 Mesh make_ball_lattice(int n, double spacing);
 
