@@ -543,6 +543,13 @@ struct CageDistances {
   double nearest = kInf;    // smallest distance found (an upper bound on the surfaces' distance)
 };
 
+// The 1:4 midpoint split of a triangle: the three corner quarters, then the middle one.
+std::array<std::array<Vec3, 3>, 4> split_in_four(const std::array<Vec3, 3>& t) {
+  const auto& [a, b, c] = t;
+  const Vec3 ab = (a + b) / 2, bc = (b + c) / 2, ca = (c + a) / 2;
+  return {{{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {bc, ca, ab}}};
+}
+
 // A triangle of a subdivided cage face, waiting to be measured.
 struct Piece {
   std::array<Vec3, 3> corner;
@@ -586,9 +593,9 @@ CageDistances measure_cage_to_model(const Mesh& cage, const TriangleBvh& model_b
     split.assign(1, {cage.V[t[0]], cage.V[t[1]], cage.V[t[2]]});
     for (int level = 0; level < even_level[f]; ++level) {
       finer.clear();
-      for (const auto& [a, b, c] : split) {
-        const Vec3 ab = (a + b) / 2, bc = (b + c) / 2, ca = (c + a) / 2;
-        finer.insert(finer.end(), {{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {bc, ca, ab}});
+      for (const std::array<Vec3, 3>& piece : split) {
+        const auto quarters = split_in_four(piece);
+        finer.insert(finer.end(), quarters.begin(), quarters.end());
       }
       std::swap(split, finer);
     }
@@ -641,10 +648,7 @@ CageDistances measure_cage_to_model(const Mesh& cage, const TriangleBvh& model_b
       if (refine && bound[i] > out.farthest + tolerance) {
         // A child's centroid is within |child centroid - centroid| of this centroid's distance.
         const Vec3 centre = (a + b + c) / 3;
-        const Vec3 ab = (a + b) / 2, bc = (b + c) / 2, ca = (c + a) / 2;
-        for (const std::array<Vec3, 3>& t :
-             {std::array<Vec3, 3>{a, ab, ca}, std::array<Vec3, 3>{ab, b, bc},
-              std::array<Vec3, 3>{ca, bc, c}, std::array<Vec3, 3>{bc, ca, ab}}) {
+        for (const std::array<Vec3, 3>& t : split_in_four(piece.corner)) {
           const double step = ((t[0] + t[1] + t[2]) / 3 - centre).norm();
           next.push_back({t, dist[i] + step + rounding});
         }
