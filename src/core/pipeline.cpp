@@ -165,11 +165,12 @@ StepReport Pipeline::step() {
   if (done()) return reports_[cursor_];
   StepReport report;
   const auto t0 = std::chrono::steady_clock::now();
-  PipelineState next = advance(history_[cursor_], report);
-  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // Only the newest state's contraction cache is read again (an empty one is always correct):
-  // the history need not keep a copy per iteration.
+  // it moves on to the next state instead of being copied, and the history keeps none.
+  ContractCache cache = std::move(history_[cursor_].contract.cache);
   history_[cursor_].contract.cache = ContractCache{};
+  PipelineState next = advance(history_[cursor_], std::move(cache), report);
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   report.stage = next.stage;
   history_.push_back(std::move(next));
   reports_.push_back(report);
@@ -263,7 +264,8 @@ Mesh Pipeline::shell_net(PipelineState& s, StepReport& report) const {
   return net;
 }
 
-PipelineState Pipeline::advance(const PipelineState& from, StepReport& report) const {
+PipelineState Pipeline::advance(const PipelineState& from, ContractCache cache,
+                                StepReport& report) const {
   PipelineState s = from;
   const Mesh& model = *model_;
   const double clearance = options_.contract.clearance * diagonal_;
@@ -355,6 +357,7 @@ PipelineState Pipeline::advance(const PipelineState& from, StepReport& report) c
         break;
       }
       ContractState work = from.contract;
+      work.cache = std::move(cache);
       work.net = *from.cage;
       report.step = work.step;
       const ContractStepResult r =

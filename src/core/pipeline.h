@@ -144,7 +144,8 @@ class Pipeline {
   uint64_t revision() const { return revision_; }
 
  private:
-  PipelineState advance(const PipelineState& from, StepReport& report) const;
+  // `cache`: the contraction cache of `from`, moved out of it (it is read only there).
+  PipelineState advance(const PipelineState& from, ContractCache cache, StepReport& report) const;
   // The two ways to make the net (Stage::Net): they fill s's net fields and report.summary.
   Mesh hull_net(PipelineState& s, StepReport& report) const;
   Mesh shell_net(PipelineState& s, StepReport& report) const;
