@@ -76,6 +76,17 @@ bool ray_hits_triangle(const Vec3& origin, const Vec3& dir, const Vec3& a, const
 // Models from this many triangles up are built in threads.
 constexpr int kParallelBuild = 1 << 16;
 
+// Nodes of more triangles than this get no slab: that high up the triangles face every way, and a
+// slab costs a pass over its node's corners (each triangle is passed over at most ~9 times).
+constexpr int kMostSlabTriangles = 1 << 12;
+// A node gets a slab when its triangles roughly agree on a direction: the length of their normals'
+// sum (area-weighted) is at least this fraction of their total area (about: no normal more than
+// 60 degrees from the mean).
+constexpr double kSlabAgreement = 0.5;
+// The axis is a unit vector rounded to floats, so its length is within 1e-6 of 1: distances
+// measured along it are divided by that much more.
+constexpr double kAxisLength = 1 + 1e-6;
+
 // Median splits end in leaves of leaf_size / 2 to leaf_size triangles: fewer than 4n / leaf_size
 // nodes (+1 for the root).
 size_t most_nodes(int triangles, int leaf_size) { return 4 * (triangles / leaf_size) + 3; }
@@ -106,6 +117,7 @@ TriangleBvh::TriangleBvh(const Mesh& mesh, int leaf_size) : mesh_(&mesh) {
   fill_leaf_slots();
   // Boxes bottom-up: children follow their parent, so back to front children come first.
   refit_boxes();
+  fit_slabs();
 }
 
 void TriangleBvh::fill_leaf_slots() {
@@ -199,6 +211,7 @@ void TriangleBvh::build_parallel(BuildItem* items, int n, int leaf_size) {
 void TriangleBvh::refit() {
   fill_leaf_slots();
   refit_boxes();
+  fit_slabs();
 }
 
 void TriangleBvh::refit(const Mesh& mesh) {
@@ -218,6 +231,64 @@ void TriangleBvh::refit_boxes() {
       box.extend(nodes_[node.right].box);
     }
     node.box = box;
+  }
+}
+
+void TriangleBvh::fit_slabs() {
+  const long m = static_cast<long>(nodes_.size());
+  if (m == 0) return;
+  // Bottom-up: each node's area-weighted normal sum, total area and range of leaf slots.
+  std::vector<Vec3> normal_sum(m);
+  std::vector<double> area_sum(m);
+  std::vector<int> begin(m), end(m);
+  for (long i = m - 1; i >= 0; --i) {
+    const Node& node = nodes_[i];
+    if (node.count > 0) {
+      Vec3 sum = Vec3::Zero();
+      double area = 0;
+      for (int k = node.first; k < node.first + node.count; ++k) {
+        const auto& c = corners_[k];
+        const Vec3 n = (c[1] - c[0]).cross(c[2] - c[0]);
+        sum += n;
+        area += n.norm();
+      }
+      normal_sum[i] = sum;
+      area_sum[i] = area;
+      begin[i] = node.first;
+      end[i] = node.first + node.count;
+    } else {
+      normal_sum[i] = normal_sum[i + 1] + normal_sum[node.right];
+      area_sum[i] = area_sum[i + 1] + area_sum[node.right];
+      begin[i] = begin[i + 1];
+      end[i] = end[node.right];
+    }
+  }
+  const Aabb& root = nodes_[0].box;
+  coord_scale_ = root.min.cwiseAbs().cwiseMax(root.max.cwiseAbs()).sum();
+#pragma omp parallel for schedule(dynamic, 256) if (m >= kParallelBuild / 4)
+  for (long i = 0; i < m; ++i) {
+    Node& node = nodes_[i];
+    node.lo = 1;
+    node.hi = 0;
+    const double len = normal_sum[i].norm();
+    if (end[i] - begin[i] > kMostSlabTriangles || !(len > 0) ||
+        len < kSlabAgreement * area_sum[i]) {
+      continue;
+    }
+    const Vec3 unit = normal_sum[i] / len;
+    node.axis = {static_cast<float>(unit.x()), static_cast<float>(unit.y()),
+                 static_cast<float>(unit.z())};
+    const Vec3 axis(node.axis[0], node.axis[1], node.axis[2]);
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (int k = begin[i]; k < end[i]; ++k) {
+      for (const Vec3& c : corners_[k]) {
+        const double d = axis.dot(c);
+        lo = std::min(lo, d);
+        hi = std::max(hi, d);
+      }
+    }
+    node.lo = lo;
+    node.hi = hi;
   }
 }
 
@@ -253,6 +324,14 @@ TriangleBvh::Closest TriangleBvh::closest_point(const Vec3& p, double max_distan
     int node;
     double d2;
   };
+  // A lower bound on the distance from p to a node's triangles by its slab (0: none).
+  const double margin = 1e-9 * (coord_scale_ + p.cwiseAbs().sum());
+  auto slab_gap_sq = [&](const Node& node) {
+    if (node.lo > node.hi) return 0.0;
+    const double d = Vec3(node.axis[0], node.axis[1], node.axis[2]).dot(p);
+    const double gap = (std::max(d - node.hi, node.lo - d) - margin) / kAxisLength;
+    return gap > 0 ? gap * gap : 0.0;
+  };
   Entry stack[128];
   int top = 0;
   stack[top++] = {0, point_gap_sq(p, nodes_[0].box)};
@@ -276,15 +355,20 @@ TriangleBvh::Closest TriangleBvh::closest_point(const Vec3& p, double max_distan
       }
       continue;
     }
+    // The walk goes nearer box first; a node is dropped when its box or its slab is further
+    // than the best so far (the order, and so the answer among equally near triangles, is the
+    // boxes' alone).
     const int l = e.node + 1, r = node.right;
     const double dl = point_gap_sq(p, nodes_[l].box);
     const double dr = point_gap_sq(p, nodes_[r].box);
+    const double bl = std::max(dl, slab_gap_sq(nodes_[l])),
+                 br = std::max(dr, slab_gap_sq(nodes_[r]));
     if (dl <= dr) {
-      stack[top++] = {r, dr};
-      stack[top++] = {l, dl};
+      stack[top++] = {r, br};
+      stack[top++] = {l, bl};
     } else {
-      stack[top++] = {l, dl};
-      stack[top++] = {r, dr};
+      stack[top++] = {l, bl};
+      stack[top++] = {r, br};
     }
   }
   return best;
@@ -330,7 +414,24 @@ bool TriangleBvh::triangle_within(const Vec3& a, const Vec3& b, const Vec3& c, d
   const Vec3 two_a = 2 * a;
   const double slack_a = 1e-9 * (2 * rl + len * two_a.cwiseAbs().sum());
   const double query_size = query.extent().sum();
-  auto node_beyond = [&](const Aabb& box) {
+  // With a slab, n = alpha * axis + w (w across the axis): on the node's triangles axis . p is
+  // within [lo, hi] and w . p within the box's span, which bounds n . p far more tightly than the
+  // box alone when the query runs along the surface.
+  const double slab_slack = 1e-9 * len * (r + coord_scale_ + a.cwiseAbs().sum());
+  auto node_beyond = [&](const Node& node) {
+    const Aabb& box = node.box;
+    if (node.lo <= node.hi) {
+      const Vec3 axis(node.axis[0], node.axis[1], node.axis[2]);
+      const double alpha = n.dot(axis);
+      const Vec3 w = n - alpha * axis;
+      const Vec3 half = 0.5 * (box.max - box.min);
+      const double across = w.dot(0.5 * (box.min + box.max) - a), spread = w.cwiseAbs().dot(half);
+      const double along = axis.dot(a);
+      const double lo = node.lo - along, hi = node.hi - along;
+      const double low = (alpha >= 0 ? alpha * lo : alpha * hi) + across - spread;
+      const double high = (alpha >= 0 ? alpha * hi : alpha * lo) + across + spread;
+      return low > rl + slab_slack || high < -(rl + slab_slack);
+    }
     const Vec3 mid = box.min + box.max, h = box.max - box.min;
     if (h.sum() > query_size) return false;  // a large box rarely lies beyond
     const double slack = slack_a + 1e-9 * len * (mid.cwiseAbs().sum() + h.sum());
@@ -360,10 +461,22 @@ bool TriangleBvh::triangle_within(const Vec3& a, const Vec3& b, const Vec3& c, d
   // The answer is whether any triangle passes, whatever the order: children are tested before
   // they are stacked (a failing one costs no stack round trip) and the nearer one is walked
   // first, where a triangle within r is likelier, so that the walk stops sooner.
-  auto node_passes = [&](const Aabb& box, double gap_sq) {
-    return gap_sq <= r2 && !(use_plane && node_beyond(box));
+  // A node whose slab lies more than r from the query on the slab's axis holds no triangle
+  // within r either (the margin again covers rounding, the axis's length included).
+  const double slab_limit =
+      r * kAxisLength +
+      1e-9 * (r + coord_scale_ + query.min.cwiseAbs().cwiseMax(query.max.cwiseAbs()).sum());
+  auto slab_apart = [&](const Node& node) {
+    if (node.lo > node.hi) return false;
+    const Vec3 axis(node.axis[0], node.axis[1], node.axis[2]);
+    const double da = axis.dot(a), db = axis.dot(b), dc = axis.dot(c);
+    return std::min({da, db, dc}) - node.hi > slab_limit ||
+           node.lo - std::max({da, db, dc}) > slab_limit;
   };
-  if (nodes_.empty() || !node_passes(nodes_[0].box, box_gap_sq(query, nodes_[0].box))) {
+  auto node_passes = [&](const Node& node, double gap_sq) {
+    return gap_sq <= r2 && !slab_apart(node) && !(use_plane && node_beyond(node));
+  };
+  if (nodes_.empty() || !node_passes(nodes_[0], box_gap_sq(query, nodes_[0].box))) {
     return false;
   }
   int stack[128];
@@ -381,8 +494,8 @@ bool TriangleBvh::triangle_within(const Vec3& a, const Vec3& b, const Vec3& c, d
     const int left = index + 1, right = node.right;
     const double gap_left = box_gap_sq(query, nodes_[left].box);
     const double gap_right = box_gap_sq(query, nodes_[right].box);
-    const bool pass_left = node_passes(nodes_[left].box, gap_left);
-    const bool pass_right = node_passes(nodes_[right].box, gap_right);
+    const bool pass_left = node_passes(nodes_[left], gap_left);
+    const bool pass_right = node_passes(nodes_[right], gap_right);
     if (pass_left && pass_right) {
       const bool right_first = gap_right < gap_left;
       stack[top++] = right_first ? left : right;

@@ -58,11 +58,17 @@ class TriangleBvh {
 
  private:
   // Depth-first layout: an inner node's left child follows it, `right` names the other.
+  // Besides its box, a node bounds its triangles by a slab: every point p of them has
+  // axis . p in [lo, hi], the axis being their mean normal (lo > hi: no slab, the triangles face
+  // too many ways or are too many). On a gently curved patch the slab is far thinner than the box,
+  // which is what lets a query hovering over the surface prune the node whole.
   struct Node {
     Aabb box;
     int first = 0;   // leaf: first index into order_
     int count = 0;   // leaf: number of triangles; 0 for an inner node
     int right = -1;  // inner: index of the right child
+    std::array<float, 3> axis{};
+    double lo = 1, hi = 0;
   };
   struct BuildItem {
     Vec3 centroid;  // of the triangle's box
@@ -73,6 +79,7 @@ class TriangleBvh {
   void build_parallel(BuildItem* items, int n, int leaf_size);
   void fill_leaf_slots();
   void refit_boxes();
+  void fit_slabs();
   template <class NodeTest, class LeafVisit>
   void traverse(NodeTest&& node_test, LeafVisit&& visit) const;
 
@@ -87,6 +94,7 @@ class TriangleBvh {
     return {c[0].cwiseMin(c[1]).cwiseMin(c[2]), c[0].cwiseMax(c[1]).cwiseMax(c[2])};
   }
   Aabb empty_;
+  double coord_scale_ = 0;  // largest |x| + |y| + |z| of a corner: sets the slabs' rounding margin
 };
 
 }  // namespace autocage

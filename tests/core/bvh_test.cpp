@@ -122,6 +122,44 @@ TEST(Bvh, TriangleWithinMatchesBruteForce) {
   }
 }
 
+// Queries hovering over a real model's surface, as a cage's faces do: nearly parallel to it, a
+// little above or below the radius. Here the nodes' slabs (not their boxes) decide most of the
+// pruning, and an answer that is not exact would show on either side of the true distance.
+TEST(Bvh, HoveringQueriesOverAModelAreAnsweredExactly) {
+  const Mesh m = test::read_asset("bunny.obj");
+  const double diagonal = bounding_box(m.V).diagonal();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1), height(0, 0.02), size(0.005, 0.06);
+  std::uniform_int_distribution<int> face(0, static_cast<int>(m.F.size()) - 1);
+  std::vector<std::array<Vec3, 3>> queries;
+  std::vector<Vec3> points;
+  for (int i = 0; i < 120; ++i) {
+    const int f = face(rng);
+    const Vec3 n = face_normal(m, f);
+    const Tri& t = m.F[f];
+    const Vec3 centre = (m.V[t[0]] + m.V[t[1]] + m.V[t[2]]) / 3 + height(rng) * diagonal * n;
+    Vec3 e1 = n.unitOrthogonal(), e2 = n.cross(e1);
+    const double s = size(rng) * diagonal, tilt = 0.1 * u(rng);
+    auto corner = [&] {
+      const double x = u(rng), y = u(rng);
+      return Vec3(centre + s * (x * e1 + y * e2 + tilt * (x + y) * n));
+    };
+    queries.push_back({corner(), corner(), corner()});
+    points.push_back(centre);
+  }
+  const auto [hits, misses] =
+      check_triangle_within(m, queries, {0.0025 * diagonal, 0.01 * diagonal});
+  EXPECT_GT(hits, 200);
+  EXPECT_GT(misses, 200);
+  TriangleBvh bvh(m);
+  for (const Vec3& p : points) {
+    double brute = 1e300;
+    for (const Tri& t : m.F)
+      brute = std::min(brute, point_triangle_distance_sq(p, m.V[t[0]], m.V[t[1]], m.V[t[2]]));
+    EXPECT_EQ(bvh.closest_point(p).distance_sq, brute);
+  }
+}
+
 TEST(Bvh, LargeMeshesBuiltInThreadsAnswerExactlyAndAlike) {
   // 131k triangles: past the size from which the build runs in threads.
   const Mesh m = test::make_octahedron_sphere(7);
