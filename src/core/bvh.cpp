@@ -374,7 +374,15 @@ TriangleBvh::Closest TriangleBvh::closest_point(const Vec3& p, double max_distan
   return best;
 }
 
-bool TriangleBvh::triangle_within(const Vec3& a, const Vec3& b, const Vec3& c, double r) const {
+bool TriangleBvh::face_within(int face, const Vec3& a, const Vec3& b, const Vec3& c,
+                              double r) const {
+  const Tri& t = mesh_->F[face];
+  const Vec3 &p0 = mesh_->V[t[0]], &p1 = mesh_->V[t[1]], &p2 = mesh_->V[t[2]];
+  return r > 0 ? triangles_within(a, b, c, p0, p1, p2, r)
+               : triangles_intersect(a, b, c, p0, p1, p2);
+}
+
+int TriangleBvh::triangle_within_face(const Vec3& a, const Vec3& b, const Vec3& c, double r) const {
   const Aabb query = triangle_box(a, b, c);
   const double r2 = r * r;
   // Most triangles near the query lie wholly more than r beyond its plane (a cage triangle held
@@ -477,7 +485,7 @@ bool TriangleBvh::triangle_within(const Vec3& a, const Vec3& b, const Vec3& c, d
     return gap_sq <= r2 && !slab_apart(node) && !(use_plane && node_beyond(node));
   };
   if (nodes_.empty() || !node_passes(nodes_[0], box_gap_sq(query, nodes_[0].box))) {
-    return false;
+    return -1;
   }
   int stack[128];
   int top = 0;
@@ -487,7 +495,7 @@ bool TriangleBvh::triangle_within(const Vec3& a, const Vec3& b, const Vec3& c, d
     const Node& node = nodes_[index];
     if (node.count > 0) {
       for (int i = node.first; i < node.first + node.count; ++i) {
-        if (leaf_hit(i)) return true;
+        if (leaf_hit(i)) return order_[i];
       }
       continue;
     }
@@ -506,7 +514,7 @@ bool TriangleBvh::triangle_within(const Vec3& a, const Vec3& b, const Vec3& c, d
       stack[top++] = right;
     }
   }
-  return false;
+  return -1;
 }
 
 bool TriangleBvh::segment_within(const Vec3& p, const Vec3& q, double r) const {

@@ -40,7 +40,14 @@ class TriangleBvh {
                         double max_distance_sq = std::numeric_limits<double>::infinity()) const;
 
   /// Is any mesh triangle within distance r of triangle (a, b, c)? (r = 0: do they meet?)
-  bool triangle_within(const Vec3& a, const Vec3& b, const Vec3& c, double r) const;
+  bool triangle_within(const Vec3& a, const Vec3& b, const Vec3& c, double r) const {
+    return triangle_within_face(a, b, c, r) >= 0;
+  }
+  /// The same, naming a mesh triangle within r (-1: none).
+  int triangle_within_face(const Vec3& a, const Vec3& b, const Vec3& c, double r) const;
+  /// Is mesh triangle `face` within r of triangle (a, b, c)? The test triangle_within makes of
+  /// each triangle, so a face found by one is found by the other.
+  bool face_within(int face, const Vec3& a, const Vec3& b, const Vec3& c, double r) const;
   /// Is any mesh triangle within distance r of segment [p, q]?
   bool segment_within(const Vec3& p, const Vec3& q, double r) const;
   /// Does segment [p, q] cross any mesh triangle?

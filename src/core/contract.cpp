@@ -130,11 +130,12 @@ struct VertexChoice {
 
 // Vertex v's move: the lowest-energy candidate that passes the per-vertex collision test. Reads
 // only v, its 1-ring, delta and the model, which is what lets contract_step reuse it.
-// blocker: v's entry of ContractCache::blocker, read and updated.
+// blocker, clear, witness: v's entries of the ContractCache's arrays, read and updated.
 VertexChoice choose_move(const Mesh& net, const NetTopology& topo, const TriangleBvh& model, int v,
                          double delta, double room, const Vec3* anchor,
                          const ContractOptions& options, double clearance, double min_area,
-                         std::array<signed char, 26>& blocker, std::array<uint32_t, 26>& clear) {
+                         std::array<signed char, 26>& blocker, std::array<uint32_t, 26>& clear,
+                         std::array<ContractCache::Witness, 26>& witness) {
   VertexChoice choice;
   const auto& ring = topo.neighbours[v];
   if (ring.empty()) return choice;
@@ -174,15 +175,29 @@ VertexChoice choose_move(const Mesh& net, const NetTopology& topo, const Triangl
     } else if (!faces_stay_sound(net, faces, v, p, min_area)) {
       allowed = false;
     } else if (!free) {
-      for (int i = 0; i < nf; ++i) {
+      // The model triangle that blocked this candidate before usually still does: one pair test
+      // instead of a search.
+      const ContractCache::Witness& w = witness[k];
+      if (w.face >= 0 && w.slot < nf && !(w.slot < 32 && (clear[k] & (uint32_t{1} << w.slot)))) {
+        const Tri& t = net.F[faces[w.slot]];
+        if (model.face_within(w.face, corner(net, t, 0, v, p), corner(net, t, 1, v, p),
+                              corner(net, t, 2, v, p), clearance)) {
+          allowed = false;
+          hot = w.slot;
+          if (w.slot < 127) blocker[k] = static_cast<signed char>(w.slot);
+        }
+      }
+      for (int i = 0; allowed && i < nf; ++i) {
         const int slot = (hot + i) % nf;
         const uint32_t bit = slot < 32 ? uint32_t{1} << slot : 0;
         if (clear[k] & bit) continue;  // passed before, and nothing it depends on moved
         const Tri& t = net.F[faces[slot]];
-        if (model.triangle_within(corner(net, t, 0, v, p), corner(net, t, 1, v, p),
-                                  corner(net, t, 2, v, p), clearance)) {
+        const int hit = model.triangle_within_face(corner(net, t, 0, v, p), corner(net, t, 1, v, p),
+                                                   corner(net, t, 2, v, p), clearance);
+        if (hit >= 0) {
           allowed = false;
           hot = slot;
+          witness[k] = {hit, slot};
           if (slot < 127) blocker[k] = static_cast<signed char>(slot);
           break;
         }
@@ -390,6 +405,7 @@ void reset_cache(ContractCache& cache, const Mesh& net, const NetTopology& topol
   unknown.fill(-1);
   cache.blocker.assign(n, unknown);
   cache.clear.assign(n, std::array<uint32_t, 26>{});
+  cache.witness.assign(n, std::array<ContractCache::Witness, 26>{});
   cache.model = &model;
   cache.topology = &topology;
   cache.step = 0;
@@ -519,9 +535,9 @@ ContractStepResult contract_step(ContractState& state, const TriangleBvh& model,
     const int v = todo[i];
     const double room =
         vertex_room(net, topo, model, v, delta, clearance, attract ? cache.closest_sq[v] : -1.0);
-    const VertexChoice c =
-        choose_move(net, topo, model, v, delta, room, attract ? &cache.closest[v] : nullptr,
-                    options, clearance, min_area, cache.blocker[v], cache.clear[v]);
+    const VertexChoice c = choose_move(
+        net, topo, model, v, delta, room, attract ? &cache.closest[v] : nullptr, options, clearance,
+        min_area, cache.blocker[v], cache.clear[v], cache.witness[v]);
     cache.room[v] = room;
     cache.dir[v] = static_cast<signed char>(c.dir);
     cache.flags[v] = c.flags;

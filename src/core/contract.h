@@ -23,15 +23,15 @@ enum class Collision {
 };
 
 struct ContractOptions {
-  double alpha = 1.0;        // spring constant of equation 1 (scales E, not its minimiser)
-  double attraction = 1.0;   // beta: adds beta * d(x)^2, d the distance to the model, so the net
-                             // is also drawn into concavities (0: the paper's energy alone)
-  double step = 0.005;       // delta, relative to the model's bbox diagonal
-  double min_step = 0.001;   // delta is halved until it falls below this (relative)
-  double threshold = 1e-4;   // a delta ends when E < threshold * E_start, or E stops falling by
-                             // more than threshold * E_start over `patience` iterations
-  int patience = 8;          // iterations without enough progress before delta is halved
-  int max_iter = 4000;       // cap on iterations over all deltas
+  double alpha = 1.0;         // spring constant of equation 1 (scales E, not its minimiser)
+  double attraction = 1.0;    // beta: adds beta * d(x)^2, d the distance to the model, so the net
+                              // is also drawn into concavities (0: the paper's energy alone)
+  double step = 0.005;        // delta, relative to the model's bbox diagonal
+  double min_step = 0.001;    // delta is halved until it falls below this (relative)
+  double threshold = 1e-4;    // a delta ends when E < threshold * E_start, or E stops falling by
+                              // more than threshold * E_start over `patience` iterations
+  int patience = 8;           // iterations without enough progress before delta is halved
+  int max_iter = 4000;        // cap on iterations over all deltas
   double clearance = 0.0025;  // minimum cage-model distance, relative to the bbox diagonal
   Collision collision = Collision::Strict;
 };
@@ -59,6 +59,15 @@ struct ContractCache {
   // per vertex and grid direction: bit i set when face i (of NetTopology::faces[v], i < 32)
   // passed the model test with v moved there. Holds while v, that face and delta stay.
   std::vector<std::array<uint32_t, 26>> clear;
+  // per vertex and grid direction: the model triangle that a face (slot into NetTopology::faces[v])
+  // last came within the clearance of with v moved there (face -1: none). A hint only, never
+  // stale: when the net has moved since, that pair is tested first, and if it is still too near
+  // the candidate is blocked without searching the model.
+  struct Witness {
+    int face = -1;
+    int slot = 0;
+  };
+  std::vector<std::array<Witness, 26>> witness;
   std::vector<Vec3> closest;       // per vertex (attraction only): nearest model point to at[v]
   std::vector<double> closest_sq;  // and its squared distance
   // Over the net's faces, for the joint check; refitted to the net's positions before each use
