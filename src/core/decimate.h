@@ -11,9 +11,10 @@ struct DecimateOptions {
   double min_angle_deg = 3.0;   // no collapse may create a triangle with a smaller angle
   // Most contraction iterations that settle the coarse cage after decimation, and again after
   // the flips (0: none). Over the seven assets at 300 faces, caps of 20 and 30 gave the median
-  // volume and Hausdorff distance that 300 gave; on 51k to 73k-face models the stage took from
-  // as long to a third less time.
-  int refine_iterations = 30;
+  // volume and Hausdorff distance that 300 gave (with 20 iterations on the net as well: volume to
+  // hull 0.547 and Hausdorff 0.0516); on 51k to 73k-face models the stage took from as long to a
+  // third less time.
+  int refine_iterations = 20;
 };
 
 struct DecimateStats {

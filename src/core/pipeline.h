@@ -58,9 +58,10 @@ constexpr double kShellAttraction = 10.0;
 /// The iteration cap auto_max_iter picks for a shell's net that is decimated afterwards. That net
 /// starts near the model, and what it gains after its first iterations (vertices sliding along
 /// the model) the decimation to the budget undoes: over the seven assets at 300 faces, capping at
-/// 20 to 40 iterations left the median volume and Hausdorff distance as they were and saved
-/// about half of the contraction.
-constexpr int kSettleIterations = 30;
+/// 20 to 40 iterations left the median volume and Hausdorff distance as they were (20: volume to
+/// hull 0.546 and Hausdorff 0.0527 against 0.545 and 0.0527 at 30) and saved about half of the
+/// contraction.
+constexpr int kSettleIterations = 20;
 
 /// Hull or Shell: what Auto means for these options.
 NetSource net_source(const PipelineOptions& options);
