@@ -11,7 +11,11 @@
 namespace autocage {
 
 struct ShellOptions {
-  double cell = 1.0 / 48;  // voxel edge, relative to the model's bbox diagonal
+  // Voxel edge, relative to the model's bbox diagonal. Over the seven assets at 300 faces, 1/40
+  // gave the median volume and Hausdorff distance that 1/48 gave (0.548 / 0.0521 against
+  // 0.547 / 0.0516) with a third fewer shell faces to decimate; 1/36 let the Hausdorff distance
+  // rise to 0.061.
+  double cell = 1.0 / 40;
   double offset = 0.0075;  // least distance from the model, relative to the diagonal
   // At most this many pieces plus handles (0: as many as the model makes): gaps between pieces
   // and holes through them are bridged, the narrowest first, by closing the solid with a cube of
