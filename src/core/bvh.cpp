@@ -73,8 +73,9 @@ bool ray_hits_triangle(const Vec3& origin, const Vec3& dir, const Vec3& a, const
   return e2.dot(q) * inv > 0;
 }
 
-// Models from this many triangles up are built in threads.
-constexpr int kParallelBuild = 1 << 16;
+// Models from this many triangles up are built in threads (at 58k triangles the main thread's
+// part of the pipeline's set-up fell from 75M to 48M instructions).
+constexpr int kParallelBuild = 1 << 14;
 
 // Nodes of more triangles than this get no slab: that high up the triangles face every way, and a
 // slab costs a pass over its node's corners (each triangle is passed over at most ~9 times).
