@@ -132,11 +132,12 @@ bool segment_meets_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const V
   // The segment crosses (or touches) the plane: it meets the triangle iff the crossing point is
   // inside, i.e. the three edge orientations around the segment agree (zeros allowed). These are
   // orient3d(p, q, a, b), orient3d(p, q, b, c), orient3d(p, q, c, a).
+  // Two strictly opposite signs already decide (a miss), so the third is computed only if needed.
   const Vec3 pq = q - p, pa = a - p, pb = b - p, pc = c - p;
-  const double pq2 = pq.squaredNorm(), pa2 = pa.squaredNorm(), pb2 = pb.squaredNorm(),
-               pc2 = pc.squaredNorm();
-  const int s1 = orient_sign(pq, pa, pb, pq2 * pa2), s2 = orient_sign(pq, pb, pc, pq2 * pb2),
-            s3 = orient_sign(pq, pc, pa, pq2 * pc2);
+  const double pq2 = pq.squaredNorm(), pa2 = pa.squaredNorm(), pb2 = pb.squaredNorm();
+  const int s1 = orient_sign(pq, pa, pb, pq2 * pa2), s2 = orient_sign(pq, pb, pc, pq2 * pb2);
+  if (s1 * s2 < 0) return false;
+  const int s3 = orient_sign(pq, pc, pa, pq2 * pc.squaredNorm());
   const bool has_pos = s1 > 0 || s2 > 0 || s3 > 0;
   const bool has_neg = s1 < 0 || s2 < 0 || s3 < 0;
   if (has_pos && has_neg) return false;
@@ -145,6 +146,50 @@ bool segment_meets_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const V
     return coplanar_segment_triangle(p, q, a, b, c);
   }
   return true;
+}
+
+// Do the projections of triangles A and B on axis u lie further apart than reach |u|? A's
+// vertices are given relative to a0 as (0, da1, da2), B's as db.
+inline bool apart_along(const Vec3& u, const Vec3& da1, const Vec3& da2, const Vec3 (&db)[3],
+                        double reach_sq) {
+  const double p1 = u.dot(da1), p2 = u.dot(da2);
+  const double q0 = u.dot(db[0]), q1 = u.dot(db[1]), q2 = u.dot(db[2]);
+  const double a_lo = std::min({0.0, p1, p2}), a_hi = std::max({0.0, p1, p2});
+  const double b_lo = std::min({q0, q1, q2}), b_hi = std::max({q0, q1, q2});
+  const double gap = std::max(b_lo - a_hi, a_lo - b_hi);
+  return gap > 0 && gap * gap > reach_sq * u.squaredNorm();
+}
+
+// Is the closest point triangles_within computes on the triangle with normal n (unnormalised)
+// and squared longest edge l2 within margin / 10 of the true one, for points up to span away?
+inline bool closest_point_is_sharp(const Vec3& n, double l2, double span2, double margin) {
+  const double n2 = n.squaredNorm();
+  return 1e-24 * l2 * l2 * l2 * span2 * span2 < 1e-2 * margin * margin * n2 * n2;
+}
+
+// A separating axis with a margin among the nine edge cross products (the planes are tested
+// before, and the edges' normals within the planes rarely separate the pairs that get here): true
+// only when every distance triangles_within would compute exceeds r.
+bool apart_beyond_reach(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0,
+                        const Vec3& b1, const Vec3& b2, const Vec3& na, const Vec3& nb,
+                        double margin, double reach_sq) {
+  const Vec3 e[3] = {a1 - a0, a2 - a1, a0 - a2};
+  const Vec3 f[3] = {b1 - b0, b2 - b1, b0 - b2};
+  const Vec3 da2 = a2 - a0;
+  const Vec3 db[3] = {b0 - a0, b1 - a0, b2 - a0};
+  bool apart = false;
+  for (int j = 0; j < 3 && !apart; ++j) {
+    for (int i = 0; i < 3 && !apart; ++i)
+      apart = apart_along(e[i].cross(f[j]), e[0], da2, db, reach_sq);
+  }
+  if (!apart) return false;
+  const Vec3 lo = a0.cwiseMin(a1).cwiseMin(a2).cwiseMin(b0).cwiseMin(b1).cwiseMin(b2);
+  const Vec3 hi = a0.cwiseMax(a1).cwiseMax(a2).cwiseMax(b0).cwiseMax(b1).cwiseMax(b2);
+  const double span2 = (hi - lo).squaredNorm();
+  const double la2 = std::max({e[0].squaredNorm(), e[1].squaredNorm(), e[2].squaredNorm()});
+  const double lb2 = std::max({f[0].squaredNorm(), f[1].squaredNorm(), f[2].squaredNorm()});
+  return closest_point_is_sharp(na, la2, span2, margin) &&
+         closest_point_is_sharp(nb, lb2, span2, margin);
 }
 
 }  // namespace
@@ -178,16 +223,26 @@ bool triangles_within(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3
                       const Vec3& b1, const Vec3& b2, double r) {
   // Cheap separating planes first: if one triangle lies wholly more than r beyond the other's
   // plane, they are further apart than r.
-  auto beyond = [r](const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& q0, const Vec3& q1,
-                    const Vec3& q2) {
-    const Vec3 n = (p1 - p0).cross(p2 - p0);
+  auto beyond = [r](const Vec3& n, const Vec3& p0, const Vec3& q0, const Vec3& q1, const Vec3& q2) {
     const double len = n.norm();
     if (!(len > 0)) return false;
     const double d0 = n.dot(q0 - p0), d1 = n.dot(q1 - p0), d2 = n.dot(q2 - p0);
     const double rl = r * len;
     return (d0 > rl && d1 > rl && d2 > rl) || (d0 < -rl && d1 < -rl && d2 < -rl);
   };
-  if (beyond(a0, a1, a2, b0, b1, b2) || beyond(b0, b1, b2, a0, a1, a2)) return false;
+  const Vec3 na = (a1 - a0).cross(a2 - a0), nb = (b1 - b0).cross(b2 - b0);
+  if (beyond(na, a0, b0, b1, b2) || beyond(nb, b0, a0, a1, a2)) return false;
+  const Vec3 magnitude =
+      a0.cwiseAbs()
+          .cwiseMax(a1.cwiseAbs())
+          .cwiseMax(a2.cwiseAbs())
+          .cwiseMax(b0.cwiseAbs().cwiseMax(b1.cwiseAbs()).cwiseMax(b2.cwiseAbs()));
+  const double margin = 1e-9 * (r + magnitude.sum());
+  const double reach = r + margin;
+  const double reach_sq = reach * reach;
+  if (apart_beyond_reach(a0, a1, a2, b0, b1, b2, na, nb, margin, reach_sq)) {
+    return triangles_intersect(a0, a1, a2, b0, b1, b2);
+  }
   // Near pairs usually are within r at a vertex or an edge: stop at the first such pair, and
   // test for a crossing (the only other way to be within r) last.
   const double r2 = r * r;
@@ -201,13 +256,6 @@ bool triangles_within(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3
   // distance takes lie on the segments (parameters clamped to [0, 1]), so within the boxes but
   // for rounding (1e-16 relative), which the margin (1e-9 relative) dwarfs; such a pair's
   // distance is certainly above r, and skipping it leaves the answer as it was.
-  const Vec3 magnitude =
-      a0.cwiseAbs()
-          .cwiseMax(a1.cwiseAbs())
-          .cwiseMax(a2.cwiseAbs())
-          .cwiseMax(b0.cwiseAbs().cwiseMax(b1.cwiseAbs()).cwiseMax(b2.cwiseAbs()));
-  const double reach = r + 1e-9 * (r + magnitude.sum());
-  const double reach_sq = reach * reach;
   Vec3 a_lo[3], a_hi[3], b_lo[3], b_hi[3];
   for (int i = 0; i < 3; ++i) {
     a_lo[i] = A[i]->cwiseMin(*A[(i + 1) % 3]);
