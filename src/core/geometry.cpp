@@ -149,15 +149,18 @@ bool segment_meets_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const V
 }
 
 // Do the projections of triangles A and B on axis u lie further apart than reach |u|? A's
-// vertices are given relative to a0 as (0, da1, da2), B's as db.
+// vertices are given relative to a0 as (0, da1, da2), B's as db. B's first vertex within reach of
+// A's span already says no, which is the usual answer.
 inline bool apart_along(const Vec3& u, const Vec3& da1, const Vec3& da2, const Vec3 (&db)[3],
-                        double reach_sq) {
+                        double reach) {
   const double p1 = u.dot(da1), p2 = u.dot(da2);
-  const double q0 = u.dot(db[0]), q1 = u.dot(db[1]), q2 = u.dot(db[2]);
-  const double a_lo = std::min({0.0, p1, p2}), a_hi = std::max({0.0, p1, p2});
-  const double b_lo = std::min({q0, q1, q2}), b_hi = std::max({q0, q1, q2});
-  const double gap = std::max(b_lo - a_hi, a_lo - b_hi);
-  return gap > 0 && gap * gap > reach_sq * u.squaredNorm();
+  const double reach_u = reach * u.norm();
+  const double lo = std::min(std::min(0.0, p1), p2) - reach_u;
+  const double hi = std::max(std::max(0.0, p1), p2) + reach_u;
+  const double q0 = u.dot(db[0]);
+  if (q0 > hi) return u.dot(db[1]) > hi && u.dot(db[2]) > hi;
+  if (q0 < lo) return u.dot(db[1]) < lo && u.dot(db[2]) < lo;
+  return false;
 }
 
 // Is the closest point triangles_within computes on the triangle with normal n (unnormalised)
@@ -172,7 +175,7 @@ inline bool closest_point_is_sharp(const Vec3& n, double l2, double span2, doubl
 // only when every distance triangles_within would compute exceeds r.
 bool apart_beyond_reach(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0,
                         const Vec3& b1, const Vec3& b2, const Vec3& na, const Vec3& nb,
-                        double margin, double reach_sq) {
+                        double margin, double reach) {
   const Vec3 e[3] = {a1 - a0, a2 - a1, a0 - a2};
   const Vec3 f[3] = {b1 - b0, b2 - b1, b0 - b2};
   const Vec3 da2 = a2 - a0;
@@ -180,7 +183,7 @@ bool apart_beyond_reach(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Ve
   bool apart = false;
   for (int j = 0; j < 3 && !apart; ++j) {
     for (int i = 0; i < 3 && !apart; ++i)
-      apart = apart_along(e[i].cross(f[j]), e[0], da2, db, reach_sq);
+      apart = apart_along(e[i].cross(f[j]), e[0], da2, db, reach);
   }
   if (!apart) return false;
   const Vec3 lo = a0.cwiseMin(a1).cwiseMin(a2).cwiseMin(b0).cwiseMin(b1).cwiseMin(b2);
@@ -240,7 +243,7 @@ bool triangles_within(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3
   const double margin = 1e-9 * (r + magnitude.sum());
   const double reach = r + margin;
   const double reach_sq = reach * reach;
-  if (apart_beyond_reach(a0, a1, a2, b0, b1, b2, na, nb, margin, reach_sq)) {
+  if (apart_beyond_reach(a0, a1, a2, b0, b1, b2, na, nb, margin, reach)) {
     return triangles_intersect(a0, a1, a2, b0, b1, b2);
   }
   // Near pairs usually are within r at a vertex or an edge: stop at the first such pair, and
