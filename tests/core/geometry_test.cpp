@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 namespace autocage {
@@ -56,11 +57,145 @@ TEST(Geometry, TriangleTriangle) {
   EXPECT_FALSE(triangles_intersect(A, B, C, A + up, B + up, C + up));
   EXPECT_NEAR(triangle_triangle_distance_sq(A, B, C, A + up, B + up, C + up), 0.25, 1e-12);
   // Edge-edge closest pair.
-  EXPECT_NEAR(triangle_triangle_distance_sq(A, B, C, Vec3(0.5, -1, 1), Vec3(0.5, 1, 1),
-                                            Vec3(0.5, 0, 3)),
-              1.0, 1e-12);
+  EXPECT_NEAR(
+      triangle_triangle_distance_sq(A, B, C, Vec3(0.5, -1, 1), Vec3(0.5, 1, 1), Vec3(0.5, 0, 3)),
+      1.0, 1e-12);
   // One inside the other, coplanar.
-  EXPECT_TRUE(triangles_intersect(A, B, C, Vec3(0.1, 0.1, 0), Vec3(0.2, 0.1, 0), Vec3(0.1, 0.2, 0)));
+  EXPECT_TRUE(
+      triangles_intersect(A, B, C, Vec3(0.1, 0.1, 0), Vec3(0.2, 0.1, 0), Vec3(0.1, 0.2, 0)));
+}
+
+// triangles_within as first written: both separating planes, then every vertex-face and
+// edge-edge distance, then the crossing test. The fast version skips work only where the answer
+// is certain, so it must agree with this on every input, borderline radii included.
+bool reference_within(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0,
+                      const Vec3& b1, const Vec3& b2, double r) {
+  auto beyond = [r](const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& q0, const Vec3& q1,
+                    const Vec3& q2) {
+    const Vec3 n = (p1 - p0).cross(p2 - p0);
+    const double len = n.norm();
+    if (!(len > 0)) return false;
+    const double d0 = n.dot(q0 - p0), d1 = n.dot(q1 - p0), d2 = n.dot(q2 - p0);
+    const double rl = r * len;
+    return (d0 > rl && d1 > rl && d2 > rl) || (d0 < -rl && d1 < -rl && d2 < -rl);
+  };
+  if (beyond(a0, a1, a2, b0, b1, b2) || beyond(b0, b1, b2, a0, a1, a2)) return false;
+  const double r2 = r * r;
+  const Vec3* A[3] = {&a0, &a1, &a2};
+  const Vec3* B[3] = {&b0, &b1, &b2};
+  for (int i = 0; i < 3; ++i) {
+    if (point_triangle_distance_sq(*A[i], b0, b1, b2) <= r2) return true;
+    if (point_triangle_distance_sq(*B[i], a0, a1, a2) <= r2) return true;
+    for (int j = 0; j < 3; ++j) {
+      if (segment_segment_distance_sq(*A[i], *A[(i + 1) % 3], *B[j], *B[(j + 1) % 3]) <= r2) {
+        return true;
+      }
+    }
+  }
+  return triangles_intersect(a0, a1, a2, b0, b1, b2);
+}
+
+// Pairs of the kinds where a shortcut could go wrong: near-touching (vertex-face and edge-edge),
+// coplanar, parallel edges, slivers, a small triangle beside a large one, far from the origin.
+std::array<Vec3, 6> adversarial_pair(std::mt19937_64& rng, int kind) {
+  std::uniform_real_distribution<double> u(-1, 1), unit(0, 1);
+  auto point = [&](double s) { return Vec3(s * u(rng), s * u(rng), s * u(rng)); };
+  std::array<Vec3, 6> t;
+  for (Vec3& p : t) p = point(1);
+  switch (kind % 6) {
+    case 0: {  // a vertex of B just off A's face, B leaning away
+      const Vec3 n = (t[1] - t[0]).cross(t[2] - t[0]).normalized();
+      const double h = std::pow(10.0, -12 * unit(rng));
+      t[3] = t[0] + 0.3 * (t[1] - t[0]) + 0.3 * (t[2] - t[0]) + h * n;
+      t[4] = t[3] + point(1) + n;
+      t[5] = t[3] + point(1) + n;
+      break;
+    }
+    case 1: {  // an edge of B just across an edge of A
+      const Vec3 e = t[1] - t[0];
+      const Vec3 d = e.cross(point(1)).normalized(), m = e.cross(d).normalized();
+      const Vec3 q = t[0] + unit(rng) * e + std::pow(10.0, -12 * unit(rng)) * m;
+      t[3] = q - d;
+      t[4] = q + d;
+      t[5] = q + m + point(0.3);
+      break;
+    }
+    case 2:  // coplanar, overlapping or apart within the plane
+      for (Vec3& p : t) p.z() = 0;
+      break;
+    case 3: {  // an edge of B parallel to an edge of A
+      const Vec3 e = t[1] - t[0], off = point(0.1);
+      t[3] = t[0] + 1.5 * unit(rng) * e + off;
+      t[4] = t[0] + 1.5 * unit(rng) * e + off;
+      break;
+    }
+    case 4:  // B a sliver: its third vertex almost on its first edge
+      t[5] = t[3] + unit(rng) * (t[4] - t[3]) + point(std::pow(10.0, -2 - 12 * unit(rng)));
+      break;
+    default: {  // B small, beside a large A
+      const Vec3 c = t[0] + 0.5 * unit(rng) * (t[1] - t[0]) + 0.5 * unit(rng) * (t[2] - t[0]);
+      const double s = std::pow(10.0, -1 - 3 * unit(rng));
+      for (int i = 3; i < 6; ++i) t[i] = c + point(0.05) * unit(rng) + point(s);
+      break;
+    }
+  }
+  if (rng() % 3 == 0) {
+    for (Vec3& p : t) p += Vec3(1e4, -1e4, 1e4);
+  }
+  return t;
+}
+
+TEST(Geometry, TrianglesWithinAgreesWithReferenceAtBorderlineRadii) {
+  std::mt19937_64 rng(11);
+  int checked = 0, within = 0;
+  for (int trial = 0; trial < 6000; ++trial) {
+    const std::array<Vec3, 6> t = adversarial_pair(rng, trial);
+    const double d = std::sqrt(triangle_triangle_distance_sq(t[0], t[1], t[2], t[3], t[4], t[5]));
+    for (double scale : {1.0, 1 + 1e-12, 1 - 1e-12, 1 + 1e-9, 1 - 1e-9, 1 + 1e-6, 1 - 1e-6, 2.0}) {
+      const double r = d * scale;
+      for (int order = 0; order < 2; ++order) {
+        const int a = 3 * order, b = 3 - a;
+        const bool fast = triangles_within(t[a], t[a + 1], t[a + 2], t[b], t[b + 1], t[b + 2], r);
+        ASSERT_EQ(fast, reference_within(t[a], t[a + 1], t[a + 2], t[b], t[b + 1], t[b + 2], r))
+            << "kind " << trial % 6 << " trial " << trial << " r = d * " << scale;
+        ++checked;
+        within += fast;
+      }
+    }
+    // Zero radius and the next doubles either side of the distance.
+    for (double r : {0.0, std::nextafter(d, 0.0), std::nextafter(d, 1.0)}) {
+      EXPECT_EQ(triangles_within(t[0], t[1], t[2], t[3], t[4], t[5], r),
+                reference_within(t[0], t[1], t[2], t[3], t[4], t[5], r));
+    }
+  }
+  // Both answers occur often, so the comparison is not vacuous.
+  EXPECT_GT(within, checked / 5);
+  EXPECT_LT(within, checked * 4 / 5);
+}
+
+TEST(Geometry, TrianglesWithinFollowsTheDistance) {
+  // Away from rounding the answer is the distance's: within d (1 + 1e-6), not within d (1 - 1e-6).
+  std::mt19937_64 rng(5);
+  for (int trial = 0; trial < 3000; ++trial) {
+    const std::array<Vec3, 6> t = adversarial_pair(rng, trial);
+    const double d = std::sqrt(triangle_triangle_distance_sq(t[0], t[1], t[2], t[3], t[4], t[5]));
+    if (!(d > 1e-6)) continue;  // touching or below what the offset coordinates resolve
+    EXPECT_TRUE(triangles_within(t[0], t[1], t[2], t[3], t[4], t[5], d * (1 + 1e-6))) << trial;
+    EXPECT_FALSE(triangles_within(t[0], t[1], t[2], t[3], t[4], t[5], d * (1 - 1e-6))) << trial;
+  }
+}
+
+TEST(Geometry, TrianglesWithinAcrossSkewEdges) {
+  // Closest pair edge-edge, at distance exactly 1 along z.
+  const Vec3 p0(0.5, -1, 1), p1(0.5, 1, 1), p2(0.5, 0, 3);
+  EXPECT_TRUE(triangles_within(A, B, C, p0, p1, p2, 1 + 1e-12));
+  EXPECT_FALSE(triangles_within(A, B, C, p0, p1, p2, 1 - 1e-12));
+  // B beside A's hypotenuse and tilted over it: at that radius neither plane separates them.
+  const Vec3 q0(0.3, 0.9, 0.4), q2(0.9, 0.4, 0.3), q1(0.6, 0.6, 1.5);
+  const double d = std::sqrt(triangle_triangle_distance_sq(A, B, C, q0, q1, q2));
+  EXPECT_GT(d, 0.1);
+  EXPECT_TRUE(triangles_within(A, B, C, q0, q1, q2, d * (1 + 1e-9)));
+  EXPECT_FALSE(triangles_within(A, B, C, q0, q1, q2, d * (1 - 1e-9)));
 }
 
 TEST(Geometry, SolidAngleOfClosedSurfaceIsFourPi) {
