@@ -1,6 +1,9 @@
 // Distance and intersection primitives. Closest point on a triangle follows Ericson, "Real-Time
 // Collision Detection" (5.1.5, Voronoi regions); segment-segment distance is 5.1.9 of the same;
-// segment-triangle uses orientation tests so that touching counts as meeting.
+// segment-triangle uses orientation tests so that touching counts as meeting. triangles_within
+// first looks for a separating axis (the separating axis theorem on the edges' cross products)
+// along which the triangles lie further apart than r plus a rounding margin: then none of its
+// distances can come out within r, and only its crossing test is left to run.
 #include "core/geometry.h"
 
 #include <algorithm>
@@ -163,16 +166,24 @@ inline bool apart_along(const Vec3& u, const Vec3& da1, const Vec3& da2, const V
   return false;
 }
 
-// Is the closest point triangles_within computes on the triangle with normal n (unnormalised)
-// and squared longest edge l2 within margin / 10 of the true one, for points up to span away?
+// Is the closest point closest_point_on_triangle computes, on the triangle with normal n
+// (unnormalised) and squared longest edge l2, within margin / 10 of the triangle for points up to
+// span away? Vertex and edge answers lie on the triangle but for the coordinates' rounding; an
+// interior answer takes weights vb / sum and vc / sum (sum = |n|^2) whose rounding error is about
+// 1e-14 l2 span^2 / |n|^2, which moves the point by up to sqrt(l2) times that. Checked with
+// 1e-12 for headroom, squared to avoid roots; slivers and tiny triangles far from the other fail.
 inline bool closest_point_is_sharp(const Vec3& n, double l2, double span2, double margin) {
   const double n2 = n.squaredNorm();
   return 1e-24 * l2 * l2 * l2 * span2 * span2 < 1e-2 * margin * margin * n2 * n2;
 }
 
-// A separating axis with a margin among the nine edge cross products (the planes are tested
-// before, and the edges' normals within the planes rarely separate the pairs that get here): true
-// only when every distance triangles_within would compute exceeds r.
+// Is there an axis among the nine edge cross products along which the triangles lie further apart
+// than reach = r + margin? (The planes are tested before; the edges' normals within the planes
+// rarely separate the pairs that get here.) Then the triangles are truly further apart than
+// r + margin / 2 (the projections' rounding is 1e-16 relative), and every vertex-face and
+// edge-edge distance triangles_within computes is above r, provided the closest points it
+// computes lie on the triangles up to margin / 10, which is checked last, only when it matters.
+// The order of the axes changes only how soon the loop stops.
 bool apart_beyond_reach(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0,
                         const Vec3& b1, const Vec3& b2, const Vec3& na, const Vec3& nb,
                         double margin, double reach) {
@@ -243,6 +254,9 @@ bool triangles_within(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3
   const double margin = 1e-9 * (r + magnitude.sum());
   const double reach = r + margin;
   const double reach_sq = reach * reach;
+  // Apart beyond reach along some axis: no distance below can be within r, so the answer is the
+  // crossing test's alone, the same test the full path ends with (whose dead zones may still
+  // say yes on such a pair, which is why it is not skipped).
   if (apart_beyond_reach(a0, a1, a2, b0, b1, b2, na, nb, margin, reach)) {
     return triangles_intersect(a0, a1, a2, b0, b1, b2);
   }
