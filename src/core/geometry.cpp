@@ -135,12 +135,11 @@ bool segment_meets_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const V
   // The segment crosses (or touches) the plane: it meets the triangle iff the crossing point is
   // inside, i.e. the three edge orientations around the segment agree (zeros allowed). These are
   // orient3d(p, q, a, b), orient3d(p, q, b, c), orient3d(p, q, c, a).
-  // Two strictly opposite signs already decide (a miss), so the third is computed only if needed.
   const Vec3 pq = q - p, pa = a - p, pb = b - p, pc = c - p;
-  const double pq2 = pq.squaredNorm(), pa2 = pa.squaredNorm(), pb2 = pb.squaredNorm();
-  const int s1 = orient_sign(pq, pa, pb, pq2 * pa2), s2 = orient_sign(pq, pb, pc, pq2 * pb2);
-  if (s1 * s2 < 0) return false;
-  const int s3 = orient_sign(pq, pc, pa, pq2 * pc.squaredNorm());
+  const double pq2 = pq.squaredNorm(), pa2 = pa.squaredNorm(), pb2 = pb.squaredNorm(),
+               pc2 = pc.squaredNorm();
+  const int s1 = orient_sign(pq, pa, pb, pq2 * pa2), s2 = orient_sign(pq, pb, pc, pq2 * pb2),
+            s3 = orient_sign(pq, pc, pa, pq2 * pc2);
   const bool has_pos = s1 > 0 || s2 > 0 || s3 > 0;
   const bool has_neg = s1 < 0 || s2 < 0 || s3 < 0;
   if (has_pos && has_neg) return false;
