@@ -96,13 +96,14 @@ bool reference_within(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3
 }
 
 // Pairs of the kinds where a shortcut could go wrong: near-touching (vertex-face and edge-edge),
-// coplanar, parallel edges, slivers, a small triangle beside a large one, far from the origin.
+// coplanar, parallel edges, slivers, grazing crossings, a small triangle beside a large one, far
+// from the origin.
 std::array<Vec3, 6> adversarial_pair(std::mt19937_64& rng, int kind) {
   std::uniform_real_distribution<double> u(-1, 1), unit(0, 1);
   auto point = [&](double s) { return Vec3(s * u(rng), s * u(rng), s * u(rng)); };
   std::array<Vec3, 6> t;
   for (Vec3& p : t) p = point(1);
-  switch (kind % 6) {
+  switch (kind % 7) {
     case 0: {  // a vertex of B just off A's face, B leaning away
       const Vec3 n = (t[1] - t[0]).cross(t[2] - t[0]).normalized();
       const double h = std::pow(10.0, -12 * unit(rng));
@@ -132,6 +133,22 @@ std::array<Vec3, 6> adversarial_pair(std::mt19937_64& rng, int kind) {
     case 4:  // B a sliver: its third vertex almost on its first edge
       t[5] = t[3] + unit(rng) * (t[4] - t[3]) + point(std::pow(10.0, -2 - 12 * unit(rng)));
       break;
+    case 5: {  // an edge of A crossing B's plane at a tiny slope, near the line of an edge of B,
+               // where the crossing test's dead zones can say yes on a pair that is apart
+      for (int i = 3; i < 6; ++i) t[i].z() = 0;
+      const int k = 3 + static_cast<int>(rng() % 3);
+      const Vec3 e = t[3 + (k - 2) % 3] - t[k];
+      const Vec3 side = Vec3(-e.y(), e.x(), 0).normalized();
+      const double sign = rng() % 2 ? 1 : -1;
+      const Vec3 x = t[k] + (3 * unit(rng) - 1) * e + sign * std::pow(10.0, -14 * unit(rng)) * side;
+      Vec3 d(u(rng), u(rng), 0);
+      d = d.normalized() + Vec3(0, 0, sign * std::pow(10.0, -6 - 9 * unit(rng)));
+      t[0] = x - (0.01 + unit(rng)) * d;
+      t[1] = x + (0.01 + unit(rng)) * d;
+      t[2] = t[0] + point(1);
+      if (rng() % 2) t[2].z() = t[0].z() + sign * std::pow(10.0, -14 * unit(rng));  // A flat too
+      break;
+    }
     default: {  // B small, beside a large A
       const Vec3 c = t[0] + 0.5 * unit(rng) * (t[1] - t[0]) + 0.5 * unit(rng) * (t[2] - t[0]);
       const double s = std::pow(10.0, -1 - 3 * unit(rng));
@@ -148,7 +165,7 @@ std::array<Vec3, 6> adversarial_pair(std::mt19937_64& rng, int kind) {
 TEST(Geometry, TrianglesWithinAgreesWithReferenceAtBorderlineRadii) {
   std::mt19937_64 rng(11);
   int checked = 0, within = 0;
-  for (int trial = 0; trial < 6000; ++trial) {
+  for (int trial = 0; trial < 14000; ++trial) {
     const std::array<Vec3, 6> t = adversarial_pair(rng, trial);
     const double d = std::sqrt(triangle_triangle_distance_sq(t[0], t[1], t[2], t[3], t[4], t[5]));
     for (double scale : {1.0, 1 + 1e-12, 1 - 1e-12, 1 + 1e-9, 1 - 1e-9, 1 + 1e-6, 1 - 1e-6, 2.0}) {
@@ -157,7 +174,7 @@ TEST(Geometry, TrianglesWithinAgreesWithReferenceAtBorderlineRadii) {
         const int a = 3 * order, b = 3 - a;
         const bool fast = triangles_within(t[a], t[a + 1], t[a + 2], t[b], t[b + 1], t[b + 2], r);
         ASSERT_EQ(fast, reference_within(t[a], t[a + 1], t[a + 2], t[b], t[b + 1], t[b + 2], r))
-            << "kind " << trial % 6 << " trial " << trial << " r = d * " << scale;
+            << "kind " << trial % 7 << " trial " << trial << " r = d * " << scale;
         ++checked;
         within += fast;
       }
@@ -171,6 +188,28 @@ TEST(Geometry, TrianglesWithinAgreesWithReferenceAtBorderlineRadii) {
   // Both answers occur often, so the comparison is not vacuous.
   EXPECT_GT(within, checked / 5);
   EXPECT_LT(within, checked * 4 / 5);
+}
+
+TEST(Geometry, TrianglesWithinKeepsTheCrossingTestsAnswerOnGrazingPairs) {
+  // Nearly coplanar and about 1 apart within the plane, but the second triangle's edges cross the
+  // first's plane at slopes near 1e-11, inside the orientation dead zones: triangles_intersect
+  // says they meet. A shortcut that decided from the separation alone would answer differently.
+  const Vec3 a0(-0.33048041663611394, 0.51602035902420074, 0),
+      a1(-0.37506723196210723, -0.80317269700300997, 0),
+      a2(0.20887936613091318, 0.94658901712368082, 0);
+  const Vec3 b0(-1.0920797711603916, -3.1146003112073197, -7.4413992181832285e-12),
+      b1(-0.78127719242487959, -1.8080947940272587, 9.6944278780679421e-12),
+      b2(-0.080604534247467274, -2.1347471025170011, -2.6916008077827223e-09);
+  EXPECT_GT(point_triangle_distance_sq(b1, a0, a1, a2), 0.5);
+  ASSERT_TRUE(triangles_intersect(a0, a1, a2, b0, b1, b2));
+  for (double r : {0.0, 1e-9, 1e-3, 0.1}) {
+    EXPECT_EQ(triangles_within(a0, a1, a2, b0, b1, b2, r),
+              reference_within(a0, a1, a2, b0, b1, b2, r))
+        << r;
+    EXPECT_EQ(triangles_within(b0, b1, b2, a0, a1, a2, r),
+              reference_within(b0, b1, b2, a0, a1, a2, r))
+        << r;
+  }
 }
 
 TEST(Geometry, TrianglesWithinFollowsTheDistance) {
