@@ -3,7 +3,8 @@
 // segment-triangle uses orientation tests so that touching counts as meeting. triangles_within
 // first looks for a separating axis (the separating axis theorem on the edges' cross products)
 // along which the triangles lie further apart than r plus a rounding margin: then none of its
-// distances can come out within r, and only its crossing test is left to run.
+// distances can come out within r, and only its crossing test is left, which is skipped too when
+// every edge crossing the other's plane is steep enough that the test's dead zones cannot say yes.
 #include "core/geometry.h"
 
 #include <algorithm>
