@@ -228,9 +228,16 @@ struct Candidate {
 Candidate solve_placement(const std::vector<Plane>& planes, const Vec3& g, const Vec3& mid,
                           double scale, const Vec3 (&fallbacks)[3]) {
   const double tol = 1e-9 * scale;
+  // Which plane rejects a point decides nothing but the time: the one that rejected the last
+  // point is tried first (neighbouring vertices of the arrangement tend to fail the same plane).
+  size_t first = 0;
   auto feasible = [&](const Vec3& w) {
-    for (const Plane& p : planes) {
-      if (p.n.dot(w) < p.d - tol) return false;
+    if (first < planes.size() && planes[first].n.dot(w) < planes[first].d - tol) return false;
+    for (size_t p = 0; p < planes.size(); ++p) {
+      if (planes[p].n.dot(w) < planes[p].d - tol) {
+        first = p;
+        return false;
+      }
     }
     return true;
   };
