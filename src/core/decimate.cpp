@@ -262,10 +262,65 @@ Candidate solve_placement(const std::vector<Plane>& planes, const Vec3& g, const
   };
   for (const Vec3& w : fallbacks) consider(w);
   const size_t n = planes.size();
+  double d_max = 0;
+  for (const Plane& p : planes) d_max = std::max(d_max, std::abs(p.d));
+  const double slack = 1e-6 * scale + 1e-8 * (3 * d_max + mid.norm());
+  const double ball = reach * (1 + 1e-9) + slack;
+  // Every triple (i, j, k) puts its point on the line where planes i and j meet. If no point of
+  // that line within reach is feasible even for the planes moved out by `slack`, no triple of the
+  // pair can give a point that consider() takes: the computed point lies within far less than
+  // the slack of the line (its rounding is below 1e-9 of the planes' offsets, divided by
+  // |det| >= 1e-6), so it fails a plane by more than the tolerance, or is out of reach. The
+  // line is clipped only where its direction is well defined (|n_i x n_j|^2 >= 1e-4), so that its
+  // own rounding is as small.
+  size_t clip_first[2] = {n, n};
+  auto line_misses = [&](size_t i, size_t j, const Vec3& nij, double nij_sq) {
+    const Plane &a = planes[i], &b = planes[j];
+    const Vec3 p =
+        mid +
+        ((a.d - a.n.dot(mid)) * b.n.cross(nij) + (b.d - b.n.dot(mid)) * nij.cross(a.n)) / nij_sq;
+    const double off_sq = (p - mid).squaredNorm();
+    if (off_sq >= ball * ball) return true;
+    const Vec3 dir = nij / std::sqrt(nij_sq);
+    double hi = std::sqrt(ball * ball - off_sq), lo = -hi;
+    size_t lo_by = n, hi_by = n;
+    // n_l . (p + t dir) >= d_l - tol - slack, that is rise + slope t >= 0: true if that empties
+    // the interval.
+    auto clip = [&](size_t l) {
+      const double slope = planes[l].n.dot(dir);
+      const double rise = planes[l].n.dot(p) - (planes[l].d - tol - slack);
+      if (std::abs(slope) <= 1e-9) return rise + std::abs(slope) * hi < 0;
+      const double t = -rise / slope;
+      if (slope > 0 && t > lo) {
+        lo = t;
+        lo_by = l;
+      } else if (slope < 0 && t < hi) {
+        hi = t;
+        hi_by = l;
+      }
+      return lo > hi;
+    };
+    // The two planes that emptied the last interval often empty this one: they go first.
+    const size_t first[2] = {clip_first[0], clip_first[1]};
+    for (size_t l : first) {
+      if (l < n && l != i && l != j && clip(l)) return true;
+    }
+    for (size_t l = 0; l < n; ++l) {
+      if (l == i || l == j || l == first[0] || l == first[1]) continue;
+      if (clip(l)) {
+        clip_first[0] = lo_by;
+        clip_first[1] = hi_by;
+        return true;
+      }
+    }
+    return false;
+  };
   for (size_t i = 0; i < n; ++i) {
     for (size_t j = i + 1; j < n; ++j) {
       const Vec3 nij = planes[i].n.cross(planes[j].n);
-      if (nij.squaredNorm() < 1e-12) continue;
+      const double nij_sq = nij.squaredNorm();
+      if (nij_sq < 1e-12) continue;
+      if (n - j > 4 && nij_sq >= 1e-4 && line_misses(i, j, nij, nij_sq)) continue;
       for (size_t k = j + 1; k < n; ++k) {
         const double det = planes[k].n.dot(nij);
         if (std::abs(det) < 1e-6) continue;
