@@ -274,15 +274,18 @@ Candidate solve_placement(const std::vector<Plane>& planes, const Vec3& g, const
   // line is clipped only where its direction is well defined (|n_i x n_j|^2 >= 1e-4), so that its
   // own rounding is as small.
   size_t clip_first[2] = {n, n};
+  // The clipped line p + t dir, t in [lo, hi], of the pair being tried, when it is not missed.
+  Vec3 p, dir;
+  double lo = 0, hi = 0;
   auto line_misses = [&](size_t i, size_t j, const Vec3& nij, double nij_sq) {
     const Plane &a = planes[i], &b = planes[j];
-    const Vec3 p =
-        mid +
+    p = mid +
         ((a.d - a.n.dot(mid)) * b.n.cross(nij) + (b.d - b.n.dot(mid)) * nij.cross(a.n)) / nij_sq;
     const double off_sq = (p - mid).squaredNorm();
     if (off_sq >= ball * ball) return true;
-    const Vec3 dir = nij / std::sqrt(nij_sq);
-    double hi = std::sqrt(ball * ball - off_sq), lo = -hi;
+    dir = nij / std::sqrt(nij_sq);
+    hi = std::sqrt(ball * ball - off_sq);
+    lo = -hi;
     size_t lo_by = n, hi_by = n;
     // n_l . (p + t dir) >= d_l - tol - slack, that is rise + slope t >= 0: true if that empties
     // the interval.
@@ -320,10 +323,19 @@ Candidate solve_placement(const std::vector<Plane>& planes, const Vec3& g, const
       const Vec3 nij = planes[i].n.cross(planes[j].n);
       const double nij_sq = nij.squaredNorm();
       if (nij_sq < 1e-12) continue;
-      if (n - j > 4 && nij_sq >= 1e-4 && line_misses(i, j, nij, nij_sq)) continue;
+      const bool clipped = n - j > 4 && nij_sq >= 1e-4;
+      if (clipped && line_misses(i, j, nij, nij_sq)) continue;
       for (size_t k = j + 1; k < n; ++k) {
         const double det = planes[k].n.dot(nij);
         if (std::abs(det) < 1e-6) continue;
+        if (clipped) {
+          // Plane k meets the line outside what is left of it: the triple's point fails a
+          // plane moved out by the slack, or is out of reach (|n_k . dir| >= 1e-6 here, so t
+          // errs by far less than the slack).
+          const Plane& c = planes[k];
+          const double t = (c.d - c.n.dot(p)) / c.n.dot(dir);
+          if (t < lo || t > hi) continue;
+        }
         const Vec3 w = (planes[i].d * planes[j].n.cross(planes[k].n) +
                         planes[j].d * planes[k].n.cross(planes[i].n) + planes[k].d * nij) /
                        det;
