@@ -221,6 +221,50 @@ TEST(Decimate, CagesOfTwoCloseSpheresDoNotGrowIntoEachOther) {
   EXPECT_EQ(points_outside(d.cage, cage.V, 1e-9), 0);
 }
 
+// Face pairs of `m` that mesh_faces_conflict says overlap, by brute force over all pairs.
+int conflicting_pairs(const Mesh& m) {
+  int n = 0;
+  for (size_t f = 0; f < m.F.size(); ++f) {
+    for (size_t g = f + 1; g < m.F.size(); ++g) n += mesh_faces_conflict(m.V, m.F[f], m.F[g]);
+  }
+  return n;
+}
+
+Mesh translated(Mesh m, const Vec3& offset) {
+  for (Vec3& v : m.V) v += offset;
+  return m;
+}
+
+TEST(Decimate, StaircasesAcrossAThinSlotDoNotMeet) {
+  // Two staircases whose flat outer walls face each other 0.02 apart: exactly coplanar faces
+  // side by side, and growth from the walls' rims into the slot, where the crossing test is
+  // what refuses a collapse; no pair of faces of the result may conflict.
+  const Mesh a = staircase_u_shell(2);
+  const Mesh cage = concatenated({a, translated(a, Vec3(5.02, 0, 0))});
+  const Mesh model =
+      concatenated({staircase_u_model(0.1), translated(staircase_u_model(0.1), Vec3(5.02, 0, 0))});
+  ASSERT_EQ(conflicting_pairs(cage), 0);
+  const Decimated d = decimate_and_check(model, cage, 0.005, 36);
+  EXPECT_LE(d.cage.F.size(), 36u);
+  EXPECT_TRUE(d.check.valid()) << d.check.reason;
+  EXPECT_EQ(conflicting_pairs(d.cage), 0);
+  EXPECT_GT(d.stats.refused_crossing, 0);
+  EXPECT_EQ(points_outside(d.cage, cage.V, 1e-9), 0);
+}
+
+TEST(Decimate, FarFromTheOriginTheCageStaysValid) {
+  // Offsets of 1e4 against faces of 0.25: the placement's tolerances and its pruning of plane
+  // pairs scale with the coordinates, and the result must still be valid and contain the input.
+  const Vec3 offset(1e4, -2e4, 3e4);
+  const Mesh shell = translated(staircase_u_shell(4), offset);
+  const Decimated d =
+      decimate_and_check(translated(staircase_u_model(0.1), offset), shell, 0.05, 30);
+  EXPECT_LE(d.cage.F.size(), 30u);
+  EXPECT_TRUE(d.check.valid()) << d.check.reason;
+  EXPECT_GT(signed_volume(d.cage), signed_volume(shell));
+  EXPECT_EQ(points_outside(d.cage, shell.V, 1e-9 * 3e4), 0);
+}
+
 TEST(Decimate, IsDeterministic) {
   const Mesh shell = staircase_u_shell(4);
   DecimateOptions o;
