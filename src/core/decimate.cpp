@@ -24,6 +24,11 @@
 //   end whose other end's faces lie in one such plane (a crease vertex taking a flat neighbour);
 // - an edge proven stuck (two faces of its star facing apart) stays parked, unpriced, until one
 //   of those faces changes;
+// - in the linear program, a pair of planes whose line has no feasible point within reach skips
+//   its triples, and so does a triple whose third plane meets that line outside its feasible
+//   part (with a slack far above rounding: the answer is the one trying every triple gives);
+// - two faces in one axis-aligned plane that an in-plane axis separates skip the crossing test,
+//   whose answer there is known (see surely_apart());
 // - no allocation in the loop: scratch buffers and stamp marks are reused.
 #include "core/decimate.h"
 
