@@ -221,6 +221,29 @@ bool apart_on_cross_axis(const Vec3& a0, const Vec3& a1, const Vec3& a2, const V
   return false;
 }
 
+// Is there an axis among the in-plane edge normals of either triangle and the nine edge cross
+// products along which the triangles lie further apart than 1e-9 of their coordinates'
+// magnitude? Then they are truly apart: the projections' rounding is about 1e-16 of it.
+bool apart_on_some_axis(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0,
+                        const Vec3& b1, const Vec3& b2) {
+  const Vec3 magnitude =
+      a0.cwiseAbs()
+          .cwiseMax(a1.cwiseAbs())
+          .cwiseMax(a2.cwiseAbs())
+          .cwiseMax(b0.cwiseAbs().cwiseMax(b1.cwiseAbs()).cwiseMax(b2.cwiseAbs()));
+  const double reach = 1e-9 * magnitude.sum();
+  const Vec3 e[3] = {a1 - a0, a2 - a1, a0 - a2};
+  const Vec3 f[3] = {b1 - b0, b2 - b1, b0 - b2};
+  const Vec3 na = e[0].cross(a2 - a0), nb = f[0].cross(b2 - b0);
+  const Vec3 da2 = a2 - a0;
+  const Vec3 db[3] = {b0 - a0, b1 - a0, b2 - a0};
+  for (int i = 0; i < 3; ++i) {
+    if (apart_along(na.cross(e[i]), e[0], da2, db, reach)) return true;
+    if (apart_along(nb.cross(f[i]), e[0], da2, db, reach)) return true;
+  }
+  return apart_on_cross_axis(a0, a1, a2, b0, b1, b2, reach);
+}
+
 // Do the edges of triangle P that cross the plane of triangle Q (side[k]: P[k]'s side of it, none
 // zero) cross it steeply enough that segment_meets_triangle certainly finds them missing Q, the
 // triangles being at least gap apart? Such an edge pq crosses the plane at x, at least gap from Q.
@@ -275,13 +298,23 @@ bool triangles_intersect(const Vec3& a0, const Vec3& a1, const Vec3& a2, const V
   // the other triangle's plane serves both its edges.
   const OrientPlane plane_b(b0, b1, b2);
   const int sa0 = plane_b.side(a0), sa1 = plane_b.side(a1), sa2 = plane_b.side(a2);
+  const OrientPlane plane_a(a0, a1, a2);
+  const int sb0 = plane_a.side(b0), sb1 = plane_a.side(b1), sb2 = plane_a.side(b2);
+  // A triangle strictly on one side of the other's plane (signs beyond their dead zone are
+  // certain) misses it. Otherwise an edge test near a plane reads signs inside the dead zones,
+  // which say "touching" for pairs that may lie far apart (an edge nearly in the other's plane):
+  // first look for an axis that separates the pair by more than the projections' rounding
+  // (1e-16 relative, against a margin of 1e-9): the planes' edge normals and the edges' cross
+  // products. Along any axis, projections apart mean triangles apart.
+  if ((sa0 == sa1 && sa1 == sa2 && sa0 != 0) || (sb0 == sb1 && sb1 == sb2 && sb0 != 0)) {
+    return false;
+  }
+  if (apart_on_some_axis(a0, a1, a2, b0, b1, b2)) return false;
   if (segment_meets_triangle(a0, a1, b0, b1, b2, sa0, sa1) ||
       segment_meets_triangle(a1, a2, b0, b1, b2, sa1, sa2) ||
       segment_meets_triangle(a2, a0, b0, b1, b2, sa2, sa0)) {
     return true;
   }
-  const OrientPlane plane_a(a0, a1, a2);
-  const int sb0 = plane_a.side(b0), sb1 = plane_a.side(b1), sb2 = plane_a.side(b2);
   return segment_meets_triangle(b0, b1, a0, a1, a2, sb0, sb1) ||
          segment_meets_triangle(b1, b2, a0, a1, a2, sb1, sb2) ||
          segment_meets_triangle(b2, b0, a0, a1, a2, sb2, sb0);

@@ -190,25 +190,41 @@ TEST(Geometry, TrianglesWithinAgreesWithReferenceAtBorderlineRadii) {
   EXPECT_LT(within, checked * 4 / 5);
 }
 
-TEST(Geometry, TrianglesWithinKeepsTheCrossingTestsAnswerOnGrazingPairs) {
-  // Nearly coplanar and about 1 apart within the plane, but the second triangle's edges cross the
-  // first's plane at slopes near 1e-11, inside the orientation dead zones: triangles_intersect
-  // says they meet. A shortcut that decided from the separation alone would answer differently.
+// Pairs lying far apart whose edges run within rounding of the other's plane: the edge tests
+// read signs in their dead zones there and used to report a meeting.
+TEST(Geometry, GrazingPairsFarApartDoNotMeet) {
+  // Nearly coplanar and about 1 apart within the plane; the second triangle's edges cross the
+  // first's plane at slopes near 1e-11.
   const Vec3 a0(-0.33048041663611394, 0.51602035902420074, 0),
       a1(-0.37506723196210723, -0.80317269700300997, 0),
       a2(0.20887936613091318, 0.94658901712368082, 0);
   const Vec3 b0(-1.0920797711603916, -3.1146003112073197, -7.4413992181832285e-12),
       b1(-0.78127719242487959, -1.8080947940272587, 9.6944278780679421e-12),
       b2(-0.080604534247467274, -2.1347471025170011, -2.6916008077827223e-09);
-  EXPECT_GT(point_triangle_distance_sq(b1, a0, a1, a2), 0.5);
-  ASSERT_TRUE(triangles_intersect(a0, a1, a2, b0, b1, b2));
-  for (double r : {0.0, 1e-9, 1e-3, 0.1}) {
-    EXPECT_EQ(triangles_within(a0, a1, a2, b0, b1, b2, r),
-              reference_within(a0, a1, a2, b0, b1, b2, r))
-        << r;
-    EXPECT_EQ(triangles_within(b0, b1, b2, a0, a1, a2, r),
-              reference_within(b0, b1, b2, a0, a1, a2, r))
-        << r;
+  // Two faces of a decimated cage, every vertex of the first 0.028 or more off the second's
+  // plane, one edge of the second within rounding of the first's.
+  const Vec3 c0(-2.128244044868655, 8.443052910750346, 0.60200430925657189),
+      c1(-2.0525228873039167, 8.4474083555098254, 0.64933583827045127),
+      c2(-1.9436932145682724, 8.5758802921799564, 0.38285880942197748);
+  const Vec3 d0(-1.9528223762833907, 8.4593582264954179, 0.52610137178375327),
+      d1(-1.9165458187045981, 8.5021822053855125, 0.4372756955015854),
+      d2(-1.9663960742148612, 8.4962072698927162, 0.49889292874493446);
+  const std::array<std::array<Vec3, 6>, 2> pairs = {
+      {{a0, a1, a2, b0, b1, b2}, {c0, c1, c2, d0, d1, d2}}};
+  for (const auto& t : pairs) {
+    for (int swap = 0; swap < 2; ++swap) {
+      const int a = 3 * swap, b = 3 - a;
+      EXPECT_FALSE(triangles_intersect(t[a], t[a + 1], t[a + 2], t[b], t[b + 1], t[b + 2]));
+      EXPECT_FALSE(mesh_faces_conflict({t.begin(), t.end()}, {a, a + 1, a + 2}, {b, b + 1, b + 2}));
+      const double d = std::sqrt(
+          triangle_triangle_distance_sq(t[a], t[a + 1], t[a + 2], t[b], t[b + 1], t[b + 2]));
+      EXPECT_GT(d, 1e-3);
+      for (double r : {0.0, 0.5 * d, d * (1 - 1e-6)}) {
+        EXPECT_FALSE(triangles_within(t[a], t[a + 1], t[a + 2], t[b], t[b + 1], t[b + 2], r)) << r;
+      }
+      EXPECT_TRUE(
+          triangles_within(t[a], t[a + 1], t[a + 2], t[b], t[b + 1], t[b + 2], d * (1 + 1e-6)));
+    }
   }
 }
 
