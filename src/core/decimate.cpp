@@ -351,6 +351,9 @@ Candidate solve_placement(const std::vector<Plane>& planes, const Vec3& g, const
   return best;
 }
 
+// Cages with this many edges or more have their edges first priced in threads.
+constexpr long kParallelPricing = 1024;
+
 class Decimator {
  public:
   Decimator(const Mesh& cage, const DecimateOptions& options)
@@ -381,7 +384,18 @@ class Decimator {
     std::vector<Entry> storage;
     storage.reserve(4 * edges.size());
     queue_ = std::priority_queue<Entry>(std::less<Entry>(), std::move(storage));
-    for (const auto& e : edges) push(e[0], e[1]);
+    // The first pricing of every edge reads the untouched cage: in threads, queued in order.
+    {
+      std::vector<Pricing> priced(edges.size());
+      const long n = static_cast<long>(edges.size());
+#pragma omp parallel if (n >= kParallelPricing)
+      {
+        Scratch scratch;
+#pragma omp for schedule(static)
+        for (long i = 0; i < n; ++i) priced[i] = price(edges[i][0], edges[i][1], scratch);
+      }
+      for (long i = 0; i < n; ++i) apply(edges[i][0], edges[i][1], priced[i]);
+    }
     while (face_count_ > options_.faces && !queue_.empty()) {
       const Entry e = queue_.top();
       queue_.pop();
@@ -491,26 +505,29 @@ class Decimator {
     tree_faces_ = face_count_;
   }
 
-  // Fills around_ (the faces around u or v, once each) and shared_ (the two faces on edge (u, v));
-  // false if the edge is not on exactly two faces or, with `link`, if the link condition fails (u
-  // and v must have exactly the two opposite vertices as common neighbours). Costs are computed
-  // without the link test: it only decides at collapse time, and the edge is tried again when its
-  // neighbourhood changes.
-  bool gather(int u, int v, bool link) {
-    around_.clear();
+  // The faces around u or v, once each, into `around`, and the two faces on edge (u, v) into
+  // `shared`; false if the edge is not on exactly two faces.
+  bool gather(int u, int v, std::vector<int>& around, int (&shared)[2]) const {
+    around.clear();
     int n_shared = 0;
     for (int f : vf_[u]) {
-      around_.push_back(f);
+      around.push_back(f);
       if (has(F_[f], v)) {
         if (n_shared == 2) return false;
-        shared_[n_shared++] = f;
+        shared[n_shared++] = f;
       }
     }
     if (n_shared != 2) return false;
     for (int f : vf_[v]) {
-      if (!has(F_[f], u)) around_.push_back(f);
+      if (!has(F_[f], u)) around.push_back(f);
     }
-    if (!link) return true;
+    return true;
+  }
+
+  // The link condition: u and v have exactly the two opposite vertices as common neighbours.
+  // Costs are computed without it: it only decides at collapse time, and the edge is tried again
+  // when its neighbourhood changes.
+  bool link_holds(int u, int v) {
     link_marks_.clear();
     for (int f : vf_[u]) {
       for (int x : F_[f]) link_marks_.set(x);
@@ -598,23 +615,60 @@ class Decimator {
     unparking_.clear();
   }
 
+  // What pricing an edge decides: queue it with its entry, or park it (with a proof, or not).
+  struct Pricing {
+    Entry entry{0.0, Vec3::Zero(), -1, -1, 0, 0, 0, false};
+    bool queue = false;
+    int proof_f = -1, proof_g = -1;
+  };
+  // Buffers for pricing, one set per thread.
+  struct Scratch {
+    std::vector<int> around;
+    int shared[2] = {-1, -1};
+    std::vector<Plane> planes;
+    std::vector<int> plane_faces;  // the face each plane came from
+  };
+
   // Prices edge (u, v) and queues it, or parks it if it cannot collapse.
-  void push(int u, int v) {
-    if (!gather(u, v, false)) return park(u, v);
+  void push(int u, int v) { apply(u, v, price(u, v, scratch_)); }
+
+  void apply(int u, int v, const Pricing& p) {
+    if (p.queue) {
+      queue_.push(p.entry);
+    } else {
+      park(u, v, p.proof_f, p.proof_g);
+    }
+  }
+
+  // Reads the cage only, so edges can be priced in threads.
+  Pricing price(int u, int v, Scratch& s) const {
+    Pricing out;
+    auto queue = [&](double cost, const Vec3& w, bool flat) {
+      out.queue = true;
+      out.entry = {cost, w, u, v, version_[u], version_[v], epoch_, flat};
+      return out;
+    };
+    auto park_with = [&](int f, int g) {
+      out.proof_f = f;
+      out.proof_g = g;
+      return out;
+    };
+    if (!gather(u, v, s.around, s.shared)) return out;
     const Vec3 mid = 0.5 * (V_[u] + V_[v]);
-    if (in_one_plane(around_, V_[u])) {
+    if (in_one_plane(s.around, V_[u])) {
       // The linear program's answer on a single plane: the volume is the same everywhere on it
       // (zero added), and ties go to the midpoint.
-      queue_.push({0.0, mid, u, v, version_[u], version_[v], epoch_, true});
-      return;
+      return queue(0.0, mid, true);
     }
-    planes_.clear();
-    plane_faces_.clear();
+    std::vector<Plane>& planes = s.planes;
+    std::vector<int>& plane_faces = s.plane_faces;
+    planes.clear();
+    plane_faces.clear();
     Vec3 g = Vec3::Zero();  // gradient of the volume in w: sum over the new fan of (a x b) / 6
     double old_volume_part = 0;
     // Volumes are taken about the edge's midpoint, not the origin: far from the origin the terms
     // would be huge and their difference lost to rounding.
-    for (int f : around_) {
+    for (int f : s.around) {
       const Tri& t = F_[f];
       const Vec3 &a = V_[t[0]], &b = V_[t[1]], &c = V_[t[2]];
       const Vec3 n = (b - a).cross(c - a);
@@ -623,19 +677,19 @@ class Decimator {
         const Vec3 unit = n / len;
         const double d = unit.dot(a);
         bool duplicate = false;
-        for (const Plane& p : planes_) {
+        for (const Plane& p : planes) {
           if (p.n.dot(unit) > 1 - 1e-10 && std::abs(p.d - d) < 1e-9 * scale_) {
             duplicate = true;
             break;
           }
         }
         if (!duplicate) {
-          planes_.push_back({unit, d});
-          plane_faces_.push_back(f);
+          planes.push_back({unit, d});
+          plane_faces.push_back(f);
         }
       }
       old_volume_part += (a - mid).dot((b - mid).cross(c - mid)) / 6.0;
-      if (f == shared_[0] || f == shared_[1]) continue;
+      if (f == s.shared[0] || f == s.shared[1]) continue;
       // The face survives with u or v replaced by w: volume term (w, p, q) = w . (p x q) / 6.
       const int k = (t[0] == u || t[0] == v) ? 0 : (t[1] == u || t[1] == v) ? 1 : 2;
       const Vec3 &p = V_[t[(k + 1) % 3]], &q = V_[t[(k + 2) % 3]];
@@ -647,19 +701,19 @@ class Decimator {
     // n_j . w >= d_j need d_i - n_i . mid <= -(d_j - n_j . mid) up to the placement's tolerance
     // and the normals' mismatch over its reach (4 edge lengths). The proof spares the program,
     // and keeps the edge parked while both faces stay as they are.
-    for (size_t i = 0; i < planes_.size(); ++i) {
-      for (size_t j = i + 1; j < planes_.size(); ++j) {
-        const Plane &a = planes_[i], &b = planes_[j];
+    for (size_t i = 0; i < planes.size(); ++i) {
+      for (size_t j = i + 1; j < planes.size(); ++j) {
+        const Plane &a = planes[i], &b = planes[j];
         if (a.n.dot(b.n) > -0.5) continue;
         const double gap = (a.d - a.n.dot(mid)) + (b.d - b.n.dot(mid));
         if (gap > 2e-9 * scale + 4 * scale * (a.n + b.n).norm() + 1e-6 * scale) {
-          return park(u, v, plane_faces_[i], plane_faces_[j]);
+          return park_with(plane_faces[i], plane_faces[j]);
         }
       }
     }
     const Vec3 fallbacks[3] = {V_[u], V_[v], mid};
-    const Candidate c = solve_placement(planes_, g, mid, scale, fallbacks);
-    if (!c.feasible) return park(u, v);
+    const Candidate c = solve_placement(planes, g, mid, scale, fallbacks);
+    if (!c.feasible) return out;
     const double added = g.dot(c.w - mid) - old_volume_part;
     // A half-edge collapse (w at one end) whose other end's faces lie in one axis-aligned plane
     // leaves the surface as it was, as a flat star does (see collapse()): the other end's disk is
@@ -667,11 +721,11 @@ class Decimator {
     const bool at_u = c.w == V_[u], at_v = c.w == V_[v];
     const bool flat =
         (at_u && in_one_plane(vf_[v], V_[v])) || (at_v && in_one_plane(vf_[u], V_[u]));
-    queue_.push({std::max(0.0, added), c.w, u, v, version_[u], version_[v], epoch_, flat});
+    return queue(std::max(0.0, added), c.w, flat);
   }
 
   bool collapse(int u, int v, const Vec3& w, bool flat) {
-    if (!gather(u, v, true)) return false;
+    if (!gather(u, v, around_, shared_) || !link_holds(u, v)) return false;
     // The new fan: every face around u or v but the two on the edge, with v renamed u and u at w.
     fan_.clear();
     fan_marks_.clear();
@@ -829,8 +883,7 @@ class Decimator {
   // Scratch, reused by every push and collapse.
   std::vector<int> around_;
   int shared_[2] = {-1, -1};
-  std::vector<Plane> planes_;
-  std::vector<int> plane_faces_;  // the face each plane came from
+  Scratch scratch_;
   std::vector<std::pair<int, Tri>> fan_;
   std::vector<Aabb> fan_boxes_;
   double gap_ = 0;  // a separation surely beyond rounding

@@ -1,7 +1,9 @@
 #include "core/decimate.h"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -273,6 +275,25 @@ TEST(Decimate, IsDeterministic) {
   const Mesh second = decimate_cage(shell, o);
   EXPECT_EQ(first.F, second.F);
   EXPECT_EQ(first.V, second.V);
+}
+
+// Cages of 1024 edges and more are first priced in threads: the result must be the one thread's.
+TEST(Decimate, ThreadsDoNotChangeTheResult) {
+  const Mesh cow = read_mesh(AUTOCAGE_ASSETS "/cow.off");
+  const double diagonal = bounding_box(cow.V).diagonal();
+  const Mesh shell = offset_shell(TriangleBvh(cow), diagonal, {1.0 / 40, 0.0075});
+  ASSERT_GT(shell.F.size(), 2000u);
+  DecimateOptions o;
+  o.faces = 300;
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const Mesh one = decimate_cage(shell, o);
+  omp_set_num_threads(std::max(2, threads));
+  const Mesh two = decimate_cage(shell, o);
+  omp_set_num_threads(threads);
+  EXPECT_EQ(one.F, two.F);
+  EXPECT_EQ(one.V, two.V);
+  EXPECT_LE(one.F.size(), 300u);
 }
 
 TEST(Decimate, BudgetAboveTheFaceCountKeepsTheCage) {
