@@ -3,8 +3,8 @@
 // segment-triangle uses orientation tests so that touching counts as meeting. triangles_within
 // first looks for a separating axis (the separating axis theorem on the edges' cross products)
 // along which the triangles lie further apart than r plus a rounding margin: then none of its
-// distances can come out within r, and only its crossing test is left, which is skipped too when
-// every edge crossing the other's plane is steep enough that the test's dead zones cannot say yes.
+// distances can come out within r, and neither can its crossing test, which triangles_intersect
+// makes with the same separating axes first.
 #include "core/geometry.h"
 
 #include <algorithm>
@@ -166,53 +166,35 @@ inline bool apart_along(const Vec3& u, const Vec3& da1, const Vec3& da2, const V
   return false;
 }
 
-// The sizes the shortcuts of triangles_within argue with: the pair's bounding box diagonal and
-// each triangle's normal (unnormalised, as computed there) and shortest and longest edges.
-struct PairShape {
-  double span2;
-  double n2[2], l2min[2], l2max[2];
-};
-
-PairShape pair_shape(const Vec3* A[3], const Vec3* B[3], const Vec3& na, const Vec3& nb) {
-  PairShape shape;
-  Vec3 lo = *A[0], hi = *A[0];
-  for (const Vec3* p : {A[1], A[2], B[0], B[1], B[2]}) {
-    lo = lo.cwiseMin(*p);
-    hi = hi.cwiseMax(*p);
-  }
-  shape.span2 = (hi - lo).squaredNorm();
-  const Vec3* const* T[2] = {A, B};
-  for (int t = 0; t < 2; ++t) {
-    const double e0 = (*T[t][1] - *T[t][0]).squaredNorm(), e1 = (*T[t][2] - *T[t][1]).squaredNorm(),
-                 e2 = (*T[t][0] - *T[t][2]).squaredNorm();
-    shape.l2min[t] = std::min({e0, e1, e2});
-    shape.l2max[t] = std::max({e0, e1, e2});
-  }
-  shape.n2[0] = na.squaredNorm();
-  shape.n2[1] = nb.squaredNorm();
-  return shape;
+// The sum over x, y, z of the largest coordinate magnitude among the six corners: the scale that
+// the rounding margins of the separating-axis tests are taken from.
+double corner_magnitude(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0,
+                        const Vec3& b1, const Vec3& b2) {
+  return a0.cwiseAbs()
+      .cwiseMax(a1.cwiseAbs())
+      .cwiseMax(a2.cwiseAbs())
+      .cwiseMax(b0.cwiseAbs().cwiseMax(b1.cwiseAbs()).cwiseMax(b2.cwiseAbs()))
+      .sum();
 }
 
-// Is the closest point closest_point_on_triangle computes on triangle t of the pair within
-// margin / 10 of the triangle, for points of the other? Vertex and edge answers lie on the
-// triangle but for the coordinates' rounding; an interior answer takes weights vb / sum and
-// vc / sum (sum = |n|^2) whose rounding error is about 1e-14 l2max span^2 / |n|^2, which moves
-// the point by up to sqrt(l2max) times that. Checked with 1e-12 for headroom, squared to avoid
-// roots; slivers and tiny triangles far from the other fail.
-bool closest_point_is_sharp(const PairShape& shape, int t, double margin) {
-  const double l2 = shape.l2max[t], n2 = shape.n2[t];
-  return 1e-24 * l2 * l2 * l2 * shape.span2 * shape.span2 < 1e-2 * margin * margin * n2 * n2;
-}
-
-// Is there an axis among the nine edge cross products along which the triangles lie further apart
-// than reach? (The planes are tested before; the edges' normals within the planes rarely separate
-// the pairs that get here.) The order of the axes changes only how soon the loop stops.
-bool apart_on_cross_axis(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0,
-                         const Vec3& b1, const Vec3& b2, double reach) {
+// Is there a separating axis along which the triangles lie further apart than reach? The axes
+// are the nine edge cross products and, with `edge_normals`, first the in-plane normals of both
+// triangles' edges (the planes themselves are tested by the callers). The order of the axes
+// changes only how soon the loop stops; the projections are the same for every caller, so a pair
+// one caller finds apart at some reach every caller finds apart at a smaller one.
+bool apart_on_axes(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0, const Vec3& b1,
+                   const Vec3& b2, double reach, bool edge_normals) {
   const Vec3 e[3] = {a1 - a0, a2 - a1, a0 - a2};
   const Vec3 f[3] = {b1 - b0, b2 - b1, b0 - b2};
   const Vec3 da2 = a2 - a0;
   const Vec3 db[3] = {b0 - a0, b1 - a0, b2 - a0};
+  if (edge_normals) {
+    const Vec3 na = e[0].cross(da2), nb = f[0].cross(b2 - b0);
+    for (int i = 0; i < 3; ++i) {
+      if (apart_along(na.cross(e[i]), e[0], da2, db, reach)) return true;
+      if (apart_along(nb.cross(f[i]), e[0], da2, db, reach)) return true;
+    }
+  }
   for (int j = 0; j < 3; ++j) {
     for (int i = 0; i < 3; ++i) {
       if (apart_along(e[i].cross(f[j]), e[0], da2, db, reach)) return true;
@@ -221,66 +203,19 @@ bool apart_on_cross_axis(const Vec3& a0, const Vec3& a1, const Vec3& a2, const V
   return false;
 }
 
-// Is there an axis among the in-plane edge normals of either triangle and the nine edge cross
-// products along which the triangles lie further apart than 1e-9 of their coordinates'
-// magnitude? Then they are truly apart: the projections' rounding is about 1e-16 of it.
-bool apart_on_some_axis(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0,
-                        const Vec3& b1, const Vec3& b2) {
-  const Vec3 magnitude =
-      a0.cwiseAbs()
-          .cwiseMax(a1.cwiseAbs())
-          .cwiseMax(a2.cwiseAbs())
-          .cwiseMax(b0.cwiseAbs().cwiseMax(b1.cwiseAbs()).cwiseMax(b2.cwiseAbs()));
-  const double reach = 1e-9 * magnitude.sum();
-  const Vec3 e[3] = {a1 - a0, a2 - a1, a0 - a2};
-  const Vec3 f[3] = {b1 - b0, b2 - b1, b0 - b2};
-  const Vec3 na = e[0].cross(a2 - a0), nb = f[0].cross(b2 - b0);
-  const Vec3 da2 = a2 - a0;
-  const Vec3 db[3] = {b0 - a0, b1 - a0, b2 - a0};
-  for (int i = 0; i < 3; ++i) {
-    if (apart_along(na.cross(e[i]), e[0], da2, db, reach)) return true;
-    if (apart_along(nb.cross(f[i]), e[0], da2, db, reach)) return true;
-  }
-  return apart_on_cross_axis(a0, a1, a2, b0, b1, b2, reach);
-}
-
-// Do the edges of triangle P that cross the plane of triangle Q (side[k]: P[k]'s side of it, none
-// zero) cross it steeply enough that segment_meets_triangle certainly finds them missing Q, the
-// triangles being at least gap apart? Such an edge pq crosses the plane at x, at least gap from Q.
-// Each edge sign there is (pq . n^) |edge| times x's signed distance from the edge's line, taken
-// as zero below 1e-12 |pq| |p - edge start| |p - edge end| <= 1e-12 |pq| span^2. x lies outside
-// some edge's line by at least gap sin(smallest angle) / 2 >= gap |n| / (2 l2max), and inside
-// another's by at least half its height (edge times height = |n|): if the sine of pq's angle to
-// the plane puts both signs beyond the dead zone, the signs are mixed (their rounding is 1e-15
-// relative), a miss. The bound is doubled for the rounding of the sine itself.
-bool crossings_steep(const Vec3* P[3], const int side[3], const Vec3& n, const PairShape& shape,
-                     int q, double gap) {
-  const double n2 = shape.n2[q], n_len = std::sqrt(n2);
-  const double s_min =
-      2 * 1.01e-12 * shape.span2 *
-      std::max(2 * shape.l2max[q] / (std::sqrt(shape.l2min[q]) * n_len * gap), 2 / n_len);
-  if (!(s_min < 1e-3)) return false;  // degenerate, or too close to call
-  for (int k = 0; k < 3; ++k) {
-    if (side[k] == side[(k + 1) % 3]) continue;
-    const Vec3 pq = *P[(k + 1) % 3] - *P[k];
-    const double d = pq.dot(n);
-    if (!(d * d > s_min * s_min * pq.squaredNorm() * n2)) return false;
-  }
-  return true;
-}
-
-// Is triangles_intersect's answer certainly no on two triangles at least gap apart? So when every
-// vertex lies strictly on one side of the other's plane (no coplanar case) and every crossing edge
-// is steep. The sides are computed as triangles_intersect computes them.
-bool certainly_misses(const Vec3* A[3], const Vec3* B[3], const Vec3& na, const Vec3& nb,
-                      const PairShape& shape, double gap) {
-  const OrientPlane plane_b(*B[0], *B[1], *B[2]);
-  const int sa[3] = {plane_b.side(*A[0]), plane_b.side(*A[1]), plane_b.side(*A[2])};
-  if (sa[0] == 0 || sa[1] == 0 || sa[2] == 0) return false;
-  const OrientPlane plane_a(*A[0], *A[1], *A[2]);
-  const int sb[3] = {plane_a.side(*B[0]), plane_a.side(*B[1]), plane_a.side(*B[2])};
-  if (sb[0] == 0 || sb[1] == 0 || sb[2] == 0) return false;
-  return crossings_steep(A, sa, nb, shape, 1, gap) && crossings_steep(B, sb, na, shape, 0, gap);
+// Is the closest point closest_point_on_triangle computes on triangle (p0, p1, p2), with
+// unnormalised normal n, within margin / 10 of the triangle, for points of a pair whose bounding
+// box has squared diagonal span2? Vertex and edge answers lie on the triangle but for the
+// coordinates' rounding; an interior answer takes weights vb / sum and vc / sum (sum = |n|^2)
+// whose rounding error is about 1e-14 l2max span^2 / |n|^2 (l2max: the longest squared edge),
+// which moves the point by up to sqrt(l2max) times that. Checked with 1e-12 for headroom,
+// squared to avoid roots; slivers and tiny triangles far from the other fail.
+bool closest_point_is_sharp(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& n,
+                            double span2, double margin) {
+  const double l2 =
+      std::max({(p1 - p0).squaredNorm(), (p2 - p1).squaredNorm(), (p0 - p2).squaredNorm()});
+  const double n2 = n.squaredNorm();
+  return 1e-24 * l2 * l2 * l2 * span2 * span2 < 1e-2 * margin * margin * n2 * n2;
 }
 
 }  // namespace
@@ -309,7 +244,10 @@ bool triangles_intersect(const Vec3& a0, const Vec3& a1, const Vec3& a2, const V
   if ((sa0 == sa1 && sa1 == sa2 && sa0 != 0) || (sb0 == sb1 && sb1 == sb2 && sb0 != 0)) {
     return false;
   }
-  if (apart_on_some_axis(a0, a1, a2, b0, b1, b2)) return false;
+  if (apart_on_axes(a0, a1, a2, b0, b1, b2, 1e-9 * corner_magnitude(a0, a1, a2, b0, b1, b2),
+                    true)) {
+    return false;
+  }
   if (segment_meets_triangle(a0, a1, b0, b1, b2, sa0, sa1) ||
       segment_meets_triangle(a1, a2, b0, b1, b2, sa1, sa2) ||
       segment_meets_triangle(a2, a0, b0, b1, b2, sa2, sa0)) {
@@ -333,12 +271,7 @@ bool triangles_within(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3
   };
   const Vec3 na = (a1 - a0).cross(a2 - a0), nb = (b1 - b0).cross(b2 - b0);
   if (beyond(na, a0, b0, b1, b2) || beyond(nb, b0, a0, a1, a2)) return false;
-  const Vec3 magnitude =
-      a0.cwiseAbs()
-          .cwiseMax(a1.cwiseAbs())
-          .cwiseMax(a2.cwiseAbs())
-          .cwiseMax(b0.cwiseAbs().cwiseMax(b1.cwiseAbs()).cwiseMax(b2.cwiseAbs()));
-  const double margin = 1e-9 * (r + magnitude.sum());
+  const double margin = 1e-9 * (r + corner_magnitude(a0, a1, a2, b0, b1, b2));
   const double reach = r + margin;
   const double reach_sq = reach * reach;
   const Vec3* A[3] = {&a0, &a1, &a2};
@@ -346,13 +279,18 @@ bool triangles_within(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3
   // Apart beyond reach along an axis, the triangles are truly further apart than r + margin / 2
   // (the projections' rounding is 1e-16 relative). If the closest points computed below lie on
   // the triangles up to margin / 10, none of the distances below can come out within r, and the
-  // answer is the crossing test's alone, the test the full path ends with; that is a certain no
-  // when no dead zone of it comes into play.
-  if (apart_on_cross_axis(a0, a1, a2, b0, b1, b2, reach)) {
-    const PairShape shape = pair_shape(A, B, na, nb);
-    if (closest_point_is_sharp(shape, 0, margin) && closest_point_is_sharp(shape, 1, margin)) {
-      return !certainly_misses(A, B, na, nb, shape, r + 0.25 * margin) &&
-             triangles_intersect(a0, a1, a2, b0, b1, b2);
+  // answer is the crossing test's alone, the test the full path ends with: triangles_intersect
+  // finds the same axis apart (at its smaller reach) and says no.
+  if (apart_on_axes(a0, a1, a2, b0, b1, b2, reach, false)) {
+    Vec3 lo = a0, hi = a0;
+    for (const Vec3* p : {&a1, &a2, &b0, &b1, &b2}) {
+      lo = lo.cwiseMin(*p);
+      hi = hi.cwiseMax(*p);
+    }
+    const double span2 = (hi - lo).squaredNorm();
+    if (closest_point_is_sharp(a0, a1, a2, na, span2, margin) &&
+        closest_point_is_sharp(b0, b1, b2, nb, span2, margin)) {
+      return false;
     }
   }
   // Near pairs usually are within r at a vertex or an edge: stop at the first such pair, and
