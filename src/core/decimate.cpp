@@ -27,8 +27,6 @@
 // - in the linear program, a pair of planes whose line has no feasible point within reach skips
 //   its triples, and so does a triple whose third plane meets that line outside its feasible
 //   part (with a slack far above rounding: the answer is the one trying every triple gives);
-// - two faces in one axis-aligned plane that an in-plane axis separates skip the crossing test,
-//   whose answer there is known (see surely_apart());
 // - no allocation in the loop: scratch buffers and stamp marks are reused.
 #include "core/decimate.h"
 
@@ -56,46 +54,6 @@ Aabb triangle_box(const Vec3& a, const Vec3& b, const Vec3& c) {
   box.min = a.cwiseMin(b).cwiseMin(c);
   box.max = a.cwiseMax(b).cwiseMax(c);
   return box;
-}
-
-// A triangle's separating axes: its unit normal and the unit in-plane normals of its edges
-// (edge k runs from vertex k to k + 1), with its vertices' projections on each.
-struct Frame {
-  Vec3 axis[4];
-  double proj[4][3];
-  bool ok = false;  // false for a degenerate triangle: no axes
-};
-
-Frame frame_of(const Vec3& a, const Vec3& b, const Vec3& c) {
-  Frame fr;
-  const Vec3* X[3] = {&a, &b, &c};
-  const Vec3 n = (b - a).cross(c - a);
-  const double len = n.norm();
-  if (!(len > 0)) return fr;
-  fr.axis[0] = n / len;
-  for (int k = 0; k < 3; ++k) {
-    const Vec3 m = fr.axis[0].cross(*X[(k + 1) % 3] - *X[k]);
-    const double m_len = m.norm();
-    if (!(m_len > 0)) return fr;
-    fr.axis[1 + k] = m / m_len;
-  }
-  for (int j = 0; j < 4; ++j) {
-    for (int k = 0; k < 3; ++k) fr.proj[j][k] = fr.axis[j].dot(*X[k]);
-  }
-  fr.ok = true;
-  return fr;
-}
-
-// Do the points lie beyond [lo, hi] along `axis` by more than `gap`?
-bool beyond(const Vec3& axis, double lo, double hi, const Vec3* const* points, int count,
-            double gap) {
-  double p_min = std::numeric_limits<double>::infinity(), p_max = -p_min;
-  for (int i = 0; i < count; ++i) {
-    const double x = axis.dot(*points[i]);
-    p_min = std::min(p_min, x);
-    p_max = std::max(p_max, x);
-  }
-  return p_min > hi + gap || p_max < lo - gap;
 }
 
 // Boxes of the live faces in a hierarchy (median splits, leaves of a few faces) whose node boxes
@@ -374,8 +332,6 @@ class Decimator {
         priced_all_at_(cage.V.size(), -1) {
     scale_ = bounding_box(cage.V).diagonal();
     tan_min_angle_ = std::tan(std::clamp(options_.min_angle_deg, 0.0, 89.0) * M_PI / 180.0);
-    gap_ = 1e-9 * (scale_ + std::max(bounding_box(cage.V).min.cwiseAbs().maxCoeff(),
-                                     bounding_box(cage.V).max.cwiseAbs().maxCoeff()));
     rebuild_tree();
   }
 
@@ -431,70 +387,6 @@ class Decimator {
   };
 
   static bool has(const Tri& t, int x) { return t[0] == x || t[1] == x || t[2] == x; }
-
-  Frame frame_of_face(const Tri& t) const { return frame_of(V_[t[0]], V_[t[1]], V_[t[2]]); }
-
-  // Are faces a and b, lying in one axis-aligned plane, apart by more than gap_
-  // where mesh_faces_conflict looks? There every orientation it takes is exactly zero (all the
-  // differences have a zero coordinate), so it decides by distances with a tolerance of 1e-10 of
-  // the faces' size: a separating axis with a wider gap (1e-9 of the cage's size and offset,
-  // which also dwarfs the projections' rounding) gives its answer, no. The axes: for faces sharing
-  // no vertex, either face's in-plane edge normals with the two faces on either side; for faces
-  // sharing one vertex, the edge opposite it in each face against the other face (what
-  // mesh_faces_conflict tests then). Other pairs get the full test: off such a plane its verdict
-  // can turn on rounded orientation signs (it may see a meeting that is not there, as may the
-  // cage check, which uses the same primitives), and the skip must not change it.
-  bool surely_apart(const Tri& a, const Tri& b) const {
-    if (!in_one_axis_plane(a, b)) return false;
-    int shared = -1, n = 0;
-    for (int i : a) {
-      if (has(b, i)) {
-        shared = i;
-        ++n;
-      }
-    }
-    if (n > 1) return false;
-    const Frame fa = frame_of_face(a), fb = frame_of_face(b);
-    if (!fa.ok || !fb.ok) return false;
-    if (n == 0) {
-      const Vec3* pa[3] = {&V_[a[0]], &V_[a[1]], &V_[a[2]]};
-      const Vec3* pb[3] = {&V_[b[0]], &V_[b[1]], &V_[b[2]]};
-      for (int j = 0; j < 4; ++j) {
-        if (beyond(fa.axis[j], min3(fa.proj[j]), max3(fa.proj[j]), pb, 3, gap_)) return true;
-        if (beyond(fb.axis[j], min3(fb.proj[j]), max3(fb.proj[j]), pa, 3, gap_)) return true;
-      }
-      return false;
-    }
-    return edge_apart(a, fa, b, fb, shared) && edge_apart(b, fb, a, fa, shared);
-  }
-
-  // Is the edge of t opposite vertex s apart from face o by more than gap_?
-  bool edge_apart(const Tri& t, const Frame& ft, const Tri& o, const Frame& fo, int s) const {
-    const int k = t[0] == s ? 0 : t[1] == s ? 1 : 2;
-    const int e = (k + 1) % 3;  // the opposite edge runs from vertex e to e + 1
-    const Vec3* edge[2] = {&V_[t[e]], &V_[t[(e + 1) % 3]]};
-    for (int j = 0; j < 4; ++j) {
-      if (beyond(fo.axis[j], min3(fo.proj[j]), max3(fo.proj[j]), edge, 2, gap_)) return true;
-    }
-    const Vec3* po[3] = {&V_[o[0]], &V_[o[1]], &V_[o[2]]};
-    const double x0 = ft.proj[1 + e][e], x1 = ft.proj[1 + e][(e + 1) % 3];
-    return beyond(ft.axis[1 + e], std::min(x0, x1), std::max(x0, x1), po, 3, gap_);
-  }
-
-  // Do faces a and b lie in one axis-aligned plane, exactly?
-  bool in_one_axis_plane(const Tri& a, const Tri& b) const {
-    for (int k = 0; k < 3; ++k) {
-      const double c = V_[a[0]][k];
-      if (V_[a[1]][k] == c && V_[a[2]][k] == c && V_[b[0]][k] == c && V_[b[1]][k] == c &&
-          V_[b[2]][k] == c) {
-        return true;
-      }
-    }
-    return false;
-  }
-
-  static double min3(const double (&x)[3]) { return std::min({x[0], x[1], x[2]}); }
-  static double max3(const double (&x)[3]) { return std::max({x[0], x[1], x[2]}); }
 
   void rebuild_tree() {
     std::vector<Aabb> boxes(F_.size());
@@ -777,7 +669,6 @@ class Decimator {
       for (size_t i = 0; i < fan_.size(); ++i) {
         for (size_t j = i + 1; j < fan_.size(); ++j) {
           if (boxes_overlap(fan_boxes_[i], fan_boxes_[j]) &&
-              !surely_apart(fan_[i].second, fan_[j].second) &&
               mesh_faces_conflict(V_, fan_[i].second, fan_[j].second)) {
             return refuse(stats_.refused_crossing);
           }
@@ -789,8 +680,7 @@ class Decimator {
         if (fan_marks_.test(g)) return false;
         const Aabb& box = tree_.box(g);
         for (size_t i = 0; i < fan_.size(); ++i) {
-          if (boxes_overlap(fan_boxes_[i], box) && !surely_apart(fan_[i].second, F_[g]) &&
-              mesh_faces_conflict(V_, fan_[i].second, F_[g])) {
+          if (boxes_overlap(fan_boxes_[i], box) && mesh_faces_conflict(V_, fan_[i].second, F_[g])) {
             return true;
           }
         }
@@ -886,7 +776,6 @@ class Decimator {
   Scratch scratch_;
   std::vector<std::pair<int, Tri>> fan_;
   std::vector<Aabb> fan_boxes_;
-  double gap_ = 0;  // a separation surely beyond rounding
   std::vector<int> ring_, unparking_;
 
   Marks link_marks_, set_marks_, seen_marks_, fan_marks_;
