@@ -124,10 +124,14 @@ TriangleBvh::TriangleBvh(const Mesh& mesh, int leaf_size) : mesh_(&mesh) {
 void TriangleBvh::fill_leaf_slots() {
   const long n = static_cast<long>(order_.size());
   corners_.resize(n);
+  sound_.resize(n);
 #pragma omp parallel for schedule(static) if (n >= kParallelBuild)
   for (long i = 0; i < n; ++i) {
     const Tri& t = mesh_->F[order_[i]];
-    corners_[i] = {mesh_->V[t[0]], mesh_->V[t[1]], mesh_->V[t[2]]};
+    const Vec3 &p0 = mesh_->V[t[0]], &p1 = mesh_->V[t[1]], &p2 = mesh_->V[t[2]];
+    corners_[i] = {p0, p1, p2};
+    const Vec3 e1 = p1 - p0, e2 = p2 - p0;
+    sound_[i] = e1.cross(e2).squaredNorm() > 1e-12 * e1.squaredNorm() * e2.squaredNorm();
   }
 }
 
@@ -453,8 +457,7 @@ int TriangleBvh::triangle_within_face(const Vec3& a, const Vec3& b, const Vec3& 
     if (use_plane) {
       const double d0 = n.dot(p0 - a), d1 = n.dot(p1 - a), d2 = n.dot(p2 - a);
       if ((d0 > rl && d1 > rl && d2 > rl) || (d0 < -rl && d1 < -rl && d2 < -rl)) return false;
-      const Vec3 e1 = p1 - p0, e2 = p2 - p0;
-      if (e1.cross(e2).squaredNorm() > 1e-12 * e1.squaredNorm() * e2.squaredNorm()) {
+      if (sound_[slot]) {
         const Vec3* corners[3] = {&a, &b, &c};
         for (int i = 0; i < 3; ++i) {
           const EdgeAxis& e = axes[i];

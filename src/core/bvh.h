@@ -96,6 +96,9 @@ class TriangleBvh {
   // Per leaf slot i (the triangle order_[i]): its corners, stored in leaf order so that a leaf's
   // triangles are read from consecutive memory rather than through the mesh's indices.
   std::vector<std::array<Vec3, 3>> corners_;
+  // Per leaf slot: is the triangle no sliver (the sine of its angle at the first corner is
+  // 1e-6 or more)? Only such triangles are pruned by the query's edge planes.
+  std::vector<unsigned char> sound_;
   Aabb slot_box(int i) const {
     const auto& c = corners_[i];
     return {c[0].cwiseMin(c[1]).cwiseMin(c[2]), c[0].cwiseMax(c[1]).cwiseMax(c[2])};
