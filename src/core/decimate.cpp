@@ -27,11 +27,16 @@
 // - in the linear program, a pair of planes whose line has no feasible point within reach skips
 //   its triples, and so does a triple whose third plane meets that line outside its feasible
 //   part (with a slack far above rounding: the answer is the one trying every triple gives);
-// - no allocation in the loop: scratch buffers and stamp marks are reused.
+// - no allocation in the loop: scratch buffers and stamp marks are reused;
+// - two threads: a cage of thousands of faces is decimated in two halves at once, each kept to
+//   its side of a plane by a band where neither changes anything, then joined and finished as a
+//   whole (see decimate_cage).
 #include "core/decimate.h"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <queue>
 
 #include "core/geometry.h"
@@ -309,8 +314,24 @@ Candidate solve_placement(const std::vector<Plane>& planes, const Vec3& g, const
   return best;
 }
 
+// Where a decimator may change the cage: the points strictly between lo and hi along one axis
+// (axis -1: everywhere).
+struct Region {
+  int axis = -1;
+  double lo = 0, hi = 0;
+  bool holds(const Vec3& p) const { return axis < 0 || (p[axis] > lo && p[axis] < hi); }
+};
+
 // Cages with this many edges or more have their edges first priced in threads.
 constexpr long kParallelPricing = 1024;
+
+// Cages of this many faces or more are decimated in two halves at once (see decimate_cage).
+constexpr int kSplitFaces = 2000;
+// The band between the halves, relative to the cage's diagonal, where neither half changes a
+// face.
+constexpr double kSplitBand = 1e-3;
+// How much of its share of the collapses each half makes; the joined cage makes the rest.
+constexpr double kSplitShare = 0.9;
 
 class Decimator {
  public:
@@ -335,7 +356,16 @@ class Decimator {
     rebuild_tree();
   }
 
+  // Collapses may only move and join vertices strictly inside `region` (see decimate_cage).
+  void restrict_to(const Region& region) { region_ = region; }
+
   Mesh run(DecimateStats* stats) {
+    collapse_to(options_.faces, stats);
+    return compact();
+  }
+
+  // Collapses cheapest first until at most `stop` faces are left or nothing can collapse.
+  void collapse_to(int stop, DecimateStats* stats) {
     const std::vector<std::array<int, 2>> edges = unique_edges(Mesh{V_, F_});
     std::vector<Entry> storage;
     storage.reserve(4 * edges.size());
@@ -352,7 +382,7 @@ class Decimator {
       }
       for (long i = 0; i < n; ++i) apply(edges[i][0], edges[i][1], priced[i]);
     }
-    while (face_count_ > options_.faces && !queue_.empty()) {
+    while (face_count_ > stop && !queue_.empty()) {
       const Entry e = queue_.top();
       queue_.pop();
       if (!vertex_alive_[e.u] || !vertex_alive_[e.v]) continue;  // the edge is gone
@@ -372,7 +402,32 @@ class Decimator {
       if (face_count_ <= tree_faces_ / 2) rebuild_tree();
     }
     if (stats) *stats = stats_;
-    return compact();
+  }
+
+  // The cage that decimators `below` and `above`, run on copies of `cage` restricted to the two
+  // sides of a plane, leave together: each side's vertices and faces as its decimator left them.
+  // A face one side changed had all its vertices inside that side's region, so the other side
+  // left it as it was.
+  static Mesh join(const Mesh& cage, const Decimator& below, const Decimator& above) {
+    Mesh m;
+    std::vector<int> remap(cage.V.size(), -1);
+    for (size_t f = 0; f < cage.F.size(); ++f) {
+      const bool by_below = !below.alive_[f] || below.F_[f] != cage.F[f];
+      const Decimator& side = by_below ? below : above;
+      if (!side.alive_[f]) continue;
+      Tri t;
+      for (int k = 0; k < 3; ++k) {
+        const int x = side.F_[f][k];
+        int& r = remap[x];
+        if (r < 0) {
+          r = static_cast<int>(m.V.size());
+          m.V.push_back(below.region_.holds(cage.V[x]) ? below.V_[x] : above.V_[x]);
+        }
+        t[k] = r;
+      }
+      m.F.push_back(t);
+    }
+    return m;
   }
 
  private:
@@ -545,6 +600,7 @@ class Decimator {
       out.proof_g = g;
       return out;
     };
+    if (!region_.holds(V_[u]) || !region_.holds(V_[v])) return out;
     if (!gather(u, v, s.around, s.shared)) return out;
     const Vec3 mid = 0.5 * (V_[u] + V_[v]);
     if (in_one_plane(s.around, V_[u])) {
@@ -618,6 +674,12 @@ class Decimator {
 
   bool collapse(int u, int v, const Vec3& w, bool flat) {
     if (!gather(u, v, around_, shared_) || !link_holds(u, v)) return false;
+    if (!region_.holds(w)) return false;
+    for (int f : around_) {
+      for (int x : F_[f]) {
+        if (!region_.holds(V_[x])) return false;
+      }
+    }
     // The new fan: every face around u or v but the two on the edge, with v renamed u and u at w.
     fan_.clear();
     fan_marks_.clear();
@@ -762,6 +824,7 @@ class Decimator {
   int face_count_ = 0;
 
   DecimateOptions options_;
+  Region region_;
   double scale_ = 1;
   double tan_min_angle_ = 0;
   std::priority_queue<Entry> queue_;
@@ -801,7 +864,60 @@ Mesh decimate_cage(const Mesh& cage, const DecimateOptions& options, DecimateSta
     if (stats) *stats = {};
     return cage;
   }
-  return Decimator(cage, options).run(stats);
+  if (static_cast<int>(cage.F.size()) < kSplitFaces) return Decimator(cage, options).run(stats);
+  // Two halves at once, then the rest. The vertices below and above the median plane across the
+  // longest side are decimated apart, each half by its own decimator on its own copy of the
+  // cage, which changes only faces whose vertices all lie on its side of a band around the
+  // plane: the faces either half changes are that far from all the faces the other changed, so
+  // neither can meet the other's, and each was tested against the rest of the cage as it stays.
+  // Each half removes most of its share of the faces to remove (by its share of the faces); the
+  // collapses left, across the band among them, are made by one decimator on the joined cage.
+  // The result does not depend on the threads.
+  const Aabb box = bounding_box(cage.V);
+  int axis = 0;
+  box.extent().maxCoeff(&axis);
+  std::vector<double> coords(cage.V.size());
+  for (size_t i = 0; i < cage.V.size(); ++i) coords[i] = cage.V[i][axis];
+  const size_t middle = coords.size() / 2;
+  std::nth_element(coords.begin(), coords.begin() + middle, coords.end());
+  const double split = coords[middle];
+  const double band = kSplitBand * box.diagonal();
+  const Region regions[2] = {{axis, -std::numeric_limits<double>::infinity(), split - band},
+                             {axis, split + band, std::numeric_limits<double>::infinity()}};
+  const int n = static_cast<int>(cage.F.size());
+  int inside[2] = {0, 0};
+  for (const Tri& t : cage.F) {
+    for (int side = 0; side < 2; ++side) {
+      const Region& r = regions[side];
+      if (r.holds(cage.V[t[0]]) && r.holds(cage.V[t[1]]) && r.holds(cage.V[t[2]])) ++inside[side];
+    }
+  }
+  std::unique_ptr<Decimator> halves[2];
+  DecimateStats half_stats[2];
+#pragma omp parallel for schedule(static, 1)
+  for (int side = 0; side < 2; ++side) {
+    const double share = static_cast<double>(inside[side]) / n;
+    const int remove = static_cast<int>(kSplitShare * share * (n - options.faces));
+    halves[side] = std::make_unique<Decimator>(cage, options);
+    halves[side]->restrict_to(regions[side]);
+    halves[side]->collapse_to(n - remove, &half_stats[side]);
+  }
+  const Mesh joined = Decimator::join(cage, *halves[0], *halves[1]);
+  halves[0].reset();
+  halves[1].reset();
+  DecimateStats rest;
+  Mesh result = Decimator(joined, options).run(&rest);
+  if (stats) {
+    *stats = rest;
+    for (const DecimateStats& h : half_stats) {
+      stats->collapses += h.collapses;
+      stats->refused += h.refused;
+      stats->refused_shape += h.refused_shape;
+      stats->refused_crossing += h.refused_crossing;
+      stats->added_volume += h.added_volume;
+    }
+  }
+  return result;
 }
 
 }  // namespace autocage

@@ -223,6 +223,34 @@ TEST(Decimate, CagesOfTwoCloseSpheresDoNotGrowIntoEachOther) {
   EXPECT_EQ(points_outside(d.cage, cage.V, 1e-9), 0);
 }
 
+Mesh stretched(Mesh m, const Vec3& factors) {
+  for (Vec3& v : m.V) v = v.cwiseProduct(factors);
+  return m;
+}
+
+TEST(Decimate, AnEllipsoidCutAcrossItsMiddleIsDecimatedWhole) {
+  // A dense cage of 2000 faces or more is decimated in two halves, below and above the median
+  // plane across its longest side, and then as a whole: the plane cuts this ellipsoid's waist,
+  // where the halves leave a band of faces. The joined cage must be closed, valid, within the
+  // budget, contain the input, and be the same with any number of threads.
+  const Mesh cage = stretched(test::make_uv_sphere(Vec3::Zero(), 1.0, 24), Vec3(4, 1, 1));
+  ASSERT_GT(cage.F.size(), 2000u);
+  const Mesh model = stretched(test::make_uv_sphere(Vec3::Zero(), 0.9, 8), Vec3(4, 1, 1));
+  const Decimated d = decimate_and_check(model, cage, 0.05, 100);
+  EXPECT_LE(d.cage.F.size(), 100u);
+  EXPECT_TRUE(d.check.valid()) << d.check.reason;
+  EXPECT_EQ(d.check.vertices_outside + d.check.vertices_on_boundary, 0);
+  EXPECT_EQ(points_outside(d.cage, cage.V, 1e-9), 0);
+  DecimateOptions o;
+  o.faces = 100;
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const Mesh one = decimate_cage(cage, o);
+  omp_set_num_threads(threads);
+  EXPECT_EQ(one.F, d.cage.F);
+  EXPECT_EQ(one.V, d.cage.V);
+}
+
 // Face pairs of `m` that mesh_faces_conflict says overlap, by brute force over all pairs.
 int conflicting_pairs(const Mesh& m) {
   int n = 0;
