@@ -10,11 +10,12 @@ struct DecimateOptions {
   int faces = 0;                // target face count; 0 keeps the contracted net as the cage
   double min_angle_deg = 3.0;   // no collapse may create a triangle with a smaller angle
   // Most contraction iterations that settle the coarse cage after decimation, and again after
-  // the flips (0: none). Over the seven assets at 300 faces, caps of 20 and 30 gave the median
-  // volume and Hausdorff distance that 300 gave (with 20 iterations on the net as well: volume to
-  // hull 0.547 and Hausdorff 0.0516); on 51k to 73k-face models the stage took from as long to a
-  // third less time.
-  int refine_iterations = 20;
+  // the flips (0: none). At 300 faces, over the seven assets and five damaged bunnies
+  // (overlapping, holed, apart, flattened, far from the origin), a cap of 12 gave the medians
+  // that 20 gave (volume to hull 0.539 and 0.538, Hausdorff 0.049 both; mean Hausdorff over all
+  // twelve 0.051 both) for 5% fewer instructions; with none (0) volume to hull rose from 0.548
+  // to 0.566.
+  int refine_iterations = 12;
 };
 
 struct DecimateStats {
