@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace autocage {
 
@@ -352,12 +353,24 @@ bool mesh_faces_conflict(const std::vector<Vec3>& V, const Tri& a, const Tri& b)
   if (n == 0) return triangles_intersect(V[a[0]], V[a[1]], V[a[2]], V[b[0]], V[b[1]], V[b[2]]);
   if (n == 1) {
     // Only the edges opposite the shared vertex can meet the other face away from that vertex.
-    auto opposite_edge_hits = [&](const Tri& t, const Tri& other) {
+    // When one face's far corners lie strictly on one side of the other's plane (signs beyond
+    // their dead zone are certain), that face meets the plane at the shared vertex alone, and so
+    // does every point of the other face: neither edge test can find anything but a touch read
+    // inside a dead zone, and the pair is apart.
+    auto far_edge = [&](const Tri& t) {
       const int k = t[0] == shared[0] ? 0 : t[1] == shared[0] ? 1 : 2;
-      return segment_intersects_triangle(V[t[(k + 1) % 3]], V[t[(k + 2) % 3]], V[other[0]],
-                                         V[other[1]], V[other[2]]);
+      return std::pair<const Vec3&, const Vec3&>(V[t[(k + 1) % 3]], V[t[(k + 2) % 3]]);
     };
-    return opposite_edge_hits(a, b) || opposite_edge_hits(b, a);
+    const auto [a1, a2] = far_edge(a);
+    const auto [b1, b2] = far_edge(b);
+    const OrientPlane plane_a(V[a[0]], V[a[1]], V[a[2]]);
+    const int sb1 = plane_a.side(b1), sb2 = plane_a.side(b2);
+    if (sb1 == sb2 && sb1 != 0) return false;
+    const OrientPlane plane_b(V[b[0]], V[b[1]], V[b[2]]);
+    const int sa1 = plane_b.side(a1), sa2 = plane_b.side(a2);
+    if (sa1 == sa2 && sa1 != 0) return false;
+    return segment_meets_triangle(a1, a2, V[b[0]], V[b[1]], V[b[2]], sa1, sa2) ||
+           segment_meets_triangle(b1, b2, V[a[0]], V[a[1]], V[a[2]], sb1, sb2);
   }
   if (n == 2) {
     const Vec3 na = (V[a[1]] - V[a[0]]).cross(V[a[2]] - V[a[0]]);

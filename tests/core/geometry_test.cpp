@@ -228,6 +228,30 @@ TEST(Geometry, GrazingPairsFarApartDoNotMeet) {
   }
 }
 
+TEST(Geometry, FacesSharingAVertexConflictOnlyWhereTheyMeetElsewhere) {
+  // Face (0, 1, 2) in the plane z = 0, and faces sharing its vertex 0: folded away from it, lying
+  // in its plane over it, and with the far edge piercing it. Either order of the pair.
+  const std::vector<Vec3> V = {Vec3(0, 0, 0),       Vec3(1, 0, 0),        Vec3(0, 1, 0),
+                               Vec3(1, 1, 1),       Vec3(-1, 1, 1),       Vec3(0.2, 0.6, 0),
+                               Vec3(0.6, 0.2, 0),   Vec3(0.3, 0.3, 1),    Vec3(0.3, 0.3, -1),
+                               Vec3(0.3, 0.3, 1e-3), Vec3(0.31, 0.3, 2e-3)};
+  const Tri a = {0, 1, 2};
+  struct Case {
+    Tri b;
+    bool conflict;
+  };
+  const Case cases[] = {
+      {{0, 3, 4}, false},   // folded up, away from a
+      {{0, 5, 6}, true},    // in a's plane, over a
+      {{0, 7, 8}, true},    // the far edge pierces a
+      {{0, 9, 10}, false},  // just above a, both far corners clearly on one side
+  };
+  for (const Case& c : cases) {
+    EXPECT_EQ(mesh_faces_conflict(V, a, c.b), c.conflict) << c.b[1];
+    EXPECT_EQ(mesh_faces_conflict(V, c.b, a), c.conflict) << c.b[1];
+  }
+}
+
 TEST(Geometry, TrianglesWithinFollowsTheDistance) {
   // Away from rounding the answer is the distance's: within d (1 + 1e-6), not within d (1 - 1e-6).
   std::mt19937_64 rng(5);
