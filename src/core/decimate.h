@@ -7,8 +7,8 @@
 namespace autocage {
 
 struct DecimateOptions {
-  int faces = 0;                // target face count; 0 keeps the contracted net as the cage
-  double min_angle_deg = 3.0;   // no collapse may create a triangle with a smaller angle
+  int faces = 0;               // target face count; 0 keeps the contracted net as the cage
+  double min_angle_deg = 3.0;  // no collapse may create a triangle with a smaller angle
   // Most contraction iterations that settle the coarse cage after decimation, and again after
   // the flips (0: none). At 300 faces, over the seven assets and five damaged bunnies
   // (overlapping, holed, apart, flattened, far from the origin), a cap of 12 gave the medians
@@ -22,8 +22,8 @@ struct DecimateStats {
   int collapses = 0;
   int refused = 0;        // collapses refused, for any of the reasons below or the link condition
   int refused_shape = 0;  // of those: a new triangle would flip or be a sliver
-  int refused_crossing = 0;   // a new triangle would meet the rest of the cage
-  double added_volume = 0;    // total volume the collapses added
+  int refused_crossing = 0;  // a new triangle would meet the rest of the cage
+  double added_volume = 0;   // total volume the collapses added
 };
 
 /// Collapses edges of `cage` (closed, manifold, outward, valid around a model) until it has at
