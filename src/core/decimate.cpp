@@ -32,6 +32,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <queue>
 
 #include "core/geometry.h"
@@ -185,11 +186,13 @@ struct Candidate {
   double cost = std::numeric_limits<double>::infinity();
   Vec3 w = Vec3::Zero();
   bool feasible = false;
+  bool every_triple = false;  // solve_placement() tried every triple
 };
 
-// The least-volume point outside all planes, or infeasible. `g` is the volume gradient.
-Candidate solve_placement(const std::vector<Plane>& planes, const Vec3& g, const Vec3& mid,
-                          double scale, const Vec3 (&fallbacks)[3]) {
+// The least-volume point outside all planes, or infeasible, by trying every plane triple in
+// order. `g` is the volume gradient. It defines the answer; solve_placement() finds it faster.
+Candidate enumerate_placement(const std::vector<Plane>& planes, const Vec3& g, const Vec3& mid,
+                              double scale, const Vec3 (&fallbacks)[3]) {
   const double tol = 1e-9 * scale;
   // Which plane rejects a point decides nothing but the time: the one that rejected the last
   // point is tried first (neighbouring vertices of the arrangement tend to fail the same plane).
@@ -306,6 +309,269 @@ Candidate solve_placement(const std::vector<Plane>& planes, const Vec3& g, const
       }
     }
   }
+  return best;
+}
+
+// With fewer planes, trying every triple is as cheap; with more planes near the optimum, too.
+constexpr size_t kFewPlanes = 6, kMostTight = 7;
+
+// The answer of enumerate_placement(), bit for bit, from a few triples. Say the candidates (the
+// fallbacks, then the triples' points in order) are scanned with the tie rule, and R is the cost
+// of one candidate the scan takes (in reach and outside every plane). Split the candidates the
+// scan takes by cost: low (<= R + tie), gap (up to R + 3 tie) and high. If no gap candidate
+// exists, the first low one the scan meets wins over whatever it holds (it is cheaper by more
+// than the tie), and no high one wins after it (it is dearer by more than the tie than anything
+// held then): the answer is the scan of the low candidates alone. So:
+// 1. A simplex walk from a fallback that is a vertex (an end of the edge, outside every plane)
+//    goes down the feasible region's edges to a vertex whose planes a, b, c have g = sum of
+//    lambda_m n_m with every lambda_m > 0; its triple's point gives R.
+// 2. Then for every point x outside the planes with cost below R + 3 tie, sum of lambda_m s_m(x)
+//    (s_m = n_m . x - d_m) is that small, which holds each s_m of a, b, c in a tiny interval:
+//    x lies in a small box around the vertex. A plane that keeps off the whole box by more than
+//    the slack (see enumerate_placement()) passes through no such candidate.
+// 3. The candidates from triples of the planes left, in the enumeration's order, and the
+//    fallbacks are scanned, low ones only. A gap candidate, too many planes left, a walk that
+//    finds no such vertex (an infeasible or unbounded start, a degenerate cycle) send the
+//    question to enumerate_placement().
+Candidate solve_placement(const std::vector<Plane>& planes, const Vec3& g, const Vec3& mid,
+                          double scale, const Vec3 (&fallbacks)[3], std::vector<size_t>& tight) {
+  const size_t n = planes.size();
+  auto every_triple = [&] {
+    Candidate c = enumerate_placement(planes, g, mid, scale, fallbacks);
+    c.every_triple = true;
+    return c;
+  };
+  if (n < kFewPlanes) return every_triple();
+  // The enumeration's tolerances and tests, computed as it computes them.
+  const double tol = 1e-9 * scale;
+  const double tie = 1e-12 * scale * scale * scale;
+  const double reach = 4 * scale;
+  const double far_sq = reach * reach * (1 + 1e-9), near_sq = reach * reach * (1 - 1e-9);
+  double d_max = 0;
+  for (const Plane& p : planes) d_max = std::max(d_max, std::abs(p.d));
+  const double slack = 1e-6 * scale + 1e-8 * (3 * d_max + mid.norm());
+  auto in_reach = [&](const Vec3& w, double off_sq) {
+    return !(off_sq > far_sq || (off_sq >= near_sq && (w - mid).norm() > reach));
+  };
+  size_t first = 0;
+  auto feasible = [&](const Vec3& w) {
+    if (first < n && planes[first].n.dot(w) < planes[first].d - tol) return false;
+    for (size_t p = 0; p < n; ++p) {
+      if (planes[p].n.dot(w) < planes[p].d - tol) {
+        first = p;
+        return false;
+      }
+    }
+    return true;
+  };
+  auto s = [&](size_t m, const Vec3& x) { return planes[m].n.dot(x) - planes[m].d; };
+
+  // 1. The walk, from an end of the edge on three independent planes.
+  size_t basis[3] = {n, n, n};
+  for (int e = 0; e < 2 && basis[2] == n; ++e) {
+    const Vec3& w = fallbacks[e];
+    if (!feasible(w)) continue;
+    int found = 0;
+    for (size_t m = 0; m < n && found < 3; ++m) {
+      if (std::abs(s(m, w)) > slack) continue;
+      if (found == 1 && planes[basis[0]].n.cross(planes[m].n).squaredNorm() < 1e-4) continue;
+      if (found == 2 &&
+          std::abs(planes[m].n.dot(planes[basis[0]].n.cross(planes[basis[1]].n))) < 1e-3) {
+        continue;
+      }
+      basis[found++] = m;
+    }
+    if (found < 3) basis[2] = n;
+  }
+  if (basis[2] == n) {
+    // Else from above the star: up along g (the fan's vector area, a mean outer normal) to the
+    // lowest point outside every plane, which is on one, then down the cost within that plane to
+    // a second, and along their line to a third.
+    const double g_norm = g.norm();
+    if (!(g_norm > 0)) return every_triple();
+    // Up along g, or if a plane faces away from it, along the planes' mean normal.
+    Vec3 up = g / g_norm;
+    double h = 0;
+    auto lift = [&] {
+      h = -std::numeric_limits<double>::infinity();
+      for (size_t m = 0; m < n; ++m) {
+        const double rate = planes[m].n.dot(up);
+        if (rate < 1e-3) return false;
+        const double hm = -s(m, mid) / rate;
+        if (hm > h) {
+          h = hm;
+          basis[0] = m;
+        }
+      }
+      return true;
+    };
+    if (!lift()) {
+      up = Vec3::Zero();
+      for (const Plane& p : planes) up += p.n;
+      if (!(up.squaredNorm() > 1e-6)) return every_triple();
+      up.normalize();
+      if (!lift()) return every_triple();  // a folded star
+    }
+    Vec3 p = mid + h * up;
+    // The first plane met from p along e, but the basis's; n if none.
+    auto shoot = [&](const Vec3& e, size_t found) {
+      size_t hit = n;
+      double t_hit = std::numeric_limits<double>::infinity();
+      for (size_t l = 0; l < n; ++l) {
+        if (l == basis[0] || (found > 1 && l == basis[1])) continue;
+        const double rate = planes[l].n.dot(e);
+        if (rate >= -1e-12) continue;
+        const double t = std::max(0.0, s(l, p)) / -rate;
+        if (t < t_hit) {
+          t_hit = t;
+          hit = l;
+        }
+      }
+      if (hit < n) p += t_hit * e;
+      return hit;
+    };
+    const Vec3& na = planes[basis[0]].n;
+    const Vec3 down = -(g - g.dot(na) * na);
+    if (!(down.squaredNorm() > 1e-6 * g_norm * g_norm)) return every_triple();
+    basis[1] = shoot(down, 1);
+    if (basis[1] == n || na.cross(planes[basis[1]].n).squaredNorm() < 1e-4) return every_triple();
+    Vec3 along = na.cross(planes[basis[1]].n);
+    if (g.dot(along) > 0) along = -along;
+    basis[2] = shoot(along, 2);
+    if (basis[2] == n) return every_triple();
+  }
+  // The inverse of the matrix whose rows are the basis normals: column m is the edge direction
+  // that raises s_m alone, and lambda_m = g . column m.
+  Vec3 col[3], x;
+  double lambda[3];
+  auto factor = [&] {
+    const Vec3 &na = planes[basis[0]].n, &nb = planes[basis[1]].n, &nc = planes[basis[2]].n;
+    const double det = na.dot(nb.cross(nc));
+    if (std::abs(det) < 1e-6) return false;
+    col[0] = nb.cross(nc) / det;
+    col[1] = nc.cross(na) / det;
+    col[2] = na.cross(nb) / det;
+    x = planes[basis[0]].d * col[0] + planes[basis[1]].d * col[1] + planes[basis[2]].d * col[2];
+    for (int m = 0; m < 3; ++m) lambda[m] = g.dot(col[m]);
+    return true;
+  };
+  bool optimal = false;
+  for (size_t step = 0; step < 3 * n && !optimal; ++step) {
+    if (!factor()) return every_triple();
+    int out = 0;
+    for (int m = 1; m < 3; ++m) {
+      if (lambda[m] < lambda[out]) out = m;
+    }
+    if (lambda[out] >= 0) {
+      optimal = true;
+      break;
+    }
+    // Down the edge that leaves plane `out`, to the first plane it meets.
+    const Vec3& e = col[out];
+    size_t in = n;
+    double t_in = std::numeric_limits<double>::infinity();
+    for (size_t l = 0; l < n; ++l) {
+      if (l == basis[0] || l == basis[1] || l == basis[2]) continue;
+      const double rate = planes[l].n.dot(e);
+      if (rate >= -1e-12) continue;
+      const double t = std::max(0.0, s(l, x)) / -rate;
+      if (t < t_in) {
+        t_in = t;
+        in = l;
+      }
+    }
+    if (in == n) return every_triple();  // unbounded: the answer is the reach's
+    basis[out] = in;
+  }
+  if (!optimal) return every_triple();
+  std::sort(basis, basis + 3);
+  if (!factor() || !(std::min({lambda[0], lambda[1], lambda[2]}) > 0)) return every_triple();
+  // The vertex as the enumeration computes it; it must be one of its candidates.
+  const size_t a = basis[0], b = basis[1], c = basis[2];
+  const Vec3 nab = planes[a].n.cross(planes[b].n);
+  if (nab.squaredNorm() < 1e-12) return every_triple();
+  const double det = planes[c].n.dot(nab);
+  if (std::abs(det) < 1e-6) return every_triple();
+  const Vec3 w0 = (planes[a].d * planes[b].n.cross(planes[c].n) +
+                   planes[b].d * planes[c].n.cross(planes[a].n) + planes[c].d * nab) /
+                  det;
+  if (!in_reach(w0, (w0 - mid).squaredNorm()) || !feasible(w0)) return every_triple();
+  const double incumbent = g.dot(w0 - mid);
+  const double low = incumbent + tie, high = incumbent + 3 * tie;
+
+  // 2. A candidate x the scan takes at cost <= high has s_m(x) >= -tau for every plane, and
+  // g . (x - w0) <= E (the cost's rounding is far below |g| slack). With g = sum of lambda_m n_m
+  // up to the residual r, sum of lambda_m (s_m(x) + tau) <= E + |r| |x - w0| + sum of
+  // lambda_m (s_m(w0) + tau) =: S, so s_m(x) lies in [-tau, S / lambda_m - tau].
+  const double tau = tol + slack;
+  const Vec3 r = g - lambda[0] * planes[a].n - lambda[1] * planes[b].n - lambda[2] * planes[c].n;
+  double S = 3 * tie + 2 * g.norm() * slack + r.norm() * 2 * (reach + slack);
+  double s0[3];
+  for (int m = 0; m < 3; ++m) {
+    s0[m] = s(basis[m], w0);
+    S += lambda[m] * (std::abs(s0[m]) + tau + slack);
+  }
+  // y_m = s_m(x) - s_m(w0), and x = w0 + sum of y_m col[m].
+  double y_lo[3], y_hi[3];
+  for (int m = 0; m < 3; ++m) {
+    y_lo[m] = -tau - s0[m];
+    y_hi[m] = S / lambda[m] - tau - s0[m];
+  }
+  tight.clear();
+  for (size_t l = 0; l < n; ++l) {
+    if (l == a || l == b || l == c) {
+      tight.push_back(l);
+      continue;
+    }
+    double least = s(l, w0);
+    for (int m = 0; m < 3; ++m) {
+      const double rate = planes[l].n.dot(col[m]);
+      least += std::min(rate * y_lo[m], rate * y_hi[m]);
+    }
+    // A triple's point lies within far less than the slack of its planes.
+    if (!(least > 2 * slack)) tight.push_back(l);
+    if (tight.size() > kMostTight) return every_triple();
+  }
+
+  // 3. The scan of the low candidates.
+  Candidate best;
+  bool gap = false;
+  auto consider = [&](const Vec3& w) {
+    const double off_sq = (w - mid).squaredNorm();
+    if (!in_reach(w, off_sq)) return;
+    const double cost = g.dot(w - mid);
+    if (cost > high) return;
+    if (cost > low) {
+      gap = gap || feasible(w);
+      return;
+    }
+    const bool better = !best.feasible || cost < best.cost - tie ||
+                        (cost <= best.cost + tie && off_sq < (best.w - mid).squaredNorm());
+    if (!better || !feasible(w)) return;
+    best.cost = cost;
+    best.w = w;
+    best.feasible = true;
+  };
+  for (const Vec3& w : fallbacks) consider(w);
+  const size_t t = tight.size();
+  for (size_t ii = 0; ii < t; ++ii) {
+    const size_t i = tight[ii];
+    for (size_t jj = ii + 1; jj < t; ++jj) {
+      const size_t j = tight[jj];
+      const Vec3 nij = planes[i].n.cross(planes[j].n);
+      if (nij.squaredNorm() < 1e-12) continue;
+      for (size_t kk = jj + 1; kk < t; ++kk) {
+        const size_t k = tight[kk];
+        const double det_ijk = planes[k].n.dot(nij);
+        if (std::abs(det_ijk) < 1e-6) continue;
+        const Vec3 w = (planes[i].d * planes[j].n.cross(planes[k].n) +
+                        planes[j].d * planes[k].n.cross(planes[i].n) + planes[k].d * nij) /
+                       det_ijk;
+        consider(w);
+      }
+    }
+  }
+  if (gap || !best.feasible) return every_triple();
   return best;
 }
 
@@ -519,6 +785,7 @@ class Decimator {
     int shared[2] = {-1, -1};
     std::vector<Plane> planes;
     std::vector<int> plane_faces;  // the face each plane came from
+    std::vector<size_t> tight;     // planes near the optimum
   };
 
   // Prices edge (u, v) and queues it, or parks it if it cannot collapse.
@@ -604,7 +871,7 @@ class Decimator {
       }
     }
     const Vec3 fallbacks[3] = {V_[u], V_[v], mid};
-    const Candidate c = solve_placement(planes, g, mid, scale, fallbacks);
+    const Candidate c = solve_placement(planes, g, mid, scale, fallbacks, s.tight);
     if (!c.feasible) return out;
     const double added = g.dot(c.w - mid) - old_volume_part;
     // A half-edge collapse (w at one end) whose other end's faces lie in one axis-aligned plane
@@ -795,6 +1062,26 @@ class Decimator {
 };
 
 }  // namespace
+
+namespace detail {
+
+// For tests, which declare it: the placement program on planes given as (unit normal, offset),
+// by solve_placement() or, with `every_triple`, by enumerate_placement(). Says whether w is
+// feasible, and in `enumerated` whether solve_placement() fell back to trying every triple.
+bool place_collapse_vertex(const std::vector<std::pair<Vec3, double>>& planes, const Vec3& g,
+                           const Vec3& mid, double scale, const Vec3 (&fallbacks)[3],
+                           bool every_triple, Vec3* w, bool* enumerated) {
+  std::vector<Plane> p;
+  for (const auto& [normal, offset] : planes) p.push_back({normal, offset});
+  std::vector<size_t> tight;
+  const Candidate c = every_triple ? enumerate_placement(p, g, mid, scale, fallbacks)
+                                   : solve_placement(p, g, mid, scale, fallbacks, tight);
+  *w = c.w;
+  if (enumerated) *enumerated = every_triple || c.every_triple;
+  return c.feasible;
+}
+
+}  // namespace detail
 
 Mesh decimate_cage(const Mesh& cage, const DecimateOptions& options, DecimateStats* stats) {
   if (options.faces <= 0 || static_cast<int>(cage.F.size()) <= options.faces) {
