@@ -1,0 +1,154 @@
+// The collapse placement's fast search (a simplex walk and a scan of the triples near its optimum)
+// against the full enumeration of plane triples that defines its answer: the same point, bit for
+// bit, on the stars of real meshes and on random and degenerate plane sets.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+#include <utility>
+#include <vector>
+
+#include "core/decimate.h"
+#include "core/mesh.h"
+#include "test_meshes.h"
+
+namespace autocage {
+namespace detail {
+// Defined in src/core/decimate.cpp for these tests.
+bool place_collapse_vertex(const std::vector<std::pair<Vec3, double>>& planes, const Vec3& g,
+                           const Vec3& mid, double scale, const Vec3 (&fallbacks)[3],
+                           bool every_triple, Vec3* w, bool* enumerated);
+}  // namespace detail
+
+namespace {
+
+struct Problem {
+  std::vector<std::pair<Vec3, double>> planes;
+  Vec3 g = Vec3::Zero(), mid = Vec3::Zero();
+  double scale = 1;
+  Vec3 fallbacks[3];
+};
+
+struct Tally {
+  int problems = 0;
+  int fast = 0;  // answered without trying every triple
+};
+
+bool same_bits(const Vec3& a, const Vec3& b) { return std::memcmp(a.data(), b.data(), 24) == 0; }
+
+// Both searches on `p`: the same feasibility and the same point.
+void expect_same_answer(const Problem& p, Tally& tally, const std::string& what) {
+  Vec3 w_full, w_fast;
+  bool enumerated = true;
+  const bool full = detail::place_collapse_vertex(p.planes, p.g, p.mid, p.scale, p.fallbacks, true,
+                                                  &w_full, nullptr);
+  const bool fast = detail::place_collapse_vertex(p.planes, p.g, p.mid, p.scale, p.fallbacks, false,
+                                                  &w_fast, &enumerated);
+  ++tally.problems;
+  if (!enumerated) ++tally.fast;
+  ASSERT_EQ(full, fast) << what;
+  if (full) {
+    ASSERT_TRUE(same_bits(w_full, w_fast))
+        << what << ": " << w_full.transpose() << " vs " << w_fast.transpose();
+  }
+}
+
+// The program the decimation sets up for collapsing edge (u, v) of `m` (as price() does): the
+// planes of the faces around u or v (near duplicates dropped), the volume gradient of the new
+// fan about the midpoint, the edge's ends and midpoint as fallbacks.
+Problem edge_problem(const Mesh& m, const std::vector<std::vector<int>>& vf, int u, int v,
+                     double diagonal) {
+  Problem p;
+  p.mid = 0.5 * (m.V[u] + m.V[v]);
+  p.scale = std::max((m.V[u] - m.V[v]).norm(), 1e-12 * diagonal);
+  p.fallbacks[0] = m.V[u];
+  p.fallbacks[1] = m.V[v];
+  p.fallbacks[2] = p.mid;
+  std::vector<int> around = vf[u];
+  for (int f : vf[v]) {
+    if (std::find(around.begin(), around.end(), f) == around.end()) around.push_back(f);
+  }
+  for (int f : around) {
+    const Tri& t = m.F[f];
+    const Vec3 &a = m.V[t[0]], &b = m.V[t[1]], &c = m.V[t[2]];
+    const Vec3 n = (b - a).cross(c - a);
+    if (n.norm() > 0) {
+      const Vec3 unit = n / n.norm();
+      const double d = unit.dot(a);
+      bool duplicate = false;
+      for (const auto& [pn, pd] : p.planes) {
+        duplicate = duplicate || (pn.dot(unit) > 1 - 1e-10 && std::abs(pd - d) < 1e-9 * diagonal);
+      }
+      if (!duplicate) p.planes.push_back({unit, d});
+    }
+    const bool has_u = t[0] == u || t[1] == u || t[2] == u;
+    const bool has_v = t[0] == v || t[1] == v || t[2] == v;
+    if (has_u && has_v) continue;
+    const int k = (t[0] == u || t[0] == v) ? 0 : (t[1] == u || t[1] == v) ? 1 : 2;
+    p.g += (m.V[t[(k + 1) % 3]] - p.mid).cross(m.V[t[(k + 2) % 3]] - p.mid) / 6.0;
+  }
+  return p;
+}
+
+void expect_same_on_every_edge(const Mesh& m, Tally& tally, const std::string& name) {
+  const auto vf = vertex_faces(m);
+  const double diagonal = bounding_box(m.V).diagonal();
+  for (const auto& e : unique_edges(m)) {
+    expect_same_answer(edge_problem(m, vf, e[0], e[1], diagonal), tally,
+                       name + " edge " + std::to_string(e[0]) + "-" + std::to_string(e[1]));
+    if (::testing::Test::HasFatalFailure()) return;
+  }
+}
+
+// A sphere whose vertices are pushed in and out at random: convex and concave edges.
+Mesh bumpy_sphere(unsigned seed, double bump, const Vec3& center) {
+  Mesh m = test::make_octahedron_sphere(3, 1.0, center);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> radial(1 - bump, 1 + bump);
+  for (Vec3& x : m.V) x = center + radial(rng) * (x - center);
+  return m;
+}
+
+TEST(DecimatePlacement, StarsOfRealMeshesGetTheEnumerationsPoint) {
+  Tally tally;
+  expect_same_on_every_edge(test::read_asset("bunny.obj"), tally, "bunny");
+  expect_same_on_every_edge(bumpy_sphere(1, 0.15, Vec3::Zero()), tally, "bumpy sphere");
+  // Far from the origin the offsets dwarf the edges (the tolerances grow with them).
+  expect_same_on_every_edge(bumpy_sphere(2, 0.15, Vec3(3e3, -2e3, 1e3)), tally, "far sphere");
+  expect_same_on_every_edge(test::make_torus(2, 0.7, 24, 12), tally, "torus");
+  // The searches were compared, not only the fallback with itself.
+  EXPECT_GT(tally.fast, tally.problems / 10) << tally.fast << " of " << tally.problems;
+}
+
+// Random stars: planes whose normals lean towards +z around the origin, a gradient up +z, with
+// near-ties, repeated normals and many planes through one point mixed in.
+TEST(DecimatePlacement, RandomAndDegeneratePlaneSetsGetTheEnumerationsPoint) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  Tally tally;
+  for (int trial = 0; trial < 3000; ++trial) {
+    Problem p;
+    const int n = 5 + trial % 12;
+    const int kind = trial % 4;
+    p.g = Vec3(0.3 * unit(rng), 0.3 * unit(rng), 1);
+    for (int m = 0; m < n; ++m) {
+      Vec3 normal(unit(rng), unit(rng), 0.3 + std::abs(unit(rng)));
+      if (kind == 1 && m % 3 == 0) normal = Vec3(0, 0, 1);  // flat optimum: ties
+      if (kind == 2 && m > 0 && m % 2 == 0) normal = p.planes[m - 1].first + 1e-7 * Vec3::Ones();
+      normal.normalize();
+      Vec3 through(0.3 * unit(rng), 0.3 * unit(rng), 0.1 * unit(rng));
+      if (kind == 3) through = Vec3(0.01, 0.02, 0.03);  // all through one point: degenerate
+      p.planes.push_back({normal, normal.dot(through)});
+    }
+    if (kind == 1) p.g = Vec3(0, 0, 1);
+    p.fallbacks[0] = Vec3(-0.5, 0, 0.3);
+    p.fallbacks[1] = Vec3(0.5, 0, 0.3);
+    p.fallbacks[2] = Vec3(0, 0, 0.3);
+    expect_same_answer(p, tally, "trial " + std::to_string(trial));
+    if (HasFatalFailure()) return;
+  }
+  EXPECT_GT(tally.fast, tally.problems / 10) << tally.fast << " of " << tally.problems;
+}
+
+}  // namespace
+}  // namespace autocage
