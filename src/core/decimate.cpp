@@ -4,7 +4,10 @@
 // the old surface, so whatever was inside stays inside and keeps at least its distance to the
 // cage. Among such w, the one adding the least volume is a linear program: the volume is linear in
 // w (its gradient is the vector area of the fan's boundary), the constraints are half-spaces. With
-// a dozen planes the optimum is found at a vertex of the feasible region by trying plane triples.
+// a dozen planes the optimum is found at a vertex of the feasible region: the answer is defined as
+// what trying every plane triple gives (ties to the point nearest the edge's midpoint), and is
+// found by a simplex walk to the optimal vertex, whose multipliers confine every near-optimal
+// point to a tiny box; only the triples of the planes that reach that box are then tried.
 //
 // Edges are taken cheapest first from a priority queue. Every edge holds one live token: a queued
 // entry, priced with its vertices' version numbers, or a parked record (the edge could not
@@ -24,9 +27,11 @@
 //   end whose other end's faces lie in one such plane (a crease vertex taking a flat neighbour);
 // - an edge proven stuck (two faces of its star facing apart) stays parked, unpriced, until one
 //   of those faces changes;
-// - in the linear program, a pair of planes whose line has no feasible point within reach skips
-//   its triples, and so does a triple whose third plane meets that line outside its feasible
-//   part (with a slack far above rounding: the answer is the one trying every triple gives);
+// - in the linear program, the walk and the box above (see solve_placement()); where they cannot
+//   prove the answer (few planes, no start, a degenerate optimum, a near-tie at its edge), every
+//   triple is tried, but a pair of planes whose line has no feasible point within reach skips its
+//   triples, and so does a triple whose third plane meets that line outside its feasible part
+//   (with a slack far above rounding: the answer is the one trying every triple gives);
 // - no allocation in the loop: scratch buffers and stamp marks are reused.
 #include "core/decimate.h"
 
@@ -322,9 +327,9 @@ constexpr size_t kFewPlanes = 5, kMostTight = 9;
 // exists, the first low one the scan meets wins over whatever it holds (it is cheaper by more
 // than the tie), and no high one wins after it (it is dearer by more than the tie than anything
 // held then): the answer is the scan of the low candidates alone. So:
-// 1. A simplex walk from a fallback that is a vertex (an end of the edge, outside every plane)
-//    goes down the feasible region's edges to a vertex whose planes a, b, c have g = sum of
-//    lambda_m n_m with every lambda_m > 0; its triple's point gives R.
+// 1. A simplex walk from a vertex (an end of the edge outside every plane, or else one reached
+//    from above the star) goes down the feasible region's edges to a vertex whose planes a, b, c
+//    have g = sum of lambda_m n_m with every lambda_m > 0; its triple's point gives R.
 // 2. Then for every point x outside the planes with cost below R + 3 tie, sum of lambda_m s_m(x)
 //    (s_m = n_m . x - d_m) is that small, which holds each s_m of a, b, c in a tiny interval:
 //    x lies in a small box around the vertex. A plane that keeps off the whole box by more than
