@@ -371,11 +371,11 @@ Candidate solve_placement(const std::vector<Plane>& planes, const Vec3& g, const
   };
   auto s = [&](size_t m, const Vec3& x) { return planes[m].n.dot(x) - planes[m].d; };
 
-  // 1. The walk, from an end of the edge on three independent planes.
+  // 1. The walk. It starts at an end of the edge outside every plane, on three independent
+  // planes through it; else from above the star; else at an end of the edge below some planes.
   size_t basis[3] = {n, n, n};
-  for (int e = 0; e < 2 && basis[2] == n; ++e) {
-    const Vec3& w = fallbacks[e];
-    if (!feasible(w)) continue;
+  auto start_at = [&](const Vec3& w, bool outside) {
+    if (outside && !feasible(w)) return false;
     int found = 0;
     for (size_t m = 0; m < n && found < 3; ++m) {
       if (std::abs(s(m, w)) > slack) continue;
@@ -386,14 +386,14 @@ Candidate solve_placement(const std::vector<Plane>& planes, const Vec3& g, const
       }
       basis[found++] = m;
     }
-    if (found < 3) basis[2] = n;
-  }
-  if (basis[2] == n) {
-    // Else from above the star: up along g (the fan's vector area, a mean outer normal) to the
-    // lowest point outside every plane, which is on one, then down the cost within that plane to
-    // a second, and along their line to a third.
+    return found == 3;
+  };
+  // From above: up along g (the fan's vector area, a mean outer normal) to the lowest point
+  // outside every plane, which is on one, then down the cost within that plane to a second, and
+  // along their line to a third.
+  auto start_above = [&] {
     const double g_norm = g.norm();
-    if (!(g_norm > 0)) return every_triple();
+    if (!(g_norm > 0)) return false;
     // Up along g, or if a plane faces away from it, along the planes' mean normal.
     Vec3 up = g / g_norm;
     double h = 0;
@@ -413,9 +413,9 @@ Candidate solve_placement(const std::vector<Plane>& planes, const Vec3& g, const
     if (!lift()) {
       up = Vec3::Zero();
       for (const Plane& p : planes) up += p.n;
-      if (!(up.squaredNorm() > 1e-6)) return every_triple();
+      if (!(up.squaredNorm() > 1e-6)) return false;
       up.normalize();
-      if (!lift()) return every_triple();  // a folded star
+      if (!lift()) return false;  // a folded star
     }
     Vec3 p = mid + h * up;
     // The first plane met from p along e, but the basis's; n if none.
@@ -437,13 +437,17 @@ Candidate solve_placement(const std::vector<Plane>& planes, const Vec3& g, const
     };
     const Vec3& na = planes[basis[0]].n;
     const Vec3 down = -(g - g.dot(na) * na);
-    if (!(down.squaredNorm() > 1e-6 * g_norm * g_norm)) return every_triple();
+    if (!(down.squaredNorm() > 1e-6 * g_norm * g_norm)) return false;
     basis[1] = shoot(down, 1);
-    if (basis[1] == n || na.cross(planes[basis[1]].n).squaredNorm() < 1e-4) return every_triple();
+    if (basis[1] == n || na.cross(planes[basis[1]].n).squaredNorm() < 1e-4) return false;
     Vec3 along = na.cross(planes[basis[1]].n);
     if (g.dot(along) > 0) along = -along;
     basis[2] = shoot(along, 2);
-    if (basis[2] == n) return every_triple();
+    return basis[2] < n;
+  };
+  if (!start_at(fallbacks[0], true) && !start_at(fallbacks[1], true) && !start_above() &&
+      !start_at(fallbacks[0], false) && !start_at(fallbacks[1], false)) {
+    return every_triple();
   }
   // The inverse of the matrix whose rows are the basis normals: column m is the edge direction
   // that raises s_m alone, and lambda_m = g . column m.
@@ -460,26 +464,70 @@ Candidate solve_placement(const std::vector<Plane>& planes, const Vec3& g, const
     for (int m = 0; m < 3; ++m) lambda[m] = g.dot(col[m]);
     return true;
   };
+  // The planes below the vertex, B, sum to o = -sum over B of n_l = sum of lambda_m n_m + r over
+  // the basis, every lambda_m >= 0. A point x within reach outside every plane but for the
+  // tolerance (s_l(x) >= -tau) has sum over B of s_l(x) = -o . x - sum over B of d_l, which is at
+  // most U = -sum of lambda_m (d_m - tau) - r . mid + |r| reach - sum over B of d_l. If U is
+  // below -|B| tau, no such point exists: the enumeration takes nothing.
+  auto nothing_outside = [&](const Vec3& o, size_t below, double below_d) {
+    const double tau = tol + 2 * slack;
+    Vec3 r = o;
+    double U = -below_d;
+    for (int m = 0; m < 3; ++m) {
+      r -= lambda[m] * planes[basis[m]].n;
+      U -= lambda[m] * (planes[basis[m]].d - tau);
+    }
+    U += -r.dot(mid) + r.norm() * (reach * (1 + 1e-9) + slack);
+    return U < -static_cast<double>(below) * tau;
+  };
+  // While some planes are below the vertex, the walk lowers their total violation instead of the
+  // cost (the objective is minus the sum of their normals), and stops where one of them is met,
+  // which then joins the basis. Where their violation cannot go down, it proves that no point is
+  // outside every plane.
   bool optimal = false;
-  for (size_t step = 0; step < 3 * n && !optimal; ++step) {
+  for (size_t step = 0; step < 4 * n && !optimal; ++step) {
     if (!factor()) return every_triple();
+    Vec3 objective = Vec3::Zero();
+    size_t below = 0;
+    double below_d = 0;
+    for (size_t l = 0; l < n; ++l) {
+      if (l == basis[0] || l == basis[1] || l == basis[2] || !(s(l, x) < -tol)) continue;
+      objective -= planes[l].n;
+      below_d += planes[l].d;
+      ++below;
+    }
+    if (below > 0) {
+      for (int m = 0; m < 3; ++m) lambda[m] = objective.dot(col[m]);
+    }
     int out = 0;
     for (int m = 1; m < 3; ++m) {
       if (lambda[m] < lambda[out]) out = m;
     }
     if (lambda[out] >= 0) {
-      optimal = true;
-      break;
+      if (below == 0) {
+        optimal = true;
+        break;
+      }
+      if (nothing_outside(objective, below, below_d)) return Candidate{};
+      return every_triple();
     }
-    // Down the edge that leaves plane `out`, to the first plane it meets.
+    // Down the edge that leaves plane `out`, to the first plane above it that it meets or the
+    // first plane below it that it reaches.
     const Vec3& e = col[out];
     size_t in = n;
     double t_in = std::numeric_limits<double>::infinity();
     for (size_t l = 0; l < n; ++l) {
       if (l == basis[0] || l == basis[1] || l == basis[2]) continue;
       const double rate = planes[l].n.dot(e);
-      if (rate >= -1e-12) continue;
-      const double t = std::max(0.0, s(l, x)) / -rate;
+      const double sl = s(l, x);
+      double t;
+      if (!(sl < -tol)) {
+        if (rate >= -1e-12) continue;
+        t = std::max(0.0, sl) / -rate;
+      } else {
+        if (rate <= 1e-12) continue;
+        t = -sl / rate;
+      }
       if (t < t_in) {
         t_in = t;
         in = l;
