@@ -120,16 +120,70 @@ TEST(DecimatePlacement, StarsOfRealMeshesGetTheEnumerationsPoint) {
   EXPECT_GT(tally.fast, tally.problems / 10) << tally.fast << " of " << tally.problems;
 }
 
+// Random stars of edge (u, v) = (0, 1), seen from above: u at x = -1/2, v at x = 1/2, a ring of
+// points around them at random heights, the faces counter-clockwise from +z. The higher the
+// ring's bumps, the more the star folds, up to leaving nothing outside every plane; the walk
+// then starts at an end of the edge below some planes.
+TEST(DecimatePlacement, RandomStarsOfAnEdgeGetTheEnumerationsPoint) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  Tally tally;
+  int empty = 0, empty_fast = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const double bump = trial % 3 == 0 ? 0.05 : trial % 3 == 1 ? 0.4 : 1.5;
+    const Vec3 offset = trial % 7 == 0 ? Vec3(2e3, 1e3, -3e3) : Vec3::Zero();
+    Mesh m;
+    m.V = {Vec3(-0.5, 0, 0.1 * bump * unit(rng)), Vec3(0.5, 0, 0.1 * bump * unit(rng))};
+    // Ring points by angle: a (pi / 2), the u side, b (3 pi / 2), the v side.
+    const int side_u = 2 + trial % 5, side_v = 2 + (trial / 5) % 5;
+    std::vector<int> ring_u, ring_v;  // from a to b, from b to a, both counter-clockwise
+    auto ring_point = [&](double angle) {
+      const double radius = 1 + 0.3 * unit(rng);
+      m.V.emplace_back(radius * std::cos(angle), radius * std::sin(angle), bump * unit(rng));
+      return static_cast<int>(m.V.size()) - 1;
+    };
+    const int a = ring_point(M_PI / 2);
+    ring_u.push_back(a);
+    for (int k = 1; k < side_u; ++k) ring_u.push_back(ring_point(M_PI / 2 + M_PI * k / side_u));
+    const int b = ring_point(3 * M_PI / 2);
+    ring_u.push_back(b);
+    ring_v.push_back(b);
+    for (int k = 1; k < side_v; ++k) ring_v.push_back(ring_point(3 * M_PI / 2 + M_PI * k / side_v));
+    ring_v.push_back(a);
+    m.F = {{1, a, 0}, {0, b, 1}};
+    for (size_t k = 0; k + 1 < ring_u.size(); ++k) m.F.push_back({0, ring_u[k], ring_u[k + 1]});
+    for (size_t k = 0; k + 1 < ring_v.size(); ++k) m.F.push_back({1, ring_v[k], ring_v[k + 1]});
+    for (Vec3& x : m.V) x += offset;
+    Problem p = edge_problem(m, vertex_faces(m), 0, 1, bounding_box(m.V).diagonal());
+    // A plane facing down far below the star: a gently bumped star then leaves nothing outside.
+    if (trial % 4 == 3) p.planes.push_back({Vec3(0, 0, -1), 2 - offset.z()});
+    const int fast_before = tally.fast;
+    expect_same_answer(p, tally, "star " + std::to_string(trial));
+    if (HasFatalFailure()) return;
+    Vec3 w;
+    if (!detail::place_collapse_vertex(p.planes, p.g, p.mid, p.scale, p.fallbacks, true, &w,
+                                       nullptr)) {
+      ++empty;
+      if (tally.fast > fast_before) ++empty_fast;
+    }
+  }
+  EXPECT_GT(tally.fast, tally.problems / 10) << tally.fast << " of " << tally.problems;
+  // The proof that nothing is outside every plane was put to the test.
+  EXPECT_GT(empty_fast, 100) << empty_fast << " of " << empty;
+}
+
 // Random stars: planes whose normals lean towards +z around the origin, a gradient up +z, with
-// near-ties, repeated normals and many planes through one point mixed in.
+// near-ties, repeated normals, many planes through one point and folds (half the normals turned
+// down) mixed in.
 TEST(DecimatePlacement, RandomAndDegeneratePlaneSetsGetTheEnumerationsPoint) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> unit(-1, 1);
   Tally tally;
+  int empty = 0;
   for (int trial = 0; trial < 3000; ++trial) {
     Problem p;
     const int n = 5 + trial % 12;
-    const int kind = trial % 4;
+    const int kind = trial % 5;
     p.g = Vec3(0.3 * unit(rng), 0.3 * unit(rng), 1);
     for (int m = 0; m < n; ++m) {
       Vec3 normal(unit(rng), unit(rng), 0.3 + std::abs(unit(rng)));
@@ -138,6 +192,7 @@ TEST(DecimatePlacement, RandomAndDegeneratePlaneSetsGetTheEnumerationsPoint) {
       normal.normalize();
       Vec3 through(0.3 * unit(rng), 0.3 * unit(rng), 0.1 * unit(rng));
       if (kind == 3) through = Vec3(0.01, 0.02, 0.03);  // all through one point: degenerate
+      if (kind == 4 && m % 2 == 1) normal = -normal;    // folded: often nothing is outside all
       p.planes.push_back({normal, normal.dot(through)});
     }
     if (kind == 1) p.g = Vec3(0, 0, 1);
@@ -146,7 +201,13 @@ TEST(DecimatePlacement, RandomAndDegeneratePlaneSetsGetTheEnumerationsPoint) {
     p.fallbacks[2] = Vec3(0, 0, 0.3);
     expect_same_answer(p, tally, "trial " + std::to_string(trial));
     if (HasFatalFailure()) return;
+    Vec3 w;
+    if (!detail::place_collapse_vertex(p.planes, p.g, p.mid, p.scale, p.fallbacks, true, &w,
+                                       nullptr)) {
+      ++empty;
+    }
   }
+  EXPECT_GT(empty, 100);  // the proof that nothing is outside every plane was put to the test
   EXPECT_GT(tally.fast, tally.problems / 10) << tally.fast << " of " << tally.problems;
 }
 
