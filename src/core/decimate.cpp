@@ -651,6 +651,9 @@ class Decimator {
         priced_all_at_(cage.V.size(), -1) {
     scale_ = bounding_box(cage.V).diagonal();
     tan_min_angle_ = std::tan(std::clamp(options_.min_angle_deg, 0.0, 89.0) * M_PI / 180.0);
+    face_plane_.resize(F_.size());
+    has_plane_.resize(F_.size());
+    for (size_t f = 0; f < F_.size(); ++f) set_face_plane(static_cast<int>(f));
     rebuild_tree();
   }
 
@@ -706,6 +709,19 @@ class Decimator {
   };
 
   static bool has(const Tri& t, int x) { return t[0] == x || t[1] == x || t[2] == x; }
+
+  // The plane of face f (unit outward normal), kept for pricing; none for a degenerate face.
+  void set_face_plane(int f) {
+    const Tri& t = F_[f];
+    const Vec3 &a = V_[t[0]], &b = V_[t[1]], &c = V_[t[2]];
+    const Vec3 n = (b - a).cross(c - a);
+    const double len = n.norm();
+    has_plane_[f] = len > 0;
+    if (len > 0) {
+      const Vec3 unit = n / len;
+      face_plane_[f] = {unit, unit.dot(a)};
+    }
+  }
 
   void rebuild_tree() {
     std::vector<Aabb> boxes(F_.size());
@@ -883,20 +899,17 @@ class Decimator {
     for (int f : s.around) {
       const Tri& t = F_[f];
       const Vec3 &a = V_[t[0]], &b = V_[t[1]], &c = V_[t[2]];
-      const Vec3 n = (b - a).cross(c - a);
-      const double len = n.norm();
-      if (len > 0) {
-        const Vec3 unit = n / len;
-        const double d = unit.dot(a);
+      if (has_plane_[f]) {
+        const Plane& plane = face_plane_[f];
         bool duplicate = false;
         for (const Plane& p : planes) {
-          if (p.n.dot(unit) > 1 - 1e-10 && std::abs(p.d - d) < 1e-9 * scale_) {
+          if (std::abs(p.d - plane.d) < 1e-9 * scale_ && p.n.dot(plane.n) > 1 - 1e-10) {
             duplicate = true;
             break;
           }
         }
         if (!duplicate) {
-          planes.push_back({unit, d});
+          planes.push_back(plane);
           plane_faces.push_back(f);
         }
       }
@@ -1029,6 +1042,7 @@ class Decimator {
       F_[f] = t;
       tree_.set_box(f, triangle_box(V_[t[0]], V_[t[1]], V_[t[2]]));
       ++face_version_[f];
+      set_face_plane(f);
     }
     // The faces left around v all become u's (none of them had u: those were the shared two).
     vf_[u].insert(vf_[u].end(), vf_[v].begin(), vf_[v].end());
@@ -1109,6 +1123,8 @@ class Decimator {
   std::vector<Parked> parked_;
   std::vector<std::vector<int>> parked_at_;  // by vertex, indices into parked_
   std::vector<int> face_version_;
+  std::vector<Plane> face_plane_;  // by face, valid where has_plane_
+  std::vector<char> has_plane_;
   int epoch_ = 0;                   // collapses made
   std::vector<int> priced_all_at_;  // by vertex: epoch when all its edges were last priced //
                                     // bumped whenever a face changes
