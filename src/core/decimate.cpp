@@ -375,10 +375,11 @@ Candidate solve_placement(const std::vector<Plane>& planes, const Vec3& g, const
   // planes through it; else from above the star; else at an end of the edge below some planes.
   size_t basis[3] = {n, n, n};
   auto start_at = [&](const Vec3& w, bool outside) {
-    if (outside && !feasible(w)) return false;
     int found = 0;
-    for (size_t m = 0; m < n && found < 3; ++m) {
-      if (std::abs(s(m, w)) > slack) continue;
+    for (size_t m = 0; m < n; ++m) {
+      const double nw = planes[m].n.dot(w);
+      if (outside && nw < planes[m].d - tol) return false;  // feasible()'s test
+      if (found == 3 || std::abs(nw - planes[m].d) > slack) continue;
       if (found == 1 && planes[basis[0]].n.cross(planes[m].n).squaredNorm() < 1e-4) continue;
       if (found == 2 &&
           std::abs(planes[m].n.dot(planes[basis[0]].n.cross(planes[basis[1]].n))) < 1e-3) {
@@ -548,7 +549,14 @@ Candidate solve_placement(const std::vector<Plane>& planes, const Vec3& g, const
   const Vec3 w0 = (planes[a].d * planes[b].n.cross(planes[c].n) +
                    planes[b].d * planes[c].n.cross(planes[a].n) + planes[c].d * nab) /
                   det;
-  if (!in_reach(w0, (w0 - mid).squaredNorm()) || !feasible(w0)) return every_triple();
+  if (!in_reach(w0, (w0 - mid).squaredNorm())) return every_triple();
+  // feasible(w0), plane by plane along the way: the basis's planes here, the others below.
+  double s0[3];
+  for (int m = 0; m < 3; ++m) {
+    const double nw = planes[basis[m]].n.dot(w0);
+    if (nw < planes[basis[m]].d - tol) return every_triple();
+    s0[m] = nw - planes[basis[m]].d;
+  }
   const double incumbent = g.dot(w0 - mid);
   const double low = incumbent + tie, high = incumbent + 3 * tie;
 
@@ -559,11 +567,7 @@ Candidate solve_placement(const std::vector<Plane>& planes, const Vec3& g, const
   const double tau = tol + slack;
   const Vec3 r = g - lambda[0] * planes[a].n - lambda[1] * planes[b].n - lambda[2] * planes[c].n;
   double S = 3 * tie + 2 * g.norm() * slack + r.norm() * 2 * (reach + slack);
-  double s0[3];
-  for (int m = 0; m < 3; ++m) {
-    s0[m] = s(basis[m], w0);
-    S += lambda[m] * (std::abs(s0[m]) + tau + slack);
-  }
+  for (int m = 0; m < 3; ++m) S += lambda[m] * (std::abs(s0[m]) + tau + slack);
   // y_m = s_m(x) - s_m(w0), and x = w0 + sum of y_m col[m].
   double y_lo[3], y_hi[3];
   for (int m = 0; m < 3; ++m) {
@@ -576,7 +580,9 @@ Candidate solve_placement(const std::vector<Plane>& planes, const Vec3& g, const
       tight.push_back(l);
       continue;
     }
-    double least = s(l, w0);
+    const double nw = planes[l].n.dot(w0);
+    if (nw < planes[l].d - tol) return every_triple();
+    double least = nw - planes[l].d;
     for (int m = 0; m < 3; ++m) {
       const double rate = planes[l].n.dot(col[m]);
       least += std::min(rate * y_lo[m], rate * y_hi[m]);
@@ -600,7 +606,7 @@ Candidate solve_placement(const std::vector<Plane>& planes, const Vec3& g, const
     }
     const bool better = !best.feasible || cost < best.cost - tie ||
                         (cost <= best.cost + tie && off_sq < (best.w - mid).squaredNorm());
-    if (!better || !feasible(w)) return;
+    if (!better || !(w == w0 || feasible(w))) return;  // w0 is outside every plane
     best.cost = cost;
     best.w = w;
     best.feasible = true;
