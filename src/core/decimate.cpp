@@ -327,17 +327,19 @@ constexpr size_t kFewPlanes = 5, kMostTight = 9;
 // exists, the first low one the scan meets wins over whatever it holds (it is cheaper by more
 // than the tie), and no high one wins after it (it is dearer by more than the tie than anything
 // held then): the answer is the scan of the low candidates alone. So:
-// 1. A simplex walk from a vertex (an end of the edge outside every plane, or else one reached
-//    from above the star) goes down the feasible region's edges to a vertex whose planes a, b, c
-//    have g = sum of lambda_m n_m with every lambda_m > 0; its triple's point gives R.
+// 1. A simplex walk from a vertex (an end of the edge outside every plane, one reached from
+//    above the star, or else an end of the edge below some planes, whose violation the walk
+//    lowers first) goes down the feasible region's edges to a vertex whose planes a, b, c have
+//    g = sum of lambda_m n_m with every lambda_m > 0; its triple's point gives R. A walk stuck
+//    below some planes may prove that no point is outside every plane: then nothing is taken.
 // 2. Then for every point x outside the planes with cost below R + 3 tie, sum of lambda_m s_m(x)
 //    (s_m = n_m . x - d_m) is that small, which holds each s_m of a, b, c in a tiny interval:
 //    x lies in a small box around the vertex. A plane that keeps off the whole box by more than
 //    the slack (see enumerate_placement()) passes through no such candidate.
 // 3. The candidates from triples of the planes left, in the enumeration's order, and the
 //    fallbacks are scanned, low ones only. A gap candidate, too many planes left, a walk that
-//    finds no such vertex (an infeasible or unbounded start, a degenerate cycle) send the
-//    question to enumerate_placement().
+//    finds no such vertex (no start, an unbounded edge, a degenerate cycle, a zero multiplier)
+//    send the question to enumerate_placement().
 Candidate solve_placement(const std::vector<Plane>& planes, const Vec3& g, const Vec3& mid,
                           double scale, const Vec3 (&fallbacks)[3], std::vector<size_t>& tight) {
   const size_t n = planes.size();
