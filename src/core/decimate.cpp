@@ -921,12 +921,18 @@ class Decimator {
           plane_faces.push_back(f);
         }
       }
-      old_volume_part += (a - mid).dot((b - mid).cross(c - mid)) / 6.0;
+      const Vec3 am = a - mid, bm = b - mid, cm = c - mid;
+      old_volume_part += am.dot(bm.cross(cm)) / 6.0;
       if (f == s.shared[0] || f == s.shared[1]) continue;
-      // The face survives with u or v replaced by w: volume term (w, p, q) = w . (p x q) / 6.
-      const int k = (t[0] == u || t[0] == v) ? 0 : (t[1] == u || t[1] == v) ? 1 : 2;
-      const Vec3 &p = V_[t[(k + 1) % 3]], &q = V_[t[(k + 2) % 3]];
-      g += (p - mid).cross(q - mid) / 6.0;
+      // The face survives with u or v replaced by w: volume term (w, p, q) = w . (p x q) / 6,
+      // with p and q the corners after w's in the face's order.
+      if (t[0] == u || t[0] == v) {
+        g += bm.cross(cm) / 6.0;
+      } else if (t[1] == u || t[1] == v) {
+        g += cm.cross(am) / 6.0;
+      } else {
+        g += am.cross(bm) / 6.0;
+      }
     }
     const double edge = (V_[u] - V_[v]).norm();
     const double scale = std::max(edge, 1e-12 * scale_);
