@@ -8,8 +8,10 @@
 #include <utility>
 #include <vector>
 
+#include "core/bvh.h"
 #include "core/decimate.h"
 #include "core/mesh.h"
+#include "core/shell.h"
 #include "test_meshes.h"
 
 namespace autocage {
@@ -111,7 +113,16 @@ Mesh bumpy_sphere(unsigned seed, double bump, const Vec3& center) {
 
 TEST(DecimatePlacement, StarsOfRealMeshesGetTheEnumerationsPoint) {
   Tally tally;
-  expect_same_on_every_edge(test::read_asset("bunny.obj"), tally, "bunny");
+  for (const std::string& name : test::asset_names()) {
+    expect_same_on_every_edge(test::read_asset(name), tally, name);
+  }
+  // The stars the decimation meets: an offset shell, and the shell half decimated.
+  const Mesh bunny = test::read_asset("bunny.obj");
+  const Mesh shell = offset_shell(TriangleBvh(bunny), bounding_box(bunny.V).diagonal(), {});
+  expect_same_on_every_edge(shell, tally, "shell");
+  DecimateOptions half;
+  half.faces = static_cast<int>(shell.F.size() / 2);
+  expect_same_on_every_edge(decimate_cage(shell, half), tally, "decimated shell");
   expect_same_on_every_edge(bumpy_sphere(1, 0.15, Vec3::Zero()), tally, "bumpy sphere");
   // Far from the origin the offsets dwarf the edges (the tolerances grow with them).
   expect_same_on_every_edge(bumpy_sphere(2, 0.15, Vec3(3e3, -2e3, 1e3)), tally, "far sphere");
@@ -153,10 +164,12 @@ TEST(DecimatePlacement, RandomStarsOfAnEdgeGetTheEnumerationsPoint) {
     m.F = {{1, a, 0}, {0, b, 1}};
     for (size_t k = 0; k + 1 < ring_u.size(); ++k) m.F.push_back({0, ring_u[k], ring_u[k + 1]});
     for (size_t k = 0; k + 1 < ring_v.size(); ++k) m.F.push_back({1, ring_v[k], ring_v[k + 1]});
-    for (Vec3& x : m.V) x += offset;
+    // Small and large stars: the tolerances scale with the edge.
+    const double size = trial % 11 == 4 ? 1e-3 : trial % 11 == 5 ? 50 : 1;
+    for (Vec3& x : m.V) x = size * x + offset;
     Problem p = edge_problem(m, vertex_faces(m), 0, 1, bounding_box(m.V).diagonal());
     // A plane facing down far below the star: a gently bumped star then leaves nothing outside.
-    if (trial % 4 == 3) p.planes.push_back({Vec3(0, 0, -1), 2 - offset.z()});
+    if (trial % 4 == 3) p.planes.push_back({Vec3(0, 0, -1), 2 * size - offset.z()});
     const int fast_before = tally.fast;
     expect_same_answer(p, tally, "star " + std::to_string(trial));
     if (HasFatalFailure()) return;
