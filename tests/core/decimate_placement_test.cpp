@@ -3,8 +3,11 @@
 // bit, on the stars of real meshes and on random and degenerate plane sets.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <random>
+#include <string>
 #include <utility>
 #include <vector>
 
