@@ -318,7 +318,7 @@ Candidate enumerate_placement(const std::vector<Plane>& planes, const Vec3& g, c
 }
 
 // With fewer planes, trying every triple is as cheap; with more planes near the optimum, too.
-constexpr size_t kFewPlanes = 5, kMostTight = 9;
+constexpr size_t kFewPlanes = 6, kMostTight = 9;
 
 // The answer of enumerate_placement(), bit for bit, from a few triples. Say the candidates (the
 // fallbacks, then the triples' points in order) are scanned with the tie rule, and R is the cost
