@@ -32,6 +32,7 @@
 //   triple is tried, but a pair of planes whose line has no feasible point within reach skips its
 //   triples, and so does a triple whose third plane meets that line outside its feasible part
 //   (with a slack far above rounding: the answer is the one trying every triple gives);
+// - each face's plane is kept, and computed again only when the face changes;
 // - no allocation in the loop: scratch buffers and stamp marks are reused.
 #include "core/decimate.h"
 
