@@ -2,6 +2,9 @@
 // progressive hulls (Sander, Gu, Gortler, Hoppe, Snyder 2000).
 #pragma once
 
+#include <utility>
+#include <vector>
+
 #include "core/mesh.h"
 
 namespace autocage {
@@ -35,5 +38,14 @@ struct DecimateStats {
 /// triangle meet another or create a sliver. The result is closed, manifold and outward.
 Mesh decimate_cage(const Mesh& cage, const DecimateOptions& options,
                    DecimateStats* stats = nullptr);
+
+namespace detail {
+/// For tests: the placement program of a collapse on planes given as (unit normal, offset), by the
+/// fast search or, with `every_triple`, by trying every plane triple (which defines the answer).
+/// Says whether w is feasible, and in `enumerated` whether the search fell back to every triple.
+bool place_collapse_vertex(const std::vector<std::pair<Vec3, double>>& planes, const Vec3& g,
+                           const Vec3& mid, double scale, const Vec3 (&fallbacks)[3],
+                           bool every_triple, Vec3* w, bool* enumerated);
+}  // namespace detail
 
 }  // namespace autocage
