@@ -1,4 +1,5 @@
 // autocage: automatic cage generation (Kanaya et al.), from the command line.
+#include <malloc.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -51,6 +52,17 @@ int main(int argc, char** argv) {
                      (has_huge || setenv("GLIBC_TUNABLES", huge.c_str(), 1) == 0);
     if (set) execv("/proc/self/exe", argv);  // returns only if it failed: then carry on as we are
   }
+  // Freed memory stays with malloc for the next allocation instead of going back to the system:
+  // blocks up to 32 MB come from the heap rather than from their own mappings, the heap grows 32
+  // MB at a time and is not trimmed. The pipeline allocates and frees arrays of the same sizes
+  // over and over (per iteration, per decimation), and on a virtual machine every fresh page
+  // costs a fault of about 13 microseconds. generate --faces 300 on a 23k-face model: about 2500
+  // page faults and 0.24 s with the defaults, 690 and 0.22 s with these; on a 58k-face model
+  // 0.30 s and 0.28 s; on a 940k-face model 0.95-1.12 s and 0.92-1.02 s, with a peak of 177 MB
+  // against 202-206 MB.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TOP_PAD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   if (argc < 2 || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "--help")) {
     std::fputs(kUsage, argc < 2 ? stderr : stdout);
     return argc < 2 ? 2 : 0;
