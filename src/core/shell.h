@@ -16,7 +16,10 @@ struct ShellOptions {
   // 0.547 / 0.0516) with a third fewer shell faces to decimate; 1/36 let the Hausdorff distance
   // rise to 0.061.
   double cell = 1.0 / 40;
-  double offset = 0.0075;  // least distance from the model, relative to the diagonal
+  // Least distance from the model, relative to the diagonal; the pipeline uses at least 1.5 times
+  // the clearance, which this is for the default clearance: the net starts that near the model,
+  // and the contraction needs fewer iterations (see kSettleIterations).
+  double offset = 0.00375;
   // At most this many pieces plus handles (0: as many as the model makes): gaps between pieces
   // and holes through them are bridged, the narrowest first, by closing the solid with a cube of
   // 2k+1 cells, k = 1, 2, 4, ... up to kMaxShellClosing. A cage of N faces cannot give each of

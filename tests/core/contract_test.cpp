@@ -237,7 +237,9 @@ TEST(Contract, UndoneMovesWaitUntilTheirNeighbourhoodChanges) {
   o.decimate.faces = 300;
   Pipeline p(read_mesh(AUTOCAGE_ASSETS "/mushroom.off"), o);
   p.run_to(Stage::Net);
-  const ContractOptions options = contraction_options(o);
+  // More iterations than the pipeline's cap, so that the sheet's two sides come together.
+  ContractOptions options = contraction_options(o);
+  options.max_iter = 30;
   const double diagonal = bounding_box(p.model().V).diagonal();
   ContractState state = contract_begin(*p.state().net, p.model_bvh(), options, diagonal);
   const NetTopology& topo = *state.topology;
@@ -262,7 +264,7 @@ TEST(Contract, UndoneMovesWaitUntilTheirNeighbourhoodChanges) {
       EXPECT_EQ(state.net.V[v], before[v]) << "vertex " << v << " moved while waiting";
     }
   }
-  EXPECT_GT(waits, 100);
+  EXPECT_GT(waits, 100) << moved << " moves made, " << undone << " undone";
   // Retried every iteration, undone moves outnumbered the moves made about 3 to 1.
   EXPECT_LT(undone, moved) << moved << " moves made, " << undone << " undone";
   expect_valid_cage(p.model(), state.net, options.clearance * diagonal);
