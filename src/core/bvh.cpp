@@ -73,6 +73,14 @@ bool ray_hits_triangle(const Vec3& origin, const Vec3& dir, const Vec3& a, const
   return e2.dot(q) * inv > 0;
 }
 
+// The exact test of query triangle (a, b, c) against one mesh triangle: within r, or for r = 0,
+// meeting. The searches and face_within make it alike, so they find the same triangles.
+bool pair_within(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& p0, const Vec3& p1,
+                 const Vec3& p2, double r) {
+  return r > 0 ? triangles_within(a, b, c, p0, p1, p2, r)
+               : triangles_intersect(a, b, c, p0, p1, p2);
+}
+
 // Models from this many triangles up are built in threads (at 58k triangles the main thread's
 // part of the pipeline's set-up fell from 75M to 48M instructions).
 constexpr int kParallelBuild = 1 << 14;
@@ -383,8 +391,7 @@ bool TriangleBvh::face_within(int face, const Vec3& a, const Vec3& b, const Vec3
                               double r) const {
   const Tri& t = mesh_->F[face];
   const Vec3 &p0 = mesh_->V[t[0]], &p1 = mesh_->V[t[1]], &p2 = mesh_->V[t[2]];
-  return r > 0 ? triangles_within(a, b, c, p0, p1, p2, r)
-               : triangles_intersect(a, b, c, p0, p1, p2);
+  return pair_within(a, b, c, p0, p1, p2, r);
 }
 
 int TriangleBvh::triangle_within_face(const Vec3& a, const Vec3& b, const Vec3& c, double r) const {
@@ -467,8 +474,7 @@ int TriangleBvh::triangle_within_face(const Vec3& a, const Vec3& b, const Vec3& 
         }
       }
     }
-    return r > 0 ? triangles_within(a, b, c, p0, p1, p2, r)
-                 : triangles_intersect(a, b, c, p0, p1, p2);
+    return pair_within(a, b, c, p0, p1, p2, r);
   };
   // The answer is whether any triangle passes, whatever the order: children are tested before
   // they are stacked (a failing one costs no stack round trip) and the nearer one is walked
