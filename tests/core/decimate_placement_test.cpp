@@ -29,7 +29,9 @@ struct Problem {
 
 struct Tally {
   int problems = 0;
-  int fast = 0;  // answered without trying every triple
+  int fast = 0;        // answered without trying every triple
+  int empty = 0;       // with nothing outside every plane
+  int empty_fast = 0;  // of those, answered without trying every triple
 };
 
 bool same_bits(const Vec3& a, const Vec3& b) { return std::memcmp(a.data(), b.data(), 24) == 0; }
@@ -44,6 +46,10 @@ void expect_same_answer(const Problem& p, Tally& tally, const std::string& what)
                                                   &w_fast, &enumerated);
   ++tally.problems;
   if (!enumerated) ++tally.fast;
+  if (!full) {
+    ++tally.empty;
+    if (!enumerated) ++tally.empty_fast;
+  }
   ASSERT_EQ(full, fast) << what;
   if (full) {
     ASSERT_TRUE(same_bits(w_full, w_fast))
@@ -135,7 +141,6 @@ TEST(DecimatePlacement, RandomStarsOfAnEdgeGetTheEnumerationsPoint) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> unit(-1, 1);
   Tally tally;
-  int empty = 0, empty_fast = 0;
   for (int trial = 0; trial < 3000; ++trial) {
     const double bump = trial % 3 == 0 ? 0.05 : trial % 3 == 1 ? 0.4 : 1.5;
     const Vec3 offset = trial % 7 == 0 ? Vec3(2e3, 1e3, -3e3) : Vec3::Zero();
@@ -166,19 +171,12 @@ TEST(DecimatePlacement, RandomStarsOfAnEdgeGetTheEnumerationsPoint) {
     Problem p = edge_problem(m, vertex_faces(m), 0, 1, bounding_box(m.V).diagonal());
     // A plane facing down far below the star: a gently bumped star then leaves nothing outside.
     if (trial % 4 == 3) p.planes.push_back({Vec3(0, 0, -1), 2 * size - offset.z()});
-    const int fast_before = tally.fast;
     expect_same_answer(p, tally, "star " + std::to_string(trial));
     if (HasFatalFailure()) return;
-    Vec3 w;
-    if (!detail::place_collapse_vertex(p.planes, p.g, p.mid, p.scale, p.fallbacks, true, &w,
-                                       nullptr)) {
-      ++empty;
-      if (tally.fast > fast_before) ++empty_fast;
-    }
   }
   EXPECT_GT(tally.fast, tally.problems / 10) << tally.fast << " of " << tally.problems;
   // The proof that nothing is outside every plane was put to the test.
-  EXPECT_GT(empty_fast, 100) << empty_fast << " of " << empty;
+  EXPECT_GT(tally.empty_fast, 100) << tally.empty_fast << " of " << tally.empty;
 }
 
 // Random stars: planes whose normals lean towards +z around the origin, a gradient up +z, with
@@ -188,7 +186,6 @@ TEST(DecimatePlacement, RandomAndDegeneratePlaneSetsGetTheEnumerationsPoint) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> unit(-1, 1);
   Tally tally;
-  int empty = 0;
   for (int trial = 0; trial < 3000; ++trial) {
     Problem p;
     const int n = 5 + trial % 12;
@@ -210,13 +207,8 @@ TEST(DecimatePlacement, RandomAndDegeneratePlaneSetsGetTheEnumerationsPoint) {
     p.fallbacks[2] = Vec3(0, 0, 0.3);
     expect_same_answer(p, tally, "trial " + std::to_string(trial));
     if (HasFatalFailure()) return;
-    Vec3 w;
-    if (!detail::place_collapse_vertex(p.planes, p.g, p.mid, p.scale, p.fallbacks, true, &w,
-                                       nullptr)) {
-      ++empty;
-    }
   }
-  EXPECT_GT(empty, 100);  // the proof that nothing is outside every plane was put to the test
+  EXPECT_GT(tally.empty, 100);  // the proof that nothing is outside every plane was put to the test
   EXPECT_GT(tally.fast, tally.problems / 10) << tally.fast << " of " << tally.problems;
 }
 
