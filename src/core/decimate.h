@@ -12,8 +12,8 @@ namespace autocage {
 struct DecimateOptions {
   int faces = 0;               // target face count; 0 keeps the contracted net as the cage
   double min_angle_deg = 3.0;  // no collapse may create a triangle with a smaller angle
-  // Most contraction iterations that settle the coarse cage after decimation, and again after
-  // the flips (0: none). At 300 faces, over the seven assets and five damaged bunnies
+  // Most contraction iterations that settle the coarse cage after decimation and the flips
+  // (0: none). At 300 faces, over the seven assets and five damaged bunnies
   // (overlapping, holed, apart, flattened, far from the origin), a cap of 12 gave the medians
   // that 20 gave (volume to hull 0.539 and 0.538, Hausdorff 0.049 both; mean Hausdorff over all
   // twelve 0.051 both) for 5% fewer instructions; with none (0) volume to hull rose from 0.548

@@ -190,9 +190,9 @@ const std::vector<Entry>& entries() {
     t.push_back(int_option("faces", 0, 1000000,
                            "face budget of the cage (0: the contracted net as it is)",
                            [](PipelineOptions& o) -> int& { return o.decimate.faces; }));
-    t.push_back(
-        int_option("refine-iterations", 0, 100000, "contraction iterations after decimation",
-                   [](PipelineOptions& o) -> int& { return o.decimate.refine_iterations; }));
+    t.push_back(int_option(
+        "refine-iterations", 0, 100000, "contraction iterations after decimation and flips",
+        [](PipelineOptions& o) -> int& { return o.decimate.refine_iterations; }));
     return t;
   }();
   return table;

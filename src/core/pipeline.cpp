@@ -335,18 +335,19 @@ PipelineState Pipeline::advance(const PipelineState& from, ContractCache cache,
             while (!c.converged) contract_step(c, *bvh_, refine, diagonal_);
             cage = std::move(c.net);
           };
+          // Coarsen to the budget; at its final face count the cage can still lose volume by
+          // edge flips; then it settles onto the model again. Settling between the two as well
+          // cost up to half of this stage again for no better cage: at 300 faces on the seven
+          // assets and five damaged bunnies, median volume to hull 0.542 against 0.540 now,
+          // median Hausdorff 0.050 both, mean 0.050 against 0.048, worst 0.079 against 0.069.
           Mesh coarse = *s.cage;
           if (static_cast<int>(coarse.F.size()) > d.faces) {
-            // Coarsen to the budget, then let the coarse cage settle onto the model again.
             coarse = decimate_cage(coarse, d, &s.decimate_stats);
-            settle(coarse);
           }
-          // At its final face count the cage can still lose volume by edge flips; the moved
-          // connectivity then settles once more.
           FlipOptions fo;
           fo.min_angle_deg = d.min_angle_deg;
           tighten_by_flips(coarse, *bvh_, clearance, fo, &s.flip_stats);
-          if (s.flip_stats.flips > 0) settle(coarse);
+          settle(coarse);
           s.cage = std::make_shared<const Mesh>(std::move(coarse));
         }
         report.summary = format(
