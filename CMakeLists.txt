@@ -15,6 +15,7 @@ option(AUTOCAGE_BUILD_TESTS "Build the tests" ON)
 option(AUTOCAGE_BUILD_BENCH "Build the benchmarks" ON)
 option(AUTOCAGE_BUILD_VIEWER "Build the GLFW viewer" ON)
 option(AUTOCAGE_BUILD_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only, see scripts/fuzz.sh)" OFF)
+option(AUTOCAGE_NATIVE "Compile for the build machine's processor (its vector instructions)" ON)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
@@ -23,6 +24,20 @@ add_library(autocage_warnings INTERFACE)
 target_compile_options(autocage_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local)
 if(AUTOCAGE_WERROR)
   target_compile_options(autocage_warnings INTERFACE -Werror)
+endif()
+
+# Every target alike: Eigen's alignment follows the instruction set, and objects built for two
+# sets would disagree on it. No fused multiply-adds: the answers (cages, checks) stay bit for bit
+# those of a build for any other x86-64 processor. No AVX-512: it was no faster here than AVX2,
+# and GCC 12 warns falsely of uninitialised values in Eigen's AVX-512 code.
+if(AUTOCAGE_NATIVE)
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_FLAGS "-march=native -mno-avx512f -ffp-contract=off")
+  check_cxx_source_compiles("int main() { return 0; }" AUTOCAGE_HAS_MARCH_NATIVE)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(AUTOCAGE_HAS_MARCH_NATIVE)
+    add_compile_options(-march=native -mno-avx512f -ffp-contract=off)
+  endif()
 endif()
 
 if(AUTOCAGE_SANITIZE)
