@@ -86,8 +86,10 @@ bool pair_within(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& p0, co
 constexpr int kParallelBuild = 1 << 14;
 
 // Nodes of more triangles than this get no slab: that high up the triangles face every way, and a
-// slab costs a pass over its node's corners (each triangle is passed over at most ~9 times).
-constexpr int kMostSlabTriangles = 1 << 12;
+// slab costs a pass over its node's corners (each triangle is passed over at most ~7 times). From
+// 4096 down to 512 the whole run took 0.9 % fewer instructions on the 23k cow and the 73k
+// mushroom; at 128 the mushroom's rose.
+constexpr int kMostSlabTriangles = 1 << 9;
 // A node gets a slab when its triangles roughly agree on a direction: the length of their normals'
 // sum (area-weighted) is at least this fraction of their total area (about: no normal more than
 // 60 degrees from the mean).
