@@ -5,9 +5,15 @@
 // the old and the new triangles; no model triangle meets those, so a model triangle is either
 // wholly inside the tetrahedron or wholly outside, and testing the model's vertices for being in
 // it is enough to keep the whole model inside the cage.
+//
+// Flips move no vertex, so the tests that read positions alone (the new triangles' angles and
+// clearance, the model vertices in the tetrahedron) give a flip the same answer in every round:
+// each flip gets them once, and the flips of a round get them in threads, before the round takes
+// them in order for the tests that read the faces as they are (fold, crossing).
 #include "core/flip.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <set>
@@ -57,6 +63,32 @@ void tighten_by_flips(Mesh& cage, const TriangleBvh& model, double clearance,
   const double min_gain = 1e-12 * scale * scale * scale;
   const double min_angle = options.min_angle_deg * M_PI / 180.0;
   const Mesh& m = model.mesh();
+  // The tests of a flip that read positions alone (see the top), by its vertices.
+  auto key = [](const Flip& fl) { return std::array<int, 4>{fl.a, fl.b, fl.c, fl.d}; };
+  auto placement_holds = [&](const Flip& fl) {
+    const Tri n1{fl.a, fl.d, fl.c}, n2{fl.d, fl.b, fl.c};
+    for (const Tri& t : {n1, n2}) {
+      if (triangle_min_angle(V[t[0]], V[t[1]], V[t[2]]) < min_angle ||
+          model.triangle_within(V[t[0]], V[t[1]], V[t[2]], clearance)) {
+        return false;
+      }
+    }
+    // No model vertex in the tetrahedron the flip cuts away.
+    Aabb tet;
+    for (int x : {fl.a, fl.b, fl.c, fl.d}) tet.extend(V[x]);
+    bool clear = true;
+    model.for_each_near(tet, 0.0, [&](int f) {
+      for (int x : m.F[f]) {
+        if (point_in_tet(m.V[x], V[fl.a], V[fl.b], V[fl.c], V[fl.d])) {
+          clear = false;
+          return false;
+        }
+      }
+      return true;
+    });
+    return clear;
+  };
+  std::map<std::array<int, 4>, char> placed;
   for (int round = 0; round < options.rounds; ++round) {
     // Directed edge -> face, and the undirected edges.
     std::map<std::pair<int, int>, int> face_of;
@@ -83,22 +115,25 @@ void tighten_by_flips(Mesh& cage, const TriangleBvh& model, double clearance,
     std::sort(flips.begin(), flips.end(), [](const Flip& x, const Flip& y) {
       return x.gain != y.gain ? x.gain > y.gain : std::tie(x.a, x.b) < std::tie(y.a, y.b);
     });
+    std::vector<const Flip*> untested;
+    for (const Flip& fl : flips) {
+      if (!placed.count(key(fl))) untested.push_back(&fl);
+    }
+    std::vector<char> passed(untested.size());
+#pragma omp parallel for schedule(dynamic, 4)
+    for (long i = 0; i < static_cast<long>(untested.size()); ++i) {
+      passed[i] = placement_holds(*untested[i]);
+    }
+    for (size_t i = 0; i < untested.size(); ++i) placed[key(*untested[i])] = passed[i];
     std::set<std::pair<int, int>> edges;  // undirected, (min, max), kept up to date
     for (const auto& [edge, f] : face_of) edges.insert(std::minmax(edge.first, edge.second));
     std::vector<char> touched(cage.F.size(), 0);
     int made = 0;
     for (const Flip& fl : flips) {
       if (touched[fl.f1] || touched[fl.f2] || edges.count(std::minmax(fl.c, fl.d))) continue;
+      if (!placed.at(key(fl))) continue;
       const Tri n1{fl.a, fl.d, fl.c}, n2{fl.d, fl.b, fl.c};
       bool ok = true;
-      for (const Tri& t : {n1, n2}) {
-        if (triangle_min_angle(V[t[0]], V[t[1]], V[t[2]]) < min_angle ||
-            model.triangle_within(V[t[0]], V[t[1]], V[t[2]], clearance)) {
-          ok = false;
-          break;
-        }
-      }
-      if (!ok) continue;
       // The new pair must not fold onto itself, nor meet the rest of the cage.
       if (mesh_faces_conflict(V, n1, n2)) continue;
       for (const Tri& t : {n1, n2}) {
@@ -113,19 +148,6 @@ void tighten_by_flips(Mesh& cage, const TriangleBvh& model, double clearance,
         }
         if (!ok) break;
       }
-      if (!ok) continue;
-      // No model vertex in the tetrahedron the flip cuts away.
-      Aabb tet;
-      for (int x : {fl.a, fl.b, fl.c, fl.d}) tet.extend(V[x]);
-      model.for_each_near(tet, 0.0, [&](int f) {
-        for (int x : m.F[f]) {
-          if (point_in_tet(m.V[x], V[fl.a], V[fl.b], V[fl.c], V[fl.d])) {
-            ok = false;
-            return false;
-          }
-        }
-        return true;
-      });
       if (!ok) continue;
       cage.F[fl.f1] = n1;
       cage.F[fl.f2] = n2;
