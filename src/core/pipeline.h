@@ -60,11 +60,13 @@ constexpr double kShellAttraction = 10.0;
 /// the model) the decimation to the budget undoes: over the seven assets at 300 faces, capping at
 /// 20 to 40 iterations left the median volume and Hausdorff distance as they were (20: volume to
 /// hull 0.546 and Hausdorff 0.0527 against 0.545 and 0.0527 at 30) and saved about half of the
-/// contraction. With the shell at 1.5 times the clearance (ShellOptions::offset) 14 are enough:
+/// contraction. With the shell at 1.5 times the clearance (ShellOptions::offset) 14 were enough:
 /// over the seven assets and five damaged bunnies, 14 iterations from that shell gave volume to
 /// hull 0.542 and Hausdorff 0.050 on the assets (medians), 0.050 over all twelve (mean), against
-/// 0.539, 0.049 and 0.051 with 20 from a shell at 3 times the clearance, for 0.02 s less.
-constexpr int kSettleIterations = 14;
+/// 0.539, 0.049 and 0.051 with 20 from a shell at 3 times the clearance, for 0.02 s less. Since the
+/// coarse cage settles once, after the flips, 12 are: 0.543, 0.050 and 0.049 against 0.541, 0.050
+/// and 0.049 with 14 (10: 0.553 and 0.052), for 0.01 s less on the 23k cow.
+constexpr int kSettleIterations = 12;
 
 /// Hull or Shell: what Auto means for these options.
 NetSource net_source(const PipelineOptions& options);
