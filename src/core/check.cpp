@@ -8,13 +8,19 @@
 //   at v share a direction (both triangles are convex and coincide with their cones near v), which
 //   is a test on the line where their planes cross. Pairs sharing an edge can only meet beyond it
 //   when they are coplanar on the same side (a fold).
-// - Contact and the minimum distance: an upper bound from point distances (the smallest found by
-//   the two searches below), then exact triangle-triangle distances for the model triangles within
-//   that bound of each cage face (those farther than it from the face's plane or beyond an edge's
-//   plane need none). A face the BVH's plane-pruned proximity test finds farther than the bound
-//   from all of the model needs no search at all: most of them.
-// - Inside: ray parity against the cage BVH along two fixed skew directions; when they disagree
-//   or the point is very near the cage, the exact winding number (sum of solid angles) decides.
+// - Contact and the minimum distance: an upper bound from point distances (the smallest the
+//   search cage->model below found), then exact triangle-triangle distances for the model triangles
+//   within that bound of each cage face (those farther than it from the face's plane or beyond an
+//   edge's plane need none). A face the BVH's plane-pruned proximity test finds farther than the
+//   bound from all of the model needs no search at all: most of them.
+// - Inside, when the cage is closed and keeps more than a rounding distance from every model
+//   triangle (the contact test finds the exact distance first): the model's pieces (faces joined
+//   at shared vertices) each lie in one region the cage's surface leaves, so one vertex of each,
+//   located as below, tells the side of all its vertices and samples. If a piece is outside, or
+//   there are thousands of pieces, every point is located as follows.
+// - Inside, point by point: ray parity against the cage BVH along two fixed skew directions;
+//   when they disagree or the point is very near the cage, the exact winding number (sum of solid
+//   angles) decides.
 //   The model's points are taken in groups split along their widest axis: the ball about a
 //   group's centre with radius the centre's distance to the cage holds no cage point, so the
 //   centre's side is the side of every point in it. Only points near the cage go one by one.
@@ -39,7 +45,9 @@
 // - Hausdorff model->cage: closest points on the cage's BVH from the model's vertices plus random
 //   surface samples, of which only the largest is reported: a point in a ball is within its
 //   offset of the centre's distance, and the points that may be the farthest by those bounds are
-//   measured exactly.
+//   measured exactly. Located by pieces, the points get no balls: the largest distance of an even
+//   subsample of them is the floor, and every group of points that may hold a farther one is
+//   measured.
 // - The convex hull of the model's vertices by qhull, after dropping the vertices strictly inside
 //   the hull of a few dozen extreme ones, then those strictly inside the hull of a subsample of
 //   the rest (each leaves the hull unchanged). It depends on the model alone and qhull is serial,
@@ -497,6 +505,68 @@ void measure_farthest(const TriangleBvh& cage_bvh, std::vector<ModelPoint>& poin
   for (int i = begin; i < end; ++i) {
     dist[points[i].index] = std::sqrt(cage_bvh.closest_point(points[i].p).distance_sq);
   }
+}
+
+// Checks 6 and 7 by the model's pieces (faces joined at shared vertices), for a closed cage that
+// keeps more than on_surface from every model triangle: a piece then lies in one region of space
+// the cage's surface leaves, so one vertex tells the side of all its vertices and surface
+// samples. True when every piece, and every vertex of no face, is inside; then dist (by point:
+// model vertices, then samples) holds the exact distances to the cage of the points that may be
+// the farthest, and NaN for points no farther than those. False when some piece is not inside,
+// or the pieces are so many that the point-by-point pass costs less: that pass then says what is
+// where.
+constexpr int kMostPieces = 4096;
+bool inside_by_pieces(const Mesh& model, const std::vector<Vec3>& samples,
+                      const TriangleBvh& cage_bvh, double on_surface, double near_surface,
+                      double rounding, std::vector<double>& dist) {
+  const int nv = static_cast<int>(model.V.size());
+  const int nm = nv + static_cast<int>(samples.size());
+  std::vector<int> parent(nv, -1);  // -1: in no face
+  auto find = [&](int v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  for (const Tri& t : model.F) {
+    for (int v : t) {
+      if (parent[v] < 0) parent[v] = v;
+    }
+    for (int k = 1; k < 3; ++k) {
+      const int a = find(t[0]), b = find(t[k]);
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    }
+  }
+  std::vector<int> probes;  // a vertex of each piece, and the vertices of no face
+  for (int v = 0; v < nv; ++v) {
+    if (parent[v] < 0 || find(v) == v) probes.push_back(v);
+  }
+  if (probes.size() > static_cast<size_t>(kMostPieces)) return false;
+  const int np = static_cast<int>(probes.size());
+  std::vector<char> inside(np);
+#pragma omp parallel for schedule(dynamic, 16) if (np > 64)
+  for (int i = 0; i < np; ++i) {
+    const Vec3& p = model.V[probes[i]];
+    const double d = std::sqrt(cage_bvh.closest_point(p).distance_sq);
+    dist[probes[i]] = d;
+    inside[i] = locate_point(cage_bvh, p, d, on_surface, near_surface) == Where::Inside;
+  }
+  if (std::find(inside.begin(), inside.end(), 0) != inside.end()) return false;
+  // The farthest: a floor from an even subsample of the points, then exactly every point that
+  // may be farther (measure_farthest).
+  std::vector<ModelPoint> points(nm);
+  for (int i = 0; i < nm; ++i) points[i] = {i < nv ? model.V[i] : samples[i - nv], i};
+  const int stride = std::max(1, nm / 256);
+#pragma omp parallel for schedule(dynamic, 16)
+  for (int i = 0; i < nm; i += stride) {
+    if (std::isnan(dist[i])) dist[i] = std::sqrt(cage_bvh.closest_point(points[i].p).distance_sq);
+  }
+  double floor = -kInf;
+  for (double d : dist) {
+    if (!std::isnan(d)) floor = std::max(floor, d);
+  }
+#pragma omp parallel if (nm > kParallelMin)
+#pragma omp single
+  measure_farthest(cage_bvh, points, 0, nm, floor, rounding, dist, 0);
+  return true;
 }
 
 // Portable uniform double in [0, 1) from a 64-bit Mersenne twister (the standard distributions
@@ -1087,86 +1157,11 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
   }
 
   lap("cage_to_model");
-  // 6, 7 and the distances from the model to the cage.
-  const std::vector<Vec3> samples = sample_surface(model, options.surface_samples, options.seed);
-  const int nv = static_cast<int>(model.V.size());
-  const int nm = nv + static_cast<int>(samples.size());
-  std::vector<double> model_dist(nm, kNaN), lower(nm), upper(nm);
-  std::vector<Where> where(nm, Where::Inside);
-  const double on_surface = kOnSurface * diagonal, near_surface = kNearSurface * diagonal;
-  {
-    std::vector<ModelPoint> points(nm);
-    for (int i = 0; i < nm; ++i) points[i] = {i < nv ? model.V[i] : samples[i - nv], i};
-    const ModelPointQuery query{cage_bvh, cage_closed, on_surface, near_surface, rounding,
-                                points,   model_dist,  lower,      upper,        where};
-    Aabb box;
-    for (const ModelPoint& m : points) box.extend(m.p);
-#pragma omp parallel if (nm > kParallelMin)
-#pragma omp single
-    locate_group(query, 0, nm, box, 0, nullptr);
-  }
-  // Exact distances where a ball's bounds leave the largest open. The largest lower bound is at
-  // most the largest distance, so a point whose upper bound is below it (with room for rounding)
-  // cannot be the farthest, and every point that can be is measured. (The smallest needs no such
-  // care: any point's distance bounds the search for the exact minimum below.)
-  double threshold = -kInf, nearest = kInf;
-  for (int i = 0; i < nm; ++i) {
-    if (std::isnan(model_dist[i])) {
-      threshold = std::max(threshold, lower[i]);
-    } else {
-      threshold = std::max(threshold, model_dist[i]);
-      nearest = std::min(nearest, model_dist[i]);
-    }
-  }
-  {
-    std::vector<ModelPoint> open;
-    for (int i = 0; i < nm; ++i) {
-      if (std::isnan(model_dist[i]) && upper[i] + rounding > threshold) {
-        open.push_back({i < nv ? model.V[i] : samples[i - nv], i});
-      }
-    }
-    const int n = static_cast<int>(open.size());
-#pragma omp parallel if (n > kParallelMin)
-#pragma omp single
-    measure_farthest(cage_bvh, open, 0, n, threshold, rounding, model_dist, 0);
-  }
-  double farthest = -kInf;
-  for (double d : model_dist) {
-    if (std::isnan(d)) continue;
-    farthest = std::max(farthest, d);
-    nearest = std::min(nearest, d);
-  }
-  lap("model_to_cage_and_inside");
-  out.samples = static_cast<int>(samples.size());
-  for (int i = 0; i < nm; ++i) {
-    if (where[i] == Where::Inside) continue;
-    if (i < nv) {
-      ++(where[i] == Where::OnSurface ? out.vertices_on_boundary : out.vertices_outside);
-    } else {
-      ++out.samples_outside;
-    }
-  }
-  if (!cage_closed) {
-    const char* why = "inside is undefined: some cage edge is in an odd number of faces";
-    out.status[static_cast<int>(CheckKind::VerticesInside)] = CheckStatus::Skipped;
-    out.status[static_cast<int>(CheckKind::SamplesInside)] = CheckStatus::Skipped;
-    out.detail[static_cast<int>(CheckKind::VerticesInside)] = why;
-    out.detail[static_cast<int>(CheckKind::SamplesInside)] = why;
-  } else {
-    std::string detail = std::to_string(out.vertices_outside + out.vertices_on_boundary) + " of " +
-                         std::to_string(nv) +
-                         " model vertices: " + std::to_string(out.vertices_outside) + " outside, " +
-                         std::to_string(out.vertices_on_boundary) + " on the cage";
-    set(CheckKind::VerticesInside, out.vertices_outside + out.vertices_on_boundary == 0, detail);
-    set(CheckKind::SamplesInside, out.samples_outside == 0,
-        std::to_string(out.samples_outside) + " of " + std::to_string(out.samples) +
-            " surface samples outside or on the cage");
-  }
-
-  // 5: contact, with the exact minimum distance. Point distances give an upper bound d0 on the
-  // distance between the surfaces; a closer pair of triangles must lie within d0 of each other.
+  // 5: contact, with the exact minimum distance. The cage's distances give an upper bound d0 on
+  // the distance between the surfaces; a closer pair of triangles must lie within d0 of each
+  // other.
   const double clearance = options.clearance * diagonal;
-  const double bound = std::min(cage_dist.nearest, nearest);
+  const double bound = cage_dist.nearest;
   std::vector<double> face_min(nf, kInf);
   if (!model.F.empty()) {
     const double radius = std::max(bound, clearance), slack = 1e-9 * diagonal;
@@ -1216,15 +1211,98 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
     }
   }
   for (int f = 0; f < nf; ++f) out.contact_faces += face_min[f] <= clearance;
-  out.min_distance = std::min(bound, *std::min_element(face_min.begin(), face_min.end()));
-  if (std::isinf(out.min_distance)) out.min_distance = kNaN;
+  // The distance between the surfaces (infinite: no model face, or none within the bound).
+  const double surface_min =
+      face_min.empty() ? kInf : *std::min_element(face_min.begin(), face_min.end());
   set(CheckKind::NoContact, out.contact_faces == 0,
       clearance > 0
           ? plural(out.contact_faces, "cage face", "cage faces") + " within " +
                 format_number(options.clearance) + " of the diagonal of the model"
           : plural(out.contact_faces, "cage face meets", "cage faces meet") + " the model");
-
   lap("contact");
+
+  // 6, 7 and the distances from the model to the cage.
+  const std::vector<Vec3> samples = sample_surface(model, options.surface_samples, options.seed);
+  const int nv = static_cast<int>(model.V.size());
+  const int nm = nv + static_cast<int>(samples.size());
+  std::vector<double> model_dist(nm, kNaN), lower(nm), upper(nm);
+  std::vector<Where> where(nm, Where::Inside);
+  const double on_surface = kOnSurface * diagonal, near_surface = kNearSurface * diagonal;
+  double farthest = -kInf, nearest = kInf;
+  const bool by_pieces =
+      cage_closed && surface_min > on_surface + rounding &&
+      inside_by_pieces(model, samples, cage_bvh, on_surface, near_surface, rounding, model_dist);
+  if (!by_pieces) {
+    std::fill(model_dist.begin(), model_dist.end(), kNaN);
+    std::vector<ModelPoint> points(nm);
+    for (int i = 0; i < nm; ++i) points[i] = {i < nv ? model.V[i] : samples[i - nv], i};
+    const ModelPointQuery query{cage_bvh, cage_closed, on_surface, near_surface, rounding,
+                                points,   model_dist,  lower,      upper,        where};
+    Aabb box;
+    for (const ModelPoint& m : points) box.extend(m.p);
+#pragma omp parallel if (nm > kParallelMin)
+#pragma omp single
+    locate_group(query, 0, nm, box, 0, nullptr);
+    // Exact distances where a ball's bounds leave the largest open. The largest lower bound is at
+    // most the largest distance, so a point whose upper bound is below it (with room for rounding)
+    // cannot be the farthest, and every point that can be is measured. (The smallest needs no such
+    // care: the exact minimum is the contact test's.)
+    double threshold = -kInf;
+    for (int i = 0; i < nm; ++i) {
+      if (std::isnan(model_dist[i])) {
+        threshold = std::max(threshold, lower[i]);
+      } else {
+        threshold = std::max(threshold, model_dist[i]);
+        nearest = std::min(nearest, model_dist[i]);
+      }
+    }
+    {
+      std::vector<ModelPoint> open;
+      for (int i = 0; i < nm; ++i) {
+        if (std::isnan(model_dist[i]) && upper[i] + rounding > threshold) {
+          open.push_back({i < nv ? model.V[i] : samples[i - nv], i});
+        }
+      }
+      const int n = static_cast<int>(open.size());
+#pragma omp parallel if (n > kParallelMin)
+#pragma omp single
+      measure_farthest(cage_bvh, open, 0, n, threshold, rounding, model_dist, 0);
+    }
+  }
+  for (double d : model_dist) {
+    if (std::isnan(d)) continue;
+    farthest = std::max(farthest, d);
+    nearest = std::min(nearest, d);
+  }
+  lap("model_to_cage_and_inside");
+  out.samples = static_cast<int>(samples.size());
+  for (int i = 0; i < nm; ++i) {
+    if (where[i] == Where::Inside) continue;
+    if (i < nv) {
+      ++(where[i] == Where::OnSurface ? out.vertices_on_boundary : out.vertices_outside);
+    } else {
+      ++out.samples_outside;
+    }
+  }
+  if (!cage_closed) {
+    const char* why = "inside is undefined: some cage edge is in an odd number of faces";
+    out.status[static_cast<int>(CheckKind::VerticesInside)] = CheckStatus::Skipped;
+    out.status[static_cast<int>(CheckKind::SamplesInside)] = CheckStatus::Skipped;
+    out.detail[static_cast<int>(CheckKind::VerticesInside)] = why;
+    out.detail[static_cast<int>(CheckKind::SamplesInside)] = why;
+  } else {
+    std::string detail = std::to_string(out.vertices_outside + out.vertices_on_boundary) + " of " +
+                         std::to_string(nv) +
+                         " model vertices: " + std::to_string(out.vertices_outside) + " outside, " +
+                         std::to_string(out.vertices_on_boundary) + " on the cage";
+    set(CheckKind::VerticesInside, out.vertices_outside + out.vertices_on_boundary == 0, detail);
+    set(CheckKind::SamplesInside, out.samples_outside == 0,
+        std::to_string(out.samples_outside) + " of " + std::to_string(out.samples) +
+            " surface samples outside or on the cage");
+  }
+
+  out.min_distance = std::min({cage_dist.nearest, nearest, surface_min});
+  if (std::isinf(out.min_distance)) out.min_distance = kNaN;
   // Measures.
   if (!model.F.empty()) {
     out.hausdorff_cage_to_model = cage_dist.farthest / diagonal;

@@ -507,6 +507,49 @@ TEST(Check, LargestModelDistanceIsThatOfTheFarthestPoint) {
   EXPECT_NEAR(c.hausdorff_model_to_cage * c.diagonal, farthest, 1e-12 * farthest);
 }
 
+TEST(Check, SeparatePiecesInsideAreInside) {
+  // Three spheres apart and a vertex of no face, all inside one cube that keeps off them: each
+  // piece is located by one of its vertices, and the farthest point is still found exactly.
+  Mesh model = test::make_octahedron_sphere(3, 0.3, Vec3(-0.8, 0, 0));
+  model = merge(model, test::make_octahedron_sphere(3, 0.3, Vec3(0.8, 0.1, 0)));
+  model = merge(model, test::make_octahedron_sphere(2, 0.2, Vec3(0, 0.9, -0.4)));
+  model.V.emplace_back(0.1, -1.3, 0.2);
+  const Mesh cage = cube(1.5);
+  double farthest = 0;
+  for (const Vec3& p : model.V) farthest = std::max(farthest, distance_to(cage, p));
+  CheckOptions options;
+  options.surface_samples = 0;
+  const CageCheck c = check_cage(model, cage, options);
+  expect_passes(c, kAll);
+  EXPECT_EQ(c.vertices_outside, 0);
+  EXPECT_EQ(c.vertices_on_boundary, 0);
+  EXPECT_NEAR(c.hausdorff_model_to_cage * c.diagonal, farthest, 1e-12 * farthest);
+  EXPECT_TRUE(check_cage(model, cage).valid());  // with surface samples
+}
+
+TEST(Check, APieceOutsideIsCountedPointByPoint) {
+  // One sphere inside the cube, one beside it, and a vertex of no face further out: none touches
+  // the cage, so the pieces decide, and the ones outside are counted whole.
+  const Mesh inside = test::make_octahedron_sphere(3, 0.5);
+  const Mesh beside = test::make_octahedron_sphere(2, 0.3, Vec3(2.5, 0, 0));
+  Mesh model = merge(inside, beside);
+  const Mesh cage = cube(1.0);
+  CheckOptions options;
+  options.surface_samples = 0;
+  CageCheck c = check_cage(model, cage, options);
+  EXPECT_FALSE(c.passed(CheckKind::VerticesInside));
+  EXPECT_EQ(c.vertices_outside, static_cast<int>(beside.V.size()));
+  EXPECT_EQ(c.vertices_on_boundary, 0);
+  model = inside;
+  model.V.emplace_back(0, 0, 3.0);
+  c = check_cage(model, cage, options);
+  EXPECT_EQ(c.vertices_outside, 1);
+  // Surface samples on the sphere beside the cube are outside, the others inside.
+  c = check_cage(merge(inside, beside), cage);
+  EXPECT_GT(c.samples_outside, 0);
+  EXPECT_LT(c.samples_outside, c.samples);
+}
+
 TEST(Check, HullRatioIsThatOfEveryVertex) {
   // The hull of the dense bunny's vertices, from qhull on all of them, against check's, which
   // gives qhull only those that can be on the hull.
