@@ -104,7 +104,8 @@ size_t most_nodes(int triangles, int leaf_size) { return 4 * (triangles / leaf_s
 
 }  // namespace
 
-TriangleBvh::TriangleBvh(const Mesh& mesh, int leaf_size) : mesh_(&mesh) {
+TriangleBvh::TriangleBvh(const Mesh& mesh, int leaf_size, bool slabs)
+    : mesh_(&mesh), slabs_(slabs) {
   const int n = static_cast<int>(mesh.F.size());
   if (n == 0) return;
   // The build reorders centroids with their triangle's index side by side, so that splitting a
@@ -249,9 +250,15 @@ void TriangleBvh::refit_boxes() {
   }
 }
 
+TriangleBvh TriangleBvh::boxes_only(const Mesh& mesh) { return TriangleBvh(mesh, 8, false); }
+
 void TriangleBvh::fit_slabs() {
   const long m = static_cast<long>(nodes_.size());
   if (m == 0) return;
+  if (!slabs_) {
+    coord_scale_ = nodes_[0].box.min.cwiseAbs().cwiseMax(nodes_[0].box.max.cwiseAbs()).sum();
+    return;
+  }
   // Bottom-up: each node's area-weighted normal sum, total area and range of leaf slots.
   std::vector<Vec3> normal_sum(m);
   std::vector<double> area_sum(m);

@@ -16,7 +16,10 @@ class TriangleBvh {
   TriangleBvh() = default;
   /// Keeps a reference to `mesh`: it must outlive the BVH and not change (but for positions,
   /// followed by refit()).
-  explicit TriangleBvh(const Mesh& mesh, int leaf_size = 8);
+  explicit TriangleBvh(const Mesh& mesh, int leaf_size = 8) : TriangleBvh(mesh, leaf_size, true) {}
+  /// Without slabs (see Node), for a BVH that is refitted often and queried only by
+  /// for_each_near, which reads none (the contraction's over its own net).
+  static TriangleBvh boxes_only(const Mesh& mesh);
 
   /// After the mesh's vertices moved (same triangles): recomputes the boxes, as a new BVH would
   /// have them, keeping the tree. Queries stay exact; they slow down if vertices moved far.
@@ -64,6 +67,7 @@ class TriangleBvh {
   double winding_number(const Vec3& p) const;
 
  private:
+  TriangleBvh(const Mesh& mesh, int leaf_size, bool slabs);
   // Depth-first layout: an inner node's left child follows it, `right` names the other.
   // Besides its box, a node bounds its triangles by a slab: every point p of them has
   // axis . p in [lo, hi], the axis being their mean normal (lo > hi: no slab, the triangles face
@@ -104,6 +108,7 @@ class TriangleBvh {
     return {c[0].cwiseMin(c[1]).cwiseMin(c[2]), c[0].cwiseMax(c[1]).cwiseMax(c[2])};
   }
   Aabb empty_;
+  bool slabs_ = true;
   double coord_scale_ = 0;  // largest |x| + |y| + |z| of a corner: sets the slabs' rounding margin
 };
 

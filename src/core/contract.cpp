@@ -267,7 +267,7 @@ int undo_conflicting_moves(Mesh& net, const NetTopology& topo, const std::vector
     if (round > 0) {
       self.refit();
     } else if (self.triangles() != nf) {
-      self = TriangleBvh(net);
+      self = TriangleBvh::boxes_only(net);
     } else {
       self.refit(net);
     }
