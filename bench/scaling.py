@@ -10,7 +10,9 @@ each model and the table gains its face count, its whole process's wall time and
 to it.
 
 With --models, the given model files are measured instead, a row each; with --repeat R, each
-program runs R times per model and the fastest run is shown.
+program runs R times per model and the fastest run is shown. The two programs take turns (ours,
+then alpha wrapping, then the other way round), so that a change in the machine's load falls on
+both, and with R > 1 the ratio of their median times is shown too.
 
 usage: bench/scaling.py [--levels 4] [--faces 300] [--models FILE ...] [--repeat R] [--build DIR]
 """
@@ -97,18 +99,28 @@ def bunny_levels(levels, tmp):
         yield f"{len(F):,}", model
 
 
-def best_of(repeat, cmd, tmp, report=None):
-    """run_measured `repeat` times; the run with the least wall time (a shared machine only ever
-    slows a run down), with the JSON `report` that run wrote (None if it wrote none)."""
-    best, best_report = None, None
-    for _ in range(repeat):
-        run = run_measured(cmd, tmp)
-        if best is None or run[2] < best[2]:
-            best = run
-            best_report = json.load(open(report)) if report and os.path.exists(report) else None
-        if report and os.path.exists(report):
-            os.remove(report)
-    return best, best_report
+class Best:
+    """The runs of one command: the one with the least wall time (a shared machine only ever slows
+    a run down), with the JSON `report` that run wrote (None if it wrote none), and every run's
+    wall time."""
+
+    def __init__(self, cmd, tmp, report=None):
+        self.cmd, self.tmp, self.report = cmd, tmp, report
+        self.run, self.json, self.walls = None, None, []
+
+    def once(self):
+        run = run_measured(self.cmd, self.tmp)
+        self.walls.append(run[2])
+        if self.run is None or run[2] < self.run[2]:
+            self.run = run
+            exists = self.report and os.path.exists(self.report)
+            self.json = json.load(open(self.report)) if exists else None
+        if self.report and os.path.exists(self.report):
+            os.remove(self.report)
+
+    def median(self):
+        w = sorted(self.walls)
+        return 0.5 * (w[(len(w) - 1) // 2] + w[len(w) // 2])
 
 
 def main():
@@ -127,6 +139,8 @@ def main():
         wrapper = None
     stages = ["bv", "tree", "hull", "net", "contract", "cage"]
     aw_columns = ["alpha wrap faces", "alpha wrap s", "ratio (ours/alpha wrap)"] if wrapper else []
+    if wrapper and args.repeat > 1:
+        aw_columns.append("ratio of medians")
     what = "MODEL" if args.models else "BUNNY_k"
     print(f"`autocage generate {what} --faces {args.faces}` ({os.cpu_count()} cores, "
           f"OMP_NUM_THREADS={os.environ.get('OMP_NUM_THREADS', 'unset')}, "
@@ -143,19 +157,25 @@ def main():
                   else bunny_levels(args.levels, tmp))
         for label, model in models:
             cage, report = os.path.join(tmp, "cage.obj"), os.path.join(tmp, "report.json")
-            (code, error, wall, peak), r = best_of(
-                args.repeat,
-                [exe, "generate", model, "-o", cage, "--faces", str(args.faces), "--report", report],
-                tmp, report)
+            ours = Best([exe, "generate", model, "-o", cage, "--faces", str(args.faces),
+                         "--report", report], tmp, report)
+            theirs = Best([wrapper, model, os.path.join(tmp, "wrap.off")], tmp) if wrapper else None
+            for k in range(args.repeat):
+                turn = [ours, theirs] if k % 2 == 0 else [theirs, ours]
+                for b in turn:
+                    if b:
+                        b.once()
+            (code, error, wall, peak), r = ours.run, ours.json
             aw_text = ""
             if wrapper:
-                (aw_code, aw_error, aw_wall, _), _ = best_of(
-                    args.repeat, [wrapper, model, os.path.join(tmp, "wrap.off")], tmp)
+                aw_code, aw_error, aw_wall, _ = theirs.run
                 if aw_code != 0:
-                    aw_text = f" FAILED: {aw_error} | | |"
+                    aw_text = f" FAILED: {aw_error} |" + " |" * (len(aw_columns) - 1)
                 else:
                     aw_faces = read_off_face_count(os.path.join(tmp, "wrap.off"))
                     aw_text = f" {aw_faces} | {aw_wall:.2f} | {wall / aw_wall:.2f} |"
+                    if args.repeat > 1:
+                        aw_text += f" {ours.median() / theirs.median():.2f} |"
             if code != 0 or r is None:
                 print(f"| {label} | FAILED: {error} |")
                 continue
