@@ -341,13 +341,12 @@ PipelineState Pipeline::advance(const PipelineState& from, ContractCache cache,
           // assets and five damaged bunnies, median volume to hull 0.542 against 0.540 now,
           // median Hausdorff 0.050 both, mean 0.050 against 0.048, worst 0.079 against 0.069.
           Mesh coarse = *s.cage;
-          if (static_cast<int>(coarse.F.size()) > d.faces) {
-            coarse = decimate_cage(coarse, d, &s.decimate_stats);
-          }
+          const bool decimated = static_cast<int>(coarse.F.size()) > d.faces;
+          if (decimated) coarse = decimate_cage(coarse, d, &s.decimate_stats);
           FlipOptions fo;
           fo.min_angle_deg = d.min_angle_deg;
           tighten_by_flips(coarse, *bvh_, clearance, fo, &s.flip_stats);
-          settle(coarse);
+          if (decimated || s.flip_stats.flips > 0) settle(coarse);
           s.cage = std::make_shared<const Mesh>(std::move(coarse));
         }
         report.summary = format(
