@@ -255,10 +255,9 @@ TriangleBvh TriangleBvh::boxes_only(const Mesh& mesh) { return TriangleBvh(mesh,
 void TriangleBvh::fit_slabs() {
   const long m = static_cast<long>(nodes_.size());
   if (m == 0) return;
-  if (!slabs_) {
-    coord_scale_ = nodes_[0].box.min.cwiseAbs().cwiseMax(nodes_[0].box.max.cwiseAbs()).sum();
-    return;
-  }
+  const Aabb& root = nodes_[0].box;
+  coord_scale_ = root.min.cwiseAbs().cwiseMax(root.max.cwiseAbs()).sum();
+  if (!slabs_) return;
   // Bottom-up: each node's area-weighted normal sum, total area and range of leaf slots.
   std::vector<Vec3> normal_sum(m);
   std::vector<double> area_sum(m);
@@ -285,8 +284,6 @@ void TriangleBvh::fit_slabs() {
       end[i] = end[node.right];
     }
   }
-  const Aabb& root = nodes_[0].box;
-  coord_scale_ = root.min.cwiseAbs().cwiseMax(root.max.cwiseAbs()).sum();
 #pragma omp parallel for schedule(dynamic, 256) if (m >= kParallelBuild / 4)
   for (long i = 0; i < m; ++i) {
     Node& node = nodes_[i];

@@ -507,6 +507,19 @@ void measure_farthest(const TriangleBvh& cage_bvh, std::vector<ModelPoint>& poin
   }
 }
 
+// Model point i: the model's vertices, then the surface samples.
+ModelPoint model_point(const Mesh& model, const std::vector<Vec3>& samples, int i) {
+  const int nv = static_cast<int>(model.V.size());
+  return {i < nv ? model.V[i] : samples[i - nv], i};
+}
+
+std::vector<ModelPoint> model_points(const Mesh& model, const std::vector<Vec3>& samples) {
+  std::vector<ModelPoint> points(model.V.size() + samples.size());
+  for (size_t i = 0; i < points.size(); ++i)
+    points[i] = model_point(model, samples, static_cast<int>(i));
+  return points;
+}
+
 // Checks 6 and 7 by the model's pieces (faces joined at shared vertices), for a closed cage that
 // keeps more than on_surface from every model triangle: a piece then lies in one region of space
 // the cage's surface leaves, so one vertex tells the side of all its vertices and surface
@@ -552,8 +565,7 @@ bool inside_by_pieces(const Mesh& model, const std::vector<Vec3>& samples,
   if (std::find(inside.begin(), inside.end(), 0) != inside.end()) return false;
   // The farthest: a floor from an even subsample of the points, then exactly every point that
   // may be farther (measure_farthest).
-  std::vector<ModelPoint> points(nm);
-  for (int i = 0; i < nm; ++i) points[i] = {i < nv ? model.V[i] : samples[i - nv], i};
+  std::vector<ModelPoint> points = model_points(model, samples);
   const int stride = std::max(1, nm / 256);
 #pragma omp parallel for schedule(dynamic, 16)
   for (int i = 0; i < nm; i += stride) {
@@ -1234,8 +1246,7 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
       inside_by_pieces(model, samples, cage_bvh, on_surface, near_surface, rounding, model_dist);
   if (!by_pieces) {
     std::fill(model_dist.begin(), model_dist.end(), kNaN);
-    std::vector<ModelPoint> points(nm);
-    for (int i = 0; i < nm; ++i) points[i] = {i < nv ? model.V[i] : samples[i - nv], i};
+    std::vector<ModelPoint> points = model_points(model, samples);
     const ModelPointQuery query{cage_bvh, cage_closed, on_surface, near_surface, rounding,
                                 points,   model_dist,  lower,      upper,        where};
     Aabb box;
@@ -1260,7 +1271,7 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
       std::vector<ModelPoint> open;
       for (int i = 0; i < nm; ++i) {
         if (std::isnan(model_dist[i]) && upper[i] + rounding > threshold) {
-          open.push_back({i < nv ? model.V[i] : samples[i - nv], i});
+          open.push_back(model_point(model, samples, i));
         }
       }
       const int n = static_cast<int>(open.size());

@@ -40,6 +40,9 @@ struct Flip {
   double gain;
   int a, b, c, d;  // edge (a, b) between faces f1 = (a, b, c) and f2 = (b, a, d)
   int f1, f2;
+  // The faces that replace f1 and f2: (a, d, c) and (d, b, c).
+  Tri new_f1() const { return {a, d, c}; }
+  Tri new_f2() const { return {d, b, c}; }
 };
 
 // The third vertex of face t, and whether t runs a -> b.
@@ -66,8 +69,7 @@ void tighten_by_flips(Mesh& cage, const TriangleBvh& model, double clearance,
   // The tests of a flip that read positions alone (see the top), by its vertices.
   auto key = [](const Flip& fl) { return std::array<int, 4>{fl.a, fl.b, fl.c, fl.d}; };
   auto placement_holds = [&](const Flip& fl) {
-    const Tri n1{fl.a, fl.d, fl.c}, n2{fl.d, fl.b, fl.c};
-    for (const Tri& t : {n1, n2}) {
+    for (const Tri& t : {fl.new_f1(), fl.new_f2()}) {
       if (triangle_min_angle(V[t[0]], V[t[1]], V[t[2]]) < min_angle ||
           model.triangle_within(V[t[0]], V[t[1]], V[t[2]], clearance)) {
         return false;
@@ -132,7 +134,7 @@ void tighten_by_flips(Mesh& cage, const TriangleBvh& model, double clearance,
     for (const Flip& fl : flips) {
       if (touched[fl.f1] || touched[fl.f2] || edges.count(std::minmax(fl.c, fl.d))) continue;
       if (!placed.at(key(fl))) continue;
-      const Tri n1{fl.a, fl.d, fl.c}, n2{fl.d, fl.b, fl.c};
+      const Tri n1 = fl.new_f1(), n2 = fl.new_f2();
       bool ok = true;
       // The new pair must not fold onto itself, nor meet the rest of the cage.
       if (mesh_faces_conflict(V, n1, n2)) continue;
