@@ -345,6 +345,7 @@ TriangleBvh::Closest TriangleBvh::closest_point(const Vec3& p, double max_distan
   };
   // A lower bound on the distance from p to a node's triangles by its slab (0: none).
   const double margin = 1e-9 * (coord_scale_ + p.cwiseAbs().sum());
+  const double tiny = margin * margin;
   auto slab_gap_sq = [&](const Node& node) {
     if (node.lo > node.hi) return 0.0;
     const double d = Vec3(node.axis[0], node.axis[1], node.axis[2]).dot(p);
@@ -360,6 +361,9 @@ TriangleBvh::Closest TriangleBvh::closest_point(const Vec3& p, double max_distan
     const Node& node = nodes_[e.node];
     if (node.count > 0) {
       for (int i = node.first; i < node.first + node.count; ++i) {
+        // A triangle whose box is further than the best so far is too (the margin, far above
+        // rounding, keeps one that the exact test could find nearer).
+        if (point_gap_sq(p, slot_box(i)) > best.distance_sq * (1 + 1e-9) + tiny) continue;
         const int f = order_[i];
         const std::array<Vec3, 3>& t = corners_[i];
         const Vec3 q = closest_point_on_triangle(p, t[0], t[1], t[2]);

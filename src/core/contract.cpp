@@ -382,12 +382,20 @@ void forget_blockers(ContractCache& cache, const Mesh& net, const NetTopology& t
 }
 
 // The nearest model points of `vertices` at their positions in `net` (infinitely far: no model).
+// warm: cache.closest holds model points near them (the nearest before a move), and the search
+// looks no further than those, which lets it drop most of the model at once; any bound gives the
+// same point, and a bound too short for rounding finds none and the search is made again.
 void update_closest(ContractCache& cache, const TriangleBvh& model, const Mesh& net,
-                    const std::vector<int>& vertices) {
+                    const std::vector<int>& vertices, bool warm) {
 #pragma omp parallel for schedule(dynamic, 16)
   for (long i = 0; i < static_cast<long>(vertices.size()); ++i) {
     const int v = vertices[i];
-    const auto c = model.closest_point(net.V[v]);
+    TriangleBvh::Closest c;
+    if (warm && std::isfinite(cache.closest_sq[v])) {
+      const double reach = (net.V[v] - cache.closest[v]).norm() * (1 + 1e-9);
+      c = model.closest_point(net.V[v], reach * reach);
+    }
+    if (c.face < 0) c = model.closest_point(net.V[v]);
     cache.closest[v] = c.point;
     cache.closest_sq[v] = c.face < 0 ? std::numeric_limits<double>::infinity() : c.distance_sq;
   }
@@ -421,7 +429,7 @@ void reset_cache(ContractCache& cache, const Mesh& net, const NetTopology& topol
   if (!attract) return;
   std::vector<int> all(n);
   std::iota(all.begin(), all.end(), 0);
-  update_closest(cache, model, net, all);
+  update_closest(cache, model, net, all, false);
 }
 
 bool cache_fits(const ContractCache& cache, const Mesh& net, const NetTopology& topology,
@@ -514,7 +522,7 @@ ContractStepResult contract_step(ContractState& state, const TriangleBvh& model,
     for (int j : topo.neighbours[v]) stale = stale || shifted[j];
     if (stale) todo.push_back(v);
   }
-  if (attract) update_closest(cache, model, net, shifted_list);
+  if (attract) update_closest(cache, model, net, shifted_list, false);
   for (int v : shifted_list) {
     cache.at[v] = net.V[v];
     forget_blockers(cache, net, topo, v);
@@ -589,7 +597,7 @@ ContractStepResult contract_step(ContractState& state, const TriangleBvh& model,
     for (int j : topo.neighbours[v]) cache.flags[j] &= ~kValid;
     forget_blockers(cache, net, topo, v);
   }
-  if (attract) update_closest(cache, model, net, moved_list);
+  if (attract) update_closest(cache, model, net, moved_list, true);
 
   // 4. Bookkeeping and the stopping rule.
   ++state.iteration;
