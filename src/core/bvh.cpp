@@ -25,13 +25,8 @@ Aabb triangle_box(const Vec3& a, const Vec3& b, const Vec3& c) {
   return box;
 }
 
-// box_box_distance_sq and point_box_distance_sq of geometry.h, the same arithmetic, inlined in
-// the traversal loops that call them millions of times.
-inline double box_gap_sq(const Aabb& a, const Aabb& b) {
-  const Vec3 gap = (a.min - b.max).cwiseMax(b.min - a.max).cwiseMax(0.0);
-  return gap.squaredNorm();
-}
-
+// point_box_distance_sq of geometry.h, the same arithmetic, inlined in the traversal loops that
+// call it millions of times (box_gap_sq, its box to box sibling, is TriangleBvh's).
 inline double point_gap_sq(const Vec3& p, const Aabb& b) {
   const Vec3 gap = (b.min - p).cwiseMax(p - b.max).cwiseMax(0.0);
   return gap.squaredNorm();
@@ -578,16 +573,6 @@ bool TriangleBvh::segment_hits(const Vec3& p, const Vec3& q) const {
              return true;
            });
   return found;
-}
-
-void TriangleBvh::for_each_near(const Aabb& box, double r,
-                                const std::function<bool(int)>& visit) const {
-  const double r2 = r * r;
-  traverse([&](const Aabb& b) { return box_gap_sq(box, b) <= r2; },
-           [&](int i) {
-             if (box_gap_sq(box, slot_box(i)) > r2) return true;
-             return visit(order_[i]);
-           });
 }
 
 int TriangleBvh::count_ray_hits(const Vec3& origin, const Vec3& dir) const {

@@ -4,7 +4,6 @@
 #pragma once
 
 #include <array>
-#include <functional>
 #include <vector>
 
 #include "core/mesh.h"
@@ -56,9 +55,10 @@ class TriangleBvh {
   /// Does segment [p, q] cross any mesh triangle?
   bool segment_hits(const Vec3& p, const Vec3& q) const;
 
-  /// Calls visit(face) for every triangle whose box meets `box` grown by r; stop by returning
-  /// false.
-  void for_each_near(const Aabb& box, double r, const std::function<bool(int)>& visit) const;
+  /// Calls visit(face) for every triangle whose box meets `box` grown by r, depth first, left
+  /// before right; stop by returning false.
+  template <class Visit>
+  void for_each_near(const Aabb& box, double r, Visit&& visit) const;
 
   /// Number of mesh triangles a ray from `origin` along `dir` crosses (for parity tests).
   int count_ray_hits(const Vec3& origin, const Vec3& dir) const;
@@ -103,6 +103,11 @@ class TriangleBvh {
   // Per leaf slot: is the triangle no sliver (the sine of its angle at the first corner is
   // 1e-6 or more)? Only such triangles are pruned by the query's edge planes.
   std::vector<unsigned char> sound_;
+  // box_box_distance_sq of geometry.h, the same arithmetic, inlined in the traversal loops that
+  // call it millions of times.
+  static double box_gap_sq(const Aabb& a, const Aabb& b) {
+    return (a.min - b.max).cwiseMax(b.min - a.max).cwiseMax(0.0).squaredNorm();
+  }
   Aabb slot_box(int i) const {
     const auto& c = corners_[i];
     return {c[0].cwiseMin(c[1]).cwiseMin(c[2]), c[0].cwiseMax(c[1]).cwiseMax(c[2])};
@@ -111,5 +116,29 @@ class TriangleBvh {
   bool slabs_ = true;
   double coord_scale_ = 0;  // largest |x| + |y| + |z| of a corner: sets the slabs' rounding margin
 };
+
+template <class Visit>
+void TriangleBvh::for_each_near(const Aabb& box, double r, Visit&& visit) const {
+  if (nodes_.empty()) return;
+  const double r2 = r * r;
+  auto gap_sq = [&](const Aabb& b) { return box_gap_sq(box, b); };
+  if (gap_sq(nodes_[0].box) > r2) return;
+  // Children are tested before they are stacked: a failing one costs no stack round trip.
+  int stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const int index = stack[--top];
+    const Node& node = nodes_[index];
+    if (node.count > 0) {
+      for (int i = node.first; i < node.first + node.count; ++i) {
+        if (gap_sq(slot_box(i)) <= r2 && !visit(order_[i])) return;
+      }
+      continue;
+    }
+    if (gap_sq(nodes_[node.right].box) <= r2) stack[top++] = node.right;
+    if (gap_sq(nodes_[index + 1].box) <= r2) stack[top++] = index + 1;
+  }
+}
 
 }  // namespace autocage
