@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <future>
 
 #include "cli/args.h"
 #include "cli/commands.h"
@@ -78,10 +79,18 @@ int cmd_generate(const Argv& argv) {
     }
   }();
   const bool tty = isatty(fileno(stderr));
+  const bool validate = !args.has("--no-check");
   double contract_seconds = 0;
+  // The check's hull of the model (qhull, one thread) is made while the cage stage decimates,
+  // which leaves a core idle: it starts when the contraction has converged.
+  std::shared_future<double> hull_volume;
   pipeline.run([&](const StepReport& r) {
     if (r.stage == Stage::Contract) {
       contract_seconds += r.seconds;
+      if (validate && !hull_volume.valid() && pipeline.state().contract.converged) {
+        hull_volume = std::async(std::launch::async,
+                                 [&model = pipeline.model()] { return model_hull_volume(model); });
+      }
       if (verbose) {
         std::fprintf(stderr, "%s (%.3f s)\n", r.summary.c_str(), r.seconds);
       } else if (tty && r.iteration % 10 == 0) {
@@ -102,8 +111,11 @@ int cmd_generate(const Argv& argv) {
 
   const Mesh& cage = *pipeline.state().cage;
   nlohmann::json report = pipeline_report(pipeline);
-  if (!args.has("--no-check")) {
-    const CageCheck check = check_cage(pipeline.model(), pipeline.model_bvh(), cage);
+  if (validate) {
+    CheckOptions check_options;
+    check_options.model_hull_volume = hull_volume;
+    const CageCheck check =
+        check_cage(pipeline.model(), pipeline.model_bvh(), cage, check_options);
     report["check"] = check_to_json(check);
     std::fprintf(stderr,
                  "check: %s; %d faces, volume ratio %.3f (to hull %.3f), Hausdorff %.4f (%.3f s)\n",

@@ -1103,22 +1103,11 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
 
   lap("topology");
   // The hull of the model's vertices depends on the model alone, and qhull runs on one thread:
-  // it runs beside the checks below, which leave a core idle now and then.
-  std::future<double> hull_volume;
-  if (cage_closed) {
-    hull_volume = std::async(std::launch::async, [&model, &model_box, diagonal] {
-      try {
-        // Above the rounding of a plane test (which grows with the coordinates): a point is
-        // dropped only when certainly inside.
-        const double margin =
-            1e-9 *
-            (diagonal + model_box.min.cwiseAbs().cwiseMax(model_box.max.cwiseAbs()).maxCoeff());
-        return signed_volume(
-            convex_hull(drop_inside_sample_hull(hull_candidates(model.V, margin), margin)));
-      } catch (const Error&) {
-        return kNaN;  // a flat model has no hull volume: the ratio stays NaN
-      }
-    });
+  // unless the caller made it already, it runs beside the checks below, which leave a core idle
+  // now and then.
+  std::shared_future<double> hull_volume = options.model_hull_volume;
+  if (cage_closed && !hull_volume.valid()) {
+    hull_volume = std::async(std::launch::async, [&model] { return model_hull_volume(model); });
   }
 
   // 4: degenerate faces and intersecting pairs.
@@ -1343,6 +1332,21 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
 }
 
 }  // namespace
+
+double model_hull_volume(const Mesh& model) {
+  const Aabb box = bounding_box(model.V);
+  try {
+    // Above the rounding of a plane test (which grows with the coordinates): a point is dropped
+    // only when certainly inside.
+    const double margin =
+        1e-9 * ((box.diagonal() > 0 ? box.diagonal() : 1.0) +
+                box.min.cwiseAbs().cwiseMax(box.max.cwiseAbs()).maxCoeff());
+    return signed_volume(
+        convex_hull(drop_inside_sample_hull(hull_candidates(model.V, margin), margin)));
+  } catch (const Error&) {
+    return CageCheck::kNaN;  // a flat model has no hull volume: the ratio stays NaN
+  }
+}
 
 CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& options) {
   return run_checks(model, nullptr, cage, options);

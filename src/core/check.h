@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <future>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -49,7 +50,15 @@ struct CheckOptions {
                                // whose centroids give the mean distance cage->model
   double hausdorff_tolerance = 1e-4;  // of the diagonal: the Hausdorff distance cage->model found
                                       // is at most this much below the true one
+  // model_hull_volume(model), when the caller has it made already (valid()), say while a core
+  // was idle; else the check makes it, beside its other work.
+  std::shared_future<double> model_hull_volume;
 };
+
+/// The volume of the convex hull of the model's vertices (NaN for a flat model): what
+/// CageCheck::hull_volume_ratio divides by. It depends on the model alone, and qhull runs on one
+/// thread.
+double model_hull_volume(const Mesh& model);
 
 /// What check_cage found. Counts are of the offending elements (0 when the check passed).
 struct CageCheck {

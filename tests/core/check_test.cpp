@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <future>
 
 #include "core/bvh.h"
 #include "core/convex_hull.h"
@@ -574,6 +575,24 @@ TEST(Check, HullRatioOfABumpySphereIsThatOfEveryVertex) {
   const CageCheck c = check_cage(model, cube(1.5));
   const double hull_volume = signed_volume(convex_hull(model.V));
   EXPECT_NEAR(c.hull_volume_ratio, c.cage_volume / hull_volume, 1e-12 * c.hull_volume_ratio);
+}
+
+TEST(Check, GivenModelHullVolumeIsTheOneUsed) {
+  // model_hull_volume is what the check divides by; a volume handed in is used instead of
+  // making it again (here a wrong one, to tell them apart).
+  const Mesh model = test::make_octahedron_sphere(4);
+  const Mesh cage = cube(1.5);
+  const CageCheck own = check_cage(model, cage);
+  const double volume = model_hull_volume(model);
+  EXPECT_NEAR(volume, signed_volume(convex_hull(model.V)), 1e-12 * volume);
+  EXPECT_EQ(own.hull_volume_ratio, own.cage_volume / volume);
+  CheckOptions options;
+  std::promise<double> given;
+  given.set_value(2 * volume);
+  options.model_hull_volume = given.get_future().share();
+  const CageCheck c = check_cage(model, cage, options);
+  EXPECT_EQ(c.hull_volume_ratio, own.cage_volume / (2 * volume));
+  EXPECT_EQ(c.hausdorff_cage_to_model, own.hausdorff_cage_to_model);
 }
 
 TEST(Check, GivenModelBvhGivesTheSameResults) {
