@@ -306,29 +306,6 @@ void TriangleBvh::fit_slabs() {
   }
 }
 
-// Walks the nodes whose box passes node_test(box); calls visit(i) for each leaf slot i (triangle
-// order_[i]) of a leaf reached. visit returns false to stop the whole walk.
-template <class NodeTest, class LeafVisit>
-void TriangleBvh::traverse(NodeTest&& node_test, LeafVisit&& visit) const {
-  if (nodes_.empty()) return;
-  int stack[128];
-  int top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const Node& node = nodes_[stack[--top]];
-    if (!node_test(node.box)) continue;
-    if (node.count > 0) {
-      for (int i = node.first; i < node.first + node.count; ++i) {
-        if (!visit(i)) return;
-      }
-      continue;
-    }
-    const int self = static_cast<int>(&node - nodes_.data());
-    stack[top++] = node.right;
-    stack[top++] = self + 1;
-  }
-}
-
 TriangleBvh::Closest TriangleBvh::closest_point(const Vec3& p, double max_distance_sq) const {
   Closest best;
   best.distance_sq = max_distance_sq;
@@ -481,8 +458,7 @@ int TriangleBvh::triangle_within_face(const Vec3& a, const Vec3& b, const Vec3& 
     }
     return pair_within(a, b, c, p0, p1, p2, r);
   };
-  // The answer is whether any triangle passes, whatever the order: children are tested before
-  // they are stacked (a failing one costs no stack round trip) and the nearer one is walked
+  // The answer is whether any triangle passes, whatever the order: the nearer child is walked
   // first, where a triangle within r is likelier, so that the walk stops sooner.
   // A node whose slab lies more than r from the query on the slab's axis holds no triangle
   // within r either (the margin again covers rounding, the axis's length included).
@@ -496,40 +472,14 @@ int TriangleBvh::triangle_within_face(const Vec3& a, const Vec3& b, const Vec3& 
     return std::min({da, db, dc}) - node.hi > slab_limit ||
            node.lo - std::max({da, db, dc}) > slab_limit;
   };
-  auto node_passes = [&](const Node& node, double gap_sq) {
-    return gap_sq <= r2 && !slab_apart(node) && !(use_plane && node_beyond(node));
-  };
-  if (nodes_.empty() || !node_passes(nodes_[0], box_gap_sq(query, nodes_[0].box))) {
-    return -1;
-  }
-  int stack[128];
-  int top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const int index = stack[--top];
-    const Node& node = nodes_[index];
-    if (node.count > 0) {
-      for (int i = node.first; i < node.first + node.count; ++i) {
-        if (leaf_hit(i)) return order_[i];
-      }
-      continue;
-    }
-    const int left = index + 1, right = node.right;
-    const double gap_left = box_gap_sq(query, nodes_[left].box);
-    const double gap_right = box_gap_sq(query, nodes_[right].box);
-    const bool pass_left = node_passes(nodes_[left], gap_left);
-    const bool pass_right = node_passes(nodes_[right], gap_right);
-    if (pass_left && pass_right) {
-      const bool right_first = gap_right < gap_left;
-      stack[top++] = right_first ? left : right;
-      stack[top++] = right_first ? right : left;
-    } else if (pass_left) {
-      stack[top++] = left;
-    } else if (pass_right) {
-      stack[top++] = right;
-    }
-  }
-  return -1;
+  const int slot = walk(
+      [&](int index, double& gap_sq) {
+        const Node& node = nodes_[index];
+        gap_sq = box_gap_sq(query, node.box);
+        return gap_sq <= r2 && !slab_apart(node) && !(use_plane && node_beyond(node));
+      },
+      leaf_hit);
+  return slot < 0 ? -1 : order_[slot];
 }
 
 bool TriangleBvh::segment_within(const Vec3& p, const Vec3& q, double r) const {
@@ -537,55 +487,38 @@ bool TriangleBvh::segment_within(const Vec3& p, const Vec3& q, double r) const {
   query.extend(p);
   query.extend(q);
   const double r2 = r * r;
-  bool found = false;
-  traverse([&](const Aabb& box) { return box_gap_sq(query, box) <= r2; },
-           [&](int i) {
-             const Vec3 &p0 = corners_[i][0], &p1 = corners_[i][1], &p2 = corners_[i][2];
-             double d2 = 0;
-             if (!segment_intersects_triangle(p, q, p0, p1, p2)) {
-               d2 = std::min({point_triangle_distance_sq(p, p0, p1, p2),
-                              point_triangle_distance_sq(q, p0, p1, p2),
-                              segment_segment_distance_sq(p, q, p0, p1),
-                              segment_segment_distance_sq(p, q, p1, p2),
-                              segment_segment_distance_sq(p, q, p2, p0)});
-             }
-             if (d2 <= r2) {
-               found = true;
-               return false;
-             }
-             return true;
-           });
-  return found;
+  return walk([&](int node, double&) { return box_gap_sq(query, nodes_[node].box) <= r2; },
+              [&](int i) {
+                const Vec3 &p0 = corners_[i][0], &p1 = corners_[i][1], &p2 = corners_[i][2];
+                if (segment_intersects_triangle(p, q, p0, p1, p2)) return true;
+                return std::min({point_triangle_distance_sq(p, p0, p1, p2),
+                                 point_triangle_distance_sq(q, p0, p1, p2),
+                                 segment_segment_distance_sq(p, q, p0, p1),
+                                 segment_segment_distance_sq(p, q, p1, p2),
+                                 segment_segment_distance_sq(p, q, p2, p0)}) <= r2;
+              }) >= 0;
 }
 
 bool TriangleBvh::segment_hits(const Vec3& p, const Vec3& q) const {
   Aabb query;
   query.extend(p);
   query.extend(q);
-  bool found = false;
-  traverse([&](const Aabb& box) { return box_gap_sq(query, box) <= 0; },
-           [&](int i) {
-             const std::array<Vec3, 3>& t = corners_[i];
-             if (segment_intersects_triangle(p, q, t[0], t[1], t[2])) {
-               found = true;
-               return false;
-             }
-             return true;
-           });
-  return found;
+  return walk([&](int node, double&) { return box_gap_sq(query, nodes_[node].box) <= 0; },
+              [&](int i) {
+                const std::array<Vec3, 3>& t = corners_[i];
+                return segment_intersects_triangle(p, q, t[0], t[1], t[2]);
+              }) >= 0;
 }
 
 int TriangleBvh::count_ray_hits(const Vec3& origin, const Vec3& dir) const {
   const Vec3 inv = dir.cwiseInverse();
   int hits = 0;
-  traverse([&](const Aabb& box) { return ray_meets_box(origin, inv, box); },
-           [&](int i) {
-             const std::array<Vec3, 3>& t = corners_[i];
-             if (ray_hits_triangle(origin, dir, t[0], t[1], t[2])) {
-               ++hits;
-             }
-             return true;
-           });
+  walk([&](int node, double&) { return ray_meets_box(origin, inv, nodes_[node].box); },
+       [&](int i) {
+         const std::array<Vec3, 3>& t = corners_[i];
+         hits += ray_hits_triangle(origin, dir, t[0], t[1], t[2]);
+         return false;
+       });
   return hits;
 }
 

@@ -91,8 +91,12 @@ class TriangleBvh {
   void fill_leaf_slots();
   void refit_boxes();
   void fit_slabs();
-  template <class NodeTest, class LeafVisit>
-  void traverse(NodeTest&& node_test, LeafVisit&& visit) const;
+  // Depth first from the root: test(node, key) says whether a node may hold what is sought, and
+  // is asked before the node is stacked (a failing one costs no stack round trip); of two
+  // children that pass, the one of smaller key (the left one on a tie) is walked first.
+  // leaf(slot) returns true to stop the walk, which then returns that slot (-1: no leaf did).
+  template <class Test, class Leaf>
+  int walk(Test&& test, Leaf&& leaf) const;
 
   const Mesh* mesh_ = nullptr;
   std::vector<Node> nodes_;
@@ -117,13 +121,10 @@ class TriangleBvh {
   double coord_scale_ = 0;  // largest |x| + |y| + |z| of a corner: sets the slabs' rounding margin
 };
 
-template <class Visit>
-void TriangleBvh::for_each_near(const Aabb& box, double r, Visit&& visit) const {
-  if (nodes_.empty()) return;
-  const double r2 = r * r;
-  auto gap_sq = [&](const Aabb& b) { return box_gap_sq(box, b); };
-  if (gap_sq(nodes_[0].box) > r2) return;
-  // Children are tested before they are stacked: a failing one costs no stack round trip.
+template <class Test, class Leaf>
+int TriangleBvh::walk(Test&& test, Leaf&& leaf) const {
+  double key = 0;
+  if (nodes_.empty() || !test(0, key)) return -1;
   int stack[128];
   int top = 0;
   stack[top++] = 0;
@@ -132,13 +133,32 @@ void TriangleBvh::for_each_near(const Aabb& box, double r, Visit&& visit) const 
     const Node& node = nodes_[index];
     if (node.count > 0) {
       for (int i = node.first; i < node.first + node.count; ++i) {
-        if (gap_sq(slot_box(i)) <= r2 && !visit(order_[i])) return;
+        if (leaf(i)) return i;
       }
       continue;
     }
-    if (gap_sq(nodes_[node.right].box) <= r2) stack[top++] = node.right;
-    if (gap_sq(nodes_[index + 1].box) <= r2) stack[top++] = index + 1;
+    const int left = index + 1, right = node.right;
+    double key_left = 0, key_right = 0;
+    const bool pass_left = test(left, key_left);
+    const bool pass_right = test(right, key_right);
+    if (pass_left && pass_right) {
+      const bool right_first = key_right < key_left;
+      stack[top++] = right_first ? left : right;
+      stack[top++] = right_first ? right : left;
+    } else if (pass_left) {
+      stack[top++] = left;
+    } else if (pass_right) {
+      stack[top++] = right;
+    }
   }
+  return -1;
+}
+
+template <class Visit>
+void TriangleBvh::for_each_near(const Aabb& box, double r, Visit&& visit) const {
+  const double r2 = r * r;
+  walk([&](int node, double&) { return box_gap_sq(box, nodes_[node].box) <= r2; },
+       [&](int slot) { return box_gap_sq(box, slot_box(slot)) <= r2 && !visit(order_[slot]); });
 }
 
 }  // namespace autocage
