@@ -383,8 +383,9 @@ void forget_blockers(ContractCache& cache, const Mesh& net, const NetTopology& t
 
 // The nearest model points of `vertices` at their positions in `net` (infinitely far: no model).
 // warm: cache.closest holds model points near them (the nearest before a move), and the search
-// looks no further than those, which lets it drop most of the model at once; any bound gives the
-// same point, and a bound too short for rounding finds none and the search is made again.
+// looks no further than those, which lets it drop most of the model at once. A bound no shorter
+// than the distance gives the same point; one that rounding made shorter finds none, and the
+// search is made again without it.
 void update_closest(ContractCache& cache, const TriangleBvh& model, const Mesh& net,
                     const std::vector<int>& vertices, bool warm) {
 #pragma omp parallel for schedule(dynamic, 16)
