@@ -1,9 +1,7 @@
 // autocage: automatic cage generation (Kanaya et al.), from the command line.
 #include <malloc.h>
-#include <sys/mman.h>
 #include <unistd.h>
 
-#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -12,6 +10,7 @@
 
 #include "cli/commands.h"
 #include "core/errors.h"
+#include "core/memory.h"
 
 namespace {
 
@@ -37,25 +36,17 @@ Exit codes: 0 success, 1 failure (including an invalid cage), 2 bad input or usa
 // the faults saved).
 constexpr size_t kPrefaultBytes = 8 << 20;
 
-// Makes the first `bytes` of the heap resident in one call. On a virtual machine the first touch
-// of each 4 KB page is a trap that costs about 13 us, and the start of the heap, below its first
-// 2 MB boundary, gets no huge pages: generate --faces 300 on the 23k cow took 700-1070 page
-// faults, most of them there (the model, its BVH), and takes 350 with this. The block goes back to
-// malloc, which keeps it (M_TRIM_THRESHOLD) for what comes next. Median of 16 alternating runs:
-// 23k cow 0.184 -> 0.178 s, 51k fandisk 0.176 -> 0.171 s. A hint to the kernel only: where it is
-// not supported nothing changes.
+// Makes the first `bytes` of the heap resident in one call (back_at_once). On a virtual machine
+// the first touch of each 4 KB page is a trap that costs about 13 us, and the start of the heap,
+// below its first 2 MB boundary, gets no huge pages: generate --faces 300 on the 23k cow took
+// 700-1070 page faults, most of them there (the model, its BVH), and takes 350 with this. The
+// block goes back to malloc, which keeps it (M_TRIM_THRESHOLD) for what comes next. Median of 16
+// alternating runs: 23k cow 0.184 -> 0.178 s, 51k fandisk 0.176 -> 0.171 s.
 void prefault_heap(size_t bytes) {
-#ifdef MADV_POPULATE_WRITE
   void* block = malloc(bytes);
   if (!block) return;
-  const uintptr_t page = static_cast<uintptr_t>(sysconf(_SC_PAGESIZE));
-  const uintptr_t begin = (reinterpret_cast<uintptr_t>(block) + page - 1) & ~(page - 1);
-  const uintptr_t end = (reinterpret_cast<uintptr_t>(block) + bytes) & ~(page - 1);
-  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_WRITE);
+  autocage::back_at_once(block, bytes);
   free(block);
-#else
-  (void)bytes;
-#endif
 }
 
 }  // namespace

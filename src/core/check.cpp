@@ -1344,7 +1344,7 @@ double model_hull_volume(const Mesh& model) {
     return signed_volume(
         convex_hull(drop_inside_sample_hull(hull_candidates(model.V, margin), margin)));
   } catch (const Error&) {
-    return CageCheck::kNaN;  // a flat model has no hull volume: the ratio stays NaN
+    return kNaN;  // a flat model has no hull volume: the ratio stays NaN
   }
 }
 

@@ -22,7 +22,6 @@
 
 #include <fcntl.h>
 #include <locale.h>
-#include <sys/mman.h>
 #include <sys/stat.h>
 #include <tiny_obj_loader.h>
 #include <unistd.h>
@@ -43,6 +42,7 @@
 #include <string_view>
 
 #include "core/errors.h"
+#include "core/memory.h"
 
 namespace autocage {
 namespace {
@@ -245,25 +245,6 @@ void reject_binary(std::string_view text, const std::string& name, const char* f
   throw InputError(name,
                    std::string("binary data (byte ") + byte + ") in a text " + format + " file",
                    line_of(text, bad));
-}
-
-// Memory a reader fills at once is asked for in 2 MB pages and populated in one call: a fresh
-// 4 KB page costs a fault on first touch, about 13 us on the virtual machines we measure on, so
-// faults on the 40 MB of a 1M-face OFF file and the 22 MB of its mesh took longer (0.25 s) than
-// parsing them. Both are hints to the kernel, which changes nothing else; small blocks are left
-// alone.
-void back_at_once(void* data, size_t bytes) {
-#if defined(MADV_HUGEPAGE) && defined(MADV_POPULATE_WRITE)
-  static const uintptr_t page = static_cast<uintptr_t>(::sysconf(_SC_PAGESIZE));
-  const uintptr_t begin = (reinterpret_cast<uintptr_t>(data) + page - 1) & ~(page - 1);
-  const uintptr_t end = (reinterpret_cast<uintptr_t>(data) + bytes) & ~(page - 1);
-  if (end < begin + (1u << 20)) return;
-  ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-  ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_WRITE);
-#else
-  (void)data;
-  (void)bytes;
-#endif
 }
 
 // vector::reserve with the first `backed` elements of the new block backed at once.
