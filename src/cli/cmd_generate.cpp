@@ -30,7 +30,10 @@ void print_help() {
       "  --params FILE.json  parameters as a JSON object {\"name\": value}; flags override it\n"
       "  --report FILE.json  every parameter, every stage's figures and the energy per iteration\n"
       "  -v, --verbose       one line per contraction iteration\n"
-      "  --no-check          skip the final validation (see autocage check)\n\n"
+      "  --no-check          skip the final validation (see autocage check)\n"
+      "  --measure           also measure the cage's distances to the model (Hausdorff both "
+      "ways,\n"
+      "                      mean distance), as autocage check does, for stderr and the report\n\n"
       "The cage is validated at the end (closed, manifold, outward, no self-intersection, no\n"
       "contact, the model inside); if it is not valid nothing is written and the exit code is "
       "1.\n\n"
@@ -50,7 +53,7 @@ int cmd_generate(const Argv& argv) {
   }
   std::set<std::string> valued = {"-o", "--output", "--params", "--report"};
   for (const OptionInfo& o : option_list()) valued.insert("--" + o.name);
-  const Args args(argv, valued, {"-v", "--verbose", "--no-check"});
+  const Args args(argv, valued, {"-v", "--verbose", "--no-check", "--measure"});
   args.expect_positionals(1, 1, "one MODEL");
   const std::string model_path = args.positionals()[0];
   const auto output = args.get("-o") ? args.get("-o") : args.get("--output");
@@ -114,13 +117,19 @@ int cmd_generate(const Argv& argv) {
   if (validate) {
     CheckOptions check_options;
     check_options.model_hull_volume = hull_volume;
+    // Validity needs none of the distances, which took most of the check's time (on the
+    // 23k-face cow 8 of its 12 ms, on the 73k-face mushroom 23 of 30).
+    check_options.distances = args.has("--measure");
     const CageCheck check =
         check_cage(pipeline.model(), pipeline.model_bvh(), cage, check_options);
     report["check"] = check_to_json(check);
-    std::fprintf(stderr,
-                 "check: %s; %d faces, volume ratio %.3f (to hull %.3f), Hausdorff %.4f (%.3f s)\n",
+    char hausdorff[64] = "";
+    if (check_options.distances) {
+      std::snprintf(hausdorff, sizeof hausdorff, ", Hausdorff %.4f", check.hausdorff_cage_to_model);
+    }
+    std::fprintf(stderr, "check: %s; %d faces, volume ratio %.3f (to hull %.3f)%s (%.3f s)\n",
                  check.valid() ? "valid" : "NOT valid", check.faces, check.volume_ratio,
-                 check.hull_volume_ratio, check.hausdorff_cage_to_model, check.seconds);
+                 check.hull_volume_ratio, hausdorff, check.seconds);
     if (!check.valid()) {
       if (auto path = args.get("--report")) write_file_atomic(*path, report.dump(2) + "\n");
       throw Error(*output + ": not written, the cage is not valid: " + check.reason);

@@ -523,15 +523,15 @@ std::vector<ModelPoint> model_points(const Mesh& model, const std::vector<Vec3>&
 // Checks 6 and 7 by the model's pieces (faces joined at shared vertices), for a closed cage that
 // keeps more than on_surface from every model triangle: a piece then lies in one region of space
 // the cage's surface leaves, so one vertex tells the side of all its vertices and surface
-// samples. True when every piece, and every vertex of no face, is inside; then dist (by point:
-// model vertices, then samples) holds the exact distances to the cage of the points that may be
-// the farthest, and NaN for points no farther than those. False when some piece is not inside,
-// or the pieces are so many that the point-by-point pass costs less: that pass then says what is
-// where.
+// samples. True when every piece, and every vertex of no face, is inside; then, if `measure`,
+// dist (by point: model vertices, then samples) holds the exact distances to the cage of the
+// points that may be the farthest, and NaN for points no farther than those. False when some
+// piece is not inside, or the pieces are so many that the point-by-point pass costs less: that
+// pass then says what is where.
 constexpr int kMostPieces = 4096;
 bool inside_by_pieces(const Mesh& model, const std::vector<Vec3>& samples,
                       const TriangleBvh& cage_bvh, double on_surface, double near_surface,
-                      double rounding, std::vector<double>& dist) {
+                      double rounding, bool measure, std::vector<double>& dist) {
   const int nv = static_cast<int>(model.V.size());
   const int nm = nv + static_cast<int>(samples.size());
   std::vector<int> parent(nv, -1);  // -1: in no face
@@ -563,6 +563,7 @@ bool inside_by_pieces(const Mesh& model, const std::vector<Vec3>& samples,
     inside[i] = locate_point(cage_bvh, p, d, on_surface, near_surface) == Where::Inside;
   }
   if (std::find(inside.begin(), inside.end(), 0) != inside.end()) return false;
+  if (!measure) return true;
   // The farthest: a floor from an even subsample of the points, then exactly every point that
   // may be farther (measure_farthest).
   std::vector<ModelPoint> points = model_points(model, samples);
@@ -637,6 +638,16 @@ struct Piece {
   std::array<Vec3, 3> corner;
   double reach;  // an upper bound on its centroid's distance
 };
+
+// The least distance from the cage's vertices to the model: an upper bound on the distance
+// between the surfaces, which is all the contact test needs (CheckOptions::distances false).
+double nearest_vertex_distance(const Mesh& cage, const TriangleBvh& model_bvh) {
+  const int n = static_cast<int>(cage.V.size());
+  std::vector<double> d(n);
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
+  for (int v = 0; v < n; ++v) d[v] = model_bvh.closest_point(cage.V[v]).distance_sq;
+  return n == 0 ? kInf : std::sqrt(*std::min_element(d.begin(), d.end()));
+}
 
 // tolerance: absolute. target: about this many pieces in all for the mean (faces are split
 // evenly to that density first, whatever their distance). rounding: absolute.
@@ -1153,8 +1164,12 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
       1e-9 * (diagonal + both.min.cwiseAbs().cwiseMax(both.max.cwiseAbs()).maxCoeff());
   CageDistances cage_dist;
   if (!model.F.empty()) {
-    cage_dist = measure_cage_to_model(cage, model_bvh, options.cage_samples,
-                                      options.hausdorff_tolerance * diagonal, rounding);
+    if (options.distances) {
+      cage_dist = measure_cage_to_model(cage, model_bvh, options.cage_samples,
+                                        options.hausdorff_tolerance * diagonal, rounding);
+    } else {
+      cage_dist.nearest = nearest_vertex_distance(cage, model_bvh);
+    }
   }
 
   lap("cage_to_model");
@@ -1230,9 +1245,9 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
   std::vector<Where> where(nm, Where::Inside);
   const double on_surface = kOnSurface * diagonal, near_surface = kNearSurface * diagonal;
   double farthest = -kInf, nearest = kInf;
-  const bool by_pieces =
-      cage_closed && surface_min > on_surface + rounding &&
-      inside_by_pieces(model, samples, cage_bvh, on_surface, near_surface, rounding, model_dist);
+  const bool by_pieces = cage_closed && surface_min > on_surface + rounding &&
+                         inside_by_pieces(model, samples, cage_bvh, on_surface, near_surface,
+                                          rounding, options.distances, model_dist);
   if (!by_pieces) {
     std::fill(model_dist.begin(), model_dist.end(), kNaN);
     std::vector<ModelPoint> points = model_points(model, samples);
@@ -1243,10 +1258,11 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
 #pragma omp parallel if (nm > kParallelMin)
 #pragma omp single
     locate_group(query, 0, nm, box, 0, nullptr);
-    // Exact distances where a ball's bounds leave the largest open. The largest lower bound is at
-    // most the largest distance, so a point whose upper bound is below it (with room for rounding)
-    // cannot be the farthest, and every point that can be is measured. (The smallest needs no such
-    // care: the exact minimum is the contact test's.)
+    // Exact distances where a ball's bounds leave the largest open, for the farthest (only the
+    // distances need them). The largest lower bound is at most the largest distance, so a point
+    // whose upper bound is below it (with room for rounding) cannot be the farthest, and every
+    // point that can be is measured. (The smallest needs no such care: the exact minimum is the
+    // contact test's.)
     double threshold = -kInf;
     for (int i = 0; i < nm; ++i) {
       if (std::isnan(model_dist[i])) {
@@ -1256,7 +1272,7 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
         nearest = std::min(nearest, model_dist[i]);
       }
     }
-    {
+    if (options.distances) {
       std::vector<ModelPoint> open;
       for (int i = 0; i < nm; ++i) {
         if (std::isnan(model_dist[i]) && upper[i] + rounding > threshold) {
@@ -1304,11 +1320,13 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
   out.min_distance = std::min({cage_dist.nearest, nearest, surface_min});
   if (std::isinf(out.min_distance)) out.min_distance = kNaN;
   // Measures.
-  if (!model.F.empty()) {
-    out.hausdorff_cage_to_model = cage_dist.farthest / diagonal;
-    out.mean_distance_cage_to_model = cage_dist.mean / diagonal;
+  if (options.distances) {
+    if (!model.F.empty()) {
+      out.hausdorff_cage_to_model = cage_dist.farthest / diagonal;
+      out.mean_distance_cage_to_model = cage_dist.mean / diagonal;
+    }
+    out.hausdorff_model_to_cage = farthest / diagonal;
   }
-  out.hausdorff_model_to_cage = farthest / diagonal;
   measure_triangle_shapes(cage, out);
 
   const EdgeCounts model_edges = count_edges(model);

@@ -50,6 +50,10 @@ struct CheckOptions {
                                // whose centroids give the mean distance cage->model
   double hausdorff_tolerance = 1e-4;  // of the diagonal: the Hausdorff distance cage->model found
                                       // is at most this much below the true one
+  // The distances from the cage to the model and back (Hausdorff both ways, the mean distance);
+  // false: validity only (every check as with them, the same results), and those figures are NaN.
+  // Most of the check's time on a cage of a few hundred faces.
+  bool distances = true;
   // model_hull_volume(model), when the caller has it made already (valid()), say while a core
   // was idle; else the check makes it, beside its other work.
   std::shared_future<double> model_hull_volume;

@@ -606,6 +606,67 @@ TEST(Check, GivenModelBvhGivesTheSameResults) {
   EXPECT_THROW(check_cage(other, bvh, cage), Error);
 }
 
+TEST(Check, ValidityWithoutTheDistancesIsTheSame) {
+  // Valid cages, and ones that fail each way (contact at a point and within the clearance, model
+  // vertices outside, self-intersection, not closed, a model piece outside, which sends the
+  // inside test point by point): without the distances every check finds the same, and the
+  // distances are not given.
+  const Mesh sphere = test::make_octahedron_sphere(3);
+  Mesh dented = cube(1.5);
+  dented.V[7] = Vec3(0.5, 0.5, 0.5);
+  Mesh folded = cube(1.5);
+  folded.V[7] = Vec3(-2.5, -2.5, -2.5);
+  Mesh open = cube(1.5);
+  open.F.pop_back();
+  Mesh touching = box_with_fan(2);
+  touching.V[8] = Vec3(1, 0, 0);
+  Mesh near_miss = box_with_fan(2);
+  near_miss.V[8] = Vec3(1.01, 0, 0);
+  const Mesh beside = merge(test::make_octahedron_sphere(3, 0.5),
+                            test::make_octahedron_sphere(2, 0.3, Vec3(2.5, 0, 0)));
+  const Mesh bunny = read_mesh(AUTOCAGE_ASSETS "/bunny.obj");
+  const Aabb b = bounding_box(bunny.V);
+  const Vec3 pad = Vec3::Constant(0.02 * b.diagonal());
+  struct Case {
+    const Mesh model, cage;
+    double clearance;
+  };
+  const std::vector<Case> cases = {
+      {sphere, cube(1.5), 0},  {sphere, test::make_octahedron_sphere(2, 1.1), 0},
+      {sphere, dented, 0},     {sphere, folded, 0},
+      {sphere, open, 0},       {cube(1), touching, 0},
+      {cube(1), near_miss, 0}, {cube(1), near_miss, 0.01},
+      {beside, cube(1.0), 0},  {bunny, box(b.min - pad, b.max + pad), 0.001}};
+  int valid = 0;
+  for (size_t i = 0; i < cases.size(); ++i) {
+    SCOPED_TRACE(i);
+    CheckOptions options;
+    options.clearance = cases[i].clearance;
+    const CageCheck all = check_cage(cases[i].model, cases[i].cage, options);
+    options.distances = false;
+    const CageCheck some = check_cage(cases[i].model, cases[i].cage, options);
+    valid += all.valid();
+    EXPECT_EQ(all.status, some.status);
+    EXPECT_EQ(all.detail, some.detail);
+    EXPECT_EQ(all.reason, some.reason);
+    EXPECT_EQ(all.intersecting_pairs, some.intersecting_pairs);
+    EXPECT_EQ(all.contact_faces, some.contact_faces);
+    EXPECT_EQ(all.vertices_outside, some.vertices_outside);
+    EXPECT_EQ(all.vertices_on_boundary, some.vertices_on_boundary);
+    EXPECT_EQ(all.samples_outside, some.samples_outside);
+    // The least distance is the exact one between the surfaces, or a point's distance a rounding
+    // error below it, which only the search of the distances finds.
+    EXPECT_NEAR(all.min_distance, some.min_distance, 1e-12 * all.diagonal);
+    EXPECT_TRUE(all.hull_volume_ratio == some.hull_volume_ratio ||
+                (std::isnan(all.hull_volume_ratio) && std::isnan(some.hull_volume_ratio)));
+    EXPECT_TRUE(std::isfinite(all.hausdorff_cage_to_model));
+    EXPECT_TRUE(std::isnan(some.hausdorff_cage_to_model));
+    EXPECT_TRUE(std::isnan(some.hausdorff_model_to_cage));
+    EXPECT_TRUE(std::isnan(some.mean_distance_cage_to_model));
+  }
+  EXPECT_EQ(valid, 4);  // the two around the sphere, the near miss without clearance, the bunny's
+}
+
 TEST(Check, JsonAndTextReports) {
   const Mesh model = test::make_octahedron_sphere(2);
   Mesh cage = cube(1.5);
