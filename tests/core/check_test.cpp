@@ -82,11 +82,22 @@ const std::vector<CheckKind> kAll = {CheckKind::Closed,       CheckKind::Manifol
                                      CheckKind::NoContact,    CheckKind::VerticesInside,
                                      CheckKind::SamplesInside};
 
-// Two checks of the same cage found the same: reason, counts and distances.
-void expect_same_findings(const CageCheck& a, const CageCheck& b) {
+// Two checks of the same cage found the same: every check's outcome and detail, the reason and
+// the counts.
+void expect_same_validity(const CageCheck& a, const CageCheck& b) {
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.detail, b.detail);
   EXPECT_EQ(a.reason, b.reason);
-  EXPECT_EQ(a.vertices_outside, b.vertices_outside);
+  EXPECT_EQ(a.intersecting_pairs, b.intersecting_pairs);
   EXPECT_EQ(a.contact_faces, b.contact_faces);
+  EXPECT_EQ(a.vertices_outside, b.vertices_outside);
+  EXPECT_EQ(a.vertices_on_boundary, b.vertices_on_boundary);
+  EXPECT_EQ(a.samples_outside, b.samples_outside);
+}
+
+// The same, and the same distances.
+void expect_same_findings(const CageCheck& a, const CageCheck& b) {
+  expect_same_validity(a, b);
   EXPECT_EQ(a.min_distance, b.min_distance);
   EXPECT_EQ(a.hausdorff_cage_to_model, b.hausdorff_cage_to_model);
   EXPECT_EQ(a.hausdorff_model_to_cage, b.hausdorff_model_to_cage);
@@ -437,8 +448,6 @@ TEST(Check, ResultsDoNotDependOnTheThreadCount) {
   EXPECT_EQ(two.threads, 2);
   EXPECT_GT(one.vertices_outside, 0);
   expect_same_findings(one, two);
-  EXPECT_EQ(one.samples_outside, two.samples_outside);
-  EXPECT_EQ(one.intersecting_pairs, two.intersecting_pairs);
 }
 
 // Point by point, without any structure: is p inside the closed mesh (odd winding number), and
@@ -646,14 +655,7 @@ TEST(Check, ValidityWithoutTheDistancesIsTheSame) {
     options.distances = false;
     const CageCheck some = check_cage(cases[i].model, cases[i].cage, options);
     valid += all.valid();
-    EXPECT_EQ(all.status, some.status);
-    EXPECT_EQ(all.detail, some.detail);
-    EXPECT_EQ(all.reason, some.reason);
-    EXPECT_EQ(all.intersecting_pairs, some.intersecting_pairs);
-    EXPECT_EQ(all.contact_faces, some.contact_faces);
-    EXPECT_EQ(all.vertices_outside, some.vertices_outside);
-    EXPECT_EQ(all.vertices_on_boundary, some.vertices_on_boundary);
-    EXPECT_EQ(all.samples_outside, some.samples_outside);
+    expect_same_validity(all, some);
     // The least distance is the exact one between the surfaces, or a point's distance a rounding
     // error below it, which only the search of the distances finds.
     EXPECT_NEAR(all.min_distance, some.min_distance, 1e-12 * all.diagonal);
