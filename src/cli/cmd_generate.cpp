@@ -120,8 +120,7 @@ int cmd_generate(const Argv& argv) {
     // Validity needs none of the distances, which took most of the check's time (on the
     // 23k-face cow 8 of its 12 ms, on the 73k-face mushroom 23 of 30).
     check_options.distances = args.has("--measure");
-    const CageCheck check =
-        check_cage(pipeline.model(), pipeline.model_bvh(), cage, check_options);
+    const CageCheck check = check_cage(pipeline.model(), pipeline.model_bvh(), cage, check_options);
     report["check"] = check_to_json(check);
     char hausdorff[64] = "";
     if (check_options.distances) {

@@ -639,14 +639,13 @@ struct Piece {
   double reach;  // an upper bound on its centroid's distance
 };
 
-// The least distance from the cage's vertices to the model: an upper bound on the distance
-// between the surfaces, which is all the contact test needs (CheckOptions::distances false).
-double nearest_vertex_distance(const Mesh& cage, const TriangleBvh& model_bvh) {
+// The distance from each of the cage's vertices to the model.
+std::vector<double> vertex_distances(const Mesh& cage, const TriangleBvh& model_bvh) {
   const int n = static_cast<int>(cage.V.size());
-  std::vector<double> d(n);
+  std::vector<double> dist(n, kInf);
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (int v = 0; v < n; ++v) d[v] = model_bvh.closest_point(cage.V[v]).distance_sq;
-  return n == 0 ? kInf : std::sqrt(*std::min_element(d.begin(), d.end()));
+  for (int v = 0; v < n; ++v) dist[v] = std::sqrt(model_bvh.closest_point(cage.V[v]).distance_sq);
+  return dist;
 }
 
 // tolerance: absolute. target: about this many pieces in all for the mean (faces are split
@@ -655,14 +654,10 @@ CageDistances measure_cage_to_model(const Mesh& cage, const TriangleBvh& model_b
                                     double tolerance, double rounding) {
   CageDistances out;
   const Mesh& model = model_bvh.mesh();
-  const int nf = static_cast<int>(cage.F.size()), ncv = static_cast<int>(cage.V.size());
+  const int nf = static_cast<int>(cage.F.size());
   // The cage's vertices first: the farthest point is often one of them, and a good lower bound
   // from the start prunes most pieces at once.
-  std::vector<double> vertex_dist(ncv, kInf);
-#pragma omp parallel for schedule(static) if (ncv > kParallelMin)
-  for (int v = 0; v < ncv; ++v) {
-    vertex_dist[v] = std::sqrt(model_bvh.closest_point(cage.V[v]).distance_sq);
-  }
+  const std::vector<double> vertex_dist = vertex_distances(cage, model_bvh);
   for (double x : vertex_dist) {
     out.farthest = std::max(out.farthest, x);
     out.nearest = std::min(out.nearest, x);
@@ -1168,7 +1163,11 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
       cage_dist = measure_cage_to_model(cage, model_bvh, options.cage_samples,
                                         options.hausdorff_tolerance * diagonal, rounding);
     } else {
-      cage_dist.nearest = nearest_vertex_distance(cage, model_bvh);
+      // The least distance of a vertex bounds the distance between the surfaces from above,
+      // which is all the contact test needs.
+      for (double d : vertex_distances(cage, model_bvh)) {
+        cage_dist.nearest = std::min(cage_dist.nearest, d);
+      }
     }
   }
 
@@ -1356,9 +1355,8 @@ double model_hull_volume(const Mesh& model) {
   try {
     // Above the rounding of a plane test (which grows with the coordinates): a point is dropped
     // only when certainly inside.
-    const double margin =
-        1e-9 * ((box.diagonal() > 0 ? box.diagonal() : 1.0) +
-                box.min.cwiseAbs().cwiseMax(box.max.cwiseAbs()).maxCoeff());
+    const double margin = 1e-9 * ((box.diagonal() > 0 ? box.diagonal() : 1.0) +
+                                  box.min.cwiseAbs().cwiseMax(box.max.cwiseAbs()).maxCoeff());
     return signed_volume(
         convex_hull(drop_inside_sample_hull(hull_candidates(model.V, margin), margin)));
   } catch (const Error&) {
