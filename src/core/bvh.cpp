@@ -17,14 +17,6 @@ namespace autocage {
 
 namespace {
 
-Aabb triangle_box(const Vec3& a, const Vec3& b, const Vec3& c) {
-  Aabb box;
-  box.extend(a);
-  box.extend(b);
-  box.extend(c);
-  return box;
-}
-
 // point_box_distance_sq of geometry.h, the same arithmetic, inlined in the traversal loops that
 // call it millions of times (box_gap_sq, its box to box sibling, is TriangleBvh's).
 inline double point_gap_sq(const Vec3& p, const Aabb& b) {

@@ -2,12 +2,7 @@
 // 2000). Collapsing edge (u, v) to a new point w replaces the faces around u and v by a fan
 // around w. If w lies on the outer side of the plane of every replaced face, the new fan encloses
 // the old surface, so whatever was inside stays inside and keeps at least its distance to the
-// cage. Among such w, the one adding the least volume is a linear program: the volume is linear in
-// w (its gradient is the vector area of the fan's boundary), the constraints are half-spaces. With
-// a dozen planes the optimum is found at a vertex of the feasible region: the answer is defined as
-// what trying every plane triple gives (ties to the point nearest the edge's midpoint), and is
-// found by a simplex walk to the optimal vertex, whose multipliers confine every near-optimal
-// point to a tiny box; only the triples of the planes that reach that box are then tried.
+// cage. The w that adds the least volume is a small linear program (collapse_placement.h).
 //
 // Edges are taken cheapest first from a priority queue. Every edge holds one live token: a queued
 // entry, priced with its vertices' version numbers, or a parked record (the edge could not
@@ -17,9 +12,8 @@
 // collapses is priced once), and parked edges there are queued again.
 //
 // Dense input (tens of thousands of faces, large exactly coplanar regions) is kept fast by:
-// - a bounding volume hierarchy over the live cage faces for the self-intersection test, whose
-//   boxes only grow as faces change (a changed face widens the boxes above it) and which is
-//   rebuilt whenever half of the faces it was built on have gone; one query per collapse;
+// - a box hierarchy over the live cage faces for the self-intersection test (face_tree.h), rebuilt
+//   whenever half of the faces it was built on have gone; one query per collapse;
 // - a flat fast path: when every face around the edge lies in one axis-aligned plane (exactly, as
 //   on a voxel shell), w is the edge's midpoint at zero cost without the linear program and, if
 //   no new triangle flips, the new fan covers exactly the old faces, so no face of the cage can
@@ -27,11 +21,7 @@
 //   end whose other end's faces lie in one such plane (a crease vertex taking a flat neighbour);
 // - an edge proven stuck (two faces of its star facing apart) stays parked, unpriced, until one
 //   of those faces changes;
-// - in the linear program, the walk and the box above (see solve_placement()); where they cannot
-//   prove the answer (few planes, no start, a degenerate optimum, a near-tie at its edge), every
-//   triple is tried, but a pair of planes whose line has no feasible point within reach skips its
-//   triples, and so does a triple whose third plane meets that line outside its feasible part
-//   (with a slack far above rounding: the answer is the one trying every triple gives);
+// - the linear program's fast search (solve_collapse_placement());
 // - each face's plane is kept, and computed again only when the face changes;
 // - no allocation in the loop: scratch buffers and stamp marks are reused;
 // - two threads: a cage of thousands of faces is decimated in two halves at once, each kept to
@@ -45,601 +35,14 @@
 #include <memory>
 #include <queue>
 
+#include "core/collapse_placement.h"
+#include "core/face_tree.h"
 #include "core/geometry.h"
+#include "core/stamp_marks.h"
 
 namespace autocage {
 
 namespace {
-
-struct Plane {
-  Vec3 n;    // unit outward normal
-  double d;  // n . x = d on the plane
-};
-
-bool boxes_overlap(const Aabb& a, const Aabb& b) {
-  return (a.min.array() <= b.max.array()).all() && (b.min.array() <= a.max.array()).all();
-}
-
-Aabb triangle_box(const Vec3& a, const Vec3& b, const Vec3& c) {
-  Aabb box;
-  box.min = a.cwiseMin(b).cwiseMin(c);
-  box.max = a.cwiseMax(b).cwiseMax(c);
-  return box;
-}
-
-// Boxes of the live faces in a hierarchy (median splits, leaves of a few faces) whose node boxes
-// only grow: when a face changes, the boxes above it widen until one already holds the new box.
-// Dead faces stay in their leaves and are skipped. Rebuilt by the owner when the boxes have grown
-// loose.
-class FaceTree {
- public:
-  void build(const std::vector<Aabb>& boxes, const std::vector<char>& alive) {
-    boxes_ = boxes;
-    alive_ = &alive;
-    items_.clear();
-    for (size_t f = 0; f < boxes.size(); ++f) {
-      if (alive[f]) items_.push_back(static_cast<int>(f));
-    }
-    leaf_of_.assign(boxes.size(), -1);
-    nodes_.clear();
-    centroids_.resize(boxes.size());
-    for (int f : items_) centroids_[f] = boxes_[f].center();
-    if (!items_.empty()) build_node(0, static_cast<int>(items_.size()), -1);
-  }
-
-  const Aabb& box(int f) const { return boxes_[f]; }
-
-  void set_box(int f, const Aabb& box) {
-    boxes_[f] = box;
-    for (int n = leaf_of_[f]; n >= 0; n = nodes_[n].parent) {
-      Aabb& b = nodes_[n].box;
-      if ((b.min.array() <= box.min.array()).all() && (box.max.array() <= b.max.array()).all()) {
-        break;  // and so do the boxes above
-      }
-      b.extend(box);
-    }
-  }
-
-  /// Calls visit(f) for every live face whose box meets `query`; true as soon as a visit is.
-  template <class Visit>
-  bool any_of(const Aabb& query, Visit&& visit) {
-    if (nodes_.empty()) return false;
-    stack_.clear();
-    stack_.push_back(0);
-    while (!stack_.empty()) {
-      const int n = stack_.back();
-      stack_.pop_back();
-      const Node& node = nodes_[n];
-      if (!boxes_overlap(node.box, query)) continue;
-      if (node.count > 0) {
-        for (int i = node.first; i < node.first + node.count; ++i) {
-          const int f = items_[i];
-          if ((*alive_)[f] && boxes_overlap(boxes_[f], query) && visit(f)) return true;
-        }
-      } else {
-        stack_.push_back(node.right);
-        stack_.push_back(n + 1);
-      }
-    }
-    return false;
-  }
-
- private:
-  struct Node {
-    Aabb box;
-    int first = 0;   // leaf: first index into items_
-    int count = 0;   // leaf: number of faces; 0 for an inner node
-    int right = -1;  // inner: the right child (the left one follows the node)
-    int parent = -1;
-  };
-
-  int build_node(int begin, int end, int parent) {
-    const int index = static_cast<int>(nodes_.size());
-    nodes_.emplace_back();
-    nodes_[index].parent = parent;
-    Aabb box, centres;
-    for (int i = begin; i < end; ++i) {
-      box.extend(boxes_[items_[i]]);
-      centres.extend(centroids_[items_[i]]);
-    }
-    nodes_[index].box = box;
-    if (end - begin <= kLeafSize) {
-      nodes_[index].first = begin;
-      nodes_[index].count = end - begin;
-      for (int i = begin; i < end; ++i) leaf_of_[items_[i]] = index;
-      return index;
-    }
-    int axis;
-    centres.extent().maxCoeff(&axis);
-    const int middle = (begin + end) / 2;
-    std::nth_element(items_.begin() + begin, items_.begin() + middle, items_.begin() + end,
-                     [&](int a, int b) {
-                       const double ca = centroids_[a][axis], cb = centroids_[b][axis];
-                       return ca < cb || (ca == cb && a < b);
-                     });
-    build_node(begin, middle, index);
-    const int right = build_node(middle, end, index);
-    nodes_[index].right = right;
-    return index;
-  }
-
-  static constexpr int kLeafSize = 4;
-  std::vector<Aabb> boxes_;  // by face; may be stale for dead faces
-  const std::vector<char>* alive_ = nullptr;
-  std::vector<Vec3> centroids_;
-  std::vector<int> items_;
-  std::vector<int> leaf_of_;
-  std::vector<Node> nodes_;
-  std::vector<int> stack_;
-};
-
-// Marks on vertices or faces that are all cleared at once by moving to a new stamp.
-class Marks {
- public:
-  explicit Marks(size_t n = 0) : stamp_(n, 0) {}
-  void clear() { ++current_; }
-  void set(int i) { stamp_[i] = current_; }
-  bool test(int i) const { return stamp_[i] == current_; }
-  // Sets the mark and says whether it was already set.
-  bool test_and_set(int i) {
-    const bool was = stamp_[i] == current_;
-    stamp_[i] = current_;
-    return was;
-  }
-
- private:
-  std::vector<unsigned> stamp_;
-  unsigned current_ = 1;
-};
-
-struct Candidate {
-  double cost = std::numeric_limits<double>::infinity();
-  Vec3 w = Vec3::Zero();
-  bool feasible = false;
-  bool every_triple = false;  // solve_placement() tried every triple
-};
-
-// The least-volume point outside all planes, or infeasible, by trying every plane triple in
-// order. `g` is the volume gradient. It defines the answer; solve_placement() finds it faster.
-Candidate enumerate_placement(const std::vector<Plane>& planes, const Vec3& g, const Vec3& mid,
-                              double scale, const Vec3 (&fallbacks)[3]) {
-  const double tol = 1e-9 * scale;
-  // Which plane rejects a point decides nothing but the time: the one that rejected the last
-  // point is tried first (neighbouring vertices of the arrangement tend to fail the same plane).
-  size_t first = 0;
-  auto feasible = [&](const Vec3& w) {
-    if (first < planes.size() && planes[first].n.dot(w) < planes[first].d - tol) return false;
-    for (size_t p = 0; p < planes.size(); ++p) {
-      if (planes[p].n.dot(w) < planes[p].d - tol) {
-        first = p;
-        return false;
-      }
-    }
-    return true;
-  };
-  Candidate best;
-  // Ties (flat regions) go to the point nearest the edge's midpoint.
-  const double tie = 1e-12 * scale * scale * scale;
-  const double reach = 4 * scale;
-  // |w - mid| > reach without the square root where the squared length settles it either way
-  // (the relative margins dwarf rounding), so the answer is the square root's.
-  const double far_sq = reach * reach * (1 + 1e-9), near_sq = reach * reach * (1 - 1e-9);
-  auto consider = [&](const Vec3& w) {
-    const double off_sq = (w - mid).squaredNorm();
-    if (off_sq > far_sq || (off_sq >= near_sq && (w - mid).norm() > reach)) return;
-    const double cost = g.dot(w - mid);
-    const bool better = !best.feasible || cost < best.cost - tie ||
-                        (cost <= best.cost + tie && off_sq < (best.w - mid).squaredNorm());
-    // The feasibility test (a pass over all planes) only for a point that would win.
-    if (!better || !feasible(w)) return;
-    best.cost = cost;
-    best.w = w;
-    best.feasible = true;
-  };
-  for (const Vec3& w : fallbacks) consider(w);
-  const size_t n = planes.size();
-  double d_max = 0;
-  for (const Plane& p : planes) d_max = std::max(d_max, std::abs(p.d));
-  const double slack = 1e-6 * scale + 1e-8 * (3 * d_max + mid.norm());
-  const double ball = reach * (1 + 1e-9) + slack;
-  // Every triple (i, j, k) puts its point on the line where planes i and j meet. If no point of
-  // that line within reach is feasible even for the planes moved out by `slack`, no triple of the
-  // pair can give a point that consider() takes: the computed point lies within far less than
-  // the slack of the line (its rounding is below 1e-9 of the planes' offsets, divided by
-  // |det| >= 1e-6), so it fails a plane by more than the tolerance, or is out of reach. The
-  // line is clipped only where its direction is well defined (|n_i x n_j|^2 >= 1e-4), so that its
-  // own rounding is as small.
-  size_t clip_first[2] = {n, n};
-  // The clipped line p + t dir, t in [lo, hi], of the pair being tried, when it is not missed.
-  Vec3 p, dir;
-  double lo = 0, hi = 0;
-  auto line_misses = [&](size_t i, size_t j, const Vec3& nij, double nij_sq) {
-    const Plane &a = planes[i], &b = planes[j];
-    p = mid +
-        ((a.d - a.n.dot(mid)) * b.n.cross(nij) + (b.d - b.n.dot(mid)) * nij.cross(a.n)) / nij_sq;
-    const double off_sq = (p - mid).squaredNorm();
-    if (off_sq >= ball * ball) return true;
-    dir = nij / std::sqrt(nij_sq);
-    hi = std::sqrt(ball * ball - off_sq);
-    lo = -hi;
-    size_t lo_by = n, hi_by = n;
-    // n_l . (p + t dir) >= d_l - tol - slack, that is rise + slope t >= 0: true if that empties
-    // the interval.
-    auto clip = [&](size_t l) {
-      const double slope = planes[l].n.dot(dir);
-      const double rise = planes[l].n.dot(p) - (planes[l].d - tol - slack);
-      if (std::abs(slope) <= 1e-9) return rise + std::abs(slope) * hi < 0;
-      const double t = -rise / slope;
-      if (slope > 0 && t > lo) {
-        lo = t;
-        lo_by = l;
-      } else if (slope < 0 && t < hi) {
-        hi = t;
-        hi_by = l;
-      }
-      return lo > hi;
-    };
-    // The two planes that emptied the last interval often empty this one: they go first.
-    const size_t early[2] = {clip_first[0], clip_first[1]};
-    for (size_t l : early) {
-      if (l < n && l != i && l != j && clip(l)) return true;
-    }
-    for (size_t l = 0; l < n; ++l) {
-      if (l == i || l == j || l == early[0] || l == early[1]) continue;
-      if (clip(l)) {
-        clip_first[0] = lo_by;
-        clip_first[1] = hi_by;
-        return true;
-      }
-    }
-    return false;
-  };
-  for (size_t i = 0; i < n; ++i) {
-    for (size_t j = i + 1; j < n; ++j) {
-      const Vec3 nij = planes[i].n.cross(planes[j].n);
-      const double nij_sq = nij.squaredNorm();
-      if (nij_sq < 1e-12) continue;
-      const bool clipped = n - j > 4 && nij_sq >= 1e-4;
-      if (clipped && line_misses(i, j, nij, nij_sq)) continue;
-      for (size_t k = j + 1; k < n; ++k) {
-        const double det = planes[k].n.dot(nij);
-        if (std::abs(det) < 1e-6) continue;
-        if (clipped) {
-          // Plane k meets the line outside what is left of it: the triple's point fails a
-          // plane moved out by the slack, or is out of reach (|n_k . dir| >= 1e-6 here, so t
-          // errs by far less than the slack).
-          const Plane& c = planes[k];
-          const double t = (c.d - c.n.dot(p)) / c.n.dot(dir);
-          if (t < lo || t > hi) continue;
-        }
-        const Vec3 w = (planes[i].d * planes[j].n.cross(planes[k].n) +
-                        planes[j].d * planes[k].n.cross(planes[i].n) + planes[k].d * nij) /
-                       det;
-        consider(w);
-      }
-    }
-  }
-  return best;
-}
-
-// With fewer planes, trying every triple is as cheap; with more planes near the optimum, too.
-constexpr size_t kFewPlanes = 6, kMostTight = 9;
-
-// The answer of enumerate_placement(), bit for bit, from a few triples. Say the candidates (the
-// fallbacks, then the triples' points in order) are scanned with the tie rule, and R is the cost
-// of one candidate the scan takes (in reach and outside every plane). Split the candidates the
-// scan takes by cost: low (<= R + tie), gap (up to R + 3 tie) and high. If no gap candidate
-// exists, the first low one the scan meets wins over whatever it holds (it is cheaper by more
-// than the tie), and no high one wins after it (it is dearer by more than the tie than anything
-// held then): the answer is the scan of the low candidates alone. So:
-// 1. A simplex walk from a vertex (an end of the edge outside every plane, one reached from
-//    above the star, or else an end of the edge below some planes, whose violation the walk
-//    lowers first) goes down the feasible region's edges to a vertex whose planes a, b, c have
-//    g = sum of lambda_m n_m with every lambda_m > 0; its triple's point gives R. A walk stuck
-//    below some planes may prove that no point is outside every plane: then nothing is taken.
-// 2. Then for every point x outside the planes with cost below R + 3 tie, sum of lambda_m s_m(x)
-//    (s_m = n_m . x - d_m) is that small, which holds each s_m of a, b, c in a tiny interval:
-//    x lies in a small box around the vertex. A plane that keeps off the whole box by more than
-//    the slack (see enumerate_placement()) passes through no such candidate.
-// 3. The candidates from triples of the planes left, in the enumeration's order, and the
-//    fallbacks are scanned, low ones only. A gap candidate, too many planes left, a walk that
-//    finds no such vertex (no start, an unbounded edge, a degenerate cycle, a zero multiplier)
-//    send the question to enumerate_placement().
-Candidate solve_placement(const std::vector<Plane>& planes, const Vec3& g, const Vec3& mid,
-                          double scale, const Vec3 (&fallbacks)[3], std::vector<size_t>& tight) {
-  const size_t n = planes.size();
-  auto every_triple = [&] {
-    Candidate c = enumerate_placement(planes, g, mid, scale, fallbacks);
-    c.every_triple = true;
-    return c;
-  };
-  if (n < kFewPlanes) return every_triple();
-  // The enumeration's tolerances and tests, computed as it computes them.
-  const double tol = 1e-9 * scale;
-  const double tie = 1e-12 * scale * scale * scale;
-  const double reach = 4 * scale;
-  const double far_sq = reach * reach * (1 + 1e-9), near_sq = reach * reach * (1 - 1e-9);
-  double d_max = 0;
-  for (const Plane& p : planes) d_max = std::max(d_max, std::abs(p.d));
-  const double slack = 1e-6 * scale + 1e-8 * (3 * d_max + mid.norm());
-  auto in_reach = [&](const Vec3& w, double off_sq) {
-    return !(off_sq > far_sq || (off_sq >= near_sq && (w - mid).norm() > reach));
-  };
-  size_t first = 0;
-  auto feasible = [&](const Vec3& w) {
-    if (first < n && planes[first].n.dot(w) < planes[first].d - tol) return false;
-    for (size_t p = 0; p < n; ++p) {
-      if (planes[p].n.dot(w) < planes[p].d - tol) {
-        first = p;
-        return false;
-      }
-    }
-    return true;
-  };
-  auto s = [&](size_t m, const Vec3& x) { return planes[m].n.dot(x) - planes[m].d; };
-
-  // 1. The walk. It starts at an end of the edge outside every plane, on three independent
-  // planes through it; else from above the star; else at an end of the edge below some planes.
-  size_t basis[3] = {n, n, n};
-  auto start_at = [&](const Vec3& w, bool outside) {
-    int found = 0;
-    for (size_t m = 0; m < n; ++m) {
-      const double nw = planes[m].n.dot(w);
-      if (outside && nw < planes[m].d - tol) return false;  // feasible()'s test
-      if (found == 3 || std::abs(nw - planes[m].d) > slack) continue;
-      if (found == 1 && planes[basis[0]].n.cross(planes[m].n).squaredNorm() < 1e-4) continue;
-      if (found == 2 &&
-          std::abs(planes[m].n.dot(planes[basis[0]].n.cross(planes[basis[1]].n))) < 1e-3) {
-        continue;
-      }
-      basis[found++] = m;
-    }
-    return found == 3;
-  };
-  // From above: up along g (the fan's vector area, a mean outer normal) to the lowest point
-  // outside every plane, which is on one, then down the cost within that plane to a second, and
-  // along their line to a third.
-  auto start_above = [&] {
-    const double g_norm = g.norm();
-    if (!(g_norm > 0)) return false;
-    // Up along g, or if a plane faces away from it, along the planes' mean normal.
-    Vec3 up = g / g_norm;
-    double h = 0;
-    auto lift = [&] {
-      h = -std::numeric_limits<double>::infinity();
-      for (size_t m = 0; m < n; ++m) {
-        const double rate = planes[m].n.dot(up);
-        if (rate < 1e-3) return false;
-        const double hm = -s(m, mid) / rate;
-        if (hm > h) {
-          h = hm;
-          basis[0] = m;
-        }
-      }
-      return true;
-    };
-    if (!lift()) {
-      up = Vec3::Zero();
-      for (const Plane& p : planes) up += p.n;
-      if (!(up.squaredNorm() > 1e-6)) return false;
-      up.normalize();
-      if (!lift()) return false;  // a folded star
-    }
-    Vec3 p = mid + h * up;
-    // The first plane met from p along e, but the basis's; n if none.
-    auto shoot = [&](const Vec3& e, size_t found) {
-      size_t hit = n;
-      double t_hit = std::numeric_limits<double>::infinity();
-      for (size_t l = 0; l < n; ++l) {
-        if (l == basis[0] || (found > 1 && l == basis[1])) continue;
-        const double rate = planes[l].n.dot(e);
-        if (rate >= -1e-12) continue;
-        const double t = std::max(0.0, s(l, p)) / -rate;
-        if (t < t_hit) {
-          t_hit = t;
-          hit = l;
-        }
-      }
-      if (hit < n) p += t_hit * e;
-      return hit;
-    };
-    const Vec3& na = planes[basis[0]].n;
-    const Vec3 down = -(g - g.dot(na) * na);
-    if (!(down.squaredNorm() > 1e-6 * g_norm * g_norm)) return false;
-    basis[1] = shoot(down, 1);
-    if (basis[1] == n || na.cross(planes[basis[1]].n).squaredNorm() < 1e-4) return false;
-    Vec3 along = na.cross(planes[basis[1]].n);
-    if (g.dot(along) > 0) along = -along;
-    basis[2] = shoot(along, 2);
-    return basis[2] < n;
-  };
-  if (!start_at(fallbacks[0], true) && !start_at(fallbacks[1], true) && !start_above() &&
-      !start_at(fallbacks[0], false) && !start_at(fallbacks[1], false)) {
-    return every_triple();
-  }
-  // The inverse of the matrix whose rows are the basis normals: column m is the edge direction
-  // that raises s_m alone, and lambda_m = g . column m.
-  Vec3 col[3], x;
-  double lambda[3];
-  auto factor = [&] {
-    const Vec3 &na = planes[basis[0]].n, &nb = planes[basis[1]].n, &nc = planes[basis[2]].n;
-    const double det = na.dot(nb.cross(nc));
-    if (std::abs(det) < 1e-6) return false;
-    col[0] = nb.cross(nc) / det;
-    col[1] = nc.cross(na) / det;
-    col[2] = na.cross(nb) / det;
-    x = planes[basis[0]].d * col[0] + planes[basis[1]].d * col[1] + planes[basis[2]].d * col[2];
-    for (int m = 0; m < 3; ++m) lambda[m] = g.dot(col[m]);
-    return true;
-  };
-  // The planes below the vertex, B, sum to o = -sum over B of n_l = sum of lambda_m n_m + r over
-  // the basis, every lambda_m >= 0. A point x within reach outside every plane but for the
-  // tolerance (s_l(x) >= -tau) has sum over B of s_l(x) = -o . x - sum over B of d_l, which is at
-  // most U = -sum of lambda_m (d_m - tau) - r . mid + |r| reach - sum over B of d_l. If U is
-  // below -|B| tau, no such point exists: the enumeration takes nothing.
-  auto nothing_outside = [&](const Vec3& o, size_t below, double below_d) {
-    const double tau = tol + 2 * slack;
-    Vec3 r = o;
-    double U = -below_d;
-    for (int m = 0; m < 3; ++m) {
-      r -= lambda[m] * planes[basis[m]].n;
-      U -= lambda[m] * (planes[basis[m]].d - tau);
-    }
-    U += -r.dot(mid) + r.norm() * (reach * (1 + 1e-9) + slack);
-    return U < -static_cast<double>(below) * tau;
-  };
-  // While some planes are below the vertex, the walk lowers their total violation instead of the
-  // cost (the objective is minus the sum of their normals), and stops where one of them is met,
-  // which then joins the basis. Where their violation cannot go down, it proves that no point is
-  // outside every plane.
-  bool optimal = false;
-  for (size_t step = 0; step < 4 * n && !optimal; ++step) {
-    if (!factor()) return every_triple();
-    Vec3 objective = Vec3::Zero();
-    size_t below = 0;
-    double below_d = 0;
-    for (size_t l = 0; l < n; ++l) {
-      if (l == basis[0] || l == basis[1] || l == basis[2] || !(s(l, x) < -tol)) continue;
-      objective -= planes[l].n;
-      below_d += planes[l].d;
-      ++below;
-    }
-    if (below > 0) {
-      for (int m = 0; m < 3; ++m) lambda[m] = objective.dot(col[m]);
-    }
-    int out = 0;
-    for (int m = 1; m < 3; ++m) {
-      if (lambda[m] < lambda[out]) out = m;
-    }
-    if (lambda[out] >= 0) {
-      if (below == 0) {
-        optimal = true;
-        break;
-      }
-      if (nothing_outside(objective, below, below_d)) return Candidate{};
-      return every_triple();
-    }
-    // Down the edge that leaves plane `out`, to the first plane above it that it meets or the
-    // first plane below it that it reaches.
-    const Vec3& e = col[out];
-    size_t in = n;
-    double t_in = std::numeric_limits<double>::infinity();
-    for (size_t l = 0; l < n; ++l) {
-      if (l == basis[0] || l == basis[1] || l == basis[2]) continue;
-      const double rate = planes[l].n.dot(e);
-      const double sl = s(l, x);
-      double t;
-      if (!(sl < -tol)) {
-        if (rate >= -1e-12) continue;
-        t = std::max(0.0, sl) / -rate;
-      } else {
-        if (rate <= 1e-12) continue;
-        t = -sl / rate;
-      }
-      if (t < t_in) {
-        t_in = t;
-        in = l;
-      }
-    }
-    if (in == n) return every_triple();  // unbounded: the answer is the reach's
-    basis[out] = in;
-  }
-  if (!optimal) return every_triple();
-  std::sort(basis, basis + 3);
-  if (!factor() || !(std::min({lambda[0], lambda[1], lambda[2]}) > 0)) return every_triple();
-  // The vertex as the enumeration computes it; it must be one of its candidates.
-  const size_t a = basis[0], b = basis[1], c = basis[2];
-  const Vec3 nab = planes[a].n.cross(planes[b].n);
-  if (nab.squaredNorm() < 1e-12) return every_triple();
-  const double det = planes[c].n.dot(nab);
-  if (std::abs(det) < 1e-6) return every_triple();
-  const Vec3 w0 = (planes[a].d * planes[b].n.cross(planes[c].n) +
-                   planes[b].d * planes[c].n.cross(planes[a].n) + planes[c].d * nab) /
-                  det;
-  if (!in_reach(w0, (w0 - mid).squaredNorm())) return every_triple();
-  // feasible(w0), plane by plane along the way: the basis's planes here, the others below.
-  double s0[3];
-  for (int m = 0; m < 3; ++m) {
-    const double nw = planes[basis[m]].n.dot(w0);
-    if (nw < planes[basis[m]].d - tol) return every_triple();
-    s0[m] = nw - planes[basis[m]].d;
-  }
-  const double incumbent = g.dot(w0 - mid);
-  const double low = incumbent + tie, high = incumbent + 3 * tie;
-
-  // 2. A candidate x the scan takes at cost <= high has s_m(x) >= -tau for every plane, and
-  // g . (x - w0) <= E (the cost's rounding is far below |g| slack). With g = sum of lambda_m n_m
-  // up to the residual r, sum of lambda_m (s_m(x) + tau) <= E + |r| |x - w0| + sum of
-  // lambda_m (s_m(w0) + tau) =: S, so s_m(x) lies in [-tau, S / lambda_m - tau].
-  const double tau = tol + slack;
-  const Vec3 r = g - lambda[0] * planes[a].n - lambda[1] * planes[b].n - lambda[2] * planes[c].n;
-  double S = 3 * tie + 2 * g.norm() * slack + r.norm() * 2 * (reach + slack);
-  for (int m = 0; m < 3; ++m) S += lambda[m] * (std::abs(s0[m]) + tau + slack);
-  // y_m = s_m(x) - s_m(w0), and x = w0 + sum of y_m col[m].
-  double y_lo[3], y_hi[3];
-  for (int m = 0; m < 3; ++m) {
-    y_lo[m] = -tau - s0[m];
-    y_hi[m] = S / lambda[m] - tau - s0[m];
-  }
-  tight.clear();
-  for (size_t l = 0; l < n; ++l) {
-    if (l == a || l == b || l == c) {
-      tight.push_back(l);
-      continue;
-    }
-    const double nw = planes[l].n.dot(w0);
-    if (nw < planes[l].d - tol) return every_triple();
-    double least = nw - planes[l].d;
-    for (int m = 0; m < 3; ++m) {
-      const double rate = planes[l].n.dot(col[m]);
-      least += std::min(rate * y_lo[m], rate * y_hi[m]);
-    }
-    // A triple's point lies within far less than the slack of its planes.
-    if (!(least > 2 * slack)) tight.push_back(l);
-    if (tight.size() > kMostTight) return every_triple();
-  }
-
-  // 3. The scan of the low candidates.
-  Candidate best;
-  bool gap = false;
-  auto consider = [&](const Vec3& w) {
-    const double off_sq = (w - mid).squaredNorm();
-    if (!in_reach(w, off_sq)) return;
-    const double cost = g.dot(w - mid);
-    if (cost > high) return;
-    if (cost > low) {
-      gap = gap || feasible(w);
-      return;
-    }
-    const bool better = !best.feasible || cost < best.cost - tie ||
-                        (cost <= best.cost + tie && off_sq < (best.w - mid).squaredNorm());
-    if (!better || !(w == w0 || feasible(w))) return;  // w0 is outside every plane
-    best.cost = cost;
-    best.w = w;
-    best.feasible = true;
-  };
-  for (const Vec3& w : fallbacks) consider(w);
-  const size_t t = tight.size();
-  for (size_t ii = 0; ii < t; ++ii) {
-    const size_t i = tight[ii];
-    for (size_t jj = ii + 1; jj < t; ++jj) {
-      const size_t j = tight[jj];
-      const Vec3 nij = planes[i].n.cross(planes[j].n);
-      if (nij.squaredNorm() < 1e-12) continue;
-      for (size_t kk = jj + 1; kk < t; ++kk) {
-        const size_t k = tight[kk];
-        const double det_ijk = planes[k].n.dot(nij);
-        if (std::abs(det_ijk) < 1e-6) continue;
-        const Vec3 w = (planes[i].d * planes[j].n.cross(planes[k].n) +
-                        planes[j].d * planes[k].n.cross(planes[i].n) + planes[k].d * nij) /
-                       det_ijk;
-        consider(w);
-      }
-    }
-  }
-  if (gap || !best.feasible) return every_triple();
-  return best;
-}
 
 // Where a decimator may change the cage: the points strictly between lo and hi along one axis
 // (axis -1: everywhere).
@@ -689,30 +92,33 @@ class Decimator {
   // Collapses may only move and join vertices strictly inside `region` (see decimate_cage).
   void restrict_to(const Region& region) { region_ = region; }
 
-  Mesh run(DecimateStats* stats) {
-    collapse_to(options_.faces, stats);
-    return compact();
-  }
-
-  // Collapses cheapest first until at most `stop` faces are left or nothing can collapse.
-  void collapse_to(int stop, DecimateStats* stats) {
+  // Prices every edge of the untouched cage, once, before the first collapse: in threads (when
+  // not already in a parallel region), queued in order.
+  void start() {
+    started_ = true;
     const std::vector<std::array<int, 2>> edges = unique_edges(Mesh{V_, F_});
     std::vector<Entry> storage;
     storage.reserve(4 * edges.size());
     queue_ = std::priority_queue<Entry>(std::less<Entry>(), std::move(storage));
-    // The first pricing of every edge reads the untouched cage: in threads, queued in order.
-    {
-      std::vector<Pricing> priced(edges.size());
-      const long n = static_cast<long>(edges.size());
+    std::vector<Pricing> priced(edges.size());
+    const long n = static_cast<long>(edges.size());
 #pragma omp parallel if (n >= kParallelPricing)
-      {
-        Scratch scratch;
+    {
+      Scratch scratch;
 #pragma omp for schedule(static)
-        for (long i = 0; i < n; ++i) priced[i] = price(edges[i][0], edges[i][1], scratch);
-      }
-      for (long i = 0; i < n; ++i) apply(edges[i][0], edges[i][1], priced[i]);
+      for (long i = 0; i < n; ++i) priced[i] = price(edges[i][0], edges[i][1], scratch);
     }
-    while (face_count_ > stop && !queue_.empty()) {
+    for (long i = 0; i < n; ++i) apply(edges[i][0], edges[i][1], priced[i]);
+  }
+
+  // Collapses cheapest first until at most `stop` faces are left, nothing can collapse, or
+  // `most` collapses are made; returns how many it made. The queue and the parked edges carry
+  // over from one call to the next, so the collapses do not depend on how they are split into
+  // calls.
+  int collapse_until(int stop, int most) {
+    if (!started_) start();
+    int made = 0;
+    while (made < most && face_count_ > stop && !queue_.empty()) {
       const Entry e = queue_.top();
       queue_.pop();
       if (!vertex_alive_[e.u] || !vertex_alive_[e.v]) continue;  // the edge is gone
@@ -727,12 +133,19 @@ class Decimator {
         park(e.u, e.v);
         continue;
       }
+      ++made;
       ++stats_.collapses;
       stats_.added_volume += e.cost;
       if (face_count_ <= tree_faces_ / 2) rebuild_tree();
     }
-    if (stats) *stats = stats_;
+    return made;
   }
+
+  // No collapse is left to make toward `stop` faces.
+  bool finished(int stop) const { return started_ && (face_count_ <= stop || queue_.empty()); }
+  int face_count() const { return face_count_; }
+  const DecimateStats& stats() const { return stats_; }
+  Mesh mesh() const { return compact(); }
 
   // The cage that decimators `below` and `above`, run on copies of `cage` restricted to the two
   // sides of a plane, leave together: each side's vertices and faces as its decimator left them.
@@ -915,7 +328,7 @@ class Decimator {
   struct Scratch {
     std::vector<int> around;
     int shared[2] = {-1, -1};
-    std::vector<Plane> planes;
+    std::vector<PlacementPlane> planes;
     std::vector<int> plane_faces;  // the face each plane came from
     std::vector<size_t> tight;     // planes near the optimum
   };
@@ -952,7 +365,7 @@ class Decimator {
       // (zero added), and ties go to the midpoint.
       return queue(0.0, mid, true);
     }
-    std::vector<Plane>& planes = s.planes;
+    std::vector<PlacementPlane>& planes = s.planes;
     std::vector<int>& plane_faces = s.plane_faces;
     planes.clear();
     plane_faces.clear();
@@ -964,9 +377,9 @@ class Decimator {
       const Tri& t = F_[f];
       const Vec3 &a = V_[t[0]], &b = V_[t[1]], &c = V_[t[2]];
       if (has_plane_[f]) {
-        const Plane& plane = face_plane_[f];
+        const PlacementPlane& plane = face_plane_[f];
         bool duplicate = false;
-        for (const Plane& p : planes) {
+        for (const PlacementPlane& p : planes) {
           if (std::abs(p.d - plane.d) < 1e-9 * scale_ && p.n.dot(plane.n) > 1 - 1e-10) {
             duplicate = true;
             break;
@@ -998,7 +411,7 @@ class Decimator {
     // and keeps the edge parked while both faces stay as they are.
     for (size_t i = 0; i < planes.size(); ++i) {
       for (size_t j = i + 1; j < planes.size(); ++j) {
-        const Plane &a = planes[i], &b = planes[j];
+        const PlacementPlane &a = planes[i], &b = planes[j];
         if (a.n.dot(b.n) > -0.5) continue;
         const double gap = (a.d - a.n.dot(mid)) + (b.d - b.n.dot(mid));
         if (gap > 2e-9 * scale + 4 * scale * (a.n + b.n).norm() + 1e-6 * scale) {
@@ -1007,7 +420,7 @@ class Decimator {
       }
     }
     const Vec3 fallbacks[3] = {V_[u], V_[v], mid};
-    const Candidate c = solve_placement(planes, g, mid, scale, fallbacks, s.tight);
+    const CollapsePlacement c = solve_collapse_placement(planes, g, mid, scale, fallbacks, s.tight);
     if (!c.feasible) return out;
     const double added = g.dot(c.w - mid) - old_volume_part;
     // A half-edge collapse (w at one end) whose other end's faces lie in one axis-aligned plane
@@ -1077,7 +490,7 @@ class Decimator {
       }
       for (size_t i = 0; i < fan_.size(); ++i) {
         for (size_t j = i + 1; j < fan_.size(); ++j) {
-          if (boxes_overlap(fan_boxes_[i], fan_boxes_[j]) &&
+          if (overlap(fan_boxes_[i], fan_boxes_[j]) &&
               mesh_faces_conflict(V_, fan_[i].second, fan_[j].second)) {
             return refuse(stats_.refused_crossing);
           }
@@ -1089,7 +502,7 @@ class Decimator {
         if (fan_marks_.test(g)) return false;
         const Aabb& box = tree_.box(g);
         for (size_t i = 0; i < fan_.size(); ++i) {
-          if (boxes_overlap(fan_boxes_[i], box) && mesh_faces_conflict(V_, fan_[i].second, F_[g])) {
+          if (overlap(fan_boxes_[i], box) && mesh_faces_conflict(V_, fan_[i].second, F_[g])) {
             return true;
           }
         }
@@ -1175,6 +588,7 @@ class Decimator {
   Region region_;
   double scale_ = 1;
   double tan_min_angle_ = 0;
+  bool started_ = false;
   std::priority_queue<Entry> queue_;
   DecimateStats stats_;
 
@@ -1200,46 +614,51 @@ class Decimator {
   std::vector<Parked> parked_;
   std::vector<std::vector<int>> parked_at_;  // by vertex, indices into parked_
   std::vector<int> face_version_;
-  std::vector<Plane> face_plane_;  // by face, valid where has_plane_
+  std::vector<PlacementPlane> face_plane_;  // by face, valid where has_plane_
   std::vector<char> has_plane_;
   int epoch_ = 0;                   // collapses made
   std::vector<int> priced_all_at_;  // by vertex: epoch when all its edges were last priced //
                                     // bumped whenever a face changes
 };
 
-}  // namespace
-
-namespace detail {
-
-bool place_collapse_vertex(const std::vector<std::pair<Vec3, double>>& planes, const Vec3& g,
-                           const Vec3& mid, double scale, const Vec3 (&fallbacks)[3],
-                           bool every_triple, Vec3* w, bool* enumerated) {
-  std::vector<Plane> p;
-  for (const auto& [normal, offset] : planes) p.push_back({normal, offset});
-  std::vector<size_t> tight;
-  const Candidate c = every_triple ? enumerate_placement(p, g, mid, scale, fallbacks)
-                                   : solve_placement(p, g, mid, scale, fallbacks, tight);
-  *w = c.w;
-  if (enumerated) *enumerated = every_triple || c.every_triple;
-  return c.feasible;
+void add_stats(DecimateStats& to, const DecimateStats& from) {
+  to.collapses += from.collapses;
+  to.refused += from.refused;
+  to.refused_shape += from.refused_shape;
+  to.refused_crossing += from.refused_crossing;
+  to.added_volume += from.added_volume;
 }
 
-}  // namespace detail
+}  // namespace
 
-Mesh decimate_cage(const Mesh& cage, const DecimateOptions& options, DecimateStats* stats) {
-  if (options.faces <= 0 || static_cast<int>(cage.F.size()) <= options.faces) {
-    if (stats) *stats = {};
-    return cage;
+// A cage of kSplitFaces or more is decimated in two halves at once, then the rest. The vertices
+// below and above the median plane across the longest side are decimated apart, each half by its
+// own decimator on its own copy of the cage, which changes only faces whose vertices all lie on
+// its side of a band around the plane: the faces either half changes are that far from all the
+// faces the other changed, so neither can meet the other's, and each was tested against the rest
+// of the cage as it stays. Each half removes most of its share of the faces to remove (by its
+// share of the faces); the collapses left, across the band among them, are made by one decimator
+// on the joined cage. The result does not depend on the threads.
+struct CageDecimation::Impl {
+  Mesh cage;  // the input
+  DecimateOptions options;
+  std::unique_ptr<Decimator> halves[2];  // while the halves are decimated
+  int half_stop[2] = {0, 0};             // the face count each half stops at
+  DecimateStats half_stats;              // both halves', once they are joined
+  std::unique_ptr<Decimator> rest;       // the whole cage, after the halves if there were any
+};
+
+CageDecimation::CageDecimation(const Mesh& cage, const DecimateOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& d = *impl_;
+  d.cage = cage;
+  d.options = options;
+  const int n = static_cast<int>(cage.F.size());
+  if (options.faces <= 0 || n <= options.faces) return;  // nothing to do
+  if (n < kSplitFaces) {
+    d.rest = std::make_unique<Decimator>(d.cage, options);
+    return;
   }
-  if (static_cast<int>(cage.F.size()) < kSplitFaces) return Decimator(cage, options).run(stats);
-  // Two halves at once, then the rest. The vertices below and above the median plane across the
-  // longest side are decimated apart, each half by its own decimator on its own copy of the
-  // cage, which changes only faces whose vertices all lie on its side of a band around the
-  // plane: the faces either half changes are that far from all the faces the other changed, so
-  // neither can meet the other's, and each was tested against the rest of the cage as it stays.
-  // Each half removes most of its share of the faces to remove (by its share of the faces); the
-  // collapses left, across the band among them, are made by one decimator on the joined cage.
-  // The result does not depend on the threads.
   const Aabb box = bounding_box(cage.V);
   int axis = 0;
   box.extent().maxCoeff(&axis);
@@ -1251,7 +670,6 @@ Mesh decimate_cage(const Mesh& cage, const DecimateOptions& options, DecimateSta
   const double band = kSplitBand * box.diagonal();
   const Region regions[2] = {{axis, -std::numeric_limits<double>::infinity(), split - band},
                              {axis, split + band, std::numeric_limits<double>::infinity()}};
-  const int n = static_cast<int>(cage.F.size());
   int inside[2] = {0, 0};
   for (const Tri& t : cage.F) {
     for (int side = 0; side < 2; ++side) {
@@ -1259,32 +677,84 @@ Mesh decimate_cage(const Mesh& cage, const DecimateOptions& options, DecimateSta
       if (r.holds(cage.V[t[0]]) && r.holds(cage.V[t[1]]) && r.holds(cage.V[t[2]])) ++inside[side];
     }
   }
-  std::unique_ptr<Decimator> halves[2];
-  DecimateStats half_stats[2];
 #pragma omp parallel for schedule(static, 1)
   for (int side = 0; side < 2; ++side) {
     const double share = static_cast<double>(inside[side]) / n;
     const int remove = static_cast<int>(kSplitShare * share * (n - options.faces));
-    halves[side] = std::make_unique<Decimator>(cage, options);
-    halves[side]->restrict_to(regions[side]);
-    halves[side]->collapse_to(n - remove, &half_stats[side]);
+    d.half_stop[side] = n - remove;
+    d.halves[side] = std::make_unique<Decimator>(d.cage, options);
+    d.halves[side]->restrict_to(regions[side]);
   }
-  const Mesh joined = Decimator::join(cage, *halves[0], *halves[1]);
-  halves[0].reset();
-  halves[1].reset();
-  DecimateStats rest;
-  Mesh result = Decimator(joined, options).run(&rest);
-  if (stats) {
-    *stats = rest;
-    for (const DecimateStats& h : half_stats) {
-      stats->collapses += h.collapses;
-      stats->refused += h.refused;
-      stats->refused_shape += h.refused_shape;
-      stats->refused_crossing += h.refused_crossing;
-      stats->added_volume += h.added_volume;
+}
+
+CageDecimation::~CageDecimation() = default;
+CageDecimation::CageDecimation(CageDecimation&&) noexcept = default;
+CageDecimation& CageDecimation::operator=(CageDecimation&&) noexcept = default;
+
+int CageDecimation::step(int most) {
+  Impl& d = *impl_;
+  if (done() || most <= 0) return 0;
+  if (d.halves[0]) {
+    // The collapses asked for are shared between the halves that have any left (a half's first
+    // call prices its edges, on the one thread it has here).
+    bool open[2];
+    for (int side = 0; side < 2; ++side) open[side] = !d.halves[side]->finished(d.half_stop[side]);
+    int share[2] = {open[0] ? (open[1] ? most - most / 2 : most) : 0,
+                    open[1] ? (open[0] ? most / 2 : most) : 0};
+    int made[2] = {0, 0};
+#pragma omp parallel for schedule(static, 1)
+    for (int side = 0; side < 2; ++side) {
+      if (share[side] > 0)
+        made[side] = d.halves[side]->collapse_until(d.half_stop[side], share[side]);
     }
+    if (d.halves[0]->finished(d.half_stop[0]) && d.halves[1]->finished(d.half_stop[1])) {
+      const Mesh joined = Decimator::join(d.cage, *d.halves[0], *d.halves[1]);
+      for (auto& half : d.halves) {
+        add_stats(d.half_stats, half->stats());
+        half.reset();
+      }
+      d.rest = std::make_unique<Decimator>(joined, d.options);
+    }
+    if (made[0] + made[1] > 0) return made[0] + made[1];
   }
-  return result;
+  return d.rest->collapse_until(d.options.faces, most);
+}
+
+bool CageDecimation::done() const {
+  const Impl& d = *impl_;
+  return !d.halves[0] && (!d.rest || d.rest->finished(d.options.faces));
+}
+
+int CageDecimation::faces() const {
+  const Impl& d = *impl_;
+  if (d.halves[0]) {
+    const int n = static_cast<int>(d.cage.F.size());
+    return n - 2 * (d.halves[0]->stats().collapses + d.halves[1]->stats().collapses);
+  }
+  return d.rest ? d.rest->face_count() : static_cast<int>(d.cage.F.size());
+}
+
+Mesh CageDecimation::mesh() const {
+  const Impl& d = *impl_;
+  if (d.halves[0]) return Decimator::join(d.cage, *d.halves[0], *d.halves[1]);
+  return d.rest ? d.rest->mesh() : d.cage;
+}
+
+DecimateStats CageDecimation::stats() const {
+  const Impl& d = *impl_;
+  DecimateStats s = d.half_stats;
+  for (const auto& half : d.halves) {
+    if (half) add_stats(s, half->stats());
+  }
+  if (d.rest) add_stats(s, d.rest->stats());
+  return s;
+}
+
+Mesh decimate_cage(const Mesh& cage, const DecimateOptions& options, DecimateStats* stats) {
+  CageDecimation decimation(cage, options);
+  while (!decimation.done()) decimation.step(std::numeric_limits<int>::max());
+  if (stats) *stats = decimation.stats();
+  return decimation.mesh();
 }
 
 }  // namespace autocage

@@ -2,8 +2,7 @@
 // progressive hulls (Sander, Gu, Gortler, Hoppe, Snyder 2000).
 #pragma once
 
-#include <utility>
-#include <vector>
+#include <memory>
 
 #include "core/mesh.h"
 
@@ -38,13 +37,26 @@ struct DecimateStats {
 Mesh decimate_cage(const Mesh& cage, const DecimateOptions& options,
                    DecimateStats* stats = nullptr);
 
-namespace detail {
-/// For tests: the placement program of a collapse on planes given as (unit normal, offset), by the
-/// fast search or, with `every_triple`, by trying every plane triple (which defines the answer).
-/// Says whether w is feasible, and in `enumerated` whether the search fell back to every triple.
-bool place_collapse_vertex(const std::vector<std::pair<Vec3, double>>& planes, const Vec3& g,
-                           const Vec3& mid, double scale, const Vec3 (&fallbacks)[3],
-                           bool every_triple, Vec3* w, bool* enumerated);
-}  // namespace detail
+/// decimate_cage() in steps of a few collapses, for a viewer to show. The collapses, and the cage
+/// they end with, are the same however the decimation is stepped.
+class CageDecimation {
+ public:
+  CageDecimation(const Mesh& cage, const DecimateOptions& options);
+  ~CageDecimation();
+  CageDecimation(CageDecimation&&) noexcept;
+  CageDecimation& operator=(CageDecimation&&) noexcept;
+
+  /// Makes up to `most` more collapses (most >= 1); returns how many it made.
+  int step(int most);
+  /// No collapse is left: the cage has options.faces faces or fewer, or nothing can collapse.
+  bool done() const;
+  int faces() const;  // of the cage as it stands
+  Mesh mesh() const;  // the cage as it stands
+  DecimateStats stats() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace autocage

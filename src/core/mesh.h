@@ -43,6 +43,19 @@ struct Aabb {
   }
 };
 
+/// Do the closed boxes a and b share a point?
+inline bool overlap(const Aabb& a, const Aabb& b) {
+  return (a.min.array() <= b.max.array()).all() && (b.min.array() <= a.max.array()).all();
+}
+
+/// The box of triangle (a, b, c).
+inline Aabb triangle_box(const Vec3& a, const Vec3& b, const Vec3& c) {
+  Aabb box;
+  box.min = a.cwiseMin(b).cwiseMin(c);
+  box.max = a.cwiseMax(b).cwiseMax(c);
+  return box;
+}
+
 Aabb bounding_box(const std::vector<Vec3>& points);
 
 /// Unit normal of face f (zero for a degenerate face).

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/bvh.h"
+#include "core/collapse_placement.h"
 #include "core/decimate.h"
 #include "core/mesh.h"
 #include "core/shell.h"
@@ -38,12 +39,15 @@ bool same_bits(const Vec3& a, const Vec3& b) { return std::memcmp(a.data(), b.da
 
 // Both searches on `p`: the same feasibility and the same point.
 void expect_same_answer(const Problem& p, Tally& tally, const std::string& what) {
-  Vec3 w_full, w_fast;
-  bool enumerated = true;
-  const bool full = detail::place_collapse_vertex(p.planes, p.g, p.mid, p.scale, p.fallbacks, true,
-                                                  &w_full, nullptr);
-  const bool fast = detail::place_collapse_vertex(p.planes, p.g, p.mid, p.scale, p.fallbacks, false,
-                                                  &w_fast, &enumerated);
+  std::vector<PlacementPlane> planes;
+  for (const auto& [normal, offset] : p.planes) planes.push_back({normal, offset});
+  std::vector<size_t> tight;
+  const CollapsePlacement by_triples =
+      enumerate_collapse_placement(planes, p.g, p.mid, p.scale, p.fallbacks);
+  const CollapsePlacement by_walk =
+      solve_collapse_placement(planes, p.g, p.mid, p.scale, p.fallbacks, tight);
+  const bool full = by_triples.feasible, fast = by_walk.feasible, enumerated = by_walk.every_triple;
+  const Vec3 &w_full = by_triples.w, &w_fast = by_walk.w;
   ++tally.problems;
   if (!enumerated) ++tally.fast;
   if (!full) {

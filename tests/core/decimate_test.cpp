@@ -334,5 +334,44 @@ TEST(Decimate, BudgetAboveTheFaceCountKeepsTheCage) {
   EXPECT_EQ(stats.collapses, 0);
 }
 
+// Stepped a collapse at a time, a few at a time or all at once, a decimation makes the same
+// cage, with the face count falling by two per collapse as it goes: on a cage small enough for
+// one decimator and on one large enough to be decimated in two halves first.
+TEST(Decimate, SteppingDoesNotChangeTheResult) {
+  const Mesh cow = read_mesh(AUTOCAGE_ASSETS "/cow.off");
+  const double diagonal = bounding_box(cow.V).diagonal();
+  const Mesh large = offset_shell(TriangleBvh(cow), diagonal, {1.0 / 40, 0.0075});
+  ASSERT_GT(large.F.size(), 2000u);
+  DecimateOptions to_net;
+  to_net.faces = 1200;
+  const Mesh small = decimate_cage(large, to_net);
+  for (const Mesh* cage : {&small, &large}) {
+    DecimateOptions o;
+    o.faces = 300;
+    DecimateStats whole_stats;
+    const Mesh whole = decimate_cage(*cage, o, &whole_stats);
+    for (int batch : {1, 7, 100}) {
+      CageDecimation d(*cage, o);
+      int steps = 0, made = 0;
+      while (!d.done()) {
+        const int before = d.faces();
+        const int n = d.step(batch);
+        ASSERT_LE(n, batch);
+        made += n;
+        EXPECT_EQ(d.faces(), before - 2 * n);
+        EXPECT_EQ(static_cast<int>(d.mesh().F.size()), d.faces());
+        ++steps;
+        ASSERT_LT(steps, 100000);
+      }
+      const Mesh stepped = d.mesh();
+      EXPECT_EQ(stepped.F, whole.F) << "batch " << batch;
+      EXPECT_EQ(stepped.V, whole.V) << "batch " << batch;
+      EXPECT_EQ(made, whole_stats.collapses);
+      EXPECT_EQ(d.stats().collapses, whole_stats.collapses);
+      EXPECT_GE(steps, whole_stats.collapses / batch);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace autocage
