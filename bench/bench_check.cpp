@@ -28,7 +28,7 @@ const Mesh& subdivided_bunny(int levels) {
 const Mesh& bunny_cage() {
   static const Mesh cage = [] {
     PipelineOptions o;
-    o.decimate.faces = 300;
+    o.faces = 300;
     Pipeline p(subdivided_bunny(0), o);
     p.run_to(Stage::Cage);
     return *p.state().cage;

@@ -40,7 +40,7 @@ const PipelineState& bunny_state(Stage stage) {
   auto& p = cache[stage];
   if (!p) {
     PipelineOptions o;
-    o.decimate.faces = 300;
+    o.faces = 300;
     p = std::make_unique<Pipeline>(bunny(), o);
     p->run_to(stage);
   }
@@ -81,12 +81,14 @@ void StageContractIteration(benchmark::State& state) {
   const TriangleBvh bvh(model);
   const double diagonal = bounding_box(model.V).diagonal();
   const ContractOptions options;
-  const ContractState start = contract_begin(*bunny_state(Stage::Net).net, bvh, options, diagonal);
+  const double clearance = PipelineOptions{}.clearance;
+  const ContractState start =
+      contract_begin(*bunny_state(Stage::Net).net, bvh, options, diagonal, clearance);
   for (auto _ : state) {
     state.PauseTiming();
     ContractState s = start;
     state.ResumeTiming();
-    benchmark::DoNotOptimize(contract_step(s, bvh, options, diagonal));
+    benchmark::DoNotOptimize(contract_step(s, bvh, options, diagonal, clearance));
   }
 }
 BENCHMARK(StageContractIteration)->Unit(benchmark::kMillisecond);
@@ -184,7 +186,7 @@ BENCHMARK(LoadMesh)->ArgsProduct({{2, 4}, {0, 1}})->Unit(benchmark::kMillisecond
 void PipelineFaces300(benchmark::State& state) {
   const Mesh& m = bunny(static_cast<int>(state.range(0)));
   PipelineOptions o;
-  o.decimate.faces = 300;
+  o.faces = 300;
   for (auto _ : state) {
     Pipeline p(m, o);
     p.run();

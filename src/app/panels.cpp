@@ -81,10 +81,10 @@ void model_panel(Viewer& v) {
   }
 }
 
-// Seconds spent on each stage, over the whole history (the contraction summed over iterations).
+// Seconds spent on each stage, over the whole history (the stages of several steps summed).
 std::vector<double> stage_seconds(const Snapshot& s) {
   std::vector<double> seconds(kStageCount, 0.0);
-  for (size_t i = 1; s.reports && i < s.reports->size(); ++i) {
+  for (size_t i = 0; s.reports && i < s.reports->size(); ++i) {
     seconds[static_cast<int>((*s.reports)[i].stage)] += (*s.reports)[i].seconds;
   }
   return seconds;
@@ -93,26 +93,37 @@ std::vector<double> stage_seconds(const Snapshot& s) {
 void pipeline_panel(Viewer& v) {
   if (!ImGui::CollapsingHeader("Pipeline", ImGuiTreeNodeFlags_DefaultOpen)) return;
   const Snapshot& s = v.snap;
-  const int current = static_cast<int>(s.state.stage);
+  const Stage current = s.state.stage;
   const std::vector<double> seconds = stage_seconds(s);
+  const std::vector<Stage> path = stage_path(s.options);
+  const auto at = std::find(path.begin(), path.end(), current);
+  const int current_index = static_cast<int>(at - path.begin());
 
-  if (ImGui::BeginTable("stages", 3, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingStretchProp)) {
-    ImGui::TableSetupColumn("stage", ImGuiTableColumnFlags_WidthStretch, 1.6f);
-    ImGui::TableSetupColumn("status", ImGuiTableColumnFlags_WidthStretch, 1.4f);
+  if (ImGui::BeginTable("stages", 4, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingStretchProp)) {
+    ImGui::TableSetupColumn("stage", ImGuiTableColumnFlags_WidthStretch, 1.3f);
+    ImGui::TableSetupColumn("from", ImGuiTableColumnFlags_WidthStretch, 0.7f);
+    ImGui::TableSetupColumn("status", ImGuiTableColumnFlags_WidthStretch, 1.5f);
     ImGui::TableSetupColumn("time", ImGuiTableColumnFlags_WidthStretch, 0.8f);
-    for (int i = 0; i < kStageCount; ++i) {
+    for (int i = 0; i < static_cast<int>(path.size()); ++i) {
+      const Stage stage = path[i];
       ImGui::TableNextRow();
       ImGui::TableNextColumn();
-      ImGui::TextUnformatted(stage_name(static_cast<Stage>(i)));
+      ImGui::TextUnformatted(stage_name(stage));
       ImGui::TableNextColumn();
-      const bool computing = s.busy && i == current + 1;
+      ImGui::TextDisabled("%s", is_paper_stage(stage, s.options) ? "paper" : "ours");
+      ImGui::TableNextColumn();
+      const bool computing = s.busy && i == current_index + 1;
       if (!s.model) {
         ImGui::TextDisabled("-");
-      } else if (i < current) {
+      } else if (i < current_index) {
         ImGui::TextColored(kGrey, "done");
-      } else if (i == current) {
-        if (i == static_cast<int>(Stage::Contract)) {
+      } else if (i == current_index) {
+        if (stage == Stage::Contract) {
           ImGui::TextColored(kGreen, "current, it %d", s.state.contract.iteration);
+        } else if (stage == Stage::Settle) {
+          ImGui::TextColored(kGreen, "current, it %d", s.state.settle.iteration);
+        } else if (stage == Stage::Decimate && s.state.cage) {
+          ImGui::TextColored(kGreen, "current, %zu faces", s.state.cage->F.size());
         } else {
           ImGui::TextColored(kGreen, "current");
         }
@@ -122,8 +133,8 @@ void pipeline_panel(Viewer& v) {
         ImGui::TextDisabled("pending");
       }
       ImGui::TableNextColumn();
-      if (i > 0 && seconds[i] > 0) {
-        ImGui::Text("%.2f s", seconds[i]);
+      if (seconds[static_cast<int>(stage)] > 0) {
+        ImGui::Text("%.2f s", seconds[static_cast<int>(stage)]);
       } else {
         ImGui::TextDisabled("-");
       }
@@ -136,12 +147,8 @@ void pipeline_panel(Viewer& v) {
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - s.busy_since).count();
     const char spinner[] = "|/-\\";
-    const float fraction =
-        std::clamp((current + (s.state.stage == Stage::Contract
-                                   ? std::min(1.0f, s.state.contract.iteration / 200.0f)
-                                   : 0.0f)) /
-                       static_cast<float>(kStageCount - 1),
-                   0.0f, 1.0f);
+    const float fraction = std::clamp(
+        current_index / static_cast<float>(std::max<size_t>(1, path.size() - 1)), 0.0f, 1.0f);
     char overlay[96];
     std::snprintf(overlay, sizeof overlay, "%c %s  %.1f s", spinner[(v.frame / 6) % 4],
                   s.busy_label.c_str(), elapsed);
@@ -154,7 +161,9 @@ void pipeline_panel(Viewer& v) {
   tooltip("One state back through the history (Left arrow).");
   ImGui::SameLine();
   if (ImGui::Button("Step", ImVec2(w, 0))) post(v, make(Request::Kind::Step));
-  tooltip("One stage forward, or one contraction iteration (Right arrow).");
+  tooltip(
+      "One step forward: a stage, one contraction or settle iteration, or one batch of "
+      "collapses (Right arrow).");
   ImGui::SameLine();
   if (ImGui::Button(s.playing ? "Pause" : "Play", ImVec2(w, 0))) {
     Request r = make(s.playing ? Request::Kind::Pause : Request::Kind::Play);
@@ -167,17 +176,17 @@ void pipeline_panel(Viewer& v) {
     r.stage = Stage::Cage;
     post(v, r);
   }
-  tooltip("Compute every remaining stage and iteration; the view follows as it goes.");
+  tooltip("Compute every remaining stage and step; the view follows as it goes.");
   ImGui::SameLine();
   if (ImGui::Button("Reset", ImVec2(w, 0))) post(v, make(Request::Kind::Reset));
   tooltip("Back to the model alone (Home). The history is kept until an option changes.");
   ImGui::SetNextItemWidth(-80);
-  if (ImGui::SliderFloat("it / s", &v.play_rate, 1, 200, "%.0f", ImGuiSliderFlags_Logarithmic)) {
+  if (ImGui::SliderFloat("steps / s", &v.play_rate, 1, 200, "%.0f", ImGuiSliderFlags_Logarithmic)) {
     Request r = make(Request::Kind::SetRate);
     r.rate = v.play_rate;
     post(v, r);
   }
-  tooltip("Play speed, in steps (contraction iterations) per second.");
+  tooltip("Play speed, in steps per second.");
   ImGui::EndDisabled();
 
   if (s.history_size > 1) {
@@ -191,217 +200,151 @@ void pipeline_panel(Viewer& v) {
     tooltip("Scrub through every state computed so far (Pipeline::seek).");
   }
 
-  if (s.reports && s.cursor >= 1 && s.cursor < s.reports->size()) {
+  if (s.reports && s.cursor < s.reports->size()) {
     const StepReport& r = (*s.reports)[s.cursor];
     if (!r.summary.empty()) ImGui::TextWrapped("%s", r.summary.c_str());
-    if (r.stage == Stage::Contract) {
+    if (r.iteration > 0) {
       const double d = s.diagonal > 0 ? s.diagonal : 1;
       ImGui::Text("energy %.5g   moved %d   rejected %d", r.energy, r.moved, r.rejected);
       ImGui::Text("largest move %.3g%%, delta %.3g%% (of diag.)", 100 * r.max_move / d,
                   100 * r.step / d);
-    } else if (r.stage == Stage::Cage) {
-      ImGui::Text("energy %.5g", r.energy);
     }
   }
 
   std::vector<float> energies;
   for (size_t i = 1; s.reports && i < s.reports->size(); ++i) {
     const StepReport& r = (*s.reports)[i];
-    if (r.stage >= Stage::Contract) energies.push_back(static_cast<float>(r.energy));
+    if (r.stage == Stage::Contract) energies.push_back(static_cast<float>(r.energy));
   }
   if (!energies.empty()) {
     char overlay[64];
     std::snprintf(overlay, sizeof overlay, "energy, %zu iterations", energies.size());
     ImGui::PlotLines("##energy", energies.data(), static_cast<int>(energies.size()), 0, overlay,
                      0.0f, FLT_MAX, ImVec2(ImGui::GetContentRegionAvail().x, 70));
-    tooltip("Total energy of equation 1 after each contraction iteration.");
+    tooltip("Total energy (equation 1 plus the attraction) after each contraction iteration.");
   }
 }
 
-bool edit_double(const char* label, double* value, double lo, double hi, const char* format,
-                 bool logarithmic, const char* help) {
-  ImGui::SetNextItemWidth(-110);
-  ImGui::SliderScalar(label, ImGuiDataType_Double, value, &lo, &hi, format,
-                      logarithmic ? ImGuiSliderFlags_Logarithmic : 0);
-  tooltip(help);
-  return ImGui::IsItemDeactivatedAfterEdit();  // one restart per drag, not one per frame
-}
-
-bool edit_int(const char* label, int* value, int lo, int hi, const char* help) {
-  ImGui::SetNextItemWidth(-110);
-  ImGui::SliderInt(label, value, lo, hi);
-  tooltip(help);
-  return ImGui::IsItemDeactivatedAfterEdit();
+// The widget of one option of the table: its name, its range and its help as the CLI has them;
+// every edit goes through set_option, which checks it as it checks a flag. True if it changed.
+bool option_widget(Viewer& v, const OptionInfo& info) {
+  PipelineOptions& o = v.options;
+  const std::string value = get_option(o, info.name);
+  const std::string shown = effective_option(o, info.name);
+  const std::string help = info.help + " (" + info.allowed + "; default " +
+                           get_option(PipelineOptions{}, info.name) + ")";
+  std::string edited;  // the new value as text, if any
+  ImGui::PushID(info.name.c_str());
+  ImGui::BeginDisabled(info.applies && !info.applies(o));
+  const bool automatic = info.automatic && value == "auto";
+  if (info.automatic) {
+    bool on = automatic;
+    if (ImGui::Checkbox("auto", &on)) edited = on ? "auto" : shown;
+    tooltip("Let the pipeline choose (the value shown is its choice).");
+    ImGui::SameLine();
+  }
+  ImGui::BeginDisabled(automatic);
+  ImGui::SetNextItemWidth(-130);
+  const char* label = info.name.c_str();
+  switch (info.kind) {
+    case OptionKind::Real: {
+      double x = std::strtod(shown.c_str(), nullptr);
+      const bool wide = info.lo >= 0 && info.hi > 100 * std::max(info.lo, 1e-300);
+      ImGui::SliderScalar(label, ImGuiDataType_Double, &x, &info.lo, &info.hi, "%.4g",
+                          (wide ? ImGuiSliderFlags_Logarithmic : 0) | ImGuiSliderFlags_AlwaysClamp);
+      if (ImGui::IsItemDeactivatedAfterEdit()) {
+        char text[64];
+        std::snprintf(text, sizeof text, "%.17g", x);
+        edited = text;
+      }
+      break;
+    }
+    case OptionKind::Whole: {
+      int x = std::atoi(shown.c_str());
+      const int lo = static_cast<int>(info.lo), hi = static_cast<int>(info.hi);
+      if (hi - lo <= 200) {
+        ImGui::SliderInt(label, &x, lo, hi, "%d", ImGuiSliderFlags_AlwaysClamp);
+      } else {
+        ImGui::DragInt(label, &x, 1.0f, lo, hi, "%d",
+                       ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
+      }
+      if (ImGui::IsItemDeactivatedAfterEdit()) edited = std::to_string(x);
+      break;
+    }
+    case OptionKind::Choice: {
+      if (ImGui::BeginCombo(label, value.c_str())) {
+        for (const std::string& c : info.choices) {
+          if (ImGui::Selectable(c.c_str(), c == value)) edited = c;
+        }
+        ImGui::EndCombo();
+      }
+      break;
+    }
+    case OptionKind::Toggle: {
+      bool on = value == "on";
+      if (ImGui::Checkbox(label, &on)) edited = on ? "on" : "off";
+      break;
+    }
+    case OptionKind::Text: {
+      std::string& text = v.option_text.try_emplace(info.name, value).first->second;
+      if (ImGui::InputText(label, &text)) {
+        PipelineOptions scratch = o;
+        try {
+          set_option(scratch, info.name, text);
+          v.option_errors[info.name].clear();
+        } catch (const std::exception& e) {
+          v.option_errors[info.name] = e.what();
+        }
+      }
+      if (ImGui::IsItemDeactivatedAfterEdit() && v.option_errors[info.name].empty()) edited = text;
+      break;
+    }
+  }
+  tooltip(help.c_str());
+  ImGui::EndDisabled();
+  ImGui::EndDisabled();
+  if (info.kind == OptionKind::Text && !v.option_errors[info.name].empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, kRed);
+    ImGui::TextWrapped("%s", v.option_errors[info.name].c_str());
+    ImGui::PopStyleColor();
+  }
+  ImGui::PopID();
+  if (edited.empty() || edited == value) return false;
+  try {
+    set_option(o, info.name, edited);
+  } catch (const std::exception& e) {
+    v.options_error = e.what();
+    return false;
+  }
+  return true;
 }
 
 void parameters_panel(Viewer& v) {
   if (!ImGui::CollapsingHeader("Parameters", ImGuiTreeNodeFlags_DefaultOpen)) return;
-  PipelineOptions& o = v.options;
   bool changed = false;
-
-  if (ImGui::TreeNodeEx("Bounding volume and tree", ImGuiTreeNodeFlags_DefaultOpen)) {
-    int type = o.bv.type == BvType::Obb ? 1 : 0;
-    ImGui::SetNextItemWidth(-110);
-    if (ImGui::Combo("BV type", &type, "AABB\0OBB (PCA)\0")) {
-      o.bv.type = type == 1 ? BvType::Obb : BvType::Aabb;
-      changed = true;
+  std::vector<std::string> sections;
+  for (const OptionInfo& info : option_list()) {
+    if (std::find(sections.begin(), sections.end(), info.section) == sections.end()) {
+      sections.push_back(info.section);
     }
-    tooltip("AABB: the axis-aligned box. OBB: a box along the principal axes of the vertices.");
-    ImGui::SetNextItemWidth(-110);
-    ImGui::InputText("split plan", &v.split_text);
-    tooltip(
-        "How the tree splits its nodes by planes through their centroid: one axis per level "
-        "(\"y,y,x,x\", the paper's 16 leaves), \"octree:2\" or \"longest:4\".");
-    if (ImGui::IsItemEdited()) {
-      try {
-        SplitPlan::parse(v.split_text);
-        v.split_error.clear();
-      } catch (const std::exception& e) {
-        v.split_error = e.what();
-      }
-    }
-    if (ImGui::IsItemDeactivatedAfterEdit() && v.split_error.empty()) {
-      o.tree.split = SplitPlan::parse(v.split_text);
-      changed = true;
-    }
-    if (!v.split_error.empty()) {
-      ImGui::PushStyleColor(ImGuiCol_Text, kRed);
-      ImGui::TextWrapped("%s", v.split_error.c_str());
-      ImGui::PopStyleColor();
-    }
-    ImGui::TreePop();
   }
-
-  if (ImGui::TreeNodeEx("Triangular net", ImGuiTreeNodeFlags_DefaultOpen)) {
-    int source = static_cast<int>(o.source);
-    ImGui::SetNextItemWidth(-110);
-    if (ImGui::Combo("net from", &source, "auto\0hull (paper)\0offset shell\0")) {
-      o.source = static_cast<NetSource>(source);
-      changed = true;
+  for (const std::string& section : sections) {
+    if (!ImGui::TreeNodeEx(section.c_str(), ImGuiTreeNodeFlags_DefaultOpen)) continue;
+    for (const OptionInfo& info : option_list()) {
+      if (info.section == section) changed |= option_widget(v, info);
     }
-    tooltip(
-        "hull: the paper's net, the convex hull of the tree's leaves subdivided and remeshed. "
-        "shell: the boundary of the voxels near the model, decimated to a net, so that it starts "
-        "inside the concavities. auto: the hull without a face budget, the shell with one.");
-    const bool shell = net_source(o) == NetSource::Shell;
-    ImGui::BeginDisabled(!shell);
-    changed |= edit_double("shell cell", &o.shell.cell, 0.002, 0.1, "%.4f", true,
-                           "Voxel size of the offset shell, as a fraction of the diagonal.");
-    changed |= edit_double("shell offset", &o.shell.offset, 0.0, 0.1, "%.4f", false,
-                           "Least distance of the shell from the model, as a fraction of the "
-                           "diagonal (at least 1.5 x the clearance is used).");
-    changed |= edit_int("shell net faces", &o.shell_faces, 0, 20000,
-                        "Faces of the net decimated from the shell (0: 4 x the face budget, at "
-                        "least 1200).");
-    ImGui::EndDisabled();
-    ImGui::BeginDisabled(shell);
-    changed |= edit_int("subdiv levels", &o.net.subdiv_levels, -1, 6,
-                        "1:4 midpoint subdivisions of the hull. -1: as many as it takes for "
-                        "the longest edge to fall below the target edge.");
-    ImGui::BeginDisabled(o.net.subdiv_levels >= 0 && !o.net.remesh);
-    changed |= edit_double("target edge", &o.net.target_edge, 0.005, 0.5, "%.3f", true,
-                           "Target edge length of the net, as a fraction of the model's "
-                           "bounding-box diagonal.");
-    ImGui::EndDisabled();
-    if (ImGui::Checkbox("remesh", &o.net.remesh)) changed = true;
-    tooltip(
-        "Split, collapse, flip and smooth the subdivided hull toward near-equilateral "
-        "triangles, keeping every vertex on the hull.");
-    ImGui::SameLine();
-    ImGui::BeginDisabled(!o.net.remesh);
-    ImGui::SetNextItemWidth(-110);
-    ImGui::SliderInt("rounds", &o.net.remesh_iterations, 0, 20);
-    tooltip("Rounds of remeshing.");
-    changed |= ImGui::IsItemDeactivatedAfterEdit();
-    ImGui::EndDisabled();
-    ImGui::EndDisabled();
-    ImGui::TreePop();
-  }
-
-  if (ImGui::TreeNodeEx("Elastic contraction", ImGuiTreeNodeFlags_DefaultOpen)) {
-    ContractOptions& c = o.contract;
-    changed |= edit_double("delta", &c.step, 0.0005, 0.05, "%.4f", true,
-                           "Length of a move to one of the 26 neighbouring grid positions, as a "
-                           "fraction of the diagonal.");
-    changed |= edit_double("min delta", &c.min_step, 0.0001, 0.01, "%.4f", true,
-                           "Delta is halved when the energy stops falling, until it is below "
-                           "this.");
-    changed |= edit_double("threshold", &c.threshold, 1e-7, 0.5, "%.1e", true,
-                           "A delta ends when E falls below threshold * E(start), or falls by "
-                           "less than that over `patience` iterations.");
-    changed |= edit_int("patience", &c.patience, 1, 50,
-                        "Iterations without enough progress before delta is halved.");
-    changed |= edit_double("alpha", &c.alpha, 0.01, 100, "%.3g", true,
-                           "Spring constant of equation 1. It scales the energy, not where it "
-                           "is lowest.");
-    if (ImGui::Checkbox("auto##attraction", &o.auto_attraction)) {
-      if (!o.auto_attraction) c.attraction = contraction_options(o).attraction;
-      changed = true;
-    }
-    tooltip("Let the net choose the attraction: 1 on the hull's net, 10 on the shell's.");
-    ImGui::SameLine();
-    ImGui::BeginDisabled(o.auto_attraction);
-    double shown = contraction_options(o).attraction;
-    if (edit_double("attraction", &shown, 0, 100, "%.3g", false,
-                    "beta: adds beta * d(x)^2 to a vertex's energy, d its distance to the "
-                    "model, so that the net is also drawn toward the model (0: the "
-                    "paper's energy alone).")) {
-      c.attraction = shown;
-      changed = true;
-    }
-    ImGui::EndDisabled();
-    changed |= edit_double("clearance", &c.clearance, 0.0001, 0.05, "%.4f", true,
-                           "Smallest allowed cage-model distance, as a fraction of the diagonal. "
-                           "The hull is inflated by it too.");
-    if (ImGui::Checkbox("auto##max_iter", &o.auto_max_iter)) {
-      if (!o.auto_max_iter) c.max_iter = contraction_options(o).max_iter;
-      changed = true;
-    }
-    tooltip(("Let the net choose the cap: " + std::to_string(kSettleIterations) +
-             " on the shell's net when a face budget decimates it afterwards, " +
-             std::to_string(ContractOptions{}.max_iter) + " otherwise.")
-                .c_str());
-    ImGui::SameLine();
-    ImGui::BeginDisabled(o.auto_max_iter);
-    int cap = contraction_options(o).max_iter;
-    if (edit_int("iteration cap", &cap, 10, 20000,
-                 "Most contraction iterations, over all deltas.")) {
-      c.max_iter = cap;
-      changed = true;
-    }
-    ImGui::EndDisabled();
-    int mode = c.collision == Collision::Paper ? 1 : 0;
-    ImGui::SetNextItemWidth(-110);
-    if (ImGui::Combo("collision", &mode, "strict\0paper\0")) {
-      c.collision = mode == 1 ? Collision::Paper : Collision::Strict;
-      changed = true;
-    }
-    tooltip(
-        "strict: no cage triangle nearer the model than the clearance, no self-intersection. "
-        "paper: only refuse a move whose net edges would cross a model face.");
-    ImGui::TreePop();
-  }
-
-  if (ImGui::TreeNodeEx("Face budget", ImGuiTreeNodeFlags_DefaultOpen)) {
-    changed |= edit_int("faces", &o.decimate.faces, 0, 2000,
-                        "Coarsen the contracted net to at most this many faces by edge "
-                        "collapses that keep it valid (0: keep the net as it is).");
-    ImGui::BeginDisabled(o.decimate.faces == 0);
-    changed |= edit_int("refine iterations", &o.decimate.refine_iterations, 0, 2000,
-                        "Contraction iterations after the coarsening, to tighten it again.");
-    ImGui::EndDisabled();
     ImGui::TreePop();
   }
   if (ImGui::Button("Defaults")) {
-    o = PipelineOptions{};
-    v.split_text = o.tree.split.str();
-    v.split_error.clear();
+    v.options = viewer_default_options();
+    v.option_text.clear();
+    v.option_errors.clear();
     changed = true;
   }
   tooltip("Every parameter back to its default.");
   if (changed) {
     try {
-      validate_options(o);
+      validate_options(v.options);
       v.options_error.clear();
       apply_options(v);
     } catch (const std::exception& e) {
@@ -420,8 +363,8 @@ void parameters_panel(Viewer& v) {
 
 void display_panel(Viewer& v) {
   if (!ImGui::CollapsingHeader("Display", ImGuiTreeNodeFlags_DefaultOpen)) return;
-  static const char* kLabels[render::kLayerCount] = {"model", "BV",  "tree leaves",
-                                                     "hull",  "net", "cage"};
+  static const char* kLabels[render::kLayerCount] = {"model", "BV",  "tree leaves", "hull",
+                                                     "shell", "net", "cage"};
   for (int i = 0; i < render::kLayerCount; ++i) {
     render::LayerStyle& style = v.scene.layers[i];
     ImGui::PushID(i);
@@ -487,48 +430,75 @@ void display_panel(Viewer& v) {
       "The work is the time a frame takes before the loop sleeps to stay near 60 fps.");
 }
 
-const char* explanation(Stage stage, NetSource source) {
-  if (stage == Stage::Net && source == NetSource::Shell) {
-    return "Stage 4, triangular net, from the offset shell (beyond the paper). The cells of a "
-           "voxel grid that come within the offset of the model are marked, the inside and any "
-           "cavity are filled, and cells are added until the boundary is a manifold; that "
-           "boundary is closed, outward and at least the offset from the model, whatever the "
-           "model is. Edge collapses that only ever grow it (progressive hulls) coarsen it to "
-           "the net, which thus starts inside the concavities the hull would bridge.";
-  }
+// What each stage does, for the Explain panel; `options` tells the paper's net from ours.
+const char* explanation(Stage stage, const PipelineOptions& options) {
+  const bool shell = net_source(options) == NetSource::Shell;
   switch (stage) {
     case Stage::Model:
       return "The input: a dense triangle mesh. The method wraps it in a coarse closed net that "
              "is then contracted elastically onto it, so that the cage stays outside the model "
              "while following its shape. Step to start with its bounding volume.";
     case Stage::Bv:
-      return "Stage 1, bounding volume. The box around the model's vertices: an AABB, or an OBB "
-             "whose axes are the principal axes of the vertices (PCA). It is cheap to build and "
-             "to test, and it is the root of the tree of boxes that follows.";
+      return "Stage 1 of the paper, bounding volume. The box around the model's vertices: an "
+             "AABB, or an OBB whose axes are the principal axes of the vertices (PCA). It is "
+             "cheap to build and to test, and it is the root of the tree of boxes that follows.";
     case Stage::Tree:
-      return "Stage 2, BV tree. Each box is split by a plane through the centroid of its "
-             "vertices, with a normal taken from the split plan (the paper's y,y,x,x gives 16 "
-             "leaves), and each half gets its own box refitted to its vertices. Small leaves "
-             "hug the model far better than one box does.";
+      return "Stage 2 of the paper, BV tree. Each box is split by a plane through the centroid "
+             "of its vertices, with a normal taken from the split plan (the paper's y,y,x,x "
+             "gives 16 leaves), and each half gets its own box refitted to its vertices. Small "
+             "leaves hug the model far better than one box does.";
     case Stage::Hull:
-      return "Stage 3, convex hull. qhull (Barber's Quickhull) of the 8 corners of every leaf "
-             "box: few points, so it is fast, and it encloses the model because every vertex "
-             "lies in some leaf. It is grown by the clearance so the cage never touches the "
-             "model.";
+      return "Stage 3 of the paper, convex hull. qhull (Barber's Quickhull) of the 8 corners of "
+             "every leaf box: few points, so it is fast, and it encloses the model because every "
+             "vertex lies in some leaf. It is grown by twice the clearance so the cage never "
+             "touches the model.";
+    case Stage::Shell:
+      return "Ours, beyond the paper: the offset shell. The cells of a voxel grid that may hold "
+             "a point within the offset of the model are marked, the inside and every cavity are "
+             "filled, and cells are added until the boundary is a 2-manifold. That boundary, "
+             "drawn here with its cells' faces, is closed, outward and at least the offset from "
+             "the model, whatever the model is (open, self-intersecting, in pieces). With a face "
+             "budget, pieces and handles beyond a twenty-fourth of it are joined, the narrowest "
+             "gaps first.";
     case Stage::Net:
-      return "Stage 4, triangular net. The hull's long triangles are split 1:4 at their edge "
-             "midpoints until the edges are short enough, then remeshed (split, collapse, flip, "
-             "smooth) toward near-equilateral triangles, still on the hull. These vertices are "
-             "what the contraction moves.";
+      if (shell) {
+        return "Ours, beyond the paper: the shell decimated to the net. Edge collapses in the "
+               "manner of progressive hulls, each new vertex placed outside the planes of the "
+               "faces it replaces where it adds the least volume, coarsen the shell to four "
+               "times the budget. The net thus starts inside the concavities the hull would "
+               "bridge, a little outside the model everywhere.";
+      }
+      return "Stage 4 of the paper, triangular net. The hull's long triangles are split 1:4 at "
+             "their edge midpoints until the edges are short enough, then remeshed (split, "
+             "collapse, flip, smooth) toward near-equilateral triangles, still on the hull. "
+             "These vertices are what the contraction moves.";
     case Stage::Contract:
+      return "Stage 5 of the paper, elastic contraction. Every net vertex x is tied to its ring "
+             "v_j by springs with energy E(x) = alpha * sum_i [max_j (p(v_j) - p(x)) . e_i]^2 "
+             "over the six axis directions e_i (equation 1); ours adds beta * d(x)^2, a pull "
+             "toward the model. Each iteration tries x and its 26 neighbouring positions at "
+             "distance delta and keeps the lowest energy; all vertices move together. A move "
+             "that would make the net cross, or come closer than the clearance to, the model or "
+             "itself is refused. Delta halves when the energy stops falling.";
+    case Stage::Decimate:
+      return "Ours, beyond the paper: decimation to the face budget. Edges collapse cheapest "
+             "first, the cost being the volume a collapse adds: each new vertex lies outside "
+             "the planes of the faces it replaces, so the new cage contains the old one and the "
+             "model stays inside. A collapse that would break the manifold, meet the rest of "
+             "the cage or make a sliver is refused. Each step is a batch of collapses.";
+    case Stage::Flip:
+      return "Ours, beyond the paper: edge flips. At the budget the cage can still lose volume: "
+             "the edge between two faces is flipped, largest gain first, when that removes a "
+             "tetrahedron holding no part of the model, and the two new faces keep the "
+             "clearance, meet no other face and are no slivers.";
+    case Stage::Settle:
+      return "Ours, beyond the paper: the coarse cage settles. The contraction runs again on "
+             "it for a few iterations with half the step, so that the vertices the decimation "
+             "put out come back toward the model.";
     case Stage::Cage:
-      return "Stage 5, elastic contraction. Every net vertex x is tied to its ring v_j by "
-             "springs with energy E(x) = alpha * sum_i [max_j (p(v_j) - p(x)) . e_i]^2 over the "
-             "six axis directions e_i. Each iteration tries x and its 26 neighbouring positions "
-             "at distance delta and keeps the lowest energy; all vertices move together. A move "
-             "that would make the net cross (or come closer than the clearance to) the model is "
-             "refused: collision detection keeps the model inside. Delta halves when the energy "
-             "stops falling; at the end the net is the cage.";
+      return "The result, validated: closed, 2-manifold, outward, free of self-intersection, "
+             "clear of the model, with every model vertex and surface sample strictly inside. "
+             "The Metrics panel gives its measures; the Deform panel binds the model to it.";
   }
   return "";
 }
@@ -537,8 +507,10 @@ void explain_panel(Viewer& v) {
   if (!ImGui::CollapsingHeader("Explain", ImGuiTreeNodeFlags_DefaultOpen)) return;
   const Stage stage = v.snap.state.stage;
   ImGui::TextColored(kAccent, "%s", stage == Stage::Cage ? "cage (done)" : stage_name(stage));
+  ImGui::SameLine();
+  ImGui::TextDisabled("(%s)", is_paper_stage(stage, v.snap.options) ? "the paper's" : "ours");
   ImGui::PushTextWrapPos(0);
-  ImGui::TextUnformatted(explanation(stage, net_source(v.options)));
+  ImGui::TextUnformatted(explanation(stage, v.snap.options));
   ImGui::PopTextWrapPos();
 }
 

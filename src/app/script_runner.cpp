@@ -103,10 +103,8 @@ void start(Viewer& v, const ScriptCommand& cmd) {
         return;
       case CommandKind::Set:
         set_option(v.options, cmd.args[0], cmd.args[1]);
-        if (cmd.args[0] == "split") {
-          v.split_text = v.options.tree.split.str();
-          v.split_error.clear();
-        }
+        v.option_text.erase(cmd.args[0]);
+        v.option_errors.erase(cmd.args[0]);
         s.ticket = apply_options(v);
         return;
       case CommandKind::RunTo:

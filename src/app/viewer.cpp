@@ -5,7 +5,6 @@
 // window.
 #include "app/viewer.h"
 
-#include <glad/gl.h>
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 #include <imgui.h>
@@ -28,7 +27,7 @@
 
 #include "core/errors.h"
 #include "core/mesh_io.h"
-#include "render/gl.h"
+#include "render/window_copy.h"
 
 namespace autocage::app {
 
@@ -209,15 +208,7 @@ void draw_window(Viewer& v) {
   // A screenshot of the 3D view alone needs it drawn; one with the panels reads the window.
   const bool same = same_view && c.next_panels == c.panels && !(v.screenshot && !v.screenshot->ui);
   c.panels.swap(c.next_panels);
-  const auto copy = [&](GLuint from, GLuint to) {
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, from);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
-    glBlitFramebuffer(0, 0, v.width, v.height, 0, 0, v.width, v.height, GL_COLOR_BUFFER_BIT,
-                      GL_NEAREST);
-    render::gl::bind_default_framebuffer();
-  };
-  if (same && c.valid) {
-    copy(c.pixels->id(), 0);
+  if (same && c.valid && c.pixels.restore(v.width, v.height)) {
     if (v.screenshot) take_screenshot(v);
     return;
   }
@@ -227,12 +218,7 @@ void draw_window(Viewer& v) {
   if (v.screenshot && v.screenshot->ui) take_screenshot(v);
   c.valid = false;
   if (!same) return;
-  if (!c.pixels || c.pixels->width() != v.width || c.pixels->height() != v.height) {
-    c.pixels.reset();
-    c.pixels = std::make_shared<render::gl::Framebuffer>(v.width, v.height, 0);
-  }
-  glDisable(GL_SCISSOR_TEST);  // it would clip the copy
-  copy(0, c.pixels->id());
+  c.pixels.save(v.width, v.height);
   c.valid = true;
 }
 
@@ -280,6 +266,12 @@ std::string find_default_model() {
 }  // namespace
 
 uint64_t post(Viewer& v, Request request) { return v.worker->post(std::move(request)); }
+
+PipelineOptions viewer_default_options() {
+  PipelineOptions o;
+  o.measure = true;
+  return o;
+}
 
 uint64_t open_model(Viewer& v, const std::string& path) {
   Request r;
@@ -379,7 +371,6 @@ int run_viewer(const ViewerArgs& args) {
     v.save_recent = false;
   }
   v.recent = load_recent();
-  v.split_text = v.options.tree.split.str();
 
   glfwSetErrorCallback([](int code, const char* text) {
     std::cerr << "glfw error " << code << ": " << text << "\n";
@@ -400,7 +391,7 @@ int run_viewer(const ViewerArgs& args) {
   }
   glfwMakeContextCurrent(v.window);
   glfwSwapInterval(1);
-  if (!gladLoadGL(glfwGetProcAddress)) {
+  if (!render::load_gl(glfwGetProcAddress)) {
     std::cerr << "error: cannot load OpenGL 3.3 functions\n";
     glfwDestroyWindow(v.window);
     glfwTerminate();

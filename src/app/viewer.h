@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -16,14 +17,14 @@
 #include "render/camera.h"
 #include "render/renderer.h"
 #include "render/scene.h"
+#include "render/window_copy.h"
 
 struct GLFWwindow;
 
-namespace autocage::render::gl {
-class Framebuffer;
-}
-
 namespace autocage::app {
+
+/// The pipeline's defaults, but that the viewer measures every finished cage's distances.
+PipelineOptions viewer_default_options();
 
 struct ViewerArgs {
   std::string model;               // empty: the default bunny if it can be found
@@ -58,8 +59,8 @@ struct ScriptRunner {
 
 /// The last finished window (3D view and panels) and the panels' draw data it was made from.
 struct WindowCache {
-  std::shared_ptr<render::gl::Framebuffer> pixels;  // a GL object: freed with the context
-  bool valid = false;  // pixels hold the window as the last frame left it
+  render::WindowCopy pixels;  // a GL object: freed with the context
+  bool valid = false;         // pixels hold the window as the last frame left it
   std::vector<char> panels, next_panels;
 };
 
@@ -78,10 +79,10 @@ struct Viewer {
   bool framed = false;  // the camera has been framed on the current model
 
   // Parameters (the viewer's copy; the worker gets it through set_options).
-  PipelineOptions options;
-  std::string split_text;
-  std::string split_error;
-  std::string options_error;  // validate_options refused them
+  PipelineOptions options = viewer_default_options();
+  std::map<std::string, std::string> option_text;    // a text option being edited, by name
+  std::map<std::string, std::string> option_errors;  // what set_option said of that text
+  std::string options_error;                         // validate_options refused them
 
   // Model files.
   std::string path_field;

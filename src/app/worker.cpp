@@ -49,25 +49,19 @@ bool is_closed(const Mesh& mesh) {
   return !edges.empty();
 }
 
-// The largest squared distance from a vertex of `mesh` to the model. With attraction the
-// contraction keeps every net vertex's closest model point for the positions it left, found by the
-// same query on the same tree: when those positions are the mesh's, their largest distance is the
-// answer, and the queries are saved: on the 59k-face bunny they took 10 ms a state, beside a step
-// of 20 to 40 ms, on the cores the frames need.
-double farthest_sq(const Mesh& mesh, const PipelineState& state, const Pipeline& pipeline) {
-  const ContractCache& cache = state.contract.cache;
-  const size_t n = mesh.V.size();
-  const bool known =
-      cache.model == &pipeline.model_bvh() && cache.closest_sq.size() == n && cache.at == mesh.V;
-  double far_sq = 0;
-  if (known) {
-    for (double d : cache.closest_sq) far_sq = std::max(far_sq, d);
-    return far_sq;
+// The largest distance from a vertex of `mesh` to the model: the state's own figures when the
+// step that made it found them (a contraction with attraction), else one query per vertex.
+double farthest(const Mesh& mesh, const PipelineState& state, const Pipeline& pipeline) {
+  double far = 0;
+  if (mesh.V.empty()) return far;
+  if (&mesh == state.cage.get() && state.cage_distances) {
+    for (double d : *state.cage_distances) far = std::max(far, d);
+    return far;
   }
   for (const Vec3& v : mesh.V) {
-    far_sq = std::max(far_sq, pipeline.model_bvh().closest_point(v).distance_sq);
+    far = std::max(far, std::sqrt(pipeline.model_bvh().closest_point(v).distance_sq));
   }
-  return far_sq;
+  return far;
 }
 
 Metrics measure(const PipelineState& state, const Pipeline& pipeline, double model_volume) {
@@ -79,6 +73,9 @@ Metrics measure(const PipelineState& state, const Pipeline& pipeline, double mod
   } else if (state.net) {
     mesh = state.net.get();
     m.of = "net";
+  } else if (state.shell) {
+    mesh = state.shell.get();
+    m.of = "shell";
   } else if (state.hull) {
     mesh = state.hull.get();
     m.of = "hull";
@@ -88,11 +85,22 @@ Metrics measure(const PipelineState& state, const Pipeline& pipeline, double mod
   m.vertices = static_cast<int>(mesh->V.size());
   const double volume = signed_volume(*mesh);
   m.volume_ratio = model_volume != 0 ? volume / model_volume : 0;
-  const double far_sq = farthest_sq(*mesh, state, pipeline);
-  m.distance = pipeline.diagonal() > 0 ? std::sqrt(far_sq) / pipeline.diagonal() : 0;
+  m.distance = pipeline.diagonal() > 0 ? farthest(*mesh, state, pipeline) / pipeline.diagonal() : 0;
   m.closed = is_closed(*mesh);
   m.outward = volume > 0;
+  m.check = state.check;
   return m;
+}
+
+// What the step after `stage` will make, for the busy label.
+std::string next_label(const PipelineOptions& options, Stage stage) {
+  const std::vector<Stage> path = stage_path(options);
+  const auto at = std::find(path.begin(), path.end(), stage);
+  if (stage == Stage::Contract || stage == Stage::Decimate || stage == Stage::Settle) {
+    return std::string(stage_name(stage)) + ", next step";
+  }
+  if (at == path.end() || at + 1 == path.end()) return "working";
+  return std::string("computing ") + stage_name(*(at + 1));
 }
 
 std::string file_name(const std::string& path) {
@@ -201,10 +209,9 @@ void Worker::handle(const Request& request) {
   };
   // Publishing here shows each state of a run as it is made; a newer request stops the run.
   const auto progress = [this](const StepReport& report) {
-    const int next = std::min(static_cast<int>(report.stage) + 1, kStageCount - 1);
-    busy_label_ = report.stage == Stage::Contract
-                      ? "contracting, iteration " + std::to_string(report.iteration)
-                      : std::string("computing ") + stage_name(static_cast<Stage>(next));
+    busy_label_ = report.iteration > 0 ? std::string(stage_name(report.stage)) + ", iteration " +
+                                             std::to_string(report.iteration)
+                                       : next_label(options_, report.stage);
     publish(false);
     return !interrupted();
   };
@@ -221,7 +228,6 @@ void Worker::handle(const Request& request) {
     ++model_id_;
     model_volume_ = signed_volume(pipeline_->model());
     playing_ = false;
-    checked_cage_.reset();
     metrics_ = Metrics{};
     metrics_revision_ = 0;
     message("opened " + file_name(request.path) + ": " + std::to_string(model_->V.size()) +
@@ -247,9 +253,7 @@ void Worker::handle(const Request& request) {
   switch (request.kind) {
     case Request::Kind::Step:
       for (int i = 0; i < request.count && !pipeline_->done(); ++i) {
-        const Stage next = static_cast<Stage>(
-            std::min(static_cast<int>(pipeline_->state().stage) + 1, kStageCount - 1));
-        set_label(stage_name(next));
+        set_label(next_label(options_, pipeline_->state().stage));
         const StepReport report = pipeline_->step();
         if (!report.summary.empty()) message(report.summary);
         publish(false);
@@ -265,9 +269,7 @@ void Worker::handle(const Request& request) {
       pipeline_->seek(std::min(request.index, pipeline_->history_size() - 1));
       break;
     case Request::Kind::RunTo:
-      set_label(std::string("computing ") +
-                stage_name(static_cast<Stage>(
-                    std::min(static_cast<int>(pipeline_->state().stage) + 1, kStageCount - 1))));
+      set_label(next_label(options_, pipeline_->state().stage));
       pipeline_->run_to(request.stage, progress);
       if (static_cast<int>(pipeline_->state().stage) < static_cast<int>(request.stage) &&
           !interrupted()) {
@@ -278,9 +280,6 @@ void Worker::handle(const Request& request) {
     case Request::Kind::ExportReport: {
       nlohmann::json report = pipeline_report(*pipeline_);
       report["model"]["path"] = model_path_;
-      if (metrics_.check && pipeline_->state().stage == Stage::Cage) {
-        report["check"] = check_to_json(*metrics_.check);
-      }
       write_file_atomic(request.path, report.dump(2) + "\n");
       message("wrote the report to " + request.path);
       break;
@@ -327,19 +326,8 @@ void Worker::publish(bool force) {
   Snapshot s;
   if (pipeline_) {
     if (pipeline_->revision() != metrics_revision_) {
-      std::shared_ptr<const CageCheck> check = metrics_.check;
       metrics_ = measure(pipeline_->state(), *pipeline_, model_volume_);
       metrics_revision_ = pipeline_->revision();
-      // The full validation takes a while: only for a finished cage, once per cage.
-      const PipelineState& state = pipeline_->state();
-      if (state.stage == Stage::Cage && state.cage) {
-        if (state.cage != checked_cage_) {
-          check = std::make_shared<const CageCheck>(
-              check_cage(pipeline_->model(), pipeline_->model_bvh(), *state.cage));
-          checked_cage_ = state.cage;
-        }
-        metrics_.check = check;
-      }
     }
     auto reports = std::make_shared<std::vector<StepReport>>(pipeline_->history_size());
     for (size_t i = 1; i < reports->size(); ++i) (*reports)[i] = pipeline_->report(i);

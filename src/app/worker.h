@@ -21,13 +21,13 @@ namespace autocage::app {
 
 /// Simple measures of the newest stage product (the cage, else the net, else the hull).
 struct Metrics {
-  std::string of;  // "cage", "net", "hull" or "" when there is nothing to measure
+  std::string of;  // "cage", "net", "shell", "hull" or "" when there is nothing to measure
   int faces = 0, vertices = 0;
   double volume_ratio = 0;  // vol(mesh) / vol(model)
   double distance = 0;      // max over its vertices of the distance to the model / diagonal
   bool closed = false;      // every edge in exactly two faces
   bool outward = false;     // positive signed volume
-  std::shared_ptr<const CageCheck> check;  // check_cage of the finished cage (Stage::Cage)
+  std::shared_ptr<const CageCheck> check;  // the finished cage's (Stage::Cage), when validated
 };
 
 struct Snapshot {
@@ -127,7 +127,6 @@ class Worker {
   uint64_t message_serial_ = 0;
   uint64_t metrics_revision_ = 0;
   Metrics metrics_;
-  std::shared_ptr<const Mesh> checked_cage_;  // the cage metrics_.check is about
 
   std::thread thread_;  // last: starts after everything above exists
 };

@@ -1,12 +1,25 @@
 #include "cli/args.h"
 
+#include <cstdio>
+
 #include "core/errors.h"
 #include "core/options.h"
 
 namespace autocage::cli {
 
+namespace {
+
+bool is_toggle_word(const std::string& w) {
+  for (const char* t : {"on", "off", "true", "false", "yes", "no", "1", "0"}) {
+    if (w == t) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 Args::Args(const std::vector<std::string>& argv, const std::set<std::string>& valued,
-           const std::set<std::string>& flags) {
+           const std::set<std::string>& flags, const std::set<std::string>& toggles) {
   for (size_t i = 0; i < argv.size(); ++i) {
     const std::string& a = argv[i];
     if (a.size() < 2 || a[0] != '-' || a == "--") {
@@ -24,6 +37,12 @@ Args::Args(const std::vector<std::string>& argv, const std::set<std::string>& va
       if (!inline_value) {
         if (i + 1 >= argv.size()) throw OptionError(name + ": needs a value");
         value = argv[++i];
+      }
+      values_[name] = value;
+    } else if (toggles.count(name)) {
+      if (!inline_value) {
+        value = "on";
+        if (i + 1 < argv.size() && is_toggle_word(argv[i + 1])) value = argv[++i];
       }
       values_[name] = value;
     } else if (flags.count(name)) {
@@ -64,6 +83,31 @@ std::optional<int> Args::get_int(const std::string& name, int lo, int hi) const 
   auto v = get(name);
   if (!v) return std::nullopt;
   return parse_whole(name, *v, lo, hi);
+}
+
+void add_pipeline_options(std::set<std::string>& valued, std::set<std::string>& toggles) {
+  valued.insert("--params");
+  for (const OptionInfo& o : option_list()) {
+    (o.kind == OptionKind::Toggle ? toggles : valued).insert("--" + o.name);
+  }
+}
+
+PipelineOptions pipeline_options(const Args& args) {
+  PipelineOptions options;
+  if (auto params = args.get("--params")) options = load_options(*params);
+  for (const OptionInfo& o : option_list()) {
+    if (auto v = args.get("--" + o.name)) set_option(options, o.name, *v);
+  }
+  validate_options(options);
+  return options;
+}
+
+void print_pipeline_options() {
+  const PipelineOptions defaults;
+  for (const OptionInfo& o : option_list()) {
+    std::printf("  --%-18s %s\n  %-20s (%s; default %s)\n", o.name.c_str(), o.help.c_str(), "",
+                o.allowed.c_str(), get_option(defaults, o.name).c_str());
+  }
 }
 
 }  // namespace autocage::cli

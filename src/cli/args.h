@@ -1,5 +1,6 @@
-// A small command-line parser: positionals, "--name value", "--name=value" and flags. Every
-// malformed or unknown option raises OptionError naming the option and what it takes.
+// A small command-line parser: positionals, "--name value", "--name=value", flags, and toggles
+// ("--name" alone meaning on, or "--name on|off"). Every malformed or unknown option raises
+// OptionError naming the option and what it takes.
 #pragma once
 
 #include <map>
@@ -8,13 +9,16 @@
 #include <string>
 #include <vector>
 
+#include "core/pipeline.h"
+
 namespace autocage::cli {
 
 class Args {
  public:
-  /// valued: options that take a value ("-o" included); flags: options that take none.
+  /// valued: options that take a value ("-o" included); flags: options that take none;
+  /// toggles: options that take on/off (true/false, yes/no, 1/0) or, alone, mean "on".
   Args(const std::vector<std::string>& argv, const std::set<std::string>& valued,
-       const std::set<std::string>& flags);
+       const std::set<std::string>& flags, const std::set<std::string>& toggles = {});
 
   const std::vector<std::string>& positionals() const { return positionals_; }
   /// Raises OptionError unless there are between min and max positionals (`usage` names them).
@@ -32,5 +36,13 @@ class Args {
   std::map<std::string, std::string> values_;
   std::set<std::string> flags_;
 };
+
+/// The names of the pipeline's options as every command that runs it takes them (--NAME for each
+/// option of core/options.h, toggles included, and --params FILE.json).
+void add_pipeline_options(std::set<std::string>& valued, std::set<std::string>& toggles);
+/// The pipeline's options from --params (if given) and then the --NAME options, checked together.
+PipelineOptions pipeline_options(const Args& args);
+/// Prints the pipeline options' help (name, help, allowed values, default), for --help.
+void print_pipeline_options();
 
 }  // namespace autocage::cli

@@ -3,7 +3,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <future>
 
 #include "cli/args.h"
 #include "cli/commands.h"
@@ -24,24 +23,24 @@ void print_help() {
       "Builds a cage around MODEL: bounding volume, BV tree, convex hull of the leaves, "
       "triangular\n"
       "net, elastic contraction. With --faces N the net comes from the model's offset shell\n"
-      "(see --net) and the contracted net is decimated to N faces. One line per stage goes to\n"
-      "stderr.\n\n"
+      "(see --net) and the contracted net is decimated to N faces, its edges flipped and the\n"
+      "cage settled. One line per stage goes to stderr.\n\n"
       "  -o, --output FILE   the cage (.obj or .off), written atomically\n"
       "  --params FILE.json  parameters as a JSON object {\"name\": value}; flags override it\n"
       "  --report FILE.json  every parameter, every stage's figures and the energy per iteration\n"
-      "  -v, --verbose       one line per contraction iteration\n"
-      "  --no-check          skip the final validation (see autocage check)\n"
-      "  --measure           also measure the cage's distances to the model (Hausdorff both "
-      "ways,\n"
-      "                      mean distance), as autocage check does, for stderr and the report\n\n"
+      "  -v, --verbose       one line per step as well (contraction and settle iterations,\n"
+      "                      batches of collapses)\n"
+      "  --no-check          the same as --validate off: skip the final validation\n\n"
       "The cage is validated at the end (closed, manifold, outward, no self-intersection, no\n"
       "contact, the model inside); if it is not valid nothing is written and the exit code is "
       "1.\n\n"
-      "pipeline options (relative lengths are fractions of the model's bbox diagonal):\n");
-  for (const OptionInfo& o : option_list()) {
-    std::printf("  --%-18s %s\n  %-20s (%s; default %s)\n", o.name.c_str(), o.help.c_str(), "",
-                o.allowed.c_str(), get_option(PipelineOptions{}, o.name).c_str());
-  }
+      "pipeline options (relative lengths are fractions of the model's bbox diagonal; on/off\n"
+      "options alone mean on):\n");
+  print_pipeline_options();
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 }  // namespace
@@ -51,28 +50,21 @@ int cmd_generate(const Argv& argv) {
     print_help();
     return 0;
   }
-  std::set<std::string> valued = {"-o", "--output", "--params", "--report"};
-  for (const OptionInfo& o : option_list()) valued.insert("--" + o.name);
-  const Args args(argv, valued, {"-v", "--verbose", "--no-check", "--measure"});
+  std::set<std::string> valued = {"-o", "--output", "--report"}, toggles;
+  add_pipeline_options(valued, toggles);
+  const Args args(argv, valued, {"-v", "--verbose", "--no-check"}, toggles);
   args.expect_positionals(1, 1, "one MODEL");
   const std::string model_path = args.positionals()[0];
   const auto output = args.get("-o") ? args.get("-o") : args.get("--output");
   if (!output) throw OptionError("generate: -o CAGE.obj|.off is required");
   const bool verbose = args.has("-v") || args.has("--verbose");
-
-  PipelineOptions options;
-  if (auto params = args.get("--params")) options = load_options(*params);
-  for (const OptionInfo& o : option_list()) {
-    if (auto v = args.get("--" + o.name)) set_option(options, o.name, *v);
-  }
-  validate_options(options);
+  PipelineOptions options = pipeline_options(args);
+  if (args.has("--no-check")) options.validate = false;
 
   const auto t0 = std::chrono::steady_clock::now();
   Mesh model = read_mesh(model_path);
-  const double load_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::fprintf(stderr, "load: %s, %zu vertices, %zu faces (%.3f s)\n", model_path.c_str(),
-               model.V.size(), model.F.size(), load_seconds);
+               model.V.size(), model.F.size(), seconds_since(t0));
 
   Pipeline pipeline = [&] {
     try {
@@ -82,48 +74,43 @@ int cmd_generate(const Argv& argv) {
     }
   }();
   const bool tty = isatty(fileno(stderr));
-  const bool validate = !args.has("--no-check");
-  double contract_seconds = 0;
-  // The check's hull of the model (qhull, one thread) is made while the cage stage decimates,
-  // which leaves a core idle: it starts when the contraction has converged.
-  std::shared_future<double> hull_volume;
+  // One line per stage when it ends (the next stage's first step has come, or the run ended);
+  // with -v one per step too; on a terminal, a progress line meanwhile.
+  size_t printed = 0;  // stages printed so far
+  bool progress_shown = false;
+  const auto print_finished_stages = [&](bool all) {
+    const std::vector<StageRecord> records = stage_records(pipeline, pipeline.cursor());
+    const size_t finished = all ? records.size() : records.size() - 1;
+    for (; printed < finished; ++printed) {
+      if (progress_shown) std::fprintf(stderr, "\r\033[K");
+      progress_shown = false;
+      const StageRecord& r = records[printed];
+      std::fprintf(stderr, "%s (%.3f s)\n", r.summary.c_str(), r.seconds);
+    }
+  };
+  Stage current = Stage::Model;
   pipeline.run([&](const StepReport& r) {
-    if (r.stage == Stage::Contract) {
-      contract_seconds += r.seconds;
-      if (validate && !hull_volume.valid() && pipeline.state().contract.converged) {
-        hull_volume = std::async(std::launch::async,
-                                 [&model = pipeline.model()] { return model_hull_volume(model); });
-      }
-      if (verbose) {
-        std::fprintf(stderr, "%s (%.3f s)\n", r.summary.c_str(), r.seconds);
-      } else if (tty && r.iteration % 10 == 0) {
-        std::fprintf(stderr, "\rcontract: iteration %d, E %.6g, moved %d   ", r.iteration, r.energy,
-                     r.moved);
-      }
-      return true;
+    if (r.stage != current) print_finished_stages(false);
+    current = r.stage;
+    const bool multi_step =
+        r.stage == Stage::Contract || r.stage == Stage::Decimate || r.stage == Stage::Settle;
+    if (verbose && multi_step) {
+      std::fprintf(stderr, "  %s (%.3f s)\n", r.summary.c_str(), r.seconds);
+    } else if (tty && multi_step) {
+      std::fprintf(stderr, "\r\033[K%s", r.summary.c_str());
+      progress_shown = true;
     }
-    if (r.stage == Stage::Cage) {
-      const ContractState& c = pipeline.state().contract;
-      if (tty && !verbose) std::fprintf(stderr, "\r");
-      std::fprintf(stderr, "contract: %d iterations, E %.6g -> %.6g (%.3f s)\n", c.iteration,
-                   c.start_energy, c.energy, contract_seconds);
-    }
-    std::fprintf(stderr, "%s (%.3f s)\n", r.summary.c_str(), r.seconds);
     return true;
   });
+  print_finished_stages(true);
 
-  const Mesh& cage = *pipeline.state().cage;
-  nlohmann::json report = pipeline_report(pipeline);
-  if (validate) {
-    CheckOptions check_options;
-    check_options.model_hull_volume = hull_volume;
-    // Validity needs none of the distances, which took most of the check's time (on the
-    // 23k-face cow 8 of its 12 ms, on the 73k-face mushroom 23 of 30).
-    check_options.distances = args.has("--measure");
-    const CageCheck check = check_cage(pipeline.model(), pipeline.model_bvh(), cage, check_options);
-    report["check"] = check_to_json(check);
+  const PipelineState& state = pipeline.state();
+  const Mesh& cage = *state.cage;
+  const nlohmann::json report = pipeline_report(pipeline);
+  if (state.check) {
+    const CageCheck& check = *state.check;
     char hausdorff[64] = "";
-    if (check_options.distances) {
+    if (options.measure) {
       std::snprintf(hausdorff, sizeof hausdorff, ", Hausdorff %.4f", check.hausdorff_cage_to_model);
     }
     std::fprintf(stderr, "check: %s; %d faces, volume ratio %.3f (to hull %.3f)%s (%.3f s)\n",
@@ -136,9 +123,8 @@ int cmd_generate(const Argv& argv) {
   }
   write_mesh(*output, cage);
   if (auto path = args.get("--report")) write_file_atomic(*path, report.dump(2) + "\n");
-  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::fprintf(stderr, "wrote %s: %zu vertices, %zu faces (total %.3f s)\n", output->c_str(),
-               cage.V.size(), cage.F.size(), total);
+               cage.V.size(), cage.F.size(), seconds_since(t0));
   return 0;
 }
 

@@ -11,6 +11,7 @@
 #include "core/mesh_io.h"
 #include "core/options.h"
 #include "core/pipeline.h"
+#include "core/report.h"
 #include "render/renderer.h"
 
 namespace autocage::cli {
@@ -25,22 +26,21 @@ void print_help() {
       "Runs the pipeline on MODEL up to a stage and renders that stage's layers offscreen (no\n"
       "display needed), or renders a given cage over the model.\n\n"
       "  -o, --output FILE   the image (.png), written atomically\n"
-      "  --stage STAGE       model, bv, tree, hull, net or cage (default: cage; with --cage:\n"
-      "                      model, so the pipeline does not run)\n"
+      "  --stage STAGE       model, bv, tree, hull, shell, net, contract, decimate, flip,\n"
+      "                      settle or cage: the last state of that stage (default: cage;\n"
+      "                      with --cage: model, so the pipeline does not run); shell and\n"
+      "                      decimate, flip, settle need a face budget (--faces N)\n"
       "  --cage CAGE         a cage file (.obj, .off, .stl) to show over the model instead of\n"
       "                      the pipeline's\n"
       "  --show LAYERS       comma list of the layers to show, replacing the stage's default\n"
-      "                      (layers: model, bv, tree, hull, net, cage)\n"
+      "                      (layers: model, bv, tree, hull, shell, net, cage)\n"
       "  --size WxH          image size in pixels, each side %d to %d (default 800x600)\n"
       "  --view VIEW         front, back, side (= right), left, top, bottom, iso, or\n"
       "                      AZIMUTH,ELEVATION in degrees (default 30,20)\n"
       "  --params FILE.json  pipeline parameters as a JSON object; flags override it\n\n"
       "pipeline options (as for 'autocage generate'):\n",
       kMinSize, kMaxSize);
-  for (const OptionInfo& o : option_list()) {
-    std::printf("  --%-18s %s\n  %-20s (%s; default %s)\n", o.name.c_str(), o.help.c_str(), "",
-                o.allowed.c_str(), get_option(PipelineOptions{}, o.name).c_str());
-  }
+  print_pipeline_options();
 }
 
 struct Size {
@@ -61,13 +61,10 @@ Size parse_size(const std::string& text) {
 }
 
 Stage parse_render_stage(const std::string& text) {
-  const char* allowed = " (stages: model, bv, tree, hull, net, cage)";
-  if (text == "contract")
-    throw OptionError("--stage: 'contract' is not a stopping point" + std::string(allowed));
   try {
     return parse_stage(text);
   } catch (const OptionError&) {
-    throw OptionError("--stage: unknown stage '" + text + "'" + allowed);
+    throw OptionError("--stage: unknown stage '" + text + "' (stages: " + stage_names() + ")");
   }
 }
 
@@ -84,7 +81,7 @@ std::vector<render::Layer> parse_layers(const std::string& text) {
     }
   }
   if (layers.empty()) {
-    throw OptionError("--show: no layers given (layers: model, bv, tree, hull, net, cage)");
+    throw OptionError("--show: no layers given (layers: model, bv, tree, hull, shell, net, cage)");
   }
   return layers;
 }
@@ -110,6 +107,7 @@ Aabb visible_bounds(const render::Scene& scene, const Mesh& model, const Pipelin
     for (const Vec3& c : state.bv.corners()) box.extend(c);
   }
   if (scene[Layer::Hull].visible) add(state.hull.get());
+  if (scene[Layer::Shell].visible) add(state.shell.get());
   if (scene[Layer::Net].visible) add(state.net.get());
   if (scene[Layer::Cage].visible) add(cage ? cage : state.cage.get());
   if (box.empty()) box.extend(bounding_box(model.V));
@@ -124,9 +122,10 @@ int cmd_render(const Argv& argv) {
     return 0;
   }
   std::set<std::string> valued = {"-o",     "--output", "--stage", "--cage",
-                                  "--show", "--size",   "--view",  "--params"};
-  for (const OptionInfo& o : option_list()) valued.insert("--" + o.name);
-  const Args args(argv, valued, {});
+                                  "--show", "--size",   "--view"},
+                        toggles;
+  add_pipeline_options(valued, toggles);
+  const Args args(argv, valued, {}, toggles);
   args.expect_positionals(1, 1, "one MODEL");
   const std::string model_path = args.positionals()[0];
   const auto output = args.get("-o") ? args.get("-o") : args.get("--output");
@@ -155,12 +154,12 @@ int cmd_render(const Argv& argv) {
   scene.line_width *= scale;
   for (auto& layer : scene.layers) layer.point_size *= scale;
 
-  PipelineOptions options;
-  if (auto params = args.get("--params")) options = load_options(*params);
-  for (const OptionInfo& o : option_list()) {
-    if (auto v = args.get("--" + o.name)) set_option(options, o.name, *v);
+  const PipelineOptions options = pipeline_options(args);
+  const std::vector<Stage> path = stage_path(options);
+  if (std::find(path.begin(), path.end(), stage) == path.end()) {
+    throw OptionError(std::string("--stage: this run has no ") + stage_name(stage) +
+                      " stage (its stages: " + stage_names(path) + ")");
   }
-  validate_options(options);
 
   Pipeline pipeline = [&] {
     try {
@@ -172,11 +171,13 @@ int cmd_render(const Argv& argv) {
   }();
   Mesh cage;
   if (cage_path) cage = read_mesh(*cage_path);
-  pipeline.run_to(stage, [&](const StepReport& r) {
-    if (r.stage != Stage::Contract)
-      std::fprintf(stderr, "%s (%.3f s)\n", r.summary.c_str(), r.seconds);
-    return true;
-  });
+  // The last state of the stage: run into the next one, then step back.
+  pipeline.run_to(stage);
+  while (!pipeline.done() && pipeline.state().stage == stage) pipeline.step();
+  if (pipeline.state().stage != stage) pipeline.back();
+  for (const StageRecord& r : stage_records(pipeline, pipeline.cursor())) {
+    std::fprintf(stderr, "%s (%.3f s)\n", r.summary.c_str(), r.seconds);
+  }
   const PipelineState& state = pipeline.state();
 
   render::HeadlessContext context(size.width, size.height);

@@ -143,7 +143,7 @@ VertexChoice choose_move(const Mesh& net, const NetTopology& topo, const Triangl
   const RingBox box = ring_box(net, ring);
   auto energy = [&](const Vec3& x) {
     double e = vertex_energy(x, box, options.alpha);
-    if (anchor) e += options.attraction * (x - *anchor).squaredNorm();
+    if (anchor) e += options.attraction_or_default() * (x - *anchor).squaredNorm();
     return e;
   };
   const Vec3& x = net.V[v];
@@ -404,7 +404,8 @@ void update_closest(ContractCache& cache, const TriangleBvh& model, const Mesh& 
 
 // Points the cache at this run and fills the closest points (attraction) for the net's positions.
 void reset_cache(ContractCache& cache, const Mesh& net, const NetTopology& topology,
-                 const TriangleBvh& model, const ContractOptions& options, double diagonal) {
+                 const TriangleBvh& model, const ContractOptions& options, double diagonal,
+                 double clearance) {
   const int n = static_cast<int>(net.V.size());
   cache.at = net.V;
   cache.dir.assign(n, -1);
@@ -419,11 +420,11 @@ void reset_cache(ContractCache& cache, const Mesh& net, const NetTopology& topol
   cache.topology = &topology;
   cache.step = 0;
   cache.alpha = options.alpha;
-  cache.attraction = options.attraction;
-  cache.clearance = options.clearance * diagonal;
+  cache.attraction = options.attraction_or_default();
+  cache.clearance = clearance;
   cache.diagonal = diagonal;
   cache.collision = options.collision;
-  const bool attract = options.attraction > 0;
+  const bool attract = cache.attraction > 0;
   cache.self = TriangleBvh();
   cache.closest.assign(attract ? n : 0, Vec3::Zero());
   cache.closest_sq.assign(attract ? n : 0, 0.0);
@@ -434,10 +435,11 @@ void reset_cache(ContractCache& cache, const Mesh& net, const NetTopology& topol
 }
 
 bool cache_fits(const ContractCache& cache, const Mesh& net, const NetTopology& topology,
-                const TriangleBvh& model, const ContractOptions& options, double diagonal) {
+                const TriangleBvh& model, const ContractOptions& options, double diagonal,
+                double clearance) {
   return cache.model == &model && cache.topology == &topology && cache.at.size() == net.V.size() &&
-         cache.alpha == options.alpha && cache.attraction == options.attraction &&
-         cache.clearance == options.clearance * diagonal && cache.diagonal == diagonal &&
+         cache.alpha == options.alpha && cache.attraction == options.attraction_or_default() &&
+         cache.clearance == clearance && cache.diagonal == diagonal &&
          cache.collision == options.collision;
 }
 
@@ -455,37 +457,41 @@ double net_energy(const Mesh& net, const std::vector<std::vector<int>>& neighbou
 double contraction_energy(const Mesh& net, const NetTopology& topology, const TriangleBvh& model,
                           const ContractOptions& options) {
   double e = net_energy(net, topology.neighbours, options.alpha);
-  if (options.attraction > 0) {
+  const double beta = options.attraction_or_default();
+  if (beta > 0) {
     std::vector<double> d2(net.V.size());
 #pragma omp parallel for schedule(dynamic, 64)
     for (long v = 0; v < static_cast<long>(net.V.size()); ++v) {
       d2[v] = model.closest_point(net.V[v]).distance_sq;
     }
-    e += options.attraction * attraction_sum(d2);
+    e += beta * attraction_sum(d2);
   }
   return e;
 }
 
 ContractState contract_begin(const Mesh& net, const TriangleBvh& model,
-                             const ContractOptions& options, double diagonal) {
+                             const ContractOptions& options, double diagonal,
+                             double relative_clearance) {
   ContractState s;
   s.net = net;
   auto topo = std::make_shared<NetTopology>();
   topo->neighbours = vertex_neighbours(net);
   topo->faces = vertex_faces(net);
   s.topology = topo;
-  const double clearance = options.clearance * diagonal;
+  const double clearance = relative_clearance * diagonal;
   s.step = options.step * diagonal;
   if (options.collision == Collision::Strict) s.step = std::min(s.step, clearance);
-  reset_cache(s.cache, net, *topo, model, options, diagonal);
+  reset_cache(s.cache, net, *topo, model, options, diagonal, clearance);
   double e = net_energy(net, topo->neighbours, options.alpha);
-  if (options.attraction > 0) e += options.attraction * attraction_sum(s.cache.closest_sq);
+  const double beta = options.attraction_or_default();
+  if (beta > 0) e += beta * attraction_sum(s.cache.closest_sq);
   s.start_energy = s.energy = s.best_energy = e;
   return s;
 }
 
 ContractStepResult contract_step(ContractState& state, const TriangleBvh& model,
-                                 const ContractOptions& options, double diagonal) {
+                                 const ContractOptions& options, double diagonal,
+                                 double relative_clearance) {
   ContractStepResult result;
   if (state.converged) {
     result.energy = state.energy;
@@ -496,18 +502,19 @@ ContractStepResult contract_step(ContractState& state, const TriangleBvh& model,
   const NetTopology& topo = *state.topology;
   ContractCache& cache = state.cache;
   const int n = static_cast<int>(net.V.size());
-  const double clearance = options.clearance * diagonal;
+  const double clearance = relative_clearance * diagonal;
   const double min_area = min_face_area(diagonal);
   const double delta = state.step;
-  const bool attract = options.attraction > 0;
+  const double beta = options.attraction_or_default();
+  const bool attract = beta > 0;
   const bool strict = options.collision == Collision::Strict;
   const auto& dirs = grid_directions();
 
   // 0. What the last iteration left: vertices whose neighbourhood moved since their choice was
   // made (or whose choice was made with another delta) choose again; the rest keep it, which is
   // what they would choose again.
-  if (!cache_fits(cache, net, topo, model, options, diagonal)) {
-    reset_cache(cache, net, topo, model, options, diagonal);
+  if (!cache_fits(cache, net, topo, model, options, diagonal, clearance)) {
+    reset_cache(cache, net, topo, model, options, diagonal, clearance);
   }
   std::vector<char> shifted(n, 0);
   std::vector<int> shifted_list;
@@ -603,7 +610,7 @@ ContractStepResult contract_step(ContractState& state, const TriangleBvh& model,
   // 4. Bookkeeping and the stopping rule.
   ++state.iteration;
   state.energy = net_energy(net, topo.neighbours, options.alpha);
-  if (attract) state.energy += options.attraction * attraction_sum(cache.closest_sq);
+  if (attract) state.energy += beta * attraction_sum(cache.closest_sq);
   result.energy = state.energy;
   const double progress = options.threshold * state.start_energy;
   if (state.energy < state.best_energy - progress) {
@@ -624,7 +631,7 @@ ContractStepResult contract_step(ContractState& state, const TriangleBvh& model,
       state.converged = true;
     }
   }
-  if (state.iteration >= options.max_iter) state.converged = true;
+  if (state.iteration >= options.max_iter_or_default()) state.converged = true;
   result.converged = state.converged;
   return result;
 }

@@ -10,6 +10,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "core/bvh.h"
@@ -22,18 +23,27 @@ enum class Collision {
   Paper,   // the paper's rule: a net edge at the new position must not cross a model face
 };
 
+/// What an unset ContractOptions::attraction and ::max_iter mean for a contraction on its own (the
+/// pipeline chooses its own, by the net: see pipeline.h).
+constexpr double kDefaultAttraction = 1.0;
+constexpr int kDefaultMaxIter = 4000;
+
 struct ContractOptions {
-  double alpha = 1.0;         // spring constant of equation 1 (scales E, not its minimiser)
-  double attraction = 1.0;    // beta: adds beta * d(x)^2, d the distance to the model, so the net
-                              // is also drawn into concavities (0: the paper's energy alone)
-  double step = 0.005;        // delta, relative to the model's bbox diagonal
-  double min_step = 0.001;    // delta is halved until it falls below this (relative)
-  double threshold = 1e-4;    // a delta ends when E < threshold * E_start, or E stops falling by
-                              // more than threshold * E_start over `patience` iterations
-  int patience = 8;           // iterations without enough progress before delta is halved
-  int max_iter = 4000;        // cap on iterations over all deltas
-  double clearance = 0.0025;  // minimum cage-model distance, relative to the bbox diagonal
+  double alpha = 1.0;  // spring constant of equation 1 (scales E, not its minimiser)
+  // beta: adds beta * d(x)^2, d the distance to the model, so the net is also drawn into
+  // concavities (0: the paper's energy alone). Unset: automatic.
+  std::optional<double> attraction = std::nullopt;
+  double step = 0.005;      // delta, relative to the model's bbox diagonal
+  double min_step = 0.001;  // delta is halved until it falls below this (relative)
+  double threshold = 1e-4;  // a delta ends when E < threshold * E_start, or E stops falling by
+                            // more than threshold * E_start over `patience` iterations
+  int patience = 8;         // iterations without enough progress before delta is halved
+  std::optional<int> max_iter =
+      std::nullopt;  // cap on iterations over all deltas. Unset: automatic.
   Collision collision = Collision::Strict;
+
+  double attraction_or_default() const { return attraction.value_or(kDefaultAttraction); }
+  int max_iter_or_default() const { return max_iter.value_or(kDefaultMaxIter); }
 };
 
 /// The net's connectivity, fixed during the contraction and shared between states.
@@ -116,12 +126,15 @@ double net_energy(const Mesh& net, const std::vector<std::vector<int>>& neighbou
 double contraction_energy(const Mesh& net, const NetTopology& topology, const TriangleBvh& model,
                           const ContractOptions& options);
 
-/// Sets up the contraction of `net` around the model. diagonal: the model's bbox diagonal.
+/// Sets up the contraction of `net` around the model. diagonal: the model's bbox diagonal;
+/// clearance: the least distance a move may leave between the net and the model, relative to the
+/// diagonal (strict collision).
 ContractState contract_begin(const Mesh& net, const TriangleBvh& model,
-                             const ContractOptions& options, double diagonal);
+                             const ContractOptions& options, double diagonal, double clearance);
 
-/// One Jacobi iteration. `model` is the BVH over the model's triangles.
+/// One Jacobi iteration. `model` is the BVH over the model's triangles; diagonal and clearance as
+/// for contract_begin.
 ContractStepResult contract_step(ContractState& state, const TriangleBvh& model,
-                                 const ContractOptions& options, double diagonal);
+                                 const ContractOptions& options, double diagonal, double clearance);
 
 }  // namespace autocage

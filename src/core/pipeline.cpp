@@ -1,24 +1,31 @@
-// The pipeline: the stages of Kanaya et al. as a history of immutable states. step() computes the
-// next state from the current one; the history lets a viewer go back and scrub, and stepping
-// forward again replays it instead of recomputing (every stage is deterministic).
+// The pipeline: the stages of Kanaya et al., and ours, as a history of immutable states. step()
+// computes the next state from the newest one; the history lets a viewer go back and scrub, and
+// stepping forward again replays it instead of recomputing (every stage is deterministic). The
+// work that carries over from one step to the next (the contraction's caches, a decimation in
+// progress) belongs to the newest state and lives beside the history, not in it.
 #include "core/pipeline.h"
 
 #include <chrono>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <limits>
 
 #include "core/convex_hull.h"
 #include "core/errors.h"
-#include "core/flip.h"
 #include "core/geometry.h"
+#include "core/options.h"
 
 namespace autocage {
 
 namespace {
 
-constexpr const char* kStageNames[kStageCount] = {"model", "bv",       "tree", "hull",
-                                                  "net",   "contract", "cage"};
+constexpr const char* kStageNames[kStageCount] = {"model", "bv",     "tree",     "hull",
+                                                  "shell", "net",    "contract", "decimate",
+                                                  "flip",  "settle", "cage"};
+
+// The decimate stage takes about this many steps when decimate_batch is unset.
+constexpr int kDecimateSteps = 20;
 
 std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
 std::string format(const char* fmt, ...) {
@@ -28,6 +35,10 @@ std::string format(const char* fmt, ...) {
   std::vsnprintf(buf, sizeof buf, fmt, args);
   va_end(args);
   return buf;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 void validate_model(const Mesh& model) {
@@ -46,95 +57,156 @@ void validate_model(const Mesh& model) {
   }
 }
 
+// The distances of `mesh`'s vertices to the model, when the contraction's cache holds them for
+// exactly these positions (it keeps every vertex's closest model point when it attracts).
+std::shared_ptr<const std::vector<double>> known_distances(const ContractCache& cache,
+                                                           const Mesh& mesh) {
+  if (cache.closest_sq.size() != mesh.V.size() || cache.at != mesh.V) return nullptr;
+  auto d = std::make_shared<std::vector<double>>(cache.closest_sq.size());
+  for (size_t i = 0; i < d->size(); ++i) (*d)[i] = std::sqrt(cache.closest_sq[i]);
+  return d;
+}
+
+std::string iteration_summary(const char* stage, int iteration, const ContractStepResult& r,
+                              double step) {
+  return format("%s %d: E %.6g, moved %d, blocked %d, undone %d, step %.3g%s", stage, iteration,
+                r.energy, r.moved, r.blocked, r.rejected, step, r.halved ? " (halved)" : "");
+}
+
 }  // namespace
 
 const char* stage_name(Stage stage) { return kStageNames[static_cast<int>(stage)]; }
+
+std::string stage_names(const std::vector<Stage>& stages) {
+  std::string names;
+  for (Stage s : stages) names += (names.empty() ? "" : ", ") + std::string(stage_name(s));
+  return names;
+}
+
+std::string stage_names() {
+  std::vector<Stage> all;
+  for (int i = 0; i < kStageCount; ++i) all.push_back(static_cast<Stage>(i));
+  return stage_names(all);
+}
 
 Stage parse_stage(const std::string& name) {
   for (int i = 0; i < kStageCount; ++i) {
     if (name == kStageNames[i]) return static_cast<Stage>(i);
   }
-  throw OptionError("unknown stage '" + name +
-                    "' (stages: model, bv, tree, hull, net, contract, cage)");
+  throw OptionError("unknown stage '" + name + "' (stages: " + stage_names() + ")");
 }
 
 NetSource net_source(const PipelineOptions& options) {
   if (options.source != NetSource::Auto) return options.source;
-  return options.decimate.faces > 0 ? NetSource::Shell : NetSource::Hull;
+  return options.faces > 0 ? NetSource::Shell : NetSource::Hull;
+}
+
+std::vector<Stage> stage_path(const PipelineOptions& options) {
+  std::vector<Stage> path = {Stage::Model, Stage::Bv, Stage::Tree, Stage::Hull};
+  if (net_source(options) == NetSource::Shell) path.push_back(Stage::Shell);
+  path.push_back(Stage::Net);
+  path.push_back(Stage::Contract);
+  if (options.faces > 0) {
+    path.push_back(Stage::Decimate);
+    path.push_back(Stage::Flip);
+    path.push_back(Stage::Settle);
+  }
+  path.push_back(Stage::Cage);
+  return path;
+}
+
+bool is_paper_stage(Stage stage, const PipelineOptions& options) {
+  switch (stage) {
+    case Stage::Model:
+    case Stage::Bv:
+    case Stage::Tree:
+    case Stage::Hull:
+      return true;
+    case Stage::Net:
+    case Stage::Contract:
+      return net_source(options) == NetSource::Hull;
+    case Stage::Cage:
+      return net_source(options) == NetSource::Hull && options.faces == 0;
+    case Stage::Shell:
+    case Stage::Decimate:
+    case Stage::Flip:
+    case Stage::Settle:
+      return false;
+  }
+  return false;
 }
 
 ContractOptions contraction_options(const PipelineOptions& options) {
   ContractOptions c = options.contract;
   const bool shell = net_source(options) == NetSource::Shell;
-  if (options.auto_attraction) c.attraction = shell ? kShellAttraction : kHullAttraction;
-  if (options.auto_max_iter) {
-    c.max_iter =
-        shell && options.decimate.faces > 0 ? kSettleIterations : ContractOptions{}.max_iter;
+  if (!c.attraction) c.attraction = shell ? kShellAttraction : kHullAttraction;
+  if (!c.max_iter) {
+    c.max_iter = shell && options.faces > 0 ? kSettleIterations : kDefaultMaxIter;
   }
   return c;
 }
 
+ContractOptions settle_options(const PipelineOptions& options) {
+  ContractOptions c = contraction_options(options);
+  c.max_iter = options.settle_iterations;
+  c.step = std::max(c.min_step, 0.5 * c.step);
+  return c;
+}
+
 int shell_net_faces(const PipelineOptions& options) {
-  if (options.shell_faces > 0) return options.shell_faces;
-  return std::max(1200, 4 * options.decimate.faces);
+  if (options.shell_faces && *options.shell_faces > 0) return *options.shell_faces;
+  return std::max(1200, 4 * options.faces);
 }
 
 ShellOptions shell_options(const PipelineOptions& options) {
   ShellOptions so = options.shell;
   // The shell keeps more than the clearance from the model, so the net starts valid.
-  so.offset = std::max(so.offset, 1.5 * options.contract.clearance);
+  so.offset = std::max(so.offset, 1.5 * options.clearance);
   // About two dozen faces per piece at least: pieces beyond that are joined.
-  if (options.decimate.faces > 0) so.max_components = std::max(1, options.decimate.faces / 24);
+  if (!so.max_components)
+    so.max_components = options.faces > 0 ? std::max(1, options.faces / 24) : 0;
   return so;
 }
 
-Stage first_stage_changed(const PipelineOptions& a, const PipelineOptions& b) {
-  if (a.bv.type != b.bv.type) return Stage::Bv;
-  if (a.tree.split.str() != b.tree.split.str()) return Stage::Tree;
-  // The hull is inflated by the clearance.
-  if (a.contract.clearance != b.contract.clearance) return Stage::Hull;
-  const NetOptions &na = a.net, &nb = b.net;
-  const NetSource sa = net_source(a), sb = net_source(b);
-  if (sa != sb) return Stage::Net;
-  const ShellOptions ha = shell_options(a), hb = shell_options(b);
-  if (sa == NetSource::Shell &&
-      (ha.cell != hb.cell || ha.offset != hb.offset || ha.max_components != hb.max_components ||
-       shell_net_faces(a) != shell_net_faces(b))) {
-    return Stage::Net;
-  }
-  if (sa == NetSource::Hull &&
-      (na.subdiv_levels != nb.subdiv_levels || na.target_edge != nb.target_edge ||
-       na.remesh != nb.remesh || na.remesh_iterations != nb.remesh_iterations)) {
-    return Stage::Net;
-  }
-  const ContractOptions ca = contraction_options(a), cb = contraction_options(b);
-  if (ca.alpha != cb.alpha || ca.attraction != cb.attraction || ca.step != cb.step ||
-      ca.min_step != cb.min_step || ca.threshold != cb.threshold || ca.patience != cb.patience ||
-      ca.max_iter != cb.max_iter || ca.collision != cb.collision) {
-    return Stage::Contract;
-  }
-  const DecimateOptions &da = a.decimate, &db = b.decimate;
-  if (da.faces != db.faces || da.min_angle_deg != db.min_angle_deg ||
-      da.refine_iterations != db.refine_iterations) {
-    return Stage::Cage;
-  }
-  return static_cast<Stage>(kStageCount);
+DecimateOptions decimate_options(const PipelineOptions& options, int faces) {
+  DecimateOptions d;
+  d.faces = faces;
+  d.min_angle_deg = options.min_angle_deg;
+  return d;
+}
+
+int decimate_batch(const PipelineOptions& options, int collapses) {
+  if (options.decimate_batch && *options.decimate_batch > 0) return *options.decimate_batch;
+  return std::max(1, (collapses + kDecimateSteps - 1) / kDecimateSteps);
 }
 
 Pipeline::Pipeline(Mesh model, PipelineOptions options) : options_(std::move(options)) {
+  const auto t0 = std::chrono::steady_clock::now();
   validate_model(model);
+  const double validated = seconds_since(t0);
   model_ = std::make_shared<const Mesh>(std::move(model));
   bvh_ = std::make_unique<TriangleBvh>(*model_);
   diagonal_ = bounding_box(model_->V).diagonal();
+  model_seconds_ = seconds_since(t0);
+  model_summary_ =
+      format("model: %zu vertices, %zu faces (validated in %.3f s, BVH in %.3f s)",
+             model_->V.size(), model_->F.size(), validated, model_seconds_ - validated);
   reset();
+}
+
+Pipeline::~Pipeline() {
+  // The hull's volume may still be in the making: it reads the model.
+  if (hull_volume_.valid()) hull_volume_.wait();
 }
 
 void Pipeline::reset() {
   history_.assign(1, PipelineState{});
   StepReport start;
-  start.summary = format("model: %zu vertices, %zu faces", model_->V.size(), model_->F.size());
+  start.summary = model_summary_;
+  start.seconds = model_seconds_;
   reports_.assign(1, start);
   cursor_ = 0;
+  work_ = Work{};
   ++revision_;
 }
 
@@ -149,9 +221,8 @@ void Pipeline::set_options(const PipelineOptions& options) {
   if (keep < history_.size()) {
     history_.resize(keep);
     reports_.resize(keep);
-    if (cursor_ >= keep) {
-      cursor_ = keep - 1;
-    }
+    work_ = Work{};  // it belonged to a state that is gone
+    if (cursor_ >= keep) cursor_ = keep - 1;
     ++revision_;
   }
 }
@@ -165,12 +236,8 @@ StepReport Pipeline::step() {
   if (done()) return reports_[cursor_];
   StepReport report;
   const auto t0 = std::chrono::steady_clock::now();
-  // Only the newest state's contraction cache is read again (an empty one is always correct):
-  // it moves on to the next state instead of being copied, and the history keeps none.
-  ContractCache cache = std::move(history_[cursor_].contract.cache);
-  history_[cursor_].contract.cache = ContractCache{};
-  PipelineState next = advance(history_[cursor_], std::move(cache), report);
-  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  PipelineState next = advance(history_[cursor_], report);
+  report.seconds = seconds_since(t0);
   report.stage = next.stage;
   history_.push_back(std::move(next));
   reports_.push_back(report);
@@ -210,12 +277,118 @@ bool Pipeline::back() {
   return true;
 }
 
-Mesh Pipeline::hull_net(PipelineState& s, StepReport& report) const {
-  const double clearance = options_.contract.clearance * diagonal_;
+PipelineState Pipeline::advance(const PipelineState& from, StepReport& report) {
+  PipelineState s = from;
+  switch (from.stage) {
+    case Stage::Model:
+      make_bv(s, report);
+      break;
+    case Stage::Bv:
+      make_tree(s, report);
+      break;
+    case Stage::Tree:
+      make_hull(s, report);
+      break;
+    case Stage::Hull:
+      if (net_source(options_) == NetSource::Shell) {
+        make_shell(s, report);
+      } else {
+        make_net(s, report);
+      }
+      break;
+    case Stage::Shell:
+      make_net(s, report);
+      break;
+    case Stage::Net:
+      contract_once(s, report);
+      break;
+    case Stage::Contract:
+      if (!from.contract.converged) {
+        contract_once(s, report);
+      } else if (options_.faces > 0) {
+        decimate_once(s, report);
+      } else {
+        make_cage(s, report);
+      }
+      break;
+    case Stage::Decimate:
+      if (work_.decimation && !work_.decimation->done()) {
+        decimate_once(s, report);
+      } else {
+        flip(s, report);
+      }
+      break;
+    case Stage::Flip:
+      settle_once(s, report);
+      break;
+    case Stage::Settle:
+      if (!from.settle.converged) {
+        settle_once(s, report);
+      } else {
+        make_cage(s, report);
+      }
+      break;
+    case Stage::Cage:
+      break;
+  }
+  return s;
+}
+
+void Pipeline::make_bv(PipelineState& s, StepReport& report) const {
+  s.bv = fit_box(model_->V, {}, options_.bv.type);
+  s.stage = Stage::Bv;
+  report.summary = format("bv: %s, extents %.4g x %.4g x %.4g",
+                          options_.bv.type == BvType::Aabb ? "AABB" : "OBB", 2 * s.bv.half.x(),
+                          2 * s.bv.half.y(), 2 * s.bv.half.z());
+}
+
+void Pipeline::make_tree(PipelineState& s, StepReport& report) const {
+  s.tree = std::make_shared<const BvTree>(build_bv_tree(model_->V, options_.bv, options_.tree));
+  s.stage = Stage::Tree;
+  report.summary =
+      format("tree: split %s, %zu nodes, %zu leaves", options_.tree.split.str().c_str(),
+             s.tree->nodes.size(), s.tree->leaves.size());
+}
+
+void Pipeline::make_hull(PipelineState& s, StepReport& report) const {
+  // The leaves' boxes touch the model; grown by twice the clearance, the hull (and the net on it)
+  // starts at a safe distance, and a flat model still gets a solid hull.
+  const double clearance = options_.clearance * diagonal_;
+  std::vector<Vec3> corners;
+  corners.reserve(8 * s.tree->leaves.size());
+  for (int leaf : s.tree->leaves) {
+    for (const Vec3& c : s.tree->nodes[leaf].box.inflated(2 * clearance).corners()) {
+      corners.push_back(c);
+    }
+  }
+  s.hull = std::make_shared<const Mesh>(convex_hull(corners));
+  s.stage = Stage::Hull;
+  report.summary = format("hull: %zu vertices, %zu faces, volume %.4g", s.hull->V.size(),
+                          s.hull->F.size(), signed_volume(*s.hull));
+}
+
+void Pipeline::make_shell(PipelineState& s, StepReport& report) const {
+  s.shell = std::make_shared<const Mesh>(
+      offset_shell(*bvh_, diagonal_, shell_options(options_), &s.shell_stats));
+  s.stage = Stage::Shell;
+  const ShellStats& st = s.shell_stats;
+  std::string pieces;
+  if (st.components > 1 || st.genus > 0 || st.closing > 0) {
+    pieces = format(", %d %s, %d %s", st.components, st.components == 1 ? "piece" : "pieces",
+                    st.genus, st.genus == 1 ? "handle" : "handles");
+    if (st.closing > 0) pieces += format(", gaps up to %d cells closed", 2 * st.closing);
+  }
+  report.summary =
+      format("shell: %zu vertices, %zu faces, %dx%dx%d cells (%d solid)%s", s.shell->V.size(),
+             s.shell->F.size(), st.nx, st.ny, st.nz, st.solid_cells, pieces.c_str());
+}
+
+Mesh Pipeline::hull_net(PipelineState& s, std::string& summary) const {
+  const double clearance = options_.clearance * diagonal_;
   Mesh net = build_net(*s.hull, options_.net, diagonal_, &s.net_stats);
-  // The contraction keeps a valid net valid, so the net must start clear of the model. The
-  // hull is 2 * clearance away from it; a remeshed net cutting a sharp hull edge could come
-  // nearer, and then the plain subdivided hull (on the hull itself) is used instead.
+  // The contraction keeps a valid net valid, so the net must start clear of the model. The hull
+  // is 2 * clearance away from it; a remeshed net cutting a sharp hull edge could come nearer, and
+  // then the plain subdivided hull (on the hull itself) is used instead.
   bool clear = true;
   for (const Tri& t : net.F) {
     if (bvh_->triangle_within(net.V[t[0]], net.V[t[1]], net.V[t[2]], clearance)) {
@@ -233,153 +406,151 @@ Mesh Pipeline::hull_net(PipelineState& s, StepReport& report) const {
     if (plain.subdiv_levels < 0 || plain.subdiv_levels > levels) plain.subdiv_levels = levels;
     net = build_net(*s.hull, plain, diagonal_, &s.net_stats);
   }
-  report.summary =
-      format("net: %zu vertices, %zu faces, %d subdivision levels, min angle %.1f deg%s",
-             net.V.size(), net.F.size(), s.net_stats.levels, s.net_stats.min_angle_deg,
-             clear ? "" : " (not remeshed: the remeshed net came too near the model)");
+  summary = format("net: %zu vertices, %zu faces, %d subdivision levels, min angle %.1f deg%s",
+                   net.V.size(), net.F.size(), s.net_stats.levels, s.net_stats.min_angle_deg,
+                   clear ? "" : " (not remeshed: the remeshed net came too near the model)");
   return net;
 }
 
-Mesh Pipeline::shell_net(PipelineState& s, StepReport& report) const {
-  s.shell = std::make_shared<const Mesh>(
-      offset_shell(*bvh_, diagonal_, shell_options(options_), &s.shell_stats));
-  DecimateOptions d = options_.decimate;
-  d.faces = shell_net_faces(options_);
-  d.refine_iterations = 0;
-  DecimateStats stats;
-  Mesh net = decimate_cage(*s.shell, d, &stats);
+Mesh Pipeline::shell_net(PipelineState& s, std::string& summary) const {
+  Mesh net = decimate_cage(*s.shell, decimate_options(options_, shell_net_faces(options_)));
   s.net_stats = NetStats{};
   s.net_stats.min_angle_deg = mesh_min_angle(net) * 180 / M_PI;
-  std::string pieces;
-  const ShellStats& st = s.shell_stats;
-  if (st.components > 1 || st.genus > 0 || st.closing > 0) {
-    pieces = format(", %d %s, %d %s", st.components, st.components == 1 ? "piece" : "pieces",
-                    st.genus, st.genus == 1 ? "handle" : "handles");
-    if (st.closing > 0) pieces += format(", gaps up to %d cells closed", 2 * st.closing);
-  }
-  report.summary = format(
-      "net: %zu vertices, %zu faces from a %zu-face shell (%dx%dx%d cells%s), min angle %.1f deg",
-      net.V.size(), net.F.size(), s.shell->F.size(), s.shell_stats.nx, s.shell_stats.ny,
-      s.shell_stats.nz, pieces.c_str(), s.net_stats.min_angle_deg);
+  summary = format("net: %zu vertices, %zu faces from the %zu-face shell, min angle %.1f deg",
+                   net.V.size(), net.F.size(), s.shell->F.size(), s.net_stats.min_angle_deg);
   return net;
 }
 
-PipelineState Pipeline::advance(const PipelineState& from, ContractCache cache,
-                                StepReport& report) const {
-  PipelineState s = from;
-  const Mesh& model = *model_;
-  const double clearance = options_.contract.clearance * diagonal_;
-  switch (from.stage) {
-    case Stage::Model: {
-      s.bv = fit_box(model.V, {}, options_.bv.type);
-      s.stage = Stage::Bv;
-      report.summary = format("bv: %s, extents %.4g x %.4g x %.4g",
-                              options_.bv.type == BvType::Aabb ? "AABB" : "OBB", 2 * s.bv.half.x(),
-                              2 * s.bv.half.y(), 2 * s.bv.half.z());
-      break;
+void Pipeline::make_net(PipelineState& s, StepReport& report) {
+  Mesh net = net_source(options_) == NetSource::Shell ? shell_net(s, report.summary)
+                                                      : hull_net(s, report.summary);
+  s.net = std::make_shared<const Mesh>(std::move(net));
+  s.cage = s.net;
+  s.contract =
+      contract_begin(*s.net, *bvh_, contraction_options(options_), diagonal_, options_.clearance);
+  s.contract.net = Mesh{};  // positions live in s.cage
+  s.cage_distances = known_distances(s.contract.cache, *s.cage);
+  work_.contract = std::move(s.contract.cache);
+  s.contract.cache = ContractCache{};
+  s.stage = Stage::Net;
+  report.energy = s.contract.energy;
+  report.step = s.contract.step;
+}
+
+void Pipeline::contract_once(PipelineState& s, StepReport& report) {
+  ContractState& c = s.contract;
+  c.cache = std::move(work_.contract);
+  c.net = *s.cage;
+  report.step = c.step;
+  const ContractStepResult r =
+      contract_step(c, *bvh_, contraction_options(options_), diagonal_, options_.clearance);
+  s.cage = std::make_shared<const Mesh>(std::move(c.net));
+  c.net = Mesh{};
+  s.cage_distances = known_distances(c.cache, *s.cage);
+  work_.contract = std::move(c.cache);
+  c.cache = ContractCache{};
+  s.stage = Stage::Contract;
+  report.iteration = c.iteration;
+  report.energy = r.energy;
+  report.moved = r.moved;
+  report.rejected = r.rejected;
+  report.max_move = r.max_move;
+  report.summary = iteration_summary("contract", c.iteration, r, report.step);
+}
+
+void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
+  if (s.stage != Stage::Decimate) {
+    // The first step: the check's hull of the model is made meanwhile on the core the
+    // decimation leaves idle.
+    if (options_.validate && !hull_volume_.valid()) {
+      hull_volume_ = std::async(std::launch::async, [model = model_] {
+                       return model_hull_volume(*model);
+                     }).share();
     }
-    case Stage::Bv: {
-      s.tree = std::make_shared<const BvTree>(build_bv_tree(model.V, options_.bv, options_.tree));
-      s.stage = Stage::Tree;
-      report.summary =
-          format("tree: split %s, %zu nodes, %zu leaves", options_.tree.split.str().c_str(),
-                 s.tree->nodes.size(), s.tree->leaves.size());
-      break;
-    }
-    case Stage::Tree: {
-      // The leaves' boxes touch the model; grown by twice the clearance, the hull (and the net on
-      // it) starts at a safe distance, and a flat model still gets a solid hull.
-      std::vector<Vec3> corners;
-      corners.reserve(8 * s.tree->leaves.size());
-      for (int leaf : s.tree->leaves) {
-        for (const Vec3& c : s.tree->nodes[leaf].box.inflated(2 * clearance).corners()) {
-          corners.push_back(c);
-        }
-      }
-      s.hull = std::make_shared<const Mesh>(convex_hull(corners));
-      s.stage = Stage::Hull;
-      report.summary = format("hull: %zu vertices, %zu faces, volume %.4g", s.hull->V.size(),
-                              s.hull->F.size(), signed_volume(*s.hull));
-      break;
-    }
-    case Stage::Hull: {
-      Mesh net;
-      if (net_source(options_) == NetSource::Shell) {
-        net = shell_net(s, report);
-      } else {
-        net = hull_net(s, report);
-      }
-      s.net = std::make_shared<const Mesh>(std::move(net));
-      s.cage = s.net;
-      s.contract = contract_begin(*s.net, *bvh_, contraction_options(options_), diagonal_);
-      s.contract.net = Mesh{};  // positions live in s.cage
-      s.stage = Stage::Net;
-      report.energy = s.contract.energy;
-      report.step = s.contract.step;
-      break;
-    }
-    case Stage::Net:
-    case Stage::Contract: {
-      if (from.stage == Stage::Contract && from.contract.converged) {
-        s.stage = Stage::Cage;
-        report.energy = from.contract.energy;
-        report.iteration = from.contract.iteration;
-        const DecimateOptions& d = options_.decimate;
-        if (d.faces > 0) {
-          ContractOptions refine = contraction_options(options_);
-          refine.max_iter = d.refine_iterations;
-          refine.step = std::max(refine.min_step, 0.5 * refine.step);
-          auto settle = [&](Mesh& cage) {
-            if (d.refine_iterations <= 0) return;
-            ContractState c = contract_begin(cage, *bvh_, refine, diagonal_);
-            while (!c.converged) contract_step(c, *bvh_, refine, diagonal_);
-            cage = std::move(c.net);
-          };
-          // Coarsen to the budget; at its final face count the cage can still lose volume by
-          // edge flips; then it settles onto the model again. Settling between the two as well
-          // cost up to half of this stage again for no better cage: at 300 faces on the seven
-          // assets and five damaged bunnies, median volume to hull 0.542 against 0.540 now,
-          // median Hausdorff 0.050 both, mean 0.050 against 0.048, worst 0.079 against 0.069.
-          Mesh coarse = *s.cage;
-          const bool decimated = static_cast<int>(coarse.F.size()) > d.faces;
-          if (decimated) coarse = decimate_cage(coarse, d, &s.decimate_stats);
-          FlipOptions fo;
-          fo.min_angle_deg = d.min_angle_deg;
-          tighten_by_flips(coarse, *bvh_, clearance, fo, &s.flip_stats);
-          if (decimated || s.flip_stats.flips > 0) settle(coarse);
-          s.cage = std::make_shared<const Mesh>(std::move(coarse));
-        }
-        report.summary = format(
-            "cage: %zu vertices, %zu faces, volume %.4g after %d iterations"
-            " (%d collapses, %d flips)",
-            s.cage->V.size(), s.cage->F.size(), signed_volume(*s.cage), from.contract.iteration,
-            s.decimate_stats.collapses, s.flip_stats.flips);
-        break;
-      }
-      ContractState work = from.contract;
-      work.cache = std::move(cache);
-      work.net = *from.cage;
-      report.step = work.step;
-      const ContractStepResult r =
-          contract_step(work, *bvh_, contraction_options(options_), diagonal_);
-      s.cage = std::make_shared<const Mesh>(std::move(work.net));
-      work.net = Mesh{};
-      s.contract = std::move(work);
-      s.stage = Stage::Contract;
-      report.iteration = s.contract.iteration;
-      report.energy = r.energy;
-      report.moved = r.moved;
-      report.rejected = r.rejected;
-      report.max_move = r.max_move;
-      report.summary = format("contract %d: E %.6g, moved %d, blocked %d, undone %d, step %.3g%s",
-                              s.contract.iteration, r.energy, r.moved, r.blocked, r.rejected,
-                              report.step, r.halved ? " (halved)" : "");
-      break;
-    }
-    case Stage::Cage:
-      break;
+    s.decimate_from = static_cast<int>(s.cage->F.size());
+    work_.decimation =
+        std::make_unique<CageDecimation>(*s.cage, decimate_options(options_, options_.faces));
   }
-  return s;
+  s.stage = Stage::Decimate;
+  s.cage_distances = nullptr;
+  CageDecimation& d = *work_.decimation;
+  if (d.done()) {
+    report.summary = format("decimate: %d faces, within the budget of %d: no collapse needed",
+                            d.faces(), options_.faces);
+    return;
+  }
+  report.collapses = d.step(decimate_batch(options_, (s.decimate_from - options_.faces) / 2));
+  s.cage = std::make_shared<const Mesh>(d.mesh());
+  s.decimate_stats = d.stats();
+  report.summary = format("decimate: %d faces (%d collapses in this step, %d in all)", d.faces(),
+                          report.collapses, s.decimate_stats.collapses);
+}
+
+void Pipeline::flip(PipelineState& s, StepReport& report) const {
+  Mesh coarse = *s.cage;
+  FlipOptions fo;
+  fo.min_angle_deg = options_.min_angle_deg;
+  tighten_by_flips(coarse, *bvh_, options_.clearance * diagonal_, fo, &s.flip_stats);
+  s.cage = std::make_shared<const Mesh>(std::move(coarse));
+  s.cage_distances = nullptr;
+  s.stage = Stage::Flip;
+  report.summary = format("flip: %d edges flipped, volume %.4g less", s.flip_stats.flips,
+                          s.flip_stats.removed_volume);
+}
+
+void Pipeline::settle_once(PipelineState& s, StepReport& report) {
+  const ContractOptions so = settle_options(options_);
+  ContractState& c = s.settle;
+  if (s.stage != Stage::Settle) {
+    // Only a cage that the decimation or the flips changed settles again.
+    s.stage = Stage::Settle;
+    const bool decimated = s.decimate_from > options_.faces;
+    if (options_.settle_iterations <= 0 || (!decimated && s.flip_stats.flips == 0)) {
+      c = ContractState{};
+      c.converged = true;
+      report.summary = "settle: nothing to settle";
+      return;
+    }
+    c = contract_begin(*s.cage, *bvh_, so, diagonal_, options_.clearance);
+    if (c.converged) {
+      c.net = Mesh{};
+      c.cache = ContractCache{};
+      report.summary = "settle: settled already";
+      return;
+    }
+  } else {
+    c.cache = std::move(work_.settle);
+    c.net = *s.cage;
+  }
+  report.step = c.step;
+  const ContractStepResult r = contract_step(c, *bvh_, so, diagonal_, options_.clearance);
+  s.cage = std::make_shared<const Mesh>(std::move(c.net));
+  c.net = Mesh{};
+  s.cage_distances = known_distances(c.cache, *s.cage);
+  work_.settle = std::move(c.cache);
+  c.cache = ContractCache{};
+  report.iteration = c.iteration;
+  report.energy = r.energy;
+  report.moved = r.moved;
+  report.rejected = r.rejected;
+  report.max_move = r.max_move;
+  report.summary = iteration_summary("settle", c.iteration, r, report.step);
+}
+
+void Pipeline::make_cage(PipelineState& s, StepReport& report) {
+  s.stage = Stage::Cage;
+  work_ = Work{};
+  const Mesh& cage = *s.cage;
+  std::string validity = "not validated";
+  if (options_.validate) {
+    CheckOptions co;
+    co.distances = options_.measure;
+    co.model_hull_volume = hull_volume_;
+    s.check = std::make_shared<const CageCheck>(check_cage(*model_, *bvh_, cage, co));
+    validity = s.check->valid() ? "valid" : "NOT valid: " + s.check->reason;
+  }
+  report.summary = format("cage: %zu vertices, %zu faces, volume %.4g, %s", cage.V.size(),
+                          cage.F.size(), signed_volume(cage), validity.c_str());
 }
 
 }  // namespace autocage

@@ -1,15 +1,20 @@
 // The whole method as a sequence of states a viewer can step, scrub and display, and a test or
 // the CLI can run to the end. Every state is cheap to copy: stage products are shared, immutable.
+// The pipeline only sequences the stages; each stage's work is its own unit (bounding_volume.h,
+// bv_tree.h, convex_hull.h, shell.h, net.h, contract.h, decimate.h, flip.h, check.h).
 #pragma once
 
 #include <cstdint>
 #include <functional>
+#include <future>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/bv_tree.h"
 #include "core/bvh.h"
+#include "core/check.h"
 #include "core/contract.h"
 #include "core/decimate.h"
 #include "core/flip.h"
@@ -19,12 +24,20 @@
 
 namespace autocage {
 
-/// The stages, in order. A state's stage is the last one it completed.
-enum class Stage { Model, Bv, Tree, Hull, Net, Contract, Cage };
-constexpr int kStageCount = 7;
+/// The stages, in pipeline order. A state's stage is the last one it completed (or is in, for the
+/// stages made of several steps: contract and settle step by iteration, decimate by batches of
+/// collapses). Which stages a run goes through depends on its options (stage_path()): the paper's
+/// path is model, bv, tree, hull, net, contract, cage; with a face budget the net comes from the
+/// offset shell and the contracted net is decimated, flipped and settled.
+enum class Stage { Model, Bv, Tree, Hull, Shell, Net, Contract, Decimate, Flip, Settle, Cage };
+constexpr int kStageCount = 11;
+/// "model", "bv", "tree", "hull", "shell", "net", "contract", "decimate", "flip", "settle", "cage".
 const char* stage_name(Stage stage);
-/// "model", "bv", "tree", "hull", "net", "contract", "cage"; raises OptionError otherwise.
+/// The inverse of stage_name; raises OptionError naming the stages otherwise.
 Stage parse_stage(const std::string& name);
+/// The names of `stages` (default: every stage), comma separated, for messages.
+std::string stage_names(const std::vector<Stage>& stages);
+std::string stage_names();
 
 /// Where the net that contracts comes from.
 enum class NetSource {
@@ -33,88 +46,111 @@ enum class NetSource {
   Shell,  // the model's offset shell (shell.h), decimated to a net: it starts in the concavities
 };
 
+/// Everything a run depends on. Each field belongs to the stage it first affects (the option
+/// table in options.cpp names it, and drops the states of that stage and after when it changes);
+/// the first three are read by several stages.
 struct PipelineOptions {
-  BvOptions bv;
-  BvTreeOptions tree;
-  NetSource source = NetSource::Auto;
-  NetOptions net;
-  ShellOptions shell;
-  int shell_faces = 0;  // faces of a net made from the shell (0: 4 x the budget, at least 1200)
-  ContractOptions contract;
-  bool auto_attraction = true;  // the pull toward the model (contract.attraction) chosen by the
-                                // net: kHullAttraction on the hull's, kShellAttraction on the
-                                // shell's; false: contract.attraction as set
-  bool auto_max_iter = true;    // the contraction's iteration cap (contract.max_iter) chosen by the
-                                // net: kSettleIterations on a shell's net that a face budget
-                                // decimates afterwards; false: contract.max_iter as set
-  DecimateOptions decimate;     // the face budget: applied when the contraction has settled
+  double clearance = 0.0025;   // least cage-model distance, relative to the model's bbox diagonal:
+                               // the hull is grown by twice it, the shell keeps 1.5 times it, and
+                               // no contraction move or flip comes nearer
+  int faces = 0;               // face budget of the cage (0: the contracted net is the cage)
+  double min_angle_deg = 3.0;  // no collapse or flip may make a triangle with a smaller angle
+
+  BvOptions bv;                        // bv
+  BvTreeOptions tree;                  // tree
+  NetSource source = NetSource::Auto;  // shell or net
+  ShellOptions shell;                  // shell; its offset is at least 1.5 x clearance, and its
+                                       // max_components, unset, is chosen by the budget
+  std::optional<int> shell_faces =
+      std::nullopt;          // net from the shell: unset, 4 x the budget, >= 1200
+  NetOptions net;            // net from the hull
+  ContractOptions contract;  // contract; unset attraction and max_iter are chosen by
+                             // the net (contraction_options())
+  std::optional<int> decimate_batch =
+      std::nullopt;           // decimate: collapses per step (unset: about 20 steps)
+  int settle_iterations = 6;  // settle: most contraction iterations (0: no settle)
+  bool validate = true;       // cage: run every check of check.h on it
+  bool measure = false;       // cage: also measure its distances to the model
 };
 
-/// The attraction auto_attraction picks. The hull's net starts far out, where the paper's
-/// springs do the work; the shell's starts near the model and needs the pull to settle into it.
+/// The attraction an unset ContractOptions::attraction means. The hull's net starts far out,
+/// where the paper's springs do the work; the shell's starts near the model and needs the pull to
+/// settle into it.
 constexpr double kHullAttraction = 1.0;
 constexpr double kShellAttraction = 10.0;
 
-/// The iteration cap auto_max_iter picks for a shell's net that is decimated afterwards. That net
-/// starts near the model, and what it gains after its first iterations (vertices sliding along
-/// the model) the decimation to the budget undoes: over the seven assets at 300 faces, capping at
-/// 20 to 40 iterations left the median volume and Hausdorff distance as they were (20: volume to
-/// hull 0.546 and Hausdorff 0.0527 against 0.545 and 0.0527 at 30) and saved about half of the
-/// contraction. With the shell at 1.5 times the clearance (ShellOptions::offset) 14 were enough:
-/// over the seven assets and five damaged bunnies, 14 iterations from that shell gave volume to
-/// hull 0.542 and Hausdorff 0.050 on the assets (medians), 0.050 over all twelve (mean), against
-/// 0.539, 0.049 and 0.051 with 20 from a shell at 3 times the clearance, for 0.02 s less. Since the
-/// coarse cage settles once, after the flips, 12 are: 0.543, 0.050 and 0.049 against 0.541, 0.050
-/// and 0.049 with 14 (10: 0.553 and 0.052), for 0.01 s less on the 23k cow.
+/// The iteration cap an unset ContractOptions::max_iter means for a shell's net that a face
+/// budget decimates afterwards. That net starts near the model, and what it would gain after its
+/// first iterations (vertices sliding along the model) the decimation to the budget undoes; the
+/// coarse cage settles again after the flips.
 constexpr int kSettleIterations = 12;
 
 /// Hull or Shell: what Auto means for these options.
 NetSource net_source(const PipelineOptions& options);
+/// The stages a run with these options goes through, in order (from Stage::Model to Stage::Cage).
+std::vector<Stage> stage_path(const PipelineOptions& options);
+/// Whether `stage` is one of the paper's (model, bv, tree, hull, and net, contract and cage on the
+/// hull's net) rather than ours (the shell, its net, and the stages that meet a face budget).
+bool is_paper_stage(Stage stage, const PipelineOptions& options);
+
 /// The contraction's options with the attraction and the iteration cap resolved.
 ContractOptions contraction_options(const PipelineOptions& options);
+/// The settle's: the contraction's with a cap of settle_iterations and half the step.
+ContractOptions settle_options(const PipelineOptions& options);
 /// The face count a net made from the shell is decimated to.
 int shell_net_faces(const PipelineOptions& options);
 /// The shell's options as the pipeline uses them: an offset of at least 1.5 x the clearance, and
 /// with a face budget N at most N / 24 separate pieces.
 ShellOptions shell_options(const PipelineOptions& options);
-
-/// Which stage is the first one a change from `a` to `b` invalidates (kStageCount: none).
-Stage first_stage_changed(const PipelineOptions& a, const PipelineOptions& b);
+/// The decimations' options toward `faces` faces.
+DecimateOptions decimate_options(const PipelineOptions& options, int faces);
+/// The collapses per decimate step: decimate_batch, or for `collapses` in all about 20 steps.
+int decimate_batch(const PipelineOptions& options, int collapses);
 
 struct PipelineState {
   Stage stage = Stage::Model;
   Box bv;                              // from Stage::Bv
   std::shared_ptr<const BvTree> tree;  // from Stage::Tree
   std::shared_ptr<const Mesh> hull;    // from Stage::Hull (inflated by the clearance)
-  std::shared_ptr<const Mesh> shell;   // from Stage::Net, with NetSource::Shell: the shell
-  std::shared_ptr<const Mesh> net;     // from Stage::Net: the net before contraction
-  std::shared_ptr<const Mesh> cage;    // from Stage::Net: the contracting net, then the cage
-  NetStats net_stats;
+  std::shared_ptr<const Mesh> shell;   // from Stage::Shell: the voxel solid's boundary
   ShellStats shell_stats;
-  DecimateStats decimate_stats;  // from Stage::Cage
-  FlipStats flip_stats;          // from Stage::Cage
-  ContractState contract;        // contraction bookkeeping (its .net is not kept here)
+  std::shared_ptr<const Mesh> net;  // from Stage::Net: the net before contraction
+  NetStats net_stats;
+  // From Stage::Net: the contracting net, then the decimated, flipped and settled cage.
+  std::shared_ptr<const Mesh> cage;
+  // The distances (absolute) from the cage's vertices to the model, when the step that made the
+  // cage found them (a contraction with attraction does); null otherwise.
+  std::shared_ptr<const std::vector<double>> cage_distances;
+  ContractState contract;        // Stage::Contract's bookkeeping (its net and cache not kept)
+  DecimateStats decimate_stats;  // Stage::Decimate's so far
+  int decimate_from = 0;         // faces before the decimation
+  FlipStats flip_stats;          // Stage::Flip
+  ContractState settle;          // Stage::Settle's bookkeeping (its net and cache not kept)
+  std::shared_ptr<const CageCheck> check;  // Stage::Cage, when validated
 };
 
 /// What one step() did.
 struct StepReport {
   Stage stage = Stage::Model;  // the stage of the state it produced
-  int iteration = 0;           // contraction iteration (0 outside the contraction)
-  double energy = 0;           // total energy (contraction and later)
+  int iteration = 0;           // contraction or settle iteration (0 elsewhere)
+  double energy = 0;           // total energy (contraction and settle)
   int moved = 0;               // vertices moved in this iteration
   int rejected = 0;            // moves undone by collision detection
   double max_move = 0;         // largest move, absolute
   double step = 0;             // delta used, absolute
+  int collapses = 0;           // edge collapses made by this decimate step
   double seconds = 0;          // wall-clock time of this step
   std::string summary;         // one line for logs ("hull: 52 vertices, 100 faces")
 };
 
 class Pipeline {
  public:
-  /// Takes the model (validated: non-empty, finite) and builds its BVH.
+  /// Takes the model (validated: non-empty, finite, indices in range) and builds its BVH; the
+  /// first report (history 0, Stage::Model) says what that took.
   explicit Pipeline(Mesh model, PipelineOptions options = {});
   Pipeline(const Pipeline&) = delete;
   Pipeline& operator=(const Pipeline&) = delete;
+  ~Pipeline();
 
   const Mesh& model() const { return *model_; }
   const TriangleBvh& model_bvh() const { return *bvh_; }
@@ -128,19 +164,21 @@ class Pipeline {
   const PipelineState& state() const { return history_[cursor_]; }
   bool done() const { return state().stage == Stage::Cage; }
 
-  /// Advances one unit: a stage, or one contraction iteration. If the cursor is behind the end of
-  /// the history it moves forward through it instead of recomputing. At the end it does nothing.
+  /// Advances one unit: a stage, one contraction or settle iteration, or one batch of collapses.
+  /// If the cursor is behind the end of the history it moves forward through it instead of
+  /// recomputing. At the end it does nothing.
   StepReport step();
   /// Steps until done (or until progress returns false). Returns the reports of the steps made.
   std::vector<StepReport> run(const std::function<bool(const StepReport&)>& progress = {});
-  /// Steps until the state's stage is at least `stage`.
+  /// Steps until the state's stage is at least `stage` (or done, if the run does not go through
+  /// `stage`).
   void run_to(Stage stage, const std::function<bool(const StepReport&)>& progress = {});
 
   /// History: every state made so far, index 0 is the model alone.
   size_t history_size() const { return history_.size(); }
   size_t cursor() const { return cursor_; }
   const PipelineState& history(size_t i) const { return history_.at(i); }
-  /// report(i) produced history(i), i >= 1.
+  /// report(i) produced history(i); report(0) is the model's (validation and BVH).
   const StepReport& report(size_t i) const { return reports_.at(i); }
   void seek(size_t i);
   bool back();
@@ -150,20 +188,41 @@ class Pipeline {
   uint64_t revision() const { return revision_; }
 
  private:
-  // `cache`: the contraction cache of `from`, moved out of it (it is read only there).
-  PipelineState advance(const PipelineState& from, ContractCache cache, StepReport& report) const;
-  // The two ways to make the net (Stage::Net): they fill s's net fields and report.summary.
-  Mesh hull_net(PipelineState& s, StepReport& report) const;
-  Mesh shell_net(PipelineState& s, StepReport& report) const;
+  // The work in progress behind the newest state: reused, never part of a state (an empty one is
+  // always correct but for a decimation, which a state in its middle always has).
+  struct Work {
+    ContractCache contract, settle;
+    std::unique_ptr<CageDecimation> decimation;
+  };
+  PipelineState advance(const PipelineState& from, StepReport& report);
+  // The stages; each fills s and report.summary.
+  void make_bv(PipelineState& s, StepReport& report) const;
+  void make_tree(PipelineState& s, StepReport& report) const;
+  void make_hull(PipelineState& s, StepReport& report) const;
+  void make_shell(PipelineState& s, StepReport& report) const;
+  void make_net(PipelineState& s, StepReport& report);
+  void contract_once(PipelineState& s, StepReport& report);
+  void decimate_once(PipelineState& s, StepReport& report);
+  void flip(PipelineState& s, StepReport& report) const;
+  void settle_once(PipelineState& s, StepReport& report);
+  void make_cage(PipelineState& s, StepReport& report);
+  Mesh hull_net(PipelineState& s, std::string& summary) const;
+  Mesh shell_net(PipelineState& s, std::string& summary) const;
 
   std::shared_ptr<const Mesh> model_;
   std::unique_ptr<TriangleBvh> bvh_;
   double diagonal_ = 0;
+  double model_seconds_ = 0;
+  std::string model_summary_;
   PipelineOptions options_;
   std::vector<PipelineState> history_;
   std::vector<StepReport> reports_;
   size_t cursor_ = 0;
   uint64_t revision_ = 1;
+  Work work_;
+  // The volume of the model's convex hull, for the check: made beside the decimation, which runs
+  // on one thread.
+  std::shared_future<double> hull_volume_;
 };
 
 }  // namespace autocage

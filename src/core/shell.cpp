@@ -378,7 +378,8 @@ Mesh offset_shell(const TriangleBvh& bvh, double diagonal, const ShellOptions& o
   const double h = options.cell * diagonal;
   // A cell may hold a point within `offset` of the model iff its centre is within r.
   const double r = options.offset * diagonal + 0.5 * std::sqrt(3.0) * h;
-  if (options.max_components < 0) throw OptionError("shell max_components must be at least 0");
+  const int most_pieces = options.max_components.value_or(0);
+  if (most_pieces < 0) throw OptionError("shell max_components must be at least 0");
   // Two empty layers beyond the model's reach (a closing grows the grid by its reach).
   Aabb box = bvh.bounds();
   box.min -= Vec3::Constant(r + 2 * h);
@@ -443,7 +444,7 @@ Mesh offset_shell(const TriangleBvh& bvh, double diagonal, const ShellOptions& o
         static_cast<long long>(shell.V.size()) - static_cast<long long>(shell.F.size()) / 2;
     genus = static_cast<int>(components - euler / 2);
     // A handle needs faces as a piece does.
-    if (options.max_components <= 0 || components + genus <= options.max_components ||
+    if (most_pieces <= 0 || components + genus <= most_pieces ||
         closing >= kMaxShellClosing) {
       break;
     }

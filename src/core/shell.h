@@ -5,26 +5,21 @@
 // and settle (see pipeline.h, NetSource::Shell).
 #pragma once
 
+#include <optional>
+
 #include "core/bvh.h"
 #include "core/mesh.h"
 
 namespace autocage {
 
 struct ShellOptions {
-  // Voxel edge, relative to the model's bbox diagonal. Over the seven assets at 300 faces, 1/40
-  // gave the median volume and Hausdorff distance that 1/48 gave (0.548 / 0.0521 against
-  // 0.547 / 0.0516) with a third fewer shell faces to decimate; 1/36 let the Hausdorff distance
-  // rise to 0.061.
-  double cell = 1.0 / 40;
-  // Least distance from the model, relative to the diagonal; the pipeline uses at least 1.5 times
-  // the clearance, which this is for the default clearance: the net starts that near the model,
-  // and the contraction needs fewer iterations (see kSettleIterations).
-  double offset = 0.00375;
-  // At most this many pieces plus handles (0: as many as the model makes): gaps between pieces
-  // and holes through them are bridged, the narrowest first, by closing the solid with a cube of
-  // 2k+1 cells, k = 1, 2, 4, ... up to kMaxShellClosing. A cage of N faces cannot give each of
-  // many pieces or handles a fair share.
-  int max_components = 0;
+  double cell = 1.0 / 40;   // voxel edge, relative to the model's bbox diagonal
+  double offset = 0.00375;  // least distance from the model, relative to the diagonal
+  // At most this many pieces plus handles (unset or 0: as many as the model makes): gaps between
+  // pieces and holes through them are bridged, the narrowest first, by closing the solid with a
+  // cube of 2k+1 cells, k = 1, 2, 4, ... up to kMaxShellClosing. A cage of N faces cannot give
+  // each of many pieces or handles a fair share. Unset in the pipeline: chosen by the budget.
+  std::optional<int> max_components = std::nullopt;
 };
 
 constexpr int kMaxShellClosing = 8;  // cells

@@ -289,7 +289,7 @@ struct Renderer::Impl {
   std::optional<Box> bv;
   const BvTree* tree = nullptr;
   std::shared_ptr<const BvTree> tree_owner;  // keeps the pointer above from being reused
-  std::shared_ptr<const Mesh> hull, net, state_cage, cage_override;
+  std::shared_ptr<const Mesh> hull, shell, net, state_cage, cage_override;
 
   LayerGpu& layer(Layer l) { return layers[static_cast<int>(l)]; }
 
@@ -407,6 +407,10 @@ void Renderer::set_state(const PipelineState& state) {
   if (state.hull != m.hull) {
     m.hull = state.hull;
     m.upload_mesh(Layer::Hull, m.hull, false);
+  }
+  if (state.shell != m.shell) {
+    m.shell = state.shell;
+    m.upload_mesh(Layer::Shell, m.shell, false);
   }
   if (state.net != m.net) {
     m.net = state.net;

@@ -5,7 +5,8 @@
 namespace autocage::render {
 
 namespace {
-constexpr const char* kLayerNames[kLayerCount] = {"model", "bv", "tree", "hull", "net", "cage"};
+constexpr const char* kLayerNames[kLayerCount] = {"model", "bv",  "tree", "hull",
+                                                  "shell", "net", "cage"};
 }
 
 const char* layer_name(Layer layer) { return kLayerNames[static_cast<int>(layer)]; }
@@ -14,7 +15,8 @@ Layer parse_layer(const std::string& name) {
   for (int i = 0; i < kLayerCount; ++i) {
     if (name == kLayerNames[i]) return static_cast<Layer>(i);
   }
-  throw OptionError("unknown layer '" + name + "' (layers: model, bv, tree, hull, net, cage)");
+  throw OptionError("unknown layer '" + name +
+                    "' (layers: model, bv, tree, hull, shell, net, cage)");
 }
 
 Scene Scene::for_stage(Stage stage) {
@@ -39,6 +41,12 @@ Scene Scene::for_stage(Stage stage) {
   hull.opacity = 0.35f;
   hull.wire = true;
   hull.wire_color = {0.15f, 0.45f, 0.7f};
+
+  LayerStyle& shell = s[Layer::Shell];  // the voxel cells' faces: the wire shows the cells
+  shell.color = {0.7f, 0.55f, 0.95f};
+  shell.opacity = 0.3f;
+  shell.wire = true;
+  shell.wire_color = {0.42f, 0.3f, 0.65f};
 
   LayerStyle& net = s[Layer::Net];
   net.color = {0.45f, 0.9f, 0.5f};
@@ -65,10 +73,16 @@ Scene Scene::for_stage(Stage stage) {
     case Stage::Hull:
       hull.visible = true;
       break;
+    case Stage::Shell:
+      shell.visible = true;
+      break;
     case Stage::Net:
       net.visible = true;
       break;
     case Stage::Contract:
+    case Stage::Decimate:
+    case Stage::Flip:
+    case Stage::Settle:
     case Stage::Cage:
       cage.visible = true;
       break;

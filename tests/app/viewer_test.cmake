@@ -96,7 +96,7 @@ quit
   expect_in("${report}" "\"parameters\"")
   expect_in("${report}" "\"split\"")
   expect_in("${report}" "\"record\"")
-  expect_in("${report}" "\"cage\": {")
+  expect_in("${report}" "\"name\": \"cage\"")
 
 elseif(CASE STREQUAL "bad_model")
   # A garbage file and a missing one: each shows an error, the bunny stays and still renders.

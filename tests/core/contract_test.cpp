@@ -29,13 +29,17 @@ struct Contraction {
   std::vector<double> energies;
 };
 
-Contraction contract_all(const Mesh& model, const Mesh& net, const ContractOptions& options) {
+// The pipeline's clearance, relative to the diagonal.
+const double kClearance = PipelineOptions{}.clearance;
+
+Contraction contract_all(const Mesh& model, const Mesh& net, const ContractOptions& options,
+                         double clearance = kClearance) {
   const double diagonal = bounding_box(model.V).diagonal();
   TriangleBvh bvh(model);
-  Contraction run{contract_begin(net, bvh, options, diagonal), {}};
+  Contraction run{contract_begin(net, bvh, options, diagonal, clearance), {}};
   run.energies.push_back(run.state.energy);
   while (!run.state.converged) {
-    run.energies.push_back(contract_step(run.state, bvh, options, diagonal).energy);
+    run.energies.push_back(contract_step(run.state, bvh, options, diagonal, clearance).energy);
   }
   return run;
 }
@@ -48,15 +52,16 @@ struct Trace {
 };
 
 Trace trace_contraction(const Mesh& model, const Mesh& net, const ContractOptions& options,
-                        bool fresh, const std::function<void(ContractState&)>& edit = nullptr) {
+                        double clearance, bool fresh,
+                        const std::function<void(ContractState&)>& edit = nullptr) {
   const double diagonal = bounding_box(model.V).diagonal();
   TriangleBvh bvh(model);
-  ContractState state = contract_begin(net, bvh, options, diagonal);
+  ContractState state = contract_begin(net, bvh, options, diagonal, clearance);
   Trace trace;
   while (!state.converged) {
     if (edit) edit(state);
     if (fresh) state.cache = ContractCache{};
-    trace.steps.push_back(contract_step(state, bvh, options, diagonal));
+    trace.steps.push_back(contract_step(state, bvh, options, diagonal, clearance));
   }
   trace.net = state.net;
   return trace;
@@ -75,10 +80,11 @@ void expect_same_run(const Trace& a, const Trace& b) {
 }
 
 // Runs to compare: strict with and without attraction, and the paper's rule. Coarse steps keep
-// them short; each still halves delta twice.
+// them short; each still halves delta twice. Their clearance is as coarse as their step.
+constexpr double kComparisonClearance = 0.01;
 std::vector<std::pair<Mesh, ContractOptions>> comparison_runs() {
   ContractOptions strict;
-  strict.step = strict.clearance = 0.01;
+  strict.step = kComparisonClearance;
   strict.min_step = 0.0025;
   strict.patience = 3;
   std::vector<std::pair<Mesh, ContractOptions>> runs;
@@ -147,7 +153,7 @@ TEST(Contract, ShrinksOntoSphereAndStaysValid) {
   EXPECT_LT(run.energies.back(), run.energies.front());
   EXPECT_LT(signed_volume(run.state.net), 0.5 * signed_volume(net));
   EXPECT_LT(signed_volume(run.state.net), 1.5 * signed_volume(model));
-  expect_valid_cage(model, run.state.net, options.clearance * bounding_box(model.V).diagonal());
+  expect_valid_cage(model, run.state.net, kClearance * bounding_box(model.V).diagonal());
 }
 
 TEST(Contract, WrapsNonConvexShapes) {
@@ -158,7 +164,7 @@ TEST(Contract, WrapsNonConvexShapes) {
     ContractOptions options;
     const Contraction run = contract_all(model, net, options);
     EXPECT_LT(run.energies.back(), 0.5 * run.energies.front());
-    expect_valid_cage(model, run.state.net, options.clearance * box.diagonal());
+    expect_valid_cage(model, run.state.net, kClearance * box.diagonal());
   }
 }
 
@@ -179,8 +185,8 @@ TEST(Contract, ReusedChoicesGiveTheFullEvaluationsResult) {
   // run must be the one that evaluates every vertex at every step, to the last bit.
   for (const auto& [model, options] : comparison_runs()) {
     const Mesh net = net_around(model);
-    const Trace cached = trace_contraction(model, net, options, false);
-    const Trace full = trace_contraction(model, net, options, true);
+    const Trace cached = trace_contraction(model, net, options, kComparisonClearance, false);
+    const Trace full = trace_contraction(model, net, options, kComparisonClearance, true);
     EXPECT_GT(cached.steps.size(), 20u);
     int halved = 0;
     for (const auto& st : cached.steps) halved += st.halved;
@@ -202,8 +208,8 @@ TEST(Contract, CacheNoticesPositionsChangedBetweenSteps) {
       s.net.V[0] *= 1.01;
     }
   };
-  const Trace cached = trace_contraction(model, net, options, false, edit);
-  const Trace full = trace_contraction(model, net, options, true, edit);
+  const Trace cached = trace_contraction(model, net, options, kClearance, false, edit);
+  const Trace full = trace_contraction(model, net, options, kClearance, true, edit);
   expect_same_run(cached, full);
 }
 
@@ -212,9 +218,9 @@ TEST(Contract, ResultsDoNotDependOnTheThreadCount) {
   for (const auto& [model, options] : comparison_runs()) {
     const Mesh net = net_around(model);
     omp_set_num_threads(1);
-    const Trace one = trace_contraction(model, net, options, false);
+    const Trace one = trace_contraction(model, net, options, kComparisonClearance, false);
     omp_set_num_threads(2);
-    const Trace two = trace_contraction(model, net, options, false);
+    const Trace two = trace_contraction(model, net, options, kComparisonClearance, false);
     omp_set_num_threads(threads);
     expect_same_run(one, two);
   }
@@ -234,14 +240,15 @@ TEST(Contract, UndoneMovesWaitUntilTheirNeighbourhoodChanges) {
   // is not made again while the vertex, its ring and delta stay as they were, so the joint check
   // stops undoing the same moves every iteration.
   PipelineOptions o;
-  o.decimate.faces = 300;
+  o.faces = 300;
   Pipeline p(read_mesh(AUTOCAGE_ASSETS "/mushroom.off"), o);
   p.run_to(Stage::Net);
   // More iterations than the pipeline's cap, so that the sheet's two sides come together.
   ContractOptions options = contraction_options(o);
   options.max_iter = 30;
   const double diagonal = bounding_box(p.model().V).diagonal();
-  ContractState state = contract_begin(*p.state().net, p.model_bvh(), options, diagonal);
+  ContractState state =
+      contract_begin(*p.state().net, p.model_bvh(), options, diagonal, o.clearance);
   const NetTopology& topo = *state.topology;
   auto ring_sum = [&](const std::vector<Vec3>& V, int v) {
     Vec3 s = V[v];
@@ -253,7 +260,8 @@ TEST(Contract, UndoneMovesWaitUntilTheirNeighbourhoodChanges) {
     const std::vector<Vec3> before = state.net.V;
     const std::vector<Vec3> waiting = state.undone_at;
     const bool same_step = state.undone_step == state.step;  // else the waits are forgotten
-    const ContractStepResult r = contract_step(state, p.model_bvh(), options, diagonal);
+    const ContractStepResult r =
+        contract_step(state, p.model_bvh(), options, diagonal, o.clearance);
     moved += r.moved;
     undone += r.rejected;
     if (waiting.size() != before.size() || !same_step) continue;
@@ -267,7 +275,7 @@ TEST(Contract, UndoneMovesWaitUntilTheirNeighbourhoodChanges) {
   EXPECT_GT(waits, 100) << moved << " moves made, " << undone << " undone";
   // Retried every iteration, undone moves outnumbered the moves made about 3 to 1.
   EXPECT_LT(undone, moved) << moved << " moves made, " << undone << " undone";
-  expect_valid_cage(p.model(), state.net, options.clearance * diagonal);
+  expect_valid_cage(p.model(), state.net, o.clearance * diagonal);
 }
 
 }  // namespace

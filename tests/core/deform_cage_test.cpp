@@ -26,7 +26,7 @@ class DeformThroughPipelineCage : public ::testing::TestWithParam<const char*> {
 TEST_P(DeformThroughPipelineCage, ReproducesAffineMapsAndSimilarities) {
   const Mesh model = read_mesh(std::string(AUTOCAGE_ASSETS "/") + GetParam());
   PipelineOptions o;
-  o.decimate.faces = 300;
+  o.faces = 300;
   Pipeline p(model, o);
   p.run();
   const Mesh& cage = *p.state().cage;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "core/check.h"
 #include "core/errors.h"
 #include "core/mesh_io.h"
@@ -64,14 +66,18 @@ TEST(Pipeline, EnergyFallsAndTheCageIsValid) {
   // Tighter than the hull it started from.
   EXPECT_LT(signed_volume(*p.state().cage), 0.7 * signed_volume(*p.state().hull));
   const auto report = pipeline_report(p);
-  EXPECT_EQ(report["stages"]["contract"]["record"].size(), energies.size());
+  const auto& stages = report["stages"];
+  const auto contract = std::find_if(stages.begin(), stages.end(),
+                                     [](const auto& e) { return e["name"] == "contract"; });
+  ASSERT_NE(contract, stages.end());
+  EXPECT_EQ((*contract)["record"].size(), energies.size());
   EXPECT_EQ(report["parameters"]["split"], "y,y,x,x");
 }
 
 TEST(Pipeline, FaceBudgetGivesAValidCageNearTheBudget) {
   PipelineOptions o = quick_options();
   o.net.target_edge = 0.08;
-  o.decimate.faces = 200;
+  o.faces = 200;
   o.shell_faces = 400;
   Pipeline p(read_mesh(AUTOCAGE_ASSETS "/cow.off"), o);
   p.run();
@@ -86,14 +92,13 @@ TEST(Pipeline, AutoNetIsTheHullWithoutABudgetAndTheShellWithOne) {
   EXPECT_EQ(net_source(o), NetSource::Hull);
   EXPECT_EQ(contraction_options(o).attraction, kHullAttraction);
   PipelineOptions b = o;
-  b.decimate.faces = 300;
+  b.faces = 300;
   EXPECT_EQ(net_source(b), NetSource::Shell);
   EXPECT_EQ(contraction_options(b).attraction, kShellAttraction);
   EXPECT_EQ(shell_net_faces(b), 1200);
-  // The budget changes the net only when it changes where the net comes from.
-  EXPECT_EQ(first_stage_changed(o, b), Stage::Net);
-  o.source = b.source = NetSource::Hull;
-  EXPECT_EQ(first_stage_changed(o, b), Stage::Cage);
+  // The budget first affects the shell (its pieces), whichever net the run takes.
+  EXPECT_EQ(first_stage_changed(o, b), Stage::Shell);
+  b.source = NetSource::Hull;
   set_option(b, "attraction", "2");
   EXPECT_EQ(contraction_options(b).attraction, 2.0);
   EXPECT_EQ(get_option(b, "attraction"), "2");
@@ -110,7 +115,7 @@ TEST(Pipeline, ShellNetGivesATighterValidCageThanTheHullNet) {
   for (NetSource source : {NetSource::Hull, NetSource::Shell}) {
     PipelineOptions o;
     o.source = source;
-    o.decimate.faces = 300;
+    o.faces = 300;
     Pipeline p(cow, o);
     p.run();
     ASSERT_TRUE(p.done());
@@ -130,7 +135,7 @@ TEST(Pipeline, ManySeparatePiecesStillGetTheBudget) {
   // 27 separate balls: 27 cages of 11 faces cannot be made (each stalls near 12, with spikes
   // reaching 0.4 of the diagonal out), so the shell joins the balls first.
   PipelineOptions o;
-  o.decimate.faces = 300;
+  o.faces = 300;
   Pipeline p(test::make_ball_lattice(3, 3.0), o);
   p.run();
   ASSERT_TRUE(p.done());
@@ -163,7 +168,7 @@ TEST(Pipeline, ChangingAnOptionDropsTheLaterStages) {
   Pipeline p(test::make_uv_sphere(Vec3::Zero(), 1.0, 10), quick_options());
   p.run_to(Stage::Net);
   PipelineOptions o = p.options();
-  o.contract.clearance *= 2;  // the hull is inflated by the clearance
+  o.clearance *= 2;  // the hull is inflated by the clearance
   p.set_options(o);
   EXPECT_EQ(p.state().stage, Stage::Tree);
   EXPECT_EQ(p.history_size(), 3u);

@@ -220,7 +220,8 @@ TEST(Renderer, EveryLayerShowsAndEachStageLooksDifferent) {
   const Camera cam = framed(*state.cage, "iso", 120, 90);
 
   std::vector<Image> images;
-  for (Stage stage : {Stage::Model, Stage::Bv, Stage::Tree, Stage::Hull, Stage::Net, Stage::Cage}) {
+  for (Stage stage :
+       {Stage::Model, Stage::Bv, Stage::Tree, Stage::Hull, Stage::Shell, Stage::Net, Stage::Cage}) {
     images.push_back(render(r, Scene::for_stage(stage), cam, 120, 90));
   }
   for (size_t i = 0; i < images.size(); ++i) {
@@ -277,7 +278,7 @@ TEST(Renderer, UploadsOnlyWhatChanged) {
   PipelineState state = test::hand_built_state(model);
   r.set_state(state);
   const size_t all = r.upload_count();
-  EXPECT_EQ(all, 2u + 5);      // bv, tree, hull, net, cage
+  EXPECT_EQ(all, 2u + 6);      // bv, tree, hull, shell, net, cage
   PipelineState copy = state;  // shares every product
   r.set_state(copy);
   EXPECT_EQ(r.upload_count(), all);

@@ -101,6 +101,7 @@ PipelineState hand_built_state(const Mesh& model) {
   }
   s.tree = tree;
   s.hull = std::make_shared<Mesh>(grown_box(a, 0.10));
+  s.shell = std::make_shared<Mesh>(grown_box(a, 0.05));
   s.net = std::make_shared<Mesh>(subdivide_midpoint(grown_box(a, 0.15)));
   s.cage = std::make_shared<Mesh>(sphere_mesh(a.center(), 0.55 * a.diagonal(), 8, 12));
   return s;

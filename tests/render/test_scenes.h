@@ -15,7 +15,8 @@ Mesh box_mesh(const Vec3& lo, const Vec3& hi);
 Mesh sphere_mesh(const Vec3& center, double radius, int stacks = 24, int slices = 48);
 
 /// A state with every stage product made by hand around `model`: the bv is its box, the tree
-/// two levels of halved boxes, the hull and net boxes grown by 10 % and 15 %, the cage a sphere.
+/// two levels of halved boxes, the shell, hull and net boxes grown by 5 %, 10 % and 15 %, the cage
+/// a sphere.
 PipelineState hand_built_state(const Mesh& model);
 
 /// Fraction of pixels that differ from `background` (0-1 floats) by more than 2 in a channel.
