@@ -123,7 +123,7 @@ void pipeline_panel(Viewer& v) {
         } else if (stage == Stage::Settle) {
           ImGui::TextColored(kGreen, "current, it %d", s.state.settle.iteration);
         } else if (stage == Stage::Decimate && s.state.cage) {
-          ImGui::TextColored(kGreen, "current, %zu faces", s.state.cage->F.size());
+          ImGui::TextColored(kGreen, "%zu faces", s.state.cage->F.size());
         } else {
           ImGui::TextColored(kGreen, "current");
         }
@@ -322,13 +322,7 @@ bool option_widget(Viewer& v, const OptionInfo& info) {
 void parameters_panel(Viewer& v) {
   if (!ImGui::CollapsingHeader("Parameters", ImGuiTreeNodeFlags_DefaultOpen)) return;
   bool changed = false;
-  std::vector<std::string> sections;
-  for (const OptionInfo& info : option_list()) {
-    if (std::find(sections.begin(), sections.end(), info.section) == sections.end()) {
-      sections.push_back(info.section);
-    }
-  }
-  for (const std::string& section : sections) {
+  for (const std::string& section : option_sections()) {
     if (!ImGui::TreeNodeEx(section.c_str(), ImGuiTreeNodeFlags_DefaultOpen)) continue;
     for (const OptionInfo& info : option_list()) {
       if (info.section == section) changed |= option_widget(v, info);

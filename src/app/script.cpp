@@ -86,6 +86,7 @@ const std::map<std::string, Syntax>& syntax_table() {
       {"run-to", {CommandKind::RunTo, 1, 1, "run-to STAGE"}},
       {"step", {CommandKind::Step, 0, 1, "step [N]"}},
       {"back", {CommandKind::Back, 0, 1, "back [N]"}},
+      {"seek", {CommandKind::Seek, 1, 1, "seek I"}},
       {"play", {CommandKind::Play, 0, 0, "play"}},
       {"pause", {CommandKind::Pause, 0, 0, "pause"}},
       {"wait-frames", {CommandKind::WaitFrames, 1, 1, "wait-frames N"}},
@@ -164,6 +165,7 @@ ScriptCommand parse_command(std::vector<std::string> words) {
       if (!cmd.args.empty()) cmd.count = parse_count(cmd.args[0]);
       break;
     case CommandKind::WaitFrames:
+    case CommandKind::Seek:
       cmd.count = parse_count(cmd.args[0]);
       break;
     case CommandKind::Show:

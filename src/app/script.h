@@ -3,8 +3,10 @@
 //
 //   open PATH               load a model (the previous one stays if it fails)
 //   set OPTION VALUE        a pipeline option (names and values: core/options.h)
-//   run-to STAGE            bv, tree, hull, net, contract, cage; waits until reached
-//   step [N] / back [N]     N units forward / back through the history (default 1)
+//   run-to STAGE            a stage name (core/pipeline.h: bv, ..., decimate, flip, settle,
+//                           cage); waits until the pipeline reaches it (or ends)
+//   step [N] / back [N]     N steps forward / back through the history (default 1)
+//   seek I                  the state at history index I (0: the model), as the slider does
 //   play / pause            animate the contraction
 //   wait-frames N           let N frames pass
 //   show LAYER on|off       model, bv, tree, hull, net, cage
@@ -41,6 +43,7 @@ enum class CommandKind {
   RunTo,
   Step,
   Back,
+  Seek,
   Play,
   Pause,
   WaitFrames,
@@ -65,7 +68,7 @@ struct ScriptCommand {
   CommandKind kind = CommandKind::Quit;
   int line = 0;                    // 1-based line in the script file
   std::vector<std::string> args;   // the words after the command (flags removed)
-  int count = 1;                   // step, back, wait-frames, measure-fps
+  int count = 1;                   // step, back, wait-frames, measure-fps; seek: the index
   double number = 0;               // expect-fps
   Stage stage = Stage::Model;      // run-to, expect-stage
   bool on = false;                 // show: on/off; screenshot: --ui

@@ -118,6 +118,17 @@ void start(Viewer& v, const ScriptCommand& cmd) {
         r.count = cmd.count;
         s.ticket = post(v, r);
         return;
+      case CommandKind::Seek:
+        if (static_cast<size_t>(cmd.count) >= v.snap.history_size) {
+          complete(v, cmd,
+                   "seek: no state " + std::to_string(cmd.count) + " (the history has " +
+                       std::to_string(v.snap.history_size) + ")");
+          return;
+        }
+        r.kind = Request::Kind::Seek;
+        r.index = static_cast<size_t>(cmd.count);
+        s.ticket = post(v, r);
+        return;
       case CommandKind::Play:
       case CommandKind::Pause:
         r.kind = cmd.kind == CommandKind::Play ? Request::Kind::Play : Request::Kind::Pause;

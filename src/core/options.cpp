@@ -163,9 +163,10 @@ bool from_shell(const PipelineOptions& o) { return net_source(o) == NetSource::S
 bool from_hull(const PipelineOptions& o) { return net_source(o) == NetSource::Hull; }
 bool with_budget(const PipelineOptions& o) { return o.faces > 0; }
 
+const std::string kTree = "Bounding volume and tree", kNet = "Triangular net",
+                  kContract = "Elastic contraction", kBudget = "Face budget", kCage = "Cage";
+
 std::vector<Entry> make_table() {
-  const std::string kTree = "Bounding volume and tree", kNet = "Triangular net",
-                    kContract = "Elastic contraction", kBudget = "Face budget", kCage = "Cage";
   std::vector<Entry> t;
   t.push_back(choice_option<BvType>("bv", {{"aabb", BvType::Aabb}, {"obb", BvType::Obb}},
                                     "a bounding volume", {kTree, Stage::Bv},
@@ -310,7 +311,15 @@ const std::vector<OptionInfo>& option_list() {
   return list;
 }
 
-const OptionInfo& option_info(const std::string& name) { return find(name).info; }
+const std::vector<std::string>& option_sections() {
+  static const std::vector<std::string> sections = {kTree, kNet, kContract, kBudget, kCage};
+  return sections;
+}
+
+const OptionInfo& option_info(const std::string& name) {
+  const Entry& e = find(name);
+  return option_list()[&e - entries().data()];
+}
 
 void set_option(PipelineOptions& options, const std::string& name, const std::string& text) {
   find(name).set(options, text);

@@ -38,6 +38,8 @@ struct OptionInfo {
 
 /// Every option, in the order a help text lists them.
 const std::vector<OptionInfo>& option_list();
+/// The sections of OptionInfo::section, in the order a panel shows them.
+const std::vector<std::string>& option_sections();
 /// The option named `name`; raises OptionError naming the options otherwise.
 const OptionInfo& option_info(const std::string& name);
 

@@ -23,7 +23,7 @@ if(NOT XVFB_RUN)
 endif()
 
 foreach(name walkthrough bad_model failing_command must_show bad_script deform deform_errors
-    fps)
+    fps decimation)
   add_test(NAME viewer_${name}
     COMMAND ${CMAKE_COMMAND}
       -DCASE=${name}

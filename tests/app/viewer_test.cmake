@@ -15,6 +15,12 @@ macro(run_viewer text)
   message(STATUS "exit code ${rc}\nstdout:\n${out}\nstderr:\n${err}")
 endmacro()
 
+# count_faces(FILE VAR): the faces of an OBJ file.
+macro(count_faces file var)
+  file(STRINGS ${file} face_lines REGEX "^f ")
+  list(LENGTH face_lines ${var})
+endmacro()
+
 macro(expect_exit code)
   if(NOT "${rc}" STREQUAL "${code}")
     message(FATAL_ERROR "the viewer exited with ${rc}, expected ${code}")
@@ -97,6 +103,75 @@ quit
   expect_in("${report}" "\"split\"")
   expect_in("${report}" "\"record\"")
   expect_in("${report}" "\"name\": \"cage\"")
+
+elseif(CASE STREQUAL "decimation")
+  # The decimation to the budget, a batch of collapses a step: a step takes faces away, back
+  # gives the same cage again, and the history slider (seek) reaches every batch, each with fewer
+  # faces than the one before, between the contraction and the flips.
+  run_viewer([=[
+set faces 300
+run-to decimate
+expect-stage decimate
+export a.obj
+step
+expect-stage decimate
+export b.obj
+back
+expect-stage decimate
+export c.obj
+run-to cage
+expect-stage cage
+export report.json
+expect-error seek 100000
+quit
+]=])
+  expect_exit(0)
+  count_faces(${WORK_DIR}/a.obj a)
+  count_faces(${WORK_DIR}/b.obj b)
+  if(NOT b LESS a)
+    message(FATAL_ERROR "a decimate step went from ${a} to ${b} faces")
+  endif()
+  check_mesh(same a.obj c.obj)
+  # Where the decimate states are in the history: after every state of the stages before.
+  file(READ ${WORK_DIR}/report.json report)
+  string(JSON stages LENGTH "${report}" stages)
+  set(first 0)
+  set(count 0)
+  math(EXPR last_stage "${stages} - 1")
+  foreach(i RANGE ${last_stage})
+    string(JSON name GET "${report}" stages ${i} name)
+    string(JSON steps GET "${report}" stages ${i} steps)
+    if(name STREQUAL "decimate")
+      set(count ${steps})
+      break()
+    endif()
+    math(EXPR first "${first} + ${steps}")
+  endforeach()
+  if(count LESS 10 OR count GREATER 30)
+    message(FATAL_ERROR "the decimation took ${count} steps, not 10 to 30")
+  endif()
+  math(EXPR before "${first} - 1")
+  math(EXPR after "${first} + ${count}")
+  math(EXPR last "${after} - 1")
+  set(script "set faces 300\nrun-to cage\nseek ${before}\nexpect-stage contract\n")
+  foreach(i RANGE ${first} ${last})
+    string(APPEND script "seek ${i}\nexpect-stage decimate\nexport d${i}.obj\n")
+  endforeach()
+  string(APPEND script "seek ${after}\nexpect-stage flip\nquit\n")
+  run_viewer("${script}")
+  expect_exit(0)
+  set(previous ${a})
+  math(EXPR previous "${previous} + 1")
+  foreach(i RANGE ${first} ${last})
+    count_faces(${WORK_DIR}/d${i}.obj faces)
+    if(NOT faces LESS previous)
+      message(FATAL_ERROR "history state ${i} has ${faces} faces, the one before ${previous}")
+    endif()
+    set(previous ${faces})
+  endforeach()
+  if(NOT previous EQUAL 300)
+    message(FATAL_ERROR "the decimation ended at ${previous} faces, not 300")
+  endif()
 
 elseif(CASE STREQUAL "bad_model")
   # A garbage file and a missing one: each shows an error, the bunny stays and still renders.

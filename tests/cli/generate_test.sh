@@ -34,4 +34,33 @@ cmp -s "$TMP/m2.off" "$TMP/m3.off" || { echo "FAIL: --measure changed the cage";
 
 # The paper's collision rule is selectable.
 expect 0 "paper collision" -- "$AUTOCAGE" generate "$ASSETS/bunny.obj" -o "$TMP/p.obj" --collision paper --no-check --target-edge 0.1
+# Every stage of the run is in the report, in pipeline order, with its time and what it made.
+stage_list() {
+  python3 -c "import json; print(' '.join(s['name'] for s in json.load(open('$1'))['stages'] if s['seconds'] >= 0 and s['faces'] > 0))"
+}
+expect 0 "generate the cow at 300 faces with a report" -- "$AUTOCAGE" generate "$ASSETS/cow.off" -o "$TMP/c.obj" --faces 300 --report "$TMP/stages.json" -v
+got=$(stage_list "$TMP/stages.json")
+[ "$got" = "model bv tree hull shell net contract decimate flip settle cage" ] || { echo "FAIL: stages with --faces: $got"; failures=$((failures+1)); }
+for stage in model bv tree hull shell net contract decimate flip settle cage; do
+  grep -q "^$stage: .*([0-9.]* s)$" "$TMP/err" || { echo "FAIL: no '$stage' line from generate"; failures=$((failures+1)); }
+done
+grep -q "^  decimate: " "$TMP/err" || { echo "FAIL: -v printed no decimate step"; failures=$((failures+1)); }
+expect 0 "generate the cow by the paper's method with a report" -- "$AUTOCAGE" generate "$ASSETS/cow.off" -o "$TMP/c2.obj" --report "$TMP/stages2.json" --target-edge 0.1
+got=$(stage_list "$TMP/stages2.json")
+[ "$got" = "model bv tree hull net contract cage" ] || { echo "FAIL: stages without --faces: $got"; failures=$((failures+1)); }
+
+# render shows the last state of any stage of the run: the shell's cells, the cage as the
+# decimation, the flips and the settle left it, each a different picture.
+for stage in shell decimate flip settle; do
+  expect 0 "render --stage $stage" -- "$AUTOCAGE" render "$ASSETS/cow.off" --faces 300 --stage "$stage" --size 320x240 -o "$TMP/$stage.png"
+done
+for a in shell decimate flip settle; do
+  for b in shell decimate flip settle; do
+    if [ "$a" \< "$b" ] && cmp -s "$TMP/$a.png" "$TMP/$b.png"; then
+      echo "FAIL: render --stage $a and $b gave the same picture"; failures=$((failures+1))
+    fi
+  done
+done
+expect_error "render --stage shell without a budget" "has no shell stage" -- "$AUTOCAGE" render "$ASSETS/cow.off" --stage shell -o "$TMP/x.png"
+
 finish

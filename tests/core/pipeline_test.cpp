@@ -184,6 +184,124 @@ TEST(Pipeline, RefusesUnusableModels) {
   EXPECT_THROW(Pipeline{nan}, InputError);
 }
 
+// The stages a run makes, one entry per stage in the order the steps made them.
+std::vector<Stage> stages_made(const Pipeline& p) {
+  std::vector<Stage> out;
+  for (size_t i = 0; i < p.history_size(); ++i) {
+    if (out.empty() || out.back() != p.report(i).stage) out.push_back(p.report(i).stage);
+  }
+  return out;
+}
+
+std::vector<std::string> names(const std::vector<Stage>& stages) {
+  std::vector<std::string> out;
+  for (Stage s : stages) out.push_back(stage_name(s));
+  return out;
+}
+
+TEST(Pipeline, TheStagesOfTheRunAreItsPath) {
+  const Mesh bunny = read_mesh(AUTOCAGE_ASSETS "/bunny.obj");
+  PipelineOptions paper = quick_options();
+  EXPECT_EQ(names(stage_path(paper)),
+            (std::vector<std::string>{"model", "bv", "tree", "hull", "net", "contract", "cage"}));
+  PipelineOptions budget;
+  budget.faces = 300;
+  EXPECT_EQ(names(stage_path(budget)),
+            (std::vector<std::string>{"model", "bv", "tree", "hull", "shell", "net", "contract",
+                                      "decimate", "flip", "settle", "cage"}));
+  for (const PipelineOptions& o : {paper, budget}) {
+    Pipeline p(bunny, o);
+    p.run();
+    EXPECT_EQ(names(stages_made(p)), names(stage_path(o)));
+    // The report lists them in that order, each with its time and what it made.
+    const nlohmann::json report = pipeline_report(p);
+    std::vector<std::string> listed;
+    for (const auto& e : report["stages"]) {
+      listed.push_back(e["name"]);
+      EXPECT_GE(e["seconds"].get<double>(), 0.0);
+      EXPECT_GT(e["faces"].get<int>(), 0) << e["name"];
+      EXPECT_GT(e["vertices"].get<int>(), 0) << e["name"];
+      EXPECT_FALSE(e["summary"].get<std::string>().empty());
+    }
+    EXPECT_EQ(listed, names(stage_path(o)));
+    EXPECT_EQ(report["stages"].back()["faces"].get<size_t>(), p.state().cage->F.size());
+    ASSERT_TRUE(p.state().check);
+    EXPECT_TRUE(p.state().check->valid()) << p.state().check->reason;
+    EXPECT_TRUE(report["check"]["valid"].get<bool>());
+  }
+}
+
+// The decimation is a stage of batches: each takes faces away, and the cage at the end is the
+// same whatever the batch size (one collapse a step included).
+TEST(Pipeline, DecimationStepsByBatchesToTheSameCage) {
+  const Mesh cow = read_mesh(AUTOCAGE_ASSETS "/cow.off");
+  PipelineOptions o;
+  o.faces = 300;
+  Pipeline automatic(cow, o);
+  automatic.run();
+  int steps = 0, collapses = 0;
+  size_t before = 0;
+  for (size_t i = 1; i < automatic.history_size(); ++i) {
+    const PipelineState& s = automatic.history(i);
+    if (s.stage != Stage::Decimate) {
+      before = s.cage ? s.cage->F.size() : 0;
+      continue;
+    }
+    ++steps;
+    collapses += automatic.report(i).collapses;
+    EXPECT_EQ(s.cage->F.size(), before - 2 * automatic.report(i).collapses);
+    EXPECT_LT(s.cage->F.size(), before);
+    before = s.cage->F.size();
+  }
+  EXPECT_GE(steps, 10);
+  EXPECT_LE(steps, 30);
+  EXPECT_EQ(before, 300u);
+
+  o.decimate_batch = 1;
+  Pipeline one_at_a_time(cow, o);
+  one_at_a_time.run();
+  int single_steps = 0;
+  for (size_t i = 1; i < one_at_a_time.history_size(); ++i) {
+    if (one_at_a_time.report(i).stage != Stage::Decimate) continue;
+    ++single_steps;
+    EXPECT_EQ(one_at_a_time.report(i).collapses, 1);
+  }
+  EXPECT_EQ(single_steps, collapses);
+  EXPECT_EQ(one_at_a_time.state().cage->V, automatic.state().cage->V);
+  EXPECT_EQ(one_at_a_time.state().cage->F, automatic.state().cage->F);
+}
+
+// Going back into the decimation and forward again replays its states; changing an option of a
+// later stage keeps them.
+TEST(Pipeline, BackIntoTheDecimationAndOn) {
+  PipelineOptions o;
+  o.faces = 200;
+  o.shell_faces = 600;
+  Pipeline p(test::make_torus(1.0, 0.4, 32, 16), o);
+  p.run_to(Stage::Decimate);
+  const size_t first = p.cursor();
+  const size_t faces = p.state().cage->F.size();
+  p.step();
+  ASSERT_EQ(p.state().stage, Stage::Decimate);
+  EXPECT_LT(p.state().cage->F.size(), faces);
+  p.back();
+  EXPECT_EQ(p.cursor(), first);
+  EXPECT_EQ(p.state().cage->F.size(), faces);
+  p.run();
+  const Mesh cage = *p.state().cage;
+  PipelineOptions later = o;
+  later.settle_iterations = 3;
+  p.set_options(later);
+  EXPECT_EQ(p.state().stage, Stage::Flip);
+  p.run();
+  EXPECT_TRUE(p.state().check->valid()) << p.state().check->reason;
+  PipelineOptions again = later;
+  again.settle_iterations = 6;
+  p.set_options(again);
+  p.run();
+  EXPECT_EQ(p.state().cage->V, cage.V);
+}
+
 TEST(Options, ByNameWithRanges) {
   PipelineOptions o;
   set_option(o, "step", "0.002");

@@ -1,0 +1,128 @@
+// The option table: every option names the stage it affects and its range, and the one function
+// that sets an option (behind the CLI's flags, the viewer's panel and script, and JSON files)
+// accepts exactly that range.
+#include "core/options.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "core/errors.h"
+
+namespace autocage {
+namespace {
+
+std::string text(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+// A value of the option other than its default, that set_option accepts.
+std::string another_value(const OptionInfo& info, const PipelineOptions& defaults) {
+  const std::string now = get_option(defaults, info.name);
+  switch (info.kind) {
+    case OptionKind::Real:
+    case OptionKind::Whole: {
+      for (double v : {info.hi, info.lo, 0.5 * (info.lo + info.hi)}) {
+        const std::string t = info.kind == OptionKind::Whole ? std::to_string(std::lround(v))
+                                                              : text(v);
+        PipelineOptions o = defaults;
+        set_option(o, info.name, t);
+        if (get_option(o, info.name) != now) return t;
+      }
+      break;
+    }
+    case OptionKind::Choice:
+      for (const std::string& c : info.choices) {
+        if (c != now) return c;
+      }
+      break;
+    case OptionKind::Toggle:
+      return now == "on" ? "off" : "on";
+    case OptionKind::Text:
+      return "octree:2";
+  }
+  ADD_FAILURE() << info.name << " has no other value";
+  return now;
+}
+
+TEST(OptionTable, EveryOptionNamesTheFirstStageItAffects) {
+  const PipelineOptions defaults;
+  for (const OptionInfo& info : option_list()) {
+    PipelineOptions changed = defaults;
+    set_option(changed, info.name, another_value(info, defaults));
+    EXPECT_EQ(first_stage_changed(defaults, changed), info.stage) << info.name;
+    EXPECT_EQ(first_stage_changed(changed, changed), static_cast<Stage>(kStageCount));
+    EXPECT_EQ(&option_info(info.name), &info);
+    EXPECT_FALSE(info.help.empty()) << info.name;
+    EXPECT_NE(std::find(option_sections().begin(), option_sections().end(), info.section),
+              option_sections().end())
+        << info.name;
+  }
+}
+
+// The viewer's panel offers [lo, hi] for a number (its slider clamps to them) and the CLI's
+// --name flag goes through set_option: both must take exactly that range.
+TEST(OptionTable, TheRangeIsWhatSetOptionAccepts) {
+  const PipelineOptions defaults;
+  for (const OptionInfo& info : option_list()) {
+    if (info.kind != OptionKind::Real && info.kind != OptionKind::Whole) continue;
+    ASSERT_LT(info.lo, info.hi) << info.name;
+    PipelineOptions o;
+    const bool whole = info.kind == OptionKind::Whole;
+    const auto as_text = [&](double v) { return whole ? std::to_string(std::lround(v)) : text(v); };
+    EXPECT_NO_THROW(set_option(o, info.name, as_text(info.lo))) << info.name;
+    EXPECT_EQ(std::stod(get_option(o, info.name)), info.lo) << info.name;
+    EXPECT_NO_THROW(set_option(o, info.name, as_text(info.hi))) << info.name;
+    EXPECT_EQ(std::stod(get_option(o, info.name)), info.hi) << info.name;
+    const double below = whole ? info.lo - 1 : info.lo - std::max(1e-9, std::abs(info.lo) * 1e-6);
+    const double above = whole ? info.hi + 1 : info.hi * (1 + 1e-6);
+    EXPECT_THROW(set_option(o, info.name, as_text(below)), OptionError) << info.name;
+    EXPECT_THROW(set_option(o, info.name, as_text(above)), OptionError) << info.name;
+    // The default, and what an automatic option stands for, lie in the range.
+    const double shown = std::stod(effective_option(defaults, info.name));
+    if (!(info.automatic && get_option(defaults, info.name) == "auto")) {
+      EXPECT_GE(shown, info.lo) << info.name;
+      EXPECT_LE(shown, info.hi) << info.name;
+    }
+    EXPECT_EQ(info.automatic, info.allowed.rfind("auto or ", 0) == 0) << info.name;
+    if (info.automatic) {
+      EXPECT_NO_THROW(set_option(o, info.name, "auto"));
+      EXPECT_EQ(get_option(o, info.name), "auto");
+    } else {
+      EXPECT_THROW(set_option(o, info.name, "auto"), OptionError) << info.name;
+    }
+  }
+}
+
+TEST(OptionTable, AutomaticOptionsShowThePipelinesChoice) {
+  PipelineOptions o;
+  EXPECT_EQ(get_option(o, "attraction"), "auto");
+  EXPECT_EQ(effective_option(o, "attraction"), "1");
+  EXPECT_EQ(effective_option(o, "max-iter"), std::to_string(kDefaultMaxIter));
+  set_option(o, "faces", "300");
+  EXPECT_EQ(effective_option(o, "attraction"), "10");
+  EXPECT_EQ(effective_option(o, "max-iter"), std::to_string(kSettleIterations));
+  EXPECT_EQ(effective_option(o, "shell-faces"), "1200");
+  EXPECT_EQ(effective_option(o, "shell-pieces"), "12");
+  set_option(o, "shell-faces", "900");
+  EXPECT_EQ(effective_option(o, "shell-faces"), "900");
+  EXPECT_EQ(*o.shell_faces, 900);
+}
+
+TEST(OptionTable, TogglesTakeOnOff) {
+  PipelineOptions o;
+  for (const char* on : {"on", "true", "yes", "1"}) {
+    set_option(o, "measure", on);
+    EXPECT_TRUE(o.measure);
+    set_option(o, "measure", "off");
+    EXPECT_FALSE(o.measure);
+  }
+  EXPECT_THROW(set_option(o, "measure", "maybe"), OptionError);
+}
+
+}  // namespace
+}  // namespace autocage
