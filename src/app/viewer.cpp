@@ -354,7 +354,7 @@ int run_viewer(const ViewerArgs& args) {
 #ifdef __GLIBC__
   // A software rasteriser (llvmpipe) bins each frame's triangles into tens of megabytes it
   // allocates and frees again; glibc would hand that back to the kernel every frame and the next
-  // frame would pay the page faults anew, which doubled the frame time of a 50k-face model.
+  // frame would pay the page faults anew (on a 50k-face model that was as much as the drawing).
   // Keeping freed memory in the process costs only what the largest frame needed.
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);

@@ -31,17 +31,14 @@ Models: OBJ, OFF (also COFF) and STL (binary or ASCII).
 Exit codes: 0 success, 1 failure (including an invalid cage), 2 bad input or usage.
 )";
 
-// Heap that every command touches, faulted in at once (80 ms into generate on the 23k-face cow the
-// heap held 7.7 MB; 16 MB was no faster than 8 there, the zeroing of unused pages costing what
-// the faults saved).
+// Heap that every command touches, faulted in at once: about what a run holds before its large
+// arrays, beyond which zeroing unused pages costs what the faults save (bench/README.md).
 constexpr size_t kPrefaultBytes = 8 << 20;
 
 // Makes the first `bytes` of the heap resident in one call (back_at_once). On a virtual machine
-// the first touch of each 4 KB page is a trap that costs about 13 us, and the start of the heap,
-// below its first 2 MB boundary, gets no huge pages: generate --faces 300 on the 23k cow took
-// 700-1070 page faults, most of them there (the model, its BVH), and takes 350 with this. The
-// block goes back to malloc, which keeps it (M_TRIM_THRESHOLD) for what comes next. Median of 16
-// alternating runs: 23k cow 0.184 -> 0.178 s, 51k fandisk 0.176 -> 0.171 s.
+// the first touch of each 4 KB page is a trap, and the start of the heap, below its first 2 MB
+// boundary, gets no huge pages: most of a run's page faults were there (the model, its BVH). The
+// block goes back to malloc, which keeps it (M_TRIM_THRESHOLD) for what comes next.
 void prefault_heap(size_t bytes) {
   void* block = malloc(bytes);
   if (!block) return;
@@ -54,12 +51,11 @@ void prefault_heap(size_t bytes) {
 int main(int argc, char** argv) {
   using namespace autocage;
   // Two settings the runtimes read when they load, before main, so the process starts again once
-  // with them set (unless the caller chose otherwise):
+  // with them set (unless the caller chose otherwise; bench/README.md says why):
   // - OpenMP threads that spin while they wait for work steal the other core from whatever else
-  //   the machine runs, and the contraction's short parallel loops then wait for them in turn (on
-  //   a busy 2-core machine two threads took 1.8x the wall time of passive ones);
-  // - malloc asks for transparent huge pages: a million-face model's arrays otherwise take about
-  //   70k page faults, a tenth of the process's time on a virtual machine.
+  //   the machine runs, and the contraction's short parallel loops then wait for them in turn;
+  // - malloc asks for transparent huge pages: a million-face model's arrays otherwise take tens
+  //   of thousands of page faults.
   const char* tunables = std::getenv("GLIBC_TUNABLES");
   const bool has_policy = std::getenv("OMP_WAIT_POLICY") != nullptr;
   const bool has_huge = tunables && std::strstr(tunables, "glibc.malloc.hugetlb");
@@ -75,10 +71,7 @@ int main(int argc, char** argv) {
   // blocks up to 32 MB come from the heap rather than from their own mappings, the heap grows 32
   // MB at a time and is not trimmed. The pipeline allocates and frees arrays of the same sizes
   // over and over (per iteration, per decimation), and on a virtual machine every fresh page
-  // costs a fault of about 13 microseconds. generate --faces 300 on a 23k-face model: about 2500
-  // page faults and 0.24 s with the defaults, 690 and 0.22 s with these; on a 58k-face model
-  // 0.30 s and 0.28 s; on a 940k-face model 0.95-1.12 s and 0.92-1.02 s, with a peak of 177 MB
-  // against 202-206 MB.
+  // costs a fault.
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TOP_PAD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);

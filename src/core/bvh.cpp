@@ -68,14 +68,12 @@ bool pair_within(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& p0, co
                : triangles_intersect(a, b, c, p0, p1, p2);
 }
 
-// Models from this many triangles up are built in threads (at 58k triangles the main thread's
-// part of the pipeline's set-up fell from 75M to 48M instructions).
+// Models from this many triangles up are built in threads (below it the threads cost more than
+// they save; bench/README.md).
 constexpr int kParallelBuild = 1 << 14;
 
 // Nodes of more triangles than this get no slab: that high up the triangles face every way, and a
-// slab costs a pass over its node's corners (each triangle is passed over at most ~7 times). From
-// 4096 down to 512 the whole run took 0.9 % fewer instructions on the 23k cow and the 73k
-// mushroom; at 128 the mushroom's rose.
+// slab costs a pass over its node's corners (each triangle is passed over at most ~7 times).
 constexpr int kMostSlabTriangles = 1 << 9;
 // A node gets a slab when its triangles roughly agree on a direction: the length of their normals'
 // sum (area-weighted) is at least this fraction of their total area (about: no normal more than

@@ -11,12 +11,6 @@ namespace autocage {
 struct DecimateOptions {
   int faces = 0;               // target face count; 0 keeps the contracted net as the cage
   double min_angle_deg = 3.0;  // no collapse may create a triangle with a smaller angle
-  // Most contraction iterations that settle the coarse cage after decimation and the flips
-  // (0: none). At 300 faces, over the seven assets and five damaged bunnies (overlapping, holed,
-  // apart, flattened, far from the origin), a cap of 6 gave the medians that 12 gave (volume to
-  // hull 0.541 and 0.540, Hausdorff 0.050 both; mean Hausdorff over all twelve 0.049 and 0.048)
-  // in a quarter less time for the cage stage; with 4, volume to hull rose to 0.544.
-  int refine_iterations = 6;
 };
 
 struct DecimateStats {

@@ -2,8 +2,8 @@
 // drawing into a client-memory RGBA buffer, with glad loaded through OSMesaGetProcAddress.
 //
 // libOSMesa is opened with dlopen on the first context, not linked: it pulls in LLVM, whose
-// loading and static constructors cost about 70 ms at every start of every program that links it,
-// and most runs of the CLI (generate, check, deform) never draw.
+// loading and static constructors would slow every start of every program that links it, and
+// most runs of the CLI (generate, check, deform) never draw.
 // clang-format off
 #include <glad/gl.h>  // first: it refuses to follow another GL header
 #include <GL/osmesa.h>
