@@ -14,6 +14,7 @@ option(AUTOCAGE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(AUTOCAGE_BUILD_TESTS "Build the tests" ON)
 option(AUTOCAGE_BUILD_BENCH "Build the benchmarks" ON)
 option(AUTOCAGE_BUILD_VIEWER "Build the GLFW viewer" ON)
+option(AUTOCAGE_BUILD_PYTHON "Build the Python module (pybind11) and the Blender add-on" ON)
 option(AUTOCAGE_BUILD_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only, see scripts/fuzz.sh)" OFF)
 option(AUTOCAGE_NATIVE "Compile for the build machine's processor (its vector instructions)" ON)
 

@@ -7,6 +7,7 @@ PACKAGES=(
   libglm-dev python3-glad libstb-dev libosmesa6-dev libgl1-mesa-dri
   libglfw3-dev libimgui-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest
   xvfb xauth fonts-dejavu-core
 )
 missing=()

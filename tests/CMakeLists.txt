@@ -18,6 +18,10 @@ if(AUTOCAGE_BUILD_VIEWER)
   add_subdirectory(app)
 endif()
 
+if(AUTOCAGE_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
 if(AUTOCAGE_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()

@@ -1,0 +1,32 @@
+# The Python module `autocage` (pybind11): NumPy arrays in and out, the core underneath.
+# Built into build/python/ (PYTHONPATH=build/python imports it) and installed to
+# AUTOCAGE_PYTHON_INSTALL_DIR under the prefix.
+#
+# Debian's interpreter is the default, since it is the one with python3-numpy and the one Blender
+# runs (a python3 earlier on PATH, such as pyenv's, may have neither); -DPython3_EXECUTABLE=...
+# picks another.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.6 CONFIG REQUIRED)
+
+set(AUTOCAGE_PYTHON_INSTALL_DIR
+    "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages"
+    CACHE STRING "Where `cmake --install` puts the Python module, relative to the prefix")
+
+# A shared object can only take position-independent code, so the core is built that way; the
+# executables that link it too are unaffected (no semantic interposition: calls inside the library
+# are bound and inlined as in an executable).
+set_target_properties(autocage_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(autocage_core PRIVATE -fno-semantic-interposition)
+
+pybind11_add_module(autocage_python NO_EXTRAS module.cpp arrays.cpp generate_cage.cpp)
+target_link_libraries(autocage_python PRIVATE autocage::core autocage_warnings)
+target_compile_definitions(autocage_python PRIVATE AUTOCAGE_VERSION="${PROJECT_VERSION}")
+set_target_properties(autocage_python PROPERTIES
+  OUTPUT_NAME autocage
+  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
+install(TARGETS autocage_python LIBRARY DESTINATION ${AUTOCAGE_PYTHON_INSTALL_DIR} COMPONENT python)
+# The interpreter, for the tests (tests/python) to run.
+set_target_properties(autocage_python PROPERTIES AUTOCAGE_PYTHON_EXECUTABLE ${Python3_EXECUTABLE})

@@ -1,0 +1,8 @@
+# The Python module's pytest suite, run by the interpreter the module was built for, against
+# build/python, the assets and the `autocage` executable (which its cages are compared with).
+add_test(NAME python_module
+  COMMAND $<TARGET_PROPERTY:autocage_python,AUTOCAGE_PYTHON_EXECUTABLE> -m pytest -q
+          -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(python_module PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;AUTOCAGE_EXE=$<TARGET_FILE:autocage>;AUTOCAGE_ASSETS=${AUTOCAGE_ASSETS}"
+  TIMEOUT 600)
