@@ -68,6 +68,9 @@ endif()
 
 add_subdirectory(third_party)
 add_subdirectory(src)
+if(AUTOCAGE_BUILD_PYTHON)
+  add_subdirectory(integrations)
+endif()
 
 if(AUTOCAGE_BUILD_TESTS)
   enable_testing()

@@ -20,6 +20,7 @@ endif()
 
 if(AUTOCAGE_BUILD_PYTHON)
   add_subdirectory(python)
+  add_subdirectory(blender)
 endif()
 
 if(AUTOCAGE_BUILD_FUZZ)

@@ -1,6 +1,5 @@
 """bind() and deform(): the cage's coordinates move the model as the cage moves."""
 import numpy as np
-import pytest
 
 import autocage
 from conftest import cube, run_cli

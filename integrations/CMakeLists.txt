@@ -1,0 +1,2 @@
+# Front ends in other programs, on the Python module or the executable.
+add_subdirectory(blender)
