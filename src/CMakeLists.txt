@@ -7,3 +7,13 @@ endif()
 if(AUTOCAGE_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
+
+# cmake --install: the executables to bin/ and the sample models to share/autocage/assets/
+# (where the viewer looks for its default model); the Python module and the Blender add-on
+# install themselves (src/python, integrations/blender).
+include(GNUInstallDirs)
+install(TARGETS autocage RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(AUTOCAGE_BUILD_VIEWER)
+  install(TARGETS autocage-viewer RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/assets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/autocage/assets)

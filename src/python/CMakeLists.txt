@@ -1,6 +1,6 @@
 # The Python module `autocage` (pybind11): NumPy arrays in and out, the core underneath.
 # Built into build/python/ (PYTHONPATH=build/python imports it) and installed to
-# AUTOCAGE_PYTHON_INSTALL_DIR under the prefix.
+# AUTOCAGE_PYTHON_INSTALL_DIR under the prefix (below).
 #
 # Debian's interpreter is the default, since it is the one with python3-numpy and the one Blender
 # runs (a python3 earlier on PATH, such as pyenv's, may have neither); -DPython3_EXECUTABLE=...
@@ -11,8 +11,20 @@ endif()
 find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.6 CONFIG REQUIRED)
 
+# Where `cmake --install` puts the module, under the prefix: lib/pythonX.Y/site-packages (the
+# posix_prefix scheme), or lib/pythonX.Y/dist-packages for Debian's interpreter, which has that
+# folder on its path under /usr and /usr/local (so Debian's python3 and Blender import it from
+# there without PYTHONPATH).
+execute_process(
+  COMMAND ${Python3_EXECUTABLE} -c "import sysconfig; print('deb_system' in sysconfig.get_scheme_names())"
+  OUTPUT_VARIABLE AUTOCAGE_DEBIAN_PYTHON OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(AUTOCAGE_DEBIAN_PYTHON STREQUAL "True")
+  set(packages dist-packages)
+else()
+  set(packages site-packages)
+endif()
 set(AUTOCAGE_PYTHON_INSTALL_DIR
-    "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages"
+    "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/${packages}"
     CACHE STRING "Where `cmake --install` puts the Python module, relative to the prefix")
 
 # A shared object can only take position-independent code, so the core is built that way; the
