@@ -8,6 +8,7 @@ PACKAGES=(
   libglfw3-dev libimgui-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   pybind11-dev python3-dev python3-numpy python3-pytest
+  blender
   xvfb xauth fonts-dejavu-core
 )
 missing=()
