@@ -29,23 +29,24 @@ def cli_flags(options):
     return flags
 
 
-@pytest.mark.parametrize("model, options", [
-    ("hand.off", {"faces": 300}),
-    ("bunny.obj", {"faces": 200, "shell_cell": 0.03, "clearance": 0.005}),
-    ("hand.off", {"net": "hull", "max_iter": 60}),
+@pytest.mark.parametrize("model, options, measure", [
+    ("hand.off", {"faces": 300}, False),
+    ("bunny.obj", {"faces": 200, "shell_cell": 0.03, "clearance": 0.005}, True),
+    ("hand.off", {"net": "hull", "max_iter": 60}, False),
 ])
-def test_cage_is_the_command_lines(tmp_path, model, options):
+def test_cage_is_the_command_lines(tmp_path, model, options, measure):
     V, F = autocage.load(asset(model))
-    CV, CF, report = autocage.generate(V, F, **options)
+    CV, CF, report = autocage.generate(V, F, measure=measure, **options)
 
     cage, report_path = tmp_path / "cage.obj", tmp_path / "report.json"
     code, _, err = run_cli("generate", asset(model), "-o", cage, "--report", report_path,
-                           *cli_flags(options))
+                           *cli_flags(options), *(["--measure"] if measure else []))
     assert code == 0, err
     cli_V, cli_F = autocage.load(cage)
     assert CV.dtype == np.float64 and CF.dtype == np.int32
     assert np.array_equal(CV, cli_V) and np.array_equal(CF, cli_F)
     assert without_times(report) == without_times(json.loads(report_path.read_text()))
+    assert (report["check"]["measures"]["hausdorff_cage_to_model"] is not None) == measure
 
 
 def test_report_holds_the_check(hand, hand_cage):
@@ -109,6 +110,24 @@ def test_check_finds_what_is_wrong(hand, hand_cage):
     close = autocage.check(V, F, CV, CF, clearance=0.2)
     assert close["valid"] is False and close["checks"][4]["status"] == "failed"
     assert close["counts"]["contact_faces"] > 0
+
+
+def test_invalid_cage_raises_with_what_was_made(tmp_path, hand):
+    # The paper's collision rule keeps net edges off model faces, not the cage off itself: at 40
+    # faces the hand's cage crosses itself, and the check refuses it as the command does.
+    V, F = hand
+    with pytest.raises(autocage.CageError) as e:
+        autocage.generate(V, F, faces=40, collision="paper")
+    CV, CF = e.value.cage
+    assert e.value.report["check"]["valid"] is False
+    assert str(e.value) == "the cage is not valid: " + e.value.report["check"]["reason"]
+    cage = tmp_path / "cage.obj"
+    code, _, err = run_cli("generate", asset("hand.off"), "-o", cage, "--faces", "40",
+                           "--collision", "paper")
+    assert code == 1 and not cage.exists()
+    assert err.strip().splitlines()[-1] == f"error: {cage}: not written, {e.value}"
+    unchecked = autocage.generate(V, F, faces=40, collision="paper", check=False)
+    assert np.array_equal(unchecked[0], CV) and np.array_equal(unchecked[1], CF)
 
 
 def test_gil_is_released(hand):
