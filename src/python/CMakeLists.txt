@@ -1,6 +1,7 @@
-# The Python module `autocage` (pybind11): NumPy arrays in and out, the core underneath.
-# Built into build/python/ (PYTHONPATH=build/python imports it) and installed to
-# AUTOCAGE_PYTHON_INSTALL_DIR under the prefix (below).
+# The Python package `autocage`: the extension autocage._autocage (pybind11; NumPy arrays in and
+# out, the core underneath) and its __init__.py. Built into build/python/autocage/
+# (PYTHONPATH=build/python imports it) and installed to AUTOCAGE_PYTHON_INSTALL_DIR under the
+# prefix (below).
 #
 # Debian's interpreter is the default, since it is the one with python3-numpy and the one Blender
 # runs (a python3 earlier on PATH, such as pyenv's, may have neither); -DPython3_EXECUTABLE=...
@@ -37,8 +38,12 @@ pybind11_add_module(autocage_python NO_EXTRAS module.cpp arrays.cpp generate_cag
 target_link_libraries(autocage_python PRIVATE autocage::core autocage_warnings)
 target_compile_definitions(autocage_python PRIVATE AUTOCAGE_VERSION="${PROJECT_VERSION}")
 set_target_properties(autocage_python PROPERTIES
-  OUTPUT_NAME autocage
-  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
-install(TARGETS autocage_python LIBRARY DESTINATION ${AUTOCAGE_PYTHON_INSTALL_DIR} COMPONENT python)
+  OUTPUT_NAME _autocage
+  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/autocage)
+configure_file(autocage/__init__.py ${PROJECT_BINARY_DIR}/python/autocage/__init__.py COPYONLY)
+install(TARGETS autocage_python LIBRARY DESTINATION ${AUTOCAGE_PYTHON_INSTALL_DIR}/autocage
+        COMPONENT python)
+install(FILES autocage/__init__.py DESTINATION ${AUTOCAGE_PYTHON_INSTALL_DIR}/autocage
+        COMPONENT python)
 # The interpreter, for the tests (tests/python) to run.
 set_target_properties(autocage_python PROPERTIES AUTOCAGE_PYTHON_EXECUTABLE ${Python3_EXECUTABLE})

@@ -1,4 +1,4 @@
-// The Python module `autocage`: the command line's generate, check and deform, and the mesh
+// The Python module `autocage` (its extension, autocage._autocage): the command line's generate, check and deform, and the mesh
 // readers and writers, on NumPy arrays. A thin front end: it converts and checks the arrays
 // (python/arrays.h), turns keyword arguments into the option table's values (core/options.h), and
 // releases the GIL while the core computes. Errors keep the core's one-line messages: bad input
@@ -196,13 +196,10 @@ py::list option_table() {
 
 }  // namespace autocage::python
 
-PYBIND11_MODULE(autocage, m) {
+PYBIND11_MODULE(_autocage, m) {
   using namespace autocage;
   using namespace autocage::python;
-  m.doc() =
-      "Automatic cage generation (Kanaya et al.): a coarse closed triangle mesh around a dense "
-      "model,\nand cage coordinates that move the model with it. Meshes are NumPy arrays: V #V x "
-      "3 float64\npositions, F #F x 3 int vertex indices (counter-clockwise seen from outside).";
+  m.doc() = "The extension of the autocage package: see autocage.__doc__.";
   m.attr("__version__") = AUTOCAGE_VERSION;
 
   py::register_exception_translator([](std::exception_ptr p) {
