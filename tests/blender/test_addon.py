@@ -148,7 +148,13 @@ expect(result == {"FINISHED"} and check.get("valid") is True and
        f"check: the cage is valid, with its measures ({error})")
 generate_and_deform("RingSurface", "SURFACE_DEFORM")
 
+from autocage_blender import backend as addon_backend  # noqa: E402
+
+expect(isinstance(addon_backend.backend("AUTO", EXE), addon_backend.ExecutableBackend),
+       "automatic: the executable when there is one")
 if MODULE_DIR:
+    expect(isinstance(addon_backend.backend("AUTO", "/nonexistent/autocage"),
+                      addon_backend.ModuleBackend), "automatic: else the Python module")
     prefs.backend = "MODULE"
     _, module_cage = generate_and_deform("RingModule", "MESH_DEFORM")
     expect(np.array_equal(world_positions(module_cage, False), world_positions(cage, False)),

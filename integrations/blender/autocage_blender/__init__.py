@@ -6,8 +6,8 @@ object with the identity transform, so its vertices are world positions) and giv
 Mesh Deform modifier (or Surface Deform) bound to it: moving the cage's vertices moves the model.
 Check cage validates the cage against the model (without that modifier) and shows the measures.
 
-autocage runs through its Python module when that imports, else through the `autocage`
-executable (the preferences give its path; by default it is found on PATH or beside the add-on).
+autocage runs as the `autocage` executable (the preferences give its path; by default it is found
+on PATH or beside the add-on), or through its Python module when there is no executable.
 """
 
 bl_info = {
@@ -42,7 +42,7 @@ class AutocagePreferences(bpy.types.AddonPreferences):
 
     backend: bpy.props.EnumProperty(
         name="Run autocage with",
-        items=[("AUTO", "Automatic", "The Python module if it imports, else the executable"),
+        items=[("AUTO", "Automatic", "The executable if there is one, else the Python module"),
                ("MODULE", "Python module", "The autocage module (on Blender's sys.path)"),
                ("EXECUTABLE", "Executable", "The autocage executable")],
         default="AUTO")

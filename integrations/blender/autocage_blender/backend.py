@@ -1,7 +1,7 @@
-"""Running autocage on arrays: through the Python module when it is importable, else through the
-`autocage` executable (the mesh written to a temporary OBJ file, the cage read back). Both give the
-same cage: the file holds the shortest text of each coordinate, which reads back to the same
-double. Every failure raises AutocageError with one line for the user.
+"""Running autocage on arrays: through the `autocage` executable (the mesh written to a temporary
+OBJ file, the cage read back) or through the Python module. Both give the same cage: the file
+holds the shortest text of each coordinate, which reads back to the same double. Every failure
+raises AutocageError with one line for the user.
 """
 import json
 import os
@@ -141,13 +141,22 @@ class ExecutableBackend:
 
 
 def backend(choice, executable):
-    """The backend the preferences ask for: 'MODULE', 'EXECUTABLE', or 'AUTO' (the module if it
-    imports, else the executable)."""
-    if choice in ("AUTO", "MODULE"):
-        module = import_module()
-        if module:
+    """The backend the preferences ask for: 'EXECUTABLE', 'MODULE', or 'AUTO': the executable if
+    there is one (it runs in a process of its own, with the OpenMP settings it wants; Blender's
+    process has loaded OpenMP with its own), else the module if it imports."""
+    if choice == "AUTO":
+        try:
+            return ExecutableBackend(find_executable(executable))
+        except AutocageError as missing:
+            module = import_module()
+            if module is None:
+                raise AutocageError(f"{missing} and the autocage Python module cannot be "
+                                    "imported") from None
             return ModuleBackend(module)
-        if choice == "MODULE":
+    if choice == "MODULE":
+        module = import_module()
+        if module is None:
             raise AutocageError("the autocage Python module cannot be imported "
-                                "(add its folder to PYTHONPATH)")
+                                "(add its folder to Blender's sys.path)")
+        return ModuleBackend(module)
     return ExecutableBackend(find_executable(executable))
