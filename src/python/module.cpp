@@ -1,8 +1,9 @@
-// The Python module `autocage` (its extension, autocage._autocage): the command line's generate, check and deform, and the mesh
-// readers and writers, on NumPy arrays. A thin front end: it converts and checks the arrays
-// (python/arrays.h), turns keyword arguments into the option table's values (core/options.h), and
-// releases the GIL while the core computes. Errors keep the core's one-line messages: bad input
-// and bad options raise ValueError, files that cannot be written OSError.
+// The extension of the Python package `autocage` (autocage._autocage): the command line's
+// generate, check and deform, and the mesh readers and writers, on NumPy arrays. A thin front end:
+// it converts and checks the arrays (python/arrays.h), turns keyword arguments into the option
+// table's values (core/options.h), and releases the GIL while the core computes. Errors keep the
+// core's one-line messages: bad input and bad options raise ValueError, files that cannot be
+// written OSError.
 #include <pybind11/pybind11.h>
 #include <pybind11/stl/filesystem.h>
 
@@ -80,7 +81,7 @@ py::object& cage_error() {
   return type;
 }
 
-py::tuple generate(const py::handle& V, const py::handle& F, const py::handle& faces, bool check,
+py::tuple generate(const py::object& V, const py::object& F, const py::object& faces, bool check,
                    bool measure, const py::kwargs& kwargs) {
   const PipelineOptions options = pipeline_options(faces, kwargs);
   Mesh model = to_mesh(V, F, "V", "F");
@@ -111,9 +112,9 @@ py::tuple generate(const py::handle& V, const py::handle& F, const py::handle& f
   return result;
 }
 
-py::object check(const py::handle& V, const py::handle& F, const py::handle& CV,
-                 const py::handle& CF, const py::handle& clearance, const py::handle& samples,
-                 const py::handle& cage_samples, const py::handle& seed) {
+py::object check(const py::object& V, const py::object& F, const py::object& CV,
+                 const py::object& CF, const py::object& clearance, const py::object& samples,
+                 const py::object& cage_samples, const py::object& seed) {
   // The ranges of `autocage check`'s flags.
   CheckOptions options;
   options.clearance = parse_number("clearance", option_text("clearance", clearance), 0, 1);
@@ -135,7 +136,7 @@ py::object check(const py::handle& V, const py::handle& F, const py::handle& CV,
 // Points bound to a rest cage (bind()); deform() moves them with the cage.
 class Binding {
  public:
-  Binding(const py::handle& V, const py::handle& CV, const py::handle& CF,
+  Binding(const py::object& V, const py::object& CV, const py::object& CF,
           const std::string& coords) {
     const CoordinateType type = parse_coords(coords);
     const std::vector<Vec3> points = to_points(V, "V");
@@ -144,7 +145,7 @@ class Binding {
     binding_ = bind_to_cage(points, cage, type);
   }
 
-  py::array_t<double> deform(const py::handle& CV2) {
+  py::array_t<double> deform(const py::object& CV2) {
     const std::vector<Vec3> cage_vertices = to_points(CV2, "CV2");
     {
       py::gil_scoped_release release;
@@ -173,7 +174,7 @@ py::tuple load(const std::filesystem::path& path) {
   return py::make_tuple(from_points(mesh.V), from_faces(mesh.F));
 }
 
-void save(const std::filesystem::path& path, const py::handle& V, const py::handle& F) {
+void save(const std::filesystem::path& path, const py::object& V, const py::object& F) {
   const Mesh mesh = to_mesh(V, F, "V", "F");
   py::gil_scoped_release release;
   write_mesh(path.string(), mesh);
@@ -242,15 +243,6 @@ Returns the check as a dict: "valid", "reason", "checks", "counts", "measures", 
 clearance: contact distance relative to the model's bbox diagonal, in [0, 1]; samples: model
 surface points tested; cage_samples: pieces of the cage for its mean distance; seed: of the
 samples.)");
-  m.def(
-      "bind",
-      [](const py::handle& V, const py::handle& CV, const py::handle& CF,
-         const std::string& coords) { return Binding(V, CV, CF, coords); },
-      py::arg("V"), py::arg("CV"), py::arg("CF"), py::kw_only(), py::arg("coords") = "mvc",
-      R"(Binds the #V x 3 points V to the closed cage (CV, CF).
-
-coords: "mvc" (mean value coordinates: reproduce every affine map of the cage) or "green" (Green
-coordinates: reproduce similarities). Returns a Binding; its deform(CV2) moves the points.)");
   py::class_<Binding>(m, "Binding", "Points bound to a rest cage (see bind()).")
       .def("deform", &Binding::deform, py::arg("CV2"),
            "The bound points (#V x 3) moved by the cage's vertices at CV2 (#CV x 3, the rest "
@@ -258,6 +250,15 @@ coordinates: reproduce similarities). Returns a Binding; its deform(CV2) moves t
       .def_property_readonly("coords", &Binding::coords, "\"mvc\" or \"green\"")
       .def_property_readonly("points", &Binding::points, "how many points are bound")
       .def_property_readonly("cage", &Binding::cage, "the rest cage (CV, CF)");
+  m.def(
+      "bind",
+      [](const py::object& V, const py::object& CV, const py::object& CF,
+         const std::string& coords) { return Binding(V, CV, CF, coords); },
+      py::arg("V"), py::arg("CV"), py::arg("CF"), py::kw_only(), py::arg("coords") = "mvc",
+      R"(Binds the #V x 3 points V to the closed cage (CV, CF).
+
+coords: "mvc" (mean value coordinates: reproduce every affine map of the cage) or "green" (Green
+coordinates: reproduce similarities). Returns a Binding; its deform(CV2) moves the points.)");
   m.def("load", &load, py::arg("path"),
         "Reads an OBJ, OFF or STL mesh as (V, F), as the command line does. ValueError for a "
         "file it cannot use.");
