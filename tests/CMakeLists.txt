@@ -18,6 +18,11 @@ if(AUTOCAGE_BUILD_VIEWER)
   add_subdirectory(app)
 endif()
 
+if(AUTOCAGE_BUILD_PYTHON)
+  add_subdirectory(python)
+  add_subdirectory(blender)
+endif()
+
 if(AUTOCAGE_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()

@@ -1,0 +1,49 @@
+# The Python package `autocage`: the extension autocage._autocage (pybind11; NumPy arrays in and
+# out, the core underneath) and its __init__.py. Built into build/python/autocage/
+# (PYTHONPATH=build/python imports it) and installed to AUTOCAGE_PYTHON_INSTALL_DIR under the
+# prefix (below).
+#
+# Debian's interpreter is the default, since it is the one with python3-numpy and the one Blender
+# runs (a python3 earlier on PATH, such as pyenv's, may have neither); -DPython3_EXECUTABLE=...
+# picks another.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.6 CONFIG REQUIRED)
+
+# Where `cmake --install` puts the module, under the prefix: lib/pythonX.Y/site-packages (the
+# posix_prefix scheme), or lib/pythonX.Y/dist-packages for Debian's interpreter, which has that
+# folder on its path under /usr and /usr/local (so Debian's python3 and Blender import it from
+# there without PYTHONPATH).
+execute_process(
+  COMMAND ${Python3_EXECUTABLE} -c "import sysconfig; print('deb_system' in sysconfig.get_scheme_names())"
+  OUTPUT_VARIABLE AUTOCAGE_DEBIAN_PYTHON OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(AUTOCAGE_DEBIAN_PYTHON STREQUAL "True")
+  set(packages dist-packages)
+else()
+  set(packages site-packages)
+endif()
+set(AUTOCAGE_PYTHON_INSTALL_DIR
+    "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/${packages}"
+    CACHE STRING "Where `cmake --install` puts the Python module, relative to the prefix")
+
+# A shared object can only take position-independent code, so the core is built that way; the
+# executables that link it too are unaffected (no semantic interposition: calls inside the library
+# are bound and inlined as in an executable).
+set_target_properties(autocage_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(autocage_core PRIVATE -fno-semantic-interposition)
+
+pybind11_add_module(autocage_python NO_EXTRAS module.cpp arrays.cpp generate_cage.cpp)
+target_link_libraries(autocage_python PRIVATE autocage::core autocage_warnings)
+target_compile_definitions(autocage_python PRIVATE AUTOCAGE_VERSION="${PROJECT_VERSION}")
+set_target_properties(autocage_python PROPERTIES
+  OUTPUT_NAME _autocage
+  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/autocage)
+configure_file(autocage/__init__.py ${PROJECT_BINARY_DIR}/python/autocage/__init__.py COPYONLY)
+install(TARGETS autocage_python LIBRARY DESTINATION ${AUTOCAGE_PYTHON_INSTALL_DIR}/autocage
+        COMPONENT python)
+install(FILES autocage/__init__.py DESTINATION ${AUTOCAGE_PYTHON_INSTALL_DIR}/autocage
+        COMPONENT python)
+# The interpreter, for the tests (tests/python) to run.
+set_target_properties(autocage_python PROPERTIES AUTOCAGE_PYTHON_EXECUTABLE ${Python3_EXECUTABLE})
