@@ -7,17 +7,6 @@
 
 namespace autocage::cli {
 
-namespace {
-
-bool is_toggle_word(const std::string& w) {
-  for (const char* t : {"on", "off", "true", "false", "yes", "no", "1", "0"}) {
-    if (w == t) return true;
-  }
-  return false;
-}
-
-}  // namespace
-
 Args::Args(const std::vector<std::string>& argv, const std::set<std::string>& valued,
            const std::set<std::string>& flags, const std::set<std::string>& toggles) {
   for (size_t i = 0; i < argv.size(); ++i) {
@@ -40,9 +29,12 @@ Args::Args(const std::vector<std::string>& argv, const std::set<std::string>& va
       }
       values_[name] = value;
     } else if (toggles.count(name)) {
+      // Alone (last, or before another option) it means on; a word after it is its value.
       if (!inline_value) {
         value = "on";
-        if (i + 1 < argv.size() && is_toggle_word(argv[i + 1])) value = argv[++i];
+        if (i + 1 < argv.size() && (argv[i + 1].empty() || argv[i + 1][0] != '-')) {
+          value = argv[++i];
+        }
       }
       values_[name] = value;
     } else if (flags.count(name)) {

@@ -1,6 +1,6 @@
 // A small command-line parser: positionals, "--name value", "--name=value", flags, and toggles
-// ("--name" alone meaning on, or "--name on|off"). Every malformed or unknown option raises
-// OptionError naming the option and what it takes.
+// ("--name on|off", or "--name" last or before another option, meaning on). Every malformed or
+// unknown option raises OptionError naming the option and what it takes.
 #pragma once
 
 #include <map>
@@ -16,7 +16,8 @@ namespace autocage::cli {
 class Args {
  public:
   /// valued: options that take a value ("-o" included); flags: options that take none;
-  /// toggles: options that take on/off (true/false, yes/no, 1/0) or, alone, mean "on".
+  /// toggles: options that take on/off (true/false, yes/no, 1/0) or, followed by nothing or by
+  /// another option, mean "on".
   Args(const std::vector<std::string>& argv, const std::set<std::string>& valued,
        const std::set<std::string>& flags, const std::set<std::string>& toggles = {});
 

@@ -85,7 +85,12 @@ int cmd_generate(const Argv& argv) {
       if (progress_shown) std::fprintf(stderr, "\r\033[K");
       progress_shown = false;
       const StageRecord& r = records[printed];
-      std::fprintf(stderr, "%s (%.3f s)\n", r.summary.c_str(), r.seconds);
+      if (r.stage == Stage::Model) {
+        std::fprintf(stderr, "%s (%.3f s: validation %.3f s, BVH %.3f s)\n", r.summary.c_str(),
+                     r.seconds, pipeline.validation_seconds(), pipeline.bvh_seconds());
+      } else {
+        std::fprintf(stderr, "%s (%.3f s)\n", r.summary.c_str(), r.seconds);
+      }
     }
   };
   Stage current = Stage::Model;

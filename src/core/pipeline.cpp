@@ -181,16 +181,14 @@ int decimate_batch(const PipelineOptions& options, int collapses) {
 }
 
 Pipeline::Pipeline(Mesh model, PipelineOptions options) : options_(std::move(options)) {
-  const auto t0 = std::chrono::steady_clock::now();
+  auto t0 = std::chrono::steady_clock::now();
   validate_model(model);
-  const double validated = seconds_since(t0);
+  validation_seconds_ = seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
   model_ = std::make_shared<const Mesh>(std::move(model));
   bvh_ = std::make_unique<TriangleBvh>(*model_);
   diagonal_ = bounding_box(model_->V).diagonal();
-  model_seconds_ = seconds_since(t0);
-  model_summary_ =
-      format("model: %zu vertices, %zu faces (validated in %.3f s, BVH in %.3f s)",
-             model_->V.size(), model_->F.size(), validated, model_seconds_ - validated);
+  bvh_seconds_ = seconds_since(t0);
   reset();
 }
 
@@ -202,8 +200,8 @@ Pipeline::~Pipeline() {
 void Pipeline::reset() {
   history_.assign(1, PipelineState{});
   StepReport start;
-  start.summary = model_summary_;
-  start.seconds = model_seconds_;
+  start.summary = format("model: %zu vertices, %zu faces", model_->V.size(), model_->F.size());
+  start.seconds = validation_seconds_ + bvh_seconds_;
   reports_.assign(1, start);
   cursor_ = 0;
   work_ = Work{};

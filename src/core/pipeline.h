@@ -154,6 +154,9 @@ class Pipeline {
 
   const Mesh& model() const { return *model_; }
   const TriangleBvh& model_bvh() const { return *bvh_; }
+  /// What taking the model cost: checking it, and building its BVH (report(0).seconds is both).
+  double validation_seconds() const { return validation_seconds_; }
+  double bvh_seconds() const { return bvh_seconds_; }
   double diagonal() const { return diagonal_; }
   const PipelineOptions& options() const { return options_; }
 
@@ -212,8 +215,7 @@ class Pipeline {
   std::shared_ptr<const Mesh> model_;
   std::unique_ptr<TriangleBvh> bvh_;
   double diagonal_ = 0;
-  double model_seconds_ = 0;
-  std::string model_summary_;
+  double validation_seconds_ = 0, bvh_seconds_ = 0;
   PipelineOptions options_;
   std::vector<PipelineState> history_;
   std::vector<StepReport> reports_;

@@ -67,8 +67,12 @@ std::string stage_summary(Stage stage, const PipelineState& s, const StepReport&
 }
 
 // The figures particular to `stage`, as of its last state `s`, into `e`.
-void add_details(Stage stage, const PipelineState& s, json& e) {
+void add_details(const Pipeline& pipeline, Stage stage, const PipelineState& s, json& e) {
   switch (stage) {
+    case Stage::Model:
+      e["validation_seconds"] = pipeline.validation_seconds();
+      e["bvh_seconds"] = pipeline.bvh_seconds();
+      break;
     case Stage::Tree:
       e["nodes"] = s.tree->nodes.size();
       e["leaves"] = s.tree->leaves.size();
@@ -164,7 +168,7 @@ nlohmann::json pipeline_report(const Pipeline& pipeline) {
     const auto [faces, vertices] = product_size(record.stage, s, model);
     e["faces"] = faces;
     e["vertices"] = vertices;
-    add_details(record.stage, s, e);
+    add_details(pipeline, record.stage, s, e);
     json steps = json::array();
     for (size_t i = record.first; i <= record.last; ++i) {
       const StepReport& r = pipeline.report(i);

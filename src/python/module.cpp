@@ -81,8 +81,8 @@ py::object& cage_error() {
   return type;
 }
 
-py::tuple generate(const py::object& V, const py::object& F, const py::object& faces, bool check,
-                   bool measure, const py::kwargs& kwargs) {
+py::tuple generate(const py::object& V, const py::object& F, const py::object& faces,
+                   const py::kwargs& kwargs) {
   const PipelineOptions options = pipeline_options(faces, kwargs);
   Mesh model = to_mesh(V, F, "V", "F");
   GeneratedCage out;
@@ -94,7 +94,7 @@ py::tuple generate(const py::object& V, const py::object& F, const py::object& f
       return PyErr_CheckSignals() == 0;
     };
     try {
-      out = generate_cage(std::move(model), options, check, measure, keep_going);
+      out = generate_cage(std::move(model), options, keep_going);
     } catch (const InputError& e) {
       throw InputError("V, F", e.what());
     }
@@ -224,15 +224,15 @@ PYBIND11_MODULE(_autocage, m) {
   m.attr("CageError") = cage_error();
 
   m.def("generate", &generate, py::arg("V"), py::arg("F"), py::kw_only(),
-        py::arg("faces") = py::none(), py::arg("check") = true, py::arg("measure") = false,
+        py::arg("faces") = py::none(),
         R"(Builds a cage around the model (V, F), as `autocage generate` does.
 
 Returns (CV, CF, report): the cage's #CV x 3 float64 positions and #CF x 3 int32 faces, and the
 report `generate --report` writes (every parameter, every stage, the check under "check").
 faces: the face budget (None: the option's default). Any option of `autocage generate --help`
 goes as a keyword, '-' written '_' (shell_cell=0.02) or with its own name (**{"shell-cell": 0.02});
-option_list() lists them. check=False skips the check (--no-check); measure=True also measures the
-cage's distances to the model (--measure). Raises ValueError for bad arrays or options, CageError
+option_list() lists them. validate=False skips the check (--no-check); measure=True also measures
+the cage's distances to the model (--measure). Raises ValueError for bad arrays or options, CageError
 if the cage fails its check.)");
   m.def("check", &check, py::arg("V"), py::arg("F"), py::arg("CV"), py::arg("CF"), py::kw_only(),
         py::arg("clearance") = 0.0, py::arg("samples") = 4096, py::arg("cage_samples") = 4096,

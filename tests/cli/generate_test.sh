@@ -42,7 +42,7 @@ expect 0 "generate the cow at 300 faces with a report" -- "$AUTOCAGE" generate "
 got=$(stage_list "$TMP/stages.json")
 [ "$got" = "model bv tree hull shell net contract decimate flip settle cage" ] || { echo "FAIL: stages with --faces: $got"; failures=$((failures+1)); }
 for stage in model bv tree hull shell net contract decimate flip settle cage; do
-  grep -q "^$stage: .*([0-9.]* s)$" "$TMP/err" || { echo "FAIL: no '$stage' line from generate"; failures=$((failures+1)); }
+  grep -q "^$stage: .*([0-9.]* s[):]" "$TMP/err" || { echo "FAIL: no '$stage' line from generate"; failures=$((failures+1)); }
 done
 grep -q "^  decimate: " "$TMP/err" || { echo "FAIL: -v printed no decimate step"; failures=$((failures+1)); }
 expect 0 "generate the cow by the paper's method with a report" -- "$AUTOCAGE" generate "$ASSETS/cow.off" -o "$TMP/c2.obj" --report "$TMP/stages2.json" --target-edge 0.1

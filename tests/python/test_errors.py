@@ -95,7 +95,7 @@ def test_bad_array_shapes_and_types(V, F, expected):
 def test_lists_are_arrays():
     # Nested lists convert like arrays; a ragged one is refused with NumPy's reason.
     CV, CF, _ = autocage.generate(cube()[0].tolist(), cube()[1].tolist(), faces=0, max_iter=5,
-                                   check=False)
+                                   validate=False)
     assert len(CF) > 0
     message = module_error(lambda: autocage.generate([[0, 0, 0], [1, 0]], F4))
     assert message.startswith("V: not an array (")
@@ -120,7 +120,7 @@ def test_bad_options_as_on_the_command_line(tmp_path, hand, options, flags):
 
 
 @pytest.mark.parametrize("options, expected", [
-    ({"frobnicate": 3}, "unknown option 'frobnicate' (options: bv, split, net, "),
+    ({"frobnicate": 3}, "unknown option 'frobnicate' (options: bv, split, clearance, faces, net, "),
     ({"faces": object()}, "faces: expected a number, a string or a boolean"),
     ({"shell_cell": 0.02, "shell-cell": 0.03}, "shell-cell: given twice (as shell_cell and shell-cell)"),
     ({"remesh": 2.5}, "remesh: '2.5' is not on/off"),

@@ -14,9 +14,10 @@ CHECK_NAMES = ["closed", "manifold", "oriented", "no_self_intersection", "no_con
 
 
 def without_times(report):
-    """The report with its wall-clock figures (every "seconds", "time") taken out."""
+    """The report with its wall-clock figures (every "...seconds", "time") taken out."""
     if isinstance(report, dict):
-        return {k: without_times(v) for k, v in report.items() if k not in ("seconds", "time")}
+        return {k: without_times(v) for k, v in report.items()
+                if not k.endswith("seconds") and k != "time"}
     if isinstance(report, list):
         return [without_times(v) for v in report]
     return report
@@ -54,7 +55,8 @@ def test_report_holds_the_check(hand, hand_cage):
     CV, CF, report = hand_cage
     assert report["model"]["vertices"] == len(V) and report["model"]["faces"] == len(F)
     assert report["parameters"]["faces"] == 300
-    assert report["stages"]["cage"]["faces"] == len(CF) <= 300
+    assert report["stages"][-1]["name"] == "cage"
+    assert report["stages"][-1]["faces"] == len(CF) <= 300
     check = report["check"]
     assert check["valid"] is True and check["reason"] is None
     assert [c["name"] for c in check["checks"]] == CHECK_NAMES
@@ -66,8 +68,8 @@ def test_report_holds_the_check(hand, hand_cage):
 
 def test_options_by_either_name_and_without_check(hand):
     V, F = hand
-    a = autocage.generate(V, F, faces=120, shell_cell=0.03, check=False)
-    b = autocage.generate(V, F, **{"faces": 120, "shell-cell": 0.03}, check=False)
+    a = autocage.generate(V, F, faces=120, shell_cell=0.03, validate=False)
+    b = autocage.generate(V, F, **{"faces": 120, "shell-cell": 0.03}, validate=False)
     assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
     assert "check" not in a[2]
     assert a[2]["parameters"]["shell-cell"] == 0.03
@@ -126,7 +128,7 @@ def test_invalid_cage_raises_with_what_was_made(tmp_path, hand):
                            "--collision", "paper")
     assert code == 1 and not cage.exists()
     assert err.strip().splitlines()[-1] == f"error: {cage}: not written, {e.value}"
-    unchecked = autocage.generate(V, F, faces=40, collision="paper", check=False)
+    unchecked = autocage.generate(V, F, faces=40, collision="paper", validate=False)
     assert np.array_equal(unchecked[0], CV) and np.array_equal(unchecked[1], CF)
 
 
@@ -139,7 +141,7 @@ def test_gil_is_released(hand):
 
     def work():
         t0 = time.perf_counter()
-        autocage.generate(V, F, net="hull", max_iter=200, check=False)
+        autocage.generate(V, F, net="hull", max_iter=200, validate=False)
         span.append(time.perf_counter() - t0)
         done.set()
 
