@@ -60,6 +60,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -72,6 +73,7 @@
 #include "core/convex_hull.h"
 #include "core/errors.h"
 #include "core/geometry.h"
+#include "core/union_find.h"
 
 namespace autocage {
 
@@ -169,18 +171,13 @@ EdgeCounts count_edges(const Mesh& mesh) {
   return counts;
 }
 
-int find_root(std::vector<int>& parent, int i) {
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];
-  return i;
-}
-
 // Vertices whose incident faces, joined when they share an edge at the vertex, form more than one
 // connected fan.
 int count_bowtie_vertices(const Mesh& mesh) {
   std::vector<std::vector<int>> faces_at = vertex_faces(mesh);
   int bowties = 0;
   std::vector<std::pair<int, int>> spokes;  // (other vertex, local face index)
-  std::vector<int> parent;
+  UnionFind fans;
   for (int v = 0; v < static_cast<int>(faces_at.size()); ++v) {
     std::vector<int>& faces = faces_at[v];
     faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
@@ -192,16 +189,14 @@ int count_bowtie_vertices(const Mesh& mesh) {
       }
     }
     std::sort(spokes.begin(), spokes.end());
-    parent.resize(faces.size());
-    std::iota(parent.begin(), parent.end(), 0);
+    fans.reset(static_cast<int>(faces.size()));
     for (size_t k = 1; k < spokes.size(); ++k) {
-      if (spokes[k].first == spokes[k - 1].first) {
-        parent[find_root(parent, spokes[k].second)] = find_root(parent, spokes[k - 1].second);
-      }
+      if (spokes[k].first == spokes[k - 1].first) fans.unite(spokes[k].second, spokes[k - 1].second);
     }
-    int fans = 0;
-    for (int i = 0; i < static_cast<int>(parent.size()); ++i) fans += find_root(parent, i) == i;
-    if (fans > 1) ++bowties;
+    int roots = 0;
+    for (int i = 0; i < fans.size(); ++i) roots += fans.is_root(i);
+    assert(roots >= 1);
+    if (roots > 1) ++bowties;
   }
   return bowties;
 }
@@ -534,23 +529,16 @@ bool inside_by_pieces(const Mesh& model, const std::vector<Vec3>& samples,
                       double rounding, bool measure, std::vector<double>& dist) {
   const int nv = static_cast<int>(model.V.size());
   const int nm = nv + static_cast<int>(samples.size());
-  std::vector<int> parent(nv, -1);  // -1: in no face
-  auto find = [&](int v) {
-    while (parent[v] != v) v = parent[v] = parent[parent[v]];
-    return v;
-  };
+  UnionFind pieces(nv);
+  std::vector<char> in_face(nv, 0);
   for (const Tri& t : model.F) {
-    for (int v : t) {
-      if (parent[v] < 0) parent[v] = v;
-    }
-    for (int k = 1; k < 3; ++k) {
-      const int a = find(t[0]), b = find(t[k]);
-      if (a != b) parent[std::max(a, b)] = std::min(a, b);
-    }
+    for (int v : t) in_face[v] = 1;
+    pieces.unite(t[0], t[1]);
+    pieces.unite(t[0], t[2]);
   }
   std::vector<int> probes;  // a vertex of each piece, and the vertices of no face
   for (int v = 0; v < nv; ++v) {
-    if (parent[v] < 0 || find(v) == v) probes.push_back(v);
+    if (!in_face[v] || pieces.is_root(v)) probes.push_back(v);
   }
   if (probes.size() > static_cast<size_t>(kMostPieces)) return false;
   const int np = static_cast<int>(probes.size());

@@ -18,10 +18,10 @@
 #include <cassert>
 #include <cmath>
 #include <map>
-#include <numeric>
 
 #include "core/errors.h"
 #include "core/geometry.h"
+#include "core/union_find.h"
 
 namespace autocage {
 
@@ -38,11 +38,6 @@ Vec3 closest_on_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
   const double len2 = ab.squaredNorm();
   if (!(len2 > 0)) return a;
   return a + std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) * ab;
-}
-
-int find_root(std::vector<int>& parent, int i) {
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];
-  return i;
 }
 
 // The hull's features, chains and smooth regions, and projections onto them.
@@ -71,8 +66,7 @@ struct HullSurface {
       }
     }
     const double cos_feature = std::cos(kFeatureDeg * M_PI / 180.0);
-    std::vector<int> region(nf);
-    std::iota(region.begin(), region.end(), 0);
+    UnionFind region(nf);
     std::vector<std::vector<int>> vertex_segments(nv);
     for (const auto& [e, fs] : edge_faces) {
       if (fs.size() != 2) throw Error("net: the hull is not closed and manifold");
@@ -81,12 +75,12 @@ struct HullSurface {
         vertex_segments[e.second].push_back(static_cast<int>(segments.size()));
         segments.push_back({e.first, e.second});
       } else {
-        region[find_root(region, fs[0])] = find_root(region, fs[1]);
+        region.unite(fs[0], fs[1]);
       }
     }
     std::map<int, int> region_id;
     for (int f = 0; f < nf; ++f) {
-      auto it = region_id.emplace(find_root(region, f), static_cast<int>(region_id.size())).first;
+      auto it = region_id.emplace(region.find(f), static_cast<int>(region_id.size())).first;
       face_region.push_back(it->second);
     }
     region_faces.resize(region_id.size());
@@ -111,16 +105,15 @@ struct HullSurface {
     }
     // Chains: feature edges joined at non-corner vertices.
     const int ns = static_cast<int>(segments.size());
-    std::vector<int> chain(ns);
-    std::iota(chain.begin(), chain.end(), 0);
+    UnionFind chain(ns);
     for (int v = 0; v < nv; ++v) {
       if (!corner[v] && vertex_segments[v].size() == 2) {
-        chain[find_root(chain, vertex_segments[v][0])] = find_root(chain, vertex_segments[v][1]);
+        chain.unite(vertex_segments[v][0], vertex_segments[v][1]);
       }
     }
     std::map<int, int> chain_id;
     for (int s = 0; s < ns; ++s) {
-      auto it = chain_id.emplace(find_root(chain, s), static_cast<int>(chain_id.size())).first;
+      auto it = chain_id.emplace(chain.find(s), static_cast<int>(chain_id.size())).first;
       segment_chain.push_back(it->second);
     }
     chain_segments.resize(chain_id.size());
