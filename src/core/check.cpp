@@ -71,6 +71,7 @@
 
 #include "core/bvh.h"
 #include "core/convex_hull.h"
+#include "core/edge_table.h"
 #include "core/errors.h"
 #include "core/geometry.h"
 #include "core/union_find.h"
@@ -118,58 +119,6 @@ void validate_mesh(const Mesh& mesh, const char* what) {
 
 // ---------------------------------------------------------------------------------------------
 // Topology
-
-struct EdgeCounts {
-  int boundary = 0;     // used once
-  int nonmanifold = 0;  // used three or more times
-  int misoriented = 0;  // uses in the two directions do not balance
-  bool paired = true;   // every edge used an even number of times (ray parity is well defined)
-};
-
-EdgeCounts count_edges(const Mesh& mesh) {
-  // Uses bucketed by their lower vertex (a counting sort), then each small bucket sorted by the
-  // upper one: linear in practice, for models of millions of faces.
-  const int nv = static_cast<int>(mesh.V.size());
-  std::vector<int> start(nv + 1, 0);
-  for (const Tri& t : mesh.F) {
-    for (int k = 0; k < 3; ++k) {
-      const int p = t[k], q = t[(k + 1) % 3];
-      if (p != q) ++start[std::min(p, q) + 1];  // p == q: a degenerate face, reported as such
-    }
-  }
-  std::partial_sum(start.begin(), start.end(), start.begin());
-  std::vector<int> upper(start[nv]);  // 2 * upper vertex + 1 if the face runs lower -> upper
-  std::vector<int> fill(start.begin(), start.end() - 1);
-  for (const Tri& t : mesh.F) {
-    for (int k = 0; k < 3; ++k) {
-      const int p = t[k], q = t[(k + 1) % 3];
-      if (p != q) upper[fill[std::min(p, q)]++] = 2 * std::max(p, q) + (p < q);
-    }
-  }
-  // Integer sums and an "and": the same on any number of threads.
-  int boundary = 0, nonmanifold = 0, misoriented = 0, odd = 0;
-#pragma omp parallel for schedule(static) reduction(+ : boundary, nonmanifold, misoriented, odd) \
-    if (nv > 16 * kParallelMin)
-  for (int a = 0; a < nv; ++a) {
-    std::sort(upper.begin() + start[a], upper.begin() + start[a + 1]);
-    for (int i = start[a]; i < start[a + 1];) {
-      int j = i, forward = 0;
-      while (j < start[a + 1] && upper[j] / 2 == upper[i] / 2) forward += upper[j++] & 1;
-      const int n = j - i;
-      boundary += n == 1;
-      nonmanifold += n > 2;
-      odd += n % 2;
-      misoriented += n >= 2 && 2 * forward != n;
-      i = j;
-    }
-  }
-  EdgeCounts counts;
-  counts.boundary = boundary;
-  counts.nonmanifold = nonmanifold;
-  counts.misoriented = misoriented;
-  counts.paired = odd == 0;
-  return counts;
-}
 
 // Vertices whose incident faces, joined when they share an edge at the vertex, form more than one
 // connected fan.
@@ -860,8 +809,7 @@ std::vector<Vec3> drop_inside_sample_hull(const std::vector<Vec3>& points, doubl
   std::vector<Vec3> normal(nf);
   std::vector<double> offset(nf);
   std::vector<std::array<Vec3, 3>> side(nf);  // side[f][k] . w >= 0: w beside edge k, inward
-  std::vector<std::array<int, 3>> across(nf, {-1, -1, -1});
-  std::vector<std::pair<int64_t, int>> edges;  // (directed edge key, 3 f + k)
+  std::vector<std::array<int, 3>> across(nf, {-1, -1, -1});  // the face beyond side k
   for (int f = 0; f < nf; ++f) {
     const Tri& t = hull.F[f];
     const Vec3 &a = hull.V[t[0]], &b = hull.V[t[1]], &c = hull.V[t[2]];
@@ -873,18 +821,15 @@ std::vector<Vec3> drop_inside_sample_hull(const std::vector<Vec3>& points, doubl
     offset[f] = normal[f].dot(a) - margin;
     for (int k = 0; k < 3; ++k) {
       side[f][k] = (hull.V[t[k]] - o).cross(hull.V[t[(k + 1) % 3]] - o);
-      edges.push_back({int64_t(t[k]) * nv + t[(k + 1) % 3], 3 * f + k});
     }
   }
-  std::sort(edges.begin(), edges.end());
-  for (int f = 0; f < nf; ++f) {
-    const Tri& t = hull.F[f];
-    for (int k = 0; k < 3; ++k) {
-      const int64_t twin = int64_t(t[(k + 1) % 3]) * nv + t[k];
-      auto it = std::lower_bound(edges.begin(), edges.end(), std::make_pair(twin, -1));
-      if (it == edges.end() || it->first != twin) return points;  // not closed: keep all
-      across[f][k] = it->second / 3;
-    }
+  const EdgeTable edges = edge_table(hull);
+  for (int e = 0; e < edges.size(); ++e) {
+    if (edges.uses(e) != 2) return points;  // not closed: keep all
+    const int u = edges.use[edges.first[e]], w = edges.use[edges.first[e] + 1];
+    if (EdgeTable::forward(u) == EdgeTable::forward(w)) return points;  // nor if not oriented
+    across[EdgeTable::face(u)][EdgeTable::side(u) % 3] = EdgeTable::face(w);
+    across[EdgeTable::face(w)][EdgeTable::side(w) % 3] = EdgeTable::face(u);
   }
   auto below = [&](int f, const Vec3& p) { return normal[f].dot(p) < offset[f]; };
   std::vector<char> keep(np, 1);
@@ -1072,7 +1017,7 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
   out.nonmanifold_vertices = count_bowtie_vertices(cage);
   out.misoriented_edges = edges.misoriented;
   out.cage_volume = signed_volume(cage);
-  const bool cage_closed = edges.boundary == 0 && edges.paired;
+  const bool cage_closed = edges.closed();
   set(CheckKind::Closed, edges.boundary == 0,
       plural(edges.boundary, "boundary edge", "boundary edges"));
   {
@@ -1317,7 +1262,7 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
   measure_triangle_shapes(cage, out);
 
   const EdgeCounts model_edges = count_edges(model);
-  out.model_closed = !model.F.empty() && model_edges.boundary == 0 && model_edges.paired;
+  out.model_closed = !model.F.empty() && model_edges.closed();
   if (cage_closed) {
     const double model_volume = std::abs(signed_volume(model));
     if (out.model_closed && model_volume > 0) out.volume_ratio = out.cage_volume / model_volume;

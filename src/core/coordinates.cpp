@@ -38,12 +38,15 @@
 // between threads with a fixed per-point order of operations.
 #include "core/coordinates.h"
 
+#include <algorithm>
+#include <array>
+#include <climits>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
-#include <map>
 
+#include "core/edge_table.h"
 #include "core/errors.h"
 #include "core/mesh_io.h"
 
@@ -84,7 +87,6 @@ CageTopology cage_topology(const Mesh& cage) {
   }
   CageTopology topo;
   topo.diagonal = bounding_box(cage.V).diagonal();
-  std::map<std::pair<int, int>, int> directed;  // directed edge -> its face
   for (size_t f = 0; f < cage.F.size(); ++f) {
     const Tri& t = cage.F[f];
     for (int i = 0; i < 3; ++i) {
@@ -97,34 +99,49 @@ CageTopology cage_topology(const Mesh& cage) {
         face_area(cage, static_cast<int>(f)) <= 1e-14 * topo.diagonal * topo.diagonal) {
       throw InputError("cage", "face " + std::to_string(f) + " is degenerate");
     }
-    for (int i = 0; i < 3; ++i) {
-      if (!directed.emplace(std::make_pair(t[i], t[(i + 1) % 3]), static_cast<int>(f)).second) {
-        throw InputError("cage", "edge (" + std::to_string(t[i]) + ", " +
-                                     std::to_string(t[(i + 1) % 3]) +
-                                     ") is used twice in the same direction: the cage is "
-                                     "non-manifold or inconsistently oriented");
+  }
+  // Every edge in two faces that run along it in opposite directions. The messages name the first
+  // side (in face order) that repeats a direction of its edge, else the first lone directed edge.
+  const EdgeTable edges = edge_table(cage);
+  int repeated = INT_MAX;                        // a side, 3 f + k
+  std::array<int, 2> lone = {INT_MAX, INT_MAX};  // a directed edge
+  for (int e = 0; e < edges.size(); ++e) {
+    bool seen[2] = {false, false};  // a use running a -> b, b -> a
+    for (int i = edges.first[e]; i < edges.first[e + 1]; ++i) {
+      const int u = edges.use[i];
+      if (seen[EdgeTable::forward(u)]) {
+        repeated = std::min(repeated, EdgeTable::side(u));
+        break;
       }
+      seen[EdgeTable::forward(u)] = true;
+    }
+    if (edges.uses(e) == 1) {
+      const auto [a, b] = edges.edges[e];
+      lone =
+          std::min(lone, EdgeTable::forward(edges.use[edges.first[e]]) ? std::array<int, 2>{a, b}
+                                                                       : std::array<int, 2>{b, a});
     }
   }
-  std::map<std::pair<int, int>, int> edge_index;
-  for (const auto& [e, f] : directed) {
-    (void)f;
-    if (!directed.count({e.second, e.first})) {
-      throw InputError("cage", "edge (" + std::to_string(e.first) + ", " +
-                                   std::to_string(e.second) +
-                                   ") has a single face: the cage is not closed");
-    }
-    if (e.first < e.second) {
-      edge_index.emplace(e, static_cast<int>(topo.edges.size()));
-      topo.edges.push_back({e.first, e.second});
-    }
+  if (repeated < INT_MAX) {
+    const Tri& t = cage.F[repeated / 3];
+    const int k = repeated % 3;
+    throw InputError("cage", "edge (" + std::to_string(t[k]) + ", " +
+                                 std::to_string(t[(k + 1) % 3]) +
+                                 ") is used twice in the same direction: the cage is "
+                                 "non-manifold or inconsistently oriented");
   }
+  if (lone[0] < INT_MAX) {
+    throw InputError("cage", "edge (" + std::to_string(lone[0]) + ", " + std::to_string(lone[1]) +
+                                 ") has a single face: the cage is not closed");
+  }
+  topo.edges = edges.edges;
+  const std::vector<int> side_edge = side_edges(edges, static_cast<int>(cage.F.size()));
   topo.face_edge.resize(cage.F.size());
   topo.face_edge_sign.resize(cage.F.size());
   for (size_t f = 0; f < cage.F.size(); ++f) {
     for (int i = 0; i < 3; ++i) {
-      int a = cage.F[f][(i + 1) % 3], b = cage.F[f][(i + 2) % 3];
-      topo.face_edge[f][i] = edge_index.at(std::minmax(a, b));
+      const int a = cage.F[f][(i + 1) % 3], b = cage.F[f][(i + 2) % 3];
+      topo.face_edge[f][i] = side_edge[3 * f + (i + 1) % 3];
       topo.face_edge_sign[f][i] = a < b ? 1.0 : -1.0;
     }
   }

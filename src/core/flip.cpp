@@ -18,6 +18,7 @@
 #include <map>
 #include <set>
 
+#include "core/edge_table.h"
 #include "core/geometry.h"
 
 namespace autocage {
@@ -92,23 +93,22 @@ void tighten_by_flips(Mesh& cage, const TriangleBvh& model, double clearance,
   };
   std::map<std::array<int, 4>, char> placed;
   for (int round = 0; round < options.rounds; ++round) {
-    // Directed edge -> face, and the undirected edges.
-    std::map<std::pair<int, int>, int> face_of;
-    for (size_t f = 0; f < cage.F.size(); ++f) {
-      const Tri& t = cage.F[f];
-      for (int k = 0; k < 3; ++k) face_of[{t[k], t[(k + 1) % 3]}] = static_cast<int>(f);
-    }
+    // The cage's edges as the round begins: a flip turns an edge between two faces that run
+    // along it in opposite directions, to one that is not an edge yet.
+    const EdgeTable table = edge_table(cage);
     std::vector<Flip> flips;
-    for (const auto& [edge, f1] : face_of) {
-      const auto [a, b] = edge;
-      if (a > b) continue;
-      const auto it = face_of.find({b, a});
-      if (it == face_of.end()) continue;
-      const int f2 = it->second;
+    for (int e = 0; e < table.size(); ++e) {
+      if (table.uses(e) != 2) continue;
+      const int u = table.use[table.first[e]], w = table.use[table.first[e] + 1];
+      if (EdgeTable::forward(u) == EdgeTable::forward(w)) continue;
+      const auto [a, b] = table.edges[e];
+      // f1 runs a -> b, f2 b -> a.
+      const int f1 = EdgeTable::face(EdgeTable::forward(u) ? u : w);
+      const int f2 = EdgeTable::face(EdgeTable::forward(u) ? w : u);
       int c = -1, d = -1;
       runs(cage.F[f1], a, b, &c);
       runs(cage.F[f2], b, a, &d);
-      if (c == d || face_of.count({c, d}) || face_of.count({d, c})) continue;
+      if (c == d || table.find(c, d) >= 0) continue;
       const Vec3& o = V[a];
       const double before = tet_volume(o, V[a], V[b], V[c]) + tet_volume(o, V[b], V[a], V[d]);
       const double after = tet_volume(o, V[a], V[d], V[c]) + tet_volume(o, V[d], V[b], V[c]);
@@ -128,7 +128,7 @@ void tighten_by_flips(Mesh& cage, const TriangleBvh& model, double clearance,
     }
     for (size_t i = 0; i < untested.size(); ++i) placed[key(*untested[i])] = passed[i];
     std::set<std::pair<int, int>> edges;  // undirected, (min, max), kept up to date
-    for (const auto& [edge, f] : face_of) edges.insert(std::minmax(edge.first, edge.second));
+    for (const auto& [a, b] : table.edges) edges.insert({a, b});
     std::vector<char> touched(cage.F.size(), 0);
     int made = 0;
     for (const Flip& fl : flips) {

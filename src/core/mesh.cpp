@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
+
+#include "core/edge_table.h"
 
 namespace autocage {
 
@@ -41,19 +42,7 @@ double signed_volume(const Mesh& mesh) {
   return v / 6.0;
 }
 
-std::vector<std::array<int, 2>> unique_edges(const Mesh& mesh) {
-  std::vector<std::array<int, 2>> edges;
-  edges.reserve(mesh.F.size() * 3);
-  for (const Tri& t : mesh.F) {
-    for (int k = 0; k < 3; ++k) {
-      int a = t[k], b = t[(k + 1) % 3];
-      edges.push_back({std::min(a, b), std::max(a, b)});
-    }
-  }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  return edges;
-}
+std::vector<std::array<int, 2>> unique_edges(const Mesh& mesh) { return edge_table(mesh).edges; }
 
 std::vector<std::vector<int>> vertex_neighbours(const Mesh& mesh) {
   std::vector<std::vector<int>> nb(mesh.V.size());
@@ -76,19 +65,24 @@ std::vector<std::vector<int>> vertex_faces(const Mesh& mesh) {
 Mesh subdivide_midpoint(const Mesh& mesh) {
   Mesh out;
   out.V = mesh.V;
-  std::map<std::pair<int, int>, int> midpoint;
-  auto mid = [&](int a, int b) {
-    auto key = std::minmax(a, b);
-    auto it = midpoint.find(key);
-    if (it != midpoint.end()) return it->second;
-    int id = static_cast<int>(out.V.size());
-    out.V.push_back(0.5 * (mesh.V[a] + mesh.V[b]));
-    midpoint.emplace(key, id);
+  const int nf = static_cast<int>(mesh.F.size());
+  const EdgeTable edges = edge_table(mesh);
+  const std::vector<int> side_edge = side_edges(edges, nf);
+  std::vector<int> midpoint(edges.size(), -1);  // numbered as the faces first reach them
+  auto mid = [&](int f, int k) {
+    const int e = side_edge[3 * f + k];
+    if (e < 0) return mesh.F[f][k];  // a side from a vertex to itself: its midpoint is the vertex
+    int& id = midpoint[e];
+    if (id < 0) {
+      id = static_cast<int>(out.V.size());
+      out.V.push_back(0.5 * (mesh.V[edges.edges[e][0]] + mesh.V[edges.edges[e][1]]));
+    }
     return id;
   };
   out.F.reserve(mesh.F.size() * 4);
-  for (const Tri& t : mesh.F) {
-    int ab = mid(t[0], t[1]), bc = mid(t[1], t[2]), ca = mid(t[2], t[0]);
+  for (int f = 0; f < nf; ++f) {
+    const Tri& t = mesh.F[f];
+    int ab = mid(f, 0), bc = mid(f, 1), ca = mid(f, 2);
     out.F.push_back({t[0], ab, ca});
     out.F.push_back({ab, t[1], bc});
     out.F.push_back({ca, bc, t[2]});

@@ -53,7 +53,8 @@ double surface_area(const Mesh& mesh);
 /// Signed volume by the divergence theorem: positive for a closed, outward-oriented mesh.
 double signed_volume(const Mesh& mesh);
 
-/// The mesh's undirected edges (a < b), each once, sorted.
+/// The mesh's undirected edges (a < b), each once, sorted: edge_table(mesh).edges (a side from a
+/// vertex to itself is no edge).
 std::vector<std::array<int, 2>> unique_edges(const Mesh& mesh);
 
 /// For each vertex, its neighbours through edges (sorted, unique).

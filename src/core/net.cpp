@@ -19,6 +19,7 @@
 #include <cmath>
 #include <map>
 
+#include "core/edge_table.h"
 #include "core/errors.h"
 #include "core/geometry.h"
 #include "core/union_find.h"
@@ -59,23 +60,23 @@ struct HullSurface {
     const int nf = static_cast<int>(h.F.size()), nv = static_cast<int>(h.V.size());
     tol = 1e-9 * bounding_box(h.V).diagonal();
     for (int f = 0; f < nf; ++f) normals.push_back(face_normal(h, f));
-    std::map<std::pair<int, int>, std::vector<int>> edge_faces;
-    for (int f = 0; f < nf; ++f) {
-      for (int k = 0; k < 3; ++k) {
-        edge_faces[std::minmax(h.F[f][k], h.F[f][(k + 1) % 3])].push_back(f);
-      }
-    }
+    const EdgeTable edges = edge_table(h);
     const double cos_feature = std::cos(kFeatureDeg * M_PI / 180.0);
     UnionFind region(nf);
     std::vector<std::vector<int>> vertex_segments(nv);
-    for (const auto& [e, fs] : edge_faces) {
-      if (fs.size() != 2) throw Error("net: the hull is not closed and manifold");
-      if (normals[fs[0]].dot(normals[fs[1]]) < cos_feature) {
-        vertex_segments[e.first].push_back(static_cast<int>(segments.size()));
-        vertex_segments[e.second].push_back(static_cast<int>(segments.size()));
-        segments.push_back({e.first, e.second});
+    std::vector<std::array<int, 2>> segment_faces;  // the faces on either side of a feature edge
+    for (int e = 0; e < edges.size(); ++e) {
+      if (edges.uses(e) != 2) throw Error("net: the hull is not closed and manifold");
+      const int f0 = EdgeTable::face(edges.use[edges.first[e]]);
+      const int f1 = EdgeTable::face(edges.use[edges.first[e] + 1]);
+      const auto [a, b] = edges.edges[e];
+      if (normals[f0].dot(normals[f1]) < cos_feature) {
+        vertex_segments[a].push_back(static_cast<int>(segments.size()));
+        vertex_segments[b].push_back(static_cast<int>(segments.size()));
+        segments.push_back({a, b});
+        segment_faces.push_back({f0, f1});
       } else {
-        region.unite(fs[0], fs[1]);
+        region.unite(f0, f1);
       }
     }
     std::map<int, int> region_id;
@@ -122,9 +123,7 @@ struct HullSurface {
       const int c = segment_chain[s];
       chain_segments[c].push_back(s);
       if (chain_regions[c].empty()) {
-        for (int f : edge_faces[std::minmax(segments[s][0], segments[s][1])]) {
-          chain_regions[c].push_back(face_region[f]);
-        }
+        for (int f : segment_faces[s]) chain_regions[c].push_back(face_region[f]);
         std::sort(chain_regions[c].begin(), chain_regions[c].end());
         chain_regions[c].erase(std::unique(chain_regions[c].begin(), chain_regions[c].end()),
                                chain_regions[c].end());
@@ -373,16 +372,11 @@ class Remesher {
   }
 
   std::vector<std::array<int, 2>> live_edges() const {
-    std::vector<std::array<int, 2>> edges;
+    std::vector<Tri> live;
     for (int f = 0; f < static_cast<int>(F_.size()); ++f) {
-      if (!face_alive_[f]) continue;
-      for (int k = 0; k < 3; ++k) {
-        int a = F_[f][k], b = F_[f][(k + 1) % 3];
-        if (a < b) edges.push_back({a, b});
-      }
+      if (face_alive_[f]) live.push_back(F_[f]);
     }
-    std::sort(edges.begin(), edges.end());
-    return edges;
+    return edge_table(live, static_cast<int>(V_.size())).edges;
   }
 
   std::vector<int> neighbours(int v) const {
