@@ -25,6 +25,12 @@ double face_area(const Mesh& mesh, int f) {
   return 0.5 * (mesh.V[t[1]] - mesh.V[t[0]]).cross(mesh.V[t[2]] - mesh.V[t[0]]).norm();
 }
 
+Aabb face_box(const Mesh& mesh, int f) {
+  Aabb box;
+  for (int v : mesh.F[f]) box.extend(mesh.V[v]);
+  return box;
+}
+
 double surface_area(const Mesh& mesh) {
   double a = 0;
   for (int f = 0; f < static_cast<int>(mesh.F.size()); ++f) a += face_area(mesh, f);

@@ -48,6 +48,8 @@ Aabb bounding_box(const std::vector<Vec3>& points);
 /// Unit normal of face f (zero for a degenerate face).
 Vec3 face_normal(const Mesh& mesh, int f);
 double face_area(const Mesh& mesh, int f);
+/// The bounding box of face f.
+Aabb face_box(const Mesh& mesh, int f);
 double surface_area(const Mesh& mesh);
 
 /// Signed volume by the divergence theorem: positive for a closed, outward-oriented mesh.

@@ -1,0 +1,25 @@
+// The measures of a cage beside its distances (docs/cage-quality.md): the shape of its triangles
+// and its volume against the model's and against the convex hull of the model's vertices.
+#pragma once
+
+#include <future>
+
+#include "core/check.h"
+
+namespace autocage::cage_check {
+
+/// Fills out's min_angle_deg and max_aspect_ratio (NaN for a mesh without faces).
+void measure_triangle_shapes(const Mesh& cage, CageCheck& out);
+
+/// `given` if valid; else, if `wanted`, model_hull_volume(model) on a thread of its own, beside
+/// the rest of the check (qhull runs on one thread); else nothing (not valid).
+std::shared_future<double> hull_volume_beside(const Mesh& model,
+                                              const std::shared_future<double>& given, bool wanted);
+
+/// Fills out's model_closed and, when the cage is closed (its edges pair up), volume_ratio
+/// (closed models only) and hull_volume_ratio, from out.cage_volume. Waits for hull_volume, which
+/// is valid when the cage is closed.
+void measure_volumes(const Mesh& model, bool cage_closed,
+                     const std::shared_future<double>& hull_volume, CageCheck& out);
+
+}  // namespace autocage::cage_check
