@@ -74,8 +74,7 @@ double measure_contact(const Mesh& cage, const TriangleBvh& model_bvh, double bo
   for (int f = 0; f < nf; ++f) out.contact_faces += face_min[f] <= clearance;
   const double surface_min =
       face_min.empty() ? kInf : *std::min_element(face_min.begin(), face_min.end());
-  // The face holding the point that gave the bound is within it of the model, and is searched.
-  assert(model.F.empty() || !(radius < kInf) || surface_min <= radius + slack);
+  assert(surface_min == kInf || surface_min <= radius);
   return surface_min;
 }
 

@@ -8,10 +8,11 @@
 namespace autocage::cage_check {
 
 /// Fills out.contact_faces: the cage faces within `clearance` (absolute; 0: touching or crossing)
-/// of the model. Returns the distance between the surfaces, exact when it is at most
-/// max(bound, clearance), else infinity (also for a model without faces). bound: an upper bound
-/// on that distance, such as the least distance to the model of a point of the cage. slack:
-/// absolute, above the rounding of a distance.
+/// of the model. Returns the distance between the surfaces, exactly, if it is below r =
+/// max(bound, clearance); infinity if it is above r or the model has no faces (one equal to r,
+/// to rounding, may come out either way). bound: an upper bound on that distance, such as the
+/// least distance to the model of a point of the cage. slack: absolute, above the rounding of a
+/// distance.
 double measure_contact(const Mesh& cage, const TriangleBvh& model_bvh, double bound,
                        double clearance, double slack, CageCheck& out);
 
