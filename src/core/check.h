@@ -1,7 +1,8 @@
 // Validation of a cage against its model, and the measures reported for every cage, as defined in
-// docs/cage-quality.md: seven checks run in a fixed order (closed, 2-manifold, outward oriented,
-// no self-intersection, no contact, model vertices inside, model surface inside) and the
-// coarseness / tightness / quality measures.
+// docs/cage-quality.md (which also gives every tolerance and how each measure is computed): seven
+// checks run in a fixed order (closed, 2-manifold, outward oriented, no self-intersection, no
+// contact, model vertices inside, model surface inside) and the coarseness / tightness / quality
+// measures. The units that implement them are listed at the top of check.cpp.
 #pragma once
 
 #include <array>
