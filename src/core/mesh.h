@@ -61,12 +61,15 @@ Aabb bounding_box(const std::vector<Vec3>& points);
 /// Unit normal of face f (zero for a degenerate face).
 Vec3 face_normal(const Mesh& mesh, int f);
 double face_area(const Mesh& mesh, int f);
+/// The bounding box of face f.
+Aabb face_box(const Mesh& mesh, int f);
 double surface_area(const Mesh& mesh);
 
 /// Signed volume by the divergence theorem: positive for a closed, outward-oriented mesh.
 double signed_volume(const Mesh& mesh);
 
-/// The mesh's undirected edges (a < b), each once, sorted.
+/// The mesh's undirected edges (a < b), each once, sorted: edge_table(mesh).edges (a side from a
+/// vertex to itself is no edge).
 std::vector<std::array<int, 2>> unique_edges(const Mesh& mesh);
 
 /// For each vertex, its neighbours through edges (sorted, unique).
