@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "core/edge_table.h"
 #include "core/errors.h"
 #include "core/mesh_io.h"
 #include "core/options.h"
@@ -28,25 +29,6 @@ constexpr auto kPublishPeriod = std::chrono::milliseconds(40);
 void leave_a_core_to_the_window() {
   const int cores = static_cast<int>(std::thread::hardware_concurrency());
   omp_set_num_threads(std::max(1, cores - 1));
-}
-
-bool is_closed(const Mesh& mesh) {
-  std::vector<std::pair<int, int>> edges;
-  edges.reserve(mesh.F.size() * 3);
-  for (const Tri& t : mesh.F) {
-    for (int k = 0; k < 3; ++k) {
-      const int a = t[k], b = t[(k + 1) % 3];
-      edges.emplace_back(std::min(a, b), std::max(a, b));
-    }
-  }
-  std::sort(edges.begin(), edges.end());
-  for (size_t i = 0; i < edges.size();) {
-    size_t j = i;
-    while (j < edges.size() && edges[j] == edges[i]) ++j;
-    if (j - i != 2) return false;
-    i = j;
-  }
-  return !edges.empty();
 }
 
 // The largest distance from a vertex of `mesh` to the model: the state's own figures when the
@@ -86,7 +68,8 @@ Metrics measure(const PipelineState& state, const Pipeline& pipeline, double mod
   const double volume = signed_volume(*mesh);
   m.volume_ratio = model_volume != 0 ? volume / model_volume : 0;
   m.distance = pipeline.diagonal() > 0 ? farthest(*mesh, state, pipeline) / pipeline.diagonal() : 0;
-  m.closed = is_closed(*mesh);
+  const EdgeCounts edges = count_edges(*mesh);
+  m.closed = !mesh->F.empty() && edges.boundary == 0 && edges.nonmanifold == 0;
   m.outward = volume > 0;
   m.check = state.check;
   return m;

@@ -109,4 +109,13 @@ Mesh convex_hull(const std::vector<Vec3>& points) {
   return hull;
 }
 
+Mesh leaf_hull(const BvTree& tree, double grow) {
+  std::vector<Vec3> corners;
+  corners.reserve(8 * tree.leaves.size());
+  for (int leaf : tree.leaves) {
+    for (const Vec3& c : tree.nodes[leaf].box.inflated(grow).corners()) corners.push_back(c);
+  }
+  return convex_hull(corners);
+}
+
 }  // namespace autocage

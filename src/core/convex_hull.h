@@ -3,6 +3,7 @@
 
 #include <vector>
 
+#include "core/bv_tree.h"
 #include "core/mesh.h"
 
 namespace autocage {
@@ -13,5 +14,10 @@ namespace autocage {
 /// InputError for non-finite points; a qhull failure becomes autocage::Error. qhull prints
 /// nothing.
 Mesh convex_hull(const std::vector<Vec3>& points);
+
+/// The pipeline's hull: convex_hull of the corners of the tree's leaf boxes, each box grown by
+/// `grow` (absolute) on every side. The leaves touch the model; grown, the hull starts clear of
+/// it, and a flat model still gets a solid hull.
+Mesh leaf_hull(const BvTree& tree, double grow);
 
 }  // namespace autocage

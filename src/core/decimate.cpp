@@ -36,6 +36,7 @@
 #include <queue>
 
 #include "core/collapse_placement.h"
+#include "core/edge_table.h"
 #include "core/face_tree.h"
 #include "core/geometry.h"
 #include "core/stamp_marks.h"
@@ -96,7 +97,7 @@ class Decimator {
   // not already in a parallel region), queued in order.
   void start() {
     started_ = true;
-    const std::vector<std::array<int, 2>> edges = unique_edges(Mesh{V_, F_});
+    const std::vector<std::array<int, 2>> edges = edge_table(F_, static_cast<int>(V_.size())).edges;
     std::vector<Entry> storage;
     storage.reserve(4 * edges.size());
     queue_ = std::priority_queue<Entry>(std::less<Entry>(), std::move(storage));
@@ -556,24 +557,7 @@ class Decimator {
     for (size_t i = 1; i < ring_.size(); ++i) push(u, ring_[i]);
   }
 
-  Mesh compact() const {
-    Mesh m;
-    std::vector<int> remap(V_.size(), -1);
-    for (size_t f = 0; f < F_.size(); ++f) {
-      if (!alive_[f]) continue;
-      Tri t;
-      for (int k = 0; k < 3; ++k) {
-        int& r = remap[F_[f][k]];
-        if (r < 0) {
-          r = static_cast<int>(m.V.size());
-          m.V.push_back(V_[F_[f][k]]);
-        }
-        t[k] = r;
-      }
-      m.F.push_back(t);
-    }
-    return m;
-  }
+  Mesh compact() const { return live_mesh(V_, F_, alive_); }
 
   // The cage being collapsed: faces keep their index, dead ones are flagged.
   std::vector<Vec3> V_;

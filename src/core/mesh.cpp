@@ -37,6 +37,26 @@ double surface_area(const Mesh& mesh) {
   return a;
 }
 
+Mesh live_mesh(const std::vector<Vec3>& V, const std::vector<Tri>& F,
+               const std::vector<char>& alive) {
+  Mesh out;
+  std::vector<int> index(V.size(), -1);
+  for (size_t f = 0; f < F.size(); ++f) {
+    if (!alive[f]) continue;
+    Tri t;
+    for (int k = 0; k < 3; ++k) {
+      int& i = index[F[f][k]];
+      if (i < 0) {
+        i = static_cast<int>(out.V.size());
+        out.V.push_back(V[F[f][k]]);
+      }
+      t[k] = i;
+    }
+    out.F.push_back(t);
+  }
+  return out;
+}
+
 double signed_volume(const Mesh& mesh) {
   // Relative to the first vertex: keeps the sum well conditioned far from the origin.
   if (mesh.V.empty()) return 0;

@@ -65,6 +65,11 @@ double face_area(const Mesh& mesh, int f);
 Aabb face_box(const Mesh& mesh, int f);
 double surface_area(const Mesh& mesh);
 
+/// The faces F[f] with alive[f] set, in order, over the vertices of V they use, renumbered in the
+/// order the faces first use them: what is left of a mesh being edited.
+Mesh live_mesh(const std::vector<Vec3>& V, const std::vector<Tri>& F,
+               const std::vector<char>& alive);
+
 /// Signed volume by the divergence theorem: positive for a closed, outward-oriented mesh.
 double signed_volume(const Mesh& mesh);
 

@@ -290,24 +290,7 @@ class Remesher {
     return deg(m);
   }
 
-  Mesh result() const {
-    Mesh out;
-    std::vector<int> index(V_.size(), -1);
-    for (int f = 0; f < static_cast<int>(F_.size()); ++f) {
-      if (!face_alive_[f]) continue;
-      Tri t;
-      for (int k = 0; k < 3; ++k) {
-        int& i = index[F_[f][k]];
-        if (i < 0) {
-          i = static_cast<int>(out.V.size());
-          out.V.push_back(V_[F_[f][k]]);
-        }
-        t[k] = i;
-      }
-      out.F.push_back(t);
-    }
-    return out;
-  }
+  Mesh result() const { return live_mesh(V_, F_, face_alive_); }
 
  private:
   Tag classify(const Vec3& p) const {
@@ -673,6 +656,27 @@ Mesh build_net(const Mesh& hull, const NetOptions& options, double diagonal, Net
   st.min_angle_deg = deg(mesh_min_angle(net));
   if (stats) *stats = st;
   return net;
+}
+
+Mesh build_clear_net(const Mesh& hull, const NetOptions& options, double diagonal,
+                     const TriangleBvh& model, double clearance, NetStats* stats, bool* remeshed) {
+  Mesh net = build_net(hull, options, diagonal, stats);
+  bool clear = true;
+  for (const Tri& t : net.F) {
+    if (model.triangle_within(net.V[t[0]], net.V[t[1]], net.V[t[2]], clearance)) {
+      clear = false;
+      break;
+    }
+  }
+  if (remeshed) *remeshed = clear && options.remesh;
+  if (clear) return net;
+  NetOptions plain = options;
+  plain.remesh = false;
+  const double target_faces = std::max<double>(net.F.size(), 2.0 * hull.F.size());
+  int levels = 0;
+  while (levels < 6 && hull.F.size() * std::pow(4.0, levels + 1) <= target_faces) ++levels;
+  if (plain.subdiv_levels < 0 || plain.subdiv_levels > levels) plain.subdiv_levels = levels;
+  return build_net(hull, plain, diagonal, stats);
 }
 
 }  // namespace autocage

@@ -3,6 +3,7 @@
 // vertex stays on the hull's surface.
 #pragma once
 
+#include "core/bvh.h"
 #include "core/mesh.h"
 
 namespace autocage {
@@ -28,5 +29,12 @@ struct NetStats {
 /// Raises OptionError for options out of range.
 Mesh build_net(const Mesh& hull, const NetOptions& options, double diagonal,
                NetStats* stats = nullptr);
+
+/// build_net, unless a face of the remeshed net comes within `clearance` (absolute) of the model
+/// (a remeshed net can cut across a sharp hull edge toward it): then the net is the hull
+/// subdivided only, on the hull itself, with no more levels than keep it near the size the
+/// remesher aimed at. `remeshed` says which it is.
+Mesh build_clear_net(const Mesh& hull, const NetOptions& options, double diagonal,
+                     const TriangleBvh& model, double clearance, NetStats* stats, bool* remeshed);
 
 }  // namespace autocage

@@ -349,17 +349,7 @@ void Pipeline::make_tree(PipelineState& s, StepReport& report) const {
 }
 
 void Pipeline::make_hull(PipelineState& s, StepReport& report) const {
-  // The leaves' boxes touch the model; grown by twice the clearance, the hull (and the net on it)
-  // starts at a safe distance, and a flat model still gets a solid hull.
-  const double clearance = options_.clearance * diagonal_;
-  std::vector<Vec3> corners;
-  corners.reserve(8 * s.tree->leaves.size());
-  for (int leaf : s.tree->leaves) {
-    for (const Vec3& c : s.tree->nodes[leaf].box.inflated(2 * clearance).corners()) {
-      corners.push_back(c);
-    }
-  }
-  s.hull = std::make_shared<const Mesh>(convex_hull(corners));
+  s.hull = std::make_shared<const Mesh>(leaf_hull(*s.tree, 2 * options_.clearance * diagonal_));
   s.stage = Stage::Hull;
   report.summary = format("hull: %zu vertices, %zu faces, volume %.4g", s.hull->V.size(),
                           s.hull->F.size(), signed_volume(*s.hull));
@@ -382,31 +372,14 @@ void Pipeline::make_shell(PipelineState& s, StepReport& report) const {
 }
 
 Mesh Pipeline::hull_net(PipelineState& s, std::string& summary) const {
-  const double clearance = options_.clearance * diagonal_;
-  Mesh net = build_net(*s.hull, options_.net, diagonal_, &s.net_stats);
-  // The contraction keeps a valid net valid, so the net must start clear of the model. The hull
-  // is 2 * clearance away from it; a remeshed net cutting a sharp hull edge could come nearer, and
-  // then the plain subdivided hull (on the hull itself) is used instead.
-  bool clear = true;
-  for (const Tri& t : net.F) {
-    if (bvh_->triangle_within(net.V[t[0]], net.V[t[1]], net.V[t[2]], clearance)) {
-      clear = false;
-      break;
-    }
-  }
-  if (!clear) {
-    // Subdivided only, with no more levels than keep it near the size the remesher aims at.
-    NetOptions plain = options_.net;
-    plain.remesh = false;
-    const double target_faces = std::max<double>(net.F.size(), 2.0 * s.hull->F.size());
-    int levels = 0;
-    while (levels < 6 && s.hull->F.size() * std::pow(4.0, levels + 1) <= target_faces) ++levels;
-    if (plain.subdiv_levels < 0 || plain.subdiv_levels > levels) plain.subdiv_levels = levels;
-    net = build_net(*s.hull, plain, diagonal_, &s.net_stats);
-  }
+  // The contraction keeps a valid net valid, so the net must start clear of the model.
+  bool remeshed = false;
+  Mesh net = build_clear_net(*s.hull, options_.net, diagonal_, *bvh_,
+                             options_.clearance * diagonal_, &s.net_stats, &remeshed);
+  const bool fell_back = options_.net.remesh && !remeshed;
   summary = format("net: %zu vertices, %zu faces, %d subdivision levels, min angle %.1f deg%s",
                    net.V.size(), net.F.size(), s.net_stats.levels, s.net_stats.min_angle_deg,
-                   clear ? "" : " (not remeshed: the remeshed net came too near the model)");
+                   fell_back ? " (not remeshed: the remeshed net came too near the model)" : "");
   return net;
 }
 
