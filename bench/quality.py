@@ -11,6 +11,18 @@ usage: bench/quality.py [--faces N] [--build DIR] [-- extra generate options]
 --faces 0 runs generate with its defaults (the contracted net is the cage). Times are of the whole
 `generate` process: wall clock and CPU (user + system); set OMP_NUM_THREADS=1 for a figure that
 the machine's other load barely moves.
+
+With --equal-faces, the programs are compared at the same face count, one table per budget
+(--budgets, default 100 300 1000): ours (`generate --faces N`); with --baseline DIR, the autocage
+in DIR/bin or DIR the same way; CGAL's alpha wrapping with alpha bisected until its face count is
+within 10 % of N (offset = alpha / 30); and lazy_cage (`--qslim --grid 64`) when --lazycage names
+its executable (default: $LAZYCAGE or /work/lazycage/lazycage, when it exists). Every cage goes
+through `autocage check MODEL CAGE --json`; each cell is vol / hull, Hausdorff cage->model (of the
+diagonal), smallest angle (degrees), largest aspect ratio and the whole process's seconds (the
+median of --repeat runs, the programs taking turns). --models gives other model files.
+
+usage: bench/quality.py --equal-faces [--budgets N ...] [--models FILE ...] [--repeat R]
+                        [--baseline DIR] [--lazycage EXE] [--build DIR] [-- extra generate options]
 """
 import argparse
 import json
@@ -66,13 +78,178 @@ def last_line(text):
     return lines[-1] if lines else "no message"
 
 
+def median(xs):
+    xs = [x for x in xs if x is not None]
+    return statistics.median(xs) if xs else None
+
+
+class Program:
+    """One way of making a cage of about N faces: `command(model, out, n)` gives the command line,
+    `suffix` the cage file's extension."""
+
+    def __init__(self, name, command, suffix):
+        self.name, self.command, self.suffix = name, command, suffix
+
+
+def wrap_faces(wrapper, model, ratio, tmp):
+    """Alpha wrapping's face count at alpha = diagonal / ratio, offset = alpha / 30."""
+    out = os.path.join(tmp, "probe.off")
+    run = subprocess.run([wrapper, model, out, "--alpha-ratio", f"{ratio:.6g}", "--offset-ratio",
+                          f"{30 * ratio:.6g}"], capture_output=True, text=True)
+    if run.returncode != 0:
+        return None
+    for line in run.stdout.splitlines():
+        if line.startswith("faces "):
+            return int(line.split()[1])
+    return None
+
+
+def bisect_alpha(wrapper, model, n, tmp, cache):
+    """The ratio diagonal / alpha at which alpha wrapping gives n faces within 10 %: bisection in
+    log space (the face count grows with the ratio). Remembered in `cache` by (model, n)."""
+    key = f"{os.path.abspath(model)}:{n}"
+    if key in cache:
+        return cache[key]
+    lo, hi = None, None
+    ratio, best = 10.0, None
+    for _ in range(24):
+        faces = wrap_faces(wrapper, model, ratio, tmp)
+        if faces is None:
+            break
+        if best is None or abs(faces - n) < abs(best[1] - n):
+            best = (ratio, faces)
+        if abs(faces - n) <= 0.1 * n:
+            break
+        if faces < n:
+            lo = ratio
+        else:
+            hi = ratio
+        ratio = (lo * hi) ** 0.5 if lo and hi else (ratio * 2 if hi is None else ratio / 2)
+    cache[key] = best[0] if best else None
+    return cache[key]
+
+
+def equal_faces(args, exe):
+    wrapper = os.path.join(args.build, "bin", "autocage_alpha_wrap")
+    lazycage = args.lazycage or os.environ.get("LAZYCAGE", "/work/lazycage/lazycage")
+    models = args.models or [os.path.join(ROOT, "assets", m) for m in MODELS]
+    programs = [Program("autocage", lambda m, o, n: [exe, "generate", m, "-o", o, "--faces", str(n),
+                                                     "--no-check", *args.extra], ".obj")]
+    if args.baseline:
+        base = os.path.join(args.baseline, "bin", "autocage")
+        base = base if os.path.exists(base) else os.path.join(args.baseline, "autocage")
+        programs.append(Program("baseline", lambda m, o, n: [base, "generate", m, "-o", o, "--faces",
+                                                             str(n), "--no-check"], ".obj"))
+    ratios = {}
+    if os.path.exists(wrapper):
+        programs.append(Program("alpha wrap", lambda m, o, n: [
+            wrapper, m, o, "--alpha-ratio", f"{ratios[(m, n)]:.6g}", "--offset-ratio",
+            f"{30 * ratios[(m, n)]:.6g}"], ".off"))
+    if os.path.exists(lazycage):
+        programs.append(Program("lazy_cage", lambda m, o, n: [lazycage, m, o, "--faces", str(n),
+                                                              "--qslim", "--grid", "64"], ".obj"))
+    cache = {}
+    if args.alpha_cache and os.path.exists(args.alpha_cache):
+        cache = json.load(open(args.alpha_cache))
+    print(f"Same face count: {', '.join(p.name for p in programs)} "
+          f"({os.cpu_count()} cores, OMP_NUM_THREADS={os.environ.get('OMP_NUM_THREADS', 'unset')}, "
+          f"load average {os.getloadavg()[0]:.1f} at the start, median of {args.repeat} runs, "
+          f"taking turns; `generate` options: {' '.join(args.extra) or 'none'})\n")
+    all_valid = True
+    with tempfile.TemporaryDirectory() as tmp:
+        for n in args.budgets:
+            results = {}  # (model, program) -> (measures, valid, seconds) or an error text
+            for m in models:
+                if os.path.exists(wrapper):
+                    ratios[(m, n)] = bisect_alpha(wrapper, m, n, tmp, cache)
+                times = {p.name: [] for p in programs}
+                outs = {}
+                for k in range(args.repeat):
+                    order = programs if k % 2 == 0 else programs[::-1]
+                    for p in order:
+                        if p.name == "alpha wrap" and ratios[(m, n)] is None:
+                            continue
+                        out = os.path.join(tmp, p.name.replace(" ", "_") + p.suffix)
+                        run, seconds, _ = run_timed(p.command(m, out, n))
+                        times[p.name].append(seconds)
+                        if run.returncode != 0 and not (p.name == "lazy_cage" and os.path.exists(out)):
+                            outs[p.name] = "FAILED: " + last_line(run.stderr)
+                        elif k == 0:
+                            keep = os.path.join(tmp, "keep_" + p.name.replace(" ", "_") + p.suffix)
+                            os.replace(out, keep)
+                            outs[p.name] = keep
+                for p in programs:
+                    o = outs.get(p.name)
+                    if o is None or o.startswith("FAILED"):
+                        results[(m, p.name)] = o or "not run"
+                        if p.name == "autocage":
+                            all_valid = False
+                        continue
+                    me, valid = check(exe, m, o)
+                    if p.name == "autocage":
+                        all_valid &= valid and me["faces"] == n - n % 2
+                    results[(m, p.name)] = (me, valid, median(times[p.name]))
+            print_budget(n, models, programs, results)
+            sys.stdout.flush()
+    if args.alpha_cache:
+        json.dump(cache, open(args.alpha_cache, "w"), indent=1)
+    return 0 if all_valid else 1
+
+
+def print_budget(n, models, programs, results):
+    print(f"**{n} faces** (each cell: faces, vol / hull, Hausdorff cage->model, min angle deg, "
+          f"max aspect ratio, seconds; `!` marks an invalid cage)\n")
+    print("| model | " + " | ".join(p.name for p in programs) + " |")
+    print("| --- |" + " --- |" * len(programs))
+    columns = {p.name: [] for p in programs}
+    for m in models:
+        cells = []
+        for p in programs:
+            r = results[(m, p.name)]
+            if isinstance(r, str):
+                cells.append(r)
+                continue
+            me, valid, seconds = r
+            columns[p.name].append((me, seconds))
+            cells.append(f"{me['faces']}, {fmt(me['hull_volume_ratio'])}, "
+                         f"{fmt(me['hausdorff_cage_to_model'], 4)}, {fmt(me['min_angle_deg'], 1)}, "
+                         f"{fmt(me['max_aspect_ratio'], 1)}, {seconds:.3f}{'' if valid else ' !'}")
+        print(f"| {os.path.splitext(os.path.basename(m))[0]} | " + " | ".join(cells) + " |")
+    cells = []
+    for p in programs:
+        c = columns[p.name]
+        if not c:
+            cells.append("")
+            continue
+        get = lambda key: median([me[key] for me, _ in c])
+        cells.append(f"{fmt(get('hull_volume_ratio'))}, {fmt(get('hausdorff_cage_to_model'), 4)}, "
+                     f"{fmt(get('min_angle_deg'), 1)}, {fmt(get('max_aspect_ratio'), 1)}, "
+                     f"{median([s for _, s in c]):.3f}")
+    print("| median | " + " | ".join(cells) + " |")
+    if "alpha wrap" in columns and columns["alpha wrap"] and columns["autocage"]:
+        ours = median([s for _, s in columns["autocage"]])
+        theirs = median([s for _, s in columns["alpha wrap"]])
+        print(f"\nratio of median seconds, autocage / alpha wrap: {ours / theirs:.2f}")
+    print()
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--faces", type=int, default=300)
+    ap.add_argument("--equal-faces", action="store_true",
+                    help="compare the programs at the same face counts (see above)")
+    ap.add_argument("--budgets", type=int, nargs="+", default=[100, 300, 1000])
+    ap.add_argument("--models", nargs="+", metavar="MODEL", help="these model files (--equal-faces)")
+    ap.add_argument("--repeat", type=int, default=1, help="runs of each program (--equal-faces)")
+    ap.add_argument("--baseline", help="another build of autocage to compare with (--equal-faces)")
+    ap.add_argument("--lazycage", help="lazy_cage's executable (--equal-faces)")
+    ap.add_argument("--alpha-cache", help="a JSON file that keeps the bisected alphas between runs")
     ap.add_argument("--build", default=os.environ.get("BUILD_DIR", os.path.join(ROOT, "build")))
     ap.add_argument("extra", nargs="*", help="more options for autocage generate")
     args = ap.parse_args()
     exe = os.path.join(args.build, "bin", "autocage")
+    if args.equal_faces:
+        return equal_faces(args, exe)
     wrapper = os.path.join(args.build, "bin", "autocage_alpha_wrap")
     if not os.path.exists(wrapper):
         wrapper = None

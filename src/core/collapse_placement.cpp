@@ -456,4 +456,36 @@ CollapsePlacement solve_collapse_placement(const std::vector<PlacementPlane>& pl
   return best;
 }
 
+bool hull_collapse_point(const std::vector<Vec3>& V, const std::vector<Tri>& F,
+                         const std::vector<int>& around, const int (&shared)[2], int u, int v,
+                         double scale, Vec3* w) {
+  std::vector<PlacementPlane> face_planes(around.size());
+  std::vector<char> has(around.size());
+  for (size_t i = 0; i < around.size(); ++i) {
+    const Tri& t = F[around[i]];
+    const Vec3 n = (V[t[1]] - V[t[0]]).cross(V[t[2]] - V[t[0]]);
+    const double len = n.norm();
+    has[i] = len > 0;
+    if (len > 0) face_planes[i] = {n / len, (n / len).dot(V[t[0]])};
+  }
+  const Vec3 mid = 0.5 * (V[u] + V[v]);
+  std::vector<PlacementPlane> planes;
+  std::vector<int> plane_faces;
+  Vec3 g;
+  double old_volume_part;
+  collapse_program(
+      V, F, around, shared, u, v, mid, scale,
+      [&](int f) -> const PlacementPlane* {
+        const size_t i = std::find(around.begin(), around.end(), f) - around.begin();
+        return has[i] ? &face_planes[i] : nullptr;
+      },
+      planes, plane_faces, g, old_volume_part);
+  const double edge = std::max((V[u] - V[v]).norm(), 1e-12 * scale);
+  const Vec3 fallbacks[3] = {V[u], V[v], mid};
+  std::vector<size_t> tight;
+  const CollapsePlacement c = solve_collapse_placement(planes, g, mid, edge, fallbacks, tight);
+  if (c.feasible) *w = c.w;
+  return c.feasible;
+}
+
 }  // namespace autocage

@@ -86,10 +86,15 @@ inline const Vec3& corner(const Mesh& net, const Tri& t, int k, int v, const Vec
 
 double min_face_area(double diagonal) { return 1e-10 * diagonal * diagonal; }
 
+double tan_min_angle(const ContractOptions& options) {
+  return options.min_angle_deg > 0 ? std::tan(std::min(options.min_angle_deg, 89.0) * M_PI / 180)
+                                   : 0.0;
+}
+
 // Does moving vertex v of `net` to p keep its faces well-formed (not degenerate, not flipped
-// by more than ~80 degrees in one move)?
+// by more than ~80 degrees in one move, and with tan_min_angle > 0 no angle below that one's)?
 bool faces_stay_sound(const Mesh& net, const std::vector<int>& faces, int v, const Vec3& p,
-                      double min_area) {
+                      double min_area, double tan_min_angle) {
   for (int f : faces) {
     const Tri& t = net.F[f];
     const Vec3 &a = corner(net, t, 0, v, p), &b = corner(net, t, 1, v, p),
@@ -98,6 +103,7 @@ bool faces_stay_sound(const Mesh& net, const std::vector<int>& faces, int v, con
     const Vec3 n_old = (net.V[t[1]] - net.V[t[0]]).cross(net.V[t[2]] - net.V[t[0]]);
     if (0.5 * n_new.norm() < min_area) return false;
     if (n_new.dot(n_old) < 0.17 * n_new.norm() * n_old.norm()) return false;
+    if (tan_min_angle > 0 && has_angle_below(a, b, c, tan_min_angle)) return false;
   }
   return true;
 }
@@ -172,7 +178,7 @@ VertexChoice choose_move(const Mesh& net, const NetTopology& topo, const Triangl
       }
     } else if (blocker[k] >= 0 && !free) {
       allowed = false;  // a face still too near the model with v at p
-    } else if (!faces_stay_sound(net, faces, v, p, min_area)) {
+    } else if (!faces_stay_sound(net, faces, v, p, min_area, tan_min_angle(options))) {
       allowed = false;
     } else if (!free) {
       // The model triangle that blocked this candidate before usually still does: one pair test
@@ -424,6 +430,7 @@ void reset_cache(ContractCache& cache, const Mesh& net, const NetTopology& topol
   cache.clearance = clearance;
   cache.diagonal = diagonal;
   cache.collision = options.collision;
+  cache.min_angle_deg = options.min_angle_deg;
   const bool attract = cache.attraction > 0;
   cache.self = TriangleBvh();
   cache.closest.assign(attract ? n : 0, Vec3::Zero());
@@ -440,7 +447,7 @@ bool cache_fits(const ContractCache& cache, const Mesh& net, const NetTopology& 
   return cache.model == &model && cache.topology == &topology && cache.at.size() == net.V.size() &&
          cache.alpha == options.alpha && cache.attraction == options.attraction_or_default() &&
          cache.clearance == clearance && cache.diagonal == diagonal &&
-         cache.collision == options.collision;
+         cache.collision == options.collision && cache.min_angle_deg == options.min_angle_deg;
 }
 
 }  // namespace

@@ -41,6 +41,9 @@ struct ContractOptions {
   std::optional<int> max_iter =
       std::nullopt;  // cap on iterations over all deltas. Unset: automatic.
   Collision collision = Collision::Strict;
+  // No move may make an angle of a triangle smaller than this, in degrees (0: no such test; the
+  // strict mode's joint check does not look at angles).
+  double min_angle_deg = 0;
 
   double attraction_or_default() const { return attraction.value_or(kDefaultAttraction); }
   int max_iter_or_default() const { return max_iter.value_or(kDefaultMaxIter); }
@@ -86,7 +89,7 @@ struct ContractCache {
   // What the entries depend on besides positions.
   const TriangleBvh* model = nullptr;
   const NetTopology* topology = nullptr;
-  double step = 0, alpha = 0, attraction = 0, clearance = 0, diagonal = 0;
+  double step = 0, alpha = 0, attraction = 0, clearance = 0, diagonal = 0, min_angle_deg = 0;
   Collision collision = Collision::Strict;
 };
 

@@ -273,17 +273,6 @@ class Decimator {
     return false;
   }
 
-  // Is an angle of triangle (a, b, c) below the minimum? (alpha < min, both in [0, pi) with min
-  // acute, is cos alpha > 0 and tan alpha < tan min: no inverse trigonometry.)
-  bool has_small_angle(const Vec3& a, const Vec3& b, const Vec3& c) const {
-    auto small = [&](const Vec3& p, const Vec3& q, const Vec3& r) {
-      const Vec3 e = q - p, f = r - p;
-      const double dot = e.dot(f);
-      return dot > 0 && e.cross(f).norm() < tan_min_angle_ * dot;
-    };
-    return small(a, b, c) || small(b, c, a) || small(c, a, b);
-  }
-
   // An edge that cannot collapse now waits, off the queue, until its neighbourhood changes.
   // A parked edge may keep a proof that it cannot collapse: two faces of its star whose planes
   // face apart with nothing outside both (see push()). While neither face changes, the proof holds
@@ -368,42 +357,12 @@ class Decimator {
     }
     std::vector<PlacementPlane>& planes = s.planes;
     std::vector<int>& plane_faces = s.plane_faces;
-    planes.clear();
-    plane_faces.clear();
-    Vec3 g = Vec3::Zero();  // gradient of the volume in w: sum over the new fan of (a x b) / 6
-    double old_volume_part = 0;
-    // Volumes are taken about the edge's midpoint, not the origin: far from the origin the terms
-    // would be huge and their difference lost to rounding.
-    for (int f : s.around) {
-      const Tri& t = F_[f];
-      const Vec3 &a = V_[t[0]], &b = V_[t[1]], &c = V_[t[2]];
-      if (has_plane_[f]) {
-        const PlacementPlane& plane = face_plane_[f];
-        bool duplicate = false;
-        for (const PlacementPlane& p : planes) {
-          if (std::abs(p.d - plane.d) < 1e-9 * scale_ && p.n.dot(plane.n) > 1 - 1e-10) {
-            duplicate = true;
-            break;
-          }
-        }
-        if (!duplicate) {
-          planes.push_back(plane);
-          plane_faces.push_back(f);
-        }
-      }
-      const Vec3 am = a - mid, bm = b - mid, cm = c - mid;
-      old_volume_part += am.dot(bm.cross(cm)) / 6.0;
-      if (f == s.shared[0] || f == s.shared[1]) continue;
-      // The face survives with u or v replaced by w: volume term (w, p, q) = w . (p x q) / 6,
-      // with p and q the corners after w's in the face's order.
-      if (t[0] == u || t[0] == v) {
-        g += bm.cross(cm) / 6.0;
-      } else if (t[1] == u || t[1] == v) {
-        g += cm.cross(am) / 6.0;
-      } else {
-        g += am.cross(bm) / 6.0;
-      }
-    }
+    Vec3 g;  // gradient of the volume in w
+    double old_volume_part;
+    collapse_program(
+        V_, F_, s.around, s.shared, u, v, mid, scale_,
+        [&](int f) { return has_plane_[f] ? &face_plane_[f] : nullptr; }, planes, plane_faces, g,
+        old_volume_part);
     const double edge = (V_[u] - V_[v]).norm();
     const double scale = std::max(edge, 1e-12 * scale_);
     // Two planes facing apart leave nothing outside both: with n_j ~ -n_i, n_i . w >= d_i and
@@ -470,7 +429,9 @@ class Decimator {
       const Vec3& a2 = old[2] == u ? old_u : V_[old[2]];
       const Vec3 n_old = (a1 - a0).cross(a2 - a0);
       if (n_new.dot(n_old) <= 0) return refuse(stats_.refused_shape);
-      if (has_small_angle(V_[t[0]], V_[t[1]], V_[t[2]])) return refuse(stats_.refused_shape);
+      if (has_angle_below(V_[t[0]], V_[t[1]], V_[t[2]], tan_min_angle_)) {
+        return refuse(stats_.refused_shape);
+      }
     }
     // On a flat star no new face flipped, so the fan is the cone from w over the star's boundary
     // loop with every triangle turning the same way in the plane: w sees the whole loop, and the

@@ -46,4 +46,15 @@ double solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
 double box_box_distance_sq(const Aabb& a, const Aabb& b);
 double point_box_distance_sq(const Vec3& p, const Aabb& b);
 
+/// Is an angle of triangle (a, b, c) below the acute angle whose tangent is tan_min? (alpha < min,
+/// both in [0, pi), is cos alpha > 0 and tan alpha < tan min: no inverse trigonometry.)
+inline bool has_angle_below(const Vec3& a, const Vec3& b, const Vec3& c, double tan_min) {
+  auto small = [&](const Vec3& p, const Vec3& q, const Vec3& r) {
+    const Vec3 e = q - p, f = r - p;
+    const double dot = e.dot(f);
+    return dot > 0 && e.cross(f).norm() < tan_min * dot;
+  };
+  return small(a, b, c) || small(b, c, a) || small(c, a, b);
+}
+
 }  // namespace autocage

@@ -263,6 +263,13 @@ std::vector<Entry> make_table() {
       "strict: triangles kept at clearance, no self-intersection; paper: net edges must not "
       "cross model faces",
       [](PipelineOptions& o) -> Collision& { return o.contract.collision; }));
+  t.push_back(choice_option<Decimation>(
+      "decimation", {{"hull", Decimation::Hull}, {"model", Decimation::Model}}, "a decimation",
+      {kBudget, Stage::Net, with_budget},
+      "how the face budget is reached: hull, progressive hulls from the shell's contracted net "
+      "(each collapse contains the cage it had); model, collapses tested against the model, "
+      "from the shell itself (tighter, slower)",
+      [](PipelineOptions& o) -> Decimation& { return o.decimation; }));
   t.push_back(auto_option<int>(
       "decimate-batch", 1, 1000000, {kBudget, Stage::Decimate, with_budget},
       "edge collapses per step of the decimation to the budget (1: one at a time; auto: about "

@@ -101,11 +101,18 @@ NetSource net_source(const PipelineOptions& options) {
   return options.faces > 0 ? NetSource::Shell : NetSource::Hull;
 }
 
+bool decimates_the_shell(const PipelineOptions& options) {
+  return options.decimation == Decimation::Model && options.faces > 0 &&
+         net_source(options) == NetSource::Shell;
+}
+
 std::vector<Stage> stage_path(const PipelineOptions& options) {
   std::vector<Stage> path = {Stage::Model, Stage::Bv, Stage::Tree, Stage::Hull};
   if (net_source(options) == NetSource::Shell) path.push_back(Stage::Shell);
-  path.push_back(Stage::Net);
-  path.push_back(Stage::Contract);
+  if (!decimates_the_shell(options)) {
+    path.push_back(Stage::Net);
+    path.push_back(Stage::Contract);
+  }
   if (options.faces > 0) {
     path.push_back(Stage::Decimate);
     path.push_back(Stage::Flip);
@@ -150,6 +157,8 @@ ContractOptions settle_options(const PipelineOptions& options) {
   ContractOptions c = contraction_options(options);
   c.max_iter = options.settle_iterations;
   c.step = std::max(c.min_step, 0.5 * c.step);
+  // The model-aware decimation's cage has no sliver; settling keeps it so.
+  if (options.decimation == Decimation::Model) c.min_angle_deg = options.min_angle_deg;
   return c;
 }
 
@@ -173,6 +182,14 @@ DecimateOptions decimate_options(const PipelineOptions& options, int faces) {
   d.faces = faces;
   d.min_angle_deg = options.min_angle_deg;
   return d;
+}
+
+ModelDecimateOptions model_decimate_options(const PipelineOptions& options) {
+  ModelDecimateOptions m;
+  m.faces = options.faces;
+  m.clearance = options.clearance;
+  m.min_angle_deg = options.min_angle_deg;
+  return m;
 }
 
 int decimate_batch(const PipelineOptions& options, int collapses) {
@@ -295,7 +312,11 @@ PipelineState Pipeline::advance(const PipelineState& from, StepReport& report) {
       }
       break;
     case Stage::Shell:
-      make_net(s, report);
+      if (decimates_the_shell(options_)) {
+        decimate_once(s, report);
+      } else {
+        make_net(s, report);
+      }
       break;
     case Stage::Net:
       contract_once(s, report);
@@ -310,7 +331,7 @@ PipelineState Pipeline::advance(const PipelineState& from, StepReport& report) {
       }
       break;
     case Stage::Decimate:
-      if (work_.decimation && !work_.decimation->done()) {
+      if (work_.decimating()) {
         decimate_once(s, report);
       } else {
         flip(s, report);
@@ -430,6 +451,7 @@ void Pipeline::contract_once(PipelineState& s, StepReport& report) {
 }
 
 void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
+  const bool model_aware = options_.decimation == Decimation::Model;
   if (s.stage != Stage::Decimate) {
     // The first step: the check's hull of the model is made meanwhile on the core the
     // decimation leaves idle.
@@ -438,23 +460,45 @@ void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
                        return model_hull_volume(*model);
                      }).share();
     }
-    s.decimate_from = static_cast<int>(s.cage->F.size());
-    work_.decimation =
-        std::make_unique<CageDecimation>(*s.cage, decimate_options(options_, options_.faces));
+    const Mesh& from = s.stage == Stage::Shell ? *s.shell : *s.cage;
+    s.decimate_from = static_cast<int>(from.F.size());
+    if (model_aware) {
+      work_.model_decimation = std::make_unique<ModelDecimation>(
+          from, *bvh_, model_decimate_options(options_), diagonal_);
+    } else {
+      work_.decimation =
+          std::make_unique<CageDecimation>(from, decimate_options(options_, options_.faces));
+    }
+    if (!s.cage) s.cage = s.stage == Stage::Shell ? s.shell : s.cage;
   }
   s.stage = Stage::Decimate;
   s.cage_distances = nullptr;
-  CageDecimation& d = *work_.decimation;
-  if (d.done()) {
-    report.summary = format("decimate: %d faces, within the budget of %d: no collapse needed",
-                            d.faces(), options_.faces);
+  if (!work_.decimating()) {
+    report.summary = format("decimate: %zu faces, within the budget of %d: no collapse needed",
+                            s.cage->F.size(), options_.faces);
     return;
   }
-  report.collapses = d.step(decimate_batch(options_, (s.decimate_from - options_.faces) / 2));
-  s.cage = std::make_shared<const Mesh>(d.mesh());
-  s.decimate_stats = d.stats();
-  report.summary = format("decimate: %d faces (%d collapses in this step, %d in all)", d.faces(),
-                          report.collapses, s.decimate_stats.collapses);
+  const int batch = decimate_batch(options_, (s.decimate_from - options_.faces) / 2);
+  if (model_aware) {
+    ModelDecimation& d = *work_.model_decimation;
+    report.collapses = d.step(batch);
+    s.cage = std::make_shared<const Mesh>(d.mesh());
+    s.model_decimate_stats = d.stats();
+    const ModelDecimateStats& m = d.stats();
+    s.decimate_stats = DecimateStats{};
+    s.decimate_stats.collapses = m.collapses;
+    s.decimate_stats.refused_shape = m.refused_shape;
+    s.decimate_stats.refused_crossing = m.refused_crossing;
+    s.decimate_stats.refused = m.refused_link + m.refused_shape + m.refused_crossing +
+                               m.refused_clearance + m.refused_swept;
+  } else {
+    CageDecimation& d = *work_.decimation;
+    report.collapses = d.step(batch);
+    s.cage = std::make_shared<const Mesh>(d.mesh());
+    s.decimate_stats = d.stats();
+  }
+  report.summary = format("decimate: %zu faces (%d collapses in this step, %d in all)",
+                          s.cage->F.size(), report.collapses, s.decimate_stats.collapses);
 }
 
 void Pipeline::flip(PipelineState& s, StepReport& report) const {

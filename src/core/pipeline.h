@@ -17,6 +17,7 @@
 #include "core/check.h"
 #include "core/contract.h"
 #include "core/decimate.h"
+#include "core/decimate_to_model.h"
 #include "core/flip.h"
 #include "core/mesh.h"
 #include "core/net.h"
@@ -46,31 +47,41 @@ enum class NetSource {
   Shell,  // the model's offset shell (shell.h), decimated to a net: it starts in the concavities
 };
 
+/// How the face budget is reached.
+enum class Decimation {
+  Hull,   // progressive hulls (decimate.h): each collapse contains the cage it had; from the
+          // contracted net
+  Model,  // collapses tested against the model (decimate_to_model.h): they may move inward;
+          // from the shell itself when the net would come from the shell
+};
+
 /// Everything a run depends on. Each field belongs to the stage it first affects (the option
 /// table in options.cpp names it, and drops the states of that stage and after when it changes);
 /// the first three are read by several stages.
 struct PipelineOptions {
+  // Read by several stages.
   double clearance = 0.0025;   // least cage-model distance, relative to the model's bbox diagonal:
                                // the hull is grown by twice it, the shell keeps 1.5 times it, and
-                               // no contraction move or flip comes nearer
+                               // no contraction move, collapse or flip comes nearer
   int faces = 0;               // face budget of the cage (0: the contracted net is the cage)
   double min_angle_deg = 3.0;  // no collapse or flip may make a triangle with a smaller angle
 
-  BvOptions bv;                        // bv
-  BvTreeOptions tree;                  // tree
-  NetSource source = NetSource::Auto;  // shell or net
-  ShellOptions shell;                  // shell; its offset is at least 1.5 x clearance, and its
-                                       // max_components, unset, is chosen by the budget
-  std::optional<int> shell_faces =
-      std::nullopt;          // net from the shell: unset, 4 x the budget, >= 1200
-  NetOptions net;            // net from the hull
-  ContractOptions contract;  // contract; unset attraction and max_iter are chosen by
-                             // the net (contraction_options())
-  std::optional<int> decimate_batch =
-      std::nullopt;           // decimate: collapses per step (unset: about 20 steps)
-  int settle_iterations = 6;  // settle: most contraction iterations (0: no settle)
-  bool validate = true;       // cage: run every check of check.h on it
-  bool measure = false;       // cage: also measure its distances to the model
+  // Each stage's own, in pipeline order.
+  BvOptions bv;
+  BvTreeOptions tree;
+  NetSource source = NetSource::Auto;  // shell or hull: where the net comes from
+  // The shell's offset is at least 1.5 x clearance, and max_components, unset, is chosen by the
+  // budget.
+  ShellOptions shell;
+  std::optional<int> shell_faces;  // the net from the shell (unset: 4 x the budget, >= 1200)
+  NetOptions net;                  // the net from the hull
+  // Unset attraction and max_iter are chosen by the net (contraction_options()).
+  ContractOptions contract;
+  Decimation decimation = Decimation::Hull;
+  std::optional<int> decimate_batch;  // collapses per step (unset: about 20 steps)
+  int settle_iterations = 6;          // most iterations of the settle (0: none)
+  bool validate = true;               // the cage stage runs every check of check.h
+  bool measure = false;               // and measures the cage's distances to the model
 };
 
 /// The attraction an unset ContractOptions::attraction means. The hull's net starts far out,
@@ -104,6 +115,10 @@ int shell_net_faces(const PipelineOptions& options);
 ShellOptions shell_options(const PipelineOptions& options);
 /// The decimations' options toward `faces` faces.
 DecimateOptions decimate_options(const PipelineOptions& options, int faces);
+/// The model-aware decimation's options toward the budget.
+ModelDecimateOptions model_decimate_options(const PipelineOptions& options);
+/// Whether the model-aware decimation starts from the shell itself (no net, no contraction).
+bool decimates_the_shell(const PipelineOptions& options);
 /// The collapses per decimate step: decimate_batch, or for `collapses` in all about 20 steps.
 int decimate_batch(const PipelineOptions& options, int collapses);
 
@@ -122,10 +137,11 @@ struct PipelineState {
   // cage found them (a contraction with attraction does); null otherwise.
   std::shared_ptr<const std::vector<double>> cage_distances;
   ContractState contract;        // Stage::Contract's bookkeeping (its net and cache not kept)
-  DecimateStats decimate_stats;  // Stage::Decimate's so far
-  int decimate_from = 0;         // faces before the decimation
-  FlipStats flip_stats;          // Stage::Flip
-  ContractState settle;          // Stage::Settle's bookkeeping (its net and cache not kept)
+  DecimateStats decimate_stats;  // Stage::Decimate's so far (the collapses of either decimation)
+  ModelDecimateStats model_decimate_stats;  // and the model-aware one's own figures
+  int decimate_from = 0;                    // faces before the decimation
+  FlipStats flip_stats;                     // Stage::Flip
+  ContractState settle;  // Stage::Settle's bookkeeping (its net and cache not kept)
   std::shared_ptr<const CageCheck> check;  // Stage::Cage, when validated
 };
 
@@ -196,6 +212,10 @@ class Pipeline {
   struct Work {
     ContractCache contract, settle;
     std::unique_ptr<CageDecimation> decimation;
+    std::unique_ptr<ModelDecimation> model_decimation;
+    bool decimating() const {
+      return (decimation && !decimation->done()) || (model_decimation && !model_decimation->done());
+    }
   };
   PipelineState advance(const PipelineState& from, StepReport& report);
   // The stages; each fills s and report.summary.

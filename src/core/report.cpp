@@ -108,6 +108,18 @@ void add_details(const Pipeline& pipeline, Stage stage, const PipelineState& s, 
       e["refused_shape"] = s.decimate_stats.refused_shape;
       e["refused_crossing"] = s.decimate_stats.refused_crossing;
       e["added_volume"] = s.decimate_stats.added_volume;
+      if (pipeline.options().decimation == Decimation::Model) {
+        const ModelDecimateStats& m = s.model_decimate_stats;
+        e["hull_collapses"] = m.hull_collapses;
+        e["placements_tried"] = m.attempts;
+        e["refused"] = {{"link", m.refused_link},
+                        {"shape", m.refused_shape},
+                        {"crossing", m.refused_crossing},
+                        {"clearance", m.refused_clearance},
+                        {"swept", m.refused_swept}};
+        e["stuck"] = m.stuck;
+        e["unbounded"] = m.unbounded;
+      }
       break;
     case Stage::Flip:
       e["flips"] = s.flip_stats.flips;

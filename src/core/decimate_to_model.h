@@ -1,0 +1,85 @@
+// Coarsening a valid cage to a face budget by edge collapses that consult the model: a collapse
+// may move the cage inward, toward the model, as long as the cage stays valid around it. Stepped
+// batch by batch (begin, step, done), or run to the end by decimate_to_model.
+#pragma once
+
+#include <memory>
+
+#include "core/bvh.h"
+#include "core/mesh.h"
+
+namespace autocage {
+
+struct ModelDecimateOptions {
+  int faces = 0;               // target face count (a closed cage has an even count: an odd
+                               // budget gives one face fewer)
+  double clearance = 0.0025;   // least distance of a new face from the model, relative to the
+                               // model's bbox diagonal
+  double min_angle_deg = 3.0;  // no collapse may create a triangle with a smaller angle
+  // Distance from the model that the placement aims at, relative to the diagonal: the quadrics
+  // are of the planes tangent to the model's offset surface at that distance (0: twice the
+  // clearance).
+  double target = 0;
+  // The quadric's minimum is moved back to within this many edge lengths of the edge's midpoint
+  // (no spike along a thin wedge of planes).
+  double reach = 1.0;
+  // The highest lift of a placement, in clearances, until every edge waits above the budget.
+  double max_lift = 4.0;
+  // Weight, against the quadric's error, of the fan's bulge across a concavity (see
+  // decimate_to_model.cpp), which the quadric does not see.
+  double bulge = 4.0;
+};
+
+struct ModelDecimateStats {
+  int collapses = 0;
+  int hull_collapses = 0;     // of those, at the progressive hull's placement
+  int attempts = 0;           // placements tested
+  int refused_link = 0;       // edges whose collapse would break manifoldness
+  int refused_shape = 0;      // placements refused: a new triangle would turn over or be a sliver
+  int refused_crossing = 0;   // a new triangle would meet the rest of the cage
+  int refused_clearance = 0;  // a new triangle would come within the clearance of the model
+  int refused_swept = 0;      // a piece of the model would be left outside the cage
+  int stuck = 0;              // edges with no placement left (they wait until their star changes)
+  bool unbounded = false;     // every edge waited above the budget once: lifts and the
+                              // progressive hull then went as far as they could
+};
+
+/// The collapses in progress (not copyable; mesh() gives the cage as it is).
+class ModelDecimation {
+ public:
+  /// `cage`: closed, manifold, outward, valid around the model of `model` (whose bbox diagonal is
+  /// `diagonal`) and at least the clearance away from it. The BVH must outlive the decimation.
+  ModelDecimation(const Mesh& cage, const TriangleBvh& model, const ModelDecimateOptions& options,
+                  double diagonal);
+  ~ModelDecimation();
+  ModelDecimation(ModelDecimation&&) noexcept;
+  ModelDecimation& operator=(ModelDecimation&&) noexcept;
+
+  /// Makes up to `max_collapses` collapses, cheapest first; returns how many it made (0: done).
+  int step(int max_collapses);
+  /// The budget is met, or no collapse is allowed.
+  bool done() const;
+  int faces() const;
+  /// The cage as it is now: closed, manifold, outward, valid around the model.
+  Mesh mesh() const;
+  const ModelDecimateStats& stats() const;
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Collapses edges of `cage` until it has `options.faces` faces (or one fewer for an odd budget)
+/// or no collapse is allowed. Each collapse replaces the faces around the edge's ends by a fan
+/// around a new vertex; it is made only if the fan keeps the clearance from the model, meets no
+/// other face of the cage, keeps the cage manifold, flips no face, creates no sliver, and leaves
+/// no piece of the model outside the cage. The new vertex is placed where the fan best follows
+/// the model's offset surface (the quadrics of its tangent planes, Garland and Heckbert 1997),
+/// within `options.reach` edge lengths of the edge, or lifted outward from there; the progressive
+/// hull's placement (decimate.h), which contains the old cage, is the last resort, so the budget
+/// is met wherever the progressive hull would meet it.
+Mesh decimate_to_model(const Mesh& cage, const TriangleBvh& model,
+                       const ModelDecimateOptions& options, double diagonal,
+                       ModelDecimateStats* stats = nullptr);
+
+}  // namespace autocage

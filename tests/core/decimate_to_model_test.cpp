@@ -1,0 +1,204 @@
+#include "core/decimate_to_model.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "core/check.h"
+#include "core/errors.h"
+#include "core/geometry.h"
+#include "core/model_pieces.h"
+#include "core/options.h"
+#include "core/pipeline.h"
+#include "core/shell.h"
+#include "test_meshes.h"
+
+namespace autocage {
+namespace {
+
+Mesh concatenated(const std::vector<Mesh>& parts) {
+  Mesh m;
+  for (const Mesh& p : parts) {
+    const int base = static_cast<int>(m.V.size());
+    m.V.insert(m.V.end(), p.V.begin(), p.V.end());
+    for (const Tri& t : p.F) m.F.push_back({t[0] + base, t[1] + base, t[2] + base});
+  }
+  return m;
+}
+
+// The model's offset shell as the pipeline makes it for a face budget.
+Mesh shell_of(const Mesh& model, const TriangleBvh& bvh, int faces) {
+  PipelineOptions o;
+  o.faces = faces;
+  return offset_shell(bvh, bounding_box(model.V).diagonal(), shell_options(o));
+}
+
+CageCheck check_at_clearance(const Mesh& model, const Mesh& cage, double clearance) {
+  CheckOptions c;
+  c.clearance = 0.999 * clearance;  // relative; a hair less for rounding
+  c.cage_samples = 2000;
+  return check_cage(model, cage, c);
+}
+
+TEST(ModelPieces, JoinsCornersAtTheSamePlaceAndFindsPiecesThatFit) {
+  // Two triangles of a soup meeting at a corner (own vertices, same position), and a third apart.
+  Mesh soup;
+  soup.V = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 0, 0}, {2, 0, 0},
+            {1, 1, 0}, {5, 5, 5}, {6, 5, 5}, {5, 6, 5}};
+  soup.F = {{0, 1, 2}, {3, 4, 5}, {6, 7, 8}};
+  const ModelPieces pieces(soup);
+  EXPECT_EQ(pieces.count(), 2);
+  int seen = 0;
+  Aabb around_far;
+  around_far.extend(Vec3(4, 4, 4));
+  around_far.extend(Vec3(7, 7, 6));
+  pieces.for_each_inside(around_far, [&](int v) {
+    EXPECT_EQ(v, 6);
+    ++seen;
+    return true;
+  });
+  EXPECT_EQ(seen, 1);
+  // A box that holds only part of a piece finds none.
+  Aabb part;
+  part.extend(Vec3(-1, -1, -1));
+  part.extend(Vec3(1.5, 2, 1));
+  seen = 0;
+  pieces.for_each_inside(part, [&](int) { return ++seen, true; });
+  EXPECT_EQ(seen, 0);
+}
+
+TEST(DecimateToModel, TheBunnysShellToExactlyTheBudget) {
+  const Mesh bunny = test::read_asset("bunny.obj");
+  const TriangleBvh bvh(bunny);
+  const double diagonal = bounding_box(bunny.V).diagonal();
+  const Mesh shell = shell_of(bunny, bvh, 300);
+  ModelDecimateOptions o;
+  o.faces = 300;
+  ModelDecimateStats stats;
+  const Mesh cage = decimate_to_model(shell, bvh, o, diagonal, &stats);
+  EXPECT_EQ(cage.F.size(), 300u);
+  const CageCheck c = check_at_clearance(bunny, cage, o.clearance);
+  EXPECT_TRUE(c.valid()) << c.reason;
+  EXPECT_GT(stats.collapses, 0);
+  // It moves inward: tighter than the shell it started from, and than the progressive hull's
+  // decimation of that shell.
+  DecimateOptions h;
+  h.faces = 300;
+  const Mesh hull = decimate_cage(shell, h);
+  EXPECT_LT(signed_volume(cage), signed_volume(shell));
+  EXPECT_LT(signed_volume(cage), signed_volume(hull));
+}
+
+TEST(DecimateToModel, StepsInBatchesEndWhereTheDriverEnds) {
+  const Mesh cow = test::read_asset("cow.off");
+  const TriangleBvh bvh(cow);
+  const double diagonal = bounding_box(cow.V).diagonal();
+  const Mesh shell = shell_of(cow, bvh, 200);
+  ModelDecimateOptions o;
+  o.faces = 200;
+  const Mesh whole = decimate_to_model(shell, bvh, o, diagonal);
+  ModelDecimation d(shell, bvh, o, diagonal);
+  int steps = 0, before = d.faces();
+  while (!d.done()) {
+    const int made = d.step(50);
+    ASSERT_GT(made, 0);
+    EXPECT_LE(made, 50);
+    EXPECT_EQ(d.faces(), before - 2 * made);
+    before = d.faces();
+    ++steps;
+  }
+  EXPECT_GT(steps, 1);
+  EXPECT_EQ(d.step(50), 0);
+  const Mesh stepped = d.mesh();
+  EXPECT_EQ(stepped.V, whole.V);
+  EXPECT_EQ(stepped.F, whole.F);
+  EXPECT_EQ(d.stats().collapses, (static_cast<int>(shell.F.size()) - 200) / 2);
+}
+
+TEST(DecimateToModel, ASmallPieceNearTheSurfaceStaysInside) {
+  // A ball with a small separate ball just off its surface, inside the shell: collapses that
+  // sink the cage toward the big ball must not pass over the small one, which the clearance
+  // tests alone would allow (nothing of the cage comes near it).
+  const Mesh big = test::make_uv_sphere(Vec3::Zero(), 1.0, 24);
+  const Mesh small = test::make_uv_sphere(Vec3(0, 0, 1.06), 0.02, 6);
+  const Mesh model = concatenated({big, small});
+  const TriangleBvh bvh(model);
+  const double diagonal = bounding_box(model.V).diagonal();
+  const Mesh shell = shell_of(model, bvh, 100);
+  ModelDecimateOptions o;
+  o.faces = 100;
+  ModelDecimateStats stats;
+  const Mesh cage = decimate_to_model(shell, bvh, o, diagonal, &stats);
+  EXPECT_EQ(cage.F.size(), 100u);
+  const CageCheck c = check_at_clearance(model, cage, o.clearance);
+  EXPECT_TRUE(c.valid()) << c.reason;
+  EXPECT_EQ(c.vertices_outside, 0);
+}
+
+TEST(DecimateToModel, ManySeparatePiecesStillGetTheBudget) {
+  PipelineOptions o;
+  o.faces = 300;
+  o.decimation = Decimation::Model;
+  Pipeline p(test::make_ball_lattice(3, 3.0), o);
+  p.run();
+  ASSERT_TRUE(p.done());
+  const CageCheck c = check_cage(p.model(), *p.state().cage);
+  EXPECT_TRUE(c.valid()) << c.reason;
+  EXPECT_EQ(c.faces, 300);
+}
+
+TEST(DecimateToModel, TheSettledCageKeepsItsAngles) {
+  // The decimation creates no angle below 3 degrees, and the settle after it makes none alone
+  // (a move that would is refused; two neighbours moving together still may, a little).
+  PipelineOptions o;
+  o.faces = 300;
+  o.decimation = Decimation::Model;
+  Pipeline p(test::read_asset("cow.off"), o);
+  p.run();
+  const CageCheck c = check_cage(p.model(), *p.state().cage);
+  EXPECT_TRUE(c.valid()) << c.reason;
+  EXPECT_GT(c.min_angle_deg, 2.0);
+  EXPECT_LT(c.max_aspect_ratio, 25.0);
+}
+
+TEST(DecimateToModel, TheOptionSelectsThePathAndDropsTheNet) {
+  PipelineOptions a;
+  a.faces = 300;
+  PipelineOptions b = a;
+  set_option(b, "decimation", "model");
+  EXPECT_EQ(b.decimation, Decimation::Model);
+  EXPECT_EQ(get_option(b, "decimation"), "model");
+  EXPECT_THROW(set_option(b, "decimation", "qslim"), OptionError);
+  // The shell itself is decimated: no net between, no contraction.
+  EXPECT_TRUE(decimates_the_shell(b));
+  EXPECT_FALSE(decimates_the_shell(a));
+  const std::vector<Stage> path = stage_path(b);
+  EXPECT_EQ(std::find(path.begin(), path.end(), Stage::Net), path.end());
+  EXPECT_EQ(std::find(path.begin(), path.end(), Stage::Contract), path.end());
+  EXPECT_EQ(stage_names(path), "model, bv, tree, hull, shell, decimate, flip, settle, cage");
+  EXPECT_EQ(first_stage_changed(a, b), Stage::Net);
+  Pipeline p(test::read_asset("hand.off"), b);
+  p.run();
+  std::vector<Stage> made;
+  for (size_t i = 0; i < p.history_size(); ++i) {
+    if (made.empty() || made.back() != p.report(i).stage) made.push_back(p.report(i).stage);
+  }
+  EXPECT_EQ(made, path);
+}
+
+TEST(DecimateToModel, ThePipelinesCagesOfTheAssetsAreValidAtTheBudget) {
+  for (const char* name : {"knot.off", "mushroom.off", "hand.off"}) {
+    PipelineOptions o;
+    o.faces = 100;
+    o.decimation = Decimation::Model;
+    Pipeline p(test::read_asset(name), o);
+    p.run();
+    ASSERT_TRUE(p.done()) << name;
+    const CageCheck c = check_cage(p.model(), *p.state().cage);
+    EXPECT_TRUE(c.valid()) << name << ": " << c.reason;
+    EXPECT_EQ(c.faces, 100) << name;
+  }
+}
+
+}  // namespace
+}  // namespace autocage
