@@ -10,11 +10,14 @@ each model and the table gains its face count, its whole process's wall time and
 to it.
 
 With --models, the given model files are measured instead, a row each; with --repeat R, each
-program runs R times per model and the fastest run is shown. The two programs take turns (ours,
-then alpha wrapping, then the other way round), so that a change in the machine's load falls on
-both, and with R > 1 the ratio of their median times is shown too.
+program runs R times per model and the fastest run is shown. The programs take turns (ours, then
+alpha wrapping, then the other way round), so that a change in the machine's load falls on all,
+and with R > 1 the ratio of their median times is shown too. With --baseline DIR, the autocage of
+another build (DIR/bin/autocage, say the previous commit's) takes its turns as well, and the
+table gains the ratio of our median time to its.
 
 usage: bench/scaling.py [--levels 4] [--faces 300] [--models FILE ...] [--repeat R] [--build DIR]
+                        [--baseline DIR] [-- GENERATE OPTIONS...]
 """
 import argparse
 import json
@@ -132,59 +135,74 @@ def main():
     ap.add_argument("--repeat", type=int, default=1,
                     help="runs of each program per model; the fastest is shown")
     ap.add_argument("--build", default=os.environ.get("BUILD_DIR", os.path.join(ROOT, "build")))
+    ap.add_argument("--baseline", metavar="DIR",
+                    help="another build whose autocage takes turns with ours (ratio of medians)")
+    ap.add_argument("extra", nargs="*", help="more options for autocage generate (after --)")
     args = ap.parse_args()
     exe = os.path.join(args.build, "bin", "autocage")
+    base_exe = os.path.join(args.baseline, "bin", "autocage") if args.baseline else None
     wrapper = os.path.join(args.build, "bin", "autocage_alpha_wrap")
     if not os.path.exists(wrapper):
         wrapper = None
-    stages = ["bv", "tree", "hull", "net", "contract", "cage"]
     aw_columns = ["alpha wrap faces", "alpha wrap s", "ratio (ours/alpha wrap)"] if wrapper else []
     if wrapper and args.repeat > 1:
         aw_columns.append("ratio of medians")
+    if base_exe:
+        aw_columns += ["baseline s", "ratio of medians (ours/baseline)"]
+    # The stages a run with these options takes, from a first run on the smallest model.
     what = "MODEL" if args.models else "BUNNY_k"
-    print(f"`autocage generate {what} --faces {args.faces}` ({os.cpu_count()} cores, "
+    print(f"`autocage generate {what} --faces {args.faces}{''.join(' ' + e for e in args.extra)}` "
+          f"({os.cpu_count()} cores, "
           f"OMP_NUM_THREADS={os.environ.get('OMP_NUM_THREADS', 'unset')}, "
           f"load average {os.getloadavg()[0]:.1f} at the start"
           + (f", best of {args.repeat} runs" if args.repeat > 1 else "") + ")"
           + (f", beside `autocage_alpha_wrap {what}` (CGAL, alpha = diagonal/10, offset = "
-             "diagonal/60, one thread)" if wrapper else "") + "\n")
-    print(f"| {'model' if args.models else 'model faces'} | " + " | ".join(f"{s} s" for s in stages) +
-          " | process wall s | peak memory MB | cage faces | valid |" +
-          "".join(f" {c} |" for c in aw_columns))
-    print("| ---: " * (len(stages) + 5 + len(aw_columns)) + "|")
+             "diagonal/60, one thread)" if wrapper else "")
+          + (f" and the baseline `{base_exe}`" if base_exe else "") + "\n")
+    stages = None
     with tempfile.TemporaryDirectory() as tmp:
         models = ([(os.path.basename(m), m) for m in args.models] if args.models
                   else bunny_levels(args.levels, tmp))
         for label, model in models:
             cage, report = os.path.join(tmp, "cage.obj"), os.path.join(tmp, "report.json")
-            ours = Best([exe, "generate", model, "-o", cage, "--faces", str(args.faces),
-                         "--report", report], tmp, report)
+            generate = ["generate", model, "-o", cage, "--faces", str(args.faces), *args.extra]
+            ours = Best([exe, *generate, "--report", report], tmp, report)
             theirs = Best([wrapper, model, os.path.join(tmp, "wrap.off")], tmp) if wrapper else None
+            base = Best([base_exe, *generate], tmp) if base_exe else None
+            programs = [b for b in (ours, theirs, base) if b]
             for k in range(args.repeat):
-                turn = [ours, theirs] if k % 2 == 0 else [theirs, ours]
-                for b in turn:
-                    if b:
-                        b.once()
+                for b in (programs if k % 2 == 0 else programs[::-1]):
+                    b.once()
             (code, error, wall, peak), r = ours.run, ours.json
-            aw_text = ""
-            if wrapper:
-                aw_code, aw_error, aw_wall, _ = theirs.run
-                if aw_code != 0:
-                    aw_text = f" FAILED: {aw_error} |" + " |" * (len(aw_columns) - 1)
-                else:
-                    aw_faces = read_off_face_count(os.path.join(tmp, "wrap.off"))
-                    aw_text = f" {aw_faces} | {aw_wall:.2f} | {wall / aw_wall:.2f} |"
-                    if args.repeat > 1:
-                        aw_text += f" {ours.median() / theirs.median():.2f} |"
             if code != 0 or r is None:
                 print(f"| {label} | FAILED: {error} |")
                 continue
-            times = [r["stages"].get(s, {}).get("seconds", 0.0) for s in stages]
+            by_name = {e["name"]: e for e in r["stages"]}
+            if stages is None:
+                stages = [e["name"] for e in r["stages"] if e["name"] != "model"]
+                print(f"| {'model' if args.models else 'model faces'} | " +
+                      " | ".join(f"{s} s" for s in stages) +
+                      " | process wall s | peak memory MB | cage faces | valid |" +
+                      "".join(f" {c} |" for c in aw_columns))
+                print("| ---: " * (len(stages) + 5 + len(aw_columns)) + "|")
+            extra_text = ""
+            if wrapper:
+                aw_code, aw_error, aw_wall, _ = theirs.run
+                if aw_code != 0:
+                    extra_text = f" FAILED: {aw_error} |" + " |" * (3 if args.repeat > 1 else 2)
+                else:
+                    aw_faces = read_off_face_count(os.path.join(tmp, "wrap.off"))
+                    extra_text = f" {aw_faces} | {aw_wall:.2f} | {wall / aw_wall:.2f} |"
+                    if args.repeat > 1:
+                        extra_text += f" {ours.median() / theirs.median():.2f} |"
+            if base:
+                extra_text += f" {base.run[2]:.2f} | {ours.median() / base.median():.3f} |"
+            times = [by_name.get(s, {}).get("seconds", 0.0) for s in stages]
             valid = r.get("check", {}).get("valid", False)
-            faces = r["stages"].get("cage", {}).get("faces", "?")
+            faces = r["stages"][-1]["faces"] if r["stages"][-1]["name"] == "cage" else "?"
             print(f"| {label} | " + " | ".join(f"{t:.3f}" for t in times) +
                   f" | {wall:.2f} | {peak / 1024:.0f} | {faces} | {'yes' if valid else 'NO'} |" +
-                  aw_text)
+                  extra_text)
     return 0
 
 
