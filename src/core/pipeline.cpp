@@ -5,6 +5,7 @@
 // progress) belongs to the newest state and lives beside the history, not in it.
 #include "core/pipeline.h"
 
+#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <cstdarg>
@@ -430,6 +431,7 @@ void Pipeline::make_net(PipelineState& s, StepReport& report) {
 }
 
 void Pipeline::contract_once(PipelineState& s, StepReport& report) {
+  assert(s.cage && s.contract.topology);
   ContractState& c = s.contract;
   c.cache = std::move(work_.contract);
   c.net = *s.cage;
@@ -471,6 +473,8 @@ void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
     }
     if (!s.cage) s.cage = s.stage == Stage::Shell ? s.shell : s.cage;
   }
+  // A state in the middle of a decimation is only ever the newest, whose decimation is kept.
+  assert(work_.decimation || work_.model_decimation);
   s.stage = Stage::Decimate;
   s.cage_distances = nullptr;
   if (!work_.decimating()) {
@@ -553,6 +557,7 @@ void Pipeline::settle_once(PipelineState& s, StepReport& report) {
 }
 
 void Pipeline::make_cage(PipelineState& s, StepReport& report) {
+  assert(s.cage);
   s.stage = Stage::Cage;
   work_ = Work{};
   const Mesh& cage = *s.cage;
