@@ -1,0 +1,79 @@
+#include "core/io_common.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+#include "core/errors.h"
+
+namespace autocage {
+
+Mesh finish_mesh(Mesh mesh, const std::string& name) {
+  if (mesh.F.empty()) {
+    throw InputError(name, mesh.V.empty()
+                               ? "no vertices and no faces"
+                               : "no faces (" + std::to_string(mesh.V.size()) + " vertices only)");
+  }
+  bool has_area = false;
+  for (int f = 0; f < static_cast<int>(mesh.F.size()) && !has_area; ++f)
+    has_area = face_area(mesh, f) > 0;
+  if (!has_area)
+    throw InputError(name,
+                     "all " + std::to_string(mesh.F.size()) + " faces are degenerate (zero area)");
+  return mesh;
+}
+
+// It may still grow if the file grows while it is read.
+FileBytes read_file_bytes(const std::string& path) {
+  struct Descriptor {
+    int fd;
+    ~Descriptor() {
+      if (fd >= 0) ::close(fd);
+    }
+  } file{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
+  if (file.fd < 0) throw InputError(path, std::string("cannot open: ") + std::strerror(errno));
+  struct stat info;
+  if (::fstat(file.fd, &info) != 0)
+    throw InputError(path, std::string("cannot read: ") + std::strerror(errno));
+  // One byte more than the size, so that the read which finds the end needs no second buffer.
+  size_t capacity = static_cast<size_t>(std::max<off_t>(info.st_size, 0)) + 1;
+  FileBytes bytes;
+  bytes.data.reset(new char[capacity]);
+  back_at_once(bytes.data.get(), capacity);
+  for (;;) {
+    if (bytes.size == capacity) {
+      capacity *= 2;
+      std::unique_ptr<char[]> larger(new char[capacity]);
+      std::memcpy(larger.get(), bytes.data.get(), bytes.size);
+      bytes.data = std::move(larger);
+    }
+    const ssize_t n = ::read(file.fd, bytes.data.get() + bytes.size, capacity - bytes.size);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw InputError(path, std::string("cannot read: ") + std::strerror(errno));
+    }
+    if (n == 0) break;
+    bytes.size += static_cast<size_t>(n);
+  }
+  return bytes;
+}
+
+void check_writable(const Mesh& mesh) {
+  const long nv = static_cast<long>(mesh.V.size());
+  for (size_t i = 0; i < mesh.V.size(); ++i) {
+    if (!mesh.V[i].allFinite())
+      throw Error("cannot write vertex " + std::to_string(i) + ": non-finite coordinate");
+  }
+  for (size_t f = 0; f < mesh.F.size(); ++f) {
+    for (int v : mesh.F[f]) {
+      if (v < 0 || v >= nv)
+        throw Error("cannot write face " + std::to_string(f) + ": vertex index " +
+                    std::to_string(v) + " out of range");
+    }
+  }
+}
+
+}  // namespace autocage
