@@ -5,17 +5,21 @@
 // fewer than three corners, meshes with no area). It reads the file in one forward pass: the
 // plain 'v' and 'f' lines, nearly all of a real file, are parsed where they stand (text_scan.h's
 // fast path), and any other line is read again by the token-splitting code that owns the error
-// messages. Positions come from std::from_chars, correctly rounded.
-// tinyobjloader is permissive (it reads "nan" or "abc" as 0, skips faces with bad indices) and its
-// number parser is not correctly rounded (about half of the %.17g values written by format_obj
-// come back one ulp off), so each 'v' and 'f' line is validated by us. A triangle 'f' line is
-// taken as it stands (tinyobjloader would pass it on unchanged); tinyobjloader triangulates the
-// faces of more than 3 corners, and sees only those (see triangulate_polygons).
+// messages. Positions are ours, from std::from_chars, correctly rounded.
+//
+// tinyobjloader triangulates the polygons: when our pass has accepted a file with faces of more
+// than three corners, tinyobjloader reads the same bytes, and the mesh's faces are its triangles
+// (it passes triangles on unchanged; a quad is cut along its shorter diagonal, a larger polygon by
+// ear clipping). A file of triangles needs nothing from it. Since it reads the whole file, our
+// pass also refuses the lines it would fail on or be made to over-allocate by (see "Lines
+// tinyobjloader reads"), and it is only trusted as far as its answer agrees with ours: as many
+// vertices, every index in range.
 #include "core/obj_io.h"
 
 #include <tiny_obj_loader.h>
 
-#include <cassert>
+#include <istream>
+#include <streambuf>
 #include <vector>
 
 #include "core/errors.h"
@@ -58,6 +62,26 @@ void check_attribute_index(std::string_view token, const char* what, const std::
     throw InputError(name, std::string(what) + " index " + quote(token) + " is too large", line);
 }
 
+// The indices of an OBJ corner ("v", "v/vt", "v//vn" or "v/vt/vn"), empty ones kept.
+void split_corner(std::string_view corner, std::vector<std::string_view>& parts) {
+  parts.clear();
+  for (;;) {
+    const size_t slash = corner.find('/');
+    parts.push_back(corner.substr(0, slash));
+    if (slash == std::string_view::npos) return;
+    corner.remove_prefix(slash + 1);
+  }
+}
+
+// Checks the texture and normal indices of a corner split by split_corner into at most 3 parts.
+void check_corner_attributes(const std::vector<std::string_view>& parts, const std::string& name,
+                             long line) {
+  // "v//vn" leaves the texture index empty; any other empty index is an error.
+  if (parts.size() >= 2 && !(parts[1].empty() && parts.size() == 3))
+    check_attribute_index(parts[1], "texture", name, line);
+  if (parts.size() == 3) check_attribute_index(parts[2], "normal", name, line);
+}
+
 // The corners of the 'f' line split into `tokens` (the "f" first), as indices into the `vertices`
 // read so far; raises InputError for anything tinyobjloader would misread.
 void read_obj_face(const std::vector<std::string_view>& tokens, long vertices,
@@ -69,33 +93,13 @@ void read_obj_face(const std::vector<std::string_view>& tokens, long vertices,
   corners.clear();
   std::vector<std::string_view> parts;
   for (size_t k = 1; k < tokens.size(); ++k) {
-    // v, v/vt, v//vn or v/vt/vn.
-    std::string_view rest = tokens[k];
-    for (;;) {
-      size_t slash = rest.find('/');
-      parts.push_back(rest.substr(0, slash));
-      if (slash == std::string_view::npos) break;
-      rest.remove_prefix(slash + 1);
-    }
+    split_corner(tokens[k], parts);
     if (parts.size() > 3)
       throw InputError(name, "face corner " + quote(tokens[k]) + " has more than 3 indices", line);
     corners.push_back(
         static_cast<int>(resolve_obj_index(parts[0], vertices, "vertex", name, line)));
-    // "v//vn" leaves the texture index empty; any other empty index is an error.
-    if (parts.size() >= 2 && !(parts[1].empty() && parts.size() == 3))
-      check_attribute_index(parts[1], "texture", name, line);
-    if (parts.size() == 3) check_attribute_index(parts[2], "normal", name, line);
-    parts.clear();
+    check_corner_attributes(parts, name, line);
   }
-}
-
-enum class ObjLine { Vertex, Face, Other };
-
-// The kind of line whose first token starts at in.p (spaces skipped).
-ObjLine obj_line_kind(const LineCursor& in) {
-  if (in.at_token_end<ObjSyntax>() || (in.p + 1 != in.end && !ObjSyntax::ends_token(in.p[1])))
-    return ObjLine::Other;
-  return *in.p == 'v' ? ObjLine::Vertex : *in.p == 'f' ? ObjLine::Face : ObjLine::Other;
 }
 
 // An OBJ texture or normal index that check_attribute_index accepts: nonzero, below int's range.
@@ -138,97 +142,142 @@ bool scan_obj_face(LineCursor& in, long vertices, std::vector<int>& corners) {
   return count >= 3;
 }
 
-// A face of more than 3 corners, to be triangulated by tinyobjloader. Its triangles go before
-// triangle `at` of the direct ones; its corners are corners[first, first + count).
-struct ObjPolygon {
-  size_t at, first, count;
+// ---------------------------------------------------------------------------------------------
+// Lines tinyobjloader reads
+//
+// Lines with no geometry for us that tinyobjloader still interprets when it reads a file: it
+// fails on an 'l' or 'p' index of 0 and on a negative 'vw' joint, sizes a tag's tables by the
+// counts its 't' line declares (up to 8192 each, whatever follows), and copies every tag read so
+// far into each group that has faces.
+
+// Counts a file's tags and groups as tinyobjloader would copy them.
+struct TagCopies {
+  long tag_entries = 0;  // every tag, and every value one declares
+  long groups = 0;       // 'g' and 'o' lines
 };
 
-// The triangles tinyobjloader makes of the polygons, merged in file order with the `triangles`
-// read directly. tinyobjloader is given a text of its own: the 'v' lines of the polygons' corners
-// (the file's own text, so it reads the very same numbers), then each polygon over them followed
-// by a separator triangle on an extra vertex, which it passes on unchanged and which tells where
-// a polygon's triangles end (a polygon may give fewer than count - 2, or none). How it cuts a
-// face depends on the positions of that face's corners alone (a quad along its shorter diagonal,
-// larger polygons by ear clipping), so these are the triangles it makes from the whole file. A
-// file of triangles needs no tinyobjloader at all: reading one whole with it took two thirds of
-// the time, for faces it passes on unchanged.
-std::vector<Tri> triangulate_polygons(std::string_view text,
-                                      const std::vector<ObjPolygon>& polygons,
-                                      const std::vector<int>& corners, std::vector<Tri> triangles,
-                                      const std::string& name) {
-  // The text of every 'v' line, found again the way parse_obj finds them.
-  std::vector<std::string_view> vertex_lines;
-  LineCursor in(text, 0, 0);
-  while (in.begin_line()) {
-    in.skip_spaces<ObjSyntax>();
-    if (obj_line_kind(in) == ObjLine::Vertex) vertex_lines.push_back(in.line());
-    in.end_line();
-  }
-  // Vertex 1 is the separator's; original[i] is the file's vertex behind tinyobjloader's i.
-  std::string obj = "v 0 0 0\n";
-  // Room for the copied lines and the faces, short of renumbered indices outgrowing the originals.
-  obj.reserve(text.size() + 8 * polygons.size() + 64);
-  back_at_once(obj.data(), obj.capacity());
-  std::vector<int> original = {-1}, copy_of(vertex_lines.size(), -1);
-  std::string face;
-  for (const ObjPolygon& polygon : polygons) {
-    face = "f";
-    for (size_t k = polygon.first; k < polygon.first + polygon.count; ++k) {
-      const int v = corners[k];
-      assert(static_cast<size_t>(v) < vertex_lines.size());
-      if (copy_of[v] < 0) {
-        copy_of[v] = static_cast<int>(original.size());
-        original.push_back(v);
-        (obj += vertex_lines[v]) += '\n';
-      }
-      (face += ' ') += std::to_string(copy_of[v] + 1);
-    }
-    (obj += face) += "\nf 1 1 1\n";
-  }
+// Checks one corner of an 'l' or 'p' line, as an 'f' line's but for the range of its vertex.
+void check_element_corner(std::string_view corner, const std::string& name, long line,
+                          std::vector<std::string_view>& parts) {
+  split_corner(corner, parts);
+  if (parts.size() > 3)
+    throw InputError(name, "corner " + quote(corner) + " has more than 3 indices", line);
+  check_attribute_index(parts[0], "vertex", name, line);
+  check_corner_attributes(parts, name, line);
+}
 
-  tinyobj::ObjReaderConfig config;
-  config.triangulate = true;
-  config.vertex_color = false;
-  tinyobj::ObjReader reader;
-  if (!reader.ParseFromString(obj, std::string(), config)) {
-    std::string why = reader.Error();
-    why = why.substr(0, why.find('\n'));
-    throw InputError(name, "OBJ parser: " + (why.empty() ? std::string("failed") : why));
+// "vw VERTEX JOINT WEIGHT JOINT WEIGHT ...": each joint a count.
+void check_weight_line(const std::vector<std::string_view>& tokens, const std::string& name,
+                       long line) {
+  for (size_t k = 2; k < tokens.size(); k += 2) {
+    if (tokens[k].find_first_not_of("0123456789") != std::string_view::npos)
+      throw InputError(name, "skin weight joint " + quote(tokens[k]) + " is not a count", line);
   }
-  if (reader.GetAttrib().vertices.size() != 3 * original.size())
-    throw InputError(name,
-                     "OBJ parser read " + std::to_string(reader.GetAttrib().vertices.size() / 3) +
-                         " vertices where " + std::to_string(original.size()) + " were given");
-  std::vector<Tri> out;
-  out.reserve(triangles.size() + corners.size());
-  size_t next_triangle = 0, polygon = 0;
-  const int copies = static_cast<int>(original.size());
-  for (const tinyobj::shape_t& shape : reader.GetShapes()) {
-    const std::vector<tinyobj::index_t>& idx = shape.mesh.indices;
-    size_t offset = 0;
-    for (unsigned char count : shape.mesh.num_face_vertices) {
-      if (offset + count > idx.size()) break;
-      // After triangulation every face has 3 corners; fan anything else rather than trust it.
-      for (size_t k = 1; k + 1 < count; ++k) {
-        const int copy[3] = {idx[offset].vertex_index, idx[offset + k].vertex_index,
-                             idx[offset + k + 1].vertex_index};
-        if (copy[0] == 0 && copy[1] == 0 && copy[2] == 0) {
-          ++polygon;
-          continue;
-        }
-        for (int c : copy) {
-          if (c < 1 || c >= copies || polygon >= polygons.size())
-            throw InputError(name, "OBJ parser returned a bad vertex index");
-        }
-        while (next_triangle < polygons[polygon].at) out.push_back(triangles[next_triangle++]);
-        out.push_back({original[copy[0]], original[copy[1]], original[copy[2]]});
-      }
-      offset += count;
+}
+
+// "t NAME INTS/REALS/STRINGS VALUES...": no more values declared than the line holds.
+void check_tag_line(const std::vector<std::string_view>& tokens, const std::string& name, long line,
+                    TagCopies& copies, std::vector<std::string_view>& parts) {
+  long declared = 0;
+  if (tokens.size() >= 3) {
+    split_corner(tokens[2], parts);
+    if (parts.size() > 3)
+      throw InputError(name, "tag sizes " + quote(tokens[2]) + " are not INTS/REALS/STRINGS", line);
+    for (std::string_view part : parts) {
+      long n = 0;
+      if (!parse_integer(part, n) || n < 0)
+        throw InputError(name, "tag size " + quote(part) + " is not a count", line);
+      declared += n;
+    }
+    const long values = static_cast<long>(tokens.size()) - 3;
+    if (declared > values)
+      throw InputError(
+          name,
+          "tag declares " + std::to_string(declared) + " values but has " + std::to_string(values),
+          line);
+  }
+  copies.tag_entries += 1 + declared;
+}
+
+enum class ObjLine { Vertex, Face, Elements, Weights, Tag, Group, Other };
+
+// The kind of line whose first token starts at in.p (spaces skipped).
+ObjLine obj_line_kind(const LineCursor& in) {
+  if (in.at_token_end<ObjSyntax>()) return ObjLine::Other;
+  const char c = *in.p;
+  if (in.p + 1 == in.end || ObjSyntax::ends_token(in.p[1])) {
+    switch (c) {
+      case 'v':
+        return ObjLine::Vertex;
+      case 'f':
+        return ObjLine::Face;
+      case 'l':
+      case 'p':
+        return ObjLine::Elements;
+      case 't':
+        return ObjLine::Tag;
+      case 'g':
+      case 'o':
+        return ObjLine::Group;
+      default:
+        return ObjLine::Other;
     }
   }
-  while (next_triangle < triangles.size()) out.push_back(triangles[next_triangle++]);
-  return out;
+  if (c == 'v' && in.p[1] == 'w' && (in.p + 2 == in.end || ObjSyntax::ends_token(in.p[2])))
+    return ObjLine::Weights;
+  return ObjLine::Other;
+}
+
+// tinyobjloader reads from a stream; this one reads the text where it is, without a copy.
+class TextBuffer : public std::streambuf {
+ public:
+  explicit TextBuffer(std::string_view text) {
+    char* begin = const_cast<char*>(text.data());  // only ever read
+    setg(begin, begin, begin + text.size());
+  }
+};
+
+// The triangles tinyobjloader makes of the file `text`, which our pass has accepted with
+// `vertices` vertices.
+std::vector<Tri> tinyobj_triangles(std::string_view text, size_t vertices,
+                                   const std::string& name) {
+  TextBuffer buffer(text);
+  std::istream stream(&buffer);
+  tinyobj::attrib_t attrib;
+  std::vector<tinyobj::shape_t> shapes;
+  std::vector<tinyobj::material_t> materials;
+  std::string warning, error;
+  // No material reader: 'mtllib' lines are skipped, not followed to other files.
+  if (!tinyobj::LoadObj(&attrib, &shapes, &materials, &warning, &error, &stream, nullptr,
+                        /*triangulate=*/true, /*default_vcols_fallback=*/false)) {
+    error = error.substr(0, error.find('\n'));
+    throw InputError(name, "OBJ parser: " + (error.empty() ? std::string("failed") : error));
+  }
+  if (attrib.vertices.size() != 3 * vertices)
+    throw InputError(name, "OBJ parser read " + std::to_string(attrib.vertices.size() / 3) +
+                               " vertices where there are " + std::to_string(vertices));
+  size_t corners = 0;
+  for (const tinyobj::shape_t& shape : shapes) corners += shape.mesh.indices.size();
+  std::vector<Tri> triangles;
+  reserve_backed(triangles, corners / 3, corners / 3);
+  const int nv = static_cast<int>(vertices);
+  for (const tinyobj::shape_t& shape : shapes) {
+    const std::vector<tinyobj::index_t>& idx = shape.mesh.indices;
+    for (unsigned char count : shape.mesh.num_face_vertices) {
+      if (count != 3)
+        throw InputError(name, "OBJ parser left a face of " + std::to_string(count) + " corners");
+    }
+    if (idx.size() != 3 * shape.mesh.num_face_vertices.size())
+      throw InputError(name, "OBJ parser returned faces that do not match their corners");
+    for (size_t k = 0; k < idx.size(); k += 3) {
+      const Tri t = {idx[k].vertex_index, idx[k + 1].vertex_index, idx[k + 2].vertex_index};
+      for (int v : t) {
+        if (v < 0 || v >= nv) throw InputError(name, "OBJ parser returned a bad vertex index");
+      }
+      triangles.push_back(t);
+    }
+  }
+  return triangles;
 }
 
 }  // namespace
@@ -237,45 +286,71 @@ Mesh parse_obj(std::string_view text, const std::string& name) {
   reject_binary(text, name, "OBJ");
   text = strip_bom(text);
 
-  // Only 'v' and 'f' lines matter. Everything else (groups, materials, smoothing, lines, points,
-  // tags) carries no geometry we use, and tinyobjloader never sees it: it mishandles some of it
-  // (each 't' line allocates up to 8192 ints, reals and strings that stay alive, so a 380 KB file
-  // of them was measured to need more than 6 GB).
+  // Only 'v' and 'f' lines carry geometry we use. Of the rest (groups, materials, smoothing,
+  // lines, points, tags), what tinyobjloader would misread is checked.
   Mesh mesh;
-  std::vector<ObjPolygon> polygons;
-  std::vector<int> corners, polygon_corners;
-  std::vector<std::string_view> tokens;
+  bool polygons = false;
+  TagCopies copies;
+  std::vector<int> corners;
+  std::vector<std::string_view> tokens, parts;
   LineCursor in(text, 0, 0);
   while (in.begin_line()) {
     in.skip_spaces<ObjSyntax>();
-    const ObjLine kind = obj_line_kind(in);
-    if (kind == ObjLine::Vertex) {
-      if (static_cast<long>(mesh.V.size()) >= kMaxElements)
-        throw InputError(name, "too many vertices", in.number);
-      Vec3 p;
-      ++in.p;
-      if (!scan_position<ObjSyntax>(in, p)) {
+    switch (obj_line_kind(in)) {
+      case ObjLine::Vertex: {
+        if (static_cast<long>(mesh.V.size()) >= kMaxElements)
+          throw InputError(name, "too many vertices", in.number);
+        Vec3 p;
+        ++in.p;
+        if (!scan_position<ObjSyntax>(in, p)) {
+          split(in.line(), " \t", tokens);
+          p = read_position(tokens, 1, name, in.number);
+        }
+        push_back_backed(mesh.V, p);
+        break;
+      }
+      case ObjLine::Face: {
+        const long vertices = static_cast<long>(mesh.V.size());
+        if (!scan_obj_face(in, vertices, corners)) {
+          split(in.line(), " \t", tokens);
+          read_obj_face(tokens, vertices, name, in.number, corners);
+        }
+        // Polygons are left to tinyobjloader, whose triangles then replace these.
+        if (corners.size() == 3)
+          push_back_backed(mesh.F, Tri{corners[0], corners[1], corners[2]});
+        else
+          polygons = true;
+        break;
+      }
+      case ObjLine::Elements:
         split(in.line(), " \t", tokens);
-        p = read_position(tokens, 1, name, in.number);
-      }
-      push_back_backed(mesh.V, p);
-    } else if (kind == ObjLine::Face) {
-      const long vertices = static_cast<long>(mesh.V.size());
-      if (!scan_obj_face(in, vertices, corners)) {
+        for (size_t k = 1; k < tokens.size(); ++k)
+          check_element_corner(tokens[k], name, in.number, parts);
+        break;
+      case ObjLine::Weights:
         split(in.line(), " \t", tokens);
-        read_obj_face(tokens, vertices, name, in.number, corners);
-      }
-      if (corners.size() == 3) {
-        push_back_backed(mesh.F, Tri{corners[0], corners[1], corners[2]});
-      } else {
-        polygons.push_back({mesh.F.size(), polygon_corners.size(), corners.size()});
-        polygon_corners.insert(polygon_corners.end(), corners.begin(), corners.end());
-      }
+        check_weight_line(tokens, name, in.number);
+        break;
+      case ObjLine::Tag:
+        split(in.line(), " \t", tokens);
+        check_tag_line(tokens, name, in.number, copies, parts);
+        break;
+      case ObjLine::Group:
+        ++copies.groups;
+        break;
+      case ObjLine::Other:
+        break;
     }
     in.end_line();
   }
-  if (!polygons.empty())
-    mesh.F = triangulate_polygons(text, polygons, polygon_corners, std::move(mesh.F), name);
+  if (polygons) {
+    constexpr long kMaxTagCopies = 1 << 24;
+    if (copies.tag_entries > 0 && copies.tag_entries > kMaxTagCopies / (copies.groups + 1))
+      throw InputError(name, std::to_string(copies.tag_entries) + " tag entries ('t' lines) in " +
+                                 std::to_string(copies.groups) +
+                                 " groups: too many to copy into every group");
+    mesh.F = tinyobj_triangles(text, mesh.V.size(), name);
+  }
   return finish_mesh(std::move(mesh), name);
 }
 

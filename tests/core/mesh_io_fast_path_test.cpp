@@ -1,8 +1,8 @@
 // The OBJ and OFF readers parse plain element lines on a fast path and hand every other line to
 // the token-splitting code. These tests hold the two to one behaviour: unusual spellings of the
 // same mesh read back bit for bit, errors keep their exact words and lines wherever they occur in
-// a large file, and polygons (the only faces tinyobjloader still sees) keep their place among
-// the triangles and its way of cutting them.
+// a large file, and polygons (which tinyobjloader triangulates) keep their place among the
+// triangles and its way of cutting them.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -221,8 +221,8 @@ TEST(MeshIoFastPath, PolygonsKeepTheirPlaceAmongTriangles) {
 }
 
 TEST(MeshIoFastPath, PolygonCornersSharedOrRepeatedReadTheSame) {
-  // The same two quads, once with shared corners and relative indices, once with a private copy
-  // of each corner: tinyobjloader sees each corner's line once, so both cut alike.
+  // The same two quads, once with shared corners and relative indices, once with the corners
+  // named by absolute indices: tinyobjloader cuts both alike.
   const Mesh shared = parse_mesh(
       "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1.5 0\n"
       "f 1 2 3 4\nf -5 -2 -1 -4\nf 1 1 2 3\n",

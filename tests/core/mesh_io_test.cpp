@@ -195,11 +195,52 @@ TEST(MeshIo, ObjAcceptsTextureAndNormalIndicesAndCrlf) {
 }
 
 TEST(MeshIo, ObjIgnoresElementsWithoutGeometry) {
-  // tinyobjloader alone fails on "l 0 1" and keeps 8192-entry tables per 't' line.
-  std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nl 0 1\np 0\nvw 1 0 0.5\nmtllib none.mtl\nf 1 2 3\n";
-  for (int i = 0; i < 20000; ++i) obj += "t crease 9999/9999/9999\n";
-  const Mesh m = parse_mesh(obj + "f 1 3 2\n", "obj", "extra.obj");
-  EXPECT_EQ(m.F, (std::vector<Tri>{{0, 1, 2}, {0, 2, 1}}));
+  // With a quad in it, tinyobjloader reads the file too: these lines must not upset it.
+  const std::string obj =
+      "mtllib none.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\nl 1 2/1 -1\np 1 -2\n"
+      "vw 1 0 0.5 2 0.5\ng part\nusemtl x\ns 1\nt crease 2/1 1 2 1.0\nt corner 0/0/1 x\no thing\n"
+      "f 1 2 3 4\ns off\nf 1 3 2\n";
+  const Mesh m = parse_mesh(obj, "obj", "extra.obj");
+  EXPECT_EQ(m.F, (std::vector<Tri>{{0, 1, 3}, {1, 2, 3}, {0, 2, 1}}));
+}
+
+TEST(MeshIo, ObjRefusesLinesTinyobjloaderWouldMisread) {
+  // It fails on these, or sizes a tag's tables by what the line claims.
+  const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  const std::pair<const char*, const char*> cases[] = {
+      {"l 0 1\n", "vertex index 0"},
+      {"p 1 0\n", "vertex index 0"},
+      {"l 1/0 2\n", "texture index 0"},
+      {"l 1//0 2\n", "normal index 0"},
+      {"l 1/1/1/1 2\n", "more than 3 indices"},
+      {"p x\n", "not an integer"},
+      {"vw 1 -1 0.5\n", "joint '-1' is not a count"},
+      {"t crease 9999/9999/9999\n", "declares 29997 values but has 0"},
+      {"t crease 1/x 2\n", "tag size 'x' is not a count"},
+      {"t crease 1/1/1/1 2 3 4 5\n", "not INTS/REALS/STRINGS"},
+  };
+  for (const auto& [line, problem] : cases) {
+    SCOPED_TRACE(line);
+    try {
+      parse_mesh(tri + line, "obj", "m.obj");
+      ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(problem), std::string::npos) << e.what();
+      EXPECT_EQ(e.line(), 5);
+    }
+  }
+  // tinyobjloader copies every tag into every group after it: a file with polygons that would
+  // have it make millions of copies is refused before it is read.
+  std::string quads = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";
+  for (int i = 0; i < 2000; ++i) quads += "t crease 2/1 1 2 1.0\n";
+  std::string triangles = quads;
+  for (int i = 0; i < 3000; ++i) {
+    quads += "g g" + std::to_string(i) + "\nf 1 2 3 4\n";
+    triangles += "g g" + std::to_string(i) + "\nf 1 2 3\n";
+  }
+  EXPECT_THROW(parse_mesh(quads, "obj", "m.obj"), InputError);
+  // Without polygons tinyobjloader does not read the file, and nothing is copied.
+  EXPECT_EQ(parse_mesh(triangles, "obj", "m.obj").F.size(), 3000u);
 }
 
 TEST(MeshIo, ObjCoordinatesAreCorrectlyRounded) {
