@@ -26,6 +26,44 @@ Mesh finish_mesh(Mesh mesh, const std::string& name) {
   return mesh;
 }
 
+RepeatedCorner find_repeated_corner(const int* corners, size_t count) {
+  if (count < 4) return {};
+  // The corners left once repeats of the one before are dropped, as positions in `corners`; on
+  // the stack for the polygons of real files.
+  constexpr size_t kSmall = 32;
+  int small[kSmall];
+  std::vector<int> large;
+  if (count > kSmall) large.resize(count);
+  int* kept = count > kSmall ? large.data() : small;
+  size_t n = 0;
+  for (size_t k = 0; k < count; ++k) {
+    if (k == 0 || corners[k] != corners[k - 1]) kept[n++] = static_cast<int>(k);
+  }
+  while (n > 1 && corners[kept[n - 1]] == corners[kept[0]]) --n;
+  // The repeat that comes first in the list, with the corner it repeats.
+  if (n <= kSmall) {
+    for (size_t j = 1; j < n; ++j) {
+      for (size_t i = 0; i < j; ++i) {
+        if (corners[kept[i]] == corners[kept[j]]) return {kept[i], kept[j]};
+      }
+    }
+    return {};
+  }
+  std::stable_sort(kept, kept + n, [&](int a, int b) { return corners[a] < corners[b]; });
+  RepeatedCorner first;
+  for (size_t i = 0; i + 1 < n; ++i) {
+    if (corners[kept[i]] == corners[kept[i + 1]] && (!first.found() || kept[i + 1] < first.second))
+      first = {kept[i], kept[i + 1]};
+  }
+  return first;
+}
+
+std::string repeated_corner_problem(const RepeatedCorner& repeat, long vertex) {
+  return "face lists vertex " + std::to_string(vertex) + " twice (corners " +
+         std::to_string(repeat.first + 1) + " and " + std::to_string(repeat.second + 1) +
+         "): not a simple polygon";
+}
+
 // It may still grow if the file grows while it is read.
 FileBytes read_file_bytes(const std::string& path) {
   struct Descriptor {

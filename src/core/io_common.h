@@ -39,6 +39,22 @@ void push_back_backed(std::vector<T>& v, const T& x) {
   v.push_back(x);
 }
 
+/// Two corners of a polygon that name the same vertex, as positions first < second in its list.
+struct RepeatedCorner {
+  int first = -1, second = -1;
+  bool found() const { return first >= 0; }
+};
+
+/// For a polygon of 4 or more `corners`, two that name the same vertex once each repeat of the
+/// corner just before it (cyclically) is dropped. Such a polygon is not simple (the same boundary
+/// listed twice, or loops pinched at a vertex) and no triangulation of it is the surface, so the
+/// readers refuse it. A repeat of the corner just before is only a zero-length edge (some writers
+/// pad triangles into quads so, "1 2 3 3") and is kept, as in a triangle.
+RepeatedCorner find_repeated_corner(const int* corners, size_t count);
+
+/// What is wrong with a polygon find_repeated_corner refused, `vertex` as the file numbers it.
+std::string repeated_corner_problem(const RepeatedCorner& repeat, long vertex);
+
 /// A whole file in one buffer.
 struct FileBytes {
   std::unique_ptr<char[]> data;

@@ -316,10 +316,15 @@ Mesh parse_obj(std::string_view text, const std::string& name) {
           read_obj_face(tokens, vertices, name, in.number, corners);
         }
         // Polygons are left to tinyobjloader, whose triangles then replace these.
-        if (corners.size() == 3)
+        if (corners.size() == 3) {
           push_back_backed(mesh.F, Tri{corners[0], corners[1], corners[2]});
-        else
+        } else {
+          const RepeatedCorner repeat = find_repeated_corner(corners.data(), corners.size());
+          if (repeat.found())
+            throw InputError(name, repeated_corner_problem(repeat, corners[repeat.first] + 1),
+                             in.number);
           polygons = true;
+        }
         break;
       }
       case ObjLine::Elements:

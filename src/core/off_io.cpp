@@ -187,6 +187,9 @@ Mesh parse_off(std::string_view text, const std::string& name) {
       split_off_line(in.line(), tokens);
       read_off_face(tokens, nv, name, in.number, corners);
     }
+    const RepeatedCorner repeat = find_repeated_corner(corners.data(), corners.size());
+    if (repeat.found())
+      throw InputError(name, repeated_corner_problem(repeat, corners[repeat.first]), in.number);
     for (size_t k = 1; k + 1 < corners.size(); ++k)
       mesh.F.push_back({corners[0], corners[k], corners[k + 1]});
     in.end_line();

@@ -24,10 +24,13 @@ bad degenerate.obj 'v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n'
 bad short.stl 'solid x\nfacet normal 0 0 1\n'
 bad binary.stl '01234567890123456789012345678901234567890123456789012345678901234567890123456789\xff\xff\xff\x7f'
 bad unknown.xyz '0 0 0\n'
+bad twice.obj 'v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4 1 2 3 4\n'
+bad twice.off 'OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n8 0 1 2 3 0 1 2 3\n'
 mkdir -p "$TMP/dir.obj"
 
 for f in empty.obj garbage.off truncated.off lying.off negative.off nan.obj inf.off range.obj \
-         negidx.off twoverts.obj points.obj degenerate.obj short.stl binary.stl unknown.xyz dir.obj; do
+         negidx.off twoverts.obj points.obj degenerate.obj short.stl binary.stl unknown.xyz dir.obj \
+         twice.obj twice.off; do
   expect_error "malformed $f" "$f" -- "$AUTOCAGE" generate "$TMP/$f" -o "$OUT"
   [ "$(wc -l <"$TMP/err")" -eq 1 ] || { echo "FAIL: $f: more than one line on stderr"; failures=$((failures+1)); }
 done

@@ -186,6 +186,58 @@ TEST(MeshIo, DegenerateFacesBesideGoodOnesAreKept) {
   EXPECT_EQ(face_area(m, 1), 0.0);
 }
 
+TEST(MeshIo, PolygonsListingAVertexTwiceAreRefused) {
+  // The same quad listed twice, and two triangles pinched at a vertex: neither is a simple
+  // polygon, and any triangulation of them would be a guess.
+  const std::string v = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 2 0\nv 2 1 0\n";
+  const std::string off_v = "0 0 0\n1 0 0\n1 1 0\n0 1 0\n2 2 0\n2 1 0\n";
+  const struct {
+    const char* format;
+    std::string data;
+    const char* problem;
+    long line;
+  } cases[] = {
+      {"obj", v + "f 1 2 3\nf 1 2 3 4 1 2 3 4\n", "face lists vertex 1 twice (corners 1 and 5)", 8},
+      {"obj", v + "f 1 2 3 5 -4 6\n", "face lists vertex 3 twice (corners 3 and 5)", 7},
+      {"obj", v + "f 1/1 2/1 1/1 2/1\n", "face lists vertex 1 twice (corners 1 and 3)", 7},
+      {"off", "OFF\n6 2 0\n" + off_v + "3 0 1 2\n8 0 1 2 3 0 1 2 3\n",
+       "face lists vertex 0 twice (corners 1 and 5)", 10},
+      {"off", "OFF\n6 1 0\n" + off_v + "7 0 1 2 2 4 5 2\n", "vertex 2 twice (corners 3 and 7)", 9},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.data);
+    try {
+      parse_mesh(c.data, c.format, "twice");
+      ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.problem), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("not a simple polygon"), std::string::npos) << e.what();
+      EXPECT_EQ(e.line(), c.line) << e.what();
+    }
+  }
+  // A polygon too long to compare its corners pair by pair.
+  std::string ring = "OFF\n40 1 0\n";
+  for (int i = 0; i < 40; ++i)
+    ring +=
+        std::to_string(std::cos(i * 0.157)) + " " + std::to_string(std::sin(i * 0.157)) + " 0\n";
+  std::string face = "41";
+  for (int i = 0; i < 40; ++i) face += " " + std::to_string(i);
+  EXPECT_EQ(parse_mesh(ring + face + " 39\n", "off", "ring").F.size(),
+            39u);  // a repeat of the last
+  EXPECT_THROW(parse_mesh(ring + face + " 17\n", "off", "ring"), InputError);
+}
+
+TEST(MeshIo, PolygonsRepeatingTheCornerBeforeLoadAsToday) {
+  // A repeat of the corner just before (cyclically) is a zero-length edge, as writers that pad
+  // triangles into quads leave: kept, its triangles as they always were.
+  const std::string v = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";
+  const Mesh padded = parse_mesh(v + "f 1 2 3 3\nf 1 3 4 1\n", "obj", "padded.obj");
+  EXPECT_EQ(padded.F, (std::vector<Tri>{{0, 1, 2}, {1, 2, 2}, {0, 2, 3}, {0, 3, 0}}));
+  const Mesh off = parse_mesh("OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 2\n5 0 0 2 3 0\n",
+                              "off", "padded.off");
+  EXPECT_EQ(off.F, (std::vector<Tri>{{0, 1, 2}, {0, 2, 2}, {0, 0, 2}, {0, 2, 3}, {0, 3, 0}}));
+}
+
 TEST(MeshIo, ObjAcceptsTextureAndNormalIndicesAndCrlf) {
   const std::string obj =
       "v 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nvt 0 0\r\nvn 0 0 1\r\n"
