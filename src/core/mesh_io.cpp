@@ -1,9 +1,10 @@
 // Reading and writing meshes: the choice of format by extension, the checks on the path, and the
 // atomic write every output goes through. Each format is a unit of its own (obj_io, off_io,
-// stl_io), and they share the strict text scanning of text_scan.h.
+// stl_io, ply_io), and the text formats share the strict scanning of text_scan.h.
 //
-// Writers produce the shortest text that reads back to the same doubles (std::to_chars) and go
-// through write_file_atomic, so a failure never leaves a half-written file behind.
+// Writers give back exactly what they are given where the format can hold it (the shortest text
+// that reads back to the same doubles, doubles in PLY) and go through write_file_atomic, so a
+// failure never leaves a half-written file behind.
 #include "core/mesh_io.h"
 
 #include <fcntl.h>
@@ -19,6 +20,7 @@
 #include "core/io_common.h"
 #include "core/obj_io.h"
 #include "core/off_io.h"
+#include "core/ply_io.h"
 #include "core/stl_io.h"
 #include "core/text_scan.h"
 
@@ -27,27 +29,69 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// A mesh format, named as its extension is (without the dot).
+struct Format {
+  const char* name;
+  // Reads `data`; files it refers to (glTF's external buffers) are looked for in `folder`, or
+  // refused if it is empty.
+  Mesh (*parse)(std::string_view data, const std::string& name, const std::string& folder);
+  std::string (*format)(const Mesh& mesh);  // null if meshes are not written in it
+};
+
+const Format kFormats[] = {
+    {"obj",
+     [](std::string_view d, const std::string& n, const std::string&) { return parse_obj(d, n); },
+     format_obj},
+    {"off",
+     [](std::string_view d, const std::string& n, const std::string&) { return parse_off(d, n); },
+     format_off},
+    {"stl",
+     [](std::string_view d, const std::string& n, const std::string&) { return parse_stl(d, n); },
+     nullptr},
+    {"ply",
+     [](std::string_view d, const std::string& n, const std::string&) { return parse_ply(d, n); },
+     [](const Mesh& m) { return format_ply(m); }},
+};
+
+const Format* find_format(const std::string& name) {
+  const std::string f = text::lower(name);
+  for (const Format& format : kFormats) {
+    if (f == format.name) return &format;
+  }
+  return nullptr;
+}
+
+// "obj, off, ..." (with `prefix` before each), of the formats read or of those written.
+std::string format_list(bool written, const char* prefix) {
+  std::string list;
+  for (const Format& format : kFormats) {
+    if (written && !format.format) continue;
+    if (!list.empty()) list += ", ";
+    (list += prefix) += format.name;
+  }
+  return list;
+}
+
 std::string extension_of(const std::string& path) {
   return text::lower(fs::path(path).extension().string());
 }
 
 std::string system_error_text(int error) { return std::strerror(error); }
 
-// parse_mesh on text that need not be a std::string.
-Mesh parse_mesh_text(std::string_view data, const std::string& format, const std::string& name) {
-  const std::string f = text::lower(format);
-  if (f != "obj" && f != "off" && f != "stl")
-    throw OptionError("unknown mesh format '" + format + "' (allowed: obj, off, stl)");
+Mesh parse_with(const Format& format, std::string_view data, const std::string& name,
+                const std::string& folder) {
   if (data.empty()) throw InputError(name, "file is empty");
-  if (f == "obj") return parse_obj(data, name);
-  if (f == "off") return parse_off(data, name);
-  return parse_stl(data, name);
+  return format.parse(data, name, folder);
 }
 
 }  // namespace
 
 Mesh parse_mesh(const std::string& data, const std::string& format, const std::string& name) {
-  return parse_mesh_text(data, format, name);
+  const Format* f = find_format(format);
+  if (!f)
+    throw OptionError("unknown mesh format '" + format + "' (allowed: " + format_list(false, "") +
+                      ")");
+  return parse_with(*f, data, name, "");
 }
 
 Mesh read_mesh(const std::string& path) {
@@ -60,26 +104,31 @@ Mesh read_mesh(const std::string& path) {
   // A FIFO or a device could block or never end.
   if (!fs::is_regular_file(status)) throw InputError(path, "is not a regular file");
   const std::string ext = extension_of(path);
-  if (ext != ".obj" && ext != ".off" && ext != ".stl")
+  const Format* format = ext.size() > 1 ? find_format(ext.substr(1)) : nullptr;
+  if (!format)
     throw InputError(path, "unknown mesh extension '" + fs::path(path).extension().string() +
-                               "' (allowed: .obj, .off, .stl)");
+                               "' (allowed: " + format_list(false, ".") + ")");
   const FileBytes bytes = read_file_bytes(path);
-  return parse_mesh_text(std::string_view(bytes.data.get(), bytes.size), ext.substr(1), path);
+  const fs::path parent = fs::path(path).parent_path();
+  return parse_with(*format, std::string_view(bytes.data.get(), bytes.size), path,
+                    parent.empty() ? std::string(".") : parent.string());
 }
 
 std::string format_mesh(const Mesh& mesh, const std::string& format) {
-  const std::string f = text::lower(format);
-  if (f != "obj" && f != "off")
-    throw OptionError("cannot write '" + format + "' meshes (allowed: obj, off)");
+  const Format* f = find_format(format);
+  if (!f || !f->format)
+    throw OptionError("cannot write '" + format + "' meshes (allowed: " + format_list(true, "") +
+                      ")");
   check_writable(mesh);
-  return f == "obj" ? format_obj(mesh) : format_off(mesh);
+  return f->format(mesh);
 }
 
 void write_mesh(const std::string& path, const Mesh& mesh) {
   const std::string ext = extension_of(path);
-  if (ext != ".obj" && ext != ".off")
+  const Format* format = ext.size() > 1 ? find_format(ext.substr(1)) : nullptr;
+  if (!format || !format->format)
     throw OptionError(path + ": cannot write '" + fs::path(path).extension().string() +
-                      "' meshes (allowed extensions: .obj, .off)");
+                      "' meshes (allowed extensions: " + format_list(true, ".") + ")");
   std::string bytes;
   try {
     bytes = format_mesh(mesh, ext.substr(1));

@@ -477,7 +477,7 @@ TEST(MeshIo, MalformedInputRaisesInputErrorNamingFileAndLine) {
 }
 
 TEST(MeshIo, UnknownFormatIsAnOptionError) {
-  EXPECT_THROW(parse_mesh("x", "ply", "a.ply"), OptionError);
+  EXPECT_THROW(parse_mesh("x", "xyz", "a.xyz"), OptionError);
 }
 
 TEST_F(MeshIoFiles, FileProblemsRaiseInputErrorNamingTheFile) {
