@@ -3,7 +3,7 @@
 set -euo pipefail
 PACKAGES=(
   build-essential cmake pkg-config git
-  libeigen3-dev libqhull-dev libtinyobjloader-dev nlohmann-json3-dev
+  libeigen3-dev libqhull-dev libtinyobjloader-dev libtinygltf-dev nlohmann-json3-dev
   libglm-dev python3-glad libstb-dev libosmesa6-dev libgl1-mesa-dri
   libglfw3-dev libimgui-dev
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -1,10 +1,10 @@
 // Reading and writing meshes: the choice of format by extension, the checks on the path, and the
 // atomic write every output goes through. Each format is a unit of its own (obj_io, off_io,
-// stl_io, ply_io), and the text formats share the strict scanning of text_scan.h.
+// stl_io, ply_io, gltf_io), and the text formats share the strict scanning of text_scan.h.
 //
 // Writers give back exactly what they are given where the format can hold it (the shortest text
-// that reads back to the same doubles, doubles in PLY) and go through write_file_atomic, so a
-// failure never leaves a half-written file behind.
+// that reads back to the same doubles, doubles in PLY; glTF holds floats) and go through
+// write_file_atomic, so a failure never leaves a half-written file behind.
 #include "core/mesh_io.h"
 
 #include <fcntl.h>
@@ -17,6 +17,7 @@
 #include <string_view>
 
 #include "core/errors.h"
+#include "core/gltf_io.h"
 #include "core/io_common.h"
 #include "core/obj_io.h"
 #include "core/off_io.h"
@@ -51,6 +52,16 @@ const Format kFormats[] = {
     {"ply",
      [](std::string_view d, const std::string& n, const std::string&) { return parse_ply(d, n); },
      [](const Mesh& m) { return format_ply(m); }},
+    {"gltf",
+     [](std::string_view d, const std::string& n, const std::string& folder) {
+       return parse_gltf(d, GltfContainer::Json, n, folder);
+     },
+     [](const Mesh& m) { return format_gltf(m, GltfContainer::Json); }},
+    {"glb",
+     [](std::string_view d, const std::string& n, const std::string& folder) {
+       return parse_gltf(d, GltfContainer::Binary, n, folder);
+     },
+     [](const Mesh& m) { return format_gltf(m, GltfContainer::Binary); }},
 };
 
 const Format* find_format(const std::string& name) {

@@ -8,23 +8,25 @@
 
 namespace autocage {
 
-/// Reads OBJ, OFF (also COFF, NOFF, comments), STL (binary and ASCII) or PLY (ASCII and binary),
-/// by extension (case-insensitive). Rejects empty meshes, non-finite coordinates and bad indices.
+/// Reads OBJ, OFF (also COFF, NOFF, comments), STL (binary and ASCII), PLY (ASCII and binary),
+/// glTF (.gltf, its external buffers beside it, or .glb) by extension (case-insensitive). Rejects
+/// empty meshes, non-finite coordinates and bad indices.
 Mesh read_mesh(const std::string& path);
 
-/// Parses a mesh from memory; `name` is used in messages and `format` is "obj", "off", "stl" or
-/// "ply".
+/// Parses a mesh from memory; `name` is used in messages and `format` is "obj", "off", "stl",
+/// "ply", "gltf" (external buffers refused: there is no folder) or "glb".
 Mesh parse_mesh(const std::string& data, const std::string& format, const std::string& name);
 
-/// Writes OBJ, OFF or PLY (binary little-endian) by extension, through a temporary file in the
-/// same folder renamed on success: an existing file is left untouched on any failure. Raises
-/// IoError or OptionError.
+/// Writes OBJ, OFF, PLY (binary little-endian), glTF (.gltf with its buffer in a data URI) or GLB
+/// by extension, through a temporary file in the same folder renamed on success: an existing
+/// file is left untouched on any failure. Raises IoError or OptionError.
 void write_mesh(const std::string& path, const Mesh& mesh);
 
-/// The bytes write_mesh would write, for `format` "obj", "off" or "ply" (OptionError otherwise):
-/// shortest round-trip coordinates in text, doubles in PLY, so parse_mesh(format_mesh(m, f), f,
-/// name) gives back m exactly. Raises Error if a coordinate is not finite or an index is out of
-/// range.
+/// The bytes write_mesh would write, for `format` "obj", "off", "ply", "gltf" or "glb"
+/// (OptionError otherwise): shortest round-trip coordinates in text and doubles in PLY, so that
+/// parse_mesh(format_mesh(m, f), f, name) gives back m exactly; glTF holds floats, and gives back
+/// the nearest float to each coordinate. Raises Error if a coordinate is not finite (or, for
+/// glTF, beyond float's range) or an index is out of range.
 std::string format_mesh(const Mesh& mesh, const std::string& format);
 
 /// Writes `contents` to `path` atomically (temporary file in the same folder, then rename).
