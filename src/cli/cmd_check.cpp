@@ -38,7 +38,7 @@ options:
   --seed S          seed of the surface samples (default 1)
   -h, --help        show this help
 
-Models: OBJ, OFF (also COFF) and STL.
+Models: OBJ, OFF (also COFF), STL, PLY and glTF (.gltf, .glb).
 Exit codes: 0 valid, 1 not valid (the reason on stderr), 2 bad input or usage.
 )";
 

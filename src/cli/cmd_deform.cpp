@@ -22,7 +22,8 @@ void print_help() {
       "CAGE\n"
       "with moved vertices: same vertex count, same face list in the same order. CAGE must be\n"
       "closed and outward-oriented, with the model inside it. Progress goes to stderr.\n\n"
-      "  -o, --output FILE       the deformed model (.obj or .off), written atomically\n"
+      "  -o, --output FILE       the deformed model (.obj, .off, .ply, .gltf or .glb), written\n"
+      "                          atomically\n"
       "  --coords mvc|green      mean value coordinates (default; reproduce any affine map of the\n"
       "                          cage) or Green coordinates (reproduce similarities, preserve\n"
       "                          shape better under large deformations)\n"
@@ -31,7 +32,8 @@ void print_help() {
       "been\n"
       "                          made for MODEL's vertex count and for CAGE, and with --coords if\n"
       "                          that is given\n\n"
-      "Inputs: OBJ, OFF or STL. Exit codes: 0 success, 1 failure, 2 bad input or usage.\n");
+      "Inputs: OBJ, OFF, STL, PLY or glTF (.gltf, .glb). Exit codes: 0 success, 1 failure, 2 bad\n"
+      "input or usage.\n");
 }
 
 CoordinateType parse_coords(const std::string& text) {
@@ -72,7 +74,7 @@ int cmd_deform(const Argv& argv) {
   const std::string cage_path = args.positionals()[1];
   const std::string deformed_path = args.positionals()[2];
   const auto output = args.get("-o") ? args.get("-o") : args.get("--output");
-  if (!output) throw OptionError("deform: -o OUT.obj|.off is required");
+  if (!output) throw OptionError("deform: -o OUT.obj|.off|.ply|.gltf|.glb is required");
   const auto coords = args.get("--coords");
   const CoordinateType type = parse_coords(coords.value_or("mvc"));
 

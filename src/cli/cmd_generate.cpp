@@ -20,13 +20,13 @@ namespace {
 
 void print_help() {
   std::printf(
-      "usage: autocage generate MODEL -o CAGE.obj|.off [options]\n\n"
+      "usage: autocage generate MODEL -o CAGE.obj|.off|.ply|.gltf|.glb [options]\n\n"
       "Builds a cage around MODEL: bounding volume, BV tree, convex hull of the leaves, "
       "triangular\n"
       "net, elastic contraction. With --faces N the net comes from the model's offset shell\n"
       "(see --net) and the contracted net is decimated to N faces. One line per stage goes to\n"
       "stderr.\n\n"
-      "  -o, --output FILE   the cage (.obj or .off), written atomically\n"
+      "  -o, --output FILE   the cage (.obj, .off, .ply, .gltf or .glb), written atomically\n"
       "  --params FILE.json  parameters as a JSON object {\"name\": value}; flags override it\n"
       "  --report FILE.json  every parameter, every stage's figures and the energy per iteration\n"
       "  -v, --verbose       one line per contraction iteration\n"
@@ -57,7 +57,7 @@ int cmd_generate(const Argv& argv) {
   args.expect_positionals(1, 1, "one MODEL");
   const std::string model_path = args.positionals()[0];
   const auto output = args.get("-o") ? args.get("-o") : args.get("--output");
-  if (!output) throw OptionError("generate: -o CAGE.obj|.off is required");
+  if (!output) throw OptionError("generate: -o CAGE.obj|.off|.ply|.gltf|.glb is required");
   const bool verbose = args.has("-v") || args.has("--verbose");
 
   PipelineOptions options;

@@ -20,14 +20,15 @@ usage: autocage COMMAND [ARGS...]
 
 commands:
   generate MODEL -o CAGE     run the pipeline (bounding volume, BV tree, hull, net, elastic
-                             contraction) and write the cage (.obj or .off)
+                             contraction) and write the cage (.obj, .off, .ply, .gltf, .glb)
   check MODEL CAGE           validate a cage against its model and print its measures
   render MODEL -o OUT.png    render a stage of the pipeline, or a given cage, with no display
   deform MODEL CAGE DEFORMED_CAGE -o OUT
                              move the model with its cage (mean value or Green coordinates)
 
 Run 'autocage COMMAND --help' for a command's options.
-Models: OBJ, OFF (also COFF) and STL (binary or ASCII).
+Models: OBJ, OFF (also COFF), STL (binary or ASCII), PLY (ASCII or binary) and glTF
+(.gltf with external or embedded buffers, .glb).
 Exit codes: 0 success, 1 failure (including an invalid cage), 2 bad input or usage.
 )";
 
