@@ -5,4 +5,11 @@ add_test(NAME cli_bad_input
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_test.sh $<TARGET_FILE:autocage> ${AUTOCAGE_ASSETS})
 add_test(NAME cli_degenerate_models
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/degenerate_test.sh $<TARGET_FILE:autocage>)
-set_tests_properties(cli_generate_check cli_bad_input cli_degenerate_models PROPERTIES TIMEOUT 900)
+# The project's own readers and writers as a tool, to give the format test its inputs.
+add_executable(mesh_convert mesh_convert.cpp)
+target_link_libraries(mesh_convert PRIVATE autocage::core autocage_warnings)
+add_test(NAME cli_formats
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/formats_test.sh $<TARGET_FILE:autocage> ${AUTOCAGE_ASSETS}
+          $<TARGET_FILE:mesh_convert>)
+set_tests_properties(cli_generate_check cli_bad_input cli_degenerate_models cli_formats
+  PROPERTIES TIMEOUT 900)

@@ -1,0 +1,52 @@
+// mesh_convert IN OUT [--ply ascii|le|be] [--float]: reads IN and writes OUT with the project's own
+// readers and writers, for the CLI tests that need a model in another format. --ply chooses the
+// PLY encoding (write_mesh writes binary little-endian); --float rounds every coordinate to the
+// nearest float first, as glTF holds them. Exit 2 with the error on stderr if IN cannot be read.
+#include <cstdio>
+#include <string>
+
+#include "core/errors.h"
+#include "core/mesh_io.h"
+#include "core/ply_io.h"
+
+int main(int argc, char** argv) {
+  using namespace autocage;
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: mesh_convert IN OUT [--ply ascii|le|be] [--float]\n");
+    return 2;
+  }
+  std::string encoding;
+  bool to_float = false;
+  for (int i = 3; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--ply" && i + 1 < argc) {
+      encoding = argv[++i];
+    } else if (arg == "--float") {
+      to_float = true;
+    } else {
+      std::fprintf(stderr, "mesh_convert: unknown argument '%s'\n", arg.c_str());
+      return 2;
+    }
+  }
+  try {
+    Mesh mesh = read_mesh(argv[1]);
+    if (to_float) {
+      for (Vec3& p : mesh.V) p = p.cast<float>().cast<double>();
+    }
+    if (encoding.empty()) {
+      write_mesh(argv[2], mesh);
+    } else {
+      const PlyEncoding e = encoding == "ascii" ? PlyEncoding::Ascii
+                            : encoding == "be"  ? PlyEncoding::BinaryBigEndian
+                                                : PlyEncoding::BinaryLittleEndian;
+      write_file_atomic(argv[2], format_ply(mesh, e));
+    }
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const Error& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
