@@ -349,7 +349,8 @@ class AsciiBody {
   AsciiBody(std::string_view data, const Header& h, const std::string& name)
       : in_(data, h.body, h.lines), name_(name) {}
 
-  // Moves to the next line with a value; InputError naming `what` at the end of the file.
+  // Moves to the next line with a value, for instance i of element e; InputError at the end of
+  // the file.
   void next_line(const Element& e, uint64_t i) {
     if (started_) in_.end_line();
     started_ = true;
@@ -553,6 +554,7 @@ class BinaryBody {
         name_(name) {}
 
   void read(const Element& e, bool is_vertex) {
+    if (e.count == 0) return;  // it may have no properties
     bool lists = false;
     for (const Property& prop : e.properties) lists = lists || prop.list;
     if (lists)

@@ -123,7 +123,8 @@ TEST(PlyIo, ReadsEveryNumericTypeForCoordinatesCountsAndIndices) {
       const std::string& index = types[(t + 3) % 6];
       // Old synonyms for the types, extra properties, extra elements, "vertex_index".
       const std::string header =
-          "comment extra properties and elements are skipped\nelement material 2\n"
+          "comment extra properties and elements are skipped\nelement none 0\n"
+          "element material 2\n"
           "property uchar red\nproperty list uchar float weights\nelement vertex 4\n"
           "property float nx\nproperty " +
           coordinate + " x\nproperty " + coordinate + " y\nproperty " + coordinate +
@@ -257,6 +258,9 @@ TEST(PlyIo, MalformedFilesAreOneLineErrorsNamingFileAndLine) {
       {"ply\nformat ascii 1.0\nelement vertex 1\nelement vertex 1\n", "a second element 'vertex'",
        4},
       {"ply\nformat ascii 1.0\nbanana\n", "unknown header line 'banana'", 3},
+      {"ply\nformat binary_little_endian 1.0\nelement nothing 0\nelement nothing2 3\n"
+       "element vertex 0\nproperty float x\nproperty float y\nproperty float z\nend_header\n",
+       "element 'nothing2' has no properties", 4},
       {"ply\nformat ascii 1.0\nelement face 1\nproperty list uchar int vertex_indices\n"
        "end_header\n3 0 1 2\n",
        "no 'vertex' element", 0},
