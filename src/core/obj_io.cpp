@@ -166,12 +166,18 @@ void check_element_corner(std::string_view corner, const std::string& name, long
   check_corner_attributes(parts, name, line);
 }
 
-// "vw VERTEX JOINT WEIGHT JOINT WEIGHT ...": each joint a count.
+// "vw VERTEX JOINT WEIGHT [JOINT WEIGHT ...]": each joint a count, each weight a number.
+// (tinyobjloader reads a missing pair as joint -1, and fails on it.)
 void check_weight_line(const std::vector<std::string_view>& tokens, const std::string& name,
                        long line) {
+  if (tokens.size() < 4 || tokens.size() % 2 != 0)
+    throw InputError(name, "skin weight line is not 'vw VERTEX JOINT WEIGHT ...'", line);
   for (size_t k = 2; k < tokens.size(); k += 2) {
     if (tokens[k].find_first_not_of("0123456789") != std::string_view::npos)
       throw InputError(name, "skin weight joint " + quote(tokens[k]) + " is not a count", line);
+    double weight = 0;
+    if (parse_real(tokens[k + 1], weight) != Number::Ok)
+      throw InputError(name, "skin weight " + quote(tokens[k + 1]) + " is not a number", line);
   }
 }
 
