@@ -334,7 +334,11 @@ Mesh parse_obj(std::string_view text, const std::string& name) {
         break;
       }
       case ObjLine::Elements:
+        // tinyobjloader fails on "p " followed by blanks only.
         split(in.line(), " \t", tokens);
+        if (tokens.size() < 2)
+          throw InputError(name, "'" + std::string(tokens[0]) + "' line lists no vertices",
+                           in.number);
         for (size_t k = 1; k < tokens.size(); ++k)
           check_element_corner(tokens[k], name, in.number, parts);
         break;

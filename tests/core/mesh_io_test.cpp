@@ -266,6 +266,7 @@ TEST(MeshIo, ObjRefusesLinesTinyobjloaderWouldMisread) {
       {"l 1//0 2\n", "normal index 0"},
       {"l 1/1/1/1 2\n", "more than 3 indices"},
       {"p x\n", "not an integer"},
+      {"p  \n", "'p' line lists no vertices"},
       {"vw 1 -1 0.5\n", "joint '-1' is not a count"},
       {"vw 1 \n", "not 'vw VERTEX JOINT WEIGHT ...'"},
       {"vw 1 0 0.5 2\n", "not 'vw VERTEX JOINT WEIGHT ...'"},
