@@ -5,7 +5,9 @@
 // fewer than three corners, meshes with no area). It reads the file in one forward pass: the
 // plain 'v' and 'f' lines, nearly all of a real file, are parsed where they stand (text_scan.h's
 // fast path), and any other line is read again by the token-splitting code that owns the error
-// messages. Positions are ours, from std::from_chars, correctly rounded.
+// messages. Positions are ours, from std::from_chars, correctly rounded: tinyobjloader's parser
+// is not (about half of the %.17g values format_obj writes come back one ulp off), and it reads
+// "nan" or "abc" as 0.
 //
 // tinyobjloader triangulates the polygons: when our pass has accepted a file with faces of more
 // than three corners, tinyobjloader reads the same bytes, and the mesh's faces are its triangles

@@ -1,7 +1,7 @@
 // The strict scanning of untrusted text that the OBJ, OFF, ASCII STL and ASCII PLY readers share:
 // numbers read as std::from_chars reads them (correctly rounded), lines numbered the way every
 // reader numbers them, tokens quoted safely into one-line messages, and a forward cursor for
-// the plain lines that make up nearly all of a real file (see "The fast path" in obj_io.cpp).
+// the plain lines that make up nearly all of a real file (the fast path, below).
 #pragma once
 
 #include <charconv>
@@ -79,8 +79,8 @@ void append_real(std::string& out, double v);
 
 inline bool is_eol(char c) { return c == '\n' || c == '\r'; }
 
-/// What separates tokens: OBJ splits at space and tab only (as tinyobjloader does); OFF, STL and
-/// PLY also at \v and \f, and a '#' ends OFF's tokens for the rest of the line.
+/// What separates tokens: OBJ splits at space and tab only (as tinyobjloader does); OFF and STL
+/// also at \v and \f, and a '#' ends OFF's tokens for the rest of the line.
 struct ObjSyntax {
   static bool is_space(char c) { return c == ' ' || c == '\t'; }
   static bool ends_token(char c) { return is_space(c) || is_eol(c); }
