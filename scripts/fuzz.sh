@@ -3,7 +3,9 @@
 # $FUZZ_BUILD_DIR) and runs each for ${FUZZ_SECONDS:-60} seconds, starting from the seed corpus in
 # tests/fuzz/corpus/<format>/. New inputs go to build-fuzz/corpus/<format>/ (the repository's
 # corpus is only read) and crashes to build-fuzz/findings/<format>/.
-# Usage: scripts/fuzz.sh [obj] [off] [stl] [params]   (default: all four)
+# Usage: scripts/fuzz.sh [obj] [off] [stl] [ply] [gltf] [glb] [params]   (default: all seven)
+# Needs clang (apt-get install clang) beside the project's own packages (scripts/deps.sh); the
+# fuzz build links the same Debian libraries, libtinygltf included.
 # Exits 1 if any target found a crash, leak, timeout or out-of-memory.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -11,7 +13,7 @@ BUILD_DIR="${FUZZ_BUILD_DIR:-$ROOT/build-fuzz}"
 SECONDS_EACH="${FUZZ_SECONDS:-60}"
 JOBS="${JOBS:-2}"
 FORMATS=("$@")
-[ ${#FORMATS[@]} -eq 0 ] && FORMATS=(obj off stl params)
+[ ${#FORMATS[@]} -eq 0 ] && FORMATS=(obj off stl ply gltf glb params)
 
 cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DAUTOCAGE_BUILD_FUZZ=ON \
