@@ -557,10 +557,10 @@ class BinaryBody {
     if (e.count == 0) return;  // it may have no properties
     bool lists = false;
     for (const Property& prop : e.properties) lists = lists || prop.list;
-    if (lists)
-      read_instances(e, is_vertex);
-    else
+    if (!lists)
       read_fixed(e, is_vertex);
+    else if (!read_triangle_lists(e))
+      read_instances(e, is_vertex);
   }
   // InputError if bytes are left after the last element.
   void end() const {
@@ -601,9 +601,31 @@ class BinaryBody {
     p_ += e.count * stride;
   }
 
-  // An element with lists, walked instance by instance.
-  void read_instances(const Element& e, bool is_vertex) {
-    for (uint64_t i = 0; i < e.count; ++i) {
+  // The face element as most files hold it, nothing but a list of 32-bit indices with a uchar
+  // count, read while every face is a triangle; false, with nothing read, if the element is not
+  // such. At the first face that is not a triangle, the rest is left to read_instances.
+  bool read_triangle_lists(const Element& e) {
+    if (e.properties.size() != 1) return false;
+    const Property& prop = e.properties[0];
+    if (prop.use != Use::Corners || prop.count_type != PlyType::UInt8 ||
+        (prop.type != PlyType::Int32 && prop.type != PlyType::UInt32))
+      return false;
+    const uint32_t nv = static_cast<uint32_t>(faces_.nv);
+    uint64_t i = 0;
+    for (; i < e.count && end_ - p_ >= 13 && *p_ == 3; ++i, p_ += 13) {
+      // As unsigned, a negative int32 index is beyond any vertex count too.
+      const uint32_t v[3] = {load<uint32_t>(p_ + 1, swap_), load<uint32_t>(p_ + 5, swap_),
+                             load<uint32_t>(p_ + 9, swap_)};
+      if (v[0] >= nv || v[1] >= nv || v[2] >= nv) break;
+      mesh_.F.push_back({static_cast<int>(v[0]), static_cast<int>(v[1]), static_cast<int>(v[2])});
+    }
+    if (i < e.count) read_instances(e, false, i);
+    return true;
+  }
+
+  // An element with lists, walked instance by instance from instance `first`.
+  void read_instances(const Element& e, bool is_vertex, uint64_t first = 0) {
+    for (uint64_t i = first; i < e.count; ++i) {
       Vec3 xyz = Vec3::Zero();
       for (const Property& prop : e.properties) {
         if (!prop.list) {

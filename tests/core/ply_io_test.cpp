@@ -187,6 +187,26 @@ TEST(PlyIo, PolygonsAreCutAsOffCutsThem) {
       parse_mesh("OFF\n5 2 0\n" + corners + "5 0 1 2 3 4\n4 0 1 2 2\n", "off", "p.off");
   expect_identical(from_ply, from_off);
   EXPECT_EQ(from_ply.F.size(), 5u);
+
+  // Binary, where triangles before a polygon are read on a shorter path than the rest.
+  const Mesh expected = parse_mesh("OFF\n5 4 0\n" + corners +
+                                       "3 0 1 2\n5 0 1 2 3 4\n3 2 3 4\n"
+                                       "3 4 0 1\n",
+                                   "off", "p.off");
+  for (PlyEncoding e : {PlyEncoding::BinaryLittleEndian, PlyEncoding::BinaryBigEndian}) {
+    SCOPED_TRACE(encoding_name(e));
+    PlyFile f(e,
+              "element vertex 5\nproperty float x\nproperty float y\nproperty float z\n"
+              "element face 4\nproperty list uchar int vertex_indices\n");
+    for (const Vec3& p : expected.V)
+      f.value("float", p.x()).value("float", p.y()).value("float", p.z());
+    for (const auto& face :
+         std::vector<std::vector<int>>{{0, 1, 2}, {0, 1, 2, 3, 4}, {2, 3, 4}, {4, 0, 1}}) {
+      f.value("uchar", static_cast<double>(face.size()));
+      for (int v : face) f.value("int", v);
+    }
+    expect_identical(parse_ply(f.str(), "p.ply"), expected);
+  }
 }
 
 TEST(PlyIo, ReadsAndWritesThroughTheFileFunctions) {
