@@ -186,6 +186,58 @@ TEST(MeshIo, DegenerateFacesBesideGoodOnesAreKept) {
   EXPECT_EQ(face_area(m, 1), 0.0);
 }
 
+TEST(MeshIo, PolygonsListingAVertexTwiceAreRefused) {
+  // The same quad listed twice, and two triangles pinched at a vertex: neither is a simple
+  // polygon, and any triangulation of them would be a guess.
+  const std::string v = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 2 0\nv 2 1 0\n";
+  const std::string off_v = "0 0 0\n1 0 0\n1 1 0\n0 1 0\n2 2 0\n2 1 0\n";
+  const struct {
+    const char* format;
+    std::string data;
+    const char* problem;
+    long line;
+  } cases[] = {
+      {"obj", v + "f 1 2 3\nf 1 2 3 4 1 2 3 4\n", "face lists vertex 1 twice (corners 1 and 5)", 8},
+      {"obj", v + "f 1 2 3 5 -4 6\n", "face lists vertex 3 twice (corners 3 and 5)", 7},
+      {"obj", v + "f 1/1 2/1 1/1 2/1\n", "face lists vertex 1 twice (corners 1 and 3)", 7},
+      {"off", "OFF\n6 2 0\n" + off_v + "3 0 1 2\n8 0 1 2 3 0 1 2 3\n",
+       "face lists vertex 0 twice (corners 1 and 5)", 10},
+      {"off", "OFF\n6 1 0\n" + off_v + "7 0 1 2 2 4 5 2\n", "vertex 2 twice (corners 3 and 7)", 9},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.data);
+    try {
+      parse_mesh(c.data, c.format, "twice");
+      ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.problem), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("not a simple polygon"), std::string::npos) << e.what();
+      EXPECT_EQ(e.line(), c.line) << e.what();
+    }
+  }
+  // A polygon too long to compare its corners pair by pair.
+  std::string ring = "OFF\n40 1 0\n";
+  for (int i = 0; i < 40; ++i)
+    ring +=
+        std::to_string(std::cos(i * 0.157)) + " " + std::to_string(std::sin(i * 0.157)) + " 0\n";
+  std::string face = "41";
+  for (int i = 0; i < 40; ++i) face += " " + std::to_string(i);
+  EXPECT_EQ(parse_mesh(ring + face + " 39\n", "off", "ring").F.size(),
+            39u);  // a repeat of the last
+  EXPECT_THROW(parse_mesh(ring + face + " 17\n", "off", "ring"), InputError);
+}
+
+TEST(MeshIo, PolygonsRepeatingTheCornerBeforeLoadAsToday) {
+  // A repeat of the corner just before (cyclically) is a zero-length edge, as writers that pad
+  // triangles into quads leave: kept, its triangles as they always were.
+  const std::string v = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";
+  const Mesh padded = parse_mesh(v + "f 1 2 3 3\nf 1 3 4 1\n", "obj", "padded.obj");
+  EXPECT_EQ(padded.F, (std::vector<Tri>{{0, 1, 2}, {1, 2, 2}, {0, 2, 3}, {0, 3, 0}}));
+  const Mesh off = parse_mesh("OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 2\n5 0 0 2 3 0\n",
+                              "off", "padded.off");
+  EXPECT_EQ(off.F, (std::vector<Tri>{{0, 1, 2}, {0, 2, 2}, {0, 0, 2}, {0, 2, 3}, {0, 3, 0}}));
+}
+
 TEST(MeshIo, ObjAcceptsTextureAndNormalIndicesAndCrlf) {
   const std::string obj =
       "v 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nvt 0 0\r\nvn 0 0 1\r\n"
@@ -195,11 +247,56 @@ TEST(MeshIo, ObjAcceptsTextureAndNormalIndicesAndCrlf) {
 }
 
 TEST(MeshIo, ObjIgnoresElementsWithoutGeometry) {
-  // tinyobjloader alone fails on "l 0 1" and keeps 8192-entry tables per 't' line.
-  std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nl 0 1\np 0\nvw 1 0 0.5\nmtllib none.mtl\nf 1 2 3\n";
-  for (int i = 0; i < 20000; ++i) obj += "t crease 9999/9999/9999\n";
-  const Mesh m = parse_mesh(obj + "f 1 3 2\n", "obj", "extra.obj");
-  EXPECT_EQ(m.F, (std::vector<Tri>{{0, 1, 2}, {0, 2, 1}}));
+  // With a quad in it, tinyobjloader reads the file too: these lines must not upset it.
+  const std::string obj =
+      "mtllib none.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\nl 1 2/1 -1\np 1 -2\n"
+      "vw 1 0 0.5 2 0.5\ng part\nusemtl x\ns 1\nt crease 2/1 1 2 1.0\nt corner 0/0/1 x\no thing\n"
+      "f 1 2 3 4\ns off\nf 1 3 2\n";
+  const Mesh m = parse_mesh(obj, "obj", "extra.obj");
+  EXPECT_EQ(m.F, (std::vector<Tri>{{0, 1, 3}, {1, 2, 3}, {0, 2, 1}}));
+}
+
+TEST(MeshIo, ObjRefusesLinesTinyobjloaderWouldMisread) {
+  // It fails on these, or sizes a tag's tables by what the line claims.
+  const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  const std::pair<const char*, const char*> cases[] = {
+      {"l 0 1\n", "vertex index 0"},
+      {"p 1 0\n", "vertex index 0"},
+      {"l 1/0 2\n", "texture index 0"},
+      {"l 1//0 2\n", "normal index 0"},
+      {"l 1/1/1/1 2\n", "more than 3 indices"},
+      {"p x\n", "not an integer"},
+      {"p  \n", "'p' line lists no vertices"},
+      {"vw 1 -1 0.5\n", "joint '-1' is not a count"},
+      {"vw 1 \n", "not 'vw VERTEX JOINT WEIGHT ...'"},
+      {"vw 1 0 0.5 2\n", "not 'vw VERTEX JOINT WEIGHT ...'"},
+      {"vw 1 0 heavy\n", "skin weight 'heavy' is not a number"},
+      {"t crease 9999/9999/9999\n", "declares 29997 values but has 0"},
+      {"t crease 1/x 2\n", "tag size 'x' is not a count"},
+      {"t crease 1/1/1/1 2 3 4 5\n", "not INTS/REALS/STRINGS"},
+  };
+  for (const auto& [line, problem] : cases) {
+    SCOPED_TRACE(line);
+    try {
+      parse_mesh(tri + line, "obj", "m.obj");
+      ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(problem), std::string::npos) << e.what();
+      EXPECT_EQ(e.line(), 5);
+    }
+  }
+  // tinyobjloader copies every tag into every group after it: a file with polygons that would
+  // have it make millions of copies is refused before it is read.
+  std::string quads = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";
+  for (int i = 0; i < 2000; ++i) quads += "t crease 2/1 1 2 1.0\n";
+  std::string triangles = quads;
+  for (int i = 0; i < 3000; ++i) {
+    quads += "g g" + std::to_string(i) + "\nf 1 2 3 4\n";
+    triangles += "g g" + std::to_string(i) + "\nf 1 2 3\n";
+  }
+  EXPECT_THROW(parse_mesh(quads, "obj", "m.obj"), InputError);
+  // Without polygons tinyobjloader does not read the file, and nothing is copied.
+  EXPECT_EQ(parse_mesh(triangles, "obj", "m.obj").F.size(), 3000u);
 }
 
 TEST(MeshIo, ObjCoordinatesAreCorrectlyRounded) {
@@ -384,7 +481,7 @@ TEST(MeshIo, MalformedInputRaisesInputErrorNamingFileAndLine) {
 }
 
 TEST(MeshIo, UnknownFormatIsAnOptionError) {
-  EXPECT_THROW(parse_mesh("x", "ply", "a.ply"), OptionError);
+  EXPECT_THROW(parse_mesh("x", "xyz", "a.xyz"), OptionError);
 }
 
 TEST_F(MeshIoFiles, FileProblemsRaiseInputErrorNamingTheFile) {
