@@ -73,6 +73,8 @@ int cmd_generate(const Argv& argv) {
       throw InputError(model_path, e.what());
     }
   }();
+  if (const std::string dropped = pipeline.preparation().summary(); !dropped.empty())
+    std::fprintf(stderr, "%s\n", dropped.c_str());
   const bool tty = isatty(fileno(stderr));
   // One line per stage when it ends (the next stage's first step has come, or the run ended);
   // with -v one per step too; on a terminal, a progress line meanwhile.
@@ -126,7 +128,7 @@ int cmd_generate(const Argv& argv) {
       throw Error(*output + ": not written, the cage is not valid: " + check.reason);
     }
   }
-  write_mesh(*output, cage);
+  write_mesh(*output, pipeline.preparation().frame.to_model(cage));
   if (auto path = args.get("--report")) write_file_atomic(*path, report.dump(2) + "\n");
   std::fprintf(stderr, "wrote %s: %zu vertices, %zu faces (total %.3f s)\n", output->c_str(),
                cage.V.size(), cage.F.size(), seconds_since(t0));

@@ -106,6 +106,15 @@ void record_distances(const CageDistances& cage_dist, const ModelDistances& mode
   out.hausdorff_model_to_cage = model_dist.farthest / diagonal;
 }
 
+// The absolute figures, measured in `frame`, in the model's units; a volume that overflows there
+// is undefined, as the other figures that cannot be had.
+void in_model_units(const ModelFrame& frame, CageCheck& out) {
+  out.diagonal = frame.length_to_model(out.diagonal);
+  out.min_distance = frame.length_to_model(out.min_distance);
+  out.cage_volume = frame.volume_to_model(out.cage_volume);
+  if (!std::isfinite(out.cage_volume)) out.cage_volume = kNaN;
+}
+
 // given_bvh: over the model, or null to build one.
 CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh& cage,
                      const CheckOptions& options) {
@@ -166,6 +175,7 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
   measure_volumes(model, cage_closed, hull_volume, out);
   clock.lap("measures");
   judge_checks({cage_closed, options.clearance, static_cast<int>(model.V.size())}, out);
+  in_model_units(options.frame, out);
   out.seconds = clock.total();
   return out;
 }
@@ -173,7 +183,17 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
 }  // namespace
 
 CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& options) {
-  return run_checks(model, nullptr, cage, options);
+  if (model.V.empty()) throw InputError("", "the model has no vertices");
+  if (cage.F.empty()) throw InputError("", "the cage has no faces");
+  validate_mesh(cage, "cage");
+  const PreparedModel prepared = prepare_model(model);
+  const ModelPreparation& prep = prepared.preparation;
+  CheckOptions in_frame = options;
+  in_frame.frame = prep.frame;
+  CageCheck out = run_checks(prepared.mesh, nullptr, prep.frame.to_frame(cage), in_frame);
+  out.unused_vertices = prep.unused_vertices;
+  out.duplicate_faces = prep.duplicate_faces;
+  return out;
 }
 
 CageCheck check_cage(const Mesh& model, const TriangleBvh& model_bvh, const Mesh& cage,

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/mesh.h"
+#include "core/prepare_model.h"
 
 namespace autocage {
 
@@ -58,6 +59,10 @@ struct CheckOptions {
   // model_hull_volume(model), when the caller has it made already (valid()), say while a core
   // was idle; else the check makes it, beside its other work.
   std::shared_future<double> model_hull_volume;
+  // For check_cage with a BVH: the frame the meshes given are in (the pipeline's,
+  // prepare_model.h), so that the absolute figures
+  // (cage_volume, min_distance, diagonal) are reported in the model's units.
+  ModelFrame frame;
 };
 
 /// The volume of the convex hull of the model's vertices (NaN for a flat model): what
@@ -81,7 +86,7 @@ struct CageCheck {
   int nonmanifold_vertices = 0;  // vertices whose faces form more than one fan (bow-ties)
   // 3. oriented
   int misoriented_edges = 0;  // edges whose faces run along them the same way
-  double cage_volume = 0;     // signed, model units cubed
+  double cage_volume = 0;     // signed, model units cubed (NaN if that overflows)
   // 4. no self-intersection
   int intersecting_pairs = 0;  // face pairs that meet beyond their shared vertices / edge
   int degenerate_faces = 0;    // zero area (or a repeated vertex)
@@ -106,7 +111,10 @@ struct CageCheck {
   double min_angle_deg = kNaN;                // smallest angle of a cage triangle
   double max_aspect_ratio = kNaN;  // largest longest-edge / (2 sqrt 3 inradius): 1 if equilateral
   double min_distance = kNaN;      // smallest cage-model distance, absolute (0 if they meet)
-  double diagonal = 0;             // the model's bbox diagonal
+  double diagonal = 0;             // the model's bbox diagonal (of the vertices its faces use)
+  int unused_vertices = 0;         // model vertices that no face uses: not part of its surface,
+                                   // and ignored
+  int duplicate_faces = 0;         // model faces repeated (prepare_model.h): ignored
   double seconds = 0;              // wall clock of check_cage
   std::vector<std::pair<std::string, double>> phase_seconds;  // wall clock by phase, in order
   int threads = 1;                                            // OpenMP threads available to it
@@ -120,12 +128,15 @@ struct CageCheck {
   }
 };
 
-/// Runs every check of cage-quality.md in order, and every measure. Both meshes must have valid
-/// indices and finite coordinates; raises InputError("", ...) if the model has no vertices or the
-/// cage no faces. Deterministic: results do not depend on the thread count.
+/// Runs every check of cage-quality.md in order, and every measure, on the model's surface
+/// (prepare_model: vertices that no face uses and repeated faces are ignored) in its frame, at
+/// any scale and place; the cage must be in the model's units. Both meshes must have valid
+/// indices and finite coordinates; raises InputError("", ...) if the model has no faces or the
+/// cage none. Deterministic: results do not depend on the thread count.
 CageCheck check_cage(const Mesh& model, const Mesh& cage, const CheckOptions& options = {});
-/// The same with a BVH built over `model` itself (the pipeline's, say), which saves building one
-/// (most of the time on a large model). Raises Error if model_bvh is over another mesh.
+/// The same for a model prepared already (prepare_model.h; the pipeline's), with a BVH built over
+/// it, which saves building one (most of the time on a large model); the cage in the same frame
+/// (options.frame). Raises Error if model_bvh is over another mesh.
 CageCheck check_cage(const Mesh& model, const TriangleBvh& model_bvh, const Mesh& cage,
                      const CheckOptions& options = {});
 

@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "core/errors.h"
+#include "core/prepare_model.h"
 
 namespace autocage {
 
@@ -17,10 +18,7 @@ Mesh finish_mesh(Mesh mesh, const std::string& name) {
                                ? "no vertices and no faces"
                                : "no faces (" + std::to_string(mesh.V.size()) + " vertices only)");
   }
-  bool has_area = false;
-  for (int f = 0; f < static_cast<int>(mesh.F.size()) && !has_area; ++f)
-    has_area = face_area(mesh, f) > 0;
-  if (!has_area)
+  if (!has_area(mesh))
     throw InputError(name,
                      "all " + std::to_string(mesh.F.size()) + " faces are degenerate (zero area)");
   return mesh;

@@ -42,22 +42,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-void validate_model(const Mesh& model) {
-  if (model.V.empty() || model.F.empty()) throw InputError("", "the model has no triangles");
-  for (const Vec3& v : model.V) {
-    if (!v.allFinite()) throw InputError("", "the model has a non-finite coordinate");
-  }
-  const int n = static_cast<int>(model.V.size());
-  for (const Tri& t : model.F) {
-    for (int i : t) {
-      if (i < 0 || i >= n) throw InputError("", "the model has a face index out of range");
-    }
-  }
-  if (!(bounding_box(model.V).diagonal() > 0)) {
-    throw InputError("", "the model has no extent (all vertices coincide)");
-  }
-}
-
 // The distances of `mesh`'s vertices to the model, when the contraction's cache holds them for
 // exactly these positions (it keeps every vertex's closest model point when it attracts).
 std::shared_ptr<const std::vector<double>> known_distances(const ContractCache& cache,
@@ -199,11 +183,20 @@ int decimate_batch(const PipelineOptions& options, int collapses) {
 }
 
 Pipeline::Pipeline(Mesh model, PipelineOptions options) : options_(std::move(options)) {
-  auto t0 = std::chrono::steady_clock::now();
-  validate_model(model);
+  const auto t0 = std::chrono::steady_clock::now();
+  PreparedModel prepared = prepare_model(std::move(model));
   validation_seconds_ = seconds_since(t0);
-  t0 = std::chrono::steady_clock::now();
-  model_ = std::make_shared<const Mesh>(std::move(model));
+  take_model(std::move(prepared));
+}
+
+Pipeline::Pipeline(PreparedModel model, PipelineOptions options) : options_(std::move(options)) {
+  take_model(std::move(model));
+}
+
+void Pipeline::take_model(PreparedModel model) {
+  const auto t0 = std::chrono::steady_clock::now();
+  preparation_ = model.preparation;
+  model_ = std::make_shared<const Mesh>(std::move(model.mesh));
   bvh_ = std::make_unique<TriangleBvh>(*model_);
   diagonal_ = bounding_box(model_->V).diagonal();
   bvh_seconds_ = seconds_since(t0);
@@ -560,12 +553,18 @@ void Pipeline::make_cage(PipelineState& s, StepReport& report) {
   assert(s.cage);
   s.stage = Stage::Cage;
   work_ = Work{};
+  // The cage as the model's units hold it, which is what is written and so what is checked.
+  const ModelFrame& frame = preparation_.frame;
+  if (!frame.offset.isZero()) {
+    s.cage = std::make_shared<const Mesh>(frame.to_frame(frame.to_model(*s.cage)));
+  }
   const Mesh& cage = *s.cage;
   std::string validity = "not validated";
   if (options_.validate) {
     CheckOptions co;
     co.distances = options_.measure;
     co.model_hull_volume = hull_volume_;
+    co.frame = frame;
     s.check = std::make_shared<const CageCheck>(check_cage(*model_, *bvh_, cage, co));
     validity = s.check->valid() ? "valid" : "NOT valid: " + s.check->reason;
   }

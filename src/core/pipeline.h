@@ -21,6 +21,7 @@
 #include "core/flip.h"
 #include "core/mesh.h"
 #include "core/net.h"
+#include "core/prepare_model.h"
 #include "core/shell.h"
 
 namespace autocage {
@@ -161,16 +162,23 @@ struct StepReport {
 
 class Pipeline {
  public:
-  /// Takes the model (validated: non-empty, finite, indices in range) and builds its BVH; the
-  /// first report (history 0, Stage::Model) says what that took.
+  /// Takes the model, prepared (prepare_model.h: its surface once, in its frame; InputError for a
+  /// model it cannot use), and builds its BVH; the first report (history 0, Stage::Model) says
+  /// what that took. Every state, and model(), is in preparation().frame: its to_model() gives
+  /// the model's units (the identity for models of ordinary size and place).
   explicit Pipeline(Mesh model, PipelineOptions options = {});
+  /// The same for a model prepared already.
+  explicit Pipeline(PreparedModel model, PipelineOptions options = {});
   Pipeline(const Pipeline&) = delete;
   Pipeline& operator=(const Pipeline&) = delete;
   ~Pipeline();
 
   const Mesh& model() const { return *model_; }
+  /// What preparing the model dropped, and the frame of the model and of every state.
+  const ModelPreparation& preparation() const { return preparation_; }
   const TriangleBvh& model_bvh() const { return *bvh_; }
-  /// What taking the model cost: checking it, and building its BVH (report(0).seconds is both).
+  /// What taking the model cost: preparing and checking it, and building its BVH
+  /// (report(0).seconds is both).
   double validation_seconds() const { return validation_seconds_; }
   double bvh_seconds() const { return bvh_seconds_; }
   double diagonal() const { return diagonal_; }
@@ -232,7 +240,10 @@ class Pipeline {
   Mesh hull_net(PipelineState& s, std::string& summary) const;
   Mesh shell_net(PipelineState& s, std::string& summary) const;
 
+  void take_model(PreparedModel model);
+
   std::shared_ptr<const Mesh> model_;
+  ModelPreparation preparation_;
   std::unique_ptr<TriangleBvh> bvh_;
   double diagonal_ = 0;
   double validation_seconds_ = 0, bvh_seconds_ = 0;

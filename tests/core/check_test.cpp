@@ -481,7 +481,10 @@ TEST(Check, GroupedInsideTestAgreesWithEveryPointAlone) {
       }
     }
   }
-  model.F = {{0, 1, n}};  // one small face in a corner, outside the cage
+  // One small face in a corner, outside the cage, and each other point a face of no area (a
+  // vertex that no face uses is not part of the model).
+  model.F = {{0, 1, n}};
+  for (int i = 0; i < static_cast<int>(model.V.size()); ++i) model.F.push_back({i, i, i});
   int outside = 0;
   double farthest = 0;
   for (const Vec3& p : model.V) {
@@ -538,8 +541,9 @@ TEST(Check, SeparatePiecesInsideAreInside) {
 }
 
 TEST(Check, APieceOutsideIsCountedPointByPoint) {
-  // One sphere inside the cube, one beside it, and a vertex of no face further out: none touches
-  // the cage, so the pieces decide, and the ones outside are counted whole.
+  // One sphere inside the cube, one beside it: neither touches the cage, so the pieces decide,
+  // and the ones outside are counted whole. A vertex of no face further out is no part of the
+  // model.
   const Mesh inside = test::make_octahedron_sphere(3, 0.5);
   const Mesh beside = test::make_octahedron_sphere(2, 0.3, Vec3(2.5, 0, 0));
   Mesh model = merge(inside, beside);
@@ -553,7 +557,9 @@ TEST(Check, APieceOutsideIsCountedPointByPoint) {
   model = inside;
   model.V.emplace_back(0, 0, 3.0);
   c = check_cage(model, cage, options);
-  EXPECT_EQ(c.vertices_outside, 1);
+  EXPECT_EQ(c.vertices_outside, 0);
+  EXPECT_EQ(c.unused_vertices, 1);
+  EXPECT_TRUE(c.valid()) << c.reason;
   // Surface samples on the sphere beside the cube are outside, the others inside.
   c = check_cage(merge(inside, beside), cage);
   EXPECT_GT(c.samples_outside, 0);
