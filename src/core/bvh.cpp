@@ -135,10 +135,13 @@ int TriangleBvh::split_items(BuildItem* items, int begin, int end, int leaf_size
   Aabb cbox;
   for (int i = begin; i < end; ++i) cbox.extend(items[i].centroid);
   const Vec3 ext = cbox.extent();
-  if (end - begin <= leaf_size || ext.maxCoeff() <= 0) return -1;
+  if (end - begin <= leaf_size) return -1;
+  const int mid = begin + (end - begin) / 2;
+  // Triangles at one centroid (copies, or a fan about a point) are split as they come: a leaf
+  // of them all would be read whole by every query near them.
+  if (!(ext.maxCoeff() > 0)) return mid;
   int axis = 0;
   ext.maxCoeff(&axis);
-  const int mid = begin + (end - begin) / 2;
   std::nth_element(items + begin, items + mid, items + end,
                    [axis](const BuildItem& a, const BuildItem& b) {
                      return a.centroid[axis] < b.centroid[axis];
@@ -357,6 +360,33 @@ TriangleBvh::Closest TriangleBvh::closest_point(const Vec3& p, double max_distan
     }
   }
   return best;
+}
+
+bool TriangleBvh::any_within(const Vec3& p, double max_distance_sq) const {
+  // closest_point's tests with its bound as it stands until it finds a triangle: whatever the
+  // order, a triangle passes them here exactly when one passes them there.
+  if (nodes_.empty()) return false;
+  const double margin = 1e-9 * (coord_scale_ + p.cwiseAbs().sum());
+  const double tiny = margin * margin;
+  auto slab_gap_sq = [&](const Node& node) {
+    if (node.lo > node.hi) return 0.0;
+    const double d = Vec3(node.axis[0], node.axis[1], node.axis[2]).dot(p);
+    const double gap = (std::max(d - node.hi, node.lo - d) - margin) / kAxisLength;
+    return gap > 0 ? gap * gap : 0.0;
+  };
+  const double leaf_bound = max_distance_sq * (1 + 1e-9) + tiny;
+  return walk(
+             [&](int index, double&) {
+               const Node& node = nodes_[index];
+               const double d2 = point_gap_sq(p, node.box);
+               return (index == 0 ? d2 : std::max(d2, slab_gap_sq(node))) <= max_distance_sq;
+             },
+             [&](int i) {
+               if (point_gap_sq(p, slot_box(i)) > leaf_bound) return false;
+               const std::array<Vec3, 3>& t = corners_[i];
+               return (closest_point_on_triangle(p, t[0], t[1], t[2]) - p).squaredNorm() <=
+                      max_distance_sq;
+             }) >= 0;
 }
 
 bool TriangleBvh::face_within(int face, const Vec3& a, const Vec3& b, const Vec3& c,

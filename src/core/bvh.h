@@ -41,6 +41,10 @@ class TriangleBvh {
   Closest closest_point(const Vec3& p,
                         double max_distance_sq = std::numeric_limits<double>::infinity()) const;
 
+  /// Is any mesh triangle within sqrt(max_distance_sq) of p? closest_point's answer (a face or
+  /// none), without the search for the nearest: the first triangle found ends it.
+  bool any_within(const Vec3& p, double max_distance_sq) const;
+
   /// Is any mesh triangle within distance r of triangle (a, b, c)? (r = 0: do they meet?)
   bool triangle_within(const Vec3& a, const Vec3& b, const Vec3& c, double r) const {
     return triangle_within_face(a, b, c, r) >= 0;

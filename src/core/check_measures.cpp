@@ -11,11 +11,15 @@
 //   and qhull runs on one thread, so it runs on a thread of its own beside the other checks.
 #include "core/check_measures.h"
 
+#include <libqhullcpp/Qhull.h>
+#include <libqhullcpp/QhullError.h>
+
 #include <algorithm>
 #include <array>
 #include <cassert>
 #include <cmath>
 #include <cstdint>
+#include <sstream>
 
 #include "core/check_internal.h"
 #include "core/convex_hull.h"
@@ -206,6 +210,25 @@ std::vector<Vec3> drop_inside_sample_hull(const std::vector<Vec3>& points, doubl
   return out;
 }
 
+// The volume of the points' hull by qhull without its merging of facets, NaN if qhull fails so.
+// Merging is what keeps qhull's facets convex through rounding, which the volume does not need,
+// and it takes time quadratic in the points of one plane or circle (a fan of needles: minutes).
+double hull_volume_unmerged(const std::vector<Vec3>& points) {
+  std::vector<double> xyz;
+  xyz.reserve(3 * points.size());
+  for (const Vec3& p : points) xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
+  orgQhull::Qhull qh;
+  std::ostringstream messages;
+  qh.setErrorStream(&messages);
+  qh.setOutputStream(&messages);
+  try {
+    qh.runQhull("", 3, static_cast<int>(points.size()), xyz.data(), "Qt Q0");
+    return qh.volume();
+  } catch (const orgQhull::QhullError&) {
+    return kNaN;
+  }
+}
+
 }  // namespace
 
 void measure_triangle_shapes(const Mesh& mesh, CageCheck& out) {
@@ -258,8 +281,11 @@ double model_hull_volume(const Mesh& model) {
     // only when certainly inside.
     const double margin = 1e-9 * ((box.diagonal() > 0 ? box.diagonal() : 1.0) +
                                   box.min.cwiseAbs().cwiseMax(box.max.cwiseAbs()).maxCoeff());
-    return signed_volume(convex_hull(
-        cage_check::drop_inside_sample_hull(cage_check::hull_candidates(model.V, margin), margin)));
+    const std::vector<Vec3> candidates =
+        cage_check::drop_inside_sample_hull(cage_check::hull_candidates(model.V, margin), margin);
+    const double unmerged = cage_check::hull_volume_unmerged(candidates);
+    if (!std::isnan(unmerged)) return unmerged;
+    return signed_volume(convex_hull(candidates));
   } catch (const Error&) {
     return cage_check::kNaN;  // a flat model has no hull volume: the ratio stays NaN
   }

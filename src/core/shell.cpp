@@ -422,7 +422,7 @@ Mesh offset_shell(const TriangleBvh& bvh, double diagonal, const ShellOptions& o
   for (long long c = 0; c < count; ++c) {
     const int id = candidates[c];
     const Vec3 p = g.centre(id % nx, (id / nx) % ny, id / (nx * ny));
-    if (bvh.closest_point(p, r * r).face >= 0) cell[id] = kSolid;
+    if (bvh.any_within(p, r * r)) cell[id] = kSolid;
   }
 
   std::vector<uint8_t> near = cell;
