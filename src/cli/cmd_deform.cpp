@@ -9,6 +9,7 @@
 #include "core/coordinates.h"
 #include "core/errors.h"
 #include "core/mesh_io.h"
+#include "core/prepare_model.h"
 
 namespace autocage::cli {
 
@@ -79,9 +80,13 @@ int cmd_deform(const Argv& argv) {
   const CoordinateType type = parse_coords(coords.value_or("mvc"));
 
   const auto t0 = std::chrono::steady_clock::now();
-  const Mesh model = read_mesh(model_path);
-  const Mesh cage = read_mesh(cage_path);
-  const Mesh deformed = read_mesh(deformed_path);
+  // Bound and moved in the cage's frame (prepare_model.h), which keeps any scale and place in
+  // range; every vertex of the model file is moved, those of no face too.
+  const Mesh model_file = read_mesh(model_path);
+  const Mesh cage_file = read_mesh(cage_path);
+  const ModelFrame frame = model_frame(bounding_box(cage_file.V));
+  const Mesh model = frame.to_frame(model_file), cage = frame.to_frame(cage_file);
+  const Mesh deformed = frame.to_frame(read_mesh(deformed_path));
   if (deformed.V.size() != cage.V.size()) {
     throw InputError(deformed_path, "has " + std::to_string(deformed.V.size()) + " vertices but " +
                                         cage_path + " has " + std::to_string(cage.V.size()) +
@@ -117,9 +122,11 @@ int cmd_deform(const Argv& argv) {
   }
   if (binding.type == CoordinateType::Green) {
     // Green's phi sums to the winding number: 1 inside the cage, 0 outside.
-    int outside = 0;
+    int outside = 0;  // of the vertices that faces use: the others are no part of the surface
+    std::vector<char> used(model.V.size(), 0);
+    for (const Tri& t : model.F) used[t[0]] = used[t[1]] = used[t[2]] = 1;
     for (int p = 0; p < binding.num_points(); ++p) {
-      if (std::abs(binding.vertex_weights().row(p).sum() - 1.0) > 1e-3) ++outside;
+      if (used[p] && std::abs(binding.vertex_weights().row(p).sum() - 1.0) > 1e-3) ++outside;
     }
     if (outside > 0) {
       std::fprintf(stderr,
@@ -135,7 +142,7 @@ int cmd_deform(const Argv& argv) {
 
   const auto t_deform = std::chrono::steady_clock::now();
   Mesh out;
-  out.V = deform(binding, deformed);
+  out.V = frame.to_model(Mesh{deform(binding, deformed), {}}).V;
   out.F = model.F;
   const double deform_seconds = seconds_since(t_deform);
   write_mesh(*output, out);

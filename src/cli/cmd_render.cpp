@@ -169,8 +169,10 @@ int cmd_render(const Argv& argv) {
       throw InputError(model_path, e.what());
     }
   }();
-  Mesh cage;
-  if (cage_path) cage = read_mesh(*cage_path);
+  if (const std::string dropped = pipeline.preparation().summary(); !dropped.empty())
+    std::fprintf(stderr, "%s\n", dropped.c_str());
+  Mesh cage;  // in the pipeline's frame, as the model and the states are drawn
+  if (cage_path) cage = pipeline.preparation().frame.to_frame(read_mesh(*cage_path));
   // The last state of the stage: run into the next one, then step back.
   pipeline.run_to(stage);
   while (!pipeline.done() && pipeline.state().stage == stage) pipeline.step();

@@ -198,6 +198,7 @@ PreparedModel prepare_model(Mesh model) {
   }
   PreparedModel out;
   ModelPreparation& prep = out.preparation;
+  prep.unused_vertices = static_cast<int>(std::count(used.begin(), used.end(), 0));
   std::vector<char> keep(model.F.size(), 1);
   prep.duplicate_faces = mark_duplicates(model.F, first_at_position(model.V, used), nv, keep);
   if (prep.duplicate_faces > 0) {
@@ -211,8 +212,8 @@ PreparedModel prepare_model(Mesh model) {
       for (int i : t) used[i] = 1;
     }
   }
-  prep.unused_vertices = static_cast<int>(std::count(used.begin(), used.end(), 0));
-  if (prep.unused_vertices > 0) {
+  // The vertices of no face, and those of dropped faces only (a soup's repeated corners).
+  if (std::find(used.begin(), used.end(), 0) != used.end()) {
     std::vector<int> index(nv, -1);
     int next = 0;
     for (int v = 0; v < nv; ++v) {

@@ -45,7 +45,8 @@ ModelFrame model_frame(const Aabb& box);
 struct ModelPreparation {
   ModelFrame frame;
   int duplicate_faces = 0;  // dropped: the corners of a face kept, in the same cyclic order
-  int unused_vertices = 0;  // dropped: no face uses them
+  int unused_vertices = 0;  // dropped: no face uses them (those of dropped faces only are
+                            // dropped too, and not counted)
   /// One line saying what was dropped ("" when nothing was): "model: 3 vertices that no face
   /// uses, 12 duplicate faces ignored".
   std::string summary() const;

@@ -11,5 +11,7 @@ target_link_libraries(mesh_convert PRIVATE autocage::core autocage_warnings)
 add_test(NAME cli_formats
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/formats_test.sh $<TARGET_FILE:autocage> ${AUTOCAGE_ASSETS}
           $<TARGET_FILE:mesh_convert>)
-set_tests_properties(cli_generate_check cli_bad_input cli_degenerate_models cli_formats
+add_test(NAME cli_any_mesh
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/any_mesh_test.sh $<TARGET_FILE:autocage> ${AUTOCAGE_ASSETS})
+set_tests_properties(cli_generate_check cli_bad_input cli_degenerate_models cli_formats cli_any_mesh
   PROPERTIES TIMEOUT 900)
