@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
 """How autocage scales with the model's size.
 
-Subdivides assets/bunny.obj 1:4 up to LEVELS times (3.7k -> 14.7k -> 59k -> 235k -> 940k faces),
-runs `autocage generate MODEL -o CAGE --faces N --report R.json` on each, and prints a Markdown
-table of faces against the time of each stage (from the report), the whole process's wall time and
-its peak memory (max resident set size). When BUILD/bin/autocage_alpha_wrap exists (built when
+Subdivides assets/bunny.obj 1:4 up to LEVELS times (3.7k -> 14.7k -> 59k -> 235k -> 940k -> 3.8M ->
+15M faces), each written as binary PLY (as scans come), runs `autocage generate MODEL -o CAGE
+--faces N --report R.json` on each, and prints a Markdown table of faces against the time of each
+stage (from the report; model: preparing the model and building its BVH), the time outside them
+(reading the model, writing the cage, the process's start and end), the whole process's wall time
+and its peak memory (max resident set size). When BUILD/bin/autocage_alpha_wrap exists (built when
 CGAL is installed), CGAL's alpha wrapping (alpha = diagonal/10, offset = diagonal/60) also runs on
 each model and the table gains its face count, its whole process's wall time and the ratio of ours
 to it.
@@ -16,7 +18,7 @@ and with R > 1 the ratio of their median times is shown too. With --baseline DIR
 another build (DIR/bin/autocage, say the previous commit's) takes its turns as well, and the
 table gains the ratio of our median time to its.
 
-usage: bench/scaling.py [--levels 4] [--faces 300] [--models FILE ...] [--repeat R] [--build DIR]
+usage: bench/scaling.py [--levels 4] [--first-level 0] [--faces 300] [--models FILE ...] [--repeat R] [--build DIR]
                         [--baseline DIR] [-- GENERATE OPTIONS...]
 """
 import argparse
@@ -26,6 +28,12 @@ import subprocess
 import sys
 import tempfile
 import time
+
+try:
+    import numpy as np
+except ImportError:
+    sys.exit("bench/scaling.py needs NumPy (Debian's python3-numpy, scripts/deps.sh): "
+             "run it with /usr/bin/python3")
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -47,34 +55,36 @@ def read_obj(path):
 
 
 def subdivide(V, F):
-    V = list(V)
-    mid = {}
+    """1:4 midpoint subdivision of NumPy arrays V (#V x 3) and F (#F x 3): each edge's midpoint
+    once, numbered after the vertices in the order of the sorted edges."""
+    nv = len(V)
+    edges = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
+    keys, side = np.unique(edges[:, 0].astype(np.int64) * nv + edges[:, 1], return_inverse=True)
+    V = np.concatenate([V, 0.5 * (V[keys // nv] + V[keys % nv])])
+    ab, bc, ca = (side.reshape(3, -1) + nv).astype(np.int32)
+    a, b, c = F.T
+    return V, np.concatenate([np.stack(t, axis=1) for t in
+                              ((a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca))])
 
-    def m(a, b):
-        key = (a, b) if a < b else (b, a)
-        if key not in mid:
-            mid[key] = len(V)
-            V.append(tuple((x + y) / 2 for x, y in zip(V[a], V[b])))
-        return mid[key]
 
-    out = []
-    for a, b, c in F:
-        ab, bc, ca = m(a, b), m(b, c), m(c, a)
-        out += [(a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca)]
-    return V, out
+def write_ply(path, V, F):
+    """Binary little-endian PLY: double coordinates, faces as uchar-counted int lists (the
+    reader's short path), as scans come."""
+    header = ("ply\nformat binary_little_endian 1.0\n"
+              f"element vertex {len(V)}\nproperty double x\nproperty double y\nproperty double z\n"
+              f"element face {len(F)}\nproperty list uchar int vertex_indices\nend_header\n")
+    faces = np.empty(len(F), dtype=[("n", "u1"), ("i", "<i4", 3)])
+    faces["n"], faces["i"] = 3, F
+    with open(path, "wb") as f:
+        f.write(header.encode())
+        f.write(np.ascontiguousarray(V, dtype="<f8").tobytes())
+        f.write(faces.tobytes())
 
 
 def read_off_face_count(path):
     with open(path) as f:
         counts = [line.split() for line in f if line.strip() and not line.startswith("#")][1]
     return int(counts[1])
-
-
-def write_off(path, V, F):
-    with open(path, "w") as f:
-        f.write(f"OFF\n{len(V)} {len(F)} 0\n")
-        f.writelines(f"{x!r} {y!r} {z!r}\n" for x, y, z in V)
-        f.writelines(f"3 {a} {b} {c}\n" for a, b, c in F)
 
 
 def run_measured(cmd, out_dir):
@@ -91,15 +101,20 @@ def run_measured(cmd, out_dir):
     return proc.returncode, lines[-1] if lines else "no message", wall, usage.ru_maxrss
 
 
-def bunny_levels(levels, tmp):
-    """Yields (label, path) for assets/bunny.obj subdivided 0..levels times, written as OFF."""
+def bunny_levels(levels, tmp, first=0):
+    """Yields (label, path) for assets/bunny.obj subdivided first..levels times (3.7k faces times
+    4^level: level 6 is 15M), written as binary PLY; each is removed once measured."""
     V, F = read_obj(os.path.join(ROOT, "assets", "bunny.obj"))
+    V, F = np.array(V, dtype=np.float64), np.array(F, dtype=np.int32)
     for level in range(levels + 1):
         if level > 0:
             V, F = subdivide(V, F)
-        model = os.path.join(tmp, f"bunny{level}.off")
-        write_off(model, V, F)
+        if level < first:
+            continue
+        model = os.path.join(tmp, f"bunny{level}.ply")
+        write_ply(model, V, F)
         yield f"{len(F):,}", model
+        os.remove(model)
 
 
 class Best:
@@ -128,7 +143,9 @@ class Best:
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--levels", type=int, default=4)
+    ap.add_argument("--levels", type=int, default=4,
+                    help="subdivisions of the bunny, up to 6 (15M faces)")
+    ap.add_argument("--first-level", type=int, default=0, help="the smallest level measured")
     ap.add_argument("--faces", type=int, default=300)
     ap.add_argument("--models", nargs="+", metavar="MODEL",
                     help="these model files instead of the subdivided bunny")
@@ -162,7 +179,7 @@ def main():
     stages = None
     with tempfile.TemporaryDirectory() as tmp:
         models = ([(os.path.basename(m), m) for m in args.models] if args.models
-                  else bunny_levels(args.levels, tmp))
+                  else bunny_levels(args.levels, tmp, args.first_level))
         for label, model in models:
             cage, report = os.path.join(tmp, "cage.obj"), os.path.join(tmp, "report.json")
             generate = ["generate", model, "-o", cage, "--faces", str(args.faces), *args.extra]
@@ -179,12 +196,12 @@ def main():
                 continue
             by_name = {e["name"]: e for e in r["stages"]}
             if stages is None:
-                stages = [e["name"] for e in r["stages"] if e["name"] != "model"]
+                stages = [e["name"] for e in r["stages"]]
                 print(f"| {'model' if args.models else 'model faces'} | " +
                       " | ".join(f"{s} s" for s in stages) +
-                      " | process wall s | peak memory MB | cage faces | valid |" +
+                      " | outside s | process wall s | peak memory MB | cage faces | valid |" +
                       "".join(f" {c} |" for c in aw_columns))
-                print("| ---: " * (len(stages) + 5 + len(aw_columns)) + "|")
+                print("| ---: " * (len(stages) + 6 + len(aw_columns)) + "|")
             extra_text = ""
             if wrapper:
                 aw_code, aw_error, aw_wall, _ = theirs.run
@@ -201,7 +218,8 @@ def main():
             valid = r.get("check", {}).get("valid", False)
             faces = r["stages"][-1]["faces"] if r["stages"][-1]["name"] == "cage" else "?"
             print(f"| {label} | " + " | ".join(f"{t:.3f}" for t in times) +
-                  f" | {wall:.2f} | {peak / 1024:.0f} | {faces} | {'yes' if valid else 'NO'} |" +
+                  f" | {wall - sum(times):.2f} | {wall:.2f} | {peak / 1024:.0f} | {faces} |"
+                  f" {'yes' if valid else 'NO'} |" +
                   extra_text)
     return 0
 
