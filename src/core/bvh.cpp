@@ -111,6 +111,8 @@ TriangleBvh::TriangleBvh(const Mesh& mesh, int leaf_size, bool slabs)
   }
   order_.resize(n);
   for (int i = 0; i < n; ++i) order_[i] = items[i].face;
+  // Gone before the corners come: a 32-byte item a triangle is what the corners' pages reuse.
+  items = std::vector<BuildItem>();
   fill_leaf_slots();
   // Boxes bottom-up: children follow their parent, so back to front children come first.
   refit_boxes();

@@ -391,8 +391,11 @@ Mesh offset_shell(const TriangleBvh& bvh, double diagonal, const ShellOptions& o
   }
   std::vector<uint8_t> cell(static_cast<size_t>(g.cells()), kEmpty);
 
-  // Cells near some triangle's box are candidates; one distance query each decides. (Marked in
-  // threads: a million triangles take a while; every thread writes the same 1.)
+  // Cells within reach of a triangle's box are candidates; one distance query each decides. The
+  // cells the boxes meet are marked (in threads: millions of triangles take a while; every thread
+  // writes the same 1), then grown by the reach in cells: a few more candidates than the grown
+  // boxes would meet, the same solid cells, and a dense model's triangles mark a cell or two each
+  // rather than the 27 about it.
   std::vector<uint8_t> marked(cell.size(), 0);
   const long triangles = static_cast<long>(model.F.size());
 #pragma omp parallel for schedule(static)
@@ -400,7 +403,7 @@ Mesh offset_shell(const TriangleBvh& bvh, double diagonal, const ShellOptions& o
     const Tri& t = model.F[f];
     Aabb tb;
     for (int v : t) tb.extend(model.V[v]);
-    const auto lo = g.locate(tb.min - Vec3::Constant(r)), hi = g.locate(tb.max + Vec3::Constant(r));
+    const auto lo = g.locate(tb.min), hi = g.locate(tb.max);
     for (int k = lo[2]; k <= hi[2]; ++k) {
       for (int j = lo[1]; j <= hi[1]; ++j) {
         for (int i = lo[0]; i <= hi[0]; ++i) {
@@ -411,6 +414,8 @@ Mesh offset_shell(const TriangleBvh& bvh, double diagonal, const ShellOptions& o
       }
     }
   }
+  // floor(x - r) >= floor(x) - ceil(r), and one more cell for the rounding of either.
+  dilate(g, marked, static_cast<int>(std::ceil(r / h)) + 1);
   std::vector<int> candidates;
   for (size_t id = 0; id < marked.size(); ++id) {
     if (marked[id]) candidates.push_back(static_cast<int>(id));
