@@ -84,10 +84,11 @@ void add_pipeline_options(std::set<std::string>& valued, std::set<std::string>& 
   }
 }
 
-PipelineOptions pipeline_options(const Args& args) {
+PipelineOptions pipeline_options(const Args& args, const std::set<std::string>& except) {
   PipelineOptions options;
   if (auto params = args.get("--params")) options = load_options(*params);
   for (const OptionInfo& o : option_list()) {
+    if (except.count(o.name)) continue;
     if (auto v = args.get("--" + o.name)) set_option(options, o.name, *v);
   }
   validate_options(options);

@@ -41,8 +41,10 @@ class Args {
 /// The names of the pipeline's options as every command that runs it takes them (--NAME for each
 /// option of core/options.h, toggles included, and --params FILE.json).
 void add_pipeline_options(std::set<std::string>& valued, std::set<std::string>& toggles);
-/// The pipeline's options from --params (if given) and then the --NAME options, checked together.
-PipelineOptions pipeline_options(const Args& args);
+/// The pipeline's options from --params (if given) and then the --NAME options, checked together;
+/// the options named in `except` (without "--") are left as --params or the defaults set them,
+/// for a command that reads them its own way (generate's list of face budgets).
+PipelineOptions pipeline_options(const Args& args, const std::set<std::string>& except = {});
 /// Prints the pipeline options' help (name, help, allowed values, default), for --help.
 void print_pipeline_options();
 

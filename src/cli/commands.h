@@ -17,4 +17,7 @@ int cmd_deform(const Argv& args);
 /// True if `args` asks for help (-h or --help).
 bool wants_help(const Argv& args);
 
+/// The file generate writes the nested level of `budget` faces of CAGE.obj to: CAGE.1000.obj.
+std::string level_path(const std::string& output, int budget);
+
 }  // namespace autocage::cli

@@ -1,3 +1,5 @@
+#include <filesystem>
+
 #include "cli/commands.h"
 
 namespace autocage::cli {
@@ -7,6 +9,13 @@ bool wants_help(const Argv& args) {
     if (a == "-h" || a == "--help") return true;
   }
   return false;
+}
+
+std::string level_path(const std::string& output, int budget) {
+  std::filesystem::path p(output);
+  const std::string ext = p.extension().string();
+  p.replace_filename(p.stem().string() + "." + std::to_string(budget) + ext);
+  return p.string();
 }
 
 }  // namespace autocage::cli

@@ -6,3 +6,8 @@ add_test(NAME cli_bad_input
 add_test(NAME cli_degenerate_models
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/degenerate_test.sh $<TARGET_FILE:autocage>)
 set_tests_properties(cli_generate_check cli_bad_input cli_degenerate_models PROPERTIES TIMEOUT 900)
+add_test(NAME cli_nested
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/nested_test.sh $<TARGET_FILE:autocage> ${AUTOCAGE_ASSETS})
+add_test(NAME cli_batch
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/batch_test.sh $<TARGET_FILE:autocage> ${AUTOCAGE_ASSETS})
+set_tests_properties(cli_nested cli_batch PROPERTIES TIMEOUT 900)
