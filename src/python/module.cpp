@@ -8,12 +8,14 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <map>
+#include <optional>
 #include <string>
 
 #include "core/check.h"
 #include "core/coordinates.h"
 #include "core/errors.h"
 #include "core/mesh_io.h"
+#include "core/nested.h"
 #include "core/options.h"
 #include "python/arrays.h"
 #include "python/generate_cage.h"
@@ -41,7 +43,24 @@ std::string option_text(const std::string& name, const py::handle& value) {
   throw OptionError(name + ": expected a number, a string or a boolean");
 }
 
-// Keyword arguments to pipeline options: shell_cell=0.02 or **{"shell-cell": 0.02}.
+// A list of face budgets: a sequence (list, tuple, 1-d array) rather than one number.
+bool is_budget_list(const py::handle& faces) {
+  return !faces.is_none() && !py::isinstance<py::str>(faces) && !py::isinstance<py::bytes>(faces) &&
+         py::isinstance<py::sequence>(faces);
+}
+
+// faces=[1000, 300, 100] as the command line's --faces 1000,300,100, checked by the same rules.
+std::vector<int> face_budgets(const py::handle& faces) {
+  std::string text;
+  for (const py::handle& budget : py::reinterpret_borrow<py::sequence>(faces)) {
+    text += (text.empty() ? "" : ",") + option_text("faces", budget);
+  }
+  if (text.empty()) throw OptionError("faces: an empty list of budgets");
+  return parse_face_budgets(text);
+}
+
+// Keyword arguments to pipeline options: shell_cell=0.02 or **{"shell-cell": 0.02}. A list of
+// face budgets is left to the caller (face_budgets()).
 PipelineOptions pipeline_options(const py::handle& faces, const py::kwargs& kwargs) {
   PipelineOptions options;
   std::map<std::string, std::string> given;  // option -> the keyword that set it
@@ -53,13 +72,7 @@ PipelineOptions pipeline_options(const py::handle& faces, const py::kwargs& kwar
     }
     set_option(options, name, option_text(name, value));
   };
-  if (py::isinstance<py::list>(faces) || py::isinstance<py::tuple>(faces)) {
-    PyErr_SetString(PyExc_NotImplementedError,
-                    "faces: a list of face budgets (nested cages) is not supported yet; give one "
-                    "whole number");
-    throw py::error_already_set();
-  }
-  if (!faces.is_none()) set("faces", faces);
+  if (!faces.is_none() && !is_budget_list(faces)) set("faces", faces);
   for (const auto& [keyword, value] : kwargs) set(py::str(keyword), value);
   validate_options(options);
   return options;
@@ -81,18 +94,66 @@ py::object& cage_error() {
   return type;
 }
 
-py::tuple generate(const py::object& V, const py::object& F, const py::object& faces,
-                   const py::kwargs& kwargs) {
+// Ctrl-C stops a run between two steps; asked from the thread that runs it, GIL released.
+bool keep_going() {
+  py::gil_scoped_acquire acquire;
+  return PyErr_CheckSignals() == 0;
+}
+
+py::tuple cage_tuple(const GeneratedCage& cage) {
+  return py::make_tuple(from_points(cage.cage.V), from_faces(cage.cage.F), to_python(cage.report));
+}
+
+// Raises CageError for `failed` (cage_tuple() of the cage that failed), with `levels` if given.
+[[noreturn]] void raise_cage_error(const std::string& message, const py::tuple& failed,
+                                   const py::object& levels = py::none()) {
+  py::object error = cage_error()(message);
+  error.attr("cage") = py::make_tuple(failed[0], failed[1]);
+  error.attr("report") = failed[2];
+  if (!levels.is_none()) error.attr("levels") = levels;
+  PyErr_SetObject(cage_error().ptr(), error.ptr());
+  throw py::error_already_set();
+}
+
+// faces=[...]: the nested cages, one (CV, CF, report) per level, finest first.
+py::list generate_nested(Mesh model, const PipelineOptions& options,
+                         const std::vector<int>& budgets) {
+  std::vector<GeneratedCage> levels;
+  {
+    py::gil_scoped_release release;
+    try {
+      levels = generate_nested_cages(std::move(model), options, budgets, keep_going);
+    } catch (const InputError& e) {
+      throw InputError("V, F", e.what());
+    }
+  }
+  py::list result;
+  for (const GeneratedCage& level : levels) {
+    if (!level.finished) throw py::error_already_set();
+    result.append(cage_tuple(level));
+  }
+  const GeneratedCage& last = levels.back();
+  if (!last.valid) {
+    const size_t i = levels.size() - 1;
+    raise_cage_error("the cage of level " + std::to_string(i + 1) + " (" +
+                         std::to_string(budgets[i]) + " faces) is not valid around " +
+                         (i == 0 ? std::string("the model") : "level " + std::to_string(i)) +
+                         ": " + last.reason,
+                     result[i], result);
+  }
+  return result;
+}
+
+py::object generate(const py::object& V, const py::object& F, const py::object& faces,
+                    const py::kwargs& kwargs) {
   const PipelineOptions options = pipeline_options(faces, kwargs);
+  const std::optional<std::vector<int>> budgets =
+      is_budget_list(faces) ? std::optional(face_budgets(faces)) : std::nullopt;
   Mesh model = to_mesh(V, F, "V", "F");
+  if (budgets) return generate_nested(std::move(model), options, *budgets);
   GeneratedCage out;
   {
     py::gil_scoped_release release;
-    // Ctrl-C stops the run between two steps.
-    auto keep_going = [] {
-      py::gil_scoped_acquire acquire;
-      return PyErr_CheckSignals() == 0;
-    };
     try {
       out = generate_cage(std::move(model), options, keep_going);
     } catch (const InputError& e) {
@@ -100,15 +161,8 @@ py::tuple generate(const py::object& V, const py::object& F, const py::object& f
     }
   }
   if (!out.finished) throw py::error_already_set();
-  py::tuple result =
-      py::make_tuple(from_points(out.cage.V), from_faces(out.cage.F), to_python(out.report));
-  if (!out.valid) {
-    py::object error = cage_error()("the cage is not valid: " + out.reason);
-    error.attr("cage") = py::make_tuple(result[0], result[1]);
-    error.attr("report") = result[2];
-    PyErr_SetObject(cage_error().ptr(), error.ptr());
-    throw py::error_already_set();
-  }
+  const py::tuple result = cage_tuple(out);
+  if (!out.valid) raise_cage_error("the cage is not valid: " + out.reason, result);
   return result;
 }
 
@@ -219,7 +273,8 @@ PYBIND11_MODULE(_autocage, m) {
   cage_error() = py::reinterpret_steal<py::object>(
       PyErr_NewExceptionWithDoc("autocage.CageError",
                                 "generate() made a cage that fails its check. Attributes: cage "
-                                "(CV, CF) and report (its report, with the check).",
+                                "(CV, CF) and report (its report, with the check); with a list "
+                                "of budgets also levels, every (CV, CF, report) made.",
                                 PyExc_RuntimeError, nullptr));
   m.attr("CageError") = cage_error();
 
@@ -229,11 +284,15 @@ PYBIND11_MODULE(_autocage, m) {
 
 Returns (CV, CF, report): the cage's #CV x 3 float64 positions and #CF x 3 int32 faces, and the
 report `generate --report` writes (every parameter, every stage, the check under "check").
-faces: the face budget (None: the option's default). Any option of `autocage generate --help`
+faces: the face budget (None: the option's default), or a list of budgets, strictly decreasing
+(faces=[1000, 300, 100], as --faces 1000,300,100): nested cages, each made around the one before
+it and checked against it; then a list of one (CV, CF, report) per level, finest first, each
+report with "level", "budget" and "around". Any option of `autocage generate --help`
 goes as a keyword, '-' written '_' (shell_cell=0.02) or with its own name (**{"shell-cell": 0.02});
 option_list() lists them. validate=False skips the check (--no-check); measure=True also measures
 the cage's distances to the model (--measure). Raises ValueError for bad arrays or options, CageError
-if the cage fails its check.)");
+if the cage fails its check (with a list of budgets: the first level that does; its levels
+attribute holds every level made, that one last).)");
   m.def("check", &check, py::arg("V"), py::arg("F"), py::arg("CV"), py::arg("CF"), py::kw_only(),
         py::arg("clearance") = 0.0, py::arg("samples") = 4096, py::arg("cage_samples") = 4096,
         py::arg("seed") = 1,

@@ -129,11 +129,6 @@ def test_bad_options(options, expected):
     assert module_error(lambda: autocage.generate(V4, F4, **options)).startswith(expected)
 
 
-def test_nested_cages_are_not_there_yet():
-    with pytest.raises(NotImplementedError, match="nested cages"):
-        autocage.generate(V4, F4, faces=[300, 100])
-
-
 def test_check_errors(tmp_path, hand):
     V, F = hand
     message = module_error(lambda: autocage.check(V, F, V, F, clearance=3))

@@ -3,6 +3,7 @@ and cage coordinates that move the model with it. Meshes are NumPy arrays: V #V 
 positions, F #F x 3 int vertex indices (counter-clockwise seen from outside).
 
 generate(V, F, faces=..., **options) -> (CV, CF, report)   as `autocage generate`
+generate(V, F, faces=[1000, 300, 100]) -> [(CV, CF, report), ...]  nested cages, finest first
 check(V, F, CV, CF, clearance=...) -> dict                  as `autocage check --json`
 bind(V, CV, CF, coords="mvc"|"green").deform(CV2) -> moved  as `autocage deform`
 load(path) -> (V, F); save(path, V, F); option_list()
