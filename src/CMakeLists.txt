@@ -10,7 +10,9 @@ endif()
 
 # cmake --install: the executables to bin/ and the sample models to share/autocage/assets/
 # (where the viewer looks for its default model); the Python module and the Blender add-on
-# install themselves (src/python, integrations/blender).
+# install themselves (src/python, integrations/blender). The shaders need no install: they are
+# compiled into the executables (src/render/embed_shaders.cmake). tests/install runs a copy of
+# the prefix with the source and build trees hidden.
 include(GNUInstallDirs)
 install(TARGETS autocage RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(AUTOCAGE_BUILD_VIEWER)

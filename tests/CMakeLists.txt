@@ -21,6 +21,7 @@ endif()
 if(AUTOCAGE_BUILD_PYTHON)
   add_subdirectory(python)
   add_subdirectory(blender)
+  add_subdirectory(install)
 endif()
 
 if(AUTOCAGE_BUILD_FUZZ)
