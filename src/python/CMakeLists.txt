@@ -47,3 +47,17 @@ install(FILES autocage/__init__.py DESTINATION ${AUTOCAGE_PYTHON_INSTALL_DIR}/au
         COMPONENT python)
 # The interpreter, for the tests (tests/python) to run.
 set_target_properties(autocage_python PROPERTIES AUTOCAGE_PYTHON_EXECUTABLE ${Python3_EXECUTABLE})
+# Built with the sanitizers, the extension needs the ASan runtime loaded before anything else,
+# which an interpreter built without it does not do: the tests that load the module into one
+# (Python, Blender) preload it, and the C++ runtime with it, whose exceptions the ASan runtime
+# intercepts only if it finds the C++ runtime loaded when it starts.
+set(preload "")
+if(AUTOCAGE_SANITIZE)
+  foreach(runtime libasan.so libstdc++.so.6)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${runtime}
+                    OUTPUT_VARIABLE path OUTPUT_STRIP_TRAILING_WHITESPACE)
+    get_filename_component(path ${path} REALPATH)
+    string(APPEND preload "${path}:")
+  endforeach()
+endif()
+set_target_properties(autocage_python PROPERTIES AUTOCAGE_PYTHON_PRELOAD "${preload}")

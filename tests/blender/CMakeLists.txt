@@ -14,4 +14,7 @@ add_test(NAME blender_addon
           $<TARGET_FILE:autocage> ${PROJECT_BINARY_DIR}/python)
 set_tests_properties(blender_addon PROPERTIES
   TIMEOUT 300
-  ENVIRONMENT "BLENDER_USER_CONFIG=${user}/config;BLENDER_USER_SCRIPTS=${user}/scripts;BLENDER_USER_DATAFILES=${user}/datafiles")
+  ENVIRONMENT "BLENDER_USER_CONFIG=${user}/config;BLENDER_USER_SCRIPTS=${user}/scripts;BLENDER_USER_DATAFILES=${user}/datafiles;LD_PRELOAD=$<TARGET_PROPERTY:autocage_python,AUTOCAGE_PYTHON_PRELOAD>")
+if(AUTOCAGE_SANITIZE)
+  set_property(TEST blender_addon APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()

@@ -11,4 +11,4 @@ add_test(NAME install_prefix
           ${viewer_check})
 # It starts an X server, as the viewer's tests do: one at a time.
 set_tests_properties(install_prefix PROPERTIES TIMEOUT 600 RESOURCE_LOCK xserver
-  ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0;AUTOCAGE_PYTHON_PRELOAD=$<TARGET_PROPERTY:autocage_python,AUTOCAGE_PYTHON_PRELOAD>")

@@ -34,7 +34,7 @@ if [ -e "$SOURCE/CMakeLists.txt" ]; then echo "note: the source tree is still vi
 "$P/bin/autocage" generate "$P/share/autocage/assets/bunny.obj" -o cage.obj --faces 300 2>gen.err ||
   { cat gen.err; fail "installed autocage generate"; }
 "$P/bin/autocage" check "$P/share/autocage/assets/bunny.obj" cage.obj >/dev/null || fail "installed autocage check"
-PYTHONPATH="$P/$PYDIR" "$PYTHON" -c "
+PYTHONPATH="$P/$PYDIR" LD_PRELOAD="${AUTOCAGE_PYTHON_PRELOAD:-}" "$PYTHON" -c "
 import autocage, sys
 assert autocage.__file__.startswith('$P/'), autocage.__file__
 V, F = autocage.load('$P/share/autocage/assets/hand.off')
