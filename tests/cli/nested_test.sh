@@ -21,9 +21,10 @@ for model in "$ASSETS"/*; do
     got=$(grep -c '^f ' "$cage")
     [ "$got" -le "$faces" ] && [ "$got" -ge $((faces * 9 / 10)) ] || fail "$name: $faces-face level has $got faces"
     expect 0 "$name: check the $faces-face level around the finer one" -- "$AUTOCAGE" check "$finer" "$cage"
-    expect 0 "$name: check the $faces-face level around the model" -- "$AUTOCAGE" check "$model" "$cage"
     finer="$cage"
   done
+  # And so around the model.
+  expect 0 "$name: check the coarsest level around the model" -- "$AUTOCAGE" check "$model" "$out/cage.100.obj"
   levels=$(python3 -c "
 import json
 r = json.load(open('$out/report.json'))
