@@ -19,3 +19,8 @@ add_test(NAME cli_survey
           --timeout 120 --build ${PROJECT_BINARY_DIR} --expect-all-valid)
 set_tests_properties(cli_generate_check cli_bad_input cli_degenerate_models cli_formats cli_any_mesh
   cli_survey PROPERTIES TIMEOUT 900)
+add_test(NAME cli_nested
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/nested_test.sh $<TARGET_FILE:autocage> ${AUTOCAGE_ASSETS})
+add_test(NAME cli_batch
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/batch_test.sh $<TARGET_FILE:autocage> ${AUTOCAGE_ASSETS})
+set_tests_properties(cli_nested cli_batch PROPERTIES TIMEOUT 900)
