@@ -37,9 +37,11 @@
 
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <tuple>
 
 #include "core/geometry.h"
 
@@ -126,90 +128,124 @@ double vertex_room(const Mesh& net, const NetTopology& topo, const TriangleBvh& 
 struct VertexChoice {
   int dir = -1;  // grid direction, -1: stay
   unsigned char flags = kValid;
+  CandidateVerdict refused = CandidateVerdict::Passes;  // why the first refused candidate was
 };
+
+// What a vertex ranks its candidates by: equation 1 over its ring's box, plus the attraction
+// toward `anchor` (the model point nearest the vertex) when there is one.
+struct CandidateEnergy {
+  RingBox box;
+  const Vec3* anchor;
+  double alpha, beta;
+
+  double spring(const Vec3& x) const { return vertex_energy(x, box, alpha); }
+  double attraction(const Vec3& x) const { return beta * (x - *anchor).squaredNorm(); }
+  double operator()(const Vec3& x) const {
+    double e = spring(x);
+    if (anchor) e += attraction(x);
+    return e;
+  }
+};
+
+// What the per-vertex collision test has learnt about a vertex's candidates: its entries of the
+// ContractCache's arrays (empty ones for a test from scratch).
+struct CandidateMemory {
+  std::array<signed char, 26>& blocker;
+  std::array<uint32_t, 26>& clear;
+  std::array<ContractCache::Witness, 26>& witness;
+};
+
+// The per-vertex collision test of vertex v's candidates.
+struct CandidateTest {
+  const Mesh& net;
+  const NetTopology& topo;
+  const TriangleBvh& model;
+  int v;
+  bool strict;
+  bool free;  // v is so far from the model that no candidate needs the model test (contract_step)
+  double clearance, min_area;
+
+  // Candidate k, v moved to p: Passes, or why not. hot: the face that collided last, tested
+  // first (the next candidate, a neighbour, likely hits too); updated.
+  CandidateVerdict verdict(int k, const Vec3& p, CandidateMemory& memory, int& hot) const {
+    if (!strict) {
+      for (int j : topo.neighbours[v]) {
+        if (model.segment_hits(p, net.V[j])) return CandidateVerdict::CrossesModel;
+      }
+      return CandidateVerdict::Passes;
+    }
+    const auto& faces = topo.faces[v];
+    if (memory.blocker[k] >= 0 && !free) return CandidateVerdict::TooNear;  // still too near
+    if (!faces_stay_sound(net, faces, v, p, min_area)) return CandidateVerdict::Folds;
+    if (free) return CandidateVerdict::Passes;
+    const int nf = static_cast<int>(faces.size());
+    // The model triangle that blocked this candidate before usually still does: one pair test
+    // instead of a search.
+    const ContractCache::Witness& w = memory.witness[k];
+    uint32_t& passed = memory.clear[k];
+    if (w.face >= 0 && w.slot < nf && !(w.slot < 32 && (passed & (uint32_t{1} << w.slot)))) {
+      const Tri& t = net.F[faces[w.slot]];
+      if (model.face_within(w.face, corner(net, t, 0, v, p), corner(net, t, 1, v, p),
+                            corner(net, t, 2, v, p), clearance)) {
+        hot = w.slot;
+        if (w.slot < 127) memory.blocker[k] = static_cast<signed char>(w.slot);
+        return CandidateVerdict::TooNear;
+      }
+    }
+    for (int i = 0; i < nf; ++i) {
+      const int slot = (hot + i) % nf;
+      const uint32_t bit = slot < 32 ? uint32_t{1} << slot : 0;
+      if (passed & bit) continue;  // passed before, and nothing it depends on moved
+      const Tri& t = net.F[faces[slot]];
+      const int hit = model.triangle_within_face(corner(net, t, 0, v, p), corner(net, t, 1, v, p),
+                                                 corner(net, t, 2, v, p), clearance);
+      if (hit >= 0) {
+        hot = slot;
+        memory.witness[k] = {hit, slot};
+        if (slot < 127) memory.blocker[k] = static_cast<signed char>(slot);
+        return CandidateVerdict::TooNear;
+      }
+      passed |= bit;
+    }
+    return CandidateVerdict::Passes;
+  }
+};
+
+// Only strict improvements: a move must lower E by more than rounding noise.
+double min_gain(double e0, double delta) { return 1e-12 * (e0 + delta * delta); }
 
 // Vertex v's move: the lowest-energy candidate that passes the per-vertex collision test. Reads
 // only v, its 1-ring, delta and the model, which is what lets contract_step reuse it.
-// blocker, clear, witness: v's entries of the ContractCache's arrays, read and updated.
 VertexChoice choose_move(const Mesh& net, const NetTopology& topo, const TriangleBvh& model, int v,
                          double delta, double room, const Vec3* anchor,
                          const ContractOptions& options, double clearance, double min_area,
-                         std::array<signed char, 26>& blocker, std::array<uint32_t, 26>& clear,
-                         std::array<ContractCache::Witness, 26>& witness) {
+                         CandidateMemory memory) {
   VertexChoice choice;
   const auto& ring = topo.neighbours[v];
   if (ring.empty()) return choice;
   const auto& dirs = grid_directions();
-  const RingBox box = ring_box(net, ring);
-  auto energy = [&](const Vec3& x) {
-    double e = vertex_energy(x, box, options.alpha);
-    if (anchor) e += options.attraction_or_default() * (x - *anchor).squaredNorm();
-    return e;
-  };
+  const CandidateEnergy energy{ring_box(net, ring), anchor, options.alpha,
+                               options.attraction_or_default()};
   const Vec3& x = net.V[v];
   const double e0 = energy(x);
   std::array<std::pair<double, int>, 26> ranked;
   for (int k = 0; k < 26; ++k) ranked[k] = {energy(x + delta * dirs[k]), k};
   std::sort(ranked.begin(), ranked.end());
-  // Only strict improvements: a move must lower E by more than rounding noise.
-  const double min_gain = 1e-12 * (e0 + delta * delta);
+  const double gain = min_gain(e0, delta);
   const bool strict = options.collision == Collision::Strict;
   // Far from the model a candidate needs only the shape test.
-  const bool free = room > 0 && strict;
-  const auto& faces = topo.faces[v];
-  const int nf = static_cast<int>(faces.size());
-  int hot = 0;  // the face that collided last: the next candidate, a neighbour, likely hits too
+  const CandidateTest test{net, topo, model, v, strict, room > 0 && strict, clearance, min_area};
+  int hot = 0;
   for (const auto& [e, k] : ranked) {
-    if (e >= e0 - min_gain) break;
-    const Vec3 p = x + delta * dirs[k];
-    bool allowed = true;
-    if (!strict) {
-      for (int j : ring) {
-        if (model.segment_hits(p, net.V[j])) {
-          allowed = false;
-          break;
-        }
-      }
-    } else if (blocker[k] >= 0 && !free) {
-      allowed = false;  // a face still too near the model with v at p
-    } else if (!faces_stay_sound(net, faces, v, p, min_area)) {
-      allowed = false;
-    } else if (!free) {
-      // The model triangle that blocked this candidate before usually still does: one pair test
-      // instead of a search.
-      const ContractCache::Witness& w = witness[k];
-      if (w.face >= 0 && w.slot < nf && !(w.slot < 32 && (clear[k] & (uint32_t{1} << w.slot)))) {
-        const Tri& t = net.F[faces[w.slot]];
-        if (model.face_within(w.face, corner(net, t, 0, v, p), corner(net, t, 1, v, p),
-                              corner(net, t, 2, v, p), clearance)) {
-          allowed = false;
-          hot = w.slot;
-          if (w.slot < 127) blocker[k] = static_cast<signed char>(w.slot);
-        }
-      }
-      for (int i = 0; allowed && i < nf; ++i) {
-        const int slot = (hot + i) % nf;
-        const uint32_t bit = slot < 32 ? uint32_t{1} << slot : 0;
-        if (clear[k] & bit) continue;  // passed before, and nothing it depends on moved
-        const Tri& t = net.F[faces[slot]];
-        const int hit = model.triangle_within_face(corner(net, t, 0, v, p), corner(net, t, 1, v, p),
-                                                   corner(net, t, 2, v, p), clearance);
-        if (hit >= 0) {
-          allowed = false;
-          hot = slot;
-          witness[k] = {hit, slot};
-          if (slot < 127) blocker[k] = static_cast<signed char>(slot);
-          break;
-        }
-        clear[k] |= bit;
-      }
-    }
-    if (allowed) {
+    if (e >= e0 - gain) break;
+    const CandidateVerdict verdict = test.verdict(k, x + delta * dirs[k], memory, hot);
+    if (verdict == CandidateVerdict::Passes) {
       choice.dir = k;
-      if (strict && !free) choice.flags |= kTested;
+      if (strict && !test.free) choice.flags |= kTested;
       return choice;
     }
     choice.flags |= kBlocked;
+    if (choice.refused == CandidateVerdict::Passes) choice.refused = verdict;
   }
   return choice;
 }
@@ -443,6 +479,40 @@ bool cache_fits(const ContractCache& cache, const Mesh& net, const NetTopology& 
          cache.collision == options.collision;
 }
 
+// A vertex's move chosen from scratch (an empty cache), as contract_step would choose it: the
+// same choose_move, with the closest model point and the room found again. anchor: the closest
+// model point (with attraction). memory: where the tests' findings go.
+VertexChoice fresh_choice(const ContractState& state, const TriangleBvh& model,
+                          const ContractOptions& options, double clearance, double min_area, int v,
+                          const Vec3* anchor, double closest_sq, CandidateMemory memory) {
+  const double room =
+      vertex_room(state.net, *state.topology, model, v, state.step, clearance, closest_sq);
+  return choose_move(state.net, *state.topology, model, v, state.step, room, anchor, options,
+                     clearance, min_area, memory);
+}
+
+// Empty findings of the collision test, for a vertex tested from scratch.
+struct FreshMemory {
+  std::array<signed char, 26> blocker;
+  std::array<uint32_t, 26> clear{};
+  std::array<ContractCache::Witness, 26> witness{};
+  FreshMemory() { blocker.fill(-1); }
+  CandidateMemory memory() { return {blocker, clear, witness}; }
+};
+
+// Whether contract_step, from `state`, lets vertex v's move wait (ContractState::undone_at).
+bool move_waits(const ContractState& state, int v) {
+  return state.undone_at.size() == state.net.V.size() && state.undone_step == state.step &&
+         !std::isnan(state.undone_at[v].x()) &&
+         ring_sum(state.net.V, *state.topology, v) == state.undone_at[v];
+}
+
+// The model point nearest p and its squared distance (infinite: no model), as the cache keeps it.
+std::pair<Vec3, double> nearest_model_point(const TriangleBvh& model, const Vec3& p) {
+  const TriangleBvh::Closest c = model.closest_point(p);
+  return {c.point, c.face < 0 ? std::numeric_limits<double>::infinity() : c.distance_sq};
+}
+
 }  // namespace
 
 double net_energy(const Mesh& net, const std::vector<std::vector<int>>& neighbours, double alpha) {
@@ -553,7 +623,7 @@ ContractStepResult contract_step(ContractState& state, const TriangleBvh& model,
         vertex_room(net, topo, model, v, delta, clearance, attract ? cache.closest_sq[v] : -1.0);
     const VertexChoice c = choose_move(
         net, topo, model, v, delta, room, attract ? &cache.closest[v] : nullptr, options, clearance,
-        min_area, cache.blocker[v], cache.clear[v], cache.witness[v]);
+        min_area, {cache.blocker[v], cache.clear[v], cache.witness[v]});
     cache.room[v] = room;
     cache.dir[v] = static_cast<signed char>(c.dir);
     cache.flags[v] = c.flags;
@@ -634,6 +704,155 @@ ContractStepResult contract_step(ContractState& state, const TriangleBvh& model,
   if (state.iteration >= options.max_iter_or_default()) state.converged = true;
   result.converged = state.converged;
   return result;
+}
+
+}  // namespace autocage
+
+namespace autocage {
+
+const char* verdict_name(CandidateVerdict verdict) {
+  switch (verdict) {
+    case CandidateVerdict::Chosen:
+      return "chosen";
+    case CandidateVerdict::Passes:
+      return "passes";
+    case CandidateVerdict::CrossesModel:
+      return "crosses the model";
+    case CandidateVerdict::TooNear:
+      return "closer than the clearance";
+    case CandidateVerdict::Folds:
+      return "folds the net";
+  }
+  return "";
+}
+
+const char* refusal_name(MoveRefusal refusal) {
+  switch (refusal) {
+    case MoveRefusal::None:
+      return "none";
+    case MoveRefusal::CrossesModel:
+      return "crosses the model";
+    case MoveRefusal::TooNear:
+      return "closer than the clearance";
+    case MoveRefusal::Folds:
+      return "folds the net";
+    case MoveRefusal::Undone:
+      return "undone by the joint check";
+    case MoveRefusal::Waiting:
+      return "waiting";
+  }
+  return "";
+}
+
+VertexExplanation explain_vertex(const ContractState& state, const TriangleBvh& model,
+                                 const ContractOptions& options, double diagonal,
+                                 double relative_clearance, int vertex) {
+  const Mesh& net = state.net;
+  const NetTopology& topo = *state.topology;
+  assert(vertex >= 0 && vertex < static_cast<int>(net.V.size()));
+  const int v = vertex;
+  const Vec3& x = net.V[v];
+  const double delta = state.step;
+  const double clearance = relative_clearance * diagonal;
+  const double min_area = min_face_area(diagonal);
+  const double beta = options.attraction_or_default();
+  VertexExplanation out;
+  out.vertex = v;
+  out.position = x;
+  out.delta = delta;
+  out.ring = topo.neighbours[v];
+  out.attracts = beta > 0;
+  double closest_sq = -1;
+  if (out.attracts) std::tie(out.anchor, closest_sq) = nearest_model_point(model, x);
+  const Vec3* anchor = out.attracts ? &out.anchor : nullptr;
+  FreshMemory fresh;
+  CandidateMemory memory = fresh.memory();
+  const VertexChoice choice =
+      fresh_choice(state, model, options, clearance, min_area, v, anchor, closest_sq, memory);
+  out.chosen = choice.dir >= 0 ? choice.dir : 26;
+  out.waiting = choice.dir >= 0 && move_waits(state, v);
+
+  Candidate& stay = out.candidates[26];
+  stay.position = x;
+  stay.verdict = choice.dir < 0 ? CandidateVerdict::Chosen : CandidateVerdict::Passes;
+  if (out.ring.empty()) {
+    out.ring_lo = out.ring_hi = x;
+    for (int k = 0; k < 26; ++k) out.candidates[k] = {k, x + delta * grid_directions()[k]};
+    return out;
+  }
+  const RingBox box = ring_box(net, out.ring);
+  out.ring_lo = box.lo;
+  out.ring_hi = box.hi;
+  const CandidateEnergy energy{box, anchor, options.alpha, beta};
+  const auto fill = [&](Candidate& c) {
+    c.spring = energy.spring(c.position);
+    c.attraction = anchor ? energy.attraction(c.position) : 0.0;
+    c.total = energy(c.position);
+  };
+  fill(stay);
+  const double gain = min_gain(stay.total, delta);
+  const bool strict = options.collision == Collision::Strict;
+  const double room = vertex_room(net, topo, model, v, delta, clearance, closest_sq);
+  const CandidateTest test{net, topo, model, v, strict, room > 0 && strict, clearance, min_area};
+  int hot = 0;
+  for (int k = 0; k < 26; ++k) {
+    Candidate& c = out.candidates[k];
+    c.direction = k;
+    c.position = x + delta * grid_directions()[k];
+    fill(c);
+    c.improves = c.total < stay.total - gain;
+    c.verdict =
+        k == choice.dir ? CandidateVerdict::Chosen : test.verdict(k, c.position, memory, hot);
+  }
+  return out;
+}
+
+std::vector<MoveRefusal> iteration_refusals(const ContractState& before, const Mesh& after,
+                                            const TriangleBvh& model,
+                                            const ContractOptions& options, double diagonal,
+                                            double relative_clearance) {
+  const int n = static_cast<int>(before.net.V.size());
+  assert(after.V.size() == before.net.V.size());
+  const double clearance = relative_clearance * diagonal;
+  const double min_area = min_face_area(diagonal);
+  const bool attract = options.attraction_or_default() > 0;
+  std::vector<MoveRefusal> out(n, MoveRefusal::None);
+#pragma omp parallel for schedule(dynamic, 8)
+  for (int v = 0; v < n; ++v) {
+    Vec3 anchor = Vec3::Zero();
+    double closest_sq = -1;
+    if (attract) std::tie(anchor, closest_sq) = nearest_model_point(model, before.net.V[v]);
+    FreshMemory fresh;
+    const VertexChoice c = fresh_choice(before, model, options, clearance, min_area, v,
+                                        attract ? &anchor : nullptr, closest_sq, fresh.memory());
+    const bool moved = !same_point(after.V[v], before.net.V[v]);
+    if (c.dir >= 0 && move_waits(before, v)) {
+      out[v] = MoveRefusal::Waiting;
+    } else if (c.dir >= 0 && !moved) {
+      out[v] = MoveRefusal::Undone;
+    } else if (c.refused == CandidateVerdict::CrossesModel) {
+      out[v] = MoveRefusal::CrossesModel;
+    } else if (c.refused == CandidateVerdict::TooNear) {
+      out[v] = MoveRefusal::TooNear;
+    } else if (c.refused == CandidateVerdict::Folds) {
+      out[v] = MoveRefusal::Folds;
+    }
+  }
+  return out;
+}
+
+std::vector<double> vertex_energies(const Mesh& net, const NetTopology& topology,
+                                    const TriangleBvh& model, const ContractOptions& options) {
+  const double beta = options.attraction_or_default();
+  std::vector<double> e(net.V.size(), 0.0);
+#pragma omp parallel for schedule(dynamic, 64)
+  for (long v = 0; v < static_cast<long>(net.V.size()); ++v) {
+    if (!topology.neighbours[v].empty()) {
+      e[v] = vertex_energy(net.V[v], ring_box(net, topology.neighbours[v]), options.alpha);
+    }
+    if (beta > 0) e[v] += beta * nearest_model_point(model, net.V[v]).second;
+  }
+  return e;
 }
 
 }  // namespace autocage

@@ -137,4 +137,80 @@ ContractState contract_begin(const Mesh& net, const TriangleBvh& model,
 ContractStepResult contract_step(ContractState& state, const TriangleBvh& model,
                                  const ContractOptions& options, double diagonal, double clearance);
 
+// Explaining the contraction, for teaching: the same choice, energies and collision tests that
+// contract_step makes, for one vertex or per vertex, made again from scratch for a state.
+
+/// What the per-vertex collision test made of a candidate position.
+enum class CandidateVerdict {
+  Chosen,        // the lowest-energy candidate that lowers E and passes: where the vertex goes
+  Passes,        // passes, but is not chosen (a lower one passed first, or it does not lower E)
+  CrossesModel,  // Collision::Paper: an edge from it to a ring vertex crosses a model face
+  TooNear,       // Collision::Strict: a face of the vertex would come within the clearance
+  Folds,         // Collision::Strict: a face of the vertex would be degenerate or turn over
+};
+/// "chosen", "passes", "crosses the model", "closer than the clearance", "folds the net".
+const char* verdict_name(CandidateVerdict verdict);
+
+/// One of the 27 positions a vertex ranks in an iteration.
+struct Candidate {
+  int direction = -1;  // its grid direction d (x + delta * d), 0..25; -1: staying at x
+  Vec3 position = Vec3::Zero();
+  double spring = 0;      // equation 1 there
+  double attraction = 0;  // beta * |p - a|^2, a the model point nearest x (0 without attraction)
+  double total = 0;       // spring + attraction: what the candidates are ranked by
+  bool improves = false;  // lowers the vertex's total by more than rounding: only these are tried
+  CandidateVerdict verdict = CandidateVerdict::Passes;
+};
+
+/// Why vertex x moves as it does in the next iteration from a state.
+struct VertexExplanation {
+  int vertex = -1;
+  Vec3 position = Vec3::Zero();  // x
+  double delta = 0;              // the step, absolute
+  std::vector<int> ring;         // its 1-ring, the v_j of equation 1
+  // The ring's bounding box: the six maxima of equation 1 are (hi - x) . e_i along the positive
+  // axes and (x - lo) . e_i along the negative ones.
+  Vec3 ring_lo = Vec3::Zero(), ring_hi = Vec3::Zero();
+  bool attracts = false;
+  Vec3 anchor = Vec3::Zero();            // with attraction: the model point nearest x
+  std::array<Candidate, 27> candidates;  // [k]: grid direction k (0..25); [26]: staying at x
+  int chosen = 26;                       // index into candidates of the chosen one
+  // The move waits: the joint check undid it in this neighbourhood at this delta, so
+  // contract_step does not make it again (ContractState::undone_at).
+  bool waiting = false;
+};
+
+/// Vertex `vertex`'s 27 candidates from `state` (its net holds the positions), ranked and tested
+/// by the code contract_step uses, from scratch: the chosen one is the move contract_step picks
+/// for the vertex from that state (which its joint check may still undo). Arguments as for
+/// contract_step; 0 <= vertex < #V.
+VertexExplanation explain_vertex(const ContractState& state, const TriangleBvh& model,
+                                 const ContractOptions& options, double diagonal,
+                                 double relative_clearance, int vertex);
+
+/// Why a vertex did not make its best move in an iteration.
+enum class MoveRefusal {
+  None,          // it took its best candidate, or no candidate lowers its energy
+  CrossesModel,  // its best candidate was refused for this reason (it took a lesser one or
+  TooNear,       // stayed), see CandidateVerdict
+  Folds,         //
+  Undone,        // the joint check undid its move: together with its neighbours' moves a face
+                 // met the net or came within the clearance
+  Waiting,       // its move waited: the joint check had undone it in this neighbourhood
+};
+/// "none", "crosses the model", "closer than the clearance", "folds the net", "undone by the
+/// joint check", "waiting".
+const char* refusal_name(MoveRefusal refusal);
+
+/// What the iteration from `before` (its net holds the positions) to the positions `after` that
+/// contract_step left did to each vertex, by choosing every move again as explain_vertex does.
+std::vector<MoveRefusal> iteration_refusals(const ContractState& before, const Mesh& after,
+                                            const TriangleBvh& model,
+                                            const ContractOptions& options, double diagonal,
+                                            double relative_clearance);
+
+/// Each vertex's energy: equation 1 plus the attraction, the terms contraction_energy sums.
+std::vector<double> vertex_energies(const Mesh& net, const NetTopology& topology,
+                                    const TriangleBvh& model, const ContractOptions& options);
+
 }  // namespace autocage

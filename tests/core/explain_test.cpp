@@ -1,0 +1,149 @@
+// explain_vertex, iteration_refusals and vertex_energies against what contract_step does.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <numeric>
+
+#include "core/contract.h"
+#include "core/geometry.h"
+#include "core/pipeline.h"
+#include "test_meshes.h"
+
+namespace autocage {
+namespace {
+
+constexpr double kClearance = 0.01;
+
+Mesh net_around(const Mesh& model) {
+  const Aabb box = bounding_box(model.V);
+  Mesh net = test::make_octahedron_sphere(3, 0.6 * box.diagonal(), box.center());
+  return net;
+}
+
+// The runs to explain: strict with and without attraction, and the paper's rule.
+std::vector<std::pair<Mesh, ContractOptions>> runs() {
+  ContractOptions strict;
+  strict.step = kClearance;
+  strict.min_step = 0.0025;
+  strict.patience = 3;
+  std::vector<std::pair<Mesh, ContractOptions>> out;
+  out.emplace_back(test::make_torus(1.0, 0.35, 24, 12), strict);
+  ContractOptions plain = strict;
+  plain.attraction = 0;
+  out.emplace_back(test::make_l_shape(), plain);
+  ContractOptions paper = strict;
+  paper.collision = Collision::Paper;
+  out.emplace_back(test::make_uv_sphere(Vec3::Zero(), 1.0, 12), paper);
+  return out;
+}
+
+bool is_refusal(CandidateVerdict v) {
+  return v != CandidateVerdict::Chosen && v != CandidateVerdict::Passes;
+}
+
+TEST(Explain, ChoiceIsTheMoveContractStepMakes) {
+  for (const auto& [model, options] : runs()) {
+    const double diagonal = bounding_box(model.V).diagonal();
+    const TriangleBvh bvh(model);
+    ContractState state = contract_begin(net_around(model), bvh, options, diagonal, kClearance);
+    const int n = static_cast<int>(state.net.V.size());
+    int steps = 0, moves = 0, undone = 0, waits = 0, refused = 0;
+    while (!state.converged) {
+      // A quarter of the vertices each step, in turn (all of them would take long).
+      std::vector<VertexExplanation> explained(n);
+      for (int v = steps % 4; v < n; v += 4) {
+        explained[v] = explain_vertex(state, bvh, options, diagonal, kClearance, v);
+      }
+      const ContractState before = state;
+      const ContractStepResult r = contract_step(state, bvh, options, diagonal, kClearance);
+      const std::vector<MoveRefusal> refusals =
+          iteration_refusals(before, state.net, bvh, options, diagonal, kClearance);
+      int undone_here = 0;
+      for (int v = 0; v < n; ++v) {
+        const MoveRefusal why = refusals[v];
+        const bool moved = state.net.V[v] != before.net.V[v];
+        if (why == MoveRefusal::Undone) ++undone_here;
+        if (why == MoveRefusal::Undone || why == MoveRefusal::Waiting) {
+          EXPECT_FALSE(moved);
+        }
+        if (explained[v].vertex != v) continue;
+        const VertexExplanation& e = explained[v];
+        const Candidate& chosen = e.candidates[e.chosen];
+        // The choice contract_step made for the vertex (its cache keeps it for the positions it
+        // started from).
+        ASSERT_EQ(state.cache.dir[v], chosen.direction) << "vertex " << v << " step " << steps;
+        EXPECT_EQ(chosen.verdict, CandidateVerdict::Chosen);
+        if (moved) {
+          ++moves;
+          EXPECT_EQ(state.net.V[v], chosen.position);
+          EXPECT_FALSE(e.waiting);
+        }
+        // Every candidate below the chosen one that lowers the energy was refused.
+        for (const Candidate& c : e.candidates) {
+          if (c.improves && c.total < chosen.total) {
+            EXPECT_TRUE(is_refusal(c.verdict));
+          }
+        }
+        if (e.chosen != 26) {
+          EXPECT_TRUE(chosen.improves);
+        }
+        EXPECT_EQ(e.candidates[26].position, before.net.V[v]);
+        if (e.waiting) {
+          EXPECT_EQ(why, MoveRefusal::Waiting);
+          ++waits;
+        } else if (e.chosen != 26 && !moved) {
+          EXPECT_EQ(why, MoveRefusal::Undone);
+        }
+        if (why == MoveRefusal::CrossesModel || why == MoveRefusal::TooNear ||
+            why == MoveRefusal::Folds) {
+          ++refused;
+        }
+      }
+      EXPECT_EQ(undone_here, r.rejected) << "step " << steps;
+      undone += undone_here;
+      ++steps;
+    }
+    EXPECT_GT(steps, 10);
+    EXPECT_GT(moves, 0);
+    EXPECT_GT(refused, 0) << "no move was ever refused: the comparison proves little";
+    if (options.collision == Collision::Strict) {
+      EXPECT_GT(undone + waits, 0) << "the joint check never undid a move";
+    }
+  }
+}
+
+TEST(Explain, EnergyTermsAddUpToTheContractionEnergy) {
+  const auto all = runs();
+  const auto& [model, options] = all[0];
+  const double diagonal = bounding_box(model.V).diagonal();
+  const TriangleBvh bvh(model);
+  const ContractState state = contract_begin(net_around(model), bvh, options, diagonal, kClearance);
+  const std::vector<double> e = vertex_energies(state.net, *state.topology, bvh, options);
+  const double sum = std::accumulate(e.begin(), e.end(), 0.0);
+  EXPECT_NEAR(sum, contraction_energy(state.net, *state.topology, bvh, options), 1e-9 * sum);
+  for (int v : {0, 7, 100}) {
+    const VertexExplanation x = explain_vertex(state, bvh, options, diagonal, kClearance, v);
+    const Candidate& stay = x.candidates[26];
+    EXPECT_NEAR(stay.total, e[v], 1e-9 * e[v]);
+    EXPECT_DOUBLE_EQ(stay.spring + stay.attraction, stay.total);
+    // Equation 1 through the ring's box: (hi - x)^2 + (x - lo)^2 summed over the axes.
+    const Vec3 hi = x.ring_hi - x.position, lo = x.position - x.ring_lo;
+    EXPECT_NEAR(stay.spring, options.alpha * (hi.squaredNorm() + lo.squaredNorm()), 1e-12);
+    for (int j : x.ring) {
+      EXPECT_TRUE((state.net.V[j].array() >= x.ring_lo.array()).all());
+      EXPECT_TRUE((state.net.V[j].array() <= x.ring_hi.array()).all());
+    }
+    EXPECT_TRUE(x.attracts);
+    EXPECT_NEAR((x.anchor - x.position).squaredNorm() * options.attraction_or_default(),
+                stay.attraction, 1e-9 * std::max(1.0, stay.attraction));
+    // The 26 grid positions at delta around x.
+    for (int k = 0; k < 26; ++k) {
+      const Vec3 d = (x.candidates[k].position - x.position) / x.delta;
+      EXPECT_NEAR(d.cwiseAbs().maxCoeff(), 1.0, 1e-9);
+      EXPECT_EQ(x.candidates[k].direction, k);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace autocage
