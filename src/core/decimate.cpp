@@ -142,6 +142,37 @@ class Decimator {
     return made;
   }
 
+  // The next `most` entries the queue would offer (see CageDecimation::next_collapses), from a
+  // copy of it: stale entries priced again there as collapse_until would.
+  std::vector<QueuedCollapse> peek(int most) const {
+    std::vector<QueuedCollapse> out;
+    if (!started_) return out;
+    std::priority_queue<Entry> queue = queue_;
+    Scratch scratch;
+    while (static_cast<int>(out.size()) < most && !queue.empty()) {
+      const Entry e = queue.top();
+      queue.pop();
+      if (!vertex_alive_[e.u] || !vertex_alive_[e.v]) continue;
+      if (version_[e.u] != e.version_u || version_[e.v] != e.version_v) {
+        if (e.epoch >= priced_all_at_[e.u] && e.epoch >= priced_all_at_[e.v]) {
+          const Pricing p = price(e.u, e.v, scratch);
+          if (p.queue) queue.push(p.entry);
+        }
+        continue;
+      }
+      out.push_back({V_[e.u], V_[e.v], e.w, e.cost});
+    }
+    return out;
+  }
+
+  // What collapsing edge (u, v) would do now, priced as the queue prices it.
+  std::optional<QueuedCollapse> price_edge(int u, int v) const {
+    Scratch scratch;
+    const Pricing p = price(u, v, scratch);
+    if (!p.queue) return std::nullopt;
+    return QueuedCollapse{V_[u], V_[v], p.entry.w, p.entry.cost};
+  }
+
   // No collapse is left to make toward `stop` faces.
   bool finished(int stop) const { return started_ && (face_count_ <= stop || queue_.empty()); }
   int face_count() const { return face_count_; }
@@ -732,6 +763,27 @@ DecimateStats CageDecimation::stats() const {
   }
   if (d.rest) add_stats(s, d.rest->stats());
   return s;
+}
+
+std::vector<QueuedCollapse> CageDecimation::next_collapses(int most) const {
+  const Impl& d = *impl_;
+  if (!d.halves[0]) return d.rest ? d.rest->peek(most) : std::vector<QueuedCollapse>{};
+  // Both halves collapse at once: their queues, merged by cost.
+  std::vector<QueuedCollapse> out = d.halves[0]->peek(most);
+  const std::vector<QueuedCollapse> other = d.halves[1]->peek(most);
+  out.insert(out.end(), other.begin(), other.end());
+  std::stable_sort(out.begin(), out.end(), [](const QueuedCollapse& a, const QueuedCollapse& b) {
+    return a.cost < b.cost;
+  });
+  if (static_cast<int>(out.size()) > most) out.resize(most);
+  return out;
+}
+
+std::optional<QueuedCollapse> price_collapse(const Mesh& cage, const DecimateOptions& options,
+                                             int u, int v) {
+  const int n = static_cast<int>(cage.V.size());
+  if (u < 0 || v < 0 || u >= n || v >= n || u == v) return std::nullopt;
+  return Decimator(cage, options).price_edge(u, v);
 }
 
 Mesh decimate_cage(const Mesh& cage, const DecimateOptions& options, DecimateStats* stats) {

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <memory>
+#include <optional>
+#include <vector>
 
 #include "core/mesh.h"
 
@@ -31,6 +33,21 @@ struct DecimateStats {
 Mesh decimate_cage(const Mesh& cage, const DecimateOptions& options,
                    DecimateStats* stats = nullptr);
 
+/// A collapse of edge (a, b) of the cage as it stands into the point `placement`.
+struct QueuedCollapse {
+  Vec3 a = Vec3::Zero(), b = Vec3::Zero();  // the edge's ends
+  Vec3 placement = Vec3::Zero();            // where the new vertex goes
+  double cost = 0;                          // the volume the collapse adds
+};
+
+/// What collapsing edge (u, v) of `cage` (closed, manifold) would do, priced as decimate_cage
+/// prices it (up to rounding: a decimation in progress sums its faces in another order); nullopt if
+/// the edge cannot collapse (it is not on two faces, no placement lies outside every plane, or two
+/// faces around it face apart). A collapse may still be refused when it is made (the link
+/// condition, a flipped or thin triangle, a crossing).
+std::optional<QueuedCollapse> price_collapse(const Mesh& cage, const DecimateOptions& options,
+                                             int u, int v);
+
 /// decimate_cage() in steps of a few collapses, for a viewer to show. The collapses, and the cage
 /// they end with, are the same however the decimation is stepped.
 class CageDecimation {
@@ -47,6 +64,12 @@ class CageDecimation {
   int faces() const;  // of the cage as it stands
   Mesh mesh() const;  // the cage as it stands
   DecimateStats stats() const;
+  /// The next `most` collapses to be tried, in the order step() would try them if every one
+  /// were refused (a collapse changes the costs around it): the first is the one step() tries
+  /// next. The queue is cheapest first by the costs it holds, and an edge whose neighbourhood
+  /// changed is priced again when it comes up, so it may come later at a lower cost. Leaves the
+  /// decimation as it was.
+  std::vector<QueuedCollapse> next_collapses(int most) const;
 
  private:
   struct Impl;

@@ -260,6 +260,41 @@ void Pipeline::run_to(Stage stage, const std::function<bool(const StepReport&)>&
   }
 }
 
+std::optional<ContractionAt> Pipeline::contraction_at(size_t i) const {
+  const PipelineState& s = history_.at(i);
+  if (!s.cage) return std::nullopt;
+  ContractionAt c;
+  switch (s.stage) {
+    case Stage::Net:
+    case Stage::Contract:
+      c.state = s.contract;
+      c.options = contraction_options(options_);
+      break;
+    case Stage::Flip:
+      // The settle that follows starts here (settle_once).
+      if (options_.settle_iterations <= 0 ||
+          (s.decimate_from <= options_.faces && s.flip_stats.flips == 0)) {
+        return std::nullopt;
+      }
+      c.options = settle_options(options_);
+      c.state = contract_begin(*s.cage, *bvh_, c.options, diagonal_, options_.clearance);
+      c.state.cache = ContractCache{};
+      break;
+    case Stage::Settle:
+      if (!s.settle.topology) return std::nullopt;
+      c.state = s.settle;
+      c.options = settle_options(options_);
+      break;
+    default:
+      return std::nullopt;
+  }
+  if (!c.state.topology || c.state.topology->neighbours.size() != s.cage->V.size()) {
+    return std::nullopt;
+  }
+  c.state.net = *s.cage;
+  return c;
+}
+
 void Pipeline::seek(size_t i) {
   if (i >= history_.size()) i = history_.size() - 1;
   if (i != cursor_) {
@@ -356,8 +391,10 @@ void Pipeline::make_hull(PipelineState& s, StepReport& report) const {
 }
 
 void Pipeline::make_shell(PipelineState& s, StepReport& report) const {
+  auto cells = std::make_shared<ShellCells>();
   s.shell = std::make_shared<const Mesh>(
-      offset_shell(*bvh_, diagonal_, shell_options(options_), &s.shell_stats));
+      offset_shell(*bvh_, diagonal_, shell_options(options_), &s.shell_stats, cells.get()));
+  s.shell_cells = std::move(cells);
   s.stage = Stage::Shell;
   const ShellStats& st = s.shell_stats;
   std::string pieces;
@@ -444,6 +481,7 @@ void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
   }
   s.stage = Stage::Decimate;
   s.cage_distances = nullptr;
+  s.next_collapses = nullptr;
   CageDecimation& d = *work_.decimation;
   if (d.done()) {
     report.summary = format("decimate: %d faces, within the budget of %d: no collapse needed",
@@ -453,6 +491,8 @@ void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
   report.collapses = d.step(decimate_batch(options_, (s.decimate_from - options_.faces) / 2));
   s.cage = std::make_shared<const Mesh>(d.mesh());
   s.decimate_stats = d.stats();
+  s.next_collapses =
+      std::make_shared<const std::vector<QueuedCollapse>>(d.next_collapses(kShownCollapses));
   report.summary = format("decimate: %d faces (%d collapses in this step, %d in all)", d.faces(),
                           report.collapses, s.decimate_stats.collapses);
 }

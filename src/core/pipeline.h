@@ -107,6 +107,9 @@ DecimateOptions decimate_options(const PipelineOptions& options, int faces);
 /// The collapses per decimate step: decimate_batch, or for `collapses` in all about 20 steps.
 int decimate_batch(const PipelineOptions& options, int collapses);
 
+/// How many of the decimation's next collapses a state keeps (PipelineState::next_collapses).
+constexpr int kShownCollapses = 16;
+
 struct PipelineState {
   Stage stage = Stage::Model;
   Box bv;                              // from Stage::Bv
@@ -114,7 +117,8 @@ struct PipelineState {
   std::shared_ptr<const Mesh> hull;    // from Stage::Hull (inflated by the clearance)
   std::shared_ptr<const Mesh> shell;   // from Stage::Shell: the voxel solid's boundary
   ShellStats shell_stats;
-  std::shared_ptr<const Mesh> net;  // from Stage::Net: the net before contraction
+  std::shared_ptr<const ShellCells> shell_cells;  // from Stage::Shell: the cells it was made of
+  std::shared_ptr<const Mesh> net;                // from Stage::Net: the net before contraction
   NetStats net_stats;
   // From Stage::Net: the contracting net, then the decimated, flipped and settled cage.
   std::shared_ptr<const Mesh> cage;
@@ -124,9 +128,18 @@ struct PipelineState {
   ContractState contract;        // Stage::Contract's bookkeeping (its net and cache not kept)
   DecimateStats decimate_stats;  // Stage::Decimate's so far
   int decimate_from = 0;         // faces before the decimation
-  FlipStats flip_stats;          // Stage::Flip
-  ContractState settle;          // Stage::Settle's bookkeeping (its net and cache not kept)
+  // Stage::Decimate: the next collapses the decimation will try (CageDecimation::next_collapses,
+  // at most kShownCollapses), for a viewer to show.
+  std::shared_ptr<const std::vector<QueuedCollapse>> next_collapses;
+  FlipStats flip_stats;  // Stage::Flip
+  ContractState settle;  // Stage::Settle's bookkeeping (its net and cache not kept)
   std::shared_ptr<const CageCheck> check;  // Stage::Cage, when validated
+};
+
+/// A contraction as it goes on from a state: what contract_step and explain_vertex take.
+struct ContractionAt {
+  ContractState state;      // its net holds the positions; no cache
+  ContractOptions options;  // the contraction's or the settle's
 };
 
 /// What one step() did.
@@ -183,6 +196,11 @@ class Pipeline {
   const PipelineState& history(size_t i) const { return history_.at(i); }
   /// report(i) produced history(i); report(0) is the model's (validation and BVH).
   const StepReport& report(size_t i) const { return reports_.at(i); }
+  /// The contraction that goes on from history(i), to explain its next iteration with: the
+  /// contraction's from the net to its last iteration, the settle's from the flips on; nullopt for
+  /// the other states and where the settle does not run. contraction_at(i - 1) is what made
+  /// history(i) when report(i).iteration > 0.
+  std::optional<ContractionAt> contraction_at(size_t i) const;
   void seek(size_t i);
   bool back();
   void reset();

@@ -367,7 +367,7 @@ int count_components(const Grid& g, const std::vector<uint8_t>& cell) {
 }  // namespace
 
 Mesh offset_shell(const TriangleBvh& bvh, double diagonal, const ShellOptions& options,
-                  ShellStats* stats) {
+                  ShellStats* stats, ShellCells* cells) {
   if (!(options.cell >= 1e-3 && options.cell <= 1)) {
     throw OptionError("shell cell must be in [0.001, 1] of the diagonal");
   }
@@ -444,8 +444,7 @@ Mesh offset_shell(const TriangleBvh& bvh, double diagonal, const ShellOptions& o
         static_cast<long long>(shell.V.size()) - static_cast<long long>(shell.F.size()) / 2;
     genus = static_cast<int>(components - euler / 2);
     // A handle needs faces as a piece does.
-    if (most_pieces <= 0 || components + genus <= most_pieces ||
-        closing >= kMaxShellClosing) {
+    if (most_pieces <= 0 || components + genus <= most_pieces || closing >= kMaxShellClosing) {
       break;
     }
     closing = closing == 0 ? 1 : 2 * closing;
@@ -459,6 +458,23 @@ Mesh offset_shell(const TriangleBvh& bvh, double diagonal, const ShellOptions& o
     stats->components = components;
     stats->genus = genus;
     stats->closing = closing;
+  }
+  if (cells) {
+    *cells = ShellCells{};
+    cells->origin = g.corner(0, 0, 0);
+    cells->size = h;
+    for (int k = 0; k < g.n(2); ++k) {
+      for (int j = 0; j < g.n(1); ++j) {
+        for (int i = 0; i < g.n(0); ++i) {
+          const int id = g.index(i, j, k);
+          if (near[id] == kSolid) {
+            cells->near.push_back({i, j, k});
+          } else if (cell[id] == kSolid) {
+            cells->filled.push_back({i, j, k});
+          }
+        }
+      }
+    }
   }
   return shell;
 }

@@ -5,7 +5,9 @@
 // and settle (see pipeline.h, NetSource::Shell).
 #pragma once
 
+#include <array>
 #include <optional>
+#include <vector>
 
 #include "core/bvh.h"
 #include "core/mesh.h"
@@ -33,9 +35,19 @@ struct ShellStats {
   int closing = 0;             // k of the closing that bridged gaps (0: none)
 };
 
-/// The shell around the model of `bvh` (whose bbox diagonal is `diagonal`). Raises OptionError
-/// for options out of range or a grid of more than 16M cells.
+/// The grid cells a shell was made of, for showing how: cell (i, j, k) is the cube from
+/// origin + size * (i, j, k) to origin + size * (i + 1, j + 1, k + 1).
+struct ShellCells {
+  Vec3 origin = Vec3::Zero();
+  double size = 0;
+  std::vector<std::array<int, 3>> near;    // marked: within reach of the model
+  std::vector<std::array<int, 3>> filled;  // made solid besides: the inside, cavities, bridged
+                                           // gaps, and the cells that keep the boundary manifold
+};
+
+/// The shell around the model of `bvh` (whose bbox diagonal is `diagonal`), and its cells if
+/// asked. Raises OptionError for options out of range or a grid of more than 16M cells.
 Mesh offset_shell(const TriangleBvh& bvh, double diagonal, const ShellOptions& options,
-                  ShellStats* stats = nullptr);
+                  ShellStats* stats = nullptr, ShellCells* cells = nullptr);
 
 }  // namespace autocage

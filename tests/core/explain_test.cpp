@@ -6,6 +6,7 @@
 
 #include "core/contract.h"
 #include "core/geometry.h"
+#include "core/mesh_io.h"
 #include "core/pipeline.h"
 #include "test_meshes.h"
 
@@ -143,6 +144,83 @@ TEST(Explain, EnergyTermsAddUpToTheContractionEnergy) {
       EXPECT_EQ(x.candidates[k].direction, k);
     }
   }
+}
+
+// Through the pipeline: the contraction that made each iteration's state, explained, gives the
+// positions that state holds, in the contraction and in the settle.
+TEST(Explain, PipelineContractionsExplainTheirIterations) {
+  PipelineOptions options;
+  options.faces = 200;
+  Pipeline p(read_mesh(AUTOCAGE_ASSETS "/bunny.obj"), options);
+  p.run();
+  int explained = 0;
+  bool settle = false;
+  for (size_t i = 1; i < p.history_size(); ++i) {
+    if (p.report(i).iteration == 0) continue;
+    const std::optional<ContractionAt> c = p.contraction_at(i - 1);
+    ASSERT_TRUE(c) << "state " << i;
+    const Mesh& after = *p.history(i).cage;
+    ASSERT_EQ(after.V.size(), c->state.net.V.size());
+    settle |= p.history(i).stage == Stage::Settle;
+    const int n = static_cast<int>(after.V.size());
+    for (int v = static_cast<int>(i) % 5; v < n; v += 5) {
+      const VertexExplanation e =
+          explain_vertex(c->state, p.model_bvh(), c->options, p.diagonal(), options.clearance, v);
+      if (after.V[v] != c->state.net.V[v]) {
+        EXPECT_EQ(after.V[v], e.candidates[e.chosen].position) << "state " << i << " vertex " << v;
+        ++explained;
+      }
+    }
+  }
+  EXPECT_TRUE(settle);
+  EXPECT_GT(explained, 100);
+  EXPECT_FALSE(p.contraction_at(0));  // the model alone
+}
+
+// The shell keeps its cells; the decimation's states the collapses it tries next.
+TEST(Explain, PipelineKeepsShellCellsAndNextCollapses) {
+  PipelineOptions options;
+  options.faces = 300;
+  Pipeline p(read_mesh(AUTOCAGE_ASSETS "/bunny.obj"), options);
+  p.run_to(Stage::Shell);
+  const PipelineState& shell = p.state();
+  ASSERT_TRUE(shell.shell_cells);
+  const ShellCells& cells = *shell.shell_cells;
+  EXPECT_GT(cells.near.size(), 100u);
+  EXPECT_EQ(static_cast<int>(cells.near.size() + cells.filled.size()),
+            shell.shell_stats.solid_cells);
+  // The shell's vertices are corners of the grid.
+  for (const Vec3& v : shell.shell->V) {
+    const Vec3 g = (v - cells.origin) / cells.size;
+    EXPECT_NEAR((g - g.array().round().matrix()).norm(), 0.0, 1e-6);
+  }
+  p.run_to(Stage::Decimate);
+  int states = 0, made = 0;
+  while (p.state().stage == Stage::Decimate && !p.done()) {
+    const PipelineState s = p.state();
+    p.step();
+    if (!s.next_collapses || s.next_collapses->empty()) continue;
+    ++states;
+    const std::vector<QueuedCollapse>& next = *s.next_collapses;
+    EXPECT_LE(static_cast<int>(next.size()), kShownCollapses);
+    for (const QueuedCollapse& c : next) EXPECT_GE(c.cost, 0.0);
+    const QueuedCollapse& first = next.front();
+    const auto a = std::find(s.cage->V.begin(), s.cage->V.end(), first.a);
+    const auto b = std::find(s.cage->V.begin(), s.cage->V.end(), first.b);
+    ASSERT_TRUE(a != s.cage->V.end() && b != s.cage->V.end());
+    const std::optional<QueuedCollapse> priced = price_collapse(
+        *s.cage, decimate_options(options, options.faces), static_cast<int>(a - s.cage->V.begin()),
+        static_cast<int>(b - s.cage->V.begin()));
+    ASSERT_TRUE(priced);
+    // The same up to rounding: the cage as it stands lists the faces in another order.
+    EXPECT_NEAR((priced->placement - first.placement).norm(), 0.0, 1e-9 * p.diagonal());
+    EXPECT_NEAR(priced->cost, first.cost, 1e-9 * std::max(1.0, first.cost));
+    // Unless it is refused, the next step makes it: its placement becomes a vertex.
+    const Mesh& after = *p.history(p.cursor()).cage;
+    made += std::find(after.V.begin(), after.V.end(), first.placement) != after.V.end();
+  }
+  EXPECT_GT(states, 5);
+  EXPECT_GT(made, states / 2);
 }
 
 }  // namespace
