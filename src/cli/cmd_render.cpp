@@ -1,5 +1,5 @@
-// autocage render: a stage of the pipeline, or a given cage over its model, drawn offscreen
-// (OSMesa, no display needed) into a PNG.
+// autocage render: a stage of the pipeline, a given cage over its model, or the paper's Figure 1
+// of the run, drawn offscreen (OSMesa, no display needed) into a PNG.
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
@@ -12,7 +12,9 @@
 #include "core/options.h"
 #include "core/pipeline.h"
 #include "core/report.h"
+#include "render/figure.h"
 #include "render/renderer.h"
+#include "render/text.h"
 
 namespace autocage::cli {
 
@@ -34,6 +36,10 @@ void print_help() {
       "                      the pipeline's\n"
       "  --show LAYERS       comma list of the layers to show, replacing the stage's default\n"
       "                      (layers: model, bv, tree, hull, shell, net, cage)\n"
+      "  --figure            the paper's Figure 1 of the run instead: six labelled panels,\n"
+      "                      (a) model, (b) BV, (c) BV tree, (d) convex hull, (e) triangular\n"
+      "                      net, (f) cage, three to a row (default size 1800x1200; not with\n"
+      "                      --stage, --cage or --show)\n"
       "  --size WxH          image size in pixels, each side %d to %d (default 800x600)\n"
       "  --view VIEW         front, back, side (= right), left, top, bottom, iso, or\n"
       "                      AZIMUTH,ELEVATION in degrees (default 30,20)\n"
@@ -46,6 +52,8 @@ void print_help() {
 struct Size {
   int width = 800, height = 600;
 };
+
+constexpr Size kFigureSize{1800, 1200};
 
 Size parse_size(const std::string& text) {
   const auto x = text.find_first_of("xX");
@@ -114,6 +122,39 @@ Aabb visible_bounds(const render::Scene& scene, const Mesh& model, const Pipelin
   return box;
 }
 
+Pipeline open_pipeline(const std::string& model_path, const PipelineOptions& options) {
+  try {
+    return Pipeline(read_mesh(model_path), options);
+  } catch (const InputError& e) {
+    if (!e.file().empty()) throw;
+    throw InputError(model_path, e.what());
+  }
+}
+
+int render_figure_command(const std::string& model_path, const std::string& output,
+                          const Size& size, const render::Camera& view,
+                          const PipelineOptions& options) {
+  if (size.width < 96 || size.height < 64) {
+    throw OptionError("--size: a figure needs at least 96x64 pixels");
+  }
+  const render::Font font(render::Font::default_path());
+  Pipeline pipeline = open_pipeline(model_path, options);
+  const auto states = render::figure_states(pipeline);
+  for (const StageRecord& r : stage_records(pipeline, pipeline.history_size() - 1)) {
+    std::fprintf(stderr, "%s (%.3f s)\n", r.summary.c_str(), r.seconds);
+  }
+  // The panels are drawn in tiles of their own size: the context only needs to hold one.
+  const render::FigureCell cell = render::figure_cell(0, size.width, size.height);
+  render::HeadlessContext context(cell.width + 1, cell.height + 1);
+  render::Renderer renderer;
+  const render::Image figure = render::render_figure(renderer, pipeline.model(), states, size.width,
+                                                     size.height, view, font);
+  render::write_png(output, figure);
+  std::fprintf(stderr, "wrote %s: %dx%d, Figure 1 of the run\n", output.c_str(), size.width,
+               size.height);
+  return 0;
+}
+
 }  // namespace
 
 int cmd_render(const Argv& argv) {
@@ -125,7 +166,7 @@ int cmd_render(const Argv& argv) {
                                   "--show", "--size",   "--view"},
                         toggles;
   add_pipeline_options(valued, toggles);
-  const Args args(argv, valued, {}, toggles);
+  const Args args(argv, valued, {"--figure"}, toggles);
   args.expect_positionals(1, 1, "one MODEL");
   const std::string model_path = args.positionals()[0];
   const auto output = args.get("-o") ? args.get("-o") : args.get("--output");
@@ -134,9 +175,18 @@ int cmd_render(const Argv& argv) {
     throw OptionError("render: " + *output + ": the output must be .png");
 
   // Every option is checked before the (possibly long) pipeline runs.
+  const bool figure = args.has("--figure");
+  if (figure) {
+    for (const char* other : {"--stage", "--cage", "--show"}) {
+      if (args.has(other)) {
+        throw OptionError(std::string("render: --figure shows every stage: not with ") + other);
+      }
+    }
+  }
   const auto cage_path = args.get("--cage");
   const Stage stage = parse_render_stage(args.get_or("--stage", cage_path ? "model" : "cage"));
-  const Size size = args.get("--size") ? parse_size(*args.get("--size")) : Size();
+  const Size size =
+      args.get("--size") ? parse_size(*args.get("--size")) : (figure ? kFigureSize : Size());
   render::Camera camera;
   try {
     camera.set_view(args.get_or("--view", "30,20"));
@@ -155,20 +205,14 @@ int cmd_render(const Argv& argv) {
   for (auto& layer : scene.layers) layer.point_size *= scale;
 
   const PipelineOptions options = pipeline_options(args);
+  if (figure) return render_figure_command(model_path, *output, size, camera, options);
   const std::vector<Stage> path = stage_path(options);
   if (std::find(path.begin(), path.end(), stage) == path.end()) {
     throw OptionError(std::string("--stage: this run has no ") + stage_name(stage) +
                       " stage (its stages: " + stage_names(path) + ")");
   }
 
-  Pipeline pipeline = [&] {
-    try {
-      return Pipeline(read_mesh(model_path), options);
-    } catch (const InputError& e) {
-      if (!e.file().empty()) throw;
-      throw InputError(model_path, e.what());
-    }
-  }();
+  Pipeline pipeline = open_pipeline(model_path, options);
   Mesh cage;
   if (cage_path) cage = read_mesh(*cage_path);
   // The last state of the stage: run into the next one, then step back.

@@ -25,12 +25,18 @@
 // rectangle, into the kept frame, which is then copied out whole. On a
 // software rasteriser restoring and resolving the whole multisample buffer was most of the work of
 // the frames that show a new contraction state.
+//
+// The overlay (overlay.h) is one more slot beside the layers: its boxes are drawn with the
+// translucent surfaces and their edges with the lines, and its marks last, with depth testing off,
+// so nothing hides them; the caches track it as a layer outside pass 1. render_image draws the
+// same frame offscreen, in tiles whose projections each narrow the image's to their part of it.
 #include "render/renderer.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <optional>
 
@@ -219,21 +225,25 @@ bool same_style(const LayerStyle& a, const LayerStyle& b) {
 }
 
 bool same_scene(const Scene& a, const Scene& b) {
-  static_assert(sizeof(Scene) == kLayerCount * sizeof(LayerStyle) + 24,
+  static_assert(sizeof(Scene) == kLayerCount * sizeof(LayerStyle) + 28,
                 "compare the new Scene field here");
   for (int i = 0; i < kLayerCount; ++i) {
     if (!same_style(a.layers[i], b.layers[i])) return false;
   }
   return a.background == b.background && a.lighting == b.lighting && a.line_width == b.line_width &&
-         a.msaa == b.msaa;
+         a.msaa == b.msaa && a.pixel_scale == b.pixel_scale;
 }
+
+// The layers' slots, and one more for the overlay: what the frame caches track.
+constexpr int kOverlaySlot = kLayerCount;
+constexpr int kSlots = kLayerCount + 1;
 
 /// Everything a whole frame depends on.
 struct FrameKey {
   Scene scene;
   glm::mat4 view{0.0f}, projection{0.0f};
   int width = 0, height = 0, samples = 0;
-  std::array<uint64_t, kLayerCount> data{};  // upload generations of every layer
+  std::array<uint64_t, kSlots> data{};  // upload generations of every layer and the overlay
 
   // Everything but the layers' data.
   bool same_view(const FrameKey& o) const {
@@ -249,6 +259,7 @@ struct LayerGpu {
   std::shared_ptr<const Mesh> mesh;  // mesh layers: the source of the lazy edges
   GpuSurface surface;
   GpuLines lines;
+  GpuLines colored_points;  // the vertices in their own colours, when the layer has them
   bool lines_ready = false;
   glm::vec3 lo{std::numeric_limits<float>::max()}, hi{-std::numeric_limits<float>::max()};
 
@@ -263,14 +274,42 @@ struct LayerGpu {
     lines_ready = true;
     return lines;
   }
+  const GpuLines& points() { return colored_points ? colored_points : edges(); }
 };
+
+/// The overlay on the GPU: boxes and their edges in the layer slot's surface and lines, the marks
+/// on top.
+struct OverlayGpu {
+  GpuLines lines;
+  std::vector<std::pair<float, GpuLines>> points;  // size, vertices
+  float box_opacity = 0.3f;
+};
+
+glm::vec3 to_glm(const Vec3& p) {
+  return {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())};
+}
+
+// The projection that draws the tile [x0, x0 + w) x [y0, y0 + h) (pixels, y up) of a `width` x
+// `height` image made with `projection`: its clip space scaled and moved so the tile fills it.
+glm::mat4 tile_projection(const glm::mat4& projection, int width, int height, int x0, int y0, int w,
+                          int h) {
+  const float sx = static_cast<float>(width) / w, sy = static_cast<float>(height) / h;
+  const float cx = (2.0f * x0 + w) / width - 1.0f, cy = (2.0f * y0 + h) / height - 1.0f;
+  glm::mat4 m(1.0f);
+  m[0][0] = sx;
+  m[1][1] = sy;
+  m[3][0] = -cx * sx;
+  m[3][1] = -cy * sy;
+  return m * projection;
+}
 
 }  // namespace
 
 struct Renderer::Impl {
   gl::Program surface_program, line_program, point_program;
-  std::array<LayerGpu, kLayerCount> layers;
-  std::array<uint64_t, kLayerCount> generation{};  // bumped by every upload of the layer
+  std::array<LayerGpu, kSlots> layers;        // [kOverlaySlot]: the overlay's boxes
+  std::array<uint64_t, kSlots> generation{};  // bumped by every upload of the slot
+  OverlayGpu overlay;
   gl::Framebuffer msaa;
   gl::Framebuffer opaque;  // pass 1 of the frame described by opaque_key (see the top)
   bool opaque_valid = false;
@@ -278,8 +317,8 @@ struct Renderer::Impl {
   gl::Framebuffer frame;           // the last resolved frame, described by frame_key
   bool frame_valid = false;
   FrameKey frame_key;
-  OpaqueKey frame_opaque;                          // the pass 1 under it
-  std::array<PixelRect, kLayerCount> frame_rects;  // where each layer's data lay in it
+  OpaqueKey frame_opaque;                     // the pass 1 under it
+  std::array<PixelRect, kSlots> frame_rects;  // where each slot's data lay in it
   int max_samples = 0;
   float line_width_range[2] = {1, 1};
   size_t uploads = 0;
@@ -290,31 +329,47 @@ struct Renderer::Impl {
   const BvTree* tree = nullptr;
   std::shared_ptr<const BvTree> tree_owner;  // keeps the pointer above from being reused
   std::shared_ptr<const Mesh> hull, shell, net, state_cage, cage_override;
+  std::vector<glm::vec3> cage_colors;  // for state_cage's vertices; empty: the layer's colour
 
   LayerGpu& layer(Layer l) { return layers[static_cast<int>(l)]; }
 
-  // Empties a layer before new data goes in.
-  LayerGpu& replace(Layer l) {
-    LayerGpu& gpu = layer(l);
+  // Empties a slot before new data goes in.
+  LayerGpu& replace(int slot) {
+    LayerGpu& gpu = layers[slot];
     gpu.clear();
-    ++generation[static_cast<int>(l)];
+    ++generation[slot];
     ++uploads;
     return gpu;
   }
+  LayerGpu& replace(Layer l) { return replace(static_cast<int>(l)); }
 
-  void upload_mesh(Layer l, std::shared_ptr<const Mesh> mesh, bool smooth) {
+  void upload_mesh(Layer l, std::shared_ptr<const Mesh> mesh, bool smooth,
+                   const std::vector<glm::vec3>* colors = nullptr) {
     LayerGpu& gpu = replace(l);
     if (!mesh || mesh->empty()) return;
-    gpu.surface = upload(smooth ? smooth_surface(*mesh) : faceted_surface(*mesh));
-    for (const Vec3& p : mesh->V) {
-      gpu.extend(glm::vec3(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                           static_cast<float>(p.z())));
+    if (colors && colors->size() == mesh->V.size()) {
+      gpu.surface = upload(faceted_surface(*mesh, *colors));
+      LineData points;
+      points.vertices.reserve(mesh->V.size());
+      for (size_t i = 0; i < mesh->V.size(); ++i) {
+        points.vertices.push_back({to_glm(mesh->V[i]), (*colors)[i]});
+      }
+      gpu.colored_points = upload(points);
+    } else {
+      gpu.surface = upload(smooth ? smooth_surface(*mesh) : faceted_surface(*mesh));
     }
+    for (const Vec3& p : mesh->V) gpu.extend(to_glm(p));
     gpu.mesh = std::move(mesh);
   }
 
+  // The cage layer, and the net layer while the net is the cage (at the net stage): both show the
+  // cage's colours.
   void upload_cage() {
-    upload_mesh(Layer::Cage, cage_override ? cage_override : state_cage, false);
+    const bool own = !cage_override;
+    upload_mesh(Layer::Cage, own ? state_cage : cage_override, false, own ? &cage_colors : nullptr);
+  }
+  void upload_net() {
+    upload_mesh(Layer::Net, net, false, net == state_cage ? &cage_colors : nullptr);
   }
 
   bool in_opaque_pass(const Scene& scene, Layer l) {
@@ -323,12 +378,15 @@ struct Renderer::Impl {
   }
   OpaqueKey opaque_inputs(const Scene& scene, const glm::mat4& view, const glm::mat4& projection,
                           int width, int height, int samples);
-  std::optional<FrameKey> frame_inputs(const Scene& scene, const Camera& camera, int width,
-                                       int height) const;
+  std::optional<FrameKey> frame_inputs(const Scene& scene, const glm::mat4& view,
+                                       const glm::mat4& projection, int width, int height) const;
   void draw_surfaces(const Scene& scene, const glm::mat4& view, const glm::mat4& projection,
                      bool translucent);
   void draw_layers(const Scene& scene, const glm::mat4& view, const glm::mat4& projection,
                    bool opaque_done);
+  void draw_overlay_marks(const Scene& scene, const glm::mat4& view, const glm::mat4& projection);
+  void draw_frame(const Scene& scene, const glm::mat4& view, const glm::mat4& projection, int width,
+                  int height);
 };
 
 OpaqueKey Renderer::Impl::opaque_inputs(const Scene& scene, const glm::mat4& view,
@@ -371,7 +429,7 @@ void Renderer::set_model(const Mesh& model) {
   m.upload_mesh(Layer::Model, m.model, true);
 }
 
-void Renderer::set_state(const PipelineState& state) {
+void Renderer::set_state(const PipelineState& state, const std::vector<glm::vec3>* cage_colors) {
   Impl& m = *impl_;
   std::optional<Box> bv;
   if (state.stage >= Stage::Bv) bv = state.bv;
@@ -412,14 +470,21 @@ void Renderer::set_state(const PipelineState& state) {
     m.shell = state.shell;
     m.upload_mesh(Layer::Shell, m.shell, false);
   }
-  if (state.net != m.net) {
-    m.net = state.net;
-    m.upload_mesh(Layer::Net, m.net, false);
+  static const std::vector<glm::vec3> kNone;
+  const std::vector<glm::vec3>& colors = cage_colors ? *cage_colors : kNone;
+  const bool recolor = colors != m.cage_colors;
+  if (recolor) m.cage_colors = colors;
+  const bool net_changed = state.net != m.net, cage_changed = state.cage != m.state_cage;
+  const bool net_was_cage = m.net == m.state_cage;
+  m.net = state.net;
+  m.state_cage = state.cage;
+  const bool net_is_cage = m.net == m.state_cage;
+  // The net shows the cage's colours while it is the cage.
+  if (net_changed || (recolor && net_is_cage) ||
+      (net_was_cage != net_is_cage && !m.cage_colors.empty())) {
+    m.upload_net();
   }
-  if (state.cage != m.state_cage) {
-    m.state_cage = state.cage;
-    if (!m.cage_override) m.upload_cage();
-  }
+  if ((cage_changed || recolor) && !m.cage_override) m.upload_cage();
 }
 
 void Renderer::set_cage_override(const Mesh* cage) {
@@ -427,6 +492,30 @@ void Renderer::set_cage_override(const Mesh* cage) {
   if (!cage && !m.cage_override) return;
   m.cage_override = cage ? std::make_shared<const Mesh>(*cage) : nullptr;
   m.upload_cage();
+}
+
+void Renderer::set_overlay(const Overlay& overlay) {
+  Impl& m = *impl_;
+  LayerGpu& gpu = m.replace(kOverlaySlot);
+  m.overlay = OverlayGpu();
+  if (overlay.empty()) return;
+  gpu.surface = upload(overlay.boxes);
+  gpu.lines = upload(overlay.box_edges);
+  gpu.lines_ready = true;
+  m.overlay.box_opacity = overlay.box_opacity;
+  m.overlay.lines = upload(overlay.lines);
+  for (const Overlay::Points& p : overlay.points) {
+    if (p.vertices.empty()) continue;
+    LineData data;
+    data.vertices = p.vertices;
+    m.overlay.points.emplace_back(p.size, upload(data));
+  }
+  for (const SurfaceVertex& p : overlay.boxes.vertices) gpu.extend(p.position);
+  for (const LineVertex& p : overlay.box_edges.vertices) gpu.extend(p.position);
+  for (const LineVertex& p : overlay.lines.vertices) gpu.extend(p.position);
+  for (const Overlay::Points& set : overlay.points) {
+    for (const LineVertex& p : set.vertices) gpu.extend(p.position);
+  }
 }
 
 size_t Renderer::upload_count() const { return impl_->uploads; }
@@ -445,6 +534,11 @@ void Renderer::Impl::draw_surfaces(const Scene& scene, const glm::mat4& view,
     if (!layer(l).surface) continue;
     surface_program.set("u_color", glm::vec4(s.color, std::min(s.opacity, 1.0f)));
     layer(l).surface.draw();
+  }
+  // The overlay's boxes go with the translucent surfaces.
+  if (translucent && layers[kOverlaySlot].surface) {
+    surface_program.set("u_color", glm::vec4(glm::vec3(1.0f), overlay.box_opacity));
+    layers[kOverlaySlot].surface.draw();
   }
 }
 
@@ -469,8 +563,9 @@ void Renderer::Impl::draw_layers(const Scene& scene, const glm::mat4& view,
   glPolygonOffset(1.0f, 1.0f);
   if (!opaque_done) draw_surfaces(false);
 
-  // 2. Lines and points.
-  const float width = std::clamp(scene.line_width, line_width_range[0], line_width_range[1]);
+  // 2. Lines and points (and the overlay's box edges).
+  const float width =
+      std::clamp(scene.line_width * scene.pixel_scale, line_width_range[0], line_width_range[1]);
   glLineWidth(width);
   line_program.use();
   line_program.set("u_view", view);
@@ -484,6 +579,10 @@ void Renderer::Impl::draw_layers(const Scene& scene, const glm::mat4& view,
     line_program.set("u_color", glm::vec4(line_tint(l), 1.0f));
     edges.draw_lines();
   }
+  if (layers[kOverlaySlot].lines) {
+    line_program.set("u_color", glm::vec4(1.0f));
+    layers[kOverlaySlot].lines.draw_lines();
+  }
   glEnable(GL_PROGRAM_POINT_SIZE);
   point_program.use();
   point_program.set("u_view", view);
@@ -492,11 +591,11 @@ void Renderer::Impl::draw_layers(const Scene& scene, const glm::mat4& view,
     const Layer l = static_cast<Layer>(i);
     const LayerStyle& s = scene[l];
     if (!shown(l) || !s.points) continue;
-    const GpuLines& edges = layer(l).edges();
-    if (!edges) continue;
-    point_program.set("u_point_size", std::max(s.point_size, 1.0f));
+    const GpuLines& points = layer(l).points();
+    if (!points) continue;
+    point_program.set("u_point_size", std::max(s.point_size * scene.pixel_scale, 1.0f));
     point_program.set("u_color", glm::vec4(s.color, 1.0f));
-    edges.draw_points();
+    points.draw_points();
   }
   glDisable(GL_PROGRAM_POINT_SIZE);
 
@@ -509,12 +608,42 @@ void Renderer::Impl::draw_layers(const Scene& scene, const glm::mat4& view,
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
   glDisable(GL_POLYGON_OFFSET_FILL);
+
+  // 4. The overlay's marks, over everything.
+  draw_overlay_marks(scene, view, projection);
+}
+
+void Renderer::Impl::draw_overlay_marks(const Scene& scene, const glm::mat4& view,
+                                        const glm::mat4& projection) {
+  if (!overlay.lines && overlay.points.empty()) return;
+  glDisable(GL_DEPTH_TEST);
+  line_program.use();
+  line_program.set("u_view", view);
+  line_program.set("u_projection", projection);
+  line_program.set("u_point_size", 1.0f);
+  line_program.set("u_color", glm::vec4(1.0f));
+  if (overlay.lines) {
+    glLineWidth(std::clamp(2.0f * scene.pixel_scale, line_width_range[0], line_width_range[1]));
+    overlay.lines.draw_lines();
+  }
+  glEnable(GL_PROGRAM_POINT_SIZE);
+  point_program.use();
+  point_program.set("u_view", view);
+  point_program.set("u_projection", projection);
+  point_program.set("u_color", glm::vec4(1.0f));
+  for (const auto& [size, points] : overlay.points) {
+    point_program.set("u_point_size", std::max(size * scene.pixel_scale, 1.0f));
+    points.draw_points();
+  }
+  glDisable(GL_PROGRAM_POINT_SIZE);
+  glEnable(GL_DEPTH_TEST);
 }
 
 // The inputs of a frame drawn through our multisample buffer; nullopt when it is drawn directly
 // (no multisampling, or a target that has samples of its own) and nothing is kept.
-std::optional<FrameKey> Renderer::Impl::frame_inputs(const Scene& scene, const Camera& camera,
-                                                     int width, int height) const {
+std::optional<FrameKey> Renderer::Impl::frame_inputs(const Scene& scene, const glm::mat4& view,
+                                                     const glm::mat4& projection, int width,
+                                                     int height) const {
   // A target that is multisampled already (a window asked for samples) is drawn into directly:
   // a blit between multisample buffers needs equal sample counts.
   GLint target_samples = 0;
@@ -523,8 +652,8 @@ std::optional<FrameKey> Renderer::Impl::frame_inputs(const Scene& scene, const C
   if (!scene.msaa || samples <= 1 || target_samples != 0) return std::nullopt;
   FrameKey key;
   key.scene = scene;
-  key.view = camera.view();
-  key.projection = camera.projection(static_cast<float>(width) / static_cast<float>(height));
+  key.view = view;
+  key.projection = projection;
   key.width = width;
   key.height = height;
   key.samples = samples;
@@ -534,21 +663,27 @@ std::optional<FrameKey> Renderer::Impl::frame_inputs(const Scene& scene, const C
 
 bool Renderer::unchanged(const Scene& scene, const Camera& camera, int width, int height) const {
   if (width <= 0 || height <= 0) return false;
-  const std::optional<FrameKey> key = impl_->frame_inputs(scene, camera, width, height);
+  const float aspect = static_cast<float>(width) / static_cast<float>(height);
+  const std::optional<FrameKey> key =
+      impl_->frame_inputs(scene, camera.view(), camera.projection(aspect), width, height);
   return key && impl_->frame_valid && *key == impl_->frame_key;
 }
 
 void Renderer::draw(const Scene& scene, const Camera& camera, int width, int height) {
   if (width <= 0 || height <= 0) return;
-  Impl& m = *impl_;
+  const float aspect = static_cast<float>(width) / static_cast<float>(height);
+  impl_->draw_frame(scene, camera.view(), camera.projection(aspect), width, height);
+}
+
+void Renderer::Impl::draw_frame(const Scene& scene, const glm::mat4& view,
+                                const glm::mat4& projection, int width, int height) {
+  Impl& m = *this;
   const GLuint target_draw = gl::bound_draw_framebuffer();
   const GLuint target_read = gl::bound_read_framebuffer();
 
-  const std::optional<FrameKey> inputs = m.frame_inputs(scene, camera, width, height);
+  const std::optional<FrameKey> inputs = m.frame_inputs(scene, view, projection, width, height);
   const bool resolve = inputs.has_value();
   const int samples = std::min(kWantedSamples, m.max_samples);
-  const float aspect = static_cast<float>(width) / static_cast<float>(height);
-  const glm::mat4 view = camera.view(), projection = camera.projection(aspect);
   glDisable(GL_SCISSOR_TEST);  // it would clip the blits too
   FrameKey frame_key;
   if (resolve) {
@@ -583,21 +718,29 @@ void Renderer::draw(const Scene& scene, const Camera& camera, int width, int hei
   const bool keep = resolve && !reuse && key == m.last_key;  // settled: worth a copy
   m.last_key = key;
 
-  // Where each layer's data lands now; a point or a wide line reaches past its vertices.
-  float reach = std::clamp(scene.line_width, m.line_width_range[0], m.line_width_range[1]);
-  for (const LayerStyle& style : scene.layers) reach = std::max(reach, style.point_size);
+  // Where each slot's data lands now; a point or a wide line reaches past its vertices.
+  float reach = std::clamp(scene.line_width * scene.pixel_scale, m.line_width_range[0],
+                           m.line_width_range[1]);
+  reach = std::max(reach, 2.0f * scene.pixel_scale);  // the overlay's lines
+  for (const LayerStyle& style : scene.layers) {
+    reach = std::max(reach, style.point_size * scene.pixel_scale);
+  }
+  for (const auto& points : m.overlay.points) {
+    reach = std::max(reach, points.first * scene.pixel_scale);
+  }
   const int pad = static_cast<int>(std::ceil(reach / 2)) + 2;
   const glm::mat4 view_projection = projection * view;
-  std::array<PixelRect, kLayerCount> rects;
-  for (int i = 0; i < kLayerCount; ++i) {
+  std::array<PixelRect, kSlots> rects;
+  for (int i = 0; i < kSlots; ++i) {
     rects[i] = screen_rect(m.layers[i].lo, m.layers[i].hi, view_projection, width, height, pad);
   }
-  // The kept frame is right outside `changed` when only layers outside pass 1 changed since.
+  // The kept frame is right outside `changed` when only slots outside pass 1 changed since.
   PixelRect changed;
   bool partial =
       reuse && m.frame_valid && key == m.frame_opaque && frame_key.same_view(m.frame_key);
-  for (int i = 0; partial && i < kLayerCount; ++i) {
-    if (m.generation[i] == m.frame_key.data[i] || !scene.layers[i].visible) continue;
+  for (int i = 0; partial && i < kSlots; ++i) {
+    if (m.generation[i] == m.frame_key.data[i]) continue;
+    if (i < kLayerCount && !scene.layers[i].visible) continue;
     changed.add(m.frame_rects[i]);
     changed.add(rects[i]);
   }
@@ -678,6 +821,53 @@ void Renderer::draw(const Scene& scene, const Camera& camera, int width, int hei
   glBindFramebuffer(GL_READ_FRAMEBUFFER, target_read);
   glBindVertexArray(0);
   glUseProgram(0);
+}
+
+Image Renderer::render_image(const Scene& scene, const Camera& camera, int width, int height,
+                             const std::function<void(const ImageTile&)>& over) {
+  if (width < 1 || height < 1 || width > kMaxImageSize || height > kMaxImageSize) {
+    throw OptionError("image size " + std::to_string(width) + "x" + std::to_string(height) +
+                      " is out of range (1 to " + std::to_string(kMaxImageSize) + " a side)");
+  }
+  Impl& m = *impl_;
+  const GLuint previous_draw = gl::bound_draw_framebuffer();
+  const GLuint previous_read = gl::bound_read_framebuffer();
+  GLint previous_viewport[4];
+  glGetIntegerv(GL_VIEWPORT, previous_viewport);
+  const int tile_w = std::min(width, kImageTile), tile_h = std::min(height, kImageTile);
+  gl::Framebuffer target(tile_w, tile_h, 0);
+  Image image;
+  image.width = width;
+  image.height = height;
+  image.rgba.resize(static_cast<size_t>(width) * height * 4);
+  const glm::mat4 view = camera.view();
+  const glm::mat4 projection = camera.projection(static_cast<float>(width) / height);
+  std::vector<uint8_t> pixels;
+  // Tiles from the top left; GL counts rows from the bottom.
+  for (int top = 0; top < height; top += tile_h) {
+    for (int left = 0; left < width; left += tile_w) {
+      const int w = std::min(tile_w, width - left), h = std::min(tile_h, height - top);
+      const int bottom = height - top - h;
+      target.bind();
+      m.draw_frame(scene, view, tile_projection(projection, width, height, left, bottom, w, h), w,
+                   h);
+      if (over) over(ImageTile{left, top, w, h, width, height});
+      target.bind();
+      pixels.resize(static_cast<size_t>(w) * h * 4);
+      glPixelStorei(GL_PACK_ALIGNMENT, 1);
+      glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
+      for (int y = 0; y < h; ++y) {
+        std::memcpy(&image.rgba[(static_cast<size_t>(top + y) * width + left) * 4],
+                    &pixels[static_cast<size_t>(h - 1 - y) * w * 4], static_cast<size_t>(w) * 4);
+      }
+    }
+  }
+  for (size_t i = 3; i < image.rgba.size(); i += 4) image.rgba[i] = 255;
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, previous_draw);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, previous_read);
+  glViewport(previous_viewport[0], previous_viewport[1], previous_viewport[2],
+             previous_viewport[3]);
+  return image;
 }
 
 Image Renderer::read_pixels(int width, int height) const {

@@ -32,6 +32,9 @@ struct Scene {
   bool lighting = true;  // headlight + key light; off: flat colours
   float line_width = 1.0f;
   bool msaa = true;  // 4x multisampling
+  // Line widths and point sizes (the layers' and the overlay's) are multiplied by it: an image
+  // larger than the window keeps their look.
+  float pixel_scale = 1.0f;
 
   LayerStyle& operator[](Layer l) { return layers[static_cast<int>(l)]; }
   const LayerStyle& operator[](Layer l) const { return layers[static_cast<int>(l)]; }

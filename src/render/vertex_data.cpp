@@ -1,6 +1,8 @@
 #include "render/vertex_data.h"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 
 namespace autocage::render {
 
@@ -20,6 +22,12 @@ std::array<Vec3, 8> box_corners(const Box& box) {
     c[i] = p;
   }
   return c;
+}
+
+// Darkens the faces from `first` on of every other box (by `index`), so that neighbours show.
+void alternate_shade(SurfaceData* surface, size_t first, size_t index) {
+  if (!surface || index % 2 == 0) return;
+  for (size_t k = first; k < surface->vertices.size(); ++k) surface->vertices[k].color *= 0.7f;
 }
 
 }  // namespace
@@ -52,6 +60,16 @@ SurfaceData faceted_surface(const Mesh& mesh, const glm::vec3& color) {
   for (int f = 0; f < static_cast<int>(mesh.F.size()); ++f) {
     const glm::vec3 n = to_glm(face_normal(mesh, f));
     for (int k : mesh.F[f]) data.vertices.push_back({to_glm(mesh.V[k]), n, color});
+  }
+  return data;
+}
+
+SurfaceData faceted_surface(const Mesh& mesh, const std::vector<glm::vec3>& colors) {
+  SurfaceData data;
+  data.vertices.reserve(mesh.F.size() * 3);
+  for (int f = 0; f < static_cast<int>(mesh.F.size()); ++f) {
+    const glm::vec3 n = to_glm(face_normal(mesh, f));
+    for (int k : mesh.F[f]) data.vertices.push_back({to_glm(mesh.V[k]), n, colors.at(k)});
   }
   return data;
 }
@@ -112,15 +130,45 @@ glm::vec3 depth_color(int depth) {
   return kPalette[((depth % n) + n) % n];
 }
 
+void append_cube(const Vec3& lo, double size, const glm::vec3& color, SurfaceData* surface,
+                 LineData* lines) {
+  Box box;
+  box.center = lo + Vec3::Constant(0.5 * size);
+  box.axes = Mat3::Identity();
+  box.half = Vec3::Constant(0.5 * size);
+  append_box(box, color, surface, lines);
+}
+
+glm::vec3 scale_color(double t) {
+  if (std::isnan(t)) return glm::vec3(0.5f);
+  // Samples of viridis at 0, 1/4, 1/2, 3/4, 1, interpolated linearly.
+  static const glm::vec3 kStops[] = {{0.267f, 0.005f, 0.329f},
+                                     {0.229f, 0.322f, 0.546f},
+                                     {0.128f, 0.567f, 0.551f},
+                                     {0.369f, 0.789f, 0.383f},
+                                     {0.993f, 0.906f, 0.144f}};
+  const double x = std::clamp(t, 0.0, 1.0) * 4;
+  const int i = std::min(3, static_cast<int>(x));
+  return glm::mix(kStops[i], kStops[i + 1], static_cast<float>(x - i));
+}
+
+void append_tree_depth(const BvTree& tree, int depth, SurfaceData* surface, LineData* lines) {
+  size_t index = 0;
+  for (const BvNode& node : tree.nodes) {
+    if (node.depth != depth && !(node.children.empty() && node.depth < depth)) continue;
+    const size_t first = surface ? surface->vertices.size() : 0;
+    append_box(node.box, depth_color(node.depth), surface, lines);
+    alternate_shade(surface, first, index++);
+  }
+}
+
 void append_tree_leaves(const BvTree& tree, SurfaceData* surface, LineData* lines) {
   for (size_t i = 0; i < tree.leaves.size(); ++i) {
     const BvNode& node = tree.nodes.at(tree.leaves[i]);
     const glm::vec3 color = depth_color(node.depth);
     const size_t first = surface ? surface->vertices.size() : 0;
     append_box(node.box, color, surface, lines);
-    if (surface && i % 2) {
-      for (size_t k = first; k < surface->vertices.size(); ++k) surface->vertices[k].color *= 0.7f;
-    }
+    alternate_shade(surface, first, i);
   }
 }
 
