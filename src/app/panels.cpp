@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <vector>
 
@@ -355,6 +356,38 @@ void parameters_panel(Viewer& v) {
 // ---------------------------------------------------------------------------------------------
 // Right column.
 
+// The overlays: what the core computes for the state shown, drawn over it.
+void overlays_section(Viewer& v) {
+  ImGui::Separator();
+  ImGui::TextUnformatted("Overlays");
+  static const char* kHelp[kOverlayCount] = {
+      "The distance of each vertex of the net or cage to the model, as a colour map (fractions "
+      "of the bounding-box diagonal).",
+      "The energy of each vertex: equation 1 plus the attraction term, as a colour map.",
+      "The vertices whose best move the last iteration refused, coloured by the reason: too near "
+      "the model, crossing the model, folding the net, undone by the joint check, or waiting.",
+      "The BV tree's boxes at the depth below (0: the bounding volume).",
+      "The offset shell's voxels: the cells near the model, and those filled to close it.",
+      "The decimation's next collapses: each edge and where its new vertex goes (the next one "
+      "bright)."};
+  TeachView& t = v.teach;
+  for (int i = 0; i < kOverlayCount; ++i) {
+    bool on = t.request.overlays[i];
+    if (i % 3) ImGui::SameLine();
+    if (ImGui::Checkbox(overlay_name(static_cast<Overlay>(i)), &on)) {
+      set_overlay(v, static_cast<Overlay>(i), on);
+    }
+    tooltip(kHelp[i]);
+  }
+  if (t.request.on(Overlay::TreeDepth) && v.snap.state.tree) {
+    int deepest = 0;
+    for (const BvNode& node : v.snap.state.tree->nodes) deepest = std::max(deepest, node.depth);
+    ImGui::SetNextItemWidth(-70);
+    if (ImGui::SliderInt("depth", &t.tree_depth, 0, deepest)) t.built_key.clear();
+    tooltip("The depth of the BV tree shown (leaves that stop above it are shown too).");
+  }
+}
+
 void display_panel(Viewer& v) {
   if (!ImGui::CollapsingHeader("Display", ImGuiTreeNodeFlags_DefaultOpen)) return;
   static const char* kLabels[render::kLayerCount] = {"model", "BV",  "tree leaves", "hull",
@@ -396,6 +429,8 @@ void display_panel(Viewer& v) {
     v.user_visibility.fill(false);
   }
   tooltip("Forget your display changes and show what teaches the current stage.");
+
+  overlays_section(v);
 
   ImGui::Separator();
   ImGui::TextUnformatted("View");
@@ -614,6 +649,60 @@ void export_panel(Viewer& v) {
     request_screenshot(v, next_screenshot_path(v), true);
   }
   tooltip("PNG of the whole window (Shift+S).");
+
+  // Stills of any size, recordings and the figure.
+  ImGui::SetNextItemWidth(-110);
+  ImGui::InputTextWithHint("##size", "WxH (window's)", &v.image_size);
+  tooltip("Size of the screenshots above and of recordings, up to 8192x8192: drawn offscreen. "
+          "Empty: the window's.");
+  int width = 0, height = 0;
+  const bool sized = std::sscanf(v.image_size.c_str(), "%dx%d", &width, &height) == 2 &&
+                     width >= 1 && height >= 1 && width <= render::kMaxImageSize &&
+                     height <= render::kMaxImageSize;
+  if (!v.image_size.empty() && !sized) {
+    ImGui::SameLine();
+    ImGui::TextColored(kRed, "not WxH");
+  }
+  if (sized && v.screenshot && v.screenshot->width == 0) {
+    v.screenshot->width = width;
+    v.screenshot->height = height;
+  }
+  ImGui::SetNextItemWidth(-110);
+  ImGui::InputText("##record", &v.record_path);
+  ImGui::SameLine();
+  const bool recording = v.record.recorder != nullptr;
+  if (ImGui::Button(recording ? "Stop" : "Record", ImVec2(-1, 0))) {
+    if (recording) {
+      request_stop_recording(v);
+    } else {
+      start_recording(v, v.record_path, v.record_fps, sized ? width : 0, sized ? height : 0,
+                      false);
+    }
+  }
+  tooltip(
+      "Record every new state shown, one frame each (however it is reached: step, play, "
+      "run to, the slider): .mp4 (H.264) or .gif through ffmpeg, or a folder ending in / for "
+      "numbered PNG files.");
+  if (recording) {
+    ImGui::TextColored(kRed, "recording: %d frames", v.record.recorder->frames());
+  } else {
+    ImGui::SetNextItemWidth(-110);
+    ImGui::SliderFloat("frames / s", &v.record_fps, 1, 60, "%.0f");
+  }
+  ImGui::SetNextItemWidth(-110);
+  ImGui::InputText("##figure", &v.figure_path);
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!v.snap.model || v.figure_ticket != 0);
+  if (ImGui::Button("Figure 1", ImVec2(-1, 0))) {
+    v.figure_width = sized ? width : 1800;
+    v.figure_height = sized ? height : 1200;
+    v.figure_ticket = request_figure(v);
+  }
+  ImGui::EndDisabled();
+  tooltip(
+      "The paper's Figure 1 of this run, six labelled panels (model, BV, BV tree, hull, net, "
+      "cage) seen as the view is, 1800x1200 or the size above. Runs the pipeline to the cage "
+      "if it is not there.");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -668,6 +757,8 @@ void help_overlay(Viewer& v, const ImVec2& display) {
                              {"Home", "reset to the model"},
                              {"F", "frame the model"},
                              {"S / Shift+S", "screenshot (3D view / with panels)"},
+                             {"click a vertex", "pick it: why it moves (away from all: unpick)"},
+                             {"Z", "zoom to the picked vertex"},
                              {"H", "this list"},
                              {"deform: click / shift+click", "pick / toggle cage vertices"},
                              {"deform: ctrl+drag", "box select"},
@@ -721,6 +812,7 @@ void draw_panels(Viewer& v) {
       [](Viewer& viewer) {
         display_panel(viewer);
         explain_panel(viewer);
+        vertex_panel(viewer);
         metrics_panel(viewer);
         deform_panel(viewer);
         export_panel(viewer);

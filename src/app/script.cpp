@@ -3,12 +3,16 @@
 #include "app/script.h"
 
 #include <cmath>
+#include <tuple>
 #include <fstream>
 #include <map>
 #include <sstream>
 
+#include "app/recorder.h"
+#include "app/teach.h"
 #include "core/errors.h"
 #include "core/options.h"
+#include "render/renderer.h"
 #include "render/scene.h"
 
 namespace autocage::app {
@@ -92,7 +96,7 @@ const std::map<std::string, Syntax>& syntax_table() {
       {"wait-frames", {CommandKind::WaitFrames, 1, 1, "wait-frames N"}},
       {"show", {CommandKind::Show, 2, 2, "show LAYER on|off"}},
       {"view", {CommandKind::View, 1, 1, "view NAME"}},
-      {"screenshot", {CommandKind::Screenshot, 1, 1, "screenshot PATH [--ui]"}},
+      {"screenshot", {CommandKind::Screenshot, 1, 1, "screenshot PATH [--ui] [--size WxH]"}},
       {"export", {CommandKind::Export, 1, 1, "export PATH"}},
       {"expect-model", {CommandKind::ExpectModel, 1, 1, "expect-model NAME"}},
       {"expect-stage", {CommandKind::ExpectStage, 1, 1, "expect-stage STAGE"}},
@@ -105,6 +109,11 @@ const std::map<std::string, Syntax>& syntax_table() {
       {"export-deformed", {CommandKind::ExportDeformed, 1, 1, "export-deformed PATH"}},
       {"measure-fps", {CommandKind::MeasureFps, 1, 2, "measure-fps FRAMES [PATH]"}},
       {"expect-fps", {CommandKind::ExpectFps, 1, 1, "expect-fps MIN"}},
+      {"pick", {CommandKind::Pick, 1, 1, "pick I | pick none"}},
+      {"overlay", {CommandKind::Overlay, 2, 3, "overlay NAME on|off [DEPTH]"}},
+      {"record",
+       {CommandKind::Record, 1, 1, "record PATH [--fps N] [--size WxH] [--ui] | record stop"}},
+      {"figure", {CommandKind::Figure, 1, 1, "figure PATH [--size WxH]"}},
   };
   return table;
 }
@@ -116,6 +125,50 @@ std::string lower_extension(const std::string& path) {
   std::string ext = path.substr(dot + 1);
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return ext;
+}
+
+// "1024x768" -> {1024, 768}, each side 1 to render::kMaxImageSize.
+std::pair<int, int> parse_size(const std::string& text) {
+  const size_t x = text.find_first_of("xX");
+  if (x != std::string::npos) {
+    try {
+      const int w = parse_count(text.substr(0, x)), h = parse_count(text.substr(x + 1));
+      if (w >= 1 && h >= 1 && w <= render::kMaxImageSize && h <= render::kMaxImageSize) {
+        return {w, h};
+      }
+    } catch (const OptionError&) {
+    }
+  }
+  throw OptionError("--size: '" + text + "' is not WIDTHxHEIGHT with sides 1 to " +
+                    std::to_string(render::kMaxImageSize));
+}
+
+// Takes the flags a command allows out of its words: --ui, --size WxH, --fps N.
+void take_flags(ScriptCommand& cmd, const std::string& name, bool ui, bool size, bool fps) {
+  std::vector<std::string> rest;
+  for (size_t i = 0; i < cmd.args.size(); ++i) {
+    const std::string& a = cmd.args[i];
+    const bool valued = (a == "--size" && size) || (a == "--fps" && fps);
+    if (a == "--ui" && ui) {
+      cmd.on = true;
+    } else if (valued) {
+      if (i + 1 >= cmd.args.size()) throw OptionError(name + ": " + a + " needs a value");
+      const std::string& value = cmd.args[++i];
+      if (a == "--size") {
+        std::tie(cmd.width, cmd.height) = parse_size(value);
+      } else {
+        cmd.number = parse_number(value);
+        if (!(cmd.number >= 0.1 && cmd.number <= 240)) {
+          throw OptionError(name + ": --fps " + value + " is not in 0.1..240");
+        }
+      }
+    } else if (a.rfind("--", 0) == 0) {
+      throw OptionError(name + ": unknown flag '" + a + "'");
+    } else {
+      rest.push_back(a);
+    }
+  }
+  cmd.args = rest;
 }
 
 ScriptCommand parse_command(std::vector<std::string> words) {
@@ -135,14 +188,11 @@ ScriptCommand parse_command(std::vector<std::string> words) {
   const Syntax& syntax = it->second;
   cmd.kind = syntax.kind;
   cmd.args.assign(words.begin() + 1, words.end());
-  if (cmd.kind == CommandKind::Screenshot) {
-    for (size_t i = 0; i < cmd.args.size(); ++i) {
-      if (cmd.args[i] == "--ui") {
-        cmd.on = true;
-        cmd.args.erase(cmd.args.begin() + static_cast<long>(i));
-        break;
-      }
-    }
+  if (cmd.kind == CommandKind::Screenshot) take_flags(cmd, words[0], true, true, false);
+  if (cmd.kind == CommandKind::Figure) take_flags(cmd, words[0], false, true, false);
+  if (cmd.kind == CommandKind::Record) {
+    cmd.number = 10;
+    take_flags(cmd, words[0], true, true, true);
   }
   if (cmd.args.size() < syntax.min_args || cmd.args.size() > syntax.max_args) {
     throw OptionError(words[0] + " takes " +
@@ -213,6 +263,39 @@ ScriptCommand parse_command(std::vector<std::string> words) {
       if (cmd.count < 1) throw OptionError("measure-fps: needs at least 1 frame");
       if (cmd.args.size() > 1 && lower_extension(cmd.args[1]) != "json") {
         throw OptionError("measure-fps: '" + cmd.args[1] + "' must end in .json");
+      }
+      break;
+    case CommandKind::Pick:
+      cmd.count = cmd.args[0] == "none" ? -1 : parse_count(cmd.args[0]);
+      break;
+    case CommandKind::Overlay:
+      cmd.overlay = static_cast<int>(parse_overlay(cmd.args[0]));
+      if (cmd.args[1] != "on" && cmd.args[1] != "off") {
+        throw OptionError("overlay: '" + cmd.args[1] + "' is not on or off");
+      }
+      cmd.on = cmd.args[1] == "on";
+      cmd.count = -1;
+      if (cmd.args.size() > 2) {
+        if (static_cast<Overlay>(cmd.overlay) != Overlay::TreeDepth) {
+          throw OptionError("overlay: only tree-depth takes a depth");
+        }
+        cmd.count = parse_count(cmd.args[2]);
+      }
+      break;
+    case CommandKind::Record:
+      if (cmd.args[0] == "stop") {
+        cmd.count = 0;
+      } else {
+        record_format(cmd.args[0]);  // checks the extension now
+      }
+      break;
+    case CommandKind::Figure:
+      if (lower_extension(cmd.args[0]) != "png") {
+        throw OptionError("figure: '" + cmd.args[0] + "' must end in .png");
+      }
+      if (cmd.width == 0) std::tie(cmd.width, cmd.height) = std::make_pair(1800, 1200);
+      if (cmd.width < 96 || cmd.height < 64) {
+        throw OptionError("figure: --size must be at least 96x64");
       }
       break;
     case CommandKind::ExpectFps:

@@ -10,8 +10,11 @@
 //   play / pause            animate the contraction
 //   wait-frames N           let N frames pass
 //   show LAYER on|off       model, bv, tree, hull, net, cage
-//   view NAME               front, side, top, iso, ... (Camera::set_view)
-//   screenshot PATH [--ui]  PNG of the 3D view (with the panels with --ui)
+//   view NAME               front, side, top, iso, ... (Camera::set_view); pick: zoom to the
+//                           picked vertex and its ring
+//   screenshot PATH [--ui] [--size WxH]
+//                           PNG of the 3D view (with the panels with --ui), at the window's size
+//                           or, drawn offscreen, at WxH (up to 8192x8192)
 //   export PATH             .obj/.off: the cage; .json: the report
 //   expect-model NAME       fails unless the loaded model's file name (or path) is NAME
 //   expect-stage STAGE      fails unless the current state's stage is STAGE
@@ -25,6 +28,16 @@
 //   measure-fps N [PATH]    times the next N frames; prints the mean fps and the 5th-percentile
 //                           fps (95th-percentile frame time) and, with PATH (.json), writes them
 //   expect-fps MIN          fails unless the last measure-fps had a mean of at least MIN fps
+//   pick I | pick none      pick vertex I of the net or cage shown: its candidates, ring and the
+//                           terms of equation 1 are drawn (see docs/viewer.md); none: unpick
+//   overlay NAME on|off [D] distance, energy, refused, tree-depth, voxels, collapse; D: the depth
+//                           tree-depth shows
+//   record PATH [--fps N] [--size WxH] [--ui]
+//                           record every new state shown, one frame each: PATH.mp4 (H.264) or
+//                           .gif through ffmpeg, or DIR/ for numbered PNGs; N frames per second
+//                           (default 10); the window's size or WxH
+//   record stop             finish the recording (waits until every state is in it)
+//   figure PATH [--size WxH] the paper's Figure 1 of this run as a PNG (default 1800x1200)
 //   quit                    exit (0 unless a command failed)
 // '#' starts a comment; blank lines are ignored; a PATH with spaces may be "quoted".
 #pragma once
@@ -61,21 +74,28 @@ enum class CommandKind {
   ResetDeform,
   ExportDeformed,
   MeasureFps,
-  ExpectFps
+  ExpectFps,
+  Pick,
+  Overlay,
+  Record,
+  Figure
 };
 
 struct ScriptCommand {
   CommandKind kind = CommandKind::Quit;
   int line = 0;                    // 1-based line in the script file
   std::vector<std::string> args;   // the words after the command (flags removed)
-  int count = 1;                   // step, back, wait-frames, measure-fps; seek: the index
-  double number = 0;               // expect-fps
+  int count = 1;  // step, back, wait-frames, measure-fps; seek: the index; pick: the vertex (-1:
+                  // none); overlay: the tree depth (-1: unchanged); record: 0 to stop
+  double number = 0;               // expect-fps; record: frames per second
   Stage stage = Stage::Model;      // run-to, expect-stage
   bool on = false;                 // show: on/off; screenshot: --ui
   bool expect_error = false;       // written as "expect-error COMMAND"
   bool green = false;              // bind: green (else mvc)
   std::vector<int> indices;        // select (empty: none)
   std::array<double, 3> vector{};  // move
+  int width = 0, height = 0;       // --size WxH (0: the window's)
+  int overlay = 0;                 // overlay: its Overlay (app/teach.h)
 };
 
 struct Script {

@@ -1,7 +1,9 @@
 // Executes a parsed --script between frames. A command either completes at once (show, view,
 // export, expect-*, select, move, undo, reset-deform, export-deformed) or waits: for its worker
-// request's ticket (open, set, run-to, step, back, play, pause), for frames (wait-frames,
-// measure-fps), for the screenshot taken later in the same frame, or for the binding (bind).
+// request's ticket (open, set, run-to, step, back, play, pause, pick, overlay, record), for frames
+// (wait-frames, measure-fps), for the screenshot taken later in the same frame, for the binding
+// (bind), for the figure's states (figure) or for the recording to take every state queued
+// before it stopped (record stop).
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -149,7 +151,7 @@ void start(Viewer& v, const ScriptCommand& cmd) {
         complete(v, cmd, check_fps(v, cmd));
         return;
       case CommandKind::Screenshot:
-        request_screenshot(v, cmd.args[0], cmd.on);
+        request_screenshot(v, cmd.args[0], cmd.on, cmd.width, cmd.height);
         s.waiting_screenshot = true;
         s.screenshot_error.reset();
         return;
@@ -157,7 +159,15 @@ void start(Viewer& v, const ScriptCommand& cmd) {
         set_layer_visible(v, render::parse_layer(cmd.args[0]), cmd.on);
         break;
       case CommandKind::View:
-        v.camera.set_view(cmd.args[0]);
+        if (cmd.args[0] == "pick") {
+          if (!v.snap.teach.picked) {
+            complete(v, cmd, "view pick: no vertex is picked in this state");
+            return;
+          }
+          frame_pick(v);
+        } else {
+          v.camera.set_view(cmd.args[0]);
+        }
         break;
       case CommandKind::Export: {
         const std::string& path = cmd.args[0];
@@ -199,6 +209,30 @@ void start(Viewer& v, const ScriptCommand& cmd) {
       case CommandKind::ExportDeformed:
         complete(v, cmd, export_deformed_model(v, cmd.args[0]));
         return;
+      case CommandKind::Pick: {
+        const std::string error = pick_vertex(v, cmd.count, &s.ticket);
+        if (!error.empty()) complete(v, cmd, error);
+        return;  // waits for the worker's answer
+      }
+      case CommandKind::Overlay:
+        s.ticket = set_overlay(v, static_cast<Overlay>(cmd.overlay), cmd.on, cmd.count);
+        return;
+      case CommandKind::Record: {
+        const std::string error =
+            cmd.count == 0 ? request_stop_recording(v)
+                           : start_recording(v, cmd.args[0], cmd.number, cmd.width, cmd.height,
+                                             cmd.on, &s.ticket);
+        if (!error.empty()) {
+          complete(v, cmd, error);
+          return;
+        }
+        s.waiting_record = cmd.count == 0;
+        return;
+      }
+      case CommandKind::Figure:
+        s.ticket = request_figure(v);
+        s.waiting_figure = true;
+        return;
       case CommandKind::Quit:
         v.script.running = nullptr;
         v.script.active = false;
@@ -228,6 +262,20 @@ bool finish(Viewer& v) {
     complete(v, cmd, v.deform.bind_error);
     return true;
   }
+  if (s.waiting_record) {
+    if (v.record.recorder) return false;  // finish_recording ends it once the queue is shown
+    s.waiting_record = false;
+    complete(v, cmd, v.record.result);
+    return true;
+  }
+  if (s.waiting_figure) {
+    if (v.snap.done_ticket < s.ticket) return false;
+    s.waiting_figure = false;
+    std::string error = v.snap.error_ticket == s.ticket ? v.snap.error : "";
+    if (error.empty()) error = write_figure(v, cmd.args[0], cmd.width, cmd.height);
+    complete(v, cmd, error);
+    return true;
+  }
   if (cmd.kind == CommandKind::MeasureFps) {
     if (s.measured.size() < static_cast<size_t>(cmd.count)) return false;
     complete(v, cmd, report_fps(v, cmd));
@@ -240,6 +288,16 @@ bool finish(Viewer& v) {
   }
   if (v.snap.done_ticket < s.ticket) return false;
   std::string error = v.snap.error_ticket == s.ticket ? v.snap.error : "";
+  if (error.empty() && (cmd.kind == CommandKind::Pick || cmd.kind == CommandKind::Overlay)) {
+    // Where it is drawn, for a test to look there (and a reader to find it).
+    const bool pick = cmd.kind == CommandKind::Pick;
+    const bool recolours = !pick && (static_cast<Overlay>(cmd.overlay) == Overlay::Distance ||
+                                     static_cast<Overlay>(cmd.overlay) == Overlay::Energy ||
+                                     static_cast<Overlay>(cmd.overlay) == Overlay::Refused);
+    std::printf("%s %s: drawn in %s\n", pick ? "pick" : "overlay", cmd.args[0].c_str(),
+                overlay_screen_rect(v, recolours).c_str());
+    std::fflush(stdout);
+  }
   if (error.empty() && cmd.kind == CommandKind::RunTo &&
       static_cast<int>(v.snap.state.stage) < static_cast<int>(cmd.stage)) {
     error = std::string("stopped at ") + stage_name(v.snap.state.stage) + " before " +

@@ -75,7 +75,9 @@ void remember(Viewer& v, const std::string& path) {
 
 // Uploads what changed since the last frame and lets the default look follow the stage.
 void sync_snapshot(Viewer& v) {
-  v.snap = v.worker->snapshot();
+  // While recording, every new state comes through the queue, one a frame, and is recorded.
+  const bool queued = v.worker->next_snapshot(&v.snap);
+  if (queued && v.record.recorder) v.record.capture = true;
   const Snapshot& s = v.snap;
   if (s.model && s.model_id != v.uploaded_model_id) {
     v.renderer->set_model(*s.model);
@@ -89,8 +91,10 @@ void sync_snapshot(Viewer& v) {
     frame_model(v);
     v.framed = true;
   }
-  if (s.model && s.revision != v.uploaded_revision) {
-    v.renderer->set_state(s.state);
+  if (s.model) {
+    update_teach_view(v);
+    // Skips what is unchanged: the state's products, and the colours of the net or cage.
+    v.renderer->set_state(s.state, &v.teach.cage_colors);
     v.uploaded_revision = s.revision;
   }
   drop_stale_binding(v);
@@ -114,6 +118,7 @@ void sync_snapshot(Viewer& v) {
 void handle_input(Viewer& v) {
   ImGuiIO& io = ImGui::GetIO();
   const bool left_taken = handle_deform_input(v);
+  handle_pick_input(v);
   if (!io.WantCaptureMouse) {
     const ImVec2 d = io.MouseDelta;
     const float h = std::max(1.0f, io.DisplaySize.y);
@@ -148,6 +153,7 @@ void handle_input(Viewer& v) {
     post(v, r);
   }
   if (ImGui::IsKeyPressed(GLFW_KEY_F, false)) frame_model(v);
+  if (ImGui::IsKeyPressed(GLFW_KEY_Z, false) && !io.KeyCtrl && !v.deform.enabled) frame_pick(v);
   if (ImGui::IsKeyPressed(GLFW_KEY_S, false)) {
     request_screenshot(v, next_screenshot_path(v), io.KeyShift);
   }
@@ -159,7 +165,10 @@ void take_screenshot(Viewer& v) {
   const ScreenshotRequest request = *v.screenshot;
   v.screenshot.reset();
   try {
-    render::write_png(request.path, v.renderer->read_pixels(v.width, v.height));
+    render::write_png(request.path,
+                      request.width > 0
+                          ? view_image(v, request.width, request.height, request.ui)
+                          : v.renderer->read_pixels(v.width, v.height));
     set_status(v, "saved " + request.path, false);
     if (v.script.waiting_screenshot) v.script.screenshot_error = "";
   } catch (const std::exception& e) {
@@ -203,19 +212,31 @@ void serialize_panels(const ImDrawData* data, std::vector<char>* out) {
 // than the 3D view (between two iterations of a playing contraction nothing moves).
 void draw_window(Viewer& v) {
   WindowCache& c = v.window_cache;
-  const bool same_view = v.renderer->unchanged(v.scene, v.camera, v.width, v.height);
+  const render::Scene scene = shown_scene(v);
+  const bool same_view = v.renderer->unchanged(scene, v.camera, v.width, v.height);
   serialize_panels(ImGui::GetDrawData(), &c.next_panels);
-  // A screenshot of the 3D view alone needs it drawn; one with the panels reads the window.
-  const bool same = same_view && c.next_panels == c.panels && !(v.screenshot && !v.screenshot->ui);
+  // Images of the 3D view alone need it drawn; those with the panels read the window; those of
+  // another size are drawn offscreen once the window is done.
+  const bool offscreen_shot = v.screenshot && v.screenshot->width > 0;
+  const bool shot_of_view = v.screenshot && !v.screenshot->ui && !offscreen_shot;
+  const RecordSession& r = v.record;
+  const bool offscreen_frame = r.width > 0 && (r.width != v.width || r.height != v.height);
+  const bool frame_of_view = r.capture && !r.ui && !offscreen_frame;
+  const bool same = same_view && c.next_panels == c.panels && !shot_of_view && !frame_of_view;
   c.panels.swap(c.next_panels);
-  if (same && c.valid && c.pixels.restore(v.width, v.height)) {
+  const auto after_panels = [&] {
     if (v.screenshot) take_screenshot(v);
+    record_frame(v);
+  };
+  if (same && c.valid && c.pixels.restore(v.width, v.height)) {
+    after_panels();
     return;
   }
-  v.renderer->draw(v.scene, v.camera, v.width, v.height);
-  if (v.screenshot && !v.screenshot->ui) take_screenshot(v);
+  v.renderer->draw(scene, v.camera, v.width, v.height);
+  if (shot_of_view) take_screenshot(v);
+  if (frame_of_view) record_frame(v);
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-  if (v.screenshot && v.screenshot->ui) take_screenshot(v);
+  after_panels();
   c.valid = false;
   if (!same) return;
   c.pixels.save(v.width, v.height);
@@ -337,8 +358,8 @@ uint64_t export_report(Viewer& v, const std::string& path) {
   return post(v, r);
 }
 
-void request_screenshot(Viewer& v, const std::string& path, bool ui) {
-  v.screenshot = ScreenshotRequest{path, ui};
+void request_screenshot(Viewer& v, const std::string& path, bool ui, int width, int height) {
+  v.screenshot = ScreenshotRequest{path, ui, width, height};
 }
 
 std::string next_screenshot_path(Viewer& v) {
@@ -418,8 +439,8 @@ int run_viewer(const ViewerArgs& args) {
     auto last_frame = Clock::now();
     while (!glfwWindowShouldClose(v.window) && v.script.exit_code < 0) {
       // Sleep when nothing moves; the worker wakes us with an empty event when it publishes.
-      const bool animating =
-          v.script.active || v.snap.busy || v.snap.playing || v.frame < 4 || bind_pending(v);
+      const bool animating = v.script.active || v.snap.busy || v.snap.playing || v.frame < 4 ||
+                             bind_pending(v) || v.record.recorder || v.figure_ticket;
       if (animating) {
         glfwPollEvents();
       } else {
@@ -427,6 +448,8 @@ int run_viewer(const ViewerArgs& args) {
       }
       glfwGetFramebufferSize(v.window, &v.width, &v.height);
       sync_snapshot(v);
+      finish_recording(v);
+      finish_figure(v);
       if (v.frame >= 3) advance_script(v);  // after ImGui has laid its windows out once
 
       ImGui_ImplOpenGL3_NewFrame();
@@ -434,6 +457,7 @@ int run_viewer(const ViewerArgs& args) {
       ImGui::NewFrame();
       handle_input(v);
       draw_panels(v);
+      draw_legend(v);
       draw_deform_overlay(v);
       ImGui::Render();
       update_deform(v);  // after the script and the panels, which may have moved the cage
@@ -466,6 +490,7 @@ int run_viewer(const ViewerArgs& args) {
 
   if (v.deform.pending.valid()) v.deform.pending.wait();  // the bind thread reads the model
   v.worker.reset();
+  v.record = RecordSession();      // an unfinished recording is abandoned
   v.window_cache = WindowCache();  // GL objects: while the context lives
   v.renderer.reset();
   ImGui_ImplOpenGL3_Shutdown();

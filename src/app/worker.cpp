@@ -125,6 +125,17 @@ Snapshot Worker::snapshot() const {
   return shared_;
 }
 
+bool Worker::next_snapshot(Snapshot* out) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (recorded_.empty()) {
+    *out = shared_;
+    return false;
+  }
+  *out = std::move(recorded_.front());
+  recorded_.pop_front();
+  return true;
+}
+
 bool Worker::interrupted() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return quit_ || !queue_.empty();
@@ -195,6 +206,7 @@ void Worker::handle(const Request& request) {
     busy_label_ = report.iteration > 0 ? std::string(stage_name(report.stage)) + ", iteration " +
                                              std::to_string(report.iteration)
                                        : next_label(options_, report.stage);
+    note_state();
     publish(false);
     return !interrupted();
   };
@@ -215,12 +227,24 @@ void Worker::handle(const Request& request) {
     metrics_revision_ = 0;
     message("opened " + file_name(request.path) + ": " + std::to_string(model_->V.size()) +
             " vertices, " + std::to_string(model_->F.size()) + " faces");
+    note_state();
     return;
   }
   if (request.kind == Request::Kind::SetOptions) {
     validate_options(request.options);
     options_ = request.options;
     if (pipeline_) pipeline_->set_options(options_);
+    note_state();
+    return;
+  }
+  if (request.kind == Request::Kind::Teach) {
+    teach_request_ = request.teach;
+    return;
+  }
+  if (request.kind == Request::Kind::Record) {
+    recording_ = request.on;
+    noted_revision_ = pipeline_ ? pipeline_->revision() : 0;  // from the next new state on
+    noted_model_ = model_id_;
     return;
   }
   if (request.kind == Request::Kind::SetRate) {
@@ -239,6 +263,7 @@ void Worker::handle(const Request& request) {
         set_label(next_label(options_, pipeline_->state().stage));
         const StepReport report = pipeline_->step();
         if (!report.summary.empty()) message(report.summary);
+        note_state();
         publish(false);
         if (interrupted()) break;
       }
@@ -246,10 +271,12 @@ void Worker::handle(const Request& request) {
     case Request::Kind::Back:
       for (int i = 0; i < request.count; ++i) {
         if (!pipeline_->back()) break;
+        note_state();
       }
       break;
     case Request::Kind::Seek:
       pipeline_->seek(std::min(request.index, pipeline_->history_size() - 1));
+      note_state();
       break;
     case Request::Kind::RunTo:
       set_label(next_label(options_, pipeline_->state().stage));
@@ -270,6 +297,13 @@ void Worker::handle(const Request& request) {
     case Request::Kind::Reset:
       playing_ = false;
       pipeline_->reset();
+      note_state();
+      break;
+    case Request::Kind::Figure:
+      set_label("figure 1: running to the cage");
+      figure_ = std::make_shared<const std::array<PipelineState, render::kFigurePanels>>(
+          render::figure_states(*pipeline_));
+      ++figure_serial_;
       break;
     case Request::Kind::Play:
       playing_ = !pipeline_->done();
@@ -294,6 +328,7 @@ void Worker::play_one() {
     error_ = e.what();
     ++error_serial_;
   }
+  note_state();
   if (pipeline_->done()) playing_ = false;
   const auto period =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / rate_));
@@ -301,16 +336,28 @@ void Worker::play_one() {
   publish(true);
 }
 
-void Worker::publish(bool force) {
-  const auto now = Clock::now();
-  if (!force && now - last_publish_ < kPublishPeriod) return;
-  last_publish_ = now;
+void Worker::note_state() {
+  if (!recording_ || !pipeline_) return;
+  if (pipeline_->revision() == noted_revision_ && model_id_ == noted_model_) return;
+  noted_revision_ = pipeline_->revision();
+  noted_model_ = model_id_;
+  Snapshot s = make_snapshot();
+  std::lock_guard<std::mutex> lock(mutex_);
+  recorded_.push_back(std::move(s));
+}
 
+Snapshot Worker::make_snapshot() {
   Snapshot s;
   if (pipeline_) {
     if (pipeline_->revision() != metrics_revision_) {
       metrics_ = measure(pipeline_->state(), *pipeline_, model_volume_);
       metrics_revision_ = pipeline_->revision();
+    }
+    if (pipeline_->revision() != teach_revision_ || model_id_ != teach_model_ ||
+        teach_request_ != teach_.request) {
+      teach_ = teach_state(*pipeline_, teach_request_);
+      teach_revision_ = pipeline_->revision();
+      teach_model_ = model_id_;
     }
     auto reports = std::make_shared<std::vector<StepReport>>(pipeline_->history_size());
     for (size_t i = 1; i < reports->size(); ++i) (*reports)[i] = pipeline_->report(i);
@@ -321,27 +368,40 @@ void Worker::publish(bool force) {
     s.history_size = pipeline_->history_size();
     s.diagonal = pipeline_->diagonal();
     s.metrics = metrics_;
+    s.teach = teach_;
   } else {
     s.reports = std::make_shared<std::vector<StepReport>>();
   }
+  s.figure = figure_;
+  s.figure_serial = figure_serial_;
+  s.recording = recording_;
+  std::lock_guard<std::mutex> lock(mutex_);
+  s.serial = shared_.serial + 1;
+  s.model = model_;
+  s.model_path = model_path_;
+  s.model_id = model_id_;
+  s.options = options_;
+  s.playing = playing_;
+  s.rate = rate_;
+  s.busy = busy_;
+  s.busy_label = busy_label_;
+  s.busy_since = busy_since_;
+  s.done_ticket = done_ticket_;
+  s.error_ticket = error_ticket_;
+  s.error = error_;
+  s.error_serial = error_serial_;
+  s.message = message_;
+  s.message_serial = message_serial_;
+  return s;
+}
+
+void Worker::publish(bool force) {
+  const auto now = Clock::now();
+  if (!force && now - last_publish_ < kPublishPeriod) return;
+  last_publish_ = now;
+  Snapshot s = make_snapshot();
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    s.serial = shared_.serial + 1;
-    s.model = model_;
-    s.model_path = model_path_;
-    s.model_id = model_id_;
-    s.options = options_;
-    s.playing = playing_;
-    s.rate = rate_;
-    s.busy = busy_;
-    s.busy_label = busy_label_;
-    s.busy_since = busy_since_;
-    s.done_ticket = done_ticket_;
-    s.error_ticket = error_ticket_;
-    s.error = error_;
-    s.error_serial = error_serial_;
-    s.message = message_;
-    s.message_serial = message_serial_;
     shared_ = std::move(s);
   }
   if (wake_) wake_();

@@ -14,8 +14,10 @@
 #include <thread>
 #include <vector>
 
+#include "app/teach.h"
 #include "core/check.h"
 #include "core/pipeline.h"
+#include "render/figure.h"
 
 namespace autocage::app {
 
@@ -42,6 +44,12 @@ struct Snapshot {
   size_t cursor = 0, history_size = 0;
   std::shared_ptr<const std::vector<StepReport>> reports;  // [i] produced history(i); [0] empty
   Metrics metrics;
+  Teach teach;  // for `state`, as the last Request::Kind::Teach asked
+
+  // The states of the paper's Figure 1 (render/figure.h), once a Figure request made them.
+  std::shared_ptr<const std::array<PipelineState, render::kFigurePanels>> figure;
+  uint64_t figure_serial = 0;  // grows with every figure made
+  bool recording = false;      // every new state is queued for the view (Worker::next_snapshot)
 
   bool busy = false;       // a request is being worked on
   std::string busy_label;  // what ("net", "opening bunny.obj", ...)
@@ -69,7 +77,10 @@ struct Request {
     Play,
     Pause,
     SetRate,
-    ExportReport
+    ExportReport,
+    Teach,   // what the view shows beyond the state: `teach`
+    Record,  // `on`: queue every new state for the view from now on; off: stop
+    Figure   // the states of Figure 1 (running the pipeline to the end if needed)
   };
   Kind kind = Kind::Step;
   std::string path;           // Open, ExportReport
@@ -78,6 +89,8 @@ struct Request {
   size_t index = 0;           // Seek
   int count = 1;              // Step, Back
   double rate = 10;           // Play, SetRate
+  TeachRequest teach;         // Teach
+  bool on = false;            // Record
 };
 
 class Worker {
@@ -91,6 +104,10 @@ class Worker {
   /// Queues a request and returns its ticket. A new request interrupts a running run-to.
   uint64_t post(Request request);
   Snapshot snapshot() const;
+  /// While recording: the oldest new state not yet taken (true), else the newest snapshot (false).
+  /// Every state the pipeline shows while recording is queued, so the view can show and record
+  /// each one, however fast they come; the newest snapshot is never ahead of the queue.
+  bool next_snapshot(Snapshot* out);
 
  private:
   void loop();
@@ -98,6 +115,9 @@ class Worker {
   void play_one();
   void publish(bool force);
   void publish_busy();  // only the busy fields, at once
+  Snapshot make_snapshot();
+  // After anything that may have changed the pipeline's state: queues it while recording.
+  void note_state();
   bool interrupted() const;
 
   std::function<void()> wake_;
@@ -127,6 +147,14 @@ class Worker {
   uint64_t message_serial_ = 0;
   uint64_t metrics_revision_ = 0;
   Metrics metrics_;
+  TeachRequest teach_request_;
+  Teach teach_;
+  uint64_t teach_revision_ = 0, teach_model_ = 0;
+  std::shared_ptr<const std::array<PipelineState, render::kFigurePanels>> figure_;
+  uint64_t figure_serial_ = 0;
+  bool recording_ = false;
+  uint64_t noted_revision_ = 0, noted_model_ = 0;
+  std::deque<Snapshot> recorded_;  // guarded by mutex_
 
   std::thread thread_;  // last: starts after everything above exists
 };
