@@ -3,7 +3,9 @@
 
 Subdivides assets/bunny.obj 1:4 twice (3.7k -> 59k faces), starts its own Xvfb at SIZEx24, and
 runs autocage-viewer at SIZE with a --script that opens the model, runs it to the net, plays the
-contraction and times FRAMES frames with measure-fps; once with the default options and once with
+contraction and times FRAMES frames with measure-fps; once with the default options, once with a
+net vertex picked and the distance overlay on (the teaching view: the vertex's candidates, ring
+and equation-1 terms drawn, the net coloured by its distance to the model), and once with
 `set faces 300`, after a still case (the model alone, nothing playing) for reference. Prints a
 Markdown table of the mean fps, the 5th-percentile fps (the rate 95% of the frames reach) and the
 95th-percentile frame time. The viewer caps itself near 60 fps, so 60 is the ceiling. "new states
@@ -25,10 +27,13 @@ from scaling import read_obj, subdivide, write_off  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
+# (name, commands before run-to net, commands after it, play)
 CASES = [
-    ("model only, still", [], False),
-    ("contraction playing, default options", [], True),
-    ("contraction playing, set faces 300", ["set faces 300"], True),
+    ("model only, still", [], [], False),
+    ("contraction playing, default options", [], [], True),
+    ("contraction playing, vertex picked, distance overlay", [],
+     ["pick 0", "overlay distance on"], True),
+    ("contraction playing, set faces 300", ["set faces 300"], [], True),
 ]
 
 
@@ -47,11 +52,11 @@ def start_xvfb(size):
     return proc, ":" + display
 
 
-def run_case(viewer, model, size, frames, setup, play, out_dir, env):
+def run_case(viewer, model, size, frames, setup, after, play, out_dir, env):
     result = os.path.join(out_dir, "fps.json")
     if os.path.exists(result):
         os.remove(result)
-    lines = setup + ["run-to net"] if play else list(setup)
+    lines = setup + ["run-to net"] + after if play else list(setup)
     if play:
         lines += ["play", "wait-frames 20"]  # the first iterations' uploads settle
     else:
@@ -75,7 +80,7 @@ def main():
     ap.add_argument("--levels", type=int, default=2)
     ap.add_argument("--build", default=os.environ.get("BUILD_DIR", os.path.join(ROOT, "build")))
     args = ap.parse_args()
-    viewer = os.path.join(args.build, "bin", "autocage-viewer")
+    viewer = os.path.join(os.path.abspath(args.build), "bin", "autocage-viewer")
     if not os.path.exists(viewer):
         sys.exit(f"error: {viewer} not found (build the autocage-viewer target)")
 
@@ -94,8 +99,9 @@ def main():
             print("| case | mean fps | p5 fps | p95 frame ms | slowest ms | frames playing "
                   "| new states shown |")
             print("|---|---:|---:|---:|---:|---:|---:|")
-            for name, setup, play in CASES:
-                r, error = run_case(viewer, model, args.size, args.frames, setup, play, tmp, env)
+            for name, setup, after, play in CASES:
+                r, error = run_case(viewer, model, args.size, args.frames, setup, after, play, tmp,
+                                    env)
                 if r is None:
                     print(f"| {name} | failed: {error} | | | | | |")
                     continue

@@ -10,6 +10,7 @@ PACKAGES=(
   pybind11-dev python3-dev python3-numpy python3-pytest
   blender
   xvfb xauth fonts-dejavu-core
+  ffmpeg
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -117,8 +117,7 @@ void finish_recording(Viewer& v) {
       const int frames = recorder->finish();
       char text[512];
       std::snprintf(text, sizeof text, "record: %d frames of the states %zu to %zu to %s (%s)",
-                    frames, r.first, r.last, recorder->path().c_str(),
-                    recorder->encoder().c_str());
+                    frames, r.first, r.last, recorder->path().c_str(), recorder->encoder().c_str());
       std::printf("%s\n", text);
       std::fflush(stdout);
       set_status(v, text, false);
@@ -157,9 +156,9 @@ std::string write_figure(Viewer& v, const std::string& path, int width, int heig
     set_status(v, error, true);
     return error;
   }
-  set_status(v, "wrote Figure 1 (" + std::to_string(width) + "x" + std::to_string(height) +
-                    ") to " + path,
-             false);
+  set_status(
+      v, "wrote Figure 1 (" + std::to_string(width) + "x" + std::to_string(height) + ") to " + path,
+      false);
   return "";
 }
 

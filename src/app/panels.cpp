@@ -653,8 +653,9 @@ void export_panel(Viewer& v) {
   // Stills of any size, recordings and the figure.
   ImGui::SetNextItemWidth(-110);
   ImGui::InputTextWithHint("##size", "WxH (window's)", &v.image_size);
-  tooltip("Size of the screenshots above and of recordings, up to 8192x8192: drawn offscreen. "
-          "Empty: the window's.");
+  tooltip(
+      "Size of the screenshots above and of recordings, up to 8192x8192: drawn offscreen. "
+      "Empty: the window's.");
   int width = 0, height = 0;
   const bool sized = std::sscanf(v.image_size.c_str(), "%dx%d", &width, &height) == 2 &&
                      width >= 1 && height >= 1 && width <= render::kMaxImageSize &&
@@ -675,8 +676,7 @@ void export_panel(Viewer& v) {
     if (recording) {
       request_stop_recording(v);
     } else {
-      start_recording(v, v.record_path, v.record_fps, sized ? width : 0, sized ? height : 0,
-                      false);
+      start_recording(v, v.record_path, v.record_fps, sized ? width : 0, sized ? height : 0, false);
     }
   }
   tooltip(

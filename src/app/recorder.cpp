@@ -112,19 +112,18 @@ void Recorder::start_ffmpeg(int width, int height) {
   char size[32], rate[32];
   std::snprintf(size, sizeof size, "%dx%d", width, height);
   std::snprintf(rate, sizeof rate, "%g", fps_);
-  std::vector<std::string> args = {"ffmpeg", "-hide_banner", "-nostdin", "-loglevel", "error",
-                                   "-y",     "-f",           "rawvideo", "-pix_fmt",  "rgba",
-                                   "-s",     size,           "-framerate", rate,      "-i",
-                                   "-"};
+  std::vector<std::string> args = {
+      "ffmpeg",   "-hide_banner", "-nostdin", "-loglevel", "error",      "-y", "-f", "rawvideo",
+      "-pix_fmt", "rgba",         "-s",       size,        "-framerate", rate, "-i", "-"};
   if (format_ == RecordFormat::Mp4) {
-    for (const char* a : {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-preset",
-                          "veryfast", "-crf", "18", "-pix_fmt", "yuv420p", "-movflags",
-                          "+faststart", "-f", "mp4"}) {
+    for (const char* a :
+         {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-preset", "veryfast", "-crf",
+          "18", "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4"}) {
       args.emplace_back(a);
     }
   } else {
-    for (const char* a : {"-vf", "split[a][b];[a]palettegen=stats_mode=diff[p];[b][p]paletteuse",
-                          "-f", "gif"}) {
+    for (const char* a :
+         {"-vf", "split[a][b];[a]palettegen=stats_mode=diff[p];[b][p]paletteuse", "-f", "gif"}) {
       args.emplace_back(a);
     }
   }

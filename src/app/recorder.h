@@ -3,8 +3,9 @@
 // fallback where ffmpeg is missing. No window: the viewer hands it the frames it draws.
 #pragma once
 
-#include <string>
 #include <sys/types.h>
+
+#include <string>
 
 #include "render/renderer.h"
 

@@ -3,10 +3,10 @@
 #include "app/script.h"
 
 #include <cmath>
-#include <tuple>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <tuple>
 
 #include "app/recorder.h"
 #include "app/teach.h"

@@ -83,10 +83,11 @@ enum class CommandKind {
 
 struct ScriptCommand {
   CommandKind kind = CommandKind::Quit;
-  int line = 0;                    // 1-based line in the script file
-  std::vector<std::string> args;   // the words after the command (flags removed)
-  int count = 1;  // step, back, wait-frames, measure-fps; seek: the index; pick: the vertex (-1:
-                  // none); overlay: the tree depth (-1: unchanged); record: 0 to stop
+  int line = 0;                   // 1-based line in the script file
+  std::vector<std::string> args;  // the words after the command (flags removed)
+  // step, back, wait-frames, measure-fps; seek: the index; pick: the vertex (-1: none); overlay:
+  // the tree depth (-1: unchanged); record: 0 to stop
+  int count = 1;
   double number = 0;               // expect-fps; record: frames per second
   Stage stage = Stage::Model;      // run-to, expect-stage
   bool on = false;                 // show: on/off; screenshot: --ui

@@ -218,10 +218,10 @@ void start(Viewer& v, const ScriptCommand& cmd) {
         s.ticket = set_overlay(v, static_cast<Overlay>(cmd.overlay), cmd.on, cmd.count);
         return;
       case CommandKind::Record: {
-        const std::string error =
-            cmd.count == 0 ? request_stop_recording(v)
-                           : start_recording(v, cmd.args[0], cmd.number, cmd.width, cmd.height,
-                                             cmd.on, &s.ticket);
+        const std::string error = cmd.count == 0
+                                      ? request_stop_recording(v)
+                                      : start_recording(v, cmd.args[0], cmd.number, cmd.width,
+                                                        cmd.height, cmd.on, &s.ticket);
         if (!error.empty()) {
           complete(v, cmd, error);
           return;

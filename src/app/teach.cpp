@@ -107,8 +107,9 @@ std::string describe_outcome(const VertexExplanation& last, const Vec3& now) {
   }
   if (last.chosen == 26) {
     if (better.empty()) return "it stayed: no candidate lowers its energy";
-    std::snprintf(text, sizeof text, "it stayed: all %d candidates that lower its energy were refused%s",
-                  refused, why.c_str());
+    std::snprintf(text, sizeof text,
+                  "it stayed: all %d candidates that lower its energy were refused%s", refused,
+                  why.c_str());
     return text;
   }
   if (now != chosen.position) {
@@ -122,7 +123,8 @@ std::string describe_outcome(const VertexExplanation& last, const Vec3& now) {
     std::snprintf(text, sizeof text, "it moved %s, its best candidate: E %.4g -> %.4g",
                   direction_label(chosen).c_str(), last.candidates[26].total, chosen.total);
   } else {
-    std::snprintf(text, sizeof text, "it moved %s, its candidate no. %d: E %.4g -> %.4g; %d better refused%s",
+    std::snprintf(text, sizeof text,
+                  "it moved %s, its candidate no. %d: E %.4g -> %.4g; %d better refused%s",
                   direction_label(chosen).c_str(), refused + 1, last.candidates[26].total,
                   chosen.total, refused, why.c_str());
   }
@@ -156,9 +158,8 @@ Teach teach_state(const Pipeline& p, const TeachRequest& request) {
   }
   if (request.on(Overlay::Energy)) t.energies = energies_of(p, s, next);
   if (request.on(Overlay::Refused) && last) {
-    t.refusals = std::make_shared<const std::vector<MoveRefusal>>(
-        iteration_refusals(last->state, cage, p.model_bvh(), last->options, p.diagonal(),
-                           p.options().clearance));
+    t.refusals = std::make_shared<const std::vector<MoveRefusal>>(iteration_refusals(
+        last->state, cage, p.model_bvh(), last->options, p.diagonal(), p.options().clearance));
   }
   return t;
 }

@@ -30,9 +30,7 @@ struct TeachRequest {
   std::array<bool, kOverlayCount> overlays{};
 
   bool on(Overlay o) const { return overlays[static_cast<int>(o)]; }
-  bool operator==(const TeachRequest& o) const {
-    return pick == o.pick && overlays == o.overlays;
-  }
+  bool operator==(const TeachRequest& o) const { return pick == o.pick && overlays == o.overlays; }
   bool operator!=(const TeachRequest& o) const { return !(*this == o); }
 };
 
@@ -50,8 +48,8 @@ struct PickedVertex {
 
 /// Everything the view shows beyond the state itself, for one state.
 struct Teach {
-  TeachRequest request;                 // what it was made for
-  std::optional<PickedVertex> picked;   // request.pick, if the state's cage has it
+  TeachRequest request;                // what it was made for
+  std::optional<PickedVertex> picked;  // request.pick, if the state's cage has it
   // Per vertex of the state's cage, when their overlay is on and the state has them: the
   // distance to the model (absolute), the energy (equation 1 plus the attraction), and why the
   // iteration that made the state refused a vertex its best move.

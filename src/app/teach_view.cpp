@@ -217,9 +217,9 @@ void build_pick(const Viewer& v, TeachView& t, render::Overlay& o) {
     const long count = std::count_if(e.candidates.begin(), e.candidates.end(),
                                      [&](const Candidate& c) { return c.verdict == r; });
     if (count > 0) {
-      t.candidates.kinds.emplace_back(std::string("refused: ") + verdict_name(r) + " (" +
-                                          std::to_string(count) + ")",
-                                      verdict_color(r));
+      t.candidates.kinds.emplace_back(
+          std::string("refused: ") + verdict_name(r) + " (" + std::to_string(count) + ")",
+          verdict_color(r));
     }
   }
   t.candidates.kinds.emplace_back("ring v_j", kRing);
@@ -296,8 +296,8 @@ void draw_bar(const Legend& legend, bool scale) {
       const ImU32 ca = ImGui::GetColorU32(ImVec4(a.r, a.g, a.b, 1));
       const ImU32 cb = ImGui::GetColorU32(ImVec4(b.r, b.g, b.b, 1));
       draw->AddRectFilledMultiColor(ImVec2(at.x + width * i / kSteps, at.y),
-                                    ImVec2(at.x + width * (i + 1) / kSteps, at.y + height), ca,
-                                    cb, cb, ca);
+                                    ImVec2(at.x + width * (i + 1) / kSteps, at.y + height), ca, cb,
+                                    cb, ca);
     }
     ImGui::Dummy(ImVec2(width, height));
     ImGui::Text("%.4g", legend.lo);
@@ -324,8 +324,8 @@ std::string pick_vertex(Viewer& v, int vertex, uint64_t* ticket) {
             " state has no net or cage yet (run to the net)";
   } else if (vertex >= n) {
     error = "pick: vertex " + std::to_string(vertex) + " is out of range: the " +
-            stage_name(v.snap.state.stage) + " mesh has " + std::to_string(n) +
-            " vertices (0 to " + std::to_string(n - 1) + ")";
+            stage_name(v.snap.state.stage) + " mesh has " + std::to_string(n) + " vertices (0 to " +
+            std::to_string(n - 1) + ")";
   }
   if (!error.empty()) {
     set_status(v, error, true);
@@ -437,8 +437,8 @@ void handle_pick_input(Viewer& v) {
 }
 
 std::string overlay_screen_rect(const Viewer& v, bool mesh) {
-  const ScreenView view = ScreenView::of(v.camera, static_cast<float>(v.width),
-                                         static_cast<float>(v.height));
+  const ScreenView view =
+      ScreenView::of(v.camera, static_cast<float>(v.width), static_cast<float>(v.height));
   float x0 = std::numeric_limits<float>::max(), y0 = x0, x1 = -x0, y1 = -x0;
   auto add = [&](const glm::vec3& p) {
     glm::vec2 s;
@@ -473,8 +473,7 @@ void draw_legend(Viewer& v) {
   const TeachView& t = v.teach;
   if (t.legend.title.empty() && t.candidates.title.empty()) return;
   const ImVec2 display = ImGui::GetIO().DisplaySize;
-  ImGui::SetNextWindowPos(ImVec2(kLeftWidth + 10, display.y - 40), ImGuiCond_Always,
-                          ImVec2(0, 1));
+  ImGui::SetNextWindowPos(ImVec2(kLeftWidth + 10, display.y - 40), ImGuiCond_Always, ImVec2(0, 1));
   ImGui::SetNextWindowBgAlpha(0.7f);
   const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove |
                                  ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoNav |
@@ -564,9 +563,8 @@ void vertex_panel(Viewer& v) {
       ImGui::TableNextColumn();
       ImGui::Text("%.6g", c->total);
       ImGui::TableNextColumn();
-      const glm::vec3 color = c->verdict == CandidateVerdict::Passes
-                                  ? glm::vec3(0.75f)
-                                  : verdict_color(c->verdict);
+      const glm::vec3 color =
+          c->verdict == CandidateVerdict::Passes ? glm::vec3(0.75f) : verdict_color(c->verdict);
       const char* name = verdict_name(c->verdict);
       if (c->verdict == CandidateVerdict::Passes && !c->improves) name = "passes (no gain)";
       ImGui::TextColored(ImVec4(color.r, color.g, color.b, 1), "%s", name);

@@ -165,10 +165,9 @@ void take_screenshot(Viewer& v) {
   const ScreenshotRequest request = *v.screenshot;
   v.screenshot.reset();
   try {
-    render::write_png(request.path,
-                      request.width > 0
-                          ? view_image(v, request.width, request.height, request.ui)
-                          : v.renderer->read_pixels(v.width, v.height));
+    render::write_png(request.path, request.width > 0
+                                        ? view_image(v, request.width, request.height, request.ui)
+                                        : v.renderer->read_pixels(v.width, v.height));
     set_status(v, "saved " + request.path, false);
     if (v.script.waiting_screenshot) v.script.screenshot_error = "";
   } catch (const std::exception& e) {

@@ -52,9 +52,9 @@ struct Legend {
 /// What the view shows to teach with (teach_view.cpp): the request it made of the worker and what
 /// it built for the renderer from the snapshot's answer.
 struct TeachView {
-  TeachRequest request;         // the pick and the overlays, as posted to the worker
-  int tree_depth = 1;           // the depth tree-depth shows
-  bool magnify = true;          // spread a picked vertex's candidates out so they can be told apart
+  TeachRequest request;  // the pick and the overlays, as posted to the worker
+  int tree_depth = 1;    // the depth tree-depth shows
+  bool magnify = true;   // spread a picked vertex's candidates out so they can be told apart
   Vec3 pick_position = Vec3::Zero();  // where the picked vertex was: it is followed from there
   size_t pick_mesh_size = 0;          // the vertex count of the mesh it was picked on
 
@@ -73,9 +73,9 @@ struct TeachView {
 /// A recording in progress: each frame that shows a new state is one frame of it.
 struct RecordSession {
   std::unique_ptr<Recorder> recorder;
-  int width = 0, height = 0;  // 0: the window's
-  bool ui = false;            // the panels too
-  bool capture = false;       // this frame shows a new state: record it once drawn
+  int width = 0, height = 0;   // 0: the window's
+  bool ui = false;             // the panels too
+  bool capture = false;        // this frame shows a new state: record it once drawn
   size_t first = 0, last = 0;  // history indices of the first and last states recorded
   std::string error;           // why a frame could not be recorded (the recording stops)
   uint64_t stop_ticket = 0;    // the worker request that stops the queueing, once asked
@@ -178,8 +178,7 @@ std::string export_cage(Viewer& v, const std::string& path);
 uint64_t export_report(Viewer& v, const std::string& path);  // on the worker: a ticket
 /// A PNG of the view, taken as this frame is drawn: at the window's size, or offscreen at
 /// width x height (both > 0).
-void request_screenshot(Viewer& v, const std::string& path, bool ui, int width = 0,
-                        int height = 0);
+void request_screenshot(Viewer& v, const std::string& path, bool ui, int width = 0, int height = 0);
 std::string next_screenshot_path(Viewer& v);
 void set_status(Viewer& v, const std::string& text, bool error);
 void set_layer_visible(Viewer& v, render::Layer layer, bool visible);
@@ -201,7 +200,7 @@ void handle_pick_input(Viewer& v);
 /// Where the overlay's marks (and the coloured mesh) land on screen, "x0,y0-x1,y1" in pixels from
 /// the top left; "none" if nothing is drawn.
 std::string overlay_screen_rect(const Viewer& v, bool mesh);
-void draw_legend(Viewer& v);  // over the 3D view
+void draw_legend(Viewer& v);   // over the 3D view
 void vertex_panel(Viewer& v);  // the right column's "Vertex" section
 
 // Images (capture.cpp): stills of any size, recordings, the figure.

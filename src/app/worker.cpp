@@ -136,8 +136,15 @@ bool Worker::next_snapshot(Snapshot* out) {
   return true;
 }
 
-bool Worker::interrupted() const {
+bool Worker::interrupted() {
   std::lock_guard<std::mutex> lock(mutex_);
+  // A teach request changes only what is shown beside the states: taken at once, it does not stop
+  // a run (a vertex picked during "run to end").
+  while (!queue_.empty() && queue_.front().second.kind == Request::Kind::Teach) {
+    teach_request_ = queue_.front().second.teach;
+    absorbed_ticket_ = queue_.front().first;
+    queue_.pop_front();
+  }
   return quit_ || !queue_.empty();
 }
 
@@ -177,7 +184,8 @@ void Worker::loop() {
       ++error_serial_;
     }
     busy_ = false;
-    done_ticket_ = ticket;  // published together with the state it produced
+    // Published together with the state it produced; teach requests taken during it are done too.
+    done_ticket_ = std::max(ticket, absorbed_ticket_);
     publish(true);
   }
 }

@@ -118,7 +118,7 @@ class Worker {
   Snapshot make_snapshot();
   // After anything that may have changed the pipeline's state: queues it while recording.
   void note_state();
-  bool interrupted() const;
+  bool interrupted();  // a newer request waits (teach requests are taken at once)
 
   std::function<void()> wake_;
   mutable std::mutex mutex_;
@@ -148,6 +148,7 @@ class Worker {
   uint64_t metrics_revision_ = 0;
   Metrics metrics_;
   TeachRequest teach_request_;
+  uint64_t absorbed_ticket_ = 0;  // the last teach request taken during another one
   Teach teach_;
   uint64_t teach_revision_ = 0, teach_model_ = 0;
   std::shared_ptr<const std::array<PipelineState, render::kFigurePanels>> figure_;

@@ -295,6 +295,19 @@ std::optional<ContractionAt> Pipeline::contraction_at(size_t i) const {
   return c;
 }
 
+std::shared_ptr<const std::vector<double>> Pipeline::cage_distances(size_t i) const {
+  const PipelineState& s = history_.at(i);
+  if (!s.cage) return nullptr;
+  if (s.cage_distances) return s.cage_distances;
+  const std::vector<Vec3>& V = s.cage->V;
+  auto d = std::make_shared<std::vector<double>>(V.size());
+#pragma omp parallel for schedule(dynamic, 64)
+  for (long v = 0; v < static_cast<long>(V.size()); ++v) {
+    (*d)[v] = std::sqrt(bvh_->closest_point(V[v]).distance_sq);
+  }
+  return d;
+}
+
 void Pipeline::seek(size_t i) {
   if (i >= history_.size()) i = history_.size() - 1;
   if (i != cursor_) {

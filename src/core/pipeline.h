@@ -201,6 +201,9 @@ class Pipeline {
   /// the other states and where the settle does not run. contraction_at(i - 1) is what made
   /// history(i) when report(i).iteration > 0.
   std::optional<ContractionAt> contraction_at(size_t i) const;
+  /// The distances (absolute) from the vertices of history(i)'s cage to the model: the state's
+  /// own (PipelineState::cage_distances) when it has them, else measured; null with no cage.
+  std::shared_ptr<const std::vector<double>> cage_distances(size_t i) const;
   void seek(size_t i);
   bool back();
   void reset();

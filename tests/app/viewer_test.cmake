@@ -1,6 +1,6 @@
 # Runs the real viewer under Xvfb on a script and checks what it left behind.
 # cmake -DCASE=... -DVIEWER=... -DPNG_CHECK=... -DMESH_CHECK=... -DXVFB_RUN=... -DASSETS=...
-#   -DWORK_DIR=... -P this
+#   -DWORK_DIR=... [-DFFPROBE=...] -P this
 file(REMOVE_RECURSE ${WORK_DIR})
 file(MAKE_DIRECTORY ${WORK_DIR})
 
@@ -317,6 +317,192 @@ quit
   run_viewer("measure-fps 5\nexpect-fps 100000\nquit\n")
   expect_exit(1)
   expect_in("${err}" "error: s[.]txt:2: expected at least 100000 fps")
+
+elseif(CASE STREQUAL "teach")
+  # A vertex picked and each overlay on, in the contraction: every picture differs from the plain
+  # view where the viewer says it drew, and nowhere else; unpicking gives the plain view back.
+  # And stills larger than the window, and the paper's figure from the viewer.
+  run_viewer([=[
+run-to contract
+step 3
+screenshot plain.png
+pick 40
+screenshot pick.png
+pick none
+screenshot unpicked.png
+overlay distance on
+screenshot distance.png
+overlay distance off
+overlay energy on
+screenshot energy.png
+overlay energy off
+overlay refused on
+screenshot refused.png
+overlay refused off
+overlay tree-depth on 2
+screenshot tree-depth.png
+overlay tree-depth off
+pick 40
+screenshot big.png --size 2600x1700
+screenshot big-ui.png --ui --size 1920x1200
+figure fig.png --size 900x600
+quit
+]=])
+  expect_exit(0)
+  foreach(what pick distance energy refused tree-depth)
+    if(what STREQUAL "pick")
+      string(REGEX MATCH "pick 40: drawn in ([0-9]+,[0-9]+-[0-9]+,[0-9]+)" found "${out}")
+    else()
+      string(REGEX MATCH "overlay ${what}: drawn in ([0-9]+,[0-9]+-[0-9]+,[0-9]+)" found "${out}")
+    endif()
+    if(NOT found)
+      message(FATAL_ERROR "the viewer did not say where it drew ${what}")
+    endif()
+    check_pngs(--differ-in ${CMAKE_MATCH_1} plain.png ${what}.png)
+  endforeach()
+  check_pngs(--same plain.png unpicked.png)
+  check_pngs(--size 2600x1700 big.png)
+  check_pngs(--size 1920x1200 big-ui.png)
+  check_pngs(--size 900x600 fig.png)
+
+elseif(CASE STREQUAL "teach_decimation")
+  # The overlays of the shell's path: its cells during the contraction, the next collapses and a
+  # picked vertex's collapses during the decimation.
+  run_viewer([=[
+set faces 300
+run-to contract
+screenshot plain.png
+overlay voxels on
+screenshot voxels.png
+overlay voxels off
+run-to decimate
+step 2
+screenshot plain-decimate.png
+overlay collapse on
+screenshot collapse.png
+overlay collapse off
+pick 5
+screenshot pick.png
+quit
+]=])
+  expect_exit(0)
+  string(REGEX MATCH "overlay voxels: drawn in ([0-9]+,[0-9]+-[0-9]+,[0-9]+)" found "${out}")
+  check_pngs(--differ-in ${CMAKE_MATCH_1} plain.png voxels.png)
+  string(REGEX MATCH "overlay collapse: drawn in ([0-9]+,[0-9]+-[0-9]+,[0-9]+)" found "${out}")
+  check_pngs(--differ-in ${CMAKE_MATCH_1} plain-decimate.png collapse.png)
+  string(REGEX MATCH "pick 5: drawn in ([0-9]+,[0-9]+-[0-9]+,[0-9]+)" found "${out}")
+  check_pngs(--differ-in ${CMAKE_MATCH_1} plain-decimate.png pick.png)
+
+elseif(CASE STREQUAL "teach_errors")
+  # Bad arguments fail with one line and leave the view as it was.
+  run_viewer([=[
+expect-error pick 0
+run-to contract
+pick 3
+screenshot before.png
+expect-error pick 100000
+expect-error record /no/such/folder/out.mp4
+expect-error record stop
+expect-error figure /no/such/folder/fig.png
+screenshot after.png
+quit
+]=])
+  expect_exit(0)
+  expect_in("${err}" "pick: the model state has no net or cage")
+  expect_in("${err}" "pick: vertex 100000 is out of range: the contract mesh has [0-9]+ vertices")
+  expect_in("${err}" "/no/such/folder/out.mp4")
+  expect_in("${err}" "record stop: not recording")
+  check_pngs(--same before.png after.png)
+  if(EXISTS /no/such/folder)
+    message(FATAL_ERROR "a failing command made a folder")
+  endif()
+  # Caught before anything runs: an unknown overlay, a recording of an unknown kind.
+  run_viewer("run-to hull\noverlay sparkle on\nquit\n")
+  expect_exit(2)
+  expect_in("${err}" "error: s\\.txt:2: unknown overlay 'sparkle' \\(overlays: distance, energy")
+  run_viewer("record out.avi\n")
+  expect_exit(2)
+  expect_in("${err}" "error: s\\.txt:1: record: 'out.avi' must end in .mp4")
+  run_viewer("overlay energy on 3\n")
+  expect_exit(2)
+  expect_in("${err}" "only tree-depth takes a depth")
+
+elseif(CASE STREQUAL "record")
+  # Every new state shown is one frame, however it is reached: step N, back N, play, run-to.
+  # The hull's path (no face budget) has some 70 contraction iterations.
+  run_viewer([=[
+run-to contract
+record out.mp4
+step 40
+record stop
+record out.gif
+back 40
+record stop
+record frames/
+step 40
+record stop
+record small.mp4 --size 640x480 --fps 25
+step 10
+record stop
+back 30
+record play/
+play
+wait-frames 30
+pause
+record stop
+seek 20
+record run-to/
+run-to cage
+record stop
+quit
+]=])
+  expect_exit(0)
+  foreach(kind out.mp4 out.gif frames/)
+    string(REGEX MATCH "record: ([0-9]+) frames of the states [0-9]+ to [0-9]+ to ${kind}" found
+      "${out}")
+    if(NOT CMAKE_MATCH_1 EQUAL 40)
+      message(FATAL_ERROR "${kind}: '${found}', not 40 frames")
+    endif()
+  endforeach()
+  file(GLOB frames ${WORK_DIR}/frames/frame-*.png)
+  list(LENGTH frames n)
+  if(NOT n EQUAL 40)
+    message(FATAL_ERROR "frames/ has ${n} PNG files, not 40")
+  endif()
+  check_pngs(--size 1280x800 frames/frame-00001.png frames/frame-00040.png)
+  # play and run-to: one frame for each state from the first to the last, none skipped.
+  foreach(kind play run-to)
+    string(REGEX MATCH "record: ([0-9]+) frames of the states ([0-9]+) to ([0-9]+) to ${kind}/"
+      found "${out}")
+    if(NOT found)
+      message(FATAL_ERROR "no summary of the ${kind} recording")
+    endif()
+    math(EXPR states "${CMAKE_MATCH_3} - ${CMAKE_MATCH_2} + 1")
+    file(GLOB frames ${WORK_DIR}/${kind}/frame-*.png)
+    list(LENGTH frames n)
+    if(NOT n EQUAL CMAKE_MATCH_1 OR NOT n EQUAL states OR n LESS 5)
+      message(FATAL_ERROR "${kind}: ${n} files, ${CMAKE_MATCH_1} frames, ${states} states")
+    endif()
+  endforeach()
+  if(FFPROBE)
+    foreach(video out.mp4:40:1280x800 out.gif:40:1280x800 small.mp4:10:640x480)
+      string(REPLACE ":" ";" parts ${video})
+      list(GET parts 0 file)
+      list(GET parts 1 count)
+      list(GET parts 2 size)
+      execute_process(COMMAND ${FFPROBE} -v error -count_frames -select_streams v:0
+          -show_entries stream=nb_read_frames,width,height -of csv=p=0 ${file}
+        WORKING_DIRECTORY ${WORK_DIR} OUTPUT_VARIABLE probed RESULT_VARIABLE probe_rc)
+      string(STRIP "${probed}" probed)
+      string(REPLACE "x" "," size ${size})
+      message(STATUS "ffprobe ${file}: ${probed}")
+      if(NOT probe_rc EQUAL 0 OR NOT probed STREQUAL "${size},${count}")
+        message(FATAL_ERROR "${file}: ffprobe reads '${probed}', not ${size},${count}")
+      endif()
+    endforeach()
+  else()
+    message(STATUS "ffprobe not found: the videos are not read back")
+  endif()
 
 else()
   message(FATAL_ERROR "unknown CASE '${CASE}'")
