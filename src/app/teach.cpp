@@ -139,9 +139,14 @@ Teach teach_state(const Pipeline& p, const TeachRequest& request) {
   if (!s.cage) return t;
   const Mesh& cage = *s.cage;
   const int n = static_cast<int>(cage.V.size());
+  const bool picked = request.pick >= 0 && request.pick < n;
+  if (!picked && !request.on(Overlay::Distance) && !request.on(Overlay::Energy) &&
+      !request.on(Overlay::Refused)) {
+    return t;  // nothing asked of the core
+  }
   const std::optional<ContractionAt> next = p.contraction_at(i);
   const std::optional<ContractionAt> last = contraction_before(p, i);
-  if (request.pick >= 0 && request.pick < n) {
+  if (picked) {
     PickedVertex v;
     v.vertex = request.pick;
     v.position = cage.V[request.pick];

@@ -230,9 +230,14 @@ void build_pick(const Viewer& v, TeachView& t, render::Overlay& o) {
 void build_overlay(const Viewer& v, TeachView& t) {
   const PipelineState& s = v.snap.state;
   render::Overlay o;
+  t.marks = Legend();
+  char text[160];
   if (t.request.on(Overlay::TreeDepth) && s.tree) {
     render::append_tree_depth(*s.tree, t.tree_depth, &o.boxes, &o.box_edges);
     o.box_opacity = 0.22f;
+    std::snprintf(text, sizeof text, "BV tree at depth %d: %zu boxes", t.tree_depth,
+                  o.box_edges.vertices.size() / 24);
+    t.marks.kinds.emplace_back(text, render::depth_color(t.tree_depth));
   }
   if (t.request.on(Overlay::Voxels) && s.shell_cells) {
     const ShellCells& cells = *s.shell_cells;
@@ -243,6 +248,10 @@ void build_overlay(const Viewer& v, TeachView& t) {
       }
     }
     o.box_opacity = 0.3f;
+    t.marks.kinds.emplace_back(
+        "shell cells near the model (" + std::to_string(cells.near.size()) + ")", kNear);
+    t.marks.kinds.emplace_back(
+        "cells filled to close it (" + std::to_string(cells.filled.size()) + ")", kFilled);
   }
   if (t.request.on(Overlay::Collapse) && s.next_collapses && !s.next_collapses->empty()) {
     auto& places = point_set(o, 7);
@@ -253,6 +262,11 @@ void build_overlay(const Viewer& v, TeachView& t) {
       places.vertices.push_back({to_glm(next[i].placement), kPlacement * tint});
     }
     point_set(o, 13).vertices.push_back({to_glm(next.front().placement), kPlacement});
+    std::snprintf(text, sizeof text, "next collapse (bright): adds volume %.4g", next.front().cost);
+    t.marks.kinds.emplace_back(text, kEdge);
+    std::snprintf(text, sizeof text, "the %zu after it, by the costs queued", next.size() - 1);
+    t.marks.kinds.emplace_back(text, 0.5f * kEdge);
+    t.marks.kinds.emplace_back("where the new vertex goes", kPlacement);
   }
   build_pick(v, t, o);
   t.overlay = std::move(o);
@@ -284,7 +298,7 @@ ScreenView screen_view(const Viewer& v) {
 }
 
 void draw_bar(const Legend& legend, bool scale) {
-  ImGui::TextUnformatted(legend.title.c_str());
+  if (!legend.title.empty()) ImGui::TextUnformatted(legend.title.c_str());
   if (scale) {
     ImDrawList* draw = ImGui::GetWindowDrawList();
     const ImVec2 at = ImGui::GetCursorScreenPos();
@@ -471,7 +485,7 @@ std::string overlay_screen_rect(const Viewer& v, bool mesh) {
 
 void draw_legend(Viewer& v) {
   const TeachView& t = v.teach;
-  if (t.legend.title.empty() && t.candidates.title.empty()) return;
+  if (t.legend.title.empty() && t.candidates.title.empty() && t.marks.kinds.empty()) return;
   const ImVec2 display = ImGui::GetIO().DisplaySize;
   ImGui::SetNextWindowPos(ImVec2(kLeftWidth + 10, display.y - 40), ImGuiCond_Always, ImVec2(0, 1));
   ImGui::SetNextWindowBgAlpha(0.7f);
@@ -484,6 +498,10 @@ void draw_legend(Viewer& v) {
     if (!t.legend.title.empty()) draw_bar(t.legend, t.legend.kinds.empty());
     if (!t.legend.title.empty() && !t.candidates.title.empty()) ImGui::Separator();
     if (!t.candidates.title.empty()) draw_bar(t.candidates, t.candidates.hi > t.candidates.lo);
+    if (!t.marks.kinds.empty()) {
+      if (!t.legend.title.empty() || !t.candidates.title.empty()) ImGui::Separator();
+      draw_bar(t.marks, false);
+    }
   }
   ImGui::End();
 }

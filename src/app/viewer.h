@@ -63,7 +63,8 @@ struct TeachView {
   render::Overlay overlay;
   std::vector<glm::vec3> cage_colors;  // empty: the layers' own colours
   double magnification = 1;            // of the candidates' offsets as drawn
-  Legend legend, candidates;           // the colour map's, the picked vertex's candidates'
+  // The colour map's, the picked vertex's candidates', the other overlays' marks.
+  Legend legend, candidates, marks;
 
   // A left press on the 3D view that may become a click (a pick).
   bool pressed = false;
