@@ -271,6 +271,54 @@ void Pipeline::run_to(Stage stage, const std::function<bool(const StepReport&)>&
   }
 }
 
+std::optional<ContractionAt> Pipeline::contraction_at(size_t i) const {
+  const PipelineState& s = history_.at(i);
+  if (!s.cage) return std::nullopt;
+  ContractionAt c;
+  switch (s.stage) {
+    case Stage::Net:
+    case Stage::Contract:
+      c.state = s.contract;
+      c.options = contraction_options(options_);
+      break;
+    case Stage::Flip:
+      // The settle that follows starts here (settle_once).
+      if (options_.settle_iterations <= 0 ||
+          (s.decimate_from <= options_.faces && s.flip_stats.flips == 0)) {
+        return std::nullopt;
+      }
+      c.options = settle_options(options_);
+      c.state = contract_begin(*s.cage, *bvh_, c.options, diagonal_, options_.clearance);
+      c.state.cache = ContractCache{};
+      break;
+    case Stage::Settle:
+      if (!s.settle.topology) return std::nullopt;
+      c.state = s.settle;
+      c.options = settle_options(options_);
+      break;
+    default:
+      return std::nullopt;
+  }
+  if (!c.state.topology || c.state.topology->neighbours.size() != s.cage->V.size()) {
+    return std::nullopt;
+  }
+  c.state.net = *s.cage;
+  return c;
+}
+
+std::shared_ptr<const std::vector<double>> Pipeline::cage_distances(size_t i) const {
+  const PipelineState& s = history_.at(i);
+  if (!s.cage) return nullptr;
+  if (s.cage_distances) return s.cage_distances;
+  const std::vector<Vec3>& V = s.cage->V;
+  auto d = std::make_shared<std::vector<double>>(V.size());
+#pragma omp parallel for schedule(dynamic, 64)
+  for (long v = 0; v < static_cast<long>(V.size()); ++v) {
+    (*d)[v] = std::sqrt(bvh_->closest_point(V[v]).distance_sq);
+  }
+  return d;
+}
+
 void Pipeline::seek(size_t i) {
   if (i >= history_.size()) i = history_.size() - 1;
   if (i != cursor_) {
@@ -371,8 +419,10 @@ void Pipeline::make_hull(PipelineState& s, StepReport& report) const {
 }
 
 void Pipeline::make_shell(PipelineState& s, StepReport& report) const {
+  auto cells = std::make_shared<ShellCells>();
   s.shell = std::make_shared<const Mesh>(
-      offset_shell(*bvh_, diagonal_, shell_options(options_), &s.shell_stats));
+      offset_shell(*bvh_, diagonal_, shell_options(options_), &s.shell_stats, cells.get()));
+  s.shell_cells = std::move(cells);
   s.stage = Stage::Shell;
   const ShellStats& st = s.shell_stats;
   std::string pieces;
@@ -470,6 +520,7 @@ void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
   assert(work_.decimation || work_.model_decimation);
   s.stage = Stage::Decimate;
   s.cage_distances = nullptr;
+  s.next_collapses = nullptr;
   if (!work_.decimating()) {
     report.summary = format("decimate: %zu faces, within the budget of %d: no collapse needed",
                             s.cage->F.size(), options_.faces);
@@ -493,6 +544,8 @@ void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
     report.collapses = d.step(batch);
     s.cage = std::make_shared<const Mesh>(d.mesh());
     s.decimate_stats = d.stats();
+    s.next_collapses =
+        std::make_shared<const std::vector<QueuedCollapse>>(d.next_collapses(kShownCollapses));
   }
   report.summary = format("decimate: %zu faces (%d collapses in this step, %d in all)",
                           s.cage->F.size(), report.collapses, s.decimate_stats.collapses);

@@ -123,6 +123,9 @@ bool decimates_the_shell(const PipelineOptions& options);
 /// The collapses per decimate step: decimate_batch, or for `collapses` in all about 20 steps.
 int decimate_batch(const PipelineOptions& options, int collapses);
 
+/// How many of the decimation's next collapses a state keeps (PipelineState::next_collapses).
+constexpr int kShownCollapses = 16;
+
 struct PipelineState {
   Stage stage = Stage::Model;
   Box bv;                              // from Stage::Bv
@@ -130,7 +133,8 @@ struct PipelineState {
   std::shared_ptr<const Mesh> hull;    // from Stage::Hull (inflated by the clearance)
   std::shared_ptr<const Mesh> shell;   // from Stage::Shell: the voxel solid's boundary
   ShellStats shell_stats;
-  std::shared_ptr<const Mesh> net;  // from Stage::Net: the net before contraction
+  std::shared_ptr<const ShellCells> shell_cells;  // from Stage::Shell: the cells it was made of
+  std::shared_ptr<const Mesh> net;                // from Stage::Net: the net before contraction
   NetStats net_stats;
   // From Stage::Net: the contracting net, then the decimated, flipped and settled cage.
   std::shared_ptr<const Mesh> cage;
@@ -141,9 +145,18 @@ struct PipelineState {
   DecimateStats decimate_stats;  // Stage::Decimate's so far (the collapses of either decimation)
   ModelDecimateStats model_decimate_stats;  // and the model-aware one's own figures
   int decimate_from = 0;                    // faces before the decimation
-  FlipStats flip_stats;                     // Stage::Flip
+  // Stage::Decimate: the next collapses the decimation will try (CageDecimation::next_collapses,
+  // at most kShownCollapses; none for the model-aware decimation), for a viewer to show.
+  std::shared_ptr<const std::vector<QueuedCollapse>> next_collapses;
+  FlipStats flip_stats;  // Stage::Flip
   ContractState settle;  // Stage::Settle's bookkeeping (its net and cache not kept)
   std::shared_ptr<const CageCheck> check;  // Stage::Cage, when validated
+};
+
+/// A contraction as it goes on from a state: what contract_step and explain_vertex take.
+struct ContractionAt {
+  ContractState state;      // its net holds the positions; no cache
+  ContractOptions options;  // the contraction's or the settle's
 };
 
 /// What one step() did.
@@ -207,6 +220,14 @@ class Pipeline {
   const PipelineState& history(size_t i) const { return history_.at(i); }
   /// report(i) produced history(i); report(0) is the model's (validation and BVH).
   const StepReport& report(size_t i) const { return reports_.at(i); }
+  /// The contraction that goes on from history(i), to explain its next iteration with: the
+  /// contraction's from the net to its last iteration, the settle's from the flips on; nullopt for
+  /// the other states and where the settle does not run. contraction_at(i - 1) is what made
+  /// history(i) when report(i).iteration > 0.
+  std::optional<ContractionAt> contraction_at(size_t i) const;
+  /// The distances (absolute) from the vertices of history(i)'s cage to the model: the state's
+  /// own (PipelineState::cage_distances) when it has them, else measured; null with no cage.
+  std::shared_ptr<const std::vector<double>> cage_distances(size_t i) const;
   void seek(size_t i);
   bool back();
   void reset();
