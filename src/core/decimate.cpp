@@ -35,6 +35,7 @@
 #include <memory>
 #include <queue>
 
+#include "core/cage_halves.h"
 #include "core/collapse_placement.h"
 #include "core/edge_table.h"
 #include "core/face_tree.h"
@@ -44,14 +45,6 @@
 namespace autocage {
 
 namespace {
-
-// Where a decimator may change the cage: the points strictly between lo and hi along one axis
-// (axis -1: everywhere).
-struct Region {
-  int axis = -1;
-  double lo = 0, hi = 0;
-  bool holds(const Vec3& p) const { return axis < 0 || (p[axis] > lo && p[axis] < hi); }
-};
 
 // Cages with this many edges or more have their edges first priced in threads.
 constexpr long kParallelPricing = 1024;
@@ -604,31 +597,14 @@ CageDecimation::CageDecimation(const Mesh& cage, const DecimateOptions& options)
     d.rest = std::make_unique<Decimator>(d.cage, options);
     return;
   }
-  const Aabb box = bounding_box(cage.V);
-  int axis = 0;
-  box.extent().maxCoeff(&axis);
-  std::vector<double> coords(cage.V.size());
-  for (size_t i = 0; i < cage.V.size(); ++i) coords[i] = cage.V[i][axis];
-  const size_t middle = coords.size() / 2;
-  std::nth_element(coords.begin(), coords.begin() + middle, coords.end());
-  const double split = coords[middle];
-  const double band = kSplitBand * box.diagonal();
-  const Region regions[2] = {{axis, -std::numeric_limits<double>::infinity(), split - band},
-                             {axis, split + band, std::numeric_limits<double>::infinity()}};
-  int inside[2] = {0, 0};
-  for (const Tri& t : cage.F) {
-    for (int side = 0; side < 2; ++side) {
-      const Region& r = regions[side];
-      if (r.holds(cage.V[t[0]]) && r.holds(cage.V[t[1]]) && r.holds(cage.V[t[2]])) ++inside[side];
-    }
-  }
+  const CageHalves h = split_in_halves(cage, kSplitBand);
 #pragma omp parallel for schedule(static, 1)
   for (int side = 0; side < 2; ++side) {
-    const double share = static_cast<double>(inside[side]) / n;
+    const double share = static_cast<double>(h.inside[side]) / n;
     const int remove = static_cast<int>(kSplitShare * share * (n - options.faces));
     d.half_stop[side] = n - remove;
     d.halves[side] = std::make_unique<Decimator>(d.cage, options);
-    d.halves[side]->restrict_to(regions[side]);
+    d.halves[side]->restrict_to(h.region[side]);
   }
 }
 

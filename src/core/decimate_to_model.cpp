@@ -19,19 +19,29 @@
 // midpoint), moved back to within `reach` edge lengths of the midpoint. The cost is the quadric's
 // error there plus what the quadrics cannot see, measured on the fan: its bulge, how much
 // further from the model a face's centroid is than its corners (a face across a concavity).
-// Edges are taken cheapest first.
+// Edges are taken cheapest first, queued at the quadric's error alone (a lower bound): a
+// placement is priced in full before it is tested, and one dearer than the next edge in the
+// queue sends its edge back at that price untested, to be tested when its turn comes.
 //
 // Fallbacks. A fan over a convex part comes too near the model where its vertex sits on the
 // target: the placements are then lifted, the quadric's minimum with its planes moved out by a
 // lift (the vertex follows the offset surface outward), the midpoint along the star's normal,
 // lifts doubling from the one its ends needed (neighbours need about the same) up to `max_lift`
 // clearances, the lowest passing one refined by bisection. Last comes the progressive hull's
-// placement (decimate.h) near the edge: it contains the old cage, which keeps the model inside
-// and no nearer than the cage was, so only the cage itself is tested. A placement dearer than the
-// next edge in the queue sends its edge back at that price. An edge with no placement left waits
-// until its star changes. If every edge waits above the budget, the lifts may reach half the edge
-// and the progressive hull anywhere it reaches, so the budget is met wherever decimate_cage would
-// meet it.
+// placement (decimate.h) near the edge, its linear program solved only then: it contains the old
+// cage, which keeps the model inside and no nearer than the cage was, so only the cage itself is
+// tested. An edge with no placement left waits until its star changes. If every edge waits above
+// the budget, the lifts may reach half the edge and the progressive hull anywhere it reaches, so
+// the budget is met wherever decimate_cage would meet it.
+//
+// Tests, cheapest and likeliest to refuse first: the fan's shape, its clearance (a face whose
+// corners are far enough from the model for its size needs no search; the model triangles near
+// the new vertex's are the search's first bound), the rest of the cage (faces wholly on one side
+// of a fan face's plane set aside before the exact test), the model's pieces.
+//
+// Two threads: a cage of thousands of faces is decimated in two halves at once, each kept to its
+// side of a plane by a band where neither changes anything (cage_halves.h), then joined and
+// finished as a whole (see ModelDecimation).
 #include "core/decimate_to_model.h"
 
 #include <Eigen/Eigenvalues>
@@ -40,8 +50,10 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <queue>
 
+#include "core/cage_halves.h"
 #include "core/collapse_placement.h"
 #include "core/face_tree.h"
 #include "core/geometry.h"
@@ -113,14 +125,68 @@ constexpr double kHullReach = 1.0;
 
 enum class Refusal { None, Shape, Crossing, Clearance, Swept };
 
-}  // namespace
+// A fan face's plane, to set aside cheaply the faces of the cage that lie wholly on one side of
+// it. The margin dwarfs both the rounding of n . (x - a) and the dead zone of the orientation
+// signs of mesh_faces_conflict (geometry.cpp), whose planes are those of the same corners in the
+// same order: a face it finds apart, mesh_faces_conflict finds apart too.
+struct SidePlane {
+  Vec3 a, n;
+  double ab2_ac2;
+  SidePlane(const Vec3& a0, const Vec3& a1, const Vec3& a2)
+      : a(a0),
+        n((a1 - a0).cross(a2 - a0)),
+        ab2_ac2((a1 - a0).squaredNorm() * (a2 - a0).squaredNorm()) {}
+  // -1 or 1: x lies certainly on that side; 0: too near to tell.
+  int side(const Vec3& x) const {
+    const Vec3 d = x - a;
+    const double s = n.dot(d);
+    if (s * s <= 1e-18 * ab2_ac2 * d.squaredNorm()) return 0;
+    return s > 0 ? 1 : -1;
+  }
+  // Does face g (of positions V) lie apart from `face` (the face of this plane), its corners
+  // other than those they share on one side? Not decided for faces sharing two corners or more.
+  bool apart(const std::vector<Vec3>& V, const Tri& face, const Tri& g) const {
+    int sign = 0, shared = 0;
+    for (int x : g) {
+      if (x == face[0] || x == face[1] || x == face[2]) {
+        ++shared;
+        continue;
+      }
+      const int s = side(V[x]);
+      if (s == 0 || (sign != 0 && s != sign)) return false;
+      sign = s;
+    }
+    return shared <= 1 && sign != 0;
+  }
+};
 
-class ModelDecimation::Impl {
+// Cages of this many faces or more are decimated in two halves at once (see ModelDecimation).
+constexpr int kSplitFaces = 2000;
+// The band between the halves, relative to the cage's diagonal, where neither half changes a
+// face.
+constexpr double kSplitBand = 1e-3;
+// How much of its share of the collapses each half makes; the joined cage makes the rest.
+constexpr double kSplitShare = 0.9;
+
+void add_stats(ModelDecimateStats& to, const ModelDecimateStats& from) {
+  to.collapses += from.collapses;
+  to.hull_collapses += from.hull_collapses;
+  to.attempts += from.attempts;
+  to.refused_link += from.refused_link;
+  to.refused_shape += from.refused_shape;
+  to.refused_crossing += from.refused_crossing;
+  to.refused_clearance += from.refused_clearance;
+  to.refused_swept += from.refused_swept;
+  to.stuck += from.stuck;
+  to.unbounded = to.unbounded || from.unbounded;
+}
+
+class Collapser {
  public:
-  Impl(const Mesh& cage, const TriangleBvh& model, const ModelDecimateOptions& options,
-       double diagonal)
+  Collapser(const Mesh& cage, const TriangleBvh& model, std::shared_ptr<const ModelPieces> pieces,
+            const ModelDecimateOptions& options, double diagonal)
       : model_(&model),
-        pieces_(model.mesh()),
+        pieces_(std::move(pieces)),
         V_(cage.V),
         F_(cage.F),
         alive_(cage.F.size(), 1),
@@ -141,18 +207,65 @@ class ModelDecimation::Impl {
     tan_min_angle_ = std::tan(std::clamp(options.min_angle_deg, 0.0, 89.0) * M_PI / 180.0);
     set_quadrics();
     rebuild_tree();
-    for (const auto& e : unique_edges(Mesh{V_, F_})) {
-      if (vertex_alive_[e[0]] && vertex_alive_[e[1]]) push(e[0], e[1]);
-    }
+    requeue_all();
   }
 
-  bool done() const { return face_count_ <= options_.faces || (queue_.empty() && unbounded_); }
+  // A copy kept to `region`: it collapses only edges whose stars lie inside it, to places inside.
+  Collapser(const Collapser& whole, const Region& region) : Collapser(whole) {
+    region_ = region;
+    rebuild_tree();  // the copy's own, over its own faces
+    requeue_all();
+  }
+
+  // The cage that collapsers `a` and `b`, kept to the two halves of `cage` (the cage both
+  // started from), leave together: each half's vertices, with their quadrics and distances, and
+  // faces as its collapser left them. A face one half changed had all its vertices inside that
+  // half, so the other half left it as it was.
+  Collapser(const Mesh& cage, const Collapser& a, const Collapser& b) : Collapser(a) {
+    for (size_t x = 0; x < V_.size(); ++x) {
+      if (!b.region_.holds(cage.V[x])) continue;
+      V_[x] = b.V_[x];
+      vertex_alive_[x] = b.vertex_alive_[x];
+      Q_[x] = b.Q_[x];
+      lift_[x] = b.lift_[x];
+      distance_[x] = b.distance_[x];
+      face_of_[x] = b.face_of_[x];
+    }
+    face_count_ = 0;
+    for (size_t f = 0; f < F_.size(); ++f) {
+      const bool by_a = !a.alive_[f] || a.F_[f] != cage.F[f];
+      const Collapser& side = by_a ? a : b;
+      alive_[f] = side.alive_[f];
+      F_[f] = side.F_[f];
+      face_count_ += alive_[f];
+    }
+    for (auto& list : vf_) list.clear();
+    for (size_t f = 0; f < F_.size(); ++f) {
+      if (!alive_[f]) continue;
+      for (int x : F_[f]) vf_[x].push_back(static_cast<int>(f));
+    }
+    std::fill(version_.begin(), version_.end(), 0);
+    region_ = Region{};
+    add_stats(stats_, b.stats_);
+    rebuild_tree();
+    requeue_all();
+  }
+
+  bool done() const { return done(options_.faces); }
+  // At most `stop` faces are left, or nothing can collapse (a collapser kept to a region stops
+  // when its queue runs out; the whole cage's goes unbounded first).
+  bool done(int stop) const {
+    return face_count_ <= stop || (queue_.empty() && (unbounded_ || region_.axis >= 0));
+  }
   int faces() const { return face_count_; }
   const ModelDecimateStats& stats() const { return stats_; }
 
-  int step(int max_collapses) {
+  // Collapses cheapest first until at most `stop` faces are left or nothing can collapse, at
+  // most `max_collapses` of them; returns how many it made.
+  int step(int max_collapses) { return collapse_until(options_.faces, max_collapses); }
+  int collapse_until(int stop, int max_collapses) {
     int made = 0;
-    while (made < max_collapses && !done()) {
+    while (made < max_collapses && !done(stop)) {
       if (queue_.empty()) {
         // Every edge waits above the budget: the lifts and the progressive hull go further.
         unbounded_ = stats_.unbounded = true;
@@ -163,6 +276,7 @@ class ModelDecimation::Impl {
       queue_.pop();
       if (!vertex_alive_[e.u] || !vertex_alive_[e.v]) continue;
       if (version_[e.u] != e.version_u || version_[e.v] != e.version_v) continue;
+      if (!in_region(e.u, e.v)) continue;
       if (attempt(e)) {
         ++made;
         if (face_count_ <= tree_faces_ / 2) rebuild_tree();
@@ -215,14 +329,25 @@ class ModelDecimation::Impl {
 
   static bool has(const Tri& t, int x) { return t[0] == x || t[1] == x || t[2] == x; }
 
-  double distance(const Vec3& p) const { return std::sqrt(model_->closest_point(p).distance_sq); }
-  // The same, knowing that the model is at most `bound` away (the distance is 1-Lipschitz: a
-  // point's bound is a nearby point's distance plus the way there), which lets the search drop
-  // most of the model at once. A bound that rounding made shorter finds nothing: searched again.
-  double distance(const Vec3& p, double bound) const {
+  // The model's nearest point to p, knowing that the model is at most `bound` away (the distance
+  // is 1-Lipschitz: a point's bound is a nearby point's distance plus the way there, or its
+  // distance to any one model triangle), which lets the search drop most of the model at once. A
+  // bound that rounding made shorter finds nothing: searched again.
+  TriangleBvh::Closest nearest(const Vec3& p, double bound) const {
     const double reach = bound * (1 + 1e-9);
     const TriangleBvh::Closest c = model_->closest_point(p, reach * reach);
-    return c.face < 0 ? distance(p) : std::sqrt(c.distance_sq);
+    return c.face < 0 ? model_->closest_point(p) : c;
+  }
+  double distance(const Vec3& p, double bound) const {
+    return std::sqrt(nearest(p, bound).distance_sq);
+  }
+  // The distance from p to the model triangle nearest to vertex x: a bound on p's distance.
+  double bound_by_face(const Vec3& p, int x) const { return distance_to_face(p, face_of_[x]); }
+  double distance_to_face(const Vec3& p, int f) const {
+    if (f < 0) return std::numeric_limits<double>::infinity();
+    const Mesh& m = model_->mesh();
+    const Tri& t = m.F[f];
+    return std::sqrt(point_triangle_distance_sq(p, m.V[t[0]], m.V[t[1]], m.V[t[2]]));
   }
 
   // Each vertex's quadric: the plane tangent to the offset surface at the target distance, on the
@@ -231,6 +356,7 @@ class ModelDecimation::Impl {
     const int n = static_cast<int>(V_.size());
     Q_.assign(n, Quadric{});
     distance_.assign(n, 0.0);
+    face_of_.assign(n, -1);
     std::vector<double> area(n, 0.0);
     std::vector<Vec3> normal(n, Vec3::Zero());
     for (const Tri& t : F_) {
@@ -247,6 +373,7 @@ class ModelDecimation::Impl {
       Vec3 dir = V_[x] - c.point;
       const double d = dir.norm();
       distance_[x] = d;
+      face_of_[x] = c.face;
       if (c.face < 0 || !(d > 1e-9 * scale_)) {
         dir = normal[x];
         if (!(dir.norm() > 0)) continue;
@@ -288,18 +415,25 @@ class ModelDecimation::Impl {
 
   // Prices edge (u, v) at the quadric's minimum, lifted by start_lift(), and queues it.
   void push(int u, int v) {
+    if (!region_.holds(V_[u]) || !region_.holds(V_[v])) return;
     const Quadric q = sum(u, v);
     const double lift = start_lift(u, v);
     const Vec3 w = within_reach(Minimum(q, 0.5 * (V_[u] + V_[v]) - origin_), lift, u, v);
     queue_.push({q.error(w - origin_), w, lift, u, v, version_[u], version_[v], false, false});
   }
 
-  // Every live edge back into the queue, none parked.
+  // Every live edge priced anew into the queue, none parked.
   void requeue_all() {
-    for (Parked& p : parked_) p.done = true;
+    queue_ = {};
+    parked_.clear();
     for (auto& list : parked_at_) list.clear();
-    for (const auto& e : unique_edges(Mesh{V_, F_})) {
-      if (vertex_alive_[e[0]] && vertex_alive_[e[1]]) push(e[0], e[1]);
+    // Each edge of the closed, oriented cage runs once each way: taken where it runs upward.
+    for (size_t f = 0; f < F_.size(); ++f) {
+      if (!alive_[f]) continue;
+      for (int k = 0; k < 3; ++k) {
+        const int a = F_[f][k], b = F_[f][(k + 1) % 3];
+        if (a < b) push(a, b);
+      }
     }
   }
 
@@ -364,11 +498,17 @@ class ModelDecimation::Impl {
     }
     std::stable_sort(tries_.begin(), tries_.end(),
                      [](const Placement& a, const Placement& b) { return a.cost < b.cost; });
+  }
+
+  // The progressive hull's placement of the edge being tried, if it is within reach (the last
+  // resort: its linear program is solved only when every other placement was refused).
+  bool hull_placement(int u, int v, Placement* p) const {
     Vec3 w;
-    if (hull_collapse_point(V_, F_, around_, shared_, u, v, scale_, &w) &&
-        (unbounded_ || (w - 0.5 * (V_[u] + V_[v])).norm() <= kHullReach * edge)) {
-      tries_.push_back({quadric_.error(w - origin_), w, 0.0, Base::Hull});
-    }
+    if (!hull_collapse_point(V_, F_, around_, shared_, u, v, scale_, &w)) return false;
+    const double edge = (V_[u] - V_[v]).norm();
+    if (!unbounded_ && (w - 0.5 * (V_[u] + V_[v])).norm() > kHullReach * edge) return false;
+    *p = {quadric_.error(w - origin_), w, 0.0, Base::Hull};
+    return true;
   }
 
   // A placement of the edge being tried (placements() set quadric_ and minimum_, attempt() up_).
@@ -396,6 +536,19 @@ class ModelDecimation::Impl {
     return p;
   }
 
+  // Are the edge's ends, and every vertex of its star, inside the region?
+  bool in_region(int u, int v) const {
+    if (region_.axis < 0) return true;
+    for (int end : {u, v}) {
+      for (int f : vf_[end]) {
+        for (int x : F_[f]) {
+          if (!region_.holds(V_[x])) return false;
+        }
+      }
+    }
+    return true;
+  }
+
   bool attempt(const Entry& e) {
     const int u = e.u, v = e.v;
     if (!gather(u, v) || !link_holds(u, v)) {
@@ -410,7 +563,7 @@ class ModelDecimation::Impl {
     if (e.repriced &&
         (!e.hull || hull_collapse_point(V_, F_, around_, shared_, u, v, scale_, &again))) {
       ++stats_.attempts;
-      const Refusal r = test(u, v, again, e.hull);
+      const Refusal r = test(u, v, again, e.hull, false);
       if (r == Refusal::None) {
         lift_[u] = e.lift;
         commit(u, v, again, e.hull);
@@ -418,13 +571,39 @@ class ModelDecimation::Impl {
       }
       count(r);
     }
+    // The others are priced in full, and one dearer than the next edge waits for its turn.
     placements(e);
     hot_ = 0;
     // A fan too near the model at one lift is about as near at a lower one: those are skipped.
     double too_near = -1;
-    for (Placement p : tries_) {
+    for (size_t k = 0; k <= tries_.size(); ++k) {
+      Placement p;
+      if (k < tries_.size()) {
+        p = tries_[k];
+      } else if (!hull_placement(u, v, &p)) {
+        break;
+      }
       if (!p.hull() && p.lift <= too_near) continue;
       ++stats_.attempts;
+      // Until a fan came too near the model, a placement is priced before it is tested: most
+      // placements dearer than the next edge go back into the queue untested.
+      if (too_near < 0) {
+        const Refusal r = price_fan(u, v, p);
+        if (r != Refusal::None) {
+          count(r);
+          continue;
+        }
+        if (requeue_if_dearer(e, p)) return false;
+        const Refusal valid = test(u, v, p.w, p.hull(), false);
+        if (valid != Refusal::None) {
+          count(valid);
+          if (valid == Refusal::Clearance) too_near = std::max(too_near, p.lift);
+          continue;
+        }
+        lift_[u] = p.lift;
+        commit(u, v, p.w, p.hull());
+        return true;
+      }
       const Refusal r = test(u, v, p.w, p.hull());
       if (r != Refusal::None) {
         count(r);
@@ -435,19 +614,42 @@ class ModelDecimation::Impl {
         p = lowest_lift(p, std::max(too_near, 0.5 * p.lift), u, v);
         test(u, v, p.w, false);  // fan_ and its measures for p
       }
-      if (!e.repriced) p.cost += fan_cost();
-      // Dearer than the next edge: back into the queue at this price.
-      if (!e.repriced && p.cost > e.cost * (1 + 1e-9) && !queue_.empty() &&
-          queue_.top().cost < p.cost) {
-        queue_.push({p.cost, p.w, p.lift, u, v, version_[u], version_[v], true, p.hull()});
-        return false;
-      }
+      p.cost += fan_cost();
+      if (requeue_if_dearer(e, p)) return false;
       lift_[u] = p.lift;
       commit(u, v, p.w, p.hull());
       return true;
     }
     ++stats_.stuck;
     park(u, v);
+    return false;
+  }
+
+  // Adds to p's cost what its fan's measures show (the fan must be sound first); the fan is
+  // left in fan_ with the new vertex's distance.
+  Refusal price_fan(int u, int v, Placement& p) {
+    if (!region_.holds(p.w)) return Refusal::Shape;
+    build_fan(u, v);
+    const Vec3 old_u = V_[u];
+    V_[u] = p.w;
+    Refusal r = Refusal::None;
+    if (!fan_sound(u, old_u)) {
+      r = Refusal::Shape;
+    } else {
+      measure_u(old_u);
+      measure_fan(u);
+      p.cost += fan_cost();
+    }
+    V_[u] = old_u;
+    return r;
+  }
+
+  // A placement dearer than the next edge goes back into the queue at its price.
+  bool requeue_if_dearer(const Entry& e, const Placement& p) {
+    if (p.cost > e.cost * (1 + 1e-9) && !queue_.empty() && queue_.top().cost < p.cost) {
+      queue_.push({p.cost, p.w, p.lift, e.u, e.v, version_[e.u], version_[e.v], true, p.hull()});
+      return true;
+    }
     return false;
   }
 
@@ -472,6 +674,7 @@ class ModelDecimation::Impl {
 
   // The fan of collapsing (u, v) (around_ and shared_ gathered) into fan_, its faces marked.
   void build_fan(int u, int v) {
+    fan_u_ = u;
     fan_.clear();
     fan_marks_.clear();
     fan_marks_.set(shared_[0]);
@@ -490,6 +693,7 @@ class ModelDecimation::Impl {
   // Tests collapsing (u, v) to w (around_, shared_ and up_ set); fills fan_ and, if allowed and
   // `measure`, its measures (measure_fan).
   Refusal test(int u, int v, const Vec3& w, bool hull, bool measure = true) {
+    if (!region_.holds(w)) return Refusal::Shape;
     build_fan(u, v);
     const Vec3 old_u = V_[u];
     V_[u] = w;
@@ -518,58 +722,71 @@ class ModelDecimation::Impl {
   // The fan's tests with u at its new place (old_u: where it was).
   Refusal test_fan(int u, const Vec3& old_u, bool hull, bool measure) {
     if (!fan_sound(u, old_u)) return Refusal::Shape;
+    measure_u(old_u);
+    // Unless the new cage contains the old one (the progressive hull's placement).
+    if (!hull && !fan_clear_of_model(u)) return Refusal::Clearance;
+    if (fan_meets_cage()) return Refusal::Crossing;
+    if (!hull && swept(u, old_u)) return Refusal::Swept;
+    if (measure) measure_fan(u);
+    return Refusal::None;
+  }
+
+  // Does every fan face keep the clearance from the model (u at its new place, measured)?
+  bool fan_clear_of_model(int u) {
+    if (fan_u_distance_ <= clearance_) return false;
+    // The face that came too near last is likeliest to again. A face whose corners are all
+    // further from the model than the clearance plus the furthest any of its points is from its
+    // nearest corner (at most its longest edge / sqrt 3) is clear without a search.
+    const int n = static_cast<int>(fan_.size());
+    for (int i = 0; i < n; ++i) {
+      const int k = (hot_ + i) % n;
+      const Tri& t = fan_[k].second;
+      double nearest = std::numeric_limits<double>::infinity(), longest = 0;
+      for (int j = 0; j < 3; ++j) {
+        nearest = std::min(nearest, t[j] == u ? fan_u_distance_ : distance_[t[j]]);
+        longest = std::max(longest, (V_[t[j]] - V_[t[(j + 1) % 3]]).squaredNorm());
+      }
+      if (nearest - std::sqrt(longest / 3) > clearance_ * (1 + 1e-9)) continue;
+      if (model_->triangle_within(V_[t[0]], V_[t[1]], V_[t[2]], clearance_)) {
+        hot_ = k;
+        return false;
+      }
+    }
+    return true;
+  }
+
+  // Does a fan face meet another, or a face of the cage beyond the star?
+  bool fan_meets_cage() {
     fan_boxes_.clear();
+    fan_planes_.clear();
     Aabb fan_box;
     for (const auto& [f, t] : fan_) {
       fan_boxes_.push_back(triangle_box(V_[t[0]], V_[t[1]], V_[t[2]]));
       fan_box.extend(fan_boxes_.back());
+      fan_planes_.emplace_back(V_[t[0]], V_[t[1]], V_[t[2]]);
     }
     for (size_t i = 0; i < fan_.size(); ++i) {
       for (size_t j = i + 1; j < fan_.size(); ++j) {
         if (overlap(fan_boxes_[i], fan_boxes_[j]) &&
             mesh_faces_conflict(V_, fan_[i].second, fan_[j].second)) {
-          return Refusal::Crossing;
+          return true;
         }
       }
     }
     // Faces beyond the star have not moved, so the tree's boxes hold them.
-    const bool crossing = tree_.any_of(fan_box, [&](int g) {
+    return tree_.any_of(fan_box, [&](int g) {
       if (fan_marks_.test(g)) return false;
       const Aabb& box = tree_.box(g);
       for (size_t i = 0; i < fan_.size(); ++i) {
-        if (overlap(fan_boxes_[i], box) && mesh_faces_conflict(V_, fan_[i].second, F_[g])) {
+        if (overlap(fan_boxes_[i], box) && !fan_planes_[i].apart(V_, fan_[i].second, F_[g]) &&
+            mesh_faces_conflict(V_, fan_[i].second, F_[g])) {
           return true;
         }
       }
       return false;
     });
-    if (crossing) return Refusal::Crossing;
-    fan_u_distance_ = distance(V_[u], distance_[u] + (V_[u] - old_u).norm());
-    if (!hull) {  // else the new cage contains the old one
-      if (fan_u_distance_ <= clearance_) return Refusal::Clearance;
-      // The face that came too near last is likeliest to again. A face whose corners are all
-      // further from the model than the clearance plus the furthest any of its points is from
-      // its nearest corner (at most its longest edge / sqrt 3) is clear without a search.
-      const int n = static_cast<int>(fan_.size());
-      for (int i = 0; i < n; ++i) {
-        const int k = (hot_ + i) % n;
-        const Tri& t = fan_[k].second;
-        double nearest = std::numeric_limits<double>::infinity(), longest = 0;
-        for (int j = 0; j < 3; ++j) {
-          nearest = std::min(nearest, t[j] == u ? fan_u_distance_ : distance_[t[j]]);
-          longest = std::max(longest, (V_[t[j]] - V_[t[(j + 1) % 3]]).squaredNorm());
-        }
-        if (nearest - std::sqrt(longest / 3) > clearance_ * (1 + 1e-9)) continue;
-        if (model_->triangle_within(V_[t[0]], V_[t[1]], V_[t[2]], clearance_)) {
-          hot_ = k;
-          return Refusal::Clearance;
-        }
-      }
-      if (swept(u, old_u)) return Refusal::Swept;
-    }
-    if (measure) measure_fan(u);
-    return Refusal::None;
   }
+
 
   // Would a piece of the model change sides (see the top)? The old star has u at old_u.
   bool swept(int u, const Vec3& old_u) const {
@@ -580,7 +797,7 @@ class ModelDecimation::Impl {
     box.extend(V_[u]);
     const Mesh& model = model_->mesh();
     auto at = [&](int x) -> const Vec3& { return x == u ? old_u : V_[x]; };
-    return !pieces_.for_each_inside(box, [&](int vertex) {
+    return !pieces_->for_each_inside(box, [&](int vertex) {
       const Vec3& p = model.V[vertex];
       double sum = 0;
       for (int f : around_) {
@@ -590,6 +807,15 @@ class ModelDecimation::Impl {
       for (const auto& [f, t] : fan_) sum -= solid_angle(p, V_[t[0]], V_[t[1]], V_[t[2]]);
       return std::abs(sum) < 2 * M_PI;  // winding number 0, not +-1
     });
+  }
+
+  // The new vertex's distance from the model and its nearest model triangle, with u at its new
+  // place (old_u: where it was).
+  void measure_u(const Vec3& old_u) {
+    const int u = fan_u_;
+    const TriangleBvh::Closest near_u = nearest(V_[u], distance_[u] + (V_[u] - old_u).norm());
+    fan_u_distance_ = std::sqrt(near_u.distance_sq);
+    fan_u_face_ = near_u.face;
   }
 
   // The fan's bulge with u at its new place: how much further from the model than its corners'
@@ -602,8 +828,13 @@ class ModelDecimation::Impl {
       for (int x : t) corners += x == u ? du : distance_[x];
       const Vec3 centroid = (V_[t[0]] + V_[t[1]] + V_[t[2]]) / 3;
       const int x = t[0] == u ? t[1] : t[0];
-      const double dc = distance(centroid, std::min(du + (centroid - V_[u]).norm(),
-                                                    distance_[x] + (centroid - V_[x]).norm()));
+      double bound =
+          std::min(du + (centroid - V_[u]).norm(), distance_[x] + (centroid - V_[x]).norm());
+      for (int y : t) {
+        bound = std::min(
+            bound, y == u ? distance_to_face(centroid, fan_u_face_) : bound_by_face(centroid, y));
+      }
+      const double dc = distance(centroid, bound);
       bulge_ = std::max(bulge_, dc - corners / 3);
     }
   }
@@ -615,6 +846,7 @@ class ModelDecimation::Impl {
   void commit(int u, int v, const Vec3& w, bool hull) {
     apply(u, v, w);
     distance_[u] = fan_u_distance_;
+    face_of_[u] = fan_u_face_;
     ++stats_.collapses;
     if (hull) ++stats_.hull_collapses;
     // Every edge at u is priced again; parked edges in the ring may collapse now that their
@@ -676,7 +908,8 @@ class ModelDecimation::Impl {
   }
 
   const TriangleBvh* model_;
-  ModelPieces pieces_;
+  std::shared_ptr<const ModelPieces> pieces_;
+  Region region_;  // where it may change the cage
   // The cage being collapsed: faces keep their index, dead ones are flagged.
   std::vector<Vec3> V_;
   std::vector<Tri> F_;
@@ -687,6 +920,7 @@ class ModelDecimation::Impl {
   std::vector<Quadric> Q_;
   std::vector<double> lift_;      // by vertex: the lift its placement needed (0: an original)
   std::vector<double> distance_;  // by vertex: its distance from the model
+  std::vector<int> face_of_;      // by vertex: the model triangle nearest to it (-1: none known)
   int face_count_ = 0;
 
   ModelDecimateOptions options_;
@@ -707,8 +941,11 @@ class ModelDecimation::Impl {
   std::vector<Placement> tries_;
   std::vector<std::pair<int, Tri>> fan_;
   std::vector<Aabb> fan_boxes_;
+  std::vector<SidePlane> fan_planes_;
   int hot_ = 0;  // the fan face that came too near the model last
   double fan_u_distance_ = 0, bulge_ = 0;
+  int fan_u_face_ = -1;  // the model triangle nearest to the new vertex
+  int fan_u_ = -1;       // the fan's vertex
   std::vector<int> ring_, unparking_;
   Marks link_marks_, seen_marks_, fan_marks_;
 
@@ -720,18 +957,100 @@ class ModelDecimation::Impl {
   std::vector<std::vector<int>> parked_at_;  // by vertex, indices into parked_
 };
 
+}  // namespace
+
+// A cage of kSplitFaces or more is decimated in two halves at once (cage_halves.h), each by its
+// own collapser on its own copy of the cage, priced once before the copies; each half makes most
+// of its share of the collapses (by its share of the faces), and one collapser on the joined
+// cage makes the rest. The result does not depend on the threads.
+struct ModelDecimation::Impl {
+  Mesh cage;  // the input
+  ModelDecimateOptions options;
+  std::unique_ptr<Collapser> halves[2];  // while the halves are decimated
+  int half_stop[2] = {0, 0};             // the face count each half stops at
+  std::unique_ptr<Collapser> rest;       // the whole cage, after the halves if there were any
+};
+
 ModelDecimation::ModelDecimation(const Mesh& cage, const TriangleBvh& model,
                                  const ModelDecimateOptions& options, double diagonal)
-    : impl_(std::make_unique<Impl>(cage, model, options, diagonal)) {}
+    : impl_(std::make_unique<Impl>()) {
+  Impl& d = *impl_;
+  d.cage = cage;
+  d.options = options;
+  auto pieces = std::make_shared<const ModelPieces>(model.mesh());
+  auto whole = std::make_unique<Collapser>(cage, model, pieces, options, diagonal);
+  const int n = static_cast<int>(cage.F.size());
+  if (n < kSplitFaces || n <= options.faces) {
+    d.rest = std::move(whole);
+    return;
+  }
+  const CageHalves h = split_in_halves(cage, kSplitBand);
+#pragma omp parallel for schedule(static, 1)
+  for (int side = 0; side < 2; ++side) {
+    const double share = static_cast<double>(h.inside[side]) / n;
+    const int remove = static_cast<int>(kSplitShare * share * (n - options.faces));
+    d.half_stop[side] = n - remove;
+    d.halves[side] = std::make_unique<Collapser>(*whole, h.region[side]);
+  }
+}
+
 ModelDecimation::~ModelDecimation() = default;
 ModelDecimation::ModelDecimation(ModelDecimation&&) noexcept = default;
 ModelDecimation& ModelDecimation::operator=(ModelDecimation&&) noexcept = default;
 
-int ModelDecimation::step(int max_collapses) { return impl_->step(max_collapses); }
-bool ModelDecimation::done() const { return impl_->done(); }
-int ModelDecimation::faces() const { return impl_->faces(); }
-Mesh ModelDecimation::mesh() const { return impl_->mesh(); }
-const ModelDecimateStats& ModelDecimation::stats() const { return impl_->stats(); }
+int ModelDecimation::step(int max_collapses) {
+  Impl& d = *impl_;
+  if (done() || max_collapses <= 0) return 0;
+  if (d.halves[0]) {
+    // The collapses asked for are shared between the halves that have any left.
+    bool open[2];
+    for (int side = 0; side < 2; ++side) open[side] = !d.halves[side]->done(d.half_stop[side]);
+    const int most = max_collapses;
+    const int share[2] = {open[0] ? (open[1] ? most - most / 2 : most) : 0,
+                          open[1] ? (open[0] ? most / 2 : most) : 0};
+    int made[2] = {0, 0};
+#pragma omp parallel for schedule(static, 1)
+    for (int side = 0; side < 2; ++side) {
+      if (share[side] > 0) {
+        made[side] = d.halves[side]->collapse_until(d.half_stop[side], share[side]);
+      }
+    }
+    if (d.halves[0]->done(d.half_stop[0]) && d.halves[1]->done(d.half_stop[1])) {
+      d.rest = std::make_unique<Collapser>(d.cage, *d.halves[0], *d.halves[1]);
+      for (auto& half : d.halves) half.reset();
+    }
+    if (made[0] + made[1] > 0) return made[0] + made[1];
+  }
+  return d.rest->step(max_collapses);
+}
+
+bool ModelDecimation::done() const {
+  const Impl& d = *impl_;
+  return !d.halves[0] && d.rest->done();
+}
+
+int ModelDecimation::faces() const {
+  const Impl& d = *impl_;
+  if (d.halves[0]) {
+    const int n = static_cast<int>(d.cage.F.size());
+    return n - 2 * (d.halves[0]->stats().collapses + d.halves[1]->stats().collapses);
+  }
+  return d.rest->faces();
+}
+
+Mesh ModelDecimation::mesh() const {
+  const Impl& d = *impl_;
+  if (d.halves[0]) return Collapser(d.cage, *d.halves[0], *d.halves[1]).mesh();
+  return d.rest->mesh();
+}
+
+ModelDecimateStats ModelDecimation::stats() const {
+  const Impl& d = *impl_;
+  if (!d.halves[0]) return d.rest->stats();
+  ModelDecimateStats s = d.halves[0]->stats();
+  add_stats(s, d.halves[1]->stats());
+  return s;
+}
 
 Mesh decimate_to_model(const Mesh& cage, const TriangleBvh& model,
                        const ModelDecimateOptions& options, double diagonal,

@@ -62,7 +62,7 @@ class ModelDecimation {
   int faces() const;
   /// The cage as it is now: closed, manifold, outward, valid around the model.
   Mesh mesh() const;
-  const ModelDecimateStats& stats() const;
+  ModelDecimateStats stats() const;
 
  private:
   class Impl;
