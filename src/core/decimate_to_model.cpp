@@ -12,9 +12,16 @@
 // (S's inside lies within its hull). So one vertex of each piece that fits in the box decides
 // (model_pieces.h), by a sum of solid angles over S's few triangles.
 //
-// Cost and placement. Every cage vertex starts with the quadric of one plane, tangent to the
+// Start. Every vertex first moves down the line to its nearest model point, to the target
+// distance or half way, as far as the cage stays valid (tested as a collapse is): the shell's
+// staircase settles onto the offset surface, and the fans of the first collapses run along it.
+//
+// Cost and placement. Every cage vertex starts with the quadric of the plane tangent to the
 // model's offset surface at the target distance where the line from the vertex to its nearest
-// model point meets it, weighted by the vertex's area; a collapse adds its ends' quadrics. The new
+// model point meets it, weighted by the vertex's area, and the planes of the model triangles
+// nearest to it among the vertices, moved out by the target, weighted by their area (the floor
+// of a concavity the cage spans lends its planes to the vertices above it, whose tangent planes
+// face the walls); a collapse adds its ends' quadrics. The new
 // vertex goes to the quadric's minimum (directions the quadric barely constrains keep the edge's
 // midpoint), moved back to within `reach` edge lengths of the midpoint. The cost is the quadric's
 // error there plus what the quadrics cannot see, measured on the fan: its bulge, how much
@@ -160,6 +167,85 @@ struct SidePlane {
   }
 };
 
+// At most about this many model triangles lend their planes to the quadrics (add_model_planes).
+constexpr long kMostModelPlanes = 1 << 16;
+
+// The live vertices of a cage in bins of about its mean edge length, for nearest-vertex
+// searches.
+class VertexGrid {
+ public:
+  VertexGrid(const std::vector<Vec3>& V, const std::vector<std::vector<int>>& vf) {
+    double length = 0;
+    int edges = 0;
+    for (size_t x = 0; x < V.size(); ++x) {
+      if (vf[x].empty()) continue;
+      box_.extend(V[x]);
+      ++edges;
+    }
+    if (edges == 0) return;
+    // The bins' size from the box and the count: about one vertex per bin of a surface.
+    const Vec3 e = box_.extent();
+    const double area = 2 * (e.x() * e.y() + e.y() * e.z() + e.z() * e.x());
+    length = std::sqrt(std::max(area, 1e-300) / edges);
+    cell_ = std::max(length, 1e-12 * box_.diagonal());
+    for (int a = 0; a < 3; ++a) n_[a] = std::max(1, static_cast<int>(e[a] / cell_) + 1);
+    bins_.assign(static_cast<size_t>(n_[0]) * n_[1] * n_[2], {});
+    for (size_t x = 0; x < V.size(); ++x) {
+      if (!vf[x].empty()) bins_[index(key(V[x]))].push_back(static_cast<int>(x));
+    }
+  }
+
+  // The vertex nearest to p (-1: none): rings of bins outward until a found vertex is nearer
+  // than anything beyond the ring.
+  int nearest(const std::vector<Vec3>& V, const Vec3& p) const {
+    if (bins_.empty()) return -1;
+    const std::array<int, 3> k = key(p);
+    int best = -1;
+    double best_sq = std::numeric_limits<double>::infinity();
+    const int most = std::max({n_[0], n_[1], n_[2]});
+    for (int r = 0; r <= most; ++r) {
+      for (int i = k[0] - r; i <= k[0] + r; ++i) {
+        for (int j = k[1] - r; j <= k[1] + r; ++j) {
+          for (int l = k[2] - r; l <= k[2] + r; ++l) {
+            if (std::max({std::abs(i - k[0]), std::abs(j - k[1]), std::abs(l - k[2])}) != r) {
+              continue;  // inside the ring: seen
+            }
+            if (i < 0 || j < 0 || l < 0 || i >= n_[0] || j >= n_[1] || l >= n_[2]) continue;
+            for (int x : bins_[index({i, j, l})]) {
+              const double d = (V[x] - p).squaredNorm();
+              if (d < best_sq) {
+                best_sq = d;
+                best = x;
+              }
+            }
+          }
+        }
+      }
+      // Anything beyond ring r is more than r cells away (p lies in its own bin or off the grid).
+      const double beyond = r * cell_;
+      if (best >= 0 && best_sq <= beyond * beyond) break;
+    }
+    return best;
+  }
+
+ private:
+  std::array<int, 3> key(const Vec3& p) const {
+    std::array<int, 3> k{};
+    for (int a = 0; a < 3; ++a) {
+      k[a] = std::clamp(static_cast<int>(std::floor((p[a] - box_.min[a]) / cell_)), 0, n_[a] - 1);
+    }
+    return k;
+  }
+  size_t index(const std::array<int, 3>& k) const {
+    return (static_cast<size_t>(k[2]) * n_[1] + k[1]) * n_[0] + k[0];
+  }
+
+  Aabb box_;
+  double cell_ = 1;
+  std::array<int, 3> n_ = {0, 0, 0};
+  std::vector<std::vector<int>> bins_;
+};
+
 // Cages of this many faces or more are decimated in two halves at once (see ModelDecimation).
 constexpr int kSplitFaces = 2000;
 // The band between the halves, relative to the cage's diagonal, where neither half changes a
@@ -205,6 +291,7 @@ class Collapser {
     target_ = (options.target > 0 ? options.target : 2 * options.clearance) * diagonal;
     scale_ = bounding_box(cage.V).diagonal();
     tan_min_angle_ = std::tan(std::clamp(options.min_angle_deg, 0.0, 89.0) * M_PI / 180.0);
+    rebuild_tree();
     set_quadrics();
     rebuild_tree();
     requeue_all();
@@ -249,6 +336,29 @@ class Collapser {
     add_stats(stats_, b.stats_);
     rebuild_tree();
     requeue_all();
+  }
+
+  // The cage that collapsers `a` and `b` leave together, as above, without the bookkeeping.
+  static Mesh joined_mesh(const Mesh& cage, const Collapser& a, const Collapser& b) {
+    Mesh m;
+    std::vector<int> remap(cage.V.size(), -1);
+    for (size_t f = 0; f < cage.F.size(); ++f) {
+      const bool by_a = !a.alive_[f] || a.F_[f] != cage.F[f];
+      const Collapser& side = by_a ? a : b;
+      if (!side.alive_[f]) continue;
+      Tri t;
+      for (int k = 0; k < 3; ++k) {
+        const int x = side.F_[f][k];
+        int& r = remap[x];
+        if (r < 0) {
+          r = static_cast<int>(m.V.size());
+          m.V.push_back(b.region_.holds(cage.V[x]) ? b.V_[x] : a.V_[x]);
+        }
+        t[k] = r;
+      }
+      m.F.push_back(t);
+    }
+    return m;
   }
 
   bool done() const { return done(options_.faces); }
@@ -359,6 +469,7 @@ class Collapser {
     face_of_.assign(n, -1);
     std::vector<double> area(n, 0.0);
     std::vector<Vec3> normal(n, Vec3::Zero());
+    std::vector<Vec3> goal(n, Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
     for (const Tri& t : F_) {
       const Vec3 c = (V_[t[1]] - V_[t[0]]).cross(V_[t[2]] - V_[t[0]]);
       for (int x : t) {
@@ -381,6 +492,79 @@ class Collapser {
       dir.normalize();
       const Vec3 foot = c.face < 0 ? V_[x] : c.point;
       Q_[x] = Quadric::plane(dir, dir.dot(foot - origin_) + target_, area[x]);
+      if (c.face >= 0) goal[x] = foot + target_ * dir;
+    }
+    settle_on_target(goal);
+    add_model_planes();
+  }
+
+  // Moves each vertex (in order) to its goal, the point at the target distance on the line to its
+  // nearest model point, or half way, as far as the cage stays valid: the shell's staircase comes
+  // down onto the offset surface before any collapse. A vertex's move is tested as a collapse's
+  // is, its star standing for both the old faces and the new fan. (Moving a vertex toward its
+  // nearest model point keeps that point its nearest: the quadric's plane stays.)
+  void settle_on_target(const std::vector<Vec3>& goal) {
+    for (size_t i = 0; i < V_.size(); ++i) {
+      const int x = static_cast<int>(i);
+      if (vf_[x].empty() || !goal[x].allFinite() || !(distance_[x] > target_ * (1 + 1e-6))) {
+        continue;
+      }
+      around_ = vf_[x];
+      fan_u_ = x;
+      fan_.clear();
+      fan_marks_.clear();
+      for (int f : around_) {
+        fan_.push_back({f, F_[f]});
+        fan_marks_.set(f);
+      }
+      set_up();
+      hot_ = 0;
+      const Vec3 old = V_[x];
+      for (double t : {1.0, 0.5}) {
+        V_[x] = old + t * (goal[x] - old);
+        if (test_fan(x, old, false, false) == Refusal::None) {
+          distance_[x] = fan_u_distance_;
+          face_of_[x] = fan_u_face_;
+          for (int f : around_)
+            tree_.set_box(f, triangle_box(V_[F_[f][0]], V_[F_[f][1]], V_[F_[f][2]]));
+          break;
+        }
+        V_[x] = old;
+      }
+    }
+  }
+
+  // To each vertex's quadric, the planes of the model triangles nearest to it among the cage's
+  // vertices, moved out toward it by the target and weighted by their area: the offset surface
+  // below the vertex as QSlim would see it, concavities the cage spans included (their floors
+  // are nearest to the vertices above them, not to the walls the tangent planes face). A model of
+  // many triangles gives an even sample of them, each standing for its share.
+  void add_model_planes() {
+    const Mesh& model = model_->mesh();
+    const long total = static_cast<long>(model.F.size());
+    const long stride = std::max(1L, total / kMostModelPlanes);
+    const long count = (total + stride - 1) / stride;
+    const VertexGrid grid(V_, vf_);
+    std::vector<int> owner(count, -1);
+    std::vector<Quadric> plane(count);
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < count; ++i) {
+      const Tri& t = model.F[i * stride];
+      const Vec3 &a = model.V[t[0]], &b = model.V[t[1]], &c = model.V[t[2]];
+      Vec3 n = (b - a).cross(c - a);
+      const double twice_area = n.norm();
+      if (!(twice_area > 0)) continue;
+      const Vec3 centre = (a + b + c) / 3;
+      const int x = grid.nearest(V_, centre);
+      if (x < 0) continue;
+      n /= twice_area;
+      if (n.dot(V_[x] - centre) < 0) n = -n;
+      owner[i] = x;
+      plane[i] = Quadric::plane(n, n.dot(centre - origin_) + target_,
+                                0.5 * twice_area * static_cast<double>(stride));
+    }
+    for (long i = 0; i < count; ++i) {
+      if (owner[i] >= 0) Q_[owner[i]] += plane[i];
     }
   }
 
@@ -1040,7 +1224,7 @@ int ModelDecimation::faces() const {
 
 Mesh ModelDecimation::mesh() const {
   const Impl& d = *impl_;
-  if (d.halves[0]) return Collapser(d.cage, *d.halves[0], *d.halves[1]).mesh();
+  if (d.halves[0]) return Collapser::joined_mesh(d.cage, *d.halves[0], *d.halves[1]);
   return d.rest->mesh();
 }
 
