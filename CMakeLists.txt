@@ -67,6 +67,17 @@ if(AUTOCAGE_BUILD_VIEWER)
   pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 endif()
 
+# The interpreter of the Python module, of the tests' scripts and of bench/: Debian's by default,
+# the one with python3-numpy and the one Blender runs (a python3 earlier on PATH, such as pyenv's,
+# may have neither); -DPython3_EXECUTABLE=... picks another.
+if(NOT DEFINED Python3_EXECUTABLE)
+  if(EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python interpreter")
+  else()
+    find_program(Python3_EXECUTABLE python3)
+  endif()
+endif()
+
 add_subdirectory(third_party)
 add_subdirectory(src)
 if(AUTOCAGE_BUILD_PYTHON)

@@ -23,7 +23,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from scaling import read_obj, subdivide, write_off  # noqa: E402
+from scaling import read_obj, subdivide, write_ply  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -88,8 +88,8 @@ def main():
         V, F = read_obj(os.path.join(ROOT, "assets", "bunny.obj"))
         for _ in range(args.levels):
             V, F = subdivide(V, F)
-        model = os.path.join(tmp, f"bunny{args.levels}.off")
-        write_off(model, V, F)
+        model = os.path.join(tmp, f"bunny{args.levels}.ply")
+        write_ply(model, V, F)
 
         xvfb, display = start_xvfb(args.size)
         env = dict(os.environ, DISPLAY=display, HOME=tmp)  # HOME: no recent-files list touched

@@ -192,7 +192,7 @@ std::string export_deformed_model(Viewer& v, const std::string& path) {
   std::string error = need_binding(v);
   if (error.empty()) {
     try {
-      write_mesh(path, deformed_model(v.deform));
+      write_mesh(path, v.snap.frame.to_model(deformed_model(v.deform)));
     } catch (const std::exception& e) {
       error = e.what();
     }
@@ -204,7 +204,7 @@ std::string export_deformed_cage(Viewer& v, const std::string& path) {
   std::string error = need_binding(v);
   if (error.empty()) {
     try {
-      write_mesh(path, deformed_cage(v.deform));
+      write_mesh(path, v.snap.frame.to_model(deformed_cage(v.deform)));
     } catch (const std::exception& e) {
       error = e.what();
     }

@@ -9,7 +9,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: autocage-viewer [MODEL] [--script FILE] [--size WxH]\n"
-    "  MODEL          OBJ, OFF or STL (default: assets/bunny.obj if it can be found)\n"
+    "  MODEL          OBJ, OFF, STL, PLY, glTF or GLB (default: assets/bunny.obj if it can be found)\n"
     "  --script FILE  run the commands in FILE between frames (see src/app/script.h)\n"
     "  --size WxH     the window's initial size in pixels (default 1280x800)\n";
 

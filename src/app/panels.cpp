@@ -61,9 +61,9 @@ void model_panel(Viewer& v) {
     ImGui::TextDisabled("no model: type a path, pick a recent file or drop one here");
   }
   ImGui::SetNextItemWidth(-60);
-  const bool enter = ImGui::InputTextWithHint("##path", "model.obj / .off / .stl", &v.path_field,
+  const bool enter = ImGui::InputTextWithHint("##path", "model.obj / .off / .stl / .ply / .gltf / .glb", &v.path_field,
                                               ImGuiInputTextFlags_EnterReturnsTrue);
-  tooltip("Path of an OBJ, OFF or STL file. You can also drop a file on the window.");
+  tooltip("Path of an OBJ, OFF, STL, PLY, glTF or GLB file. You can also drop a file on the window.");
   ImGui::SameLine();
   if ((ImGui::Button("Open", ImVec2(-1, 0)) || enter) && !v.path_field.empty()) {
     open_model(v, v.path_field);
@@ -619,7 +619,7 @@ void export_panel(Viewer& v) {
   ImGui::BeginDisabled(!v.snap.state.cage);
   if (ImGui::Button("Export cage", ImVec2(-1, 0))) export_cage(v, v.cage_path);
   ImGui::EndDisabled();
-  tooltip("The current cage (or contracting net) as OBJ or OFF, by extension.");
+  tooltip("The current cage (or contracting net) as OBJ, OFF, PLY, glTF or GLB, by extension.");
   ImGui::SetNextItemWidth(-110);
   ImGui::InputText("##report", &v.report_path);
   ImGui::SameLine();
@@ -630,14 +630,14 @@ void export_panel(Viewer& v) {
     ImGui::InputText("##deformed", &v.deformed_path);
     ImGui::SameLine();
     if (ImGui::Button("Deformed", ImVec2(-1, 0))) export_deformed_model(v, v.deformed_path);
-    tooltip("The deformed model (same faces as the model) as OBJ or OFF, by extension.");
+    tooltip("The deformed model (same faces as the model) as OBJ, OFF, PLY, glTF or GLB, by extension.");
     ImGui::SetNextItemWidth(-110);
     ImGui::InputText("##deformed_cage", &v.deformed_cage_path);
     ImGui::SameLine();
     if (ImGui::Button("Deformed cage", ImVec2(-1, 0))) {
       export_deformed_cage(v, v.deformed_cage_path);
     }
-    tooltip("The deformed cage (same faces as the cage) as OBJ or OFF, by extension.");
+    tooltip("The deformed cage (same faces as the cage) as OBJ, OFF, PLY, glTF or GLB, by extension.");
   }
   const float w = (ImGui::GetContentRegionAvail().x - ImGui::GetStyle().ItemSpacing.x) / 2;
   if (ImGui::Button("Screenshot", ImVec2(w, 0))) {

@@ -11,6 +11,7 @@
 #include "app/recorder.h"
 #include "app/teach.h"
 #include "core/errors.h"
+#include "core/mesh_io.h"
 #include "core/options.h"
 #include "render/renderer.h"
 #include "render/scene.h"
@@ -232,9 +233,9 @@ ScriptCommand parse_command(std::vector<std::string> words) {
       break;
     case CommandKind::Export: {
       const std::string ext = lower_extension(cmd.args[0]);
-      if (ext != "obj" && ext != "off" && ext != "json") {
-        throw OptionError("export: '" + cmd.args[0] +
-                          "' must end in .obj or .off (the cage) or .json (the report)");
+      if (ext != "json" && !writes_mesh_extension(cmd.args[0])) {
+        throw OptionError("export: '" + cmd.args[0] + "' must end in " +
+                          written_mesh_extensions() + " (the cage) or .json (the report)");
       }
       break;
     }
@@ -252,9 +253,9 @@ ScriptCommand parse_command(std::vector<std::string> words) {
       for (int k = 0; k < 3; ++k) cmd.vector[k] = parse_number(cmd.args[k]);
       break;
     case CommandKind::ExportDeformed: {
-      const std::string ext = lower_extension(cmd.args[0]);
-      if (ext != "obj" && ext != "off") {
-        throw OptionError("export-deformed: '" + cmd.args[0] + "' must end in .obj or .off");
+      if (!writes_mesh_extension(cmd.args[0])) {
+        throw OptionError("export-deformed: '" + cmd.args[0] + "' must end in " +
+                          written_mesh_extensions());
       }
       break;
     }

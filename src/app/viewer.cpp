@@ -336,7 +336,7 @@ std::string export_cage(Viewer& v, const std::string& path) {
     error = "there is no cage yet: run the pipeline to the net or further";
   } else {
     try {
-      write_mesh(path, *cage);
+      write_mesh(path, v.snap.frame.to_model(*cage));
     } catch (const std::exception& e) {
       error = e.what();
     }

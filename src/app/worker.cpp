@@ -221,9 +221,9 @@ void Worker::handle(const Request& request) {
 
   if (request.kind == Request::Kind::Open) {
     set_label("opening " + file_name(request.path));
-    Mesh mesh = read_mesh(request.path);
-    auto shared = std::make_shared<const Mesh>(mesh);
-    auto pipeline = std::make_unique<Pipeline>(std::move(mesh), request.options);
+    auto pipeline = std::make_unique<Pipeline>(read_mesh(request.path), request.options);
+    // Shown as the pipeline has it (its surface, in its frame), like every state.
+    auto shared = std::make_shared<const Mesh>(pipeline->model());
     pipeline_ = std::move(pipeline);  // only now: a failure above keeps the previous model
     model_ = std::move(shared);
     model_path_ = request.path;
@@ -233,8 +233,10 @@ void Worker::handle(const Request& request) {
     playing_ = false;
     metrics_ = Metrics{};
     metrics_revision_ = 0;
+    const std::string dropped = pipeline_->preparation().summary();
     message("opened " + file_name(request.path) + ": " + std::to_string(model_->V.size()) +
-            " vertices, " + std::to_string(model_->F.size()) + " faces");
+            " vertices, " + std::to_string(model_->F.size()) + " faces" +
+            (dropped.empty() ? "" : " (" + dropped + ")"));
     note_state();
     return;
   }
@@ -375,6 +377,7 @@ Snapshot Worker::make_snapshot() {
     s.cursor = pipeline_->cursor();
     s.history_size = pipeline_->history_size();
     s.diagonal = pipeline_->diagonal();
+    s.frame = pipeline_->preparation().frame;
     s.metrics = metrics_;
     s.teach = teach_;
   } else {

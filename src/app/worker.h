@@ -38,6 +38,7 @@ struct Snapshot {
   std::string model_path;
   uint64_t model_id = 0;  // changes when another model is opened
   double diagonal = 0;
+  ModelFrame frame;  // of the model and of every state: its to_model() is for files written
   PipelineOptions options;
   PipelineState state;    // at the cursor
   uint64_t revision = 0;  // Pipeline::revision() (0 with no model)

@@ -97,6 +97,14 @@ Mesh parse_with(const Format& format, std::string_view data, const std::string& 
 
 }  // namespace
 
+bool writes_mesh_extension(const std::string& path) {
+  const std::string ext = extension_of(path);
+  const Format* format = ext.size() > 1 ? find_format(ext.substr(1)) : nullptr;
+  return format && format->format;
+}
+
+std::string written_mesh_extensions() { return format_list(true, "."); }
+
 Mesh parse_mesh(const std::string& data, const std::string& format, const std::string& name) {
   const Format* f = find_format(format);
   if (!f)

@@ -29,6 +29,11 @@ void write_mesh(const std::string& path, const Mesh& mesh);
 /// glTF, beyond float's range) or an index is out of range.
 std::string format_mesh(const Mesh& mesh, const std::string& format);
 
+/// Whether write_mesh writes `path`'s extension (case-insensitive).
+bool writes_mesh_extension(const std::string& path);
+/// The extensions write_mesh writes, for messages: ".obj, .off, .ply, .gltf, .glb".
+std::string written_mesh_extensions();
+
 /// Writes `contents` to `path` atomically (temporary file in the same folder, then rename).
 void write_file_atomic(const std::string& path, const std::string& contents);
 

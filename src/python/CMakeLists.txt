@@ -2,13 +2,7 @@
 # out, the core underneath) and its __init__.py. Built into build/python/autocage/
 # (PYTHONPATH=build/python imports it) and installed to AUTOCAGE_PYTHON_INSTALL_DIR under the
 # prefix (below).
-#
-# Debian's interpreter is the default, since it is the one with python3-numpy and the one Blender
-# runs (a python3 earlier on PATH, such as pyenv's, may have neither); -DPython3_EXECUTABLE=...
-# picks another.
-if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
-  set(Python3_EXECUTABLE /usr/bin/python3)
-endif()
+# Its interpreter is Python3_EXECUTABLE (the top-level CMakeLists.txt says which).
 find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.6 CONFIG REQUIRED)
 

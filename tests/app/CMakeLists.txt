@@ -47,11 +47,10 @@ foreach(name walkthrough bad_model failing_command must_show bad_script deform d
 endforeach()
 
 # The frame-rate benchmark runs (a few frames of a small model): it measures, it does not assert.
-find_program(PYTHON3 python3)
 find_program(XVFB Xvfb)
-if(PYTHON3 AND XVFB)
+if(Python3_EXECUTABLE AND XVFB)
   add_test(NAME viewer_fps_bench
-    COMMAND ${PYTHON3} ${PROJECT_SOURCE_DIR}/bench/viewer_fps.py --frames 10 --levels 0
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/viewer_fps.py --frames 10 --levels 0
       --size 640x480 --build ${CMAKE_BINARY_DIR})
   set_tests_properties(viewer_fps_bench PROPERTIES RESOURCE_LOCK xserver TIMEOUT 600
     PASS_REGULAR_EXPRESSION "vertex picked, distance overlay [|] [0-9]"

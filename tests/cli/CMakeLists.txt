@@ -15,7 +15,7 @@ add_test(NAME cli_any_mesh
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/any_mesh_test.sh $<TARGET_FILE:autocage> ${AUTOCAGE_ASSETS})
 # bench/survey.py over the assets and the hostile models: every one valid, none crashed or slow.
 add_test(NAME cli_survey
-  COMMAND python3 ${PROJECT_SOURCE_DIR}/bench/survey.py ${AUTOCAGE_ASSETS} --hostile --faces 300
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/survey.py ${AUTOCAGE_ASSETS} --hostile --faces 300
           --timeout 120 --build ${PROJECT_BINARY_DIR} --expect-all-valid)
 set_tests_properties(cli_generate_check cli_bad_input cli_degenerate_models cli_formats cli_any_mesh
   cli_survey PROPERTIES TIMEOUT 900)
