@@ -39,6 +39,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def read_obj(path):
+    """The vertices (#V x 3 float64) and the triangles (#F x 3 int32, polygons fanned) of an OBJ."""
     V, F = [], []
     with open(path) as f:
         for line in f:
@@ -51,7 +52,7 @@ def read_obj(path):
                 idx = [int(x.split("/")[0]) - 1 for x in p[1:]]
                 for k in range(1, len(idx) - 1):
                     F.append((idx[0], idx[k], idx[k + 1]))
-    return V, F
+    return np.array(V, dtype=np.float64), np.array(F, dtype=np.int32)
 
 
 def subdivide(V, F):
@@ -105,7 +106,6 @@ def bunny_levels(levels, tmp, first=0):
     """Yields (label, path) for assets/bunny.obj subdivided first..levels times (3.7k faces times
     4^level: level 6 is 15M), written as binary PLY; each is removed once measured."""
     V, F = read_obj(os.path.join(ROOT, "assets", "bunny.obj"))
-    V, F = np.array(V, dtype=np.float64), np.array(F, dtype=np.int32)
     for level in range(levels + 1):
         if level > 0:
             V, F = subdivide(V, F)
