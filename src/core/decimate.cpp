@@ -36,11 +36,10 @@
 #include <queue>
 
 #include "core/cage_halves.h"
+#include "core/collapse_mesh.h"
 #include "core/collapse_placement.h"
 #include "core/edge_table.h"
-#include "core/face_tree.h"
 #include "core/geometry.h"
-#include "core/stamp_marks.h"
 
 namespace autocage {
 
@@ -60,27 +59,18 @@ constexpr double kSplitShare = 0.9;
 class Decimator {
  public:
   Decimator(const Mesh& cage, const DecimateOptions& options)
-      : V_(cage.V),
-        F_(cage.F),
-        alive_(cage.F.size(), 1),
-        vf_(vertex_faces(cage)),
+      : cage_(cage),
         version_(cage.V.size(), 0),
-        vertex_alive_(cage.V.size(), 1),
-        face_count_(static_cast<int>(cage.F.size())),
         options_(options),
-        link_marks_(cage.V.size()),
-        set_marks_(cage.V.size()),
-        seen_marks_(cage.V.size()),
-        fan_marks_(cage.F.size()),
         parked_at_(cage.V.size()),
         face_version_(cage.F.size(), 0),
         priced_all_at_(cage.V.size(), -1) {
     scale_ = bounding_box(cage.V).diagonal();
     tan_min_angle_ = std::tan(std::clamp(options_.min_angle_deg, 0.0, 89.0) * M_PI / 180.0);
-    face_plane_.resize(F_.size());
-    has_plane_.resize(F_.size());
-    for (size_t f = 0; f < F_.size(); ++f) set_face_plane(static_cast<int>(f));
-    rebuild_tree();
+    face_plane_.resize(cage_.F.size());
+    has_plane_.resize(cage_.F.size());
+    for (size_t f = 0; f < cage_.F.size(); ++f) set_face_plane(static_cast<int>(f));
+    cage_.rebuild_tree();
   }
 
   // Collapses may only move and join vertices strictly inside `region` (see decimate_cage).
@@ -90,7 +80,8 @@ class Decimator {
   // not already in a parallel region), queued in order.
   void start() {
     started_ = true;
-    const std::vector<std::array<int, 2>> edges = edge_table(F_, static_cast<int>(V_.size())).edges;
+    const std::vector<std::array<int, 2>> edges =
+        edge_table(cage_.F, static_cast<int>(cage_.V.size())).edges;
     std::vector<Entry> storage;
     storage.reserve(4 * edges.size());
     queue_ = std::priority_queue<Entry>(std::less<Entry>(), std::move(storage));
@@ -112,10 +103,10 @@ class Decimator {
   int collapse_until(int stop, int most) {
     if (!started_) start();
     int made = 0;
-    while (made < most && face_count_ > stop && !queue_.empty()) {
+    while (made < most && cage_.face_count > stop && !queue_.empty()) {
       const Entry e = queue_.top();
       queue_.pop();
-      if (!vertex_alive_[e.u] || !vertex_alive_[e.v]) continue;  // the edge is gone
+      if (!cage_.vertex_alive[e.u] || !cage_.vertex_alive[e.v]) continue;  // the edge is gone
       if (version_[e.u] != e.version_u || version_[e.v] != e.version_v) {
         // Its neighbourhood changed since it was priced: price it again, put it back, unless a
         // newer entry replaced it when all edges at one of its ends were priced.
@@ -130,7 +121,7 @@ class Decimator {
       ++made;
       ++stats_.collapses;
       stats_.added_volume += e.cost;
-      if (face_count_ <= tree_faces_ / 2) rebuild_tree();
+      if (cage_.face_count <= cage_.tree_faces / 2) cage_.rebuild_tree();
     }
     return made;
   }
@@ -145,7 +136,7 @@ class Decimator {
     while (static_cast<int>(out.size()) < most && !queue.empty()) {
       const Entry e = queue.top();
       queue.pop();
-      if (!vertex_alive_[e.u] || !vertex_alive_[e.v]) continue;
+      if (!cage_.vertex_alive[e.u] || !cage_.vertex_alive[e.v]) continue;
       if (version_[e.u] != e.version_u || version_[e.v] != e.version_v) {
         if (e.epoch >= priced_all_at_[e.u] && e.epoch >= priced_all_at_[e.v]) {
           const Pricing p = price(e.u, e.v, scratch);
@@ -153,7 +144,7 @@ class Decimator {
         }
         continue;
       }
-      out.push_back({V_[e.u], V_[e.v], e.w, e.cost});
+      out.push_back({cage_.V[e.u], cage_.V[e.v], e.w, e.cost});
     }
     return out;
   }
@@ -163,39 +154,21 @@ class Decimator {
     Scratch scratch;
     const Pricing p = price(u, v, scratch);
     if (!p.queue) return std::nullopt;
-    return QueuedCollapse{V_[u], V_[v], p.entry.w, p.entry.cost};
+    return QueuedCollapse{cage_.V[u], cage_.V[v], p.entry.w, p.entry.cost};
   }
 
   // No collapse is left to make toward `stop` faces.
-  bool finished(int stop) const { return started_ && (face_count_ <= stop || queue_.empty()); }
-  int face_count() const { return face_count_; }
+  bool finished(int stop) const { return started_ && (cage_.face_count <= stop || queue_.empty()); }
+  int face_count() const { return cage_.face_count; }
   const DecimateStats& stats() const { return stats_; }
-  Mesh mesh() const { return compact(); }
+  Mesh mesh() const { return cage_.compact(); }
 
   // The cage that decimators `below` and `above`, run on copies of `cage` restricted to the two
   // sides of a plane, leave together: each side's vertices and faces as its decimator left them.
   // A face one side changed had all its vertices inside that side's region, so the other side
   // left it as it was.
   static Mesh join(const Mesh& cage, const Decimator& below, const Decimator& above) {
-    Mesh m;
-    std::vector<int> remap(cage.V.size(), -1);
-    for (size_t f = 0; f < cage.F.size(); ++f) {
-      const bool by_below = !below.alive_[f] || below.F_[f] != cage.F[f];
-      const Decimator& side = by_below ? below : above;
-      if (!side.alive_[f]) continue;
-      Tri t;
-      for (int k = 0; k < 3; ++k) {
-        const int x = side.F_[f][k];
-        int& r = remap[x];
-        if (r < 0) {
-          r = static_cast<int>(m.V.size());
-          m.V.push_back(below.region_.holds(cage.V[x]) ? below.V_[x] : above.V_[x]);
-        }
-        t[k] = r;
-      }
-      m.F.push_back(t);
-    }
-    return m;
+    return CollapseMesh(cage, below.cage_, above.cage_, above.region_).compact();
   }
 
  private:
@@ -209,12 +182,10 @@ class Decimator {
     bool operator<(const Entry& o) const { return cost > o.cost; }  // min-heap
   };
 
-  static bool has(const Tri& t, int x) { return t[0] == x || t[1] == x || t[2] == x; }
-
   // The plane of face f (unit outward normal), kept for pricing; none for a degenerate face.
   void set_face_plane(int f) {
-    const Tri& t = F_[f];
-    const Vec3 &a = V_[t[0]], &b = V_[t[1]], &c = V_[t[2]];
+    const Tri& t = cage_.F[f];
+    const Vec3 &a = cage_.V[t[0]], &b = cage_.V[t[1]], &c = cage_.V[t[2]];
     const Vec3 n = (b - a).cross(c - a);
     const double len = n.norm();
     has_plane_[f] = len > 0;
@@ -224,52 +195,6 @@ class Decimator {
     }
   }
 
-  void rebuild_tree() {
-    std::vector<Aabb> boxes(F_.size());
-    for (size_t f = 0; f < F_.size(); ++f) {
-      if (alive_[f]) boxes[f] = triangle_box(V_[F_[f][0]], V_[F_[f][1]], V_[F_[f][2]]);
-    }
-    tree_.build(boxes, alive_);
-    tree_faces_ = face_count_;
-  }
-
-  // The faces around u or v, once each, into `around`, and the two faces on edge (u, v) into
-  // `shared`; false if the edge is not on exactly two faces.
-  bool gather(int u, int v, std::vector<int>& around, int (&shared)[2]) const {
-    around.clear();
-    int n_shared = 0;
-    for (int f : vf_[u]) {
-      around.push_back(f);
-      if (has(F_[f], v)) {
-        if (n_shared == 2) return false;
-        shared[n_shared++] = f;
-      }
-    }
-    if (n_shared != 2) return false;
-    for (int f : vf_[v]) {
-      if (!has(F_[f], u)) around.push_back(f);
-    }
-    return true;
-  }
-
-  // The link condition: u and v have exactly the two opposite vertices as common neighbours.
-  // Costs are computed without it: it only decides at collapse time, and the edge is tried again
-  // when its neighbourhood changes.
-  bool link_holds(int u, int v) {
-    link_marks_.clear();
-    for (int f : vf_[u]) {
-      for (int x : F_[f]) link_marks_.set(x);
-    }
-    seen_marks_.clear();
-    int common = 0;
-    for (int f : vf_[v]) {
-      for (int x : F_[f]) {
-        if (x != u && x != v && link_marks_.test(x) && !seen_marks_.test_and_set(x)) ++common;
-      }
-    }
-    return common == 2 && face_count_ > 4;
-  }
-
   // Do `faces` all lie in one axis-aligned plane through p, all facing the same way? Exact
   // coordinate equality: a midpoint of two of their vertices lies exactly in the plane too.
   bool in_one_plane(const std::vector<int>& faces, const Vec3& p) const {
@@ -277,8 +202,8 @@ class Decimator {
       int sign = 0;
       bool flat = true;
       for (int f : faces) {
-        const Tri& t = F_[f];
-        const Vec3 &a = V_[t[0]], &b = V_[t[1]], &c = V_[t[2]];
+        const Tri& t = cage_.F[f];
+        const Vec3 &a = cage_.V[t[0]], &b = cage_.V[t[1]], &c = cage_.V[t[2]];
         if (a[k] != p[k] || b[k] != p[k] || c[k] != p[k]) {
           flat = false;
           break;
@@ -321,8 +246,8 @@ class Decimator {
       Parked& p = parked_[record];
       if (p.done) continue;
       p.done = true;
-      if (!price || !vertex_alive_[p.u] || !vertex_alive_[p.v]) continue;
-      if (p.proof_f >= 0 && alive_[p.proof_f] && alive_[p.proof_g] &&
+      if (!price || !cage_.vertex_alive[p.u] || !cage_.vertex_alive[p.v]) continue;
+      if (p.proof_f >= 0 && cage_.alive[p.proof_f] && cage_.alive[p.proof_g] &&
           face_version_[p.proof_f] == p.version_f && face_version_[p.proof_g] == p.version_g) {
         park(p.u, p.v, p.proof_f, p.proof_g);  // p may move: parked_ grows
         continue;
@@ -371,10 +296,10 @@ class Decimator {
       out.proof_g = g;
       return out;
     };
-    if (!region_.holds(V_[u]) || !region_.holds(V_[v])) return out;
-    if (!gather(u, v, s.around, s.shared)) return out;
-    const Vec3 mid = 0.5 * (V_[u] + V_[v]);
-    if (in_one_plane(s.around, V_[u])) {
+    if (!region_.holds(cage_.V[u]) || !region_.holds(cage_.V[v])) return out;
+    if (!cage_.gather(u, v, s.around, s.shared)) return out;
+    const Vec3 mid = 0.5 * (cage_.V[u] + cage_.V[v]);
+    if (in_one_plane(s.around, cage_.V[u])) {
       // The linear program's answer on a single plane: the volume is the same everywhere on it
       // (zero added), and ties go to the midpoint.
       return queue(0.0, mid, true);
@@ -384,10 +309,10 @@ class Decimator {
     Vec3 g;  // gradient of the volume in w
     double old_volume_part;
     collapse_program(
-        V_, F_, s.around, s.shared, u, v, mid, scale_,
+        cage_.V, cage_.F, s.around, s.shared, u, v, mid, scale_,
         [&](int f) { return has_plane_[f] ? &face_plane_[f] : nullptr; }, planes, plane_faces, g,
         old_volume_part);
-    const double edge = (V_[u] - V_[v]).norm();
+    const double edge = (cage_.V[u] - cage_.V[v]).norm();
     const double scale = std::max(edge, 1e-12 * scale_);
     // Two planes facing apart leave nothing outside both: with n_j ~ -n_i, n_i . w >= d_i and
     // n_j . w >= d_j need d_i - n_i . mid <= -(d_j - n_j . mid) up to the placement's tolerance
@@ -403,57 +328,47 @@ class Decimator {
         }
       }
     }
-    const Vec3 fallbacks[3] = {V_[u], V_[v], mid};
+    const Vec3 fallbacks[3] = {cage_.V[u], cage_.V[v], mid};
     const CollapsePlacement c = solve_collapse_placement(planes, g, mid, scale, fallbacks, s.tight);
     if (!c.feasible) return out;
     const double added = g.dot(c.w - mid) - old_volume_part;
     // A half-edge collapse (w at one end) whose other end's faces lie in one axis-aligned plane
     // leaves the surface as it was, as a flat star does (see collapse()): the other end's disk is
     // refanned from a point of its boundary.
-    const bool at_u = c.w == V_[u], at_v = c.w == V_[v];
-    const bool flat =
-        (at_u && in_one_plane(vf_[v], V_[v])) || (at_v && in_one_plane(vf_[u], V_[u]));
+    const bool at_u = c.w == cage_.V[u], at_v = c.w == cage_.V[v];
+    const bool flat = (at_u && in_one_plane(cage_.vf[v], cage_.V[v])) ||
+                      (at_v && in_one_plane(cage_.vf[u], cage_.V[u]));
     return queue(std::max(0.0, added), c.w, flat);
   }
 
   bool collapse(int u, int v, const Vec3& w, bool flat) {
-    if (!gather(u, v, around_, shared_) || !link_holds(u, v)) return false;
+    // The link condition decides here only: the edge is tried again when its neighbourhood
+    // changes.
+    if (!cage_.gather(u, v, around_, shared_) || !cage_.link_holds(u, v)) return false;
     if (!region_.holds(w)) return false;
     for (int f : around_) {
-      for (int x : F_[f]) {
-        if (!region_.holds(V_[x])) return false;
+      for (int x : cage_.F[f]) {
+        if (!region_.holds(cage_.V[x])) return false;
       }
     }
-    // The new fan: every face around u or v but the two on the edge, with v renamed u and u at w.
-    fan_.clear();
-    fan_marks_.clear();
-    fan_marks_.set(shared_[0]);
-    fan_marks_.set(shared_[1]);
-    for (int f : around_) {
-      if (f == shared_[0] || f == shared_[1]) continue;
-      Tri t = F_[f];
-      for (int& x : t) {
-        if (x == v) x = u;
-      }
-      fan_.push_back({f, t});
-      fan_marks_.set(f);
-    }
-    const Vec3 old_u = V_[u];
-    V_[u] = w;
+    // The new fan, with u at w.
+    cage_.build_fan(u, v, around_, shared_, fan_);
+    const Vec3 old_u = cage_.V[u];
+    cage_.V[u] = w;
     auto refuse = [&](int& reason) {
-      V_[u] = old_u;
+      cage_.V[u] = old_u;
       ++reason;
       return false;
     };
     for (const auto& [f, t] : fan_) {
-      const Tri& old = F_[f];
-      const Vec3 n_new = (V_[t[1]] - V_[t[0]]).cross(V_[t[2]] - V_[t[0]]);
-      const Vec3& a0 = old[0] == u ? old_u : V_[old[0]];
-      const Vec3& a1 = old[1] == u ? old_u : V_[old[1]];
-      const Vec3& a2 = old[2] == u ? old_u : V_[old[2]];
+      const Tri& old = cage_.F[f];
+      const Vec3 n_new = (cage_.V[t[1]] - cage_.V[t[0]]).cross(cage_.V[t[2]] - cage_.V[t[0]]);
+      const Vec3& a0 = old[0] == u ? old_u : cage_.V[old[0]];
+      const Vec3& a1 = old[1] == u ? old_u : cage_.V[old[1]];
+      const Vec3& a2 = old[2] == u ? old_u : cage_.V[old[2]];
       const Vec3 n_old = (a1 - a0).cross(a2 - a0);
       if (n_new.dot(n_old) <= 0) return refuse(stats_.refused_shape);
-      if (has_angle_below(V_[t[0]], V_[t[1]], V_[t[2]], tan_min_angle_)) {
+      if (has_angle_below(cage_.V[t[0]], cage_.V[t[1]], cage_.V[t[2]], tan_min_angle_)) {
         return refuse(stats_.refused_shape);
       }
     }
@@ -471,24 +386,25 @@ class Decimator {
       fan_boxes_.clear();
       Aabb fan_box;
       for (const auto& [f, t] : fan_) {
-        fan_boxes_.push_back(triangle_box(V_[t[0]], V_[t[1]], V_[t[2]]));
+        fan_boxes_.push_back(triangle_box(cage_.V[t[0]], cage_.V[t[1]], cage_.V[t[2]]));
         fan_box.extend(fan_boxes_.back());
       }
       for (size_t i = 0; i < fan_.size(); ++i) {
         for (size_t j = i + 1; j < fan_.size(); ++j) {
           if (overlap(fan_boxes_[i], fan_boxes_[j]) &&
-              mesh_faces_conflict(V_, fan_[i].second, fan_[j].second)) {
+              mesh_faces_conflict(cage_.V, fan_[i].second, fan_[j].second)) {
             return refuse(stats_.refused_crossing);
           }
         }
       }
       // Faces beyond the star have not moved, so the tree's boxes hold them; one query for the
       // whole fan, then each fan face against what its own box meets.
-      const bool crossing = tree_.any_of(fan_box, [&](int g) {
-        if (fan_marks_.test(g)) return false;
-        const Aabb& box = tree_.box(g);
+      const bool crossing = cage_.tree.any_of(fan_box, [&](int g) {
+        if (cage_.in_star(g)) return false;
+        const Aabb& box = cage_.tree.box(g);
         for (size_t i = 0; i < fan_.size(); ++i) {
-          if (overlap(fan_boxes_[i], box) && mesh_faces_conflict(V_, fan_[i].second, F_[g])) {
+          if (overlap(fan_boxes_[i], box) &&
+              mesh_faces_conflict(cage_.V, fan_[i].second, cage_.F[g])) {
             return true;
           }
         }
@@ -505,53 +421,25 @@ class Decimator {
   // their older entries; the ring's other edges are marked stale by their vertices' versions and
   // priced again when they come up; parked edges there are queued again.
   void commit(int u, int v) {
-    for (int s : shared_) {
-      alive_[s] = 0;
-      for (int x : F_[s]) {
-        auto& list = vf_[x];
-        list.erase(std::find(list.begin(), list.end(), s));
-      }
-    }
-    face_count_ -= 2;
+    cage_.apply(u, v, shared_, fan_);
     for (const auto& [f, t] : fan_) {
-      F_[f] = t;
-      tree_.set_box(f, triangle_box(V_[t[0]], V_[t[1]], V_[t[2]]));
       ++face_version_[f];
       set_face_plane(f);
     }
-    // The faces left around v all become u's (none of them had u: those were the shared two).
-    vf_[u].insert(vf_[u].end(), vf_[v].begin(), vf_[v].end());
-    vf_[v].clear();
-    vertex_alive_[v] = 0;
-    ring_.clear();
-    set_marks_.clear();
-    set_marks_.set(u);
-    ring_.push_back(u);
-    for (int f : vf_[u]) {
-      for (int x : F_[f]) {
-        if (!set_marks_.test_and_set(x)) ring_.push_back(x);
-      }
-    }
+    cage_.ring(u, ring_);
+    ++version_[u];
     for (int x : ring_) ++version_[x];
     // The edges at u change most: price them all now (their older entries are superseded, their
     // parked records dropped). The ring's other edges wait until they come up.
     ++epoch_;
     priced_all_at_[u] = epoch_;
     unpark(u, false);
-    for (size_t i = 1; i < ring_.size(); ++i) unpark(ring_[i], true);
-    for (size_t i = 1; i < ring_.size(); ++i) push(u, ring_[i]);
+    for (int x : ring_) unpark(x, true);
+    for (int x : ring_) push(u, x);
   }
 
-  Mesh compact() const { return live_mesh(V_, F_, alive_); }
-
-  // The cage being collapsed: faces keep their index, dead ones are flagged.
-  std::vector<Vec3> V_;
-  std::vector<Tri> F_;
-  std::vector<char> alive_;
-  std::vector<std::vector<int>> vf_;  // live faces around each vertex
-  std::vector<int> version_;          // bumped whenever a vertex's star changes
-  std::vector<char> vertex_alive_;
-  int face_count_ = 0;
+  CollapseMesh cage_;         // the cage being collapsed
+  std::vector<int> version_;  // bumped whenever a vertex's star changes
 
   DecimateOptions options_;
   Region region_;
@@ -561,18 +449,13 @@ class Decimator {
   std::priority_queue<Entry> queue_;
   DecimateStats stats_;
 
-  FaceTree tree_;
-  int tree_faces_ = 0;  // live faces when the tree was built
-
   // Scratch, reused by every push and collapse.
   std::vector<int> around_;
   int shared_[2] = {-1, -1};
   Scratch scratch_;
-  std::vector<std::pair<int, Tri>> fan_;
+  std::vector<FanFace> fan_;
   std::vector<Aabb> fan_boxes_;
-  std::vector<int> ring_, unparking_;
-
-  Marks link_marks_, set_marks_, seen_marks_, fan_marks_;
+  std::vector<int> ring_, unparking_;  // the ring around u but u; parked records being queued
 
   struct Parked {
     int u, v;

@@ -61,11 +61,10 @@
 #include <queue>
 
 #include "core/cage_halves.h"
+#include "core/collapse_mesh.h"
 #include "core/collapse_placement.h"
-#include "core/face_tree.h"
 #include "core/geometry.h"
 #include "core/model_pieces.h"
-#include "core/stamp_marks.h"
 
 namespace autocage {
 
@@ -273,34 +272,26 @@ class Collapser {
             const ModelDecimateOptions& options, double diagonal)
       : model_(&model),
         pieces_(std::move(pieces)),
-        V_(cage.V),
-        F_(cage.F),
-        alive_(cage.F.size(), 1),
-        vf_(vertex_faces(cage)),
+        cage_(cage),
         version_(cage.V.size(), 0),
-        vertex_alive_(cage.V.size(), 1),
         lift_(cage.V.size(), 0.0),
-        face_count_(static_cast<int>(cage.F.size())),
         options_(options),
-        link_marks_(cage.V.size()),
-        seen_marks_(cage.V.size()),
-        fan_marks_(cage.F.size()),
         parked_at_(cage.V.size()) {
     origin_ = model.bounds().center();
     clearance_ = options.clearance * diagonal;
     target_ = (options.target > 0 ? options.target : 2 * options.clearance) * diagonal;
     scale_ = bounding_box(cage.V).diagonal();
     tan_min_angle_ = std::tan(std::clamp(options.min_angle_deg, 0.0, 89.0) * M_PI / 180.0);
-    rebuild_tree();
+    cage_.rebuild_tree();
     set_quadrics();
-    rebuild_tree();
+    cage_.rebuild_tree();
     requeue_all();
   }
 
   // A copy kept to `region`: it collapses only edges whose stars lie inside it, to places inside.
   Collapser(const Collapser& whole, const Region& region) : Collapser(whole) {
     region_ = region;
-    rebuild_tree();  // the copy's own, over its own faces
+    cage_.rebuild_tree();  // the copy's own, over its own faces
     requeue_all();
   }
 
@@ -309,65 +300,33 @@ class Collapser {
   // faces as its collapser left them. A face one half changed had all its vertices inside that
   // half, so the other half left it as it was.
   Collapser(const Mesh& cage, const Collapser& a, const Collapser& b) : Collapser(a) {
-    for (size_t x = 0; x < V_.size(); ++x) {
+    cage_ = CollapseMesh(cage, a.cage_, b.cage_, b.region_);
+    for (size_t x = 0; x < cage_.V.size(); ++x) {
       if (!b.region_.holds(cage.V[x])) continue;
-      V_[x] = b.V_[x];
-      vertex_alive_[x] = b.vertex_alive_[x];
       Q_[x] = b.Q_[x];
       lift_[x] = b.lift_[x];
       distance_[x] = b.distance_[x];
       face_of_[x] = b.face_of_[x];
     }
-    face_count_ = 0;
-    for (size_t f = 0; f < F_.size(); ++f) {
-      const bool by_a = !a.alive_[f] || a.F_[f] != cage.F[f];
-      const Collapser& side = by_a ? a : b;
-      alive_[f] = side.alive_[f];
-      F_[f] = side.F_[f];
-      face_count_ += alive_[f];
-    }
-    for (auto& list : vf_) list.clear();
-    for (size_t f = 0; f < F_.size(); ++f) {
-      if (!alive_[f]) continue;
-      for (int x : F_[f]) vf_[x].push_back(static_cast<int>(f));
-    }
     std::fill(version_.begin(), version_.end(), 0);
     region_ = Region{};
     add_stats(stats_, b.stats_);
-    rebuild_tree();
+    cage_.rebuild_tree();
     requeue_all();
   }
 
   // The cage that collapsers `a` and `b` leave together, as above, without the bookkeeping.
   static Mesh joined_mesh(const Mesh& cage, const Collapser& a, const Collapser& b) {
-    Mesh m;
-    std::vector<int> remap(cage.V.size(), -1);
-    for (size_t f = 0; f < cage.F.size(); ++f) {
-      const bool by_a = !a.alive_[f] || a.F_[f] != cage.F[f];
-      const Collapser& side = by_a ? a : b;
-      if (!side.alive_[f]) continue;
-      Tri t;
-      for (int k = 0; k < 3; ++k) {
-        const int x = side.F_[f][k];
-        int& r = remap[x];
-        if (r < 0) {
-          r = static_cast<int>(m.V.size());
-          m.V.push_back(b.region_.holds(cage.V[x]) ? b.V_[x] : a.V_[x]);
-        }
-        t[k] = r;
-      }
-      m.F.push_back(t);
-    }
-    return m;
+    return CollapseMesh(cage, a.cage_, b.cage_, b.region_).compact();
   }
 
   bool done() const { return done(options_.faces); }
   // At most `stop` faces are left, or nothing can collapse (a collapser kept to a region stops
   // when its queue runs out; the whole cage's goes unbounded first).
   bool done(int stop) const {
-    return face_count_ <= stop || (queue_.empty() && (unbounded_ || region_.axis >= 0));
+    return cage_.face_count <= stop || (queue_.empty() && (unbounded_ || region_.axis >= 0));
   }
-  int faces() const { return face_count_; }
+  int faces() const { return cage_.face_count; }
   const ModelDecimateStats& stats() const { return stats_; }
 
   // Collapses cheapest first until at most `stop` faces are left or nothing can collapse, at
@@ -384,35 +343,18 @@ class Collapser {
       }
       const Entry e = queue_.top();
       queue_.pop();
-      if (!vertex_alive_[e.u] || !vertex_alive_[e.v]) continue;
+      if (!cage_.vertex_alive[e.u] || !cage_.vertex_alive[e.v]) continue;
       if (version_[e.u] != e.version_u || version_[e.v] != e.version_v) continue;
       if (!in_region(e.u, e.v)) continue;
       if (attempt(e)) {
         ++made;
-        if (face_count_ <= tree_faces_ / 2) rebuild_tree();
+        if (cage_.face_count <= cage_.tree_faces / 2) cage_.rebuild_tree();
       }
     }
     return made;
   }
 
-  Mesh mesh() const {
-    Mesh m;
-    std::vector<int> remap(V_.size(), -1);
-    for (size_t f = 0; f < F_.size(); ++f) {
-      if (!alive_[f]) continue;
-      Tri t;
-      for (int k = 0; k < 3; ++k) {
-        int& r = remap[F_[f][k]];
-        if (r < 0) {
-          r = static_cast<int>(m.V.size());
-          m.V.push_back(V_[F_[f][k]]);
-        }
-        t[k] = r;
-      }
-      m.F.push_back(t);
-    }
-    return m;
-  }
+  Mesh mesh() const { return cage_.compact(); }
 
  private:
   struct Entry {
@@ -436,8 +378,6 @@ class Collapser {
     Base base;
     bool hull() const { return base == Base::Hull; }
   };
-
-  static bool has(const Tri& t, int x) { return t[0] == x || t[1] == x || t[2] == x; }
 
   // The model's nearest point to p, knowing that the model is at most `bound` away (the distance
   // is 1-Lipschitz: a point's bound is a nearby point's distance plus the way there, or its
@@ -463,15 +403,15 @@ class Collapser {
   // Each vertex's quadric: the plane tangent to the offset surface at the target distance, on the
   // line from the vertex to its nearest model point, weighted by a third of its faces' area.
   void set_quadrics() {
-    const int n = static_cast<int>(V_.size());
+    const int n = static_cast<int>(cage_.V.size());
     Q_.assign(n, Quadric{});
     distance_.assign(n, 0.0);
     face_of_.assign(n, -1);
     std::vector<double> area(n, 0.0);
     std::vector<Vec3> normal(n, Vec3::Zero());
     std::vector<Vec3> goal(n, Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
-    for (const Tri& t : F_) {
-      const Vec3 c = (V_[t[1]] - V_[t[0]]).cross(V_[t[2]] - V_[t[0]]);
+    for (const Tri& t : cage_.F) {
+      const Vec3 c = (cage_.V[t[1]] - cage_.V[t[0]]).cross(cage_.V[t[2]] - cage_.V[t[0]]);
       for (int x : t) {
         area[x] += c.norm() / 6;
         normal[x] += c;
@@ -479,9 +419,9 @@ class Collapser {
     }
 #pragma omp parallel for schedule(dynamic, 64)
     for (int x = 0; x < n; ++x) {
-      if (vf_[x].empty()) continue;
-      const TriangleBvh::Closest c = model_->closest_point(V_[x]);
-      Vec3 dir = V_[x] - c.point;
+      if (cage_.vf[x].empty()) continue;
+      const TriangleBvh::Closest c = model_->closest_point(cage_.V[x]);
+      Vec3 dir = cage_.V[x] - c.point;
       const double d = dir.norm();
       distance_[x] = d;
       face_of_[x] = c.face;
@@ -490,7 +430,7 @@ class Collapser {
         if (!(dir.norm() > 0)) continue;
       }
       dir.normalize();
-      const Vec3 foot = c.face < 0 ? V_[x] : c.point;
+      const Vec3 foot = c.face < 0 ? cage_.V[x] : c.point;
       Q_[x] = Quadric::plane(dir, dir.dot(foot - origin_) + target_, area[x]);
       if (c.face >= 0) goal[x] = foot + target_ * dir;
     }
@@ -504,32 +444,28 @@ class Collapser {
   // is, its star standing for both the old faces and the new fan. (Moving a vertex toward its
   // nearest model point keeps that point its nearest: the quadric's plane stays.)
   void settle_on_target(const std::vector<Vec3>& goal) {
-    for (size_t i = 0; i < V_.size(); ++i) {
+    for (size_t i = 0; i < cage_.V.size(); ++i) {
       const int x = static_cast<int>(i);
-      if (vf_[x].empty() || !goal[x].allFinite() || !(distance_[x] > target_ * (1 + 1e-6))) {
+      if (cage_.vf[x].empty() || !goal[x].allFinite() || !(distance_[x] > target_ * (1 + 1e-6))) {
         continue;
       }
-      around_ = vf_[x];
+      around_ = cage_.vf[x];
       fan_u_ = x;
       fan_.clear();
-      fan_marks_.clear();
-      for (int f : around_) {
-        fan_.push_back({f, F_[f]});
-        fan_marks_.set(f);
-      }
+      for (int f : around_) fan_.push_back({f, cage_.F[f]});
+      cage_.mark_star(around_);
       set_up();
       hot_ = 0;
-      const Vec3 old = V_[x];
+      const Vec3 old = cage_.V[x];
       for (double t : {1.0, 0.5}) {
-        V_[x] = old + t * (goal[x] - old);
+        cage_.V[x] = old + t * (goal[x] - old);
         if (test_fan(x, old, false, false) == Refusal::None) {
           distance_[x] = fan_u_distance_;
           face_of_[x] = fan_u_face_;
-          for (int f : around_)
-            tree_.set_box(f, triangle_box(V_[F_[f][0]], V_[F_[f][1]], V_[F_[f][2]]));
+          for (int f : around_) cage_.update_box(f);
           break;
         }
-        V_[x] = old;
+        cage_.V[x] = old;
       }
     }
   }
@@ -544,7 +480,7 @@ class Collapser {
     const long total = static_cast<long>(model.F.size());
     const long stride = std::max(1L, total / kMostModelPlanes);
     const long count = (total + stride - 1) / stride;
-    const VertexGrid grid(V_, vf_);
+    const VertexGrid grid(cage_.V, cage_.vf);
     std::vector<int> owner(count, -1);
     std::vector<Quadric> plane(count);
 #pragma omp parallel for schedule(static)
@@ -555,10 +491,10 @@ class Collapser {
       const double twice_area = n.norm();
       if (!(twice_area > 0)) continue;
       const Vec3 centre = (a + b + c) / 3;
-      const int x = grid.nearest(V_, centre);
+      const int x = grid.nearest(cage_.V, centre);
       if (x < 0) continue;
       n /= twice_area;
-      if (n.dot(V_[x] - centre) < 0) n = -n;
+      if (n.dot(cage_.V[x] - centre) < 0) n = -n;
       owner[i] = x;
       plane[i] = Quadric::plane(n, n.dot(centre - origin_) + target_,
                                 0.5 * twice_area * static_cast<double>(stride));
@@ -566,15 +502,6 @@ class Collapser {
     for (long i = 0; i < count; ++i) {
       if (owner[i] >= 0) Q_[owner[i]] += plane[i];
     }
-  }
-
-  void rebuild_tree() {
-    std::vector<Aabb> boxes(F_.size());
-    for (size_t f = 0; f < F_.size(); ++f) {
-      if (alive_[f]) boxes[f] = triangle_box(V_[F_[f][0]], V_[F_[f][1]], V_[F_[f][2]]);
-    }
-    tree_.build(boxes, alive_);
-    tree_faces_ = face_count_;
   }
 
   Quadric sum(int u, int v) const {
@@ -586,9 +513,9 @@ class Collapser {
   // Where the quadric's minimum with its planes moved out by `lift` is, moved back to within
   // reach of the edge's midpoint.
   Vec3 within_reach(const Minimum& minimum, double lift, int u, int v) const {
-    const Vec3 mid = 0.5 * (V_[u] + V_[v]) - origin_;
+    const Vec3 mid = 0.5 * (cage_.V[u] + cage_.V[v]) - origin_;
     Vec3 w = minimum.at(lift);
-    const double reach = options_.reach * (V_[u] - V_[v]).norm();
+    const double reach = options_.reach * (cage_.V[u] - cage_.V[v]).norm();
     const double off = (w - mid).norm();
     if (off > reach) w = mid + (reach / off) * (w - mid);
     return w + origin_;
@@ -599,10 +526,10 @@ class Collapser {
 
   // Prices edge (u, v) at the quadric's minimum, lifted by start_lift(), and queues it.
   void push(int u, int v) {
-    if (!region_.holds(V_[u]) || !region_.holds(V_[v])) return;
+    if (!region_.holds(cage_.V[u]) || !region_.holds(cage_.V[v])) return;
     const Quadric q = sum(u, v);
     const double lift = start_lift(u, v);
-    const Vec3 w = within_reach(Minimum(q, 0.5 * (V_[u] + V_[v]) - origin_), lift, u, v);
+    const Vec3 w = within_reach(Minimum(q, 0.5 * (cage_.V[u] + cage_.V[v]) - origin_), lift, u, v);
     queue_.push({q.error(w - origin_), w, lift, u, v, version_[u], version_[v], false, false});
   }
 
@@ -612,56 +539,21 @@ class Collapser {
     parked_.clear();
     for (auto& list : parked_at_) list.clear();
     // Each edge of the closed, oriented cage runs once each way: taken where it runs upward.
-    for (size_t f = 0; f < F_.size(); ++f) {
-      if (!alive_[f]) continue;
+    for (size_t f = 0; f < cage_.F.size(); ++f) {
+      if (!cage_.alive[f]) continue;
       for (int k = 0; k < 3; ++k) {
-        const int a = F_[f][k], b = F_[f][(k + 1) % 3];
+        const int a = cage_.F[f][k], b = cage_.F[f][(k + 1) % 3];
         if (a < b) push(a, b);
       }
     }
-  }
-
-  // The faces around u or v, once each, into around_, and the two on edge (u, v) into shared_;
-  // false if the edge is not on exactly two faces.
-  bool gather(int u, int v) {
-    around_.clear();
-    int n_shared = 0;
-    for (int f : vf_[u]) {
-      around_.push_back(f);
-      if (has(F_[f], v)) {
-        if (n_shared == 2) return false;
-        shared_[n_shared++] = f;
-      }
-    }
-    if (n_shared != 2) return false;
-    for (int f : vf_[v]) {
-      if (!has(F_[f], u)) around_.push_back(f);
-    }
-    return true;
-  }
-
-  // The link condition: u and v have exactly the two opposite vertices as common neighbours.
-  bool link_holds(int u, int v) {
-    link_marks_.clear();
-    for (int f : vf_[u]) {
-      for (int x : F_[f]) link_marks_.set(x);
-    }
-    seen_marks_.clear();
-    int common = 0;
-    for (int f : vf_[v]) {
-      for (int x : F_[f]) {
-        if (x != u && x != v && link_marks_.test(x) && !seen_marks_.test_and_set(x)) ++common;
-      }
-    }
-    return common == 2 && face_count_ > 4;
   }
 
   // The star's normal (its faces' vector area, unit; zero if it has none) into up_.
   void set_up() {
     up_ = Vec3::Zero();
     for (int f : around_) {
-      const Tri& t = F_[f];
-      up_ += (V_[t[1]] - V_[t[0]]).cross(V_[t[2]] - V_[t[0]]);
+      const Tri& t = cage_.F[f];
+      up_ += (cage_.V[t[1]] - cage_.V[t[0]]).cross(cage_.V[t[2]] - cage_.V[t[0]]);
     }
     if (up_.norm() > 0) up_.normalize();
   }
@@ -671,8 +563,8 @@ class Collapser {
     const int u = e.u, v = e.v;
     quadric_ = sum(u, v);
     tries_.clear();
-    minimum_ = Minimum(quadric_, 0.5 * (V_[u] + V_[v]) - origin_);
-    const double edge = (V_[u] - V_[v]).norm();
+    minimum_ = Minimum(quadric_, 0.5 * (cage_.V[u] + cage_.V[v]) - origin_);
+    const double edge = (cage_.V[u] - cage_.V[v]).norm();
     const double most = unbounded_ ? 0.5 * edge + 0.5 * clearance_ : options_.max_lift * clearance_;
     for (double lift = e.lift;; lift = std::max(2 * lift, 0.5 * clearance_)) {
       tries_.push_back(lift == e.lift && !e.repriced ? Placement{e.cost, e.w, e.lift, Base::Minimum}
@@ -688,9 +580,11 @@ class Collapser {
   // resort: its linear program is solved only when every other placement was refused).
   bool hull_placement(int u, int v, Placement* p) const {
     Vec3 w;
-    if (!hull_collapse_point(V_, F_, around_, shared_, u, v, scale_, &w)) return false;
-    const double edge = (V_[u] - V_[v]).norm();
-    if (!unbounded_ && (w - 0.5 * (V_[u] + V_[v])).norm() > kHullReach * edge) return false;
+    if (!hull_collapse_point(cage_.V, cage_.F, around_, shared_, u, v, scale_, &w)) return false;
+    const double edge = (cage_.V[u] - cage_.V[v]).norm();
+    if (!unbounded_ && (w - 0.5 * (cage_.V[u] + cage_.V[v])).norm() > kHullReach * edge) {
+      return false;
+    }
     *p = {quadric_.error(w - origin_), w, 0.0, Base::Hull};
     return true;
   }
@@ -698,7 +592,7 @@ class Collapser {
   // A placement of the edge being tried (placements() set quadric_ and minimum_, attempt() up_).
   Placement placement(Base base, double lift, int u, int v) const {
     const Vec3 w = base == Base::Minimum ? within_reach(minimum_, lift, u, v)
-                                         : Vec3(0.5 * (V_[u] + V_[v]) + lift * up_);
+                                         : Vec3(0.5 * (cage_.V[u] + cage_.V[v]) + lift * up_);
     return {quadric_.error(w - origin_), w, lift, base};
   }
 
@@ -724,9 +618,9 @@ class Collapser {
   bool in_region(int u, int v) const {
     if (region_.axis < 0) return true;
     for (int end : {u, v}) {
-      for (int f : vf_[end]) {
-        for (int x : F_[f]) {
-          if (!region_.holds(V_[x])) return false;
+      for (int f : cage_.vf[end]) {
+        for (int x : cage_.F[f]) {
+          if (!region_.holds(cage_.V[x])) return false;
         }
       }
     }
@@ -735,7 +629,7 @@ class Collapser {
 
   bool attempt(const Entry& e) {
     const int u = e.u, v = e.v;
-    if (!gather(u, v) || !link_holds(u, v)) {
+    if (!cage_.gather(u, v, around_, shared_) || !cage_.link_holds(u, v)) {
       ++stats_.refused_link;
       park(u, v);
       return false;
@@ -744,8 +638,8 @@ class Collapser {
     // A placement found allowed before is tried first, the others only if it is refused now.
     // (The progressive hull's depends on the whole star, which may have changed: found again.)
     Vec3 again = e.w;
-    if (e.repriced &&
-        (!e.hull || hull_collapse_point(V_, F_, around_, shared_, u, v, scale_, &again))) {
+    if (e.repriced && (!e.hull || hull_collapse_point(cage_.V, cage_.F, around_, shared_, u, v,
+                                                      scale_, &again))) {
       ++stats_.attempts;
       const Refusal r = test(u, v, again, e.hull, false);
       if (r == Refusal::None) {
@@ -814,8 +708,8 @@ class Collapser {
   Refusal price_fan(int u, int v, Placement& p) {
     if (!region_.holds(p.w)) return Refusal::Shape;
     build_fan(u, v);
-    const Vec3 old_u = V_[u];
-    V_[u] = p.w;
+    const Vec3 old_u = cage_.V[u];
+    cage_.V[u] = p.w;
     Refusal r = Refusal::None;
     if (!fan_sound(u, old_u)) {
       r = Refusal::Shape;
@@ -824,7 +718,7 @@ class Collapser {
       measure_fan(u);
       p.cost += fan_cost();
     }
-    V_[u] = old_u;
+    cage_.V[u] = old_u;
     return r;
   }
 
@@ -859,19 +753,7 @@ class Collapser {
   // The fan of collapsing (u, v) (around_ and shared_ gathered) into fan_, its faces marked.
   void build_fan(int u, int v) {
     fan_u_ = u;
-    fan_.clear();
-    fan_marks_.clear();
-    fan_marks_.set(shared_[0]);
-    fan_marks_.set(shared_[1]);
-    for (int f : around_) {
-      if (f == shared_[0] || f == shared_[1]) continue;
-      Tri t = F_[f];
-      for (int& x : t) {
-        if (x == v) x = u;
-      }
-      fan_.push_back({f, t});
-      fan_marks_.set(f);
-    }
+    cage_.build_fan(u, v, around_, shared_, fan_);
   }
 
   // Tests collapsing (u, v) to w (around_, shared_ and up_ set); fills fan_ and, if allowed and
@@ -879,10 +761,10 @@ class Collapser {
   Refusal test(int u, int v, const Vec3& w, bool hull, bool measure = true) {
     if (!region_.holds(w)) return Refusal::Shape;
     build_fan(u, v);
-    const Vec3 old_u = V_[u];
-    V_[u] = w;
+    const Vec3 old_u = cage_.V[u];
+    cage_.V[u] = w;
     const Refusal r = test_fan(u, old_u, hull, measure);
-    V_[u] = old_u;
+    cage_.V[u] = old_u;
     return r;
   }
 
@@ -891,14 +773,16 @@ class Collapser {
   // is at its new place, old_u where it was.
   bool fan_sound(int u, const Vec3& old_u) const {
     for (const auto& [f, t] : fan_) {
-      const Tri& old = F_[f];
-      const Vec3 n_new = (V_[t[1]] - V_[t[0]]).cross(V_[t[2]] - V_[t[0]]);
-      const Vec3& a0 = old[0] == u ? old_u : V_[old[0]];
-      const Vec3& a1 = old[1] == u ? old_u : V_[old[1]];
-      const Vec3& a2 = old[2] == u ? old_u : V_[old[2]];
+      const Tri& old = cage_.F[f];
+      const Vec3 n_new = (cage_.V[t[1]] - cage_.V[t[0]]).cross(cage_.V[t[2]] - cage_.V[t[0]]);
+      const Vec3& a0 = old[0] == u ? old_u : cage_.V[old[0]];
+      const Vec3& a1 = old[1] == u ? old_u : cage_.V[old[1]];
+      const Vec3& a2 = old[2] == u ? old_u : cage_.V[old[2]];
       const Vec3 n_old = (a1 - a0).cross(a2 - a0);
       if (n_new.dot(n_old) <= 0 && n_new.dot(up_) <= 0) return false;
-      if (has_angle_below(V_[t[0]], V_[t[1]], V_[t[2]], tan_min_angle_)) return false;
+      if (has_angle_below(cage_.V[t[0]], cage_.V[t[1]], cage_.V[t[2]], tan_min_angle_)) {
+        return false;
+      }
     }
     return true;
   }
@@ -928,10 +812,10 @@ class Collapser {
       double nearest = std::numeric_limits<double>::infinity(), longest = 0;
       for (int j = 0; j < 3; ++j) {
         nearest = std::min(nearest, t[j] == u ? fan_u_distance_ : distance_[t[j]]);
-        longest = std::max(longest, (V_[t[j]] - V_[t[(j + 1) % 3]]).squaredNorm());
+        longest = std::max(longest, (cage_.V[t[j]] - cage_.V[t[(j + 1) % 3]]).squaredNorm());
       }
       if (nearest - std::sqrt(longest / 3) > clearance_ * (1 + 1e-9)) continue;
-      if (model_->triangle_within(V_[t[0]], V_[t[1]], V_[t[2]], clearance_)) {
+      if (model_->triangle_within(cage_.V[t[0]], cage_.V[t[1]], cage_.V[t[2]], clearance_)) {
         hot_ = k;
         return false;
       }
@@ -945,25 +829,26 @@ class Collapser {
     fan_planes_.clear();
     Aabb fan_box;
     for (const auto& [f, t] : fan_) {
-      fan_boxes_.push_back(triangle_box(V_[t[0]], V_[t[1]], V_[t[2]]));
+      fan_boxes_.push_back(triangle_box(cage_.V[t[0]], cage_.V[t[1]], cage_.V[t[2]]));
       fan_box.extend(fan_boxes_.back());
-      fan_planes_.emplace_back(V_[t[0]], V_[t[1]], V_[t[2]]);
+      fan_planes_.emplace_back(cage_.V[t[0]], cage_.V[t[1]], cage_.V[t[2]]);
     }
     for (size_t i = 0; i < fan_.size(); ++i) {
       for (size_t j = i + 1; j < fan_.size(); ++j) {
         if (overlap(fan_boxes_[i], fan_boxes_[j]) &&
-            mesh_faces_conflict(V_, fan_[i].second, fan_[j].second)) {
+            mesh_faces_conflict(cage_.V, fan_[i].second, fan_[j].second)) {
           return true;
         }
       }
     }
     // Faces beyond the star have not moved, so the tree's boxes hold them.
-    return tree_.any_of(fan_box, [&](int g) {
-      if (fan_marks_.test(g)) return false;
-      const Aabb& box = tree_.box(g);
+    return cage_.tree.any_of(fan_box, [&](int g) {
+      if (cage_.in_star(g)) return false;
+      const Aabb& box = cage_.tree.box(g);
       for (size_t i = 0; i < fan_.size(); ++i) {
-        if (overlap(fan_boxes_[i], box) && !fan_planes_[i].apart(V_, fan_[i].second, F_[g]) &&
-            mesh_faces_conflict(V_, fan_[i].second, F_[g])) {
+        if (overlap(fan_boxes_[i], box) &&
+            !fan_planes_[i].apart(cage_.V, fan_[i].second, cage_.F[g]) &&
+            mesh_faces_conflict(cage_.V, fan_[i].second, cage_.F[g])) {
           return true;
         }
       }
@@ -971,24 +856,25 @@ class Collapser {
     });
   }
 
-
   // Would a piece of the model change sides (see the top)? The old star has u at old_u.
   bool swept(int u, const Vec3& old_u) const {
     Aabb box;
     for (int f : around_) {
-      for (int x : F_[f]) box.extend(x == u ? old_u : V_[x]);
+      for (int x : cage_.F[f]) box.extend(x == u ? old_u : cage_.V[x]);
     }
-    box.extend(V_[u]);
+    box.extend(cage_.V[u]);
     const Mesh& model = model_->mesh();
-    auto at = [&](int x) -> const Vec3& { return x == u ? old_u : V_[x]; };
+    auto at = [&](int x) -> const Vec3& { return x == u ? old_u : cage_.V[x]; };
     return !pieces_->for_each_inside(box, [&](int vertex) {
       const Vec3& p = model.V[vertex];
       double sum = 0;
       for (int f : around_) {
-        const Tri& t = F_[f];
+        const Tri& t = cage_.F[f];
         sum += solid_angle(p, at(t[0]), at(t[1]), at(t[2]));
       }
-      for (const auto& [f, t] : fan_) sum -= solid_angle(p, V_[t[0]], V_[t[1]], V_[t[2]]);
+      for (const auto& [f, t] : fan_) {
+        sum -= solid_angle(p, cage_.V[t[0]], cage_.V[t[1]], cage_.V[t[2]]);
+      }
       return std::abs(sum) < 2 * M_PI;  // winding number 0, not +-1
     });
   }
@@ -997,7 +883,8 @@ class Collapser {
   // place (old_u: where it was).
   void measure_u(const Vec3& old_u) {
     const int u = fan_u_;
-    const TriangleBvh::Closest near_u = nearest(V_[u], distance_[u] + (V_[u] - old_u).norm());
+    const TriangleBvh::Closest near_u =
+        nearest(cage_.V[u], distance_[u] + (cage_.V[u] - old_u).norm());
     fan_u_distance_ = std::sqrt(near_u.distance_sq);
     fan_u_face_ = near_u.face;
   }
@@ -1010,10 +897,10 @@ class Collapser {
     for (const auto& [f, t] : fan_) {
       double corners = 0;
       for (int x : t) corners += x == u ? du : distance_[x];
-      const Vec3 centroid = (V_[t[0]] + V_[t[1]] + V_[t[2]]) / 3;
+      const Vec3 centroid = (cage_.V[t[0]] + cage_.V[t[1]] + cage_.V[t[2]]) / 3;
       const int x = t[0] == u ? t[1] : t[0];
-      double bound =
-          std::min(du + (centroid - V_[u]).norm(), distance_[x] + (centroid - V_[x]).norm());
+      double bound = std::min(du + (centroid - cage_.V[u]).norm(),
+                              distance_[x] + (centroid - cage_.V[x]).norm());
       for (int y : t) {
         bound = std::min(
             bound, y == u ? distance_to_face(centroid, fan_u_face_) : bound_by_face(centroid, y));
@@ -1042,32 +929,11 @@ class Collapser {
 
   // Makes the collapse of (u, v) to w whose fan is fan_; the ring around u into ring_.
   void apply(int u, int v, const Vec3& w) {
-    V_[u] = w;
-    for (int s : shared_) {
-      alive_[s] = 0;
-      for (int x : F_[s]) {
-        auto& list = vf_[x];
-        list.erase(std::find(list.begin(), list.end(), s));
-      }
-    }
-    face_count_ -= 2;
-    for (const auto& [f, t] : fan_) {
-      F_[f] = t;
-      tree_.set_box(f, triangle_box(V_[t[0]], V_[t[1]], V_[t[2]]));
-    }
-    vf_[u].insert(vf_[u].end(), vf_[v].begin(), vf_[v].end());
-    vf_[v].clear();
-    vertex_alive_[v] = 0;
+    cage_.V[u] = w;
+    cage_.apply(u, v, shared_, fan_);
     Q_[u] += Q_[v];
     ++version_[u];
-    ring_.clear();
-    seen_marks_.clear();
-    seen_marks_.set(u);
-    for (int f : vf_[u]) {
-      for (int x : F_[f]) {
-        if (!seen_marks_.test_and_set(x)) ring_.push_back(x);
-      }
-    }
+    cage_.ring(u, ring_);
   }
 
   void park(int u, int v) {
@@ -1085,7 +951,9 @@ class Collapser {
       Parked& p = parked_[record];
       if (p.done) continue;
       p.done = true;
-      if (!vertex_alive_[p.u] || !vertex_alive_[p.v] || p.u == priced || p.v == priced) continue;
+      if (!cage_.vertex_alive[p.u] || !cage_.vertex_alive[p.v] || p.u == priced || p.v == priced) {
+        continue;
+      }
       push(p.u, p.v);
     }
     unparking_.clear();
@@ -1093,19 +961,13 @@ class Collapser {
 
   const TriangleBvh* model_;
   std::shared_ptr<const ModelPieces> pieces_;
-  Region region_;  // where it may change the cage
-  // The cage being collapsed: faces keep their index, dead ones are flagged.
-  std::vector<Vec3> V_;
-  std::vector<Tri> F_;
-  std::vector<char> alive_;
-  std::vector<std::vector<int>> vf_;  // live faces around each vertex
-  std::vector<int> version_;          // by vertex: bumped when it moves or its quadric changes
-  std::vector<char> vertex_alive_;
+  Region region_;             // where it may change the cage
+  CollapseMesh cage_;         // the cage being collapsed
+  std::vector<int> version_;  // by vertex: bumped when it moves or its quadric changes
   std::vector<Quadric> Q_;
   std::vector<double> lift_;      // by vertex: the lift its placement needed (0: an original)
   std::vector<double> distance_;  // by vertex: its distance from the model
   std::vector<int> face_of_;      // by vertex: the model triangle nearest to it (-1: none known)
-  int face_count_ = 0;
 
   ModelDecimateOptions options_;
   Vec3 origin_ = Vec3::Zero();  // the quadrics' (the model's box centre: no rounding far out)
@@ -1113,8 +975,6 @@ class Collapser {
   bool unbounded_ = false;  // every edge waited above the budget once
   std::priority_queue<Entry> queue_;
   ModelDecimateStats stats_;
-  FaceTree tree_;
-  int tree_faces_ = 0;  // live faces when the tree was built
 
   // The edge being tried, reused by every attempt.
   std::vector<int> around_;
@@ -1123,7 +983,7 @@ class Collapser {
   Quadric quadric_;
   Minimum minimum_;
   std::vector<Placement> tries_;
-  std::vector<std::pair<int, Tri>> fan_;
+  std::vector<FanFace> fan_;
   std::vector<Aabb> fan_boxes_;
   std::vector<SidePlane> fan_planes_;
   int hot_ = 0;  // the fan face that came too near the model last
@@ -1131,7 +991,6 @@ class Collapser {
   int fan_u_face_ = -1;  // the model triangle nearest to the new vertex
   int fan_u_ = -1;       // the fan's vertex
   std::vector<int> ring_, unparking_;
-  Marks link_marks_, seen_marks_, fan_marks_;
 
   struct Parked {
     int u, v;
