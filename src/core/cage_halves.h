@@ -15,6 +15,13 @@
 
 namespace autocage {
 
+/// Cages of this many faces or more are decimated in two halves at once.
+constexpr int kSplitFaces = 2000;
+/// The band between the halves, relative to the cage's diagonal, where neither half changes a face.
+constexpr double kSplitBand = 1e-3;
+/// How much of its share of the collapses each half makes; the joined cage makes the rest.
+constexpr double kSplitShare = 0.9;
+
 /// Where a decimator may change the cage: the points strictly between lo and hi along one axis
 /// (axis -1: everywhere).
 struct Region {
@@ -52,6 +59,25 @@ inline CageHalves split_in_halves(const Mesh& cage, double band) {
     }
   }
   return h;
+}
+
+/// The face counts the halves `h` of a cage of `n` faces stop at on the way to `faces`: each
+/// removes kSplitShare of its share of the faces to remove, its share being that of the faces.
+inline std::array<int, 2> half_stops(const CageHalves& h, int n, int faces) {
+  std::array<int, 2> stop;
+  for (int side = 0; side < 2; ++side) {
+    const double share = static_cast<double>(h.inside[side]) / n;
+    const int remove = static_cast<int>(kSplitShare * share * (n - faces));
+    stop[side] = n - remove;
+  }
+  return stop;
+}
+
+/// `most` collapses shared between the halves that have any left to make (`open`), the first
+/// taking the odd one.
+inline std::array<int, 2> share_collapses(int most, const std::array<bool, 2>& open) {
+  return {open[0] ? (open[1] ? most - most / 2 : most) : 0,
+          open[1] ? (open[0] ? most / 2 : most) : 0};
 }
 
 }  // namespace autocage

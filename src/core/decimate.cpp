@@ -48,14 +48,6 @@ namespace {
 // Cages with this many edges or more have their edges first priced in threads.
 constexpr long kParallelPricing = 1024;
 
-// Cages of this many faces or more are decimated in two halves at once (see decimate_cage).
-constexpr int kSplitFaces = 2000;
-// The band between the halves, relative to the cage's diagonal, where neither half changes a
-// face.
-constexpr double kSplitBand = 1e-3;
-// How much of its share of the collapses each half makes; the joined cage makes the rest.
-constexpr double kSplitShare = 0.9;
-
 class Decimator {
  public:
   Decimator(const Mesh& cage, const DecimateOptions& options)
@@ -494,10 +486,10 @@ void add_stats(DecimateStats& to, const DecimateStats& from) {
 struct CageDecimation::Impl {
   Mesh cage;  // the input
   DecimateOptions options;
-  std::unique_ptr<Decimator> halves[2];  // while the halves are decimated
-  int half_stop[2] = {0, 0};             // the face count each half stops at
-  DecimateStats half_stats;              // both halves', once they are joined
-  std::unique_ptr<Decimator> rest;       // the whole cage, after the halves if there were any
+  std::unique_ptr<Decimator> halves[2];   // while the halves are decimated
+  std::array<int, 2> half_stop = {0, 0};  // the face count each half stops at
+  DecimateStats half_stats;               // both halves', once they are joined
+  std::unique_ptr<Decimator> rest;        // the whole cage, after the halves if there were any
 };
 
 CageDecimation::CageDecimation(const Mesh& cage, const DecimateOptions& options)
@@ -512,11 +504,9 @@ CageDecimation::CageDecimation(const Mesh& cage, const DecimateOptions& options)
     return;
   }
   const CageHalves h = split_in_halves(cage, kSplitBand);
+  d.half_stop = half_stops(h, n, options.faces);
 #pragma omp parallel for schedule(static, 1)
   for (int side = 0; side < 2; ++side) {
-    const double share = static_cast<double>(h.inside[side]) / n;
-    const int remove = static_cast<int>(kSplitShare * share * (n - options.faces));
-    d.half_stop[side] = n - remove;
     d.halves[side] = std::make_unique<Decimator>(d.cage, options);
     d.halves[side]->restrict_to(h.region[side]);
   }
@@ -532,10 +522,9 @@ int CageDecimation::step(int most) {
   if (d.halves[0]) {
     // The collapses asked for are shared between the halves that have any left (a half's first
     // call prices its edges, on the one thread it has here).
-    bool open[2];
+    std::array<bool, 2> open;
     for (int side = 0; side < 2; ++side) open[side] = !d.halves[side]->finished(d.half_stop[side]);
-    int share[2] = {open[0] ? (open[1] ? most - most / 2 : most) : 0,
-                    open[1] ? (open[0] ? most / 2 : most) : 0};
+    const std::array<int, 2> share = share_collapses(most, open);
     int made[2] = {0, 0};
 #pragma omp parallel for schedule(static, 1)
     for (int side = 0; side < 2; ++side) {

@@ -245,14 +245,6 @@ class VertexGrid {
   std::vector<std::vector<int>> bins_;
 };
 
-// Cages of this many faces or more are decimated in two halves at once (see ModelDecimation).
-constexpr int kSplitFaces = 2000;
-// The band between the halves, relative to the cage's diagonal, where neither half changes a
-// face.
-constexpr double kSplitBand = 1e-3;
-// How much of its share of the collapses each half makes; the joined cage makes the rest.
-constexpr double kSplitShare = 0.9;
-
 void add_stats(ModelDecimateStats& to, const ModelDecimateStats& from) {
   to.collapses += from.collapses;
   to.hull_collapses += from.hull_collapses;
@@ -1009,9 +1001,9 @@ class Collapser {
 struct ModelDecimation::Impl {
   Mesh cage;  // the input
   ModelDecimateOptions options;
-  std::unique_ptr<Collapser> halves[2];  // while the halves are decimated
-  int half_stop[2] = {0, 0};             // the face count each half stops at
-  std::unique_ptr<Collapser> rest;       // the whole cage, after the halves if there were any
+  std::unique_ptr<Collapser> halves[2];   // while the halves are decimated
+  std::array<int, 2> half_stop = {0, 0};  // the face count each half stops at
+  std::unique_ptr<Collapser> rest;        // the whole cage, after the halves if there were any
 };
 
 ModelDecimation::ModelDecimation(const Mesh& cage, const TriangleBvh& model,
@@ -1028,11 +1020,9 @@ ModelDecimation::ModelDecimation(const Mesh& cage, const TriangleBvh& model,
     return;
   }
   const CageHalves h = split_in_halves(cage, kSplitBand);
+  d.half_stop = half_stops(h, n, options.faces);
 #pragma omp parallel for schedule(static, 1)
   for (int side = 0; side < 2; ++side) {
-    const double share = static_cast<double>(h.inside[side]) / n;
-    const int remove = static_cast<int>(kSplitShare * share * (n - options.faces));
-    d.half_stop[side] = n - remove;
     d.halves[side] = std::make_unique<Collapser>(*whole, h.region[side]);
   }
 }
@@ -1046,11 +1036,9 @@ int ModelDecimation::step(int max_collapses) {
   if (done() || max_collapses <= 0) return 0;
   if (d.halves[0]) {
     // The collapses asked for are shared between the halves that have any left.
-    bool open[2];
+    std::array<bool, 2> open;
     for (int side = 0; side < 2; ++side) open[side] = !d.halves[side]->done(d.half_stop[side]);
-    const int most = max_collapses;
-    const int share[2] = {open[0] ? (open[1] ? most - most / 2 : most) : 0,
-                          open[1] ? (open[0] ? most / 2 : most) : 0};
+    const std::array<int, 2> share = share_collapses(max_collapses, open);
     int made[2] = {0, 0};
 #pragma omp parallel for schedule(static, 1)
     for (int side = 0; side < 2; ++side) {
