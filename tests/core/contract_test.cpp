@@ -5,6 +5,7 @@
 
 #include <functional>
 
+#include "contract_runs.h"
 #include "core/geometry.h"
 #include "core/mesh_io.h"
 #include "core/pipeline.h"
@@ -12,17 +13,6 @@
 
 namespace autocage {
 namespace {
-
-// A sphere of radius r made of an octahedron subdivided `levels` times and projected.
-Mesh octasphere(double r, int levels) {
-  Mesh m;
-  m.V = {Vec3(1, 0, 0),  Vec3(-1, 0, 0), Vec3(0, 1, 0),
-         Vec3(0, -1, 0), Vec3(0, 0, 1),  Vec3(0, 0, -1)};
-  m.F = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
-  for (int i = 0; i < levels; ++i) m = subdivide_midpoint(m);
-  for (Vec3& v : m.V) v = r * v.normalized();
-  return m;
-}
 
 struct Contraction {
   ContractState state;
@@ -79,32 +69,6 @@ void expect_same_run(const Trace& a, const Trace& b) {
   for (size_t v = 0; v < a.net.V.size(); ++v) EXPECT_EQ(a.net.V[v], b.net.V[v]) << "vertex " << v;
 }
 
-// Runs to compare: strict with and without attraction, and the paper's rule. Coarse steps keep
-// them short; each still halves delta twice. Their clearance is as coarse as their step.
-constexpr double kComparisonClearance = 0.01;
-std::vector<std::pair<Mesh, ContractOptions>> comparison_runs() {
-  ContractOptions strict;
-  strict.step = kComparisonClearance;
-  strict.min_step = 0.0025;
-  strict.patience = 3;
-  std::vector<std::pair<Mesh, ContractOptions>> runs;
-  runs.emplace_back(test::make_torus(1.0, 0.35, 24, 12), strict);
-  ContractOptions plain = strict;
-  plain.attraction = 0;
-  runs.emplace_back(test::make_l_shape(), plain);
-  ContractOptions paper = strict;
-  paper.collision = Collision::Paper;
-  runs.emplace_back(test::make_uv_sphere(Vec3::Zero(), 1.0, 12), paper);
-  return runs;
-}
-
-Mesh net_around(const Mesh& model) {
-  const Aabb box = bounding_box(model.V);
-  Mesh net = octasphere(0.6 * box.diagonal(), 3);
-  for (Vec3& v : net.V) v += box.center();
-  return net;
-}
-
 // Every non-adjacent pair of faces is disjoint (brute force).
 int intersecting_pairs(const Mesh& m) {
   int count = 0;
@@ -136,7 +100,7 @@ void expect_valid_cage(const Mesh& model, const Mesh& cage, double clearance) {
 
 TEST(Contract, EnergyIsTheNeighbourBoxCentreDistance) {
   // One vertex with neighbours at +-1 on each axis: E = 6 alpha at the centre, more elsewhere.
-  Mesh m = octasphere(1, 0);
+  Mesh m = test::make_octahedron_sphere(0, 1);
   m.V.push_back(Vec3::Zero());
   std::vector<std::vector<int>> nb(7);
   nb[6] = {0, 1, 2, 3, 4, 5};
@@ -147,7 +111,7 @@ TEST(Contract, EnergyIsTheNeighbourBoxCentreDistance) {
 
 TEST(Contract, ShrinksOntoSphereAndStaysValid) {
   const Mesh model = test::make_uv_sphere(Vec3::Zero(), 1.0, 12);
-  const Mesh net = octasphere(1.6, 3);
+  const Mesh net = test::make_octahedron_sphere(3, 1.6);
   ContractOptions options;
   const Contraction run = contract_all(model, net, options);
   EXPECT_LT(run.energies.back(), run.energies.front());
@@ -159,8 +123,7 @@ TEST(Contract, ShrinksOntoSphereAndStaysValid) {
 TEST(Contract, WrapsNonConvexShapes) {
   for (const Mesh& model : {test::make_l_shape(), test::make_torus(1.0, 0.35, 24, 12)}) {
     const Aabb box = bounding_box(model.V);
-    Mesh net = octasphere(0.75 * box.diagonal(), 3);
-    for (Vec3& v : net.V) v += box.center();
+    const Mesh net = test::make_octahedron_sphere(3, 0.75 * box.diagonal(), box.center());
     ContractOptions options;
     const Contraction run = contract_all(model, net, options);
     EXPECT_LT(run.energies.back(), 0.5 * run.energies.front());
@@ -172,7 +135,7 @@ TEST(Contract, PaperRuleShrinksTheNet) {
   // The paper's rule tests each vertex's edges with its neighbours where they were, so moves made
   // together may still cross the model: only the shrinking is asserted here.
   const Mesh model = test::make_uv_sphere(Vec3::Zero(), 1.0, 12);
-  const Mesh net = octasphere(1.6, 3);
+  const Mesh net = test::make_octahedron_sphere(3, 1.6);
   ContractOptions options;
   options.collision = Collision::Paper;
   const Contraction run = contract_all(model, net, options);
@@ -183,10 +146,10 @@ TEST(Contract, PaperRuleShrinksTheNet) {
 TEST(Contract, ReusedChoicesGiveTheFullEvaluationsResult) {
   // Vertices whose neighbourhood did not move keep their choice instead of choosing again; the
   // run must be the one that evaluates every vertex at every step, to the last bit.
-  for (const auto& [model, options] : comparison_runs()) {
-    const Mesh net = net_around(model);
-    const Trace cached = trace_contraction(model, net, options, kComparisonClearance, false);
-    const Trace full = trace_contraction(model, net, options, kComparisonClearance, true);
+  for (const auto& [model, options] : test::contract_runs()) {
+    const Mesh net = test::net_around(model);
+    const Trace cached = trace_contraction(model, net, options, test::kRunClearance, false);
+    const Trace full = trace_contraction(model, net, options, test::kRunClearance, true);
     EXPECT_GT(cached.steps.size(), 20u);
     int halved = 0;
     for (const auto& st : cached.steps) halved += st.halved;
@@ -199,7 +162,7 @@ TEST(Contract, CacheNoticesPositionsChangedBetweenSteps) {
   // A viewer may hand a state back with other positions: here every 7th step the net goes back
   // to where it was a few steps before, and vertex 0 moves a little outward.
   const Mesh model = test::make_torus(1.0, 0.35, 24, 12);
-  const Mesh net = net_around(model);
+  const Mesh net = test::net_around(model);
   ContractOptions options;
   auto edit = [saved = std::vector<Vec3>()](ContractState& s) mutable {
     if (s.iteration % 7 == 3) saved = s.net.V;
@@ -215,12 +178,12 @@ TEST(Contract, CacheNoticesPositionsChangedBetweenSteps) {
 
 TEST(Contract, ResultsDoNotDependOnTheThreadCount) {
   const int threads = omp_get_max_threads();
-  for (const auto& [model, options] : comparison_runs()) {
-    const Mesh net = net_around(model);
+  for (const auto& [model, options] : test::contract_runs()) {
+    const Mesh net = test::net_around(model);
     omp_set_num_threads(1);
-    const Trace one = trace_contraction(model, net, options, kComparisonClearance, false);
+    const Trace one = trace_contraction(model, net, options, test::kRunClearance, false);
     omp_set_num_threads(2);
-    const Trace two = trace_contraction(model, net, options, kComparisonClearance, false);
+    const Trace two = trace_contraction(model, net, options, test::kRunClearance, false);
     omp_set_num_threads(threads);
     expect_same_run(one, two);
   }
@@ -230,7 +193,7 @@ TEST(Contract, IterationCapStopsTheLoop) {
   const Mesh model = test::make_uv_sphere(Vec3::Zero(), 1.0, 8);
   ContractOptions options;
   options.max_iter = 5;
-  const Contraction run = contract_all(model, octasphere(1.6, 2), options);
+  const Contraction run = contract_all(model, test::make_octahedron_sphere(2, 1.6), options);
   EXPECT_EQ(run.state.iteration, 5);
 }
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <numeric>
 
+#include "contract_runs.h"
 #include "core/contract.h"
 #include "core/geometry.h"
 #include "core/mesh_io.h"
@@ -13,40 +14,19 @@
 namespace autocage {
 namespace {
 
-constexpr double kClearance = 0.01;
-
-Mesh net_around(const Mesh& model) {
-  const Aabb box = bounding_box(model.V);
-  Mesh net = test::make_octahedron_sphere(3, 0.6 * box.diagonal(), box.center());
-  return net;
-}
-
-// The runs to explain: strict with and without attraction, and the paper's rule.
-std::vector<std::pair<Mesh, ContractOptions>> runs() {
-  ContractOptions strict;
-  strict.step = kClearance;
-  strict.min_step = 0.0025;
-  strict.patience = 3;
-  std::vector<std::pair<Mesh, ContractOptions>> out;
-  out.emplace_back(test::make_torus(1.0, 0.35, 24, 12), strict);
-  ContractOptions plain = strict;
-  plain.attraction = 0;
-  out.emplace_back(test::make_l_shape(), plain);
-  ContractOptions paper = strict;
-  paper.collision = Collision::Paper;
-  out.emplace_back(test::make_uv_sphere(Vec3::Zero(), 1.0, 12), paper);
-  return out;
-}
+// The runs to explain are contract_runs(), at their clearance.
+constexpr double kClearance = test::kRunClearance;
 
 bool is_refusal(CandidateVerdict v) {
   return v != CandidateVerdict::Chosen && v != CandidateVerdict::Passes;
 }
 
 TEST(Explain, ChoiceIsTheMoveContractStepMakes) {
-  for (const auto& [model, options] : runs()) {
+  for (const auto& [model, options] : test::contract_runs()) {
     const double diagonal = bounding_box(model.V).diagonal();
     const TriangleBvh bvh(model);
-    ContractState state = contract_begin(net_around(model), bvh, options, diagonal, kClearance);
+    ContractState state =
+        contract_begin(test::net_around(model), bvh, options, diagonal, kClearance);
     const int n = static_cast<int>(state.net.V.size());
     int steps = 0, moves = 0, undone = 0, waits = 0, refused = 0;
     while (!state.converged) {
@@ -114,11 +94,12 @@ TEST(Explain, ChoiceIsTheMoveContractStepMakes) {
 }
 
 TEST(Explain, EnergyTermsAddUpToTheContractionEnergy) {
-  const auto all = runs();
+  const auto all = test::contract_runs();
   const auto& [model, options] = all[0];
   const double diagonal = bounding_box(model.V).diagonal();
   const TriangleBvh bvh(model);
-  const ContractState state = contract_begin(net_around(model), bvh, options, diagonal, kClearance);
+  const ContractState state =
+      contract_begin(test::net_around(model), bvh, options, diagonal, kClearance);
   const std::vector<double> e = vertex_energies(state.net, *state.topology, bvh, options);
   const double sum = std::accumulate(e.begin(), e.end(), 0.0);
   EXPECT_NEAR(sum, contraction_energy(state.net, *state.topology, bvh, options), 1e-9 * sum);
