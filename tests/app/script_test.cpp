@@ -3,20 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include "app_test_helpers.h"
 #include "core/errors.h"
 
 namespace autocage::app {
 namespace {
 
-// The message of the OptionError that parsing `text` raises ("" if it parses).
-std::string parse_error(const std::string& text) {
-  try {
-    parse_script(text, "demo.txt");
-  } catch (const OptionError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::parse_error;
 
 TEST(ScriptParser, ReadsEveryCommandWithItsArguments) {
   const Script s = parse_script(

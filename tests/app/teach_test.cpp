@@ -4,34 +4,27 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <thread>
 
 #include "app/recorder.h"
 #include "app/script.h"
 #include "app/worker.h"
+#include "app_test_helpers.h"
 #include "core/errors.h"
 #include "core/mesh_io.h"
 
 namespace autocage::app {
 namespace {
 
-using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
-const std::string kBunny = std::string(AUTOCAGE_ASSETS) + "/bunny.obj";
-
-std::string parse_error(const std::string& text) {
-  try {
-    parse_script(text, "demo.txt");
-  } catch (const OptionError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::kBunny;
+using test::make;
+using test::open_request;
+using test::parse_error;
+using test::wait_for;
 
 TEST(TeachScript, ReadsPickOverlayRecordFigureAndSizes) {
   const Script s = parse_script(
@@ -180,30 +173,9 @@ TEST(Teach, DescribesWhatTheIterationDid) {
   EXPECT_EQ(describe_outcome(e, Vec3::Zero()).rfind("it waited", 0), 0u);
 }
 
-Snapshot wait_for(const Worker& worker, uint64_t ticket) {
-  const auto deadline = std::chrono::steady_clock::now() + 120s;
-  for (;;) {
-    Snapshot s = worker.snapshot();
-    if (s.done_ticket >= ticket) return s;
-    if (std::chrono::steady_clock::now() > deadline) {
-      ADD_FAILURE() << "request " << ticket << " did not finish";
-      return s;
-    }
-    std::this_thread::sleep_for(2ms);
-  }
-}
-
-Request make(Request::Kind kind) {
-  Request r;
-  r.kind = kind;
-  return r;
-}
-
 TEST(TeachWorker, AnswersTheTeachRequestForEachState) {
   Worker worker;
-  Request open = make(Request::Kind::Open);
-  open.path = kBunny;
-  wait_for(worker, worker.post(open));
+  wait_for(worker, worker.post(open_request(kBunny)));
   Request run = make(Request::Kind::RunTo);
   run.stage = Stage::Contract;
   wait_for(worker, worker.post(run));
@@ -227,9 +199,7 @@ TEST(TeachWorker, AnswersTheTeachRequestForEachState) {
 // however it was reached; the newest snapshot is never ahead of the queue.
 TEST(TeachWorker, QueuesEveryNewStateWhileRecording) {
   Worker worker;
-  Request open = make(Request::Kind::Open);
-  open.path = kBunny;
-  wait_for(worker, worker.post(open));
+  wait_for(worker, worker.post(open_request(kBunny)));
   Request run = make(Request::Kind::RunTo);
   run.stage = Stage::Contract;
   wait_for(worker, worker.post(run));
@@ -263,8 +233,7 @@ TEST(TeachWorker, QueuesEveryNewStateWhileRecording) {
 
 TEST(TeachWorker, MakesTheFiguresStates) {
   Worker worker;
-  Request open = make(Request::Kind::Open);
-  open.path = kBunny;
+  Request open = open_request(kBunny);
   open.options.net.target_edge = 0.1;
   wait_for(worker, worker.post(open));
   const Snapshot s = wait_for(worker, worker.post(make(Request::Kind::Figure)));

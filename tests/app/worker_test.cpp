@@ -11,6 +11,7 @@
 #include <fstream>
 #include <thread>
 
+#include "app_test_helpers.h"
 #include "core/bvh.h"
 #include "core/options.h"
 
@@ -18,34 +19,10 @@ namespace autocage::app {
 namespace {
 
 using namespace std::chrono_literals;
-
-const std::string kBunny = std::string(AUTOCAGE_ASSETS) + "/bunny.obj";
-
-// Waits (at most a minute) until the request with `ticket` is done; returns the snapshot then.
-Snapshot wait_for(const Worker& worker, uint64_t ticket) {
-  const auto deadline = std::chrono::steady_clock::now() + 60s;
-  for (;;) {
-    Snapshot s = worker.snapshot();
-    if (s.done_ticket >= ticket) return s;
-    if (std::chrono::steady_clock::now() > deadline) {
-      ADD_FAILURE() << "request " << ticket << " did not finish";
-      return s;
-    }
-    std::this_thread::sleep_for(2ms);
-  }
-}
-
-Request make(Request::Kind kind) {
-  Request r;
-  r.kind = kind;
-  return r;
-}
-
-Request open_request(const std::string& path) {
-  Request r = make(Request::Kind::Open);
-  r.path = path;
-  return r;
-}
+using test::kBunny;
+using test::make;
+using test::open_request;
+using test::wait_for;
 
 TEST(Worker, OpensAModelAndRunsToTheHull) {
   Worker worker;
