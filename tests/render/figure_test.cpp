@@ -3,12 +3,9 @@
 #include "render/figure.h"
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
-#include <sstream>
 
 #include "core/errors.h"
 #include "render/text.h"
@@ -32,23 +29,13 @@ Image crop(const Image& image, int x, int y, int w, int h) {
   return out;
 }
 
-int run_cli(const std::string& args, std::string* err) {
-  const std::string err_path = kOut + "/figure_stderr.txt";
-  const std::string cmd =
-      "env -u DISPLAY '" + std::string(AUTOCAGE_CLI) + "' render " + args + " 2>'" + err_path + "'";
-  const int status = std::system(cmd.c_str());
-  std::ifstream in(err_path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  *err = ss.str();
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 TEST(Figure, SixLabelledPanelsAtTheAskedSizeWithoutADisplay) {
   const std::string out = kOut + "/figure.png";
   std::remove(out.c_str());
   std::string err;
-  ASSERT_EQ(run_cli("'" + kBunny + "' --figure -o '" + out + "' --size 1800x1200", &err), 0) << err;
+  ASSERT_EQ(
+      test::run_render_cli("'" + kBunny + "' --figure -o '" + out + "' --size 1800x1200", &err), 0)
+      << err;
   const Image figure = read_png(out);
   ASSERT_EQ(figure.width, 1800);
   ASSERT_EQ(figure.height, 1200);
@@ -88,9 +75,11 @@ TEST(Figure, SixLabelledPanelsAtTheAskedSizeWithoutADisplay) {
 TEST(Figure, RefusesWhatItCannotDraw) {
   std::string err;
   const std::string out = kOut + "/figure_bad.png";
-  EXPECT_EQ(run_cli("'" + kBunny + "' --figure --stage hull -o '" + out + "'", &err), 2);
+  EXPECT_EQ(test::run_render_cli("'" + kBunny + "' --figure --stage hull -o '" + out + "'", &err),
+            2);
   EXPECT_NE(err.find("--figure"), std::string::npos) << err;
-  EXPECT_EQ(run_cli("'" + kBunny + "' --figure --size 50x40 -o '" + out + "'", &err), 2);
+  EXPECT_EQ(test::run_render_cli("'" + kBunny + "' --figure --size 50x40 -o '" + out + "'", &err),
+            2);
   EXPECT_NE(err.find("96x64"), std::string::npos) << err;
   std::ifstream in(out);
   EXPECT_FALSE(in.good());

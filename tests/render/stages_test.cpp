@@ -45,29 +45,13 @@ TEST(Stages, EachStageOfTheBunnyLooksDifferent) {
   }
 }
 
-// Runs the CLI with no DISPLAY; returns its exit code and leaves its stderr in *err.
-int run_cli(const std::string& args, std::string* err) {
-  // One file per test: ctest runs the tests of this file side by side.
-  const std::string err_path =
-      kOut + "/cli_stderr_" + ::testing::UnitTest::GetInstance()->current_test_info()->name() +
-      ".txt";
-  const std::string cmd =
-      "env -u DISPLAY '" + std::string(AUTOCAGE_CLI) + "' render " + args + " 2>'" + err_path + "'";
-  const int status = std::system(cmd.c_str());
-  std::ifstream in(err_path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  *err = ss.str();
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 TEST(RenderCommand, WritesTheAskedSizeWithoutADisplay) {
   const std::string out = kOut + "/cli_tree.png";
   std::remove(out.c_str());
   std::string err;
-  ASSERT_EQ(
-      run_cli("'" + kBunny + "' --stage tree --size 200x150 --view front -o '" + out + "'", &err),
-      0)
+  ASSERT_EQ(test::run_render_cli(
+                "'" + kBunny + "' --stage tree --size 200x150 --view front -o '" + out + "'", &err),
+            0)
       << err;
   const Image im = read_png(out);
   EXPECT_EQ(im.width, 200);
@@ -92,12 +76,13 @@ TEST(RenderCommand, ShowsAGivenCageOverTheModel) {
   const std::string with = kOut + "/cli_with_cage.png", without = kOut + "/cli_model.png";
   std::string err;
   ASSERT_EQ(
-      run_cli("'" + kBunny + "' --cage '" + cage_path + "' --size 120x90 -o '" + with + "'", &err),
+      test::run_render_cli(
+          "'" + kBunny + "' --cage '" + cage_path + "' --size 120x90 -o '" + with + "'", &err),
       0)
       << err;
-  ASSERT_EQ(run_cli("'" + kBunny + "' --cage '" + cage_path + "' --show model --size 120x90 -o '" +
-                        without + "'",
-                    &err),
+  ASSERT_EQ(test::run_render_cli("'" + kBunny + "' --cage '" + cage_path +
+                                     "' --show model --size 120x90 -o '" + without + "'",
+                                 &err),
             0)
       << err;
   EXPECT_GT(test::compare_images(read_png(with), read_png(without)).mean, 2.0);
@@ -121,7 +106,7 @@ TEST(RenderCommand, RejectsBadOptionsWithExitCode2) {
   };
   for (const Case& c : cases) {
     std::string err;
-    EXPECT_EQ(run_cli(c.args, &err), 2) << c.args << ": " << err;
+    EXPECT_EQ(test::run_render_cli(c.args, &err), 2) << c.args << ": " << err;
     EXPECT_EQ(err.rfind("error: ", 0), 0u) << err;
     EXPECT_NE(err.find(c.message), std::string::npos) << c.args << ": " << err;
   }

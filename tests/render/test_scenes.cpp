@@ -1,11 +1,14 @@
 #include "test_scenes.h"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <memory>
+#include <sstream>
 
 namespace autocage::render::test {
 
@@ -166,6 +169,20 @@ void expect_matches_golden(const Image& image, const std::string& name) {
     write_png(actual, image);
     ADD_FAILURE() << "the rendered image is in " << actual;
   }
+}
+
+int run_render_cli(const std::string& args, std::string* err) {
+  const ::testing::TestInfo* running = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string err_path = std::string(AUTOCAGE_TEST_OUTPUT) + "/cli_stderr_" +
+                               running->test_suite_name() + "_" + running->name() + ".txt";
+  const std::string cmd =
+      "env -u DISPLAY '" + std::string(AUTOCAGE_CLI) + "' render " + args + " 2>'" + err_path + "'";
+  const int status = std::system(cmd.c_str());
+  std::ifstream in(err_path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  *err = ss.str();
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 }  // namespace autocage::render::test

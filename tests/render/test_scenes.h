@@ -30,6 +30,11 @@ struct ImageDiff {
 };
 ImageDiff compare_images(const Image& a, const Image& b);
 
+/// Runs `autocage render ARGS` (ARGS quoted for the shell) with no DISPLAY; returns its exit code
+/// and leaves its stderr in *err (by way of a file named after the running test: ctest runs the
+/// tests side by side).
+int run_render_cli(const std::string& args, std::string* err);
+
 /// Compares `image` with tests/render/golden/NAME.png, or rewrites that file when the environment
 /// has AUTOCAGE_UPDATE_GOLDEN=1. Fails the calling test with the measured difference.
 void expect_matches_golden(const Image& image, const std::string& name);
