@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <array>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -79,5 +80,12 @@ inline std::array<int, 2> share_collapses(int most, const std::array<bool, 2>& o
   return {open[0] ? (open[1] ? most - most / 2 : most) : 0,
           open[1] ? (open[0] ? most / 2 : most) : 0};
 }
+
+/// Makes up to `most` collapses in the two halves at once, a thread each, shared between the
+/// halves that have any left to make (share_collapses): open(side) says whether a half has, and
+/// collapse(side, count) makes up to count there, returning how many it made. Returns how many
+/// both made.
+int collapse_in_halves(int most, const std::function<bool(int side)>& open,
+                       const std::function<int(int side, int count)>& collapse);
 
 }  // namespace autocage

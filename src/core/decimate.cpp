@@ -522,15 +522,11 @@ int CageDecimation::step(int most) {
   if (d.halves[0]) {
     // The collapses asked for are shared between the halves that have any left (a half's first
     // call prices its edges, on the one thread it has here).
-    std::array<bool, 2> open;
-    for (int side = 0; side < 2; ++side) open[side] = !d.halves[side]->finished(d.half_stop[side]);
-    const std::array<int, 2> share = share_collapses(most, open);
-    int made[2] = {0, 0};
-#pragma omp parallel for schedule(static, 1)
-    for (int side = 0; side < 2; ++side) {
-      if (share[side] > 0)
-        made[side] = d.halves[side]->collapse_until(d.half_stop[side], share[side]);
-    }
+    const int made = collapse_in_halves(
+        most, [&](int side) { return !d.halves[side]->finished(d.half_stop[side]); },
+        [&](int side, int count) {
+          return d.halves[side]->collapse_until(d.half_stop[side], count);
+        });
     if (d.halves[0]->finished(d.half_stop[0]) && d.halves[1]->finished(d.half_stop[1])) {
       const Mesh joined = Decimator::join(d.cage, *d.halves[0], *d.halves[1]);
       for (auto& half : d.halves) {
@@ -539,7 +535,7 @@ int CageDecimation::step(int most) {
       }
       d.rest = std::make_unique<Decimator>(joined, d.options);
     }
-    if (made[0] + made[1] > 0) return made[0] + made[1];
+    if (made > 0) return made;
   }
   return d.rest->collapse_until(d.options.faces, most);
 }

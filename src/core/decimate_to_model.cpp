@@ -1036,21 +1036,16 @@ int ModelDecimation::step(int max_collapses) {
   if (done() || max_collapses <= 0) return 0;
   if (d.halves[0]) {
     // The collapses asked for are shared between the halves that have any left.
-    std::array<bool, 2> open;
-    for (int side = 0; side < 2; ++side) open[side] = !d.halves[side]->done(d.half_stop[side]);
-    const std::array<int, 2> share = share_collapses(max_collapses, open);
-    int made[2] = {0, 0};
-#pragma omp parallel for schedule(static, 1)
-    for (int side = 0; side < 2; ++side) {
-      if (share[side] > 0) {
-        made[side] = d.halves[side]->collapse_until(d.half_stop[side], share[side]);
-      }
-    }
+    const int made = collapse_in_halves(
+        max_collapses, [&](int side) { return !d.halves[side]->done(d.half_stop[side]); },
+        [&](int side, int count) {
+          return d.halves[side]->collapse_until(d.half_stop[side], count);
+        });
     if (d.halves[0]->done(d.half_stop[0]) && d.halves[1]->done(d.half_stop[1])) {
       d.rest = std::make_unique<Collapser>(d.cage, *d.halves[0], *d.halves[1]);
       for (auto& half : d.halves) half.reset();
     }
-    if (made[0] + made[1] > 0) return made[0] + made[1];
+    if (made > 0) return made;
   }
   return d.rest->step(max_collapses);
 }

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdlib>
 
@@ -47,6 +48,31 @@ TEST(CageHalves, CollapsesAreSharedBetweenTheOpenHalves) {
           EXPECT_LE(std::abs(share[0] - share[1]), 1);
         }
       }
+    }
+  }
+}
+
+TEST(CageHalves, CollapsingInHalvesAsksEachOpenHalfForItsShare) {
+  for (bool open0 : {false, true}) {
+    for (bool open1 : {false, true}) {
+      const bool open[2] = {open0, open1};
+      int asked[2] = {0, 0}, calls[2] = {0, 0};
+      // Each half makes one collapse fewer than it is asked for, but at least one.
+      const int made = collapse_in_halves(
+          9, [&](int side) { return open[side]; },
+          [&](int side, int count) {
+            ++calls[side];
+            asked[side] = count;
+            return std::max(1, count - 1);
+          });
+      const std::array<int, 2> share = share_collapses(9, {open0, open1});
+      int expected = 0;
+      for (int side = 0; side < 2; ++side) {
+        EXPECT_EQ(calls[side], open[side] ? 1 : 0) << "side " << side;
+        EXPECT_EQ(asked[side], open[side] ? share[side] : 0) << "side " << side;
+        if (open[side]) expected += std::max(1, share[side] - 1);
+      }
+      EXPECT_EQ(made, expected);
     }
   }
 }
