@@ -122,8 +122,15 @@ def same_up_to_scale(a, b, scale):
 def main():
     if len(sys.argv) == 5 and sys.argv[1] == "--same":
         sys.exit(0 if same_up_to_scale(sys.argv[2], sys.argv[3], float(sys.argv[4])) else 1)
-    out = sys.argv[1]
-    assets = sys.argv[sys.argv.index("--assets") + 1] if "--assets" in sys.argv else None
+    args = sys.argv[1:]
+    assets = None
+    if "--assets" in args and args.index("--assets") + 1 < len(args):
+        i = args.index("--assets")
+        assets = args[i + 1]
+        del args[i:i + 2]
+    if len(args) != 1 or args[0].startswith("-"):
+        sys.exit(__doc__.strip())
+    out = args[0]
     os.makedirs(out, exist_ok=True)
     make_all(out, assets)
 
