@@ -368,6 +368,8 @@ class Collapser {
     return face_count_ <= stop || (queue_.empty() && (unbounded_ || region_.axis >= 0));
   }
   int faces() const { return face_count_; }
+  // Every vertex's position, by its index in the cage the collapser started from.
+  const std::vector<Vec3>& positions() const { return V_; }
   const ModelDecimateStats& stats() const { return stats_; }
 
   // Collapses cheapest first until at most `stop` faces are left or nothing can collapse, at
@@ -1148,7 +1150,7 @@ class Collapser {
 // of its share of the collapses (by its share of the faces), and one collapser on the joined
 // cage makes the rest. The result does not depend on the threads.
 struct ModelDecimation::Impl {
-  Mesh cage;  // the input
+  Mesh cage;  // the input, its vertices where the whole cage's collapser settled them
   ModelDecimateOptions options;
   std::unique_ptr<Collapser> halves[2];  // while the halves are decimated
   int half_stop[2] = {0, 0};             // the face count each half stops at
@@ -1163,12 +1165,15 @@ ModelDecimation::ModelDecimation(const Mesh& cage, const TriangleBvh& model,
   d.options = options;
   auto pieces = std::make_shared<const ModelPieces>(model.mesh());
   auto whole = std::make_unique<Collapser>(cage, model, pieces, options, diagonal);
+  // The halves and their join go by where the vertices settled, not where they were: a vertex
+  // the settle moved out of the band, or across it, is the half's it now lies in.
+  d.cage.V = whole->positions();
   const int n = static_cast<int>(cage.F.size());
   if (n < kSplitFaces || n <= options.faces) {
     d.rest = std::move(whole);
     return;
   }
-  const CageHalves h = split_in_halves(cage, kSplitBand);
+  const CageHalves h = split_in_halves(d.cage, kSplitBand);
 #pragma omp parallel for schedule(static, 1)
   for (int side = 0; side < 2; ++side) {
     const double share = static_cast<double>(h.inside[side]) / n;

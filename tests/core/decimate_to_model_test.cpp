@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 
 #include "core/check.h"
@@ -197,6 +198,43 @@ TEST(DecimateToModel, ThePipelinesCagesOfTheAssetsAreValidAtTheBudget) {
     const CageCheck c = check_cage(p.model(), *p.state().cage);
     EXPECT_TRUE(c.valid()) << name << ": " << c.reason;
     EXPECT_EQ(c.faces, 100) << name;
+  }
+}
+
+TEST(DecimateToModel, EveryBatchLeavesAValidCageWhileTheHalvesWork) {
+  // Shells of thousands of faces are decimated in two halves at once, apart by a band; the settle
+  // before the collapses moves vertices out of the band or across it. Every cage on the way, the
+  // halves' joined and the whole's after them, is valid and keeps the clearance.
+  const Mat3 turn = Eigen::AngleAxisd(0.3, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+  for (const Mesh& model : {test::make_torus_knot(2, 3, 0.4, 256, 24),
+                            test::transformed(test::make_ball_lattice(2, 3.0), turn)}) {
+    ASSERT_GT(signed_volume(model), 0);
+    const TriangleBvh bvh(model);
+    const double diagonal = bounding_box(model.V).diagonal();
+    const Mesh shell = shell_of(model, bvh, 1000);
+    ASSERT_GE(shell.F.size(), 2000u);  // decimated in halves
+    ModelDecimateOptions o;
+    o.faces = 1000;
+    ModelDecimation d(shell, bvh, o, diagonal);
+    while (d.step(200) > 0) {
+      const CageCheck c = check_at_clearance(model, d.mesh(), o.clearance);
+      ASSERT_TRUE(c.valid()) << d.faces() << " faces: " << c.reason;
+    }
+    EXPECT_EQ(d.faces(), 1000);
+  }
+}
+
+TEST(DecimateToModel, ThePipelinesCagesOfAThousandFacesAreValid) {
+  for (const char* name : {"knot.off", "hand.off", "fandisk.off"}) {
+    PipelineOptions o;
+    o.faces = 1000;
+    o.decimation = Decimation::Model;
+    Pipeline p(test::read_asset(name), o);
+    p.run();
+    ASSERT_TRUE(p.done()) << name;
+    const CageCheck c = check_cage(p.model(), *p.state().cage);
+    EXPECT_TRUE(c.valid()) << name << ": " << c.reason;
+    EXPECT_EQ(c.faces, 1000) << name;
   }
 }
 

@@ -99,6 +99,32 @@ Mesh make_torus(double R, double r, int n, int m) {
   return t;
 }
 
+Mesh make_torus_knot(int p, int q, double r, int n, int m) {
+  assert(n >= 3 && m >= 3);
+  auto knot = [&](double t) {
+    return Vec3((2 + std::cos(q * t)) * std::cos(p * t), (2 + std::cos(q * t)) * std::sin(p * t),
+                std::sin(q * t));
+  };
+  Mesh k;
+  for (int i = 0; i < n; ++i) {
+    const double t = 2 * M_PI * i / n;
+    const Vec3 along = (knot(t + 1e-4) - knot(t - 1e-4)).normalized();
+    Vec3 a = along.cross(Vec3(0, 0, 1));
+    if (a.norm() < 1e-6) a = along.cross(Vec3(1, 0, 0));
+    a.normalize();
+    const Vec3 b = a.cross(along);  // (a, b) turns so that the quads face outward
+    for (int j = 0; j < m; ++j) {
+      const double s = 2 * M_PI * j / m;
+      k.V.push_back(knot(t) + r * (std::cos(s) * a + std::sin(s) * b));
+    }
+  }
+  auto id = [&](int i, int j) { return (i % n) * m + (j % m); };
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < m; ++j) add_quad(k, id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+  }
+  return k;
+}
+
 Mesh make_l_shape() {
   // The L's outline in the xy plane, counter-clockwise, extruded from z = 0 to z = 1.
   const double outline[6][2] = {{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}};

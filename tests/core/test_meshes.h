@@ -28,6 +28,10 @@ Mesh make_ball_lattice(int n, double spacing);
 /// around the tube.
 Mesh make_torus(double R, double r, int n, int m);
 
+/// A tube of radius r around the (p, q) torus knot ((2 + cos qt) cos pt, (2 + cos qt) sin pt,
+/// sin qt): n >= 3 segments along the knot, m >= 3 around the tube (r below the knot's reach).
+Mesh make_torus_knot(int p, int q, double r, int n, int m);
+
 /// An L-shaped prism: the union of [0,2]x[0,1]x[0,1] and [0,1]x[1,2]x[0,1] (volume 3), not convex.
 Mesh make_l_shape();
 
