@@ -319,6 +319,8 @@ class Collapser {
     return cage_.face_count <= stop || (queue_.empty() && (unbounded_ || region_.axis >= 0));
   }
   int faces() const { return cage_.face_count; }
+  // Every vertex's position, by its index in the cage the collapser started from.
+  const std::vector<Vec3>& positions() const { return cage_.V; }
   const ModelDecimateStats& stats() const { return stats_; }
 
   // Collapses cheapest first until at most `stop` faces are left or nothing can collapse, at
@@ -999,7 +1001,7 @@ class Collapser {
 // of its share of the collapses (by its share of the faces), and one collapser on the joined
 // cage makes the rest. The result does not depend on the threads.
 struct ModelDecimation::Impl {
-  Mesh cage;  // the input
+  Mesh cage;  // the input, its vertices where the whole cage's collapser settled them
   ModelDecimateOptions options;
   std::unique_ptr<Collapser> halves[2];   // while the halves are decimated
   std::array<int, 2> half_stop = {0, 0};  // the face count each half stops at
@@ -1014,12 +1016,15 @@ ModelDecimation::ModelDecimation(const Mesh& cage, const TriangleBvh& model,
   d.options = options;
   auto pieces = std::make_shared<const ModelPieces>(model.mesh());
   auto whole = std::make_unique<Collapser>(cage, model, pieces, options, diagonal);
+  // The halves and their join go by where the vertices settled, not where they were: a vertex
+  // the settle moved out of the band, or across it, is the half's it now lies in.
+  d.cage.V = whole->positions();
   const int n = static_cast<int>(cage.F.size());
   if (n < kSplitFaces || n <= options.faces) {
     d.rest = std::move(whole);
     return;
   }
-  const CageHalves h = split_in_halves(cage, kSplitBand);
+  const CageHalves h = split_in_halves(d.cage, kSplitBand);
   d.half_stop = half_stops(h, n, options.faces);
 #pragma omp parallel for schedule(static, 1)
   for (int side = 0; side < 2; ++side) {
