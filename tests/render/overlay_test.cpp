@@ -28,6 +28,8 @@ struct Fixture {
   }
 };
 
+// A pixel of a kept image (not of a temporary: the pointer would outlive it).
+const uint8_t* at(const Image&& im, int x, int y) = delete;
 const uint8_t* at(const Image& im, int x, int y) {
   return &im.rgba[(size_t(y) * im.width + x) * 4];
 }
@@ -109,9 +111,10 @@ TEST(Overlay, TheNetTakesTheCagesColoursWhileItIsTheCage) {
   const Image plain = f.draw(scene);
   const std::vector<glm::vec3> red(s.net->V.size(), glm::vec3(1, 0, 0));
   f.r.set_state(s, &red);
-  const uint8_t* c = at(f.draw(scene), kW / 2, kH / 2);
+  const Image coloured = f.draw(scene);
+  const uint8_t* c = at(coloured, kW / 2, kH / 2);
   EXPECT_GT(c[0], 2 * std::max<int>(c[1], c[2]) + 20);
-  EXPECT_GT(test::compare_images(plain, f.draw(scene)).off, 0.1);
+  EXPECT_GT(test::compare_images(plain, coloured).off, 0.1);
 }
 
 TEST(Overlay, ScaleColoursRunDarkToLight) {
