@@ -72,8 +72,11 @@ def make_all(out, assets):
     quads = [(0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6)]
     F = [(a, b, c) for a, b, c, d in quads] + [(a, c, d) for a, b, c, d in quads]
     write_obj(os.path.join(out, "stray_vertex.obj"), cube + [(5, 5, 5)], F)
-    # A fan of 20,000 needles about one point, closed by a cone over it.
-    n = 20000
+    # A fan of 5,000 needles about one point, closed by a cone over it. A net face near either
+    # apex is near every needle, so the exact clearance tests there grow with the needles: 5,000
+    # keeps a sanitizer build within the survey's timeout (20,000 take about 30 s in a release
+    # build; docs/benchmarks.md).
+    n = 5000
     V = [(0, 0, 0), (0, 0, 1)] + [(math.cos(2 * math.pi * k / n), math.sin(2 * math.pi * k / n), 0)
                                   for k in range(n)]
     F = [(0, 2 + (k + 1) % n, 2 + k) for k in range(n)] + [(1, 2 + k, 2 + (k + 1) % n)
