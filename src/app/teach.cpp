@@ -155,7 +155,15 @@ Teach teach_state(const Pipeline& p, const TeachRequest& request) {
       v.last = explain(p, *last, v.vertex);
       v.last_outcome = describe_outcome(*v.last, v.position);
     }
-    if (s.stage == Stage::Decimate) v.collapses = vertex_collapses(p, cage, v.vertex);
+    if (s.stage == Stage::Decimate && p.options().decimation == Decimation::Hull) {
+      v.collapses = vertex_collapses(p, cage, v.vertex);
+    } else if (s.stage == Stage::Decimate && s.next_collapses) {
+      // The model-aware decimation prices a collapse against the model: of its queue, the
+      // collapses shown that are of the picked vertex's edges.
+      for (const QueuedCollapse& c : *s.next_collapses) {
+        if (c.a == v.position || c.b == v.position) v.collapses.push_back(c);
+      }
+    }
     t.picked = std::move(v);
   }
   if (request.on(Overlay::Distance)) {

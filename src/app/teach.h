@@ -42,7 +42,8 @@ struct PickedVertex {
   // states they start from), and in the iteration that made this state.
   std::optional<VertexExplanation> next, last;
   std::string last_outcome;  // what that iteration did to it, in a sentence
-  // During the decimation: the collapses of its edges, cheapest first (price_collapse).
+  // During the decimation: the collapses of its edges, cheapest first (price_collapse; the
+  // model-aware decimation: those of its queue shown, PipelineState::next_collapses).
   std::vector<QueuedCollapse> collapses;
 };
 

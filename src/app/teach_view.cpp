@@ -262,7 +262,11 @@ void build_overlay(const Viewer& v, TeachView& t) {
       places.vertices.push_back({to_glm(next[i].placement), kPlacement * tint});
     }
     point_set(o, 13).vertices.push_back({to_glm(next.front().placement), kPlacement});
-    std::snprintf(text, sizeof text, "next collapse (bright): adds volume %.4g", next.front().cost);
+    std::snprintf(text, sizeof text,
+                  v.snap.options.decimation == Decimation::Model
+                      ? "next collapse (bright): costs %.4g"
+                      : "next collapse (bright): adds volume %.4g",
+                  next.front().cost);
     t.marks.kinds.emplace_back(text, kEdge);
     std::snprintf(text, sizeof text, "the %zu after it, by the costs queued", next.size() - 1);
     t.marks.kinds.emplace_back(text, 0.5f * kEdge);

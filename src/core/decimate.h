@@ -37,7 +37,8 @@ Mesh decimate_cage(const Mesh& cage, const DecimateOptions& options,
 struct QueuedCollapse {
   Vec3 a = Vec3::Zero(), b = Vec3::Zero();  // the edge's ends
   Vec3 placement = Vec3::Zero();            // where the new vertex goes
-  double cost = 0;                          // the volume the collapse adds
+  double cost = 0;  // its price: the volume it adds (the hull decimation), or the model-aware
+                    // decimation's price of it
 };
 
 /// What collapsing edge (u, v) of `cage` (closed, manifold) would do, priced as decimate_cage

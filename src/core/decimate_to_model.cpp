@@ -350,6 +350,22 @@ class Collapser {
 
   Mesh mesh() const { return cage_.compact(); }
 
+  // The next `most` collapses collapse_until would try, from a copy of the queue (whether each is
+  // then allowed is only known when it is tried).
+  std::vector<QueuedCollapse> peek(int most) const {
+    std::vector<QueuedCollapse> out;
+    std::priority_queue<Entry> queue = queue_;
+    while (static_cast<int>(out.size()) < most && !queue.empty()) {
+      const Entry e = queue.top();
+      queue.pop();
+      if (!cage_.vertex_alive[e.u] || !cage_.vertex_alive[e.v]) continue;
+      if (version_[e.u] != e.version_u || version_[e.v] != e.version_v) continue;
+      if (!in_region(e.u, e.v)) continue;
+      out.push_back({cage_.V[e.u], cage_.V[e.v], e.w, e.cost});
+    }
+    return out;
+  }
+
  private:
   struct Entry {
     double cost;
@@ -1073,6 +1089,20 @@ Mesh ModelDecimation::mesh() const {
   const Impl& d = *impl_;
   if (d.halves[0]) return Collapser::joined_mesh(d.cage, *d.halves[0], *d.halves[1]);
   return d.rest->mesh();
+}
+
+std::vector<QueuedCollapse> ModelDecimation::next_collapses(int most) const {
+  const Impl& d = *impl_;
+  if (!d.halves[0]) return d.rest ? d.rest->peek(most) : std::vector<QueuedCollapse>{};
+  // Both halves collapse at once: their queues, merged by cost.
+  std::vector<QueuedCollapse> out = d.halves[0]->peek(most);
+  const std::vector<QueuedCollapse> other = d.halves[1]->peek(most);
+  out.insert(out.end(), other.begin(), other.end());
+  std::stable_sort(out.begin(), out.end(), [](const QueuedCollapse& a, const QueuedCollapse& b) {
+    return a.cost < b.cost;
+  });
+  if (static_cast<int>(out.size()) > most) out.resize(most);
+  return out;
 }
 
 ModelDecimateStats ModelDecimation::stats() const {

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "core/bvh.h"
+#include "core/decimate.h"
 #include "core/mesh.h"
 
 namespace autocage {
@@ -63,6 +64,10 @@ class ModelDecimation {
   /// The cage as it is now: closed, manifold, outward, valid around the model.
   Mesh mesh() const;
   ModelDecimateStats stats() const;
+  /// The next `most` collapses the decimation will try, cheapest first (their cost is the
+  /// collapse's price: the quadric error toward the offset surface with the added volume), for a
+  /// viewer to show; a collapse may still be refused when it is tried.
+  std::vector<QueuedCollapse> next_collapses(int most) const;
 
  private:
   class Impl;

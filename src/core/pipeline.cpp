@@ -532,6 +532,8 @@ void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
     report.collapses = d.step(batch);
     s.cage = std::make_shared<const Mesh>(d.mesh());
     s.model_decimate_stats = d.stats();
+    s.next_collapses =
+        std::make_shared<const std::vector<QueuedCollapse>>(d.next_collapses(kShownCollapses));
     const ModelDecimateStats& m = d.stats();
     s.decimate_stats = DecimateStats{};
     s.decimate_stats.collapses = m.collapses;

@@ -145,8 +145,8 @@ struct PipelineState {
   DecimateStats decimate_stats;  // Stage::Decimate's so far (the collapses of either decimation)
   ModelDecimateStats model_decimate_stats;  // and the model-aware one's own figures
   int decimate_from = 0;                    // faces before the decimation
-  // Stage::Decimate: the next collapses the decimation will try (CageDecimation::next_collapses,
-  // at most kShownCollapses; none for the model-aware decimation), for a viewer to show.
+  // Stage::Decimate: the next collapses the decimation will try (either decimation's
+  // next_collapses, at most kShownCollapses), for a viewer to show.
   std::shared_ptr<const std::vector<QueuedCollapse>> next_collapses;
   FlipStats flip_stats;  // Stage::Flip
   ContractState settle;  // Stage::Settle's bookkeeping (its net and cache not kept)

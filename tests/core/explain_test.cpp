@@ -204,5 +204,51 @@ TEST(Explain, PipelineKeepsShellCellsAndNextCollapses) {
   EXPECT_GT(made, states / 2);
 }
 
+// The model-aware decimation's states show its next collapses too: edges of the cage as it
+// stands, cheapest first, the first of them usually collapsed by the next step. The knot's shell is
+// decimated in two halves at once, the cow's whole.
+TEST(Explain, ModelAwareDecimationShowsItsNextCollapses) {
+  for (const char* name : {"/knot.off", "/cow.off"}) {
+    SCOPED_TRACE(name);
+    PipelineOptions options;
+    options.faces = std::string(name) == "/knot.off" ? 1000 : 300;
+    options.decimation = Decimation::Model;
+    Pipeline p(read_mesh(std::string(AUTOCAGE_ASSETS) + name), options);
+    p.run_to(Stage::Decimate);
+    int states = 0, made = 0;
+    while (p.state().stage == Stage::Decimate && !p.done()) {
+      const PipelineState s = p.state();
+      p.step();
+      if (!s.next_collapses || s.next_collapses->empty()) continue;
+      ++states;
+      const std::vector<QueuedCollapse>& next = *s.next_collapses;
+      EXPECT_LE(static_cast<int>(next.size()), kShownCollapses);
+      for (size_t i = 1; i < next.size(); ++i) EXPECT_LE(next[i - 1].cost, next[i].cost);
+      for (const QueuedCollapse& c : next) {
+        const auto a = std::find(s.cage->V.begin(), s.cage->V.end(), c.a);
+        const auto b = std::find(s.cage->V.begin(), s.cage->V.end(), c.b);
+        ASSERT_TRUE(a != s.cage->V.end() && b != s.cage->V.end());
+        const int u = static_cast<int>(a - s.cage->V.begin());
+        const int v = static_cast<int>(b - s.cage->V.begin());
+        const bool edge = std::any_of(s.cage->F.begin(), s.cage->F.end(), [&](const Tri& t) {
+          return std::count(t.begin(), t.end(), u) + std::count(t.begin(), t.end(), v) == 2;
+        });
+        EXPECT_TRUE(edge) << "not an edge of the cage";
+      }
+      // Unless it is refused, the next step collapses it: an end of the edge is gone (its new
+      // vertex is placed when it is tried, so it may not be where it was priced).
+      const Mesh& after = *p.history(p.cursor()).cage;
+      const auto gone = [&](const Vec3& x) {
+        return std::find(after.V.begin(), after.V.end(), x) == after.V.end();
+      };
+      made += gone(next.front().a) || gone(next.front().b);
+    }
+    EXPECT_GT(states, 5);
+    // Most collapses this decimation tries are refused (too near the model), and a step of the
+    // halves shares its collapses between them: a good part, not all.
+    EXPECT_GT(made, states / 4);
+  }
+}
+
 }  // namespace
 }  // namespace autocage
