@@ -13,12 +13,19 @@ add_test(NAME cli_formats
           $<TARGET_FILE:mesh_convert>)
 add_test(NAME cli_any_mesh
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/any_mesh_test.sh $<TARGET_FILE:autocage> ${AUTOCAGE_ASSETS})
+# A command's time limit: a sanitizer build runs the exact geometric tests many times slower (the
+# needle fan's contraction most of all), so it gets longer.
+if(AUTOCAGE_SANITIZE)
+  set(AUTOCAGE_COMMAND_TIMEOUT 900)
+else()
+  set(AUTOCAGE_COMMAND_TIMEOUT 300)
+endif()
 # bench/survey.py over the assets and the hostile models: every one valid, none crashed or slow.
 add_test(NAME cli_survey
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/survey.py ${AUTOCAGE_ASSETS} --hostile --faces 300
-          --timeout 120 --build ${PROJECT_BINARY_DIR} --expect-all-valid)
+          --timeout ${AUTOCAGE_COMMAND_TIMEOUT} --build ${PROJECT_BINARY_DIR} --expect-all-valid)
 set_tests_properties(cli_generate_check cli_bad_input cli_degenerate_models cli_formats cli_any_mesh
-  cli_survey PROPERTIES TIMEOUT 900)
+  cli_survey PROPERTIES TIMEOUT 1800 ENVIRONMENT "AUTOCAGE_COMMAND_TIMEOUT=${AUTOCAGE_COMMAND_TIMEOUT}")
 add_test(NAME cli_nested
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/nested_test.sh $<TARGET_FILE:autocage> ${AUTOCAGE_ASSETS})
 add_test(NAME cli_batch

@@ -10,7 +10,7 @@ passes=0
 expect() {
   local want="$1" what="$2"
   shift 3
-  timeout 300 "$@" >"$TMP/out" 2>"$TMP/err"
+  timeout "${AUTOCAGE_COMMAND_TIMEOUT:-300}" "$@" >"$TMP/out" 2>"$TMP/err"
   local got=$?
   if [ "$got" -ne "$want" ]; then
     echo "FAIL: $what: exit $got, expected $want"
