@@ -570,18 +570,21 @@ DecimateStats CageDecimation::stats() const {
   return s;
 }
 
+std::vector<QueuedCollapse> cheapest_of(std::vector<QueuedCollapse> a,
+                                        const std::vector<QueuedCollapse>& b, int most) {
+  a.insert(a.end(), b.begin(), b.end());
+  std::stable_sort(a.begin(), a.end(), [](const QueuedCollapse& x, const QueuedCollapse& y) {
+    return x.cost < y.cost;
+  });
+  if (static_cast<int>(a.size()) > most) a.resize(most);
+  return a;
+}
+
 std::vector<QueuedCollapse> CageDecimation::next_collapses(int most) const {
   const Impl& d = *impl_;
   if (!d.halves[0]) return d.rest ? d.rest->peek(most) : std::vector<QueuedCollapse>{};
   // Both halves collapse at once: their queues, merged by cost.
-  std::vector<QueuedCollapse> out = d.halves[0]->peek(most);
-  const std::vector<QueuedCollapse> other = d.halves[1]->peek(most);
-  out.insert(out.end(), other.begin(), other.end());
-  std::stable_sort(out.begin(), out.end(), [](const QueuedCollapse& a, const QueuedCollapse& b) {
-    return a.cost < b.cost;
-  });
-  if (static_cast<int>(out.size()) > most) out.resize(most);
-  return out;
+  return cheapest_of(d.halves[0]->peek(most), d.halves[1]->peek(most), most);
 }
 
 std::optional<QueuedCollapse> price_collapse(const Mesh& cage, const DecimateOptions& options,

@@ -41,6 +41,11 @@ struct QueuedCollapse {
                     // decimation's price of it
 };
 
+/// The `most` cheapest of two halves' queued collapses, cheapest first (a's before b's at equal
+/// cost): what a decimation in two halves at once shows as its next collapses.
+std::vector<QueuedCollapse> cheapest_of(std::vector<QueuedCollapse> a,
+                                        const std::vector<QueuedCollapse>& b, int most);
+
 /// What collapsing edge (u, v) of `cage` (closed, manifold) would do, priced as decimate_cage
 /// prices it (up to rounding: a decimation in progress sums its faces in another order); nullopt if
 /// the edge cannot collapse (it is not on two faces, no placement lies outside every plane, or two

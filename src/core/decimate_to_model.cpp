@@ -1095,14 +1095,7 @@ std::vector<QueuedCollapse> ModelDecimation::next_collapses(int most) const {
   const Impl& d = *impl_;
   if (!d.halves[0]) return d.rest ? d.rest->peek(most) : std::vector<QueuedCollapse>{};
   // Both halves collapse at once: their queues, merged by cost.
-  std::vector<QueuedCollapse> out = d.halves[0]->peek(most);
-  const std::vector<QueuedCollapse> other = d.halves[1]->peek(most);
-  out.insert(out.end(), other.begin(), other.end());
-  std::stable_sort(out.begin(), out.end(), [](const QueuedCollapse& a, const QueuedCollapse& b) {
-    return a.cost < b.cost;
-  });
-  if (static_cast<int>(out.size()) > most) out.resize(most);
-  return out;
+  return cheapest_of(d.halves[0]->peek(most), d.halves[1]->peek(most), most);
 }
 
 ModelDecimateStats ModelDecimation::stats() const {
