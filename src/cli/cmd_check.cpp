@@ -66,8 +66,7 @@ int cmd_check(const Argv& argv) {
   const Mesh model = read_mesh(model_path);
   const Mesh cage = read_mesh(cage_path);
   const CageCheck check = check_cage(model, cage, options);
-  const ModelPreparation ignored{{}, check.duplicate_faces, check.unused_vertices};
-  if (!ignored.summary().empty()) std::fprintf(stderr, "%s\n", ignored.summary().c_str());
+  say_what_was_ignored({{}, check.duplicate_faces, check.unused_vertices});
 
   if (args.has("--json")) {
     std::printf("%s\n", check_to_json(check).dump(2).c_str());

@@ -114,8 +114,7 @@ int generate_one(const Request& q) {
   options.faces = q.budgets[0];
   Pipeline pipeline =
       naming_file(q.model_path, [&] { return Pipeline(std::move(model), options); });
-  if (const std::string dropped = pipeline.preparation().summary(); !dropped.empty())
-    std::fprintf(stderr, "%s\n", dropped.c_str());
+  say_what_was_ignored(pipeline.preparation());
   StageLog log(pipeline, q.verbose);
   pipeline.run([&](const StepReport& r) {
     log.step(r);

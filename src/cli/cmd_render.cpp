@@ -132,12 +132,6 @@ Pipeline open_pipeline(const std::string& model_path, const PipelineOptions& opt
   }
 }
 
-// One line on what the model's preparation ignored, if anything.
-void say_what_was_ignored(const Pipeline& pipeline) {
-  if (const std::string dropped = pipeline.preparation().summary(); !dropped.empty())
-    std::fprintf(stderr, "%s\n", dropped.c_str());
-}
-
 int render_figure_command(const std::string& model_path, const std::string& output,
                           const Size& size, const render::Camera& view,
                           const PipelineOptions& options) {
@@ -146,7 +140,7 @@ int render_figure_command(const std::string& model_path, const std::string& outp
   }
   const render::Font font(render::Font::default_path());
   Pipeline pipeline = open_pipeline(model_path, options);
-  say_what_was_ignored(pipeline);
+  say_what_was_ignored(pipeline.preparation());
   const auto states = render::figure_states(pipeline);
   for (const StageRecord& r : stage_records(pipeline, pipeline.history_size() - 1)) {
     std::fprintf(stderr, "%s (%.3f s)\n", r.summary.c_str(), r.seconds);
@@ -221,7 +215,7 @@ int cmd_render(const Argv& argv) {
   }
 
   Pipeline pipeline = open_pipeline(model_path, options);
-  say_what_was_ignored(pipeline);
+  say_what_was_ignored(pipeline.preparation());
   Mesh cage;  // in the pipeline's frame, as the model and the states are drawn
   if (cage_path) cage = pipeline.preparation().frame.to_frame(read_mesh(*cage_path));
   // The last state of the stage: run into the next one, then step back.

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "core/prepare_model.h"
+
 namespace autocage::cli {
 
 using Argv = std::vector<std::string>;
@@ -16,6 +18,9 @@ int cmd_deform(const Argv& args);
 
 /// True if `args` asks for help (-h or --help).
 bool wants_help(const Argv& args);
+
+/// One line on stderr saying what preparing the model ignored, if it ignored anything.
+void say_what_was_ignored(const ModelPreparation& preparation);
 
 /// The file generate writes the nested level of `budget` faces of CAGE.obj to: CAGE.1000.obj.
 std::string level_path(const std::string& output, int budget);

@@ -1,3 +1,4 @@
+#include <cstdio>
 #include <filesystem>
 
 #include "cli/commands.h"
@@ -9,6 +10,11 @@ bool wants_help(const Argv& args) {
     if (a == "-h" || a == "--help") return true;
   }
   return false;
+}
+
+void say_what_was_ignored(const ModelPreparation& preparation) {
+  const std::string line = preparation.summary();
+  if (!line.empty()) std::fprintf(stderr, "%s\n", line.c_str());
 }
 
 std::string level_path(const std::string& output, int budget) {
