@@ -1,10 +1,10 @@
 // Bounding volume hierarchy over triangles. Built top-down by splitting the centroids at the
 // median of their widest axis (nth_element: O(n log n), balanced, depth ~log2(n / leaf)); nodes
 // are stored depth-first so a traversal walks memory mostly forwards, and the leaves' triangles
-// (corners, copied from the mesh: 72 bytes a triangle; their boxes are made from them when
-// needed, which costs less than reading stored ones) in leaf order, so that a leaf reads
-// consecutive memory instead of chasing the mesh's indices. Queries use an explicit stack and
-// prune with box distances before any exact triangle test.
+// in leaf order, over a copy of the vertices in the order the leaves first use them, so that a
+// leaf reads nearby memory instead of chasing the mesh's indices across it (a triangle's box is
+// made from its corners when needed, which costs less than reading a stored one). Queries use an
+// explicit stack and prune with box distances before any exact triangle test.
 #include "core/bvh.h"
 
 #include <algorithm>
@@ -113,21 +113,42 @@ TriangleBvh::TriangleBvh(const Mesh& mesh, int leaf_size, bool slabs)
   for (int i = 0; i < n; ++i) order_[i] = items[i].face;
   // Gone before the corners come: a 32-byte item a triangle is what the corners' pages reuse.
   items = std::vector<BuildItem>();
+  number_points();
   fill_leaf_slots();
   // Boxes bottom-up: children follow their parent, so back to front children come first.
   refit_boxes();
   fit_slabs();
 }
 
-void TriangleBvh::fill_leaf_slots() {
+void TriangleBvh::number_points() {
   const long n = static_cast<long>(order_.size());
-  corners_.resize(n);
+  std::vector<int> point_of(mesh_->V.size(), -1);
+  slot_corners_.resize(n);
+  point_source_.clear();
+  point_source_.reserve(mesh_->V.size());
+  for (long i = 0; i < n; ++i) {
+    const Tri& t = mesh_->F[order_[i]];
+    for (int k = 0; k < 3; ++k) {
+      int& p = point_of[t[k]];
+      if (p < 0) {
+        p = static_cast<int>(point_source_.size());
+        point_source_.push_back(t[k]);
+      }
+      slot_corners_[i][k] = p;
+    }
+  }
+}
+
+void TriangleBvh::fill_leaf_slots() {
+  const long m = static_cast<long>(point_source_.size());
+  points_.resize(m);
+#pragma omp parallel for schedule(static) if (m >= kParallelBuild)
+  for (long j = 0; j < m; ++j) points_[j] = mesh_->V[point_source_[j]];
+  const long n = static_cast<long>(order_.size());
   sound_.resize(n);
 #pragma omp parallel for schedule(static) if (n >= kParallelBuild)
   for (long i = 0; i < n; ++i) {
-    const Tri& t = mesh_->F[order_[i]];
-    const Vec3 &p0 = mesh_->V[t[0]], &p1 = mesh_->V[t[1]], &p2 = mesh_->V[t[2]];
-    corners_[i] = {p0, p1, p2};
+    const Vec3 &p0 = corner(i, 0), &p1 = corner(i, 1), &p2 = corner(i, 2);
     const Vec3 e1 = p1 - p0, e2 = p2 - p0;
     sound_[i] = e1.cross(e2).squaredNorm() > 1e-12 * e1.squaredNorm() * e2.squaredNorm();
   }
@@ -258,8 +279,7 @@ void TriangleBvh::fit_slabs() {
       Vec3 sum = Vec3::Zero();
       double area = 0;
       for (int k = node.first; k < node.first + node.count; ++k) {
-        const auto& c = corners_[k];
-        const Vec3 n = (c[1] - c[0]).cross(c[2] - c[0]);
+        const Vec3 n = (corner(k, 1) - corner(k, 0)).cross(corner(k, 2) - corner(k, 0));
         sum += n;
         area += n.norm();
       }
@@ -290,8 +310,8 @@ void TriangleBvh::fit_slabs() {
     const Vec3 axis(node.axis[0], node.axis[1], node.axis[2]);
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (int k = begin[i]; k < end[i]; ++k) {
-      for (const Vec3& c : corners_[k]) {
-        const double d = axis.dot(c);
+      for (int j : slot_corners_[k]) {
+        const double d = axis.dot(points_[j]);
         lo = std::min(lo, d);
         hi = std::max(hi, d);
       }
@@ -332,8 +352,7 @@ TriangleBvh::Closest TriangleBvh::closest_point(const Vec3& p, double max_distan
         // rounding, keeps one that the exact test could find nearer).
         if (point_gap_sq(p, slot_box(i)) > best.distance_sq * (1 + 1e-9) + tiny) continue;
         const int f = order_[i];
-        const std::array<Vec3, 3>& t = corners_[i];
-        const Vec3 q = closest_point_on_triangle(p, t[0], t[1], t[2]);
+        const Vec3 q = closest_point_on_triangle(p, corner(i, 0), corner(i, 1), corner(i, 2));
         const double d2 = (q - p).squaredNorm();
         if (d2 < best.distance_sq || best.face < 0) {
           if (d2 <= best.distance_sq) {
@@ -385,8 +404,8 @@ bool TriangleBvh::any_within(const Vec3& p, double max_distance_sq) const {
              },
              [&](int i) {
                if (point_gap_sq(p, slot_box(i)) > leaf_bound) return false;
-               const std::array<Vec3, 3>& t = corners_[i];
-               return (closest_point_on_triangle(p, t[0], t[1], t[2]) - p).squaredNorm() <=
+               return (closest_point_on_triangle(p, corner(i, 0), corner(i, 1), corner(i, 2)) -
+                       p).squaredNorm() <=
                       max_distance_sq;
              }) >= 0;
 }
@@ -464,7 +483,7 @@ int TriangleBvh::triangle_within_face(const Vec3& a, const Vec3& b, const Vec3& 
   // Can triangle f lie within r? The cheap rejections first, then the exact test.
   auto leaf_hit = [&](int slot) {
     if (box_gap_sq(query, slot_box(slot)) > r2) return false;
-    const Vec3 &p0 = corners_[slot][0], &p1 = corners_[slot][1], &p2 = corners_[slot][2];
+    const Vec3 &p0 = corner(slot, 0), &p1 = corner(slot, 1), &p2 = corner(slot, 2);
     if (use_plane) {
       const double d0 = n.dot(p0 - a), d1 = n.dot(p1 - a), d2 = n.dot(p2 - a);
       if ((d0 > rl && d1 > rl && d2 > rl) || (d0 < -rl && d1 < -rl && d2 < -rl)) return false;
@@ -511,7 +530,7 @@ bool TriangleBvh::segment_within(const Vec3& p, const Vec3& q, double r) const {
   const double r2 = r * r;
   return walk([&](int node, double&) { return box_gap_sq(query, nodes_[node].box) <= r2; },
               [&](int i) {
-                const Vec3 &p0 = corners_[i][0], &p1 = corners_[i][1], &p2 = corners_[i][2];
+                const Vec3 &p0 = corner(i, 0), &p1 = corner(i, 1), &p2 = corner(i, 2);
                 if (segment_intersects_triangle(p, q, p0, p1, p2)) return true;
                 return std::min({point_triangle_distance_sq(p, p0, p1, p2),
                                  point_triangle_distance_sq(q, p0, p1, p2),
@@ -527,9 +546,50 @@ bool TriangleBvh::segment_hits(const Vec3& p, const Vec3& q) const {
   query.extend(q);
   return walk([&](int node, double&) { return box_gap_sq(query, nodes_[node].box) <= 0; },
               [&](int i) {
-                const std::array<Vec3, 3>& t = corners_[i];
-                return segment_intersects_triangle(p, q, t[0], t[1], t[2]);
+                return segment_intersects_triangle(p, q, corner(i, 0), corner(i, 1), corner(i, 2));
               }) >= 0;
+}
+
+bool TriangleBvh::corner_in_tetrahedron(const Vec3& a, const Vec3& b, const Vec3& c,
+                                        const Vec3& d) const {
+  Aabb tet;
+  for (const Vec3* p : {&a, &b, &c, &d}) tet.extend(*p);
+  // point_in_tetrahedron's four volumes, as functions of p: s_i(p) = g_i . (p - o_i) / 6, all of
+  // the sign of the tetrahedron's own volume (flat: taken as positive) when p is in it.
+  const double sign = tetrahedron_volume(a, b, c, d) < 0 ? -1 : 1;
+  const std::array<Vec3, 4> g = {sign * (d - b).cross(c - b), sign * (c - a).cross(d - a),
+                                 sign * (d - a).cross(b - a), sign * (b - a).cross(c - a)};
+  const std::array<const Vec3*, 4> o = {&b, &a, &a, &a};
+  // Over a box of centre m and half extent h, g . (p - o) spans g . (m - o) -+ |g| . h. Whole
+  // nodes are judged only where that clears the rounding of either side's arithmetic by far
+  // (1e-9 of the largest product of three coordinate spans), so no node is judged otherwise
+  // than point_in_tetrahedron would judge every corner in it.
+  const double scale = tet.min.cwiseAbs().cwiseMax(tet.max.cwiseAbs()).sum() + coord_scale_;
+  bool inside = false;
+  const int found = walk(
+      [&](int index, double&) {
+        const Aabb& box = nodes_[index].box;
+        if (inside || box_gap_sq(tet, box) > 0) return false;
+        const Vec3 m = 0.5 * (box.min + box.max), h = 0.5 * (box.max - box.min);
+        const double span = scale + h.sum();
+        const double margin = 1e-9 * span * span * span;
+        bool all_inside = true;
+        for (int i = 0; i < 4; ++i) {
+          const double mid = g[i].dot(m - *o[i]), reach = g[i].cwiseAbs().dot(h);
+          if (mid + reach < -margin) return false;  // all beyond face i
+          all_inside = all_inside && mid - reach > margin;
+        }
+        inside = all_inside;  // a node holds a triangle, and so its corners
+        return !inside;
+      },
+      [&](int i) {
+        if (box_gap_sq(tet, slot_box(i)) > 0) return false;
+        for (int j : slot_corners_[i]) {
+          if (point_in_tetrahedron(points_[j], a, b, c, d)) return true;
+        }
+        return false;
+      });
+  return inside || found >= 0;
 }
 
 int TriangleBvh::count_ray_hits(const Vec3& origin, const Vec3& dir) const {
@@ -537,8 +597,7 @@ int TriangleBvh::count_ray_hits(const Vec3& origin, const Vec3& dir) const {
   int hits = 0;
   walk([&](int node, double&) { return ray_meets_box(origin, inv, nodes_[node].box); },
        [&](int i) {
-         const std::array<Vec3, 3>& t = corners_[i];
-         hits += ray_hits_triangle(origin, dir, t[0], t[1], t[2]);
+         hits += ray_hits_triangle(origin, dir, corner(i, 0), corner(i, 1), corner(i, 2));
          return false;
        });
   return hits;

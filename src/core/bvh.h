@@ -59,6 +59,13 @@ class TriangleBvh {
   /// Does segment [p, q] cross any mesh triangle?
   bool segment_hits(const Vec3& p, const Vec3& q) const;
 
+  /// Does a corner of a mesh triangle lie in tetrahedron (a, b, c, d), boundary included
+  /// (point_in_tetrahedron of geometry.h, for the corners of the triangles whose boxes meet the
+  /// tetrahedron's)? Nodes beyond one of its faces' planes are dropped whole, and a node wholly
+  /// inside answers at once, so a query costs the nodes its faces pass near, not all those its
+  /// box holds.
+  bool corner_in_tetrahedron(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) const;
+
   /// Calls visit(face) for every triangle whose box meets `box` grown by r, depth first, left
   /// before right; stop by returning false.
   template <class Visit>
@@ -92,6 +99,7 @@ class TriangleBvh {
   static int split_items(BuildItem* items, int begin, int end, int leaf_size);
   static int build(BuildItem* items, int begin, int end, int leaf_size, std::vector<Node>& out);
   void build_parallel(BuildItem* items, int n, int leaf_size);
+  void number_points();
   void fill_leaf_slots();
   void refit_boxes();
   void fit_slabs();
@@ -105,9 +113,13 @@ class TriangleBvh {
   const Mesh* mesh_ = nullptr;
   std::vector<Node> nodes_;
   std::vector<int> order_;  // triangle indices, leaves own contiguous ranges
-  // Per leaf slot i (the triangle order_[i]): its corners, stored in leaf order so that a leaf's
-  // triangles are read from consecutive memory rather than through the mesh's indices.
-  std::vector<std::array<Vec3, 3>> corners_;
+  // The mesh's vertices (of its triangles) in the order the leaves first use them, and per leaf
+  // slot i (the triangle order_[i]) its corners as indices into them: a leaf's triangles are read
+  // from nearby memory rather than through the mesh's indices, at 36 bytes a triangle rather than
+  // the 72 of a copy of its corners. point_source_: the mesh vertex of each point, for refit().
+  std::vector<Vec3> points_;
+  std::vector<int> point_source_;
+  std::vector<Tri> slot_corners_;
   // Per leaf slot: is the triangle no sliver (the sine of its angle at the first corner is
   // 1e-6 or more)? Only such triangles are pruned by the query's edge planes.
   std::vector<unsigned char> sound_;
@@ -116,9 +128,10 @@ class TriangleBvh {
   static double box_gap_sq(const Aabb& a, const Aabb& b) {
     return (a.min - b.max).cwiseMax(b.min - a.max).cwiseMax(0.0).squaredNorm();
   }
+  const Vec3& corner(int slot, int k) const { return points_[slot_corners_[slot][k]]; }
   Aabb slot_box(int i) const {
-    const auto& c = corners_[i];
-    return {c[0].cwiseMin(c[1]).cwiseMin(c[2]), c[0].cwiseMax(c[1]).cwiseMax(c[2])};
+    const Vec3 &c0 = corner(i, 0), &c1 = corner(i, 1), &c2 = corner(i, 2);
+    return {c0.cwiseMin(c1).cwiseMin(c2), c0.cwiseMax(c1).cwiseMax(c2)};
   }
   Aabb empty_;
   bool slabs_ = true;

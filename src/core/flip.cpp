@@ -25,18 +25,6 @@ namespace autocage {
 
 namespace {
 
-double tet_volume(const Vec3& o, const Vec3& a, const Vec3& b, const Vec3& c) {
-  return (a - o).dot((b - o).cross(c - o)) / 6.0;
-}
-
-bool point_in_tet(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-  const double v = tet_volume(a, b, c, d);
-  const double s0 = tet_volume(p, b, c, d), s1 = tet_volume(a, p, c, d),
-               s2 = tet_volume(a, b, p, d), s3 = tet_volume(a, b, c, p);
-  if (v < 0) return s0 <= 0 && s1 <= 0 && s2 <= 0 && s3 <= 0;
-  return s0 >= 0 && s1 >= 0 && s2 >= 0 && s3 >= 0;
-}
-
 struct Flip {
   double gain;
   int a, b, c, d;  // edge (a, b) between faces f1 = (a, b, c) and f2 = (b, a, d)
@@ -66,7 +54,6 @@ void tighten_by_flips(Mesh& cage, const TriangleBvh& model, double clearance,
   const double scale = bounding_box(V).diagonal();
   const double min_gain = 1e-12 * scale * scale * scale;
   const double min_angle = options.min_angle_deg * M_PI / 180.0;
-  const Mesh& m = model.mesh();
   // The tests of a flip that read positions alone (see the top), by its vertices.
   auto key = [](const Flip& fl) { return std::array<int, 4>{fl.a, fl.b, fl.c, fl.d}; };
   auto placement_holds = [&](const Flip& fl) {
@@ -77,19 +64,7 @@ void tighten_by_flips(Mesh& cage, const TriangleBvh& model, double clearance,
       }
     }
     // No model vertex in the tetrahedron the flip cuts away.
-    Aabb tet;
-    for (int x : {fl.a, fl.b, fl.c, fl.d}) tet.extend(V[x]);
-    bool clear = true;
-    model.for_each_near(tet, 0.0, [&](int f) {
-      for (int x : m.F[f]) {
-        if (point_in_tet(m.V[x], V[fl.a], V[fl.b], V[fl.c], V[fl.d])) {
-          clear = false;
-          return false;
-        }
-      }
-      return true;
-    });
-    return clear;
+    return !model.corner_in_tetrahedron(V[fl.a], V[fl.b], V[fl.c], V[fl.d]);
   };
   std::map<std::array<int, 4>, char> placed;
   for (int round = 0; round < options.rounds; ++round) {
@@ -110,8 +85,8 @@ void tighten_by_flips(Mesh& cage, const TriangleBvh& model, double clearance,
       runs(cage.F[f2], b, a, &d);
       if (c == d || table.find(c, d) >= 0) continue;
       const Vec3& o = V[a];
-      const double before = tet_volume(o, V[a], V[b], V[c]) + tet_volume(o, V[b], V[a], V[d]);
-      const double after = tet_volume(o, V[a], V[d], V[c]) + tet_volume(o, V[d], V[b], V[c]);
+      const double before = tetrahedron_volume(o, V[a], V[b], V[c]) + tetrahedron_volume(o, V[b], V[a], V[d]);
+      const double after = tetrahedron_volume(o, V[a], V[d], V[c]) + tetrahedron_volume(o, V[d], V[b], V[c]);
       if (before - after > min_gain) flips.push_back({before - after, a, b, c, d, f1, f2});
     }
     std::sort(flips.begin(), flips.end(), [](const Flip& x, const Flip& y) {

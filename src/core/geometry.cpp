@@ -396,6 +396,19 @@ double mesh_min_angle(const Mesh& mesh) {
   return m;
 }
 
+double tetrahedron_volume(const Vec3& o, const Vec3& a, const Vec3& b, const Vec3& c) {
+  return (a - o).dot((b - o).cross(c - o)) / 6.0;
+}
+
+bool point_in_tetrahedron(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c,
+                          const Vec3& d) {
+  const double v = tetrahedron_volume(a, b, c, d);
+  const double s0 = tetrahedron_volume(p, b, c, d), s1 = tetrahedron_volume(a, p, c, d),
+               s2 = tetrahedron_volume(a, b, p, d), s3 = tetrahedron_volume(a, b, c, p);
+  if (v < 0) return s0 <= 0 && s1 <= 0 && s2 <= 0 && s3 <= 0;
+  return s0 >= 0 && s1 >= 0 && s2 >= 0 && s3 >= 0;
+}
+
 double solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 ra = a - p, rb = b - p, rc = c - p;
   const double la = ra.norm(), lb = rb.norm(), lc = rc.norm();

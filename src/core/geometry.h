@@ -42,6 +42,13 @@ double mesh_min_angle(const Mesh& mesh);
 /// Solid angle of triangle (a, b, c) seen from p (Van Oosterom and Strackee), in [-2pi, 2pi].
 double solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
 
+/// Signed volume of tetrahedron (o, a, b, c): positive when (a - o, b - o, c - o) is right-handed.
+double tetrahedron_volume(const Vec3& o, const Vec3& a, const Vec3& b, const Vec3& c);
+/// Is p in tetrahedron (a, b, c, d), boundary included? The four tetrahedra p makes with its faces
+/// all have the sign of its volume (or are flat).
+bool point_in_tetrahedron(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c,
+                          const Vec3& d);
+
 /// Squared distance between two boxes (0 if they overlap).
 double box_box_distance_sq(const Aabb& a, const Aabb& b);
 double point_box_distance_sq(const Vec3& p, const Aabb& b);

@@ -201,6 +201,45 @@ TEST(Bvh, LargeMeshesBuiltInThreadsAnswerExactlyAndAlike) {
   }
 }
 
+// The flip's test of the region it cuts away: whole nodes are judged by their boxes against the
+// tetrahedron's planes, which must answer as testing every corner does: for tetrahedra holding
+// many nodes whole, thin ones along the surface, ones beside it and ones at a model vertex.
+TEST(Bvh, CornerInTetrahedronMatchesBruteForce) {
+  for (const Mesh& m : {test::read_asset("bunny.obj"), test::make_octahedron_sphere(7)}) {
+    const TriangleBvh bvh(m);
+    const Aabb box = bounding_box(m.V);
+    const double size = box.diagonal();
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(0, 1);
+    std::uniform_int_distribution<int> pick(0, static_cast<int>(m.V.size()) - 1);
+    auto brute = [&](const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+      for (const Vec3& p : m.V) {
+        if (point_in_tetrahedron(p, a, b, c, d)) return true;
+      }
+      return false;
+    };
+    int inside = 0, outside = 0;
+    for (int i = 0; i < 300; ++i) {
+      // About a model vertex, of a size from 1e-4 to 0.5 of the model, flat in one direction
+      // for some.
+      const Vec3 at = m.V[pick(rng)];
+      const double reach = size * std::pow(10.0, -4 + 3.7 * u(rng));
+      auto around = [&]() -> Vec3 {
+        return Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5) * 2 * reach;
+      };
+      Vec3 a = at + around(), b = at + around(), c = at + around(), d = at + around();
+      if (i % 3 == 1) d = (a + b + c) / 3 + 1e-3 * around();  // a sliver
+      if (i % 5 == 2) a = at;                                 // a corner at the vertex
+      if (i % 7 == 3) std::swap(a, b);                        // either orientation
+      const bool expected = brute(a, b, c, d);
+      ASSERT_EQ(bvh.corner_in_tetrahedron(a, b, c, d), expected) << "tetrahedron " << i;
+      (expected ? inside : outside) += 1;
+    }
+    EXPECT_GT(inside, 50);
+    EXPECT_GT(outside, 50);
+  }
+}
+
 TEST(Bvh, InsideTestsAgree) {
   Mesh m = test::make_octahedron_sphere(3);
   TriangleBvh bvh(m);
