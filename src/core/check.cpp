@@ -135,8 +135,8 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
   // 1-3.
   const bool cage_closed = measure_topology(cage, out);
   clock.lap("topology");
-  const std::shared_future<double> hull_volume =
-      hull_volume_beside(model, options.model_hull_volume, cage_closed);
+  const std::shared_future<ModelVolumes> model_volumes =
+      volumes_beside(model, options.model_volumes, cage_closed);
 
   // 4.
   const TriangleBvh cage_bvh(cage);
@@ -172,7 +172,7 @@ CageCheck run_checks(const Mesh& model, const TriangleBvh* given_bvh, const Mesh
 
   record_distances(cage_dist, model_dist, surface_min, diagonal, options.distances, out);
   measure_triangle_shapes(cage, out);
-  measure_volumes(model, cage_closed, hull_volume, out);
+  measure_volumes(model_volumes, cage_closed, out);
   clock.lap("measures");
   judge_checks({cage_closed, options.clearance, static_cast<int>(model.V.size())}, out);
   in_model_units(options.frame, out);

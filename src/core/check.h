@@ -43,6 +43,14 @@ enum class CheckStatus {
 };
 const char* check_status_name(CheckStatus status);  // "passed", "failed", "skipped"
 
+/// What the check's volume figures need of the model alone (model_volumes): measured once per
+/// model by a caller that checks many cages of it.
+struct ModelVolumes {
+  bool closed = false;                                  // its edges pair up
+  double volume = 0;                                    // |signed volume|
+  double hull = std::numeric_limits<double>::quiet_NaN();  // of its vertices' convex hull
+};
+
 struct CheckOptions {
   double clearance = 0;        // contact distance, relative to the model's bbox diagonal;
                                // 0: only touching or crossing counts as contact
@@ -56,9 +64,9 @@ struct CheckOptions {
   // false: validity only (every check as with them, the same results), and those figures are NaN.
   // Most of the check's time on a cage of a few hundred faces.
   bool distances = true;
-  // model_hull_volume(model), when the caller has it made already (valid()), say while a core
-  // was idle; else the check makes it, beside its other work.
-  std::shared_future<double> model_hull_volume;
+  // model_volumes(model), when the caller has it made already (valid()), say while a core was
+  // idle; else the check makes it, beside its other work.
+  std::shared_future<ModelVolumes> model_volumes;
   // For check_cage with a BVH: the frame the meshes given are in (the pipeline's,
   // prepare_model.h), so that the absolute figures
   // (cage_volume, min_distance, diagonal) are reported in the model's units.
@@ -69,6 +77,10 @@ struct CheckOptions {
 /// CageCheck::hull_volume_ratio divides by. It depends on the model alone, and qhull runs on one
 /// thread.
 double model_hull_volume(const Mesh& model);
+
+/// model_volumes(model, true): what the check's volume figures divide by, and whether the model is
+/// closed (its edges pair up, EdgeCounts::closed). Passes over every model triangle, one thread.
+ModelVolumes model_volumes(const Mesh& model, bool with_hull = true);
 
 /// What check_cage found. Counts are of the offending elements (0 when the check passed).
 struct CageCheck {

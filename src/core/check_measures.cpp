@@ -254,22 +254,22 @@ void measure_triangle_shapes(const Mesh& mesh, CageCheck& out) {
   out.max_aspect_ratio = mesh.F.empty() ? kNaN : max_aspect;
 }
 
-std::shared_future<double> hull_volume_beside(const Mesh& model,
-                                              const std::shared_future<double>& given,
-                                              bool wanted) {
-  if (given.valid() || !wanted) return given;
-  return std::async(std::launch::async, [&model] { return model_hull_volume(model); });
+std::shared_future<ModelVolumes> volumes_beside(const Mesh& model,
+                                                const std::shared_future<ModelVolumes>& given,
+                                                bool with_hull) {
+  if (given.valid()) return given;
+  return std::async(std::launch::async, [&model, with_hull] {
+    return model_volumes(model, with_hull);
+  });
 }
 
-void measure_volumes(const Mesh& model, bool cage_closed,
-                     const std::shared_future<double>& hull_volume, CageCheck& out) {
-  out.model_closed = !model.F.empty() && count_edges(model).closed();
+void measure_volumes(const std::shared_future<ModelVolumes>& volumes, bool cage_closed,
+                     CageCheck& out) {
+  const ModelVolumes& model = volumes.get();
+  out.model_closed = model.closed;
   if (!cage_closed) return;
-  assert(hull_volume.valid());
-  const double model_volume = std::abs(signed_volume(model));
-  if (out.model_closed && model_volume > 0) out.volume_ratio = out.cage_volume / model_volume;
-  const double volume = hull_volume.get();
-  if (volume > 0) out.hull_volume_ratio = out.cage_volume / volume;
+  if (model.closed && model.volume > 0) out.volume_ratio = out.cage_volume / model.volume;
+  if (model.hull > 0) out.hull_volume_ratio = out.cage_volume / model.hull;
 }
 
 }  // namespace cage_check
@@ -289,6 +289,14 @@ double model_hull_volume(const Mesh& model) {
   } catch (const Error&) {
     return cage_check::kNaN;  // a flat model has no hull volume: the ratio stays NaN
   }
+}
+
+ModelVolumes model_volumes(const Mesh& model, bool with_hull) {
+  ModelVolumes out;
+  out.closed = !model.F.empty() && count_edges(model).closed();
+  out.volume = std::abs(signed_volume(model));
+  if (with_hull) out.hull = model_hull_volume(model);
+  return out;
 }
 
 }  // namespace autocage

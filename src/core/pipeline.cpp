@@ -205,7 +205,7 @@ void Pipeline::take_model(PreparedModel model) {
 
 Pipeline::~Pipeline() {
   // The hull's volume may still be in the making: it reads the model.
-  if (hull_volume_.valid()) hull_volume_.wait();
+  if (model_volumes_.valid()) model_volumes_.wait();
 }
 
 void Pipeline::reset() {
@@ -336,6 +336,10 @@ bool Pipeline::back() {
 
 PipelineState Pipeline::advance(const PipelineState& from, StepReport& report) {
   PipelineState s = from;
+  if (options_.validate && !model_volumes_.valid()) {
+    model_volumes_ =
+        std::async(std::launch::async, [model = model_] { return model_volumes(*model); }).share();
+  }
   switch (from.stage) {
     case Stage::Model:
       make_bv(s, report);
@@ -498,13 +502,6 @@ void Pipeline::contract_once(PipelineState& s, StepReport& report) {
 void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
   const bool model_aware = options_.decimation == Decimation::Model;
   if (s.stage != Stage::Decimate) {
-    // The first step: the check's hull of the model is made meanwhile on the core the
-    // decimation leaves idle.
-    if (options_.validate && !hull_volume_.valid()) {
-      hull_volume_ = std::async(std::launch::async, [model = model_] {
-                       return model_hull_volume(*model);
-                     }).share();
-    }
     const Mesh& from = s.stage == Stage::Shell ? *s.shell : *s.cage;
     s.decimate_from = static_cast<int>(from.F.size());
     if (model_aware) {
@@ -618,7 +615,7 @@ void Pipeline::make_cage(PipelineState& s, StepReport& report) {
   if (options_.validate) {
     CheckOptions co;
     co.distances = options_.measure;
-    co.model_hull_volume = hull_volume_;
+    co.model_volumes = model_volumes_;
     co.frame = frame;
     s.check = std::make_shared<const CageCheck>(check_cage(*model_, *bvh_, cage, co));
     validity = s.check->valid() ? "valid" : "NOT valid: " + s.check->reason;

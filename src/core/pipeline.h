@@ -274,9 +274,9 @@ class Pipeline {
   size_t cursor_ = 0;
   uint64_t revision_ = 1;
   Work work_;
-  // The volume of the model's convex hull, for the check: made beside the decimation, which runs
-  // on one thread.
-  std::shared_future<double> hull_volume_;
+  // What the check's volume figures need of the model (model_volumes): made on a thread of its
+  // own from the first step on, beside the stages, which leave a core idle at times.
+  std::shared_future<ModelVolumes> model_volumes_;
 };
 
 }  // namespace autocage

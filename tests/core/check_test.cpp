@@ -592,21 +592,27 @@ TEST(Check, HullRatioOfABumpySphereIsThatOfEveryVertex) {
   EXPECT_NEAR(c.hull_volume_ratio, c.cage_volume / hull_volume, 1e-12 * c.hull_volume_ratio);
 }
 
-TEST(Check, GivenModelHullVolumeIsTheOneUsed) {
-  // model_hull_volume is what the check divides by; a volume handed in is used instead of
-  // making it again (here a wrong one, to tell them apart).
+TEST(Check, GivenModelVolumesAreTheOnesUsed) {
+  // model_volumes is what the check divides by; volumes handed in are used instead of making
+  // them again (here wrong ones, to tell them apart).
   const Mesh model = test::make_octahedron_sphere(4);
   const Mesh cage = cube(1.5);
   const CageCheck own = check_cage(model, cage);
-  const double volume = model_hull_volume(model);
-  EXPECT_NEAR(volume, signed_volume(convex_hull(model.V)), 1e-12 * volume);
-  EXPECT_EQ(own.hull_volume_ratio, own.cage_volume / volume);
+  const ModelVolumes volumes = model_volumes(model);
+  EXPECT_TRUE(volumes.closed);
+  EXPECT_EQ(volumes.volume, std::abs(signed_volume(model)));
+  EXPECT_NEAR(volumes.hull, signed_volume(convex_hull(model.V)), 1e-12 * volumes.hull);
+  EXPECT_EQ(volumes.hull, model_hull_volume(model));
+  EXPECT_EQ(own.hull_volume_ratio, own.cage_volume / volumes.hull);
+  EXPECT_EQ(own.volume_ratio, own.cage_volume / volumes.volume);
+  EXPECT_TRUE(std::isnan(model_volumes(model, false).hull));
   CheckOptions options;
-  std::promise<double> given;
-  given.set_value(2 * volume);
-  options.model_hull_volume = given.get_future().share();
+  std::promise<ModelVolumes> given;
+  given.set_value({true, 3 * volumes.volume, 2 * volumes.hull});
+  options.model_volumes = given.get_future().share();
   const CageCheck c = check_cage(model, cage, options);
-  EXPECT_EQ(c.hull_volume_ratio, own.cage_volume / (2 * volume));
+  EXPECT_EQ(c.hull_volume_ratio, own.cage_volume / (2 * volumes.hull));
+  EXPECT_EQ(c.volume_ratio, own.cage_volume / (3 * volumes.volume));
   EXPECT_EQ(c.hausdorff_cage_to_model, own.hausdorff_cage_to_model);
 }
 
