@@ -72,6 +72,10 @@ bool pair_within(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& p0, co
 // they save; bench/README.md).
 constexpr int kParallelBuild = 1 << 14;
 
+// Ranges from this many triangles up are split by binning (split_items), into this many bins.
+constexpr int kBinnedSplit = 1 << 6;
+constexpr int kSplitBins = 1024;
+
 // Nodes of more triangles than this get no slab: that high up the triangles face every way, and a
 // slab costs a pass over its node's corners (each triangle is passed over at most ~7 times).
 constexpr int kMostSlabTriangles = 1 << 9;
@@ -96,19 +100,34 @@ TriangleBvh::TriangleBvh(const Mesh& mesh, int leaf_size, bool slabs)
   // The build reorders centroids with their triangle's index side by side, so that splitting a
   // range reads consecutive memory rather than chasing indices into a centroid array (on a
   // million triangles the chase was most of the build).
+  // The centroids go into floats relative to the box of the vertices, in units of a power of two
+  // near its longest extent (so in [0, 2] whatever the coordinates' scale, without overflow or
+  // underflow, and with the box's proportions): a monotone map on each axis, which the splits
+  // need alone.
+  const Aabb box = bounding_box(mesh.V);
+  const double longest = box.extent().maxCoeff();
+  const int unit = std::isfinite(longest) && longest > 0 ? std::ilogb(longest) : 0;
   std::vector<BuildItem> items(n);
 #pragma omp parallel for schedule(static) if (n >= kParallelBuild)
   for (int f = 0; f < n; ++f) {
     const Tri& t = mesh.F[f];
-    items[f] = {triangle_box(mesh.V[t[0]], mesh.V[t[1]], mesh.V[t[2]]).center(), f};
+    const Vec3 centre = triangle_box(mesh.V[t[0]], mesh.V[t[1]], mesh.V[t[2]]).center();
+    Eigen::Vector3f key;
+    for (int k = 0; k < 3; ++k) {
+      key[k] = static_cast<float>(std::ldexp(centre[k] - box.min[k], -unit));
+    }
+    items[f] = {key, f};
   }
   leaf_size = std::max(1, leaf_size);
   nodes_.reserve(most_nodes(n, leaf_size));
+  // What split_items copies large ranges into, and back: the build ping-pongs between the two.
+  std::vector<BuildItem> spare(n >= kBinnedSplit ? n : 0);
   if (n >= kParallelBuild) {
-    build_parallel(items.data(), n, leaf_size);
+    build_parallel(items.data(), spare.data(), n, leaf_size);
   } else {
-    build(items.data(), 0, n, leaf_size, nodes_);
+    build(items.data(), items.data(), spare.data(), 0, n, leaf_size, nodes_);
   }
+  spare = std::vector<BuildItem>();
   order_.resize(n);
   for (int i = 0; i < n; ++i) order_[i] = items[i].face;
   // Gone before the corners come: a 32-byte item a triangle is what the corners' pages reuse.
@@ -154,9 +173,11 @@ void TriangleBvh::fill_leaf_slots() {
   }
 }
 
-int TriangleBvh::split_items(BuildItem* items, int begin, int end, int leaf_size) {
+int TriangleBvh::split_items(BuildItem* items, BuildItem* spare, int begin, int end,
+                             int leaf_size, bool* moved) {
+  *moved = false;
   Aabb cbox;
-  for (int i = begin; i < end; ++i) cbox.extend(items[i].centroid);
+  for (int i = begin; i < end; ++i) cbox.extend(items[i].centroid.cast<double>());
   const Vec3 ext = cbox.extent();
   if (end - begin <= leaf_size) return -1;
   const int mid = begin + (end - begin) / 2;
@@ -165,25 +186,56 @@ int TriangleBvh::split_items(BuildItem* items, int begin, int end, int leaf_size
   if (!(ext.maxCoeff() > 0)) return mid;
   int axis = 0;
   ext.maxCoeff(&axis);
-  std::nth_element(items + begin, items + mid, items + end,
-                   [axis](const BuildItem& a, const BuildItem& b) {
-                     return a.centroid[axis] < b.centroid[axis];
-                   });
+  auto less = [axis](const BuildItem& a, const BuildItem& b) {
+    return a.centroid[axis] < b.centroid[axis];
+  };
+  if (end - begin < kBinnedSplit || !std::isfinite(ext[axis])) {
+    std::nth_element(items + begin, items + mid, items + end, less);
+    return mid;
+  }
+  // The halves nth_element makes (the same sets, but among items tied at the median), without
+  // its branch on every item of a large range, which mispredicts half the time: the centroids
+  // are binned along the axis (about 4 to a bin; a bin is a monotone function of the
+  // coordinate), copied in order into the spare buffer with the bins below the median's first,
+  // its bin next and those above last (the counts place each), and only the median's bin is left
+  // for nth_element. A bin is computed twice rather than stored: storing costs fresh pages on
+  // every split.
+  const int bins = std::min(kSplitBins, (end - begin) / 4);
+  const double lo = cbox.min[axis], scale = bins / ext[axis];
+  auto bin = [&](const BuildItem& item) {
+    return std::min(bins - 1, static_cast<int>((item.centroid[axis] - lo) * scale));
+  };
+  std::array<int, kSplitBins> count;
+  std::fill(count.begin(), count.begin() + bins, 0);
+  for (int i = begin; i < end; ++i) ++count[bin(items[i])];
+  int median_bin = 0, below = 0;
+  while (below + count[median_bin] <= mid - begin) below += count[median_bin++];
+  std::array<int, 3> next = {begin, begin + below, begin + below + count[median_bin]};
+  const int middle_begin = next[1], middle_end = next[2];
+  for (int i = begin; i < end; ++i) {
+    const int b = bin(items[i]);
+    spare[next[(b >= median_bin) + (b > median_bin)]++] = items[i];
+  }
+  std::nth_element(spare + middle_begin, spare + mid, spare + middle_end, less);
+  *moved = true;
   return mid;
 }
 
-int TriangleBvh::build(BuildItem* items, int begin, int end, int leaf_size,
-                       std::vector<Node>& out) {
+int TriangleBvh::build(BuildItem* home, BuildItem* items, BuildItem* spare, int begin, int end,
+                       int leaf_size, std::vector<Node>& out) {
   const int index = static_cast<int>(out.size());
   out.emplace_back();
-  const int mid = split_items(items, begin, end, leaf_size);
+  bool moved = false;
+  const int mid = split_items(items, spare, begin, end, leaf_size, &moved);
+  if (moved) std::swap(items, spare);
   if (mid < 0) {
+    if (items != home) std::copy(items + begin, items + end, home + begin);
     out[index].first = begin;
     out[index].count = end - begin;
     return index;
   }
-  build(items, begin, mid, leaf_size, out);
-  const int right = build(items, mid, end, leaf_size, out);
+  build(home, items, spare, begin, mid, leaf_size, out);
+  const int right = build(home, items, spare, mid, end, leaf_size, out);
   out[index].right = right;
   return index;
 }
@@ -191,29 +243,35 @@ int TriangleBvh::build(BuildItem* items, int begin, int end, int leaf_size,
 // The tree build() makes, in threads: the top levels are split here, the subtrees below them are
 // built apart into their own arrays, then copied in depth-first order with their child indices
 // shifted. The splits are the same, so the tree is the same.
-void TriangleBvh::build_parallel(BuildItem* items, int n, int leaf_size) {
+void TriangleBvh::build_parallel(BuildItem* home, BuildItem* spare, int n, int leaf_size) {
   constexpr int kTopLevels = 4;  // 16 subtrees for the threads to share
   struct Range {
     int begin, end;
+    BuildItem *items, *spare;  // the buffer that holds the range, and the other
   };
   std::vector<Range> tasks;
   std::vector<char> inner;  // the top walk in depth-first order: split here, or left to a task
-  auto split_top = [&](auto&& self, int begin, int end, int depth) -> void {
-    const int mid = depth < kTopLevels ? split_items(items, begin, end, leaf_size) : -1;
+  auto split_top = [&](auto&& self, BuildItem* items, BuildItem* other, int begin, int end,
+                       int depth) -> void {
+    bool moved = false;
+    const int mid =
+        depth < kTopLevels ? split_items(items, other, begin, end, leaf_size, &moved) : -1;
+    if (moved) std::swap(items, other);
     inner.push_back(mid >= 0);
     if (mid < 0) {
-      tasks.push_back({begin, end});
+      tasks.push_back({begin, end, items, other});
       return;
     }
-    self(self, begin, mid, depth + 1);
-    self(self, mid, end, depth + 1);
+    self(self, items, other, begin, mid, depth + 1);
+    self(self, items, other, mid, end, depth + 1);
   };
-  split_top(split_top, 0, n, 0);
+  split_top(split_top, home, spare, 0, n, 0);
   std::vector<std::vector<Node>> subtrees(tasks.size());
 #pragma omp parallel for schedule(dynamic, 1)
   for (long i = 0; i < static_cast<long>(tasks.size()); ++i) {
-    subtrees[i].reserve(most_nodes(tasks[i].end - tasks[i].begin, leaf_size));
-    build(items, tasks[i].begin, tasks[i].end, leaf_size, subtrees[i]);
+    const Range& task = tasks[i];
+    subtrees[i].reserve(most_nodes(task.end - task.begin, leaf_size));
+    build(home, task.items, task.spare, task.begin, task.end, leaf_size, subtrees[i]);
   }
   size_t next_inner = 0, next_task = 0;
   auto emit = [&](auto&& self) -> void {

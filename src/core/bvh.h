@@ -93,12 +93,16 @@ class TriangleBvh {
     double lo = 1, hi = 0;
   };
   struct BuildItem {
-    Vec3 centroid;  // of the triangle's box
-    int face;
+    Eigen::Vector3f centroid;  // of the triangle's box, in floats: the split needs no more, and
+    int face;                  // 16 bytes an item halve what each level of the build reads
   };
-  static int split_items(BuildItem* items, int begin, int end, int leaf_size);
-  static int build(BuildItem* items, int begin, int end, int leaf_size, std::vector<Node>& out);
-  void build_parallel(BuildItem* items, int n, int leaf_size);
+  // Splits items[begin, end) at its median (-1: a leaf); *moved: the halves are now in spare.
+  static int split_items(BuildItem* items, BuildItem* spare, int begin, int end, int leaf_size,
+                         bool* moved);
+  // The subtree of [begin, end), held by `items` (home or spare); its leaves' items end in home.
+  static int build(BuildItem* home, BuildItem* items, BuildItem* spare, int begin, int end,
+                   int leaf_size, std::vector<Node>& out);
+  void build_parallel(BuildItem* home, BuildItem* spare, int n, int leaf_size);
   void number_points();
   void fill_leaf_slots();
   void refit_boxes();

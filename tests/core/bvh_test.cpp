@@ -240,6 +240,33 @@ TEST(Bvh, CornerInTetrahedronMatchesBruteForce) {
   }
 }
 
+// The build keys centroids relative to the mesh's box in units of a power of two near its size:
+// a mesh scaled by a power of two gets the same tree, so at 2^-200 or 2^200 (far beyond a float's
+// range, not so far that squared distances leave a double's) the same faces answer, at the scaled
+// points. A grid-aligned model ties many
+// centroids at the medians the binned splits cut at.
+TEST(Bvh, ScaledByAPowerOfTwoTheSameTreeAnswers) {
+  Mesh base = test::make_octahedron_sphere(6);  // 32k triangles: binned splits, in threads
+  for (Vec3& p : base.V) p = (p * 64).array().round().matrix() / 64;  // ties
+  const TriangleBvh unscaled(base);
+  for (int exponent : {-200, 200}) {
+    Mesh m = base;
+    for (Vec3& p : m.V) p = Vec3(std::ldexp(p.x(), exponent), std::ldexp(p.y(), exponent),
+                                 std::ldexp(p.z(), exponent));
+    const TriangleBvh scaled(m);
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> u(-1.3, 1.3);
+    for (int i = 0; i < 100; ++i) {
+      const Vec3 p(u(rng), u(rng), u(rng));
+      const Vec3 q(std::ldexp(p.x(), exponent), std::ldexp(p.y(), exponent),
+                   std::ldexp(p.z(), exponent));
+      const auto a = unscaled.closest_point(p), b = scaled.closest_point(q);
+      ASSERT_EQ(a.face, b.face) << "point " << i << " at 2^" << exponent;
+      EXPECT_EQ(std::ldexp(a.point.x(), exponent), b.point.x());
+    }
+  }
+}
+
 TEST(Bvh, InsideTestsAgree) {
   Mesh m = test::make_octahedron_sphere(3);
   TriangleBvh bvh(m);
