@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """How autocage scales with the model's size.
 
-Subdivides assets/bunny.obj 1:4 up to LEVELS times (3.7k -> 14.7k -> 59k -> 235k -> 940k -> 3.8M ->
-15M faces), each written as binary PLY (as scans come), runs `autocage generate MODEL -o CAGE
+Subdivides assets/bunny.obj (or --asset NAME: another of assets/) 1:4 up to LEVELS times (the
+bunny: 3.7k -> 14.7k -> 59k -> 235k -> 940k -> 3.8M -> 15M faces; fandisk.off at level 5: 13.3M),
+each written as binary PLY (as scans come), runs `autocage generate MODEL -o CAGE
 --faces N --report R.json` on each, and prints a Markdown table of faces against the time of each
 stage (from the report; model: preparing the model and building its BVH), the time outside them
 (reading the model, writing the cage, the process's start and end), the whole process's wall time
@@ -18,8 +19,9 @@ and with R > 1 the ratio of their median times is shown too. With --baseline DIR
 another build (DIR/bin/autocage, say the previous commit's) takes its turns as well, and the
 table gains the ratio of our median time to its.
 
-usage: bench/scaling.py [--levels 4] [--first-level 0] [--faces 300] [--models FILE ...] [--repeat R] [--build DIR]
-                        [--baseline DIR] [-- GENERATE OPTIONS...]
+usage: bench/scaling.py [--levels 4] [--first-level 0] [--asset bunny.obj] [--faces 300]
+                        [--models FILE ...] [--repeat R] [--build DIR] [--baseline DIR]
+                        [-- GENERATE OPTIONS...]
 """
 import argparse
 import json
@@ -53,6 +55,30 @@ def read_obj(path):
                 for k in range(1, len(idx) - 1):
                     F.append((idx[0], idx[k], idx[k + 1]))
     return np.array(V, dtype=np.float64), np.array(F, dtype=np.int32)
+
+
+def read_off(path):
+    """The vertices and the triangles (polygons fanned) of an OFF, as read_obj gives them."""
+    with open(path) as f:
+        words = [w for line in f for w in line.split("#")[0].split()]
+    if words[0] != "OFF":
+        sys.exit(f"{path}: not an OFF file")
+    nv, nf = int(words[1]), int(words[2])
+    at = 4
+    V = np.array(words[at:at + 3 * nv], dtype=np.float64).reshape(nv, 3)
+    at += 3 * nv
+    F = []
+    for _ in range(nf):
+        n = int(words[at])
+        idx = [int(x) for x in words[at + 1:at + 1 + n]]
+        at += 1 + n
+        for k in range(1, n - 1):
+            F.append((idx[0], idx[k], idx[k + 1]))
+    return V, np.array(F, dtype=np.int32)
+
+
+def read_mesh(path):
+    return read_off(path) if path.endswith(".off") else read_obj(path)
 
 
 def subdivide(V, F):
@@ -102,16 +128,17 @@ def run_measured(cmd, out_dir):
     return proc.returncode, lines[-1] if lines else "no message", wall, usage.ru_maxrss
 
 
-def bunny_levels(levels, tmp, first=0):
-    """Yields (label, path) for assets/bunny.obj subdivided first..levels times (3.7k faces times
-    4^level: level 6 is 15M), written as binary PLY; each is removed once measured."""
-    V, F = read_obj(os.path.join(ROOT, "assets", "bunny.obj"))
+def asset_levels(asset, levels, tmp, first=0):
+    """Yields (label, path) for assets/ASSET subdivided first..levels times (4x the faces each
+    time), written as binary PLY; each is removed once measured."""
+    V, F = read_mesh(os.path.join(ROOT, "assets", asset))
+    stem = os.path.splitext(asset)[0]
     for level in range(levels + 1):
         if level > 0:
             V, F = subdivide(V, F)
         if level < first:
             continue
-        model = os.path.join(tmp, f"bunny{level}.ply")
+        model = os.path.join(tmp, f"{stem}{level}.ply")
         write_ply(model, V, F)
         yield f"{len(F):,}", model
         os.remove(model)
@@ -144,11 +171,12 @@ class Best:
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--levels", type=int, default=4,
-                    help="subdivisions of the bunny, up to 6 (15M faces)")
+                    help="subdivisions of the asset, up to 6 for the bunny (15M faces)")
+    ap.add_argument("--asset", default="bunny.obj", help="the model of assets/ subdivided")
     ap.add_argument("--first-level", type=int, default=0, help="the smallest level measured")
     ap.add_argument("--faces", type=int, default=300)
     ap.add_argument("--models", nargs="+", metavar="MODEL",
-                    help="these model files instead of the subdivided bunny")
+                    help="these model files instead of the subdivided asset")
     ap.add_argument("--repeat", type=int, default=1,
                     help="runs of each program per model; the fastest is shown")
     ap.add_argument("--build", default=os.environ.get("BUILD_DIR", os.path.join(ROOT, "build")))
@@ -167,7 +195,7 @@ def main():
     if base_exe:
         aw_columns += ["baseline s", "ratio of medians (ours/baseline)"]
     # The stages a run with these options takes, from a first run on the smallest model.
-    what = "MODEL" if args.models else "BUNNY_k"
+    what = "MODEL" if args.models else os.path.splitext(args.asset)[0].upper() + "_k"
     print(f"`autocage generate {what} --faces {args.faces}{''.join(' ' + e for e in args.extra)}` "
           f"({os.cpu_count()} cores, "
           f"OMP_NUM_THREADS={os.environ.get('OMP_NUM_THREADS', 'unset')}, "
@@ -179,7 +207,7 @@ def main():
     stages = None
     with tempfile.TemporaryDirectory() as tmp:
         models = ([(os.path.basename(m), m) for m in args.models] if args.models
-                  else bunny_levels(args.levels, tmp, args.first_level))
+                  else asset_levels(args.asset, args.levels, tmp, args.first_level))
         for label, model in models:
             cage, report = os.path.join(tmp, "cage.obj"), os.path.join(tmp, "report.json")
             generate = ["generate", model, "-o", cage, "--faces", str(args.faces), *args.extra]
