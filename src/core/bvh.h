@@ -66,6 +66,11 @@ class TriangleBvh {
   /// box holds.
   bool corner_in_tetrahedron(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) const;
 
+  /// Corner k of the triangle in leaf slot `slot` (0 to triangles() - 1, leaf by leaf), for a
+  /// pass over every triangle that needs no face index: the slots' corners lie near each other
+  /// in memory, where the mesh's own order may scatter them.
+  const Vec3& corner(int slot, int k) const { return points_[slot_corners_[slot][k]]; }
+
   /// Calls visit(face) for every triangle whose box meets `box` grown by r, depth first, left
   /// before right; stop by returning false.
   template <class Visit>
@@ -132,7 +137,6 @@ class TriangleBvh {
   static double box_gap_sq(const Aabb& a, const Aabb& b) {
     return (a.min - b.max).cwiseMax(b.min - a.max).cwiseMax(0.0).squaredNorm();
   }
-  const Vec3& corner(int slot, int k) const { return points_[slot_corners_[slot][k]]; }
   Aabb slot_box(int i) const {
     const Vec3 &c0 = corner(i, 0), &c1 = corner(i, 1), &c2 = corner(i, 2);
     return {c0.cwiseMin(c1).cwiseMin(c2), c0.cwiseMax(c1).cwiseMax(c2)};

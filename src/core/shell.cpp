@@ -374,7 +374,6 @@ Mesh offset_shell(const TriangleBvh& bvh, double diagonal, const ShellOptions& o
   if (!(options.offset >= 0 && options.offset <= 1)) {
     throw OptionError("shell offset must be in [0, 1] of the diagonal");
   }
-  const Mesh& model = bvh.mesh();
   const double h = options.cell * diagonal;
   // A cell may hold a point within `offset` of the model iff its centre is within r.
   const double r = options.offset * diagonal + 0.5 * std::sqrt(3.0) * h;
@@ -396,13 +395,14 @@ Mesh offset_shell(const TriangleBvh& bvh, double diagonal, const ShellOptions& o
   // writes the same 1), then grown by the reach in cells: a few more candidates than the grown
   // boxes would meet, the same solid cells, and a dense model's triangles mark a cell or two each
   // rather than the 27 about it.
+  // The triangles are read in the BVH's order, whose corners lie near each other in memory (the
+  // mesh's own order may scatter them: on millions of faces the loads were most of this loop).
   std::vector<uint8_t> marked(cell.size(), 0);
-  const long triangles = static_cast<long>(model.F.size());
+  const long triangles = static_cast<long>(bvh.triangles());
 #pragma omp parallel for schedule(static)
-  for (long f = 0; f < triangles; ++f) {
-    const Tri& t = model.F[f];
+  for (long slot = 0; slot < triangles; ++slot) {
     Aabb tb;
-    for (int v : t) tb.extend(model.V[v]);
+    for (int k = 0; k < 3; ++k) tb.extend(bvh.corner(static_cast<int>(slot), k));
     const auto lo = g.locate(tb.min), hi = g.locate(tb.max);
     for (int k = lo[2]; k <= hi[2]; ++k) {
       for (int j = lo[1]; j <= hi[1]; ++j) {
