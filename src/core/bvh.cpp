@@ -475,17 +475,88 @@ bool TriangleBvh::face_within(int face, const Vec3& a, const Vec3& b, const Vec3
   return pair_within(a, b, c, p0, p1, p2, r);
 }
 
+// The whole-node bounds of a query for the triangles within r of triangle (a, b, c): a node is
+// walked when its box is within r of the query's box, its slab (if any) within r of the query on
+// the slab's axis, and its box (or slab) not wholly beyond the query's plane by more than r. Each
+// bound carries a margin far above rounding, so that a node is dropped only when none of its
+// triangles can be within r.
+struct TriangleBvh::TriangleReach {
+  TriangleReach(const TriangleBvh& bvh, const Vec3& a, const Vec3& b, const Vec3& c, double r)
+      : a(a), b(b), c(c), query(triangle_box(a, b, c)), r(r), r2(r * r),
+        n((b - a).cross(c - a)), len(n.norm()), use_plane(r > 0 && len > 0), rl(r * len) {
+    n_abs = n.cwiseAbs();
+    two_a = 2 * a;
+    slack_a = 1e-9 * (2 * rl + len * two_a.cwiseAbs().sum());
+    query_size = query.extent().sum();
+    slab_slack = 1e-9 * len * (r + bvh.coord_scale_ + a.cwiseAbs().sum());
+    slab_limit = r * kAxisLength +
+                 1e-9 * (r + bvh.coord_scale_ +
+                         query.min.cwiseAbs().cwiseMax(query.max.cwiseAbs()).sum());
+  }
+
+  // May `node` hold a triangle within r? gap_sq: the squared gap between the boxes.
+  bool may_hold(const Node& node, double* gap_sq) const {
+    *gap_sq = box_gap_sq(query, node.box);
+    return *gap_sq <= r2 && !slab_apart(node) && !(use_plane && beyond(node));
+  }
+
+  // A node whose slab lies more than r from the query on the slab's axis holds no triangle
+  // within r (the margin covers rounding, the axis's length included).
+  bool slab_apart(const Node& node) const {
+    if (node.lo > node.hi) return false;
+    const Vec3 axis(node.axis[0], node.axis[1], node.axis[2]);
+    const double da = axis.dot(a), db = axis.dot(b), dc = axis.dot(c);
+    return std::min({da, db, dc}) - node.hi > slab_limit ||
+           node.lo - std::max({da, db, dc}) > slab_limit;
+  }
+
+  // A node whose box lies wholly beyond the plane by more than r (and a rounding margin) holds
+  // only triangles that lie so (triangle_within_face's leaf test drops them). In doubled
+  // coordinates: centre c, extent h. With a slab, n = alpha * axis + w (w across the axis): on
+  // the node's triangles axis . p is within [lo, hi] and w . p within the box's span, which
+  // bounds n . p far more tightly than the box alone when the query runs along the surface.
+  bool beyond(const Node& node) const {
+    const Aabb& box = node.box;
+    if (node.lo <= node.hi) {
+      const Vec3 axis(node.axis[0], node.axis[1], node.axis[2]);
+      const double alpha = n.dot(axis);
+      const Vec3 w = n - alpha * axis;
+      const Vec3 half = 0.5 * (box.max - box.min);
+      const double across = w.dot(0.5 * (box.min + box.max) - a), spread = w.cwiseAbs().dot(half);
+      const double along = axis.dot(a);
+      const double lo = node.lo - along, hi = node.hi - along;
+      const double low = (alpha >= 0 ? alpha * lo : alpha * hi) + across - spread;
+      const double high = (alpha >= 0 ? alpha * hi : alpha * lo) + across + spread;
+      return low > rl + slab_slack || high < -(rl + slab_slack);
+    }
+    const Vec3 mid = box.min + box.max, h = box.max - box.min;
+    if (h.sum() > query_size) return false;  // a large box rarely lies beyond
+    const double slack = slack_a + 1e-9 * len * (mid.cwiseAbs().sum() + h.sum());
+    return std::abs(n.dot(mid - two_a)) - n_abs.dot(h) > 2 * rl + slack;
+  }
+
+  const Vec3 &a, &b, &c;
+  const Aabb query;
+  const double r, r2;
+  const Vec3 n;  // the query's normal, unnormalised
+  const double len;
+  const bool use_plane;
+  const double rl;
+  Vec3 n_abs, two_a;
+  double slack_a = 0, query_size = 0, slab_slack = 0, slab_limit = 0;
+};
+
 int TriangleBvh::triangle_within_face(const Vec3& a, const Vec3& b, const Vec3& c, double r) const {
-  const Aabb query = triangle_box(a, b, c);
-  const double r2 = r * r;
+  const TriangleReach reach(*this, a, b, c, r);
+  const Aabb& query = reach.query;
+  const double r2 = reach.r2;
   // Most triangles near the query lie wholly more than r beyond its plane (a cage triangle held
   // off a surface it runs along). triangles_within rejects them first; the leaf test below makes
   // that test with the same arithmetic, so it answers the same, without the call and with the
   // plane computed once. (For r = 0 triangles_intersect is called, which works differently.)
-  const Vec3 n = (b - a).cross(c - a);
-  const double len = n.norm();
-  const bool use_plane = r > 0 && len > 0;
-  const double rl = r * len;
+  const Vec3& n = reach.n;
+  const bool use_plane = reach.use_plane;
+  const double rl = reach.rl;
   // Most of the rest lie beside the query, more than r beyond one of its edges, where
   // triangles_within only answers after all its distance and crossing tests. Projected on the
   // edge's outward normal m, the query spans up to hi and a triangle beyond from lo on: lo - hi >
@@ -509,35 +580,6 @@ int TriangleBvh::triangle_within_face(const Vec3& a, const Vec3& b, const Vec3& 
       e.limit = e.m.norm() * (r + 1e-9 * (r + scale));
     }
   }
-  // A node whose box lies wholly beyond the plane by more than r (and a rounding margin) holds
-  // only triangles the leaf test would drop. In doubled coordinates: centre c, extent h.
-  const Vec3 n_abs = n.cwiseAbs();
-  const Vec3 two_a = 2 * a;
-  const double slack_a = 1e-9 * (2 * rl + len * two_a.cwiseAbs().sum());
-  const double query_size = query.extent().sum();
-  // With a slab, n = alpha * axis + w (w across the axis): on the node's triangles axis . p is
-  // within [lo, hi] and w . p within the box's span, which bounds n . p far more tightly than the
-  // box alone when the query runs along the surface.
-  const double slab_slack = 1e-9 * len * (r + coord_scale_ + a.cwiseAbs().sum());
-  auto node_beyond = [&](const Node& node) {
-    const Aabb& box = node.box;
-    if (node.lo <= node.hi) {
-      const Vec3 axis(node.axis[0], node.axis[1], node.axis[2]);
-      const double alpha = n.dot(axis);
-      const Vec3 w = n - alpha * axis;
-      const Vec3 half = 0.5 * (box.max - box.min);
-      const double across = w.dot(0.5 * (box.min + box.max) - a), spread = w.cwiseAbs().dot(half);
-      const double along = axis.dot(a);
-      const double lo = node.lo - along, hi = node.hi - along;
-      const double low = (alpha >= 0 ? alpha * lo : alpha * hi) + across - spread;
-      const double high = (alpha >= 0 ? alpha * hi : alpha * lo) + across + spread;
-      return low > rl + slab_slack || high < -(rl + slab_slack);
-    }
-    const Vec3 mid = box.min + box.max, h = box.max - box.min;
-    if (h.sum() > query_size) return false;  // a large box rarely lies beyond
-    const double slack = slack_a + 1e-9 * len * (mid.cwiseAbs().sum() + h.sum());
-    return std::abs(n.dot(mid - two_a)) - n_abs.dot(h) > 2 * rl + slack;
-  };
   // Can triangle f lie within r? The cheap rejections first, then the exact test.
   auto leaf_hit = [&](int slot) {
     if (box_gap_sq(query, slot_box(slot)) > r2) return false;
@@ -559,26 +601,19 @@ int TriangleBvh::triangle_within_face(const Vec3& a, const Vec3& b, const Vec3& 
   };
   // The answer is whether any triangle passes, whatever the order: the nearer child is walked
   // first, where a triangle within r is likelier, so that the walk stops sooner.
-  // A node whose slab lies more than r from the query on the slab's axis holds no triangle
-  // within r either (the margin again covers rounding, the axis's length included).
-  const double slab_limit =
-      r * kAxisLength +
-      1e-9 * (r + coord_scale_ + query.min.cwiseAbs().cwiseMax(query.max.cwiseAbs()).sum());
-  auto slab_apart = [&](const Node& node) {
-    if (node.lo > node.hi) return false;
-    const Vec3 axis(node.axis[0], node.axis[1], node.axis[2]);
-    const double da = axis.dot(a), db = axis.dot(b), dc = axis.dot(c);
-    return std::min({da, db, dc}) - node.hi > slab_limit ||
-           node.lo - std::max({da, db, dc}) > slab_limit;
-  };
   const int slot = walk(
-      [&](int index, double& gap_sq) {
-        const Node& node = nodes_[index];
-        gap_sq = box_gap_sq(query, node.box);
-        return gap_sq <= r2 && !slab_apart(node) && !(use_plane && node_beyond(node));
-      },
+      [&](int index, double& gap_sq) { return reach.may_hold(nodes_[index], &gap_sq); },
       leaf_hit);
   return slot < 0 ? -1 : order_[slot];
+}
+
+void TriangleBvh::for_each_near_triangle(const Vec3& a, const Vec3& b, const Vec3& c, double r,
+                                         const std::function<bool(int)>& visit) const {
+  const TriangleReach reach(*this, a, b, c, r);
+  walk([&](int index, double& gap_sq) { return reach.may_hold(nodes_[index], &gap_sq); },
+       [&](int slot) {
+         return box_gap_sq(reach.query, slot_box(slot)) <= reach.r2 && !visit(order_[slot]);
+       });
 }
 
 bool TriangleBvh::segment_within(const Vec3& p, const Vec3& q, double r) const {

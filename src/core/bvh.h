@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <vector>
 
 #include "core/mesh.h"
@@ -66,6 +67,13 @@ class TriangleBvh {
   /// box holds.
   bool corner_in_tetrahedron(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) const;
 
+  /// Calls visit(face) for the triangles that may lie within r of triangle (a, b, c), depth
+  /// first, nearer child first; stop by returning false. Those for_each_near(its box, r) visits,
+  /// but for whole nodes that triangle_within's bounds prove further than r (beyond the query's
+  /// plane, or its slab apart): on a dense model near the query, far fewer.
+  void for_each_near_triangle(const Vec3& a, const Vec3& b, const Vec3& c, double r,
+                              const std::function<bool(int)>& visit) const;
+
   /// Corner k of the triangle in leaf slot `slot` (0 to triangles() - 1, leaf by leaf), for a
   /// pass over every triangle that needs no face index: the slots' corners lie near each other
   /// in memory, where the mesh's own order may scatter them.
@@ -102,6 +110,7 @@ class TriangleBvh {
     int face;                  // 16 bytes an item halve what each level of the build reads
   };
   // Splits items[begin, end) at its median (-1: a leaf); *moved: the halves are now in spare.
+  struct TriangleReach;  // the whole-node bounds of a query for triangles near a triangle
   static int split_items(BuildItem* items, BuildItem* spare, int begin, int end, int leaf_size,
                          bool* moved);
   // The subtree of [begin, end), held by `items` (home or spare); its leaves' items end in home.

@@ -4,8 +4,9 @@
 // cage->model finds on its way): a closer pair of triangles lies within the bound of each other.
 // So a cage face that the BVH's plane-pruned proximity test finds farther than the bound from all
 // of the model needs no search: most of them. The others take exact triangle-triangle distances
-// to the model triangles near them, but for those that planes through the face and its edges
-// prove farther than the best so far.
+// to the model triangles near them (whole BVH nodes beyond the face's plane or slab by more than
+// the bound are skipped), but for those that planes through the face and its edges prove farther
+// than the best so far.
 #include "core/check_contact.h"
 
 #include <algorithm>
@@ -47,7 +48,7 @@ double measure_contact(const Mesh& cage, const TriangleBvh& model_bvh, double bo
       }
       double best_sq = radius * radius, best = radius;
       bool found = false;
-      model_bvh.for_each_near(face_box(cage, f), radius, [&](int g) {
+      model_bvh.for_each_near_triangle(a, b, c, radius, [&](int g) {
         const Tri& s = model.F[g];
         const Vec3 &p0 = model.V[s[0]], &p1 = model.V[s[1]], &p2 = model.V[s[2]];
         const double h0 = n.dot(p0 - a), h1 = n.dot(p1 - a), h2 = n.dot(p2 - a);

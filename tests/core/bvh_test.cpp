@@ -267,6 +267,51 @@ TEST(Bvh, ScaledByAPowerOfTwoTheSameTreeAnswers) {
   }
 }
 
+// The search the check's contact test makes: every triangle within r of the query is visited
+// (whole nodes are dropped only when none of theirs can be), for triangles hovering over the
+// surface, running along it, crossing it and far off; and over the surface, fewer than
+// for_each_near visits (on the bunny about half, on a 32k-face sphere about a third).
+TEST(Bvh, ForEachNearTriangleVisitsEveryTriangleWithinReach) {
+  for (const Mesh& m : {test::read_asset("bunny.obj"), test::make_octahedron_sphere(6)}) {
+    const TriangleBvh bvh(m);
+    const double size = bounding_box(m.V).diagonal();
+    std::mt19937 rng(23);
+    std::uniform_real_distribution<double> u(-1, 1);
+    std::uniform_int_distribution<int> pick(0, static_cast<int>(m.F.size()) - 1);
+    long visited_near = 0, visited_box = 0;
+    for (int i = 0; i < 300; ++i) {
+      const Tri& t = m.F[pick(rng)];
+      const Vec3 centre = (m.V[t[0]] + m.V[t[1]] + m.V[t[2]]) / 3;
+      const Vec3 normal = (m.V[t[1]] - m.V[t[0]]).cross(m.V[t[2]] - m.V[t[0]]).normalized();
+      const double spread = size * (i % 2 ? 0.02 : 0.1);
+      const Vec3 lift = normal * size * (i % 3 == 0 ? -0.005 : 0.004 * (i % 5));
+      auto near = [&]() -> Vec3 { return centre + lift + spread * Vec3(u(rng), u(rng), u(rng)); };
+      const Vec3 a = near(), b = near(), c = near();
+      const double r = size * 0.002 * (i % 4);
+      // Large, lifted above the surface by more than the reach: where the planes prune.
+      const bool hovering = i % 3 != 0 && i % 5 != 0 && i % 2 == 0 && r > 0;
+      std::vector<char> seen(m.F.size(), 0);
+      bvh.for_each_near_triangle(a, b, c, r, [&](int f) {
+        seen[f] = 1;
+        visited_near += hovering;
+        return true;
+      });
+      bvh.for_each_near(triangle_box(a, b, c), r, [&](int) {
+        visited_box += hovering;
+        return true;
+      });
+      for (size_t f = 0; f < m.F.size(); ++f) {
+        const Tri& g = m.F[f];
+        if (triangles_within(a, b, c, m.V[g[0]], m.V[g[1]], m.V[g[2]], r) ||
+            (r == 0 && triangles_intersect(a, b, c, m.V[g[0]], m.V[g[1]], m.V[g[2]]))) {
+          ASSERT_TRUE(seen[f]) << "query " << i << " missed face " << f;
+        }
+      }
+    }
+    EXPECT_LT(4 * visited_near, 3 * visited_box);
+  }
+}
+
 TEST(Bvh, InsideTestsAgree) {
   Mesh m = test::make_octahedron_sphere(3);
   TriangleBvh bvh(m);
