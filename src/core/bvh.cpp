@@ -110,6 +110,7 @@ TriangleBvh::TriangleBvh(const Mesh& mesh, int leaf_size, bool slabs)
   std::vector<BuildItem> items(n);
 #pragma omp parallel for schedule(static) if (n >= kParallelBuild)
   for (int f = 0; f < n; ++f) {
+    if (f + kPrefetchAhead < n) prefetch_corners(mesh, mesh.F[f + kPrefetchAhead]);
     const Tri& t = mesh.F[f];
     const Vec3 centre = triangle_box(mesh.V[t[0]], mesh.V[t[1]], mesh.V[t[2]]).center();
     Eigen::Vector3f key;
@@ -146,6 +147,7 @@ void TriangleBvh::number_points() {
   point_source_.clear();
   point_source_.reserve(mesh_->V.size());
   for (long i = 0; i < n; ++i) {
+    if (i + kPrefetchAhead < n) __builtin_prefetch(mesh_->F.data() + order_[i + kPrefetchAhead]);
     const Tri& t = mesh_->F[order_[i]];
     for (int k = 0; k < 3; ++k) {
       int& p = point_of[t[k]];
@@ -162,7 +164,10 @@ void TriangleBvh::fill_leaf_slots() {
   const long m = static_cast<long>(point_source_.size());
   points_.resize(m);
 #pragma omp parallel for schedule(static) if (m >= kParallelBuild)
-  for (long j = 0; j < m; ++j) points_[j] = mesh_->V[point_source_[j]];
+  for (long j = 0; j < m; ++j) {
+    if (j + kPrefetchAhead < m) __builtin_prefetch(mesh_->V.data() + point_source_[j + kPrefetchAhead]);
+    points_[j] = mesh_->V[point_source_[j]];
+  }
   const long n = static_cast<long>(order_.size());
   sound_.resize(n);
 #pragma omp parallel for schedule(static) if (n >= kParallelBuild)

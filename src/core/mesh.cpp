@@ -62,7 +62,10 @@ double signed_volume(const Mesh& mesh) {
   if (mesh.V.empty()) return 0;
   const Vec3 o = mesh.V[0];
   double v = 0;
-  for (const Tri& t : mesh.F) {
+  const size_t n = mesh.F.size();
+  for (size_t f = 0; f < n; ++f) {
+    if (f + kPrefetchAhead < n) prefetch_corners(mesh, mesh.F[f + kPrefetchAhead]);
+    const Tri& t = mesh.F[f];
     v += (mesh.V[t[0]] - o).dot((mesh.V[t[1]] - o).cross(mesh.V[t[2]] - o));
   }
   return v / 6.0;

@@ -48,6 +48,14 @@ inline bool overlap(const Aabb& a, const Aabb& b) {
   return (a.min.array() <= b.max.array()).all() && (b.min.array() <= a.max.array()).all();
 }
 
+/// A pass over a large mesh's triangles in order reads their corners wherever the indices put
+/// them, mostly cache misses; asking for the corners of the triangle this many ahead
+/// (prefetch_corners) overlaps them.
+constexpr int kPrefetchAhead = 16;
+inline void prefetch_corners(const Mesh& mesh, const Tri& t) {
+  for (int v : t) __builtin_prefetch(mesh.V.data() + v);
+}
+
 /// The box of triangle (a, b, c).
 inline Aabb triangle_box(const Vec3& a, const Vec3& b, const Vec3& c) {
   Aabb box;
