@@ -1,10 +1,11 @@
 // Bounding volume hierarchy over triangles. Built top-down by splitting the centroids at the
-// median of their widest axis (nth_element: O(n log n), balanced, depth ~log2(n / leaf)); nodes
-// are stored depth-first so a traversal walks memory mostly forwards, and the leaves' triangles
-// in leaf order, over a copy of the vertices in the order the leaves first use them, so that a
-// leaf reads nearby memory instead of chasing the mesh's indices across it (a triangle's box is
-// made from its corners when needed, which costs less than reading a stored one). Queries use an
-// explicit stack and prune with box distances before any exact triangle test.
+// median of their widest axis (binned, then nth_element within the median's bin: O(n log n),
+// balanced, depth ~log2(n / leaf)); nodes are stored depth-first so a traversal walks memory
+// mostly forwards, and the leaves' triangles in leaf order, over a copy of the vertices in the
+// order the leaves first use them, so that a leaf reads nearby memory instead of chasing the
+// mesh's indices across it (a triangle's box is made from its corners when needed, which costs
+// less than reading a stored one). Queries use an explicit stack and prune with box distances
+// before any exact triangle test.
 #include "core/bvh.h"
 
 #include <algorithm>
@@ -131,7 +132,7 @@ TriangleBvh::TriangleBvh(const Mesh& mesh, int leaf_size, bool slabs)
   spare = std::vector<BuildItem>();
   order_.resize(n);
   for (int i = 0; i < n; ++i) order_[i] = items[i].face;
-  // Gone before the corners come: a 32-byte item a triangle is what the corners' pages reuse.
+  // Gone before the points come: their pages reuse the items'.
   items = std::vector<BuildItem>();
   number_points();
   fill_leaf_slots();
@@ -165,7 +166,8 @@ void TriangleBvh::fill_leaf_slots() {
   points_.resize(m);
 #pragma omp parallel for schedule(static) if (m >= kParallelBuild)
   for (long j = 0; j < m; ++j) {
-    if (j + kPrefetchAhead < m) __builtin_prefetch(mesh_->V.data() + point_source_[j + kPrefetchAhead]);
+    if (j + kPrefetchAhead < m)
+      __builtin_prefetch(mesh_->V.data() + point_source_[j + kPrefetchAhead]);
     points_[j] = mesh_->V[point_source_[j]];
   }
   const long n = static_cast<long>(order_.size());
@@ -178,8 +180,8 @@ void TriangleBvh::fill_leaf_slots() {
   }
 }
 
-int TriangleBvh::split_items(BuildItem* items, BuildItem* spare, int begin, int end,
-                             int leaf_size, bool* moved) {
+int TriangleBvh::split_items(BuildItem* items, BuildItem* spare, int begin, int end, int leaf_size,
+                             bool* moved) {
   *moved = false;
   Aabb cbox;
   for (int i = begin; i < end; ++i) cbox.extend(items[i].centroid.cast<double>());
@@ -467,9 +469,8 @@ bool TriangleBvh::any_within(const Vec3& p, double max_distance_sq) const {
              },
              [&](int i) {
                if (point_gap_sq(p, slot_box(i)) > leaf_bound) return false;
-               return (closest_point_on_triangle(p, corner(i, 0), corner(i, 1), corner(i, 2)) -
-                       p).squaredNorm() <=
-                      max_distance_sq;
+               return (closest_point_on_triangle(p, corner(i, 0), corner(i, 1), corner(i, 2)) - p)
+                          .squaredNorm() <= max_distance_sq;
              }) >= 0;
 }
 
@@ -487,16 +488,24 @@ bool TriangleBvh::face_within(int face, const Vec3& a, const Vec3& b, const Vec3
 // triangles can be within r.
 struct TriangleBvh::TriangleReach {
   TriangleReach(const TriangleBvh& bvh, const Vec3& a, const Vec3& b, const Vec3& c, double r)
-      : a(a), b(b), c(c), query(triangle_box(a, b, c)), r(r), r2(r * r),
-        n((b - a).cross(c - a)), len(n.norm()), use_plane(r > 0 && len > 0), rl(r * len) {
+      : a(a),
+        b(b),
+        c(c),
+        query(triangle_box(a, b, c)),
+        r(r),
+        r2(r * r),
+        n((b - a).cross(c - a)),
+        len(n.norm()),
+        use_plane(r > 0 && len > 0),
+        rl(r * len) {
     n_abs = n.cwiseAbs();
     two_a = 2 * a;
     slack_a = 1e-9 * (2 * rl + len * two_a.cwiseAbs().sum());
     query_size = query.extent().sum();
     slab_slack = 1e-9 * len * (r + bvh.coord_scale_ + a.cwiseAbs().sum());
-    slab_limit = r * kAxisLength +
-                 1e-9 * (r + bvh.coord_scale_ +
-                         query.min.cwiseAbs().cwiseMax(query.max.cwiseAbs()).sum());
+    slab_limit =
+        r * kAxisLength +
+        1e-9 * (r + bvh.coord_scale_ + query.min.cwiseAbs().cwiseMax(query.max.cwiseAbs()).sum());
   }
 
   // May `node` hold a triangle within r? gap_sq: the squared gap between the boxes.
@@ -607,8 +616,7 @@ int TriangleBvh::triangle_within_face(const Vec3& a, const Vec3& b, const Vec3& 
   // The answer is whether any triangle passes, whatever the order: the nearer child is walked
   // first, where a triangle within r is likelier, so that the walk stops sooner.
   const int slot = walk(
-      [&](int index, double& gap_sq) { return reach.may_hold(nodes_[index], &gap_sq); },
-      leaf_hit);
+      [&](int index, double& gap_sq) { return reach.may_hold(nodes_[index], &gap_sq); }, leaf_hit);
   return slot < 0 ? -1 : order_[slot];
 }
 

@@ -46,8 +46,8 @@ const char* check_status_name(CheckStatus status);  // "passed", "failed", "skip
 /// What the check's volume figures need of the model alone (model_volumes): measured once per
 /// model by a caller that checks many cages of it.
 struct ModelVolumes {
-  bool closed = false;                                  // its edges pair up
-  double volume = 0;                                    // |signed volume|
+  bool closed = false;                                     // its edges pair up
+  double volume = 0;                                       // |signed volume|
   double hull = std::numeric_limits<double>::quiet_NaN();  // of its vertices' convex hull
 };
 

@@ -258,9 +258,8 @@ std::shared_future<ModelVolumes> volumes_beside(const Mesh& model,
                                                 const std::shared_future<ModelVolumes>& given,
                                                 bool with_hull) {
   if (given.valid()) return given;
-  return std::async(std::launch::async, [&model, with_hull] {
-    return model_volumes(model, with_hull);
-  });
+  return std::async(std::launch::async,
+                    [&model, with_hull] { return model_volumes(model, with_hull); });
 }
 
 void measure_volumes(const std::shared_future<ModelVolumes>& volumes, bool cage_closed,

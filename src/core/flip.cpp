@@ -85,8 +85,10 @@ void tighten_by_flips(Mesh& cage, const TriangleBvh& model, double clearance,
       runs(cage.F[f2], b, a, &d);
       if (c == d || table.find(c, d) >= 0) continue;
       const Vec3& o = V[a];
-      const double before = tetrahedron_volume(o, V[a], V[b], V[c]) + tetrahedron_volume(o, V[b], V[a], V[d]);
-      const double after = tetrahedron_volume(o, V[a], V[d], V[c]) + tetrahedron_volume(o, V[d], V[b], V[c]);
+      const double before =
+          tetrahedron_volume(o, V[a], V[b], V[c]) + tetrahedron_volume(o, V[b], V[a], V[d]);
+      const double after =
+          tetrahedron_volume(o, V[a], V[d], V[c]) + tetrahedron_volume(o, V[d], V[b], V[c]);
       if (before - after > min_gain) flips.push_back({before - after, a, b, c, d, f1, f2});
     }
     std::sort(flips.begin(), flips.end(), [](const Flip& x, const Flip& y) {

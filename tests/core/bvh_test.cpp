@@ -251,8 +251,9 @@ TEST(Bvh, ScaledByAPowerOfTwoTheSameTreeAnswers) {
   const TriangleBvh unscaled(base);
   for (int exponent : {-200, 200}) {
     Mesh m = base;
-    for (Vec3& p : m.V) p = Vec3(std::ldexp(p.x(), exponent), std::ldexp(p.y(), exponent),
-                                 std::ldexp(p.z(), exponent));
+    for (Vec3& p : m.V)
+      p = Vec3(std::ldexp(p.x(), exponent), std::ldexp(p.y(), exponent),
+               std::ldexp(p.z(), exponent));
     const TriangleBvh scaled(m);
     std::mt19937 rng(17);
     std::uniform_real_distribution<double> u(-1.3, 1.3);
