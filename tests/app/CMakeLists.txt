@@ -16,9 +16,9 @@ target_link_libraries(png_check PRIVATE PkgConfig::STB autocage_warnings)
 add_executable(mesh_check mesh_check.cpp)
 target_link_libraries(mesh_check PRIVATE autocage::core autocage_warnings)
 
-find_program(XVFB_RUN xvfb-run)
-if(NOT XVFB_RUN)
-  message(STATUS "xvfb-run not found: the viewer's window tests are skipped")
+find_program(XVFB Xvfb)
+if(NOT XVFB)
+  message(STATUS "Xvfb not found: the viewer's window tests are skipped")
   return()
 endif()
 
@@ -36,19 +36,18 @@ foreach(name walkthrough bad_model failing_command must_show bad_script deform d
       -DVIEWER=$<TARGET_FILE:autocage-viewer>
       -DPNG_CHECK=$<TARGET_FILE:png_check>
       -DMESH_CHECK=$<TARGET_FILE:mesh_check>
-      -DXVFB_RUN=${XVFB_RUN}
+      -DWITH_XVFB=${CMAKE_CURRENT_SOURCE_DIR}/with_xvfb.sh
       -DFFPROBE=${FFPROBE}
       -DASSETS=${AUTOCAGE_ASSETS}
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/viewer_${name}
       -P ${CMAKE_CURRENT_SOURCE_DIR}/viewer_test.cmake)
-  # xvfb-run -a picks a free display number; one X server at a time avoids the race.
+  # One X server at a time: the viewer's frame times stay apart from one another's.
   set_tests_properties(viewer_${name} PROPERTIES RESOURCE_LOCK xserver TIMEOUT 600
     ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endforeach()
 
 # The frame-rate benchmark runs (a few frames of a small model): it measures, it does not assert.
-find_program(XVFB Xvfb)
-if(Python3_EXECUTABLE AND XVFB)
+if(Python3_EXECUTABLE)
   add_test(NAME viewer_fps_bench
     COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/viewer_fps.py --frames 10 --levels 0
       --size 640x480 --build ${CMAKE_BINARY_DIR})

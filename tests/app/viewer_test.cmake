@@ -1,5 +1,5 @@
 # Runs the real viewer under Xvfb on a script and checks what it left behind.
-# cmake -DCASE=... -DVIEWER=... -DPNG_CHECK=... -DMESH_CHECK=... -DXVFB_RUN=... -DASSETS=...
+# cmake -DCASE=... -DVIEWER=... -DPNG_CHECK=... -DMESH_CHECK=... -DWITH_XVFB=... -DASSETS=...
 #   -DWORK_DIR=... [-DFFPROBE=...] -P this
 file(REMOVE_RECURSE ${WORK_DIR})
 file(MAKE_DIRECTORY ${WORK_DIR})
@@ -8,7 +8,7 @@ file(MAKE_DIRECTORY ${WORK_DIR})
 macro(run_viewer text)
   file(WRITE ${WORK_DIR}/s.txt "${text}")
   execute_process(
-    COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24" ${VIEWER} ${ASSETS}/bunny.obj --script s.txt
+    COMMAND sh ${WITH_XVFB} 1280x800x24 ${VIEWER} ${ASSETS}/bunny.obj --script s.txt
       ${viewer_args}
     WORKING_DIRECTORY ${WORK_DIR}
     RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 540)

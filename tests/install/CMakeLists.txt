@@ -1,9 +1,9 @@
 # The installed prefix on its own (install_test.sh): executables, assets, the Python module and the
 # add-on, copied elsewhere and run with the source and build trees hidden.
-find_program(XVFB_RUN xvfb-run)
+find_program(XVFB Xvfb)
 set(viewer_check)
-if(XVFB_RUN AND TARGET png_check)
-  set(viewer_check ${XVFB_RUN} $<TARGET_FILE:png_check>)
+if(XVFB AND TARGET png_check)
+  set(viewer_check ${PROJECT_SOURCE_DIR}/tests/app/with_xvfb.sh $<TARGET_FILE:png_check>)
 endif()
 add_test(NAME install_prefix
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}

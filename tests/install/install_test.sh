@@ -5,9 +5,9 @@
 # and check on the installed bunny, the viewer on its default model under Xvfb (it must find the
 # installed bunny and draw with its built-in shaders), the Python module from where it was
 # installed, and the add-on's zip.
-# usage: install_test.sh BUILD_DIR SOURCE_DIR PYTHON PYTHON_INSTALL_DIR [XVFB_RUN PNG_CHECK]
+# usage: install_test.sh BUILD_DIR SOURCE_DIR PYTHON PYTHON_INSTALL_DIR [WITH_XVFB PNG_CHECK]
 set -u
-BUILD="$1" SOURCE="$2" PYTHON="$3" PYDIR="$4" XVFB_RUN="${5:-}" PNG_CHECK="${6:-}"
+BUILD="$1" SOURCE="$2" PYTHON="$3" PYDIR="$4" WITH_XVFB="${5:-}" PNG_CHECK="${6:-}"
 TMP="$(mktemp -d)"
 trap 'rm -rf "$TMP"' EXIT
 failures=0
@@ -16,6 +16,8 @@ fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 cmake --install "$BUILD" --prefix "$TMP/stage" >"$TMP/install.log" 2>&1 || { cat "$TMP/install.log"; exit 1; }
 cp -a "$TMP/stage" "$TMP/prefix" && rm -rf "$TMP/stage"
 P="$TMP/prefix"
+# The X server launcher lives in the source tree, which is hidden while the prefix runs.
+if [ -n "$WITH_XVFB" ]; then cp "$WITH_XVFB" "$TMP/with_xvfb.sh"; fi
 for f in bin/autocage share/autocage/assets/bunny.obj share/autocage/assets/cow.off \
          share/autocage/blender/autocage_blender.zip "$PYDIR/autocage/__init__.py"; do
   [ -s "$P/$f" ] || fail "not installed: $f"
@@ -41,9 +43,9 @@ V, F = autocage.load('$P/share/autocage/assets/hand.off')
 CV, CF, report = autocage.generate(V, F, faces=200)
 assert report['check']['valid'] and 0 < len(CF) <= 200
 " || fail "the installed Python module"
-if [ -x "$P/bin/autocage-viewer" ] && [ -n "$XVFB_RUN" ]; then
+if [ -x "$P/bin/autocage-viewer" ] && [ -n "$WITH_XVFB" ]; then
   printf 'expect-model $P/share/autocage/assets/bunny.obj\nrun-to cage\nexpect-stage cage\nscreenshot shot.png\nquit\n' >viewer.txt
-  "$XVFB_RUN" -a -s "-screen 0 1024x768x24" "$P/bin/autocage-viewer" --script viewer.txt >viewer.log 2>&1 ||
+  sh "$TMP/with_xvfb.sh" 1024x768x24 "$P/bin/autocage-viewer" --script viewer.txt >viewer.log 2>&1 ||
     { tail -20 viewer.log; fail "the installed viewer on its default model"; }
   [ -s shot.png ] && echo "the viewer opened the installed bunny and drew its cage" ||
     fail "the installed viewer wrote no screenshot"
