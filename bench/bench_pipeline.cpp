@@ -81,7 +81,7 @@ void StageContractIteration(benchmark::State& state) {
   const TriangleBvh bvh(model);
   const double diagonal = bounding_box(model.V).diagonal();
   const ContractOptions options;
-  const double clearance = PipelineOptions{}.clearance;
+  const double clearance = clearance_of(PipelineOptions{});
   const ContractState start =
       contract_begin(*bunny_state(Stage::Net).net, bvh, options, diagonal, clearance);
   for (auto _ : state) {

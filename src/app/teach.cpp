@@ -23,7 +23,7 @@ std::optional<ContractionAt> contraction_before(const Pipeline& p, size_t i) {
 }
 
 VertexExplanation explain(const Pipeline& p, const ContractionAt& c, int vertex) {
-  return explain_vertex(c.state, p.model_bvh(), c.options, p.diagonal(), p.options().clearance,
+  return explain_vertex(c.state, p.model_bvh(), c.options, p.diagonal(), clearance_of(p.options()),
                         vertex);
 }
 
@@ -172,7 +172,7 @@ Teach teach_state(const Pipeline& p, const TeachRequest& request) {
   if (request.on(Overlay::Energy)) t.energies = energies_of(p, s, next);
   if (request.on(Overlay::Refused) && last) {
     t.refusals = std::make_shared<const std::vector<MoveRefusal>>(iteration_refusals(
-        last->state, cage, p.model_bvh(), last->options, p.diagonal(), p.options().clearance));
+        last->state, cage, p.model_bvh(), last->options, p.diagonal(), clearance_of(p.options())));
   }
   return t;
 }

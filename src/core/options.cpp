@@ -180,10 +180,14 @@ std::vector<Entry> make_table() {
     e.get = [](const PipelineOptions& o) { return o.tree.split.str(); };
     t.push_back(e);
   }
-  t.push_back(real_option("clearance", 1e-5, 0.1, {kTree, Stage::Hull},
-                          "least cage-model distance, relative to the diagonal (the hull grows "
-                          "by twice it, the shell keeps 1.5 times it)",
-                          [](PipelineOptions& o) -> double& { return o.clearance; }));
+  t.push_back(auto_option<double>(
+      "clearance", 1e-5, 0.1, {kTree, Stage::Hull},
+      "least cage-model distance, relative to the diagonal (the hull grows by twice it, the "
+      "shell keeps 1.5 times it; auto: " +
+          num(kClearance) + " up to " + std::to_string(kFineBudget) +
+          " faces, down to half that from " + std::to_string(4 * kFineBudget) +
+          ", as 1 / sqrt(faces) between)",
+      [](PipelineOptions& o) -> std::optional<double>& { return o.clearance; }, clearance_of));
   t.push_back(whole_option("faces", 0, 1000000, {kBudget, Stage::Shell},
                            "face budget of the cage (0: the contracted net as it is)",
                            [](PipelineOptions& o) -> int& { return o.faces; }));
@@ -253,7 +257,9 @@ std::vector<Entry> make_table() {
   t.push_back(auto_option<int>(
       "max-iter", 0, 1000000, {kContract, Stage::Contract},
       "cap on contraction iterations (auto: " + std::to_string(kSettleIterations) +
-          " when the shell's net is decimated to a face budget afterwards, " +
+          " when the shell's net is decimated to a face budget afterwards, up to twice that "
+          "from " +
+          std::to_string(4 * kFineBudget) + " faces as sqrt(faces), " +
           std::to_string(kDefaultMaxIter) + " otherwise)",
       [](PipelineOptions& o) -> std::optional<int>& { return o.contract.max_iter; },
       [](const PipelineOptions& o) { return *contraction_options(o).max_iter; }));
@@ -346,7 +352,12 @@ Stage first_stage_changed(const PipelineOptions& a, const PipelineOptions& b) {
   int first = kStageCount;
   for (const Entry& e : entries()) {
     const int stage = static_cast<int>(e.info.stage);
-    if (stage < first && e.get(a) != e.get(b)) first = stage;
+    // An automatic option's value may follow other options (the clearance follows the budget).
+    const auto value = [&e](const PipelineOptions& o) {
+      const std::string v = e.get(o);
+      return v == "auto" && e.effective ? v + "=" + e.effective(o) : v;
+    };
+    if (stage < first && value(a) != value(b)) first = stage;
   }
   return static_cast<Stage>(first);
 }
@@ -358,10 +369,11 @@ void validate_options(const PipelineOptions& o) {
   }
 }
 
-nlohmann::json options_to_json(const PipelineOptions& options) {
+nlohmann::json options_to_json(const PipelineOptions& options, bool resolved) {
   nlohmann::json j = nlohmann::json::object();
   for (const Entry& e : entries()) {
-    const std::string v = e.get(options);
+    std::string v = e.get(options);
+    if (resolved && v == "auto" && e.effective) v = e.effective(options);
     // Numbers as numbers, the rest as strings.
     char* end = nullptr;
     const double d = std::strtod(v.c_str(), &end);

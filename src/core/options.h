@@ -59,7 +59,8 @@ Stage first_stage_changed(const PipelineOptions& a, const PipelineOptions& b);
 void validate_options(const PipelineOptions& options);
 
 /// JSON: an object of name -> value (numbers, strings or booleans). Unknown keys are errors.
-nlohmann::json options_to_json(const PipelineOptions& options);
+/// `resolved`: an automatic option that is unset gives what it stands for instead of "auto".
+nlohmann::json options_to_json(const PipelineOptions& options, bool resolved = false);
 PipelineOptions options_from_json(const nlohmann::json& json, PipelineOptions base = {});
 /// Reads a JSON parameter file; raises InputError(path, ...) if it is not valid JSON or a value
 /// is refused.

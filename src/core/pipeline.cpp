@@ -5,6 +5,7 @@
 // progress) belongs to the newest state and lives beside the history, not in it.
 #include "core/pipeline.h"
 
+#include <algorithm>
 #include <cassert>
 #include <chrono>
 #include <cmath>
@@ -128,12 +129,23 @@ bool is_paper_stage(Stage stage, const PipelineOptions& options) {
   return false;
 }
 
+double budget_scale(int faces) {
+  return std::clamp(std::sqrt(static_cast<double>(faces) / kFineBudget), 1.0, 2.0);
+}
+
+double clearance_of(const PipelineOptions& options) {
+  return options.clearance ? *options.clearance : kClearance / budget_scale(options.faces);
+}
+
 ContractOptions contraction_options(const PipelineOptions& options) {
   ContractOptions c = options.contract;
   const bool shell = net_source(options) == NetSource::Shell;
   if (!c.attraction) c.attraction = shell ? kShellAttraction : kHullAttraction;
   if (!c.max_iter) {
-    c.max_iter = shell && options.faces > 0 ? kSettleIterations : kDefaultMaxIter;
+    c.max_iter =
+        shell && options.faces > 0
+            ? static_cast<int>(std::lround(kSettleIterations * budget_scale(options.faces)))
+            : kDefaultMaxIter;
   }
   return c;
 }
@@ -155,7 +167,7 @@ int shell_net_faces(const PipelineOptions& options) {
 ShellOptions shell_options(const PipelineOptions& options) {
   ShellOptions so = options.shell;
   // The shell keeps more than the clearance from the model, so the net starts valid.
-  so.offset = std::max(so.offset, 1.5 * options.clearance);
+  so.offset = std::max(so.offset, 1.5 * clearance_of(options));
   // About two dozen faces per piece at least: pieces beyond that are joined.
   if (!so.max_components)
     so.max_components = options.faces > 0 ? std::max(1, options.faces / 24) : 0;
@@ -172,7 +184,7 @@ DecimateOptions decimate_options(const PipelineOptions& options, int faces) {
 ModelDecimateOptions model_decimate_options(const PipelineOptions& options) {
   ModelDecimateOptions m;
   m.faces = options.faces;
-  m.clearance = options.clearance;
+  m.clearance = clearance_of(options);
   m.min_angle_deg = options.min_angle_deg;
   return m;
 }
@@ -288,7 +300,7 @@ std::optional<ContractionAt> Pipeline::contraction_at(size_t i) const {
         return std::nullopt;
       }
       c.options = settle_options(options_);
-      c.state = contract_begin(*s.cage, *bvh_, c.options, diagonal_, options_.clearance);
+      c.state = contract_begin(*s.cage, *bvh_, c.options, diagonal_, clearance_of(options_));
       c.state.cache = ContractCache{};
       break;
     case Stage::Settle:
@@ -416,7 +428,7 @@ void Pipeline::make_tree(PipelineState& s, StepReport& report) const {
 }
 
 void Pipeline::make_hull(PipelineState& s, StepReport& report) const {
-  s.hull = std::make_shared<const Mesh>(leaf_hull(*s.tree, 2 * options_.clearance * diagonal_));
+  s.hull = std::make_shared<const Mesh>(leaf_hull(*s.tree, 2 * clearance_of(options_) * diagonal_));
   s.stage = Stage::Hull;
   report.summary = format("hull: %zu vertices, %zu faces, volume %.4g", s.hull->V.size(),
                           s.hull->F.size(), signed_volume(*s.hull));
@@ -444,7 +456,7 @@ Mesh Pipeline::hull_net(PipelineState& s, std::string& summary) const {
   // The contraction keeps a valid net valid, so the net must start clear of the model.
   bool remeshed = false;
   Mesh net = build_clear_net(*s.hull, options_.net, diagonal_, *bvh_,
-                             options_.clearance * diagonal_, &s.net_stats, &remeshed);
+                             clearance_of(options_) * diagonal_, &s.net_stats, &remeshed);
   const bool fell_back = options_.net.remesh && !remeshed;
   summary = format("net: %zu vertices, %zu faces, %d subdivision levels, min angle %.1f deg%s",
                    net.V.size(), net.F.size(), s.net_stats.levels, s.net_stats.min_angle_deg,
@@ -466,8 +478,8 @@ void Pipeline::make_net(PipelineState& s, StepReport& report) {
                                                       : hull_net(s, report.summary);
   s.net = std::make_shared<const Mesh>(std::move(net));
   s.cage = s.net;
-  s.contract =
-      contract_begin(*s.net, *bvh_, contraction_options(options_), diagonal_, options_.clearance);
+  s.contract = contract_begin(*s.net, *bvh_, contraction_options(options_), diagonal_,
+                              clearance_of(options_));
   s.contract.net = Mesh{};  // positions live in s.cage
   s.cage_distances = known_distances(s.contract.cache, *s.cage);
   work_.contract = std::move(s.contract.cache);
@@ -484,7 +496,7 @@ void Pipeline::contract_once(PipelineState& s, StepReport& report) {
   c.net = *s.cage;
   report.step = c.step;
   const ContractStepResult r =
-      contract_step(c, *bvh_, contraction_options(options_), diagonal_, options_.clearance);
+      contract_step(c, *bvh_, contraction_options(options_), diagonal_, clearance_of(options_));
   s.cage = std::make_shared<const Mesh>(std::move(c.net));
   c.net = Mesh{};
   s.cage_distances = known_distances(c.cache, *s.cage);
@@ -554,7 +566,7 @@ void Pipeline::flip(PipelineState& s, StepReport& report) const {
   Mesh coarse = *s.cage;
   FlipOptions fo;
   fo.min_angle_deg = options_.min_angle_deg;
-  tighten_by_flips(coarse, *bvh_, options_.clearance * diagonal_, fo, &s.flip_stats);
+  tighten_by_flips(coarse, *bvh_, clearance_of(options_) * diagonal_, fo, &s.flip_stats);
   s.cage = std::make_shared<const Mesh>(std::move(coarse));
   s.cage_distances = nullptr;
   s.stage = Stage::Flip;
@@ -575,7 +587,7 @@ void Pipeline::settle_once(PipelineState& s, StepReport& report) {
       report.summary = "settle: nothing to settle";
       return;
     }
-    c = contract_begin(*s.cage, *bvh_, so, diagonal_, options_.clearance);
+    c = contract_begin(*s.cage, *bvh_, so, diagonal_, clearance_of(options_));
     if (c.converged) {
       c.net = Mesh{};
       c.cache = ContractCache{};
@@ -587,7 +599,7 @@ void Pipeline::settle_once(PipelineState& s, StepReport& report) {
     c.net = *s.cage;
   }
   report.step = c.step;
-  const ContractStepResult r = contract_step(c, *bvh_, so, diagonal_, options_.clearance);
+  const ContractStepResult r = contract_step(c, *bvh_, so, diagonal_, clearance_of(options_));
   s.cage = std::make_shared<const Mesh>(std::move(c.net));
   c.net = Mesh{};
   s.cage_distances = known_distances(c.cache, *s.cage);

@@ -61,9 +61,10 @@ enum class Decimation {
 /// the first three are read by several stages.
 struct PipelineOptions {
   // Read by several stages.
-  double clearance = 0.0025;   // least cage-model distance, relative to the model's bbox diagonal:
-                               // the hull is grown by twice it, the shell keeps 1.5 times it, and
-                               // no contraction move, collapse or flip comes nearer
+  // Least cage-model distance, relative to the model's bbox diagonal: the hull is grown by twice
+  // it, the shell keeps 1.5 times it, and no contraction move, collapse or flip comes nearer
+  // (unset: chosen by the budget, clearance_of()).
+  std::optional<double> clearance;
   int faces = 0;               // face budget of the cage (0: the contracted net is the cage)
   double min_angle_deg = 3.0;  // no collapse or flip may make a triangle with a smaller angle
 
@@ -92,10 +93,25 @@ constexpr double kHullAttraction = 1.0;
 constexpr double kShellAttraction = 10.0;
 
 /// The iteration cap an unset ContractOptions::max_iter means for a shell's net that a face
-/// budget decimates afterwards. That net starts near the model, and what it would gain after its
-/// first iterations (vertices sliding along the model) the decimation to the budget undoes; the
-/// coarse cage settles again after the flips.
+/// budget of up to kFineBudget faces decimates afterwards (times budget_scale() above it). That
+/// net starts near the model, and what it would gain after its first iterations (vertices sliding
+/// along the model) the decimation to the budget undoes; the coarse cage settles again after the
+/// flips.
 constexpr int kSettleIterations = 12;
+
+/// The clearance an unset PipelineOptions::clearance means up to kFineBudget faces (and with no
+/// budget), relative to the diagonal.
+constexpr double kClearance = 0.0025;
+constexpr int kFineBudget = 300;
+/// How much finer than kFineBudget faces a budget is, in edge length: sqrt(faces / kFineBudget),
+/// from 1 (at most kFineBudget faces, or none) to 2 (four times as many faces or more). A finer
+/// cage follows the model more closely, so the clearance that sets how far out it sits shrinks
+/// with its edges (kClearance / scale), and the contraction has more iterations to come down to it
+/// (kSettleIterations x scale). The cap keeps the clearance well above the contraction's smallest
+/// step and its time bounded.
+double budget_scale(int faces);
+/// The clearance these options mean (the set one, or kClearance / budget_scale(faces)).
+double clearance_of(const PipelineOptions& options);
 
 /// Hull or Shell: what Auto means for these options.
 NetSource net_source(const PipelineOptions& options);

@@ -167,6 +167,7 @@ nlohmann::json pipeline_report(const Pipeline& pipeline) {
                 {"faces", model.F.size()},
                 {"bbox_diagonal", pipeline.diagonal()}};
   j["parameters"] = options_to_json(pipeline.options());
+  j["parameters_used"] = options_to_json(pipeline.options(), true);
 
   json stages = json::array();
   double total = 0;

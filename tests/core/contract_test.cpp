@@ -19,8 +19,7 @@ struct Contraction {
   std::vector<double> energies;
 };
 
-// The pipeline's clearance, relative to the diagonal.
-const double kClearance = PipelineOptions{}.clearance;
+// kClearance (pipeline.h): the pipeline's clearance with no budget, relative to the diagonal.
 
 Contraction contract_all(const Mesh& model, const Mesh& net, const ContractOptions& options,
                          double clearance = kClearance) {
@@ -211,7 +210,7 @@ TEST(Contract, UndoneMovesWaitUntilTheirNeighbourhoodChanges) {
   options.max_iter = 30;
   const double diagonal = bounding_box(p.model().V).diagonal();
   ContractState state =
-      contract_begin(*p.state().net, p.model_bvh(), options, diagonal, o.clearance);
+      contract_begin(*p.state().net, p.model_bvh(), options, diagonal, clearance_of(o));
   const NetTopology& topo = *state.topology;
   auto ring_sum = [&](const std::vector<Vec3>& V, int v) {
     Vec3 s = V[v];
@@ -224,7 +223,7 @@ TEST(Contract, UndoneMovesWaitUntilTheirNeighbourhoodChanges) {
     const std::vector<Vec3> waiting = state.undone_at;
     const bool same_step = state.undone_step == state.step;  // else the waits are forgotten
     const ContractStepResult r =
-        contract_step(state, p.model_bvh(), options, diagonal, o.clearance);
+        contract_step(state, p.model_bvh(), options, diagonal, clearance_of(o));
     moved += r.moved;
     undone += r.rejected;
     if (waiting.size() != before.size() || !same_step) continue;
@@ -238,7 +237,7 @@ TEST(Contract, UndoneMovesWaitUntilTheirNeighbourhoodChanges) {
   EXPECT_GT(waits, 100) << moved << " moves made, " << undone << " undone";
   // Retried every iteration, undone moves outnumbered the moves made about 3 to 1.
   EXPECT_LT(undone, moved) << moved << " moves made, " << undone << " undone";
-  expect_valid_cage(p.model(), state.net, o.clearance * diagonal);
+  expect_valid_cage(p.model(), state.net, clearance_of(o) * diagonal);
 }
 
 }  // namespace

@@ -197,7 +197,7 @@ TEST(Decimate, SubdividedContractedNetOfTheBunny) {
   while (!(p.state().stage == Stage::Contract && p.state().contract.converged)) p.step();
   Mesh dense = *p.state().cage;
   while (dense.F.size() < 20000) dense = subdivide_midpoint(dense);
-  const double clearance = o.clearance * p.diagonal();
+  const double clearance = clearance_of(o) * p.diagonal();
   const Decimated d = decimate_and_check(bunny, dense, clearance, 300);
   EXPECT_LE(d.cage.F.size(), 300u);
   EXPECT_GE(d.cage.F.size(), 290u);

@@ -146,7 +146,7 @@ TEST(Explain, PipelineContractionsExplainTheirIterations) {
     const int n = static_cast<int>(after.V.size());
     for (int v = static_cast<int>(i) % 5; v < n; v += 5) {
       const VertexExplanation e =
-          explain_vertex(c->state, p.model_bvh(), c->options, p.diagonal(), options.clearance, v);
+          explain_vertex(c->state, p.model_bvh(), c->options, p.diagonal(), clearance_of(options), v);
       if (after.V[v] != c->state.net.V[v]) {
         EXPECT_EQ(after.V[v], e.candidates[e.chosen].position) << "state " << i << " vertex " << v;
         ++explained;

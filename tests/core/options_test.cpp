@@ -27,8 +27,8 @@ std::string another_value(const OptionInfo& info, const PipelineOptions& default
     case OptionKind::Real:
     case OptionKind::Whole: {
       for (double v : {info.hi, info.lo, 0.5 * (info.lo + info.hi)}) {
-        const std::string t = info.kind == OptionKind::Whole ? std::to_string(std::lround(v))
-                                                              : text(v);
+        const std::string t =
+            info.kind == OptionKind::Whole ? std::to_string(std::lround(v)) : text(v);
         PipelineOptions o = defaults;
         set_option(o, info.name, t);
         if (get_option(o, info.name) != now) return t;
@@ -49,9 +49,16 @@ std::string another_value(const OptionInfo& info, const PipelineOptions& default
   return now;
 }
 
+// The other automatic options are pinned to what they stand for, so that only the option's own
+// effect counts (an automatic option may follow it: see the test after this one).
 TEST(OptionTable, EveryOptionNamesTheFirstStageItAffects) {
-  const PipelineOptions defaults;
   for (const OptionInfo& info : option_list()) {
+    PipelineOptions defaults;
+    for (const OptionInfo& other : option_list()) {
+      if (other.automatic && other.name != info.name) {
+        set_option(defaults, other.name, effective_option(PipelineOptions{}, other.name));
+      }
+    }
     PipelineOptions changed = defaults;
     set_option(changed, info.name, another_value(info, defaults));
     EXPECT_EQ(first_stage_changed(defaults, changed), info.stage) << info.name;
@@ -62,6 +69,32 @@ TEST(OptionTable, EveryOptionNamesTheFirstStageItAffects) {
               option_sections().end())
         << info.name;
   }
+}
+
+// The automatic clearance follows the budget above kFineBudget faces, and the hull is grown by
+// it: a budget that changes it drops the hull; one that does not, or a set clearance, keeps it.
+TEST(OptionTable, TheBudgetDropsTheHullWhenTheClearanceFollowsIt) {
+  PipelineOptions a;
+  a.faces = kFineBudget;
+  PipelineOptions b = a;
+  b.faces = 4 * kFineBudget;
+  EXPECT_DOUBLE_EQ(clearance_of(a), kClearance);
+  EXPECT_DOUBLE_EQ(clearance_of(b), kClearance / 2);
+  EXPECT_EQ(effective_option(b, "clearance"), text(kClearance / 2));
+  EXPECT_EQ(first_stage_changed(a, b), Stage::Hull);
+  b.faces = 100;
+  EXPECT_DOUBLE_EQ(clearance_of(b), kClearance);
+  EXPECT_EQ(first_stage_changed(a, b), Stage::Shell);
+  a.clearance = b.clearance = kClearance;
+  b.faces = 4 * kFineBudget;
+  EXPECT_EQ(first_stage_changed(a, b), Stage::Shell);
+  // Between, the clearance goes as 1 / sqrt(faces) and the contraction's cap as sqrt(faces).
+  PipelineOptions c;
+  c.faces = 1000;
+  EXPECT_NEAR(clearance_of(c), kClearance * std::sqrt(300.0 / 1000), 1e-15);
+  EXPECT_EQ(effective_option(c, "max-iter"), "22");
+  c.faces = 100000;
+  EXPECT_EQ(effective_option(c, "max-iter"), std::to_string(2 * kSettleIterations));
 }
 
 // The viewer's panel offers [lo, hi] for a number (its slider clamps to them) and the CLI's

@@ -72,6 +72,11 @@ TEST(Pipeline, EnergyFallsAndTheCageIsValid) {
   ASSERT_NE(contract, stages.end());
   EXPECT_EQ((*contract)["record"].size(), energies.size());
   EXPECT_EQ(report["parameters"]["split"], "y,y,x,x");
+  // What the automatic options stood for: the pipeline's own figures.
+  EXPECT_EQ(report["parameters"]["clearance"], "auto");
+  EXPECT_DOUBLE_EQ(report["parameters_used"]["clearance"].get<double>(), clearance_of(p.options()));
+  EXPECT_EQ(report["parameters_used"]["max-iter"].get<int>(),
+            *contraction_options(p.options()).max_iter);
 }
 
 TEST(Pipeline, FaceBudgetGivesAValidCageNearTheBudget) {
@@ -131,6 +136,36 @@ TEST(Pipeline, ShellNetGivesATighterValidCageThanTheHullNet) {
   EXPECT_LT(hausdorff[1], hausdorff[0]) << hausdorff[1] << " against " << hausdorff[0];
 }
 
+TEST(Pipeline, AFinerBudgetKeepsASmallerClearanceAndSitsNearer) {
+  // The fandisk's flat faces sit at the clearance: at 1000 faces the automatic clearance (0.00137
+  // of the diagonal) and its 22 iterations measured 0.972 of the volume with 0.0025 and 12.
+  const Mesh fandisk = read_mesh(AUTOCAGE_ASSETS "/fandisk.off");
+  CageCheck checks[2];
+  for (bool automatic : {false, true}) {
+    PipelineOptions o;
+    o.faces = 1000;
+    o.measure = true;
+    if (!automatic) {
+      o.clearance = kClearance;
+      o.contract.max_iter = kSettleIterations;
+    }
+    Pipeline p(fandisk, o);
+    p.run();
+    ASSERT_TRUE(p.done());
+    ASSERT_TRUE(p.state().check);
+    checks[automatic] = *p.state().check;
+    EXPECT_TRUE(checks[automatic].valid()) << checks[automatic].reason;
+    EXPECT_EQ(checks[automatic].faces, 1000);
+    // No nearer than the clearance it kept.
+    EXPECT_GE(checks[automatic].min_distance, clearance_of(o) * p.diagonal() * (1 - 1e-9));
+  }
+  const double diagonal = checks[0].diagonal;
+  EXPECT_LT(checks[1].min_distance, kClearance * diagonal);
+  EXPECT_LT(checks[1].cage_volume, 0.99 * checks[0].cage_volume)
+      << checks[1].cage_volume << " against " << checks[0].cage_volume;
+  EXPECT_LT(checks[1].mean_distance_cage_to_model, checks[0].mean_distance_cage_to_model);
+}
+
 TEST(Pipeline, ManySeparatePiecesStillGetTheBudget) {
   // 27 separate balls: 27 cages of 11 faces cannot be made (each stalls near 12, with spikes
   // reaching 0.4 of the diagonal out), so the shell joins the balls first.
@@ -168,7 +203,7 @@ TEST(Pipeline, ChangingAnOptionDropsTheLaterStages) {
   Pipeline p(test::make_uv_sphere(Vec3::Zero(), 1.0, 10), quick_options());
   p.run_to(Stage::Net);
   PipelineOptions o = p.options();
-  o.clearance *= 2;  // the hull is inflated by the clearance
+  o.clearance = 2 * clearance_of(o);  // the hull is inflated by the clearance
   p.set_options(o);
   EXPECT_EQ(p.state().stage, Stage::Tree);
   EXPECT_EQ(p.history_size(), 3u);

@@ -63,8 +63,9 @@ def faces_property():
 
 def clearance_property():
     return bpy.props.FloatProperty(
-        name="Clearance", default=0.0025, min=1e-5, max=0.1, precision=4, step=0.01,
-        description="Least cage-model distance, relative to the model's bounding-box diagonal")
+        name="Clearance", default=0.0, min=0.0, max=0.1, precision=4, step=0.01,
+        description="Least cage-model distance, relative to the model's bounding-box diagonal "
+                    "(0: chosen by the face budget, as autocage's --clearance auto)")
 
 
 def deformer_property():

@@ -46,6 +46,11 @@ def find_executable(path=""):
     return found
 
 
+def clearance_option(clearance):
+    """The add-on's clearance as autocage takes it: 0 (the property's default) is "auto"."""
+    return repr(float(clearance)) if clearance > 0 else "auto"
+
+
 def write_obj(path, V, F):
     with open(path, "w") as f:
         f.writelines(f"v {x!r} {y!r} {z!r}\n" for x, y, z in V.tolist())
@@ -86,7 +91,7 @@ class ModuleBackend:
 
     def generate(self, V, F, faces, clearance, names):
         try:
-            return self.autocage.generate(V, F, faces=faces, clearance=clearance)
+            return self.autocage.generate(V, F, faces=faces, clearance=clearance_option(clearance))
         except (ValueError, RuntimeError, OSError) as e:
             raise AutocageError(module_message(e, names)) from None
 
@@ -126,7 +131,7 @@ class ExecutableBackend:
             model, cage, report = (os.path.join(d, n) for n in ("model.obj", "cage.obj", "report.json"))
             write_obj(model, V, F)
             self.run(["generate", model, "-o", cage, "--report", report, "--faces", str(faces),
-                      "--clearance", repr(float(clearance))], [model, cage], names)
+                      "--clearance", clearance_option(clearance)], [model, cage], names)
             CV, CF = read_obj(cage)
             with open(report) as f:
                 return CV, CF, json.load(f)
