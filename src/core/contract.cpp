@@ -259,7 +259,9 @@ VertexChoice choose_move(const Mesh& net, const NetTopology& topo, const Triangl
 }
 
 // Step 2 of strict mode: the moves in `moves` have been applied to `net`; undoes moves until no
-// face that moved is degenerate, too close to the model or meets another net face. Rounds: check,
+// face that moved is degenerate, has an angle below the least (tan_min_angle > 0: two corners
+// that each moved alone kept it, together may not), too close to the model or meets another net
+// face. Rounds: check,
 // then undo one move per offending face (the highest-numbered moving vertex, so the result does
 // not depend on the order of the checks), until a round finds nothing. A face is good in a round
 // if it was good in the one before and neither it nor a face near it moved back, so after the
@@ -270,7 +272,8 @@ VertexChoice choose_move(const Mesh& net, const NetTopology& topo, const Triangl
 int undo_conflicting_moves(Mesh& net, const NetTopology& topo, const std::vector<Vec3>& previous,
                            std::vector<char>& moves, const std::vector<unsigned char>& flags,
                            const std::vector<double>& room, const TriangleBvh& model,
-                           double clearance, double min_area, TriangleBvh& self) {
+                           double clearance, double min_area, double tan_min_angle,
+                           TriangleBvh& self) {
   const int n = static_cast<int>(net.V.size());
   const size_t nf = net.F.size();
   // changed: faces with a moving vertex (the ones to keep valid); query: faces to check this
@@ -324,6 +327,8 @@ int undo_conflicting_moves(Mesh& net, const NetTopology& topo, const std::vector
       bool f_bad = false;
       if (changed[f]) {
         if (0.5 * (b - a).cross(c - a).norm() < min_area) {
+          f_bad = true;
+        } else if (tan_min_angle > 0 && has_angle_below(a, b, c, tan_min_angle)) {
           f_bad = true;
         } else if (!model_pass[f]) {
           const bool far = room[t[0]] > 0 && room[t[1]] > 0 && room[t[2]] > 0;
@@ -660,7 +665,8 @@ ContractStepResult contract_step(ContractState& state, const TriangleBvh& model,
   }
   if (strict) {
     result.rejected = undo_conflicting_moves(net, topo, previous, moves, cache.flags, cache.room,
-                                             model, clearance, min_area, cache.self);
+                                             model, clearance, min_area,
+                                             tan_min_angle(options), cache.self);
     for (int v = 0; v < n; ++v) {
       if (cache.dir[v] >= 0 && !moves[v] && std::isnan(state.undone_at[v].x())) {
         state.undone_at[v] = ring_sum(previous, topo, v);

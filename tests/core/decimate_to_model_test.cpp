@@ -149,17 +149,21 @@ TEST(DecimateToModel, ManySeparatePiecesStillGetTheBudget) {
 }
 
 TEST(DecimateToModel, TheSettledCageKeepsItsAngles) {
-  // The decimation creates no angle below 3 degrees, and the settle after it makes none alone
-  // (a move that would is refused; two neighbours moving together still may, a little).
-  PipelineOptions o;
-  o.faces = 300;
-  o.decimation = Decimation::Model;
-  Pipeline p(test::read_asset("cow.off"), o);
-  p.run();
-  const CageCheck c = check_cage(p.model(), *p.state().cage);
-  EXPECT_TRUE(c.valid()) << c.reason;
-  EXPECT_GT(c.min_angle_deg, 2.0);
-  EXPECT_LT(c.max_aspect_ratio, 25.0);
+  // The decimation and the flips create no angle below 3 degrees, and the settle after them
+  // makes none: a move that would is refused, and so are two neighbours' moves that would
+  // together (at 1000 faces the cow's cage had a 2.1-degree angle before they were).
+  const Mesh cow = test::read_asset("cow.off");
+  for (int faces : {300, 1000}) {
+    PipelineOptions o;
+    o.faces = faces;
+    o.decimation = Decimation::Model;
+    Pipeline p(cow, o);
+    p.run();
+    const CageCheck c = check_cage(p.model(), *p.state().cage);
+    EXPECT_TRUE(c.valid()) << c.reason;
+    EXPECT_GE(c.min_angle_deg, o.min_angle_deg - 1e-9) << faces;
+    EXPECT_LT(c.max_aspect_ratio, 25.0) << faces;
+  }
 }
 
 TEST(DecimateToModel, TheOptionSelectsThePathAndDropsTheNet) {
