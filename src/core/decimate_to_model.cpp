@@ -271,7 +271,8 @@ class Collapser {
         parked_at_(cage.V.size()) {
     origin_ = model.bounds().center();
     clearance_ = options.clearance * diagonal;
-    target_ = (options.target > 0 ? options.target : 2 * options.clearance) * diagonal;
+    target_ =
+        (options.target > 0 ? options.target : kTargetClearances * options.clearance) * diagonal;
     scale_ = bounding_box(cage.V).diagonal();
     tan_min_angle_ = std::tan(std::clamp(options.min_angle_deg, 0.0, 89.0) * M_PI / 180.0);
     cage_.rebuild_tree();

@@ -11,6 +11,11 @@
 
 namespace autocage {
 
+/// The target an unset ModelDecimateOptions::target means, in clearances. A fan whose vertex sits
+/// on the target still keeps the clearance over a convex part that its faces span as chords, so
+/// fewer placements are refused or lifted, and the cage's largest distances are smaller.
+constexpr double kTargetClearances = 3.0;
+
 struct ModelDecimateOptions {
   int faces = 0;               // target face count (a closed cage has an even count: an odd
                                // budget gives one face fewer)
@@ -18,8 +23,8 @@ struct ModelDecimateOptions {
                                // model's bbox diagonal
   double min_angle_deg = 3.0;  // no collapse may create a triangle with a smaller angle
   // Distance from the model that the placement aims at, relative to the diagonal: the quadrics
-  // are of the planes tangent to the model's offset surface at that distance (0: twice the
-  // clearance).
+  // are of the planes tangent to the model's offset surface at that distance (0: kTargetClearances
+  // times the clearance).
   double target = 0;
   // The quadric's minimum is moved back to within this many edge lengths of the edge's midpoint
   // (no spike along a thin wedge of planes).
