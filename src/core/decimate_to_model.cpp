@@ -901,10 +901,15 @@ class Collapser {
   }
 
   // The fan's bulge with u at its new place: how much further from the model than its corners'
-  // mean distance a face's centroid is (into bulge_).
+  // mean distance a face's centroid is (into bulge_). Each centroid's distance has an upper bound
+  // from its corners' distances and nearest model triangles; only the largest bulge counts, so
+  // the faces are searched from the largest bound down, and a face whose bound cannot raise the
+  // bulge found so far is not searched (the margin dwarfs the searches' rounding, so the bulge is
+  // the one every search would give).
   void measure_fan(int u) {
     const double du = fan_u_distance_;  // test_fan() measured it
     bulge_ = 0;
+    centroids_.clear();
     for (const auto& [f, t] : fan_) {
       double corners = 0;
       for (int x : t) corners += x == u ? du : distance_[x];
@@ -916,8 +921,15 @@ class Collapser {
         bound = std::min(
             bound, y == u ? distance_to_face(centroid, fan_u_face_) : bound_by_face(centroid, y));
       }
-      const double dc = distance(centroid, bound);
-      bulge_ = std::max(bulge_, dc - corners / 3);
+      centroids_.push_back({centroid, bound, corners / 3});
+    }
+    std::sort(centroids_.begin(), centroids_.end(), [](const Centroid& a, const Centroid& b) {
+      return a.bound - a.corners > b.bound - b.corners;
+    });
+    for (const Centroid& c : centroids_) {
+      const double margin = 1e-8 * (scale_ + c.bound);
+      if (c.bound - c.corners + margin <= bulge_) break;
+      bulge_ = std::max(bulge_, distance(c.at, c.bound) - c.corners);
     }
   }
 
@@ -998,6 +1010,12 @@ class Collapser {
   std::vector<Aabb> fan_boxes_;
   std::vector<SidePlane> fan_planes_;
   int hot_ = 0;  // the fan face that came too near the model last
+  // A fan face's centroid while measure_fan() works: its distance bound and its corners' mean.
+  struct Centroid {
+    Vec3 at;
+    double bound, corners;
+  };
+  std::vector<Centroid> centroids_;
   double fan_u_distance_ = 0, bulge_ = 0;
   int fan_u_face_ = -1;  // the model triangle nearest to the new vertex
   int fan_u_ = -1;       // the fan's vertex
