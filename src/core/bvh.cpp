@@ -111,7 +111,7 @@ TriangleBvh::TriangleBvh(const Mesh& mesh, int leaf_size, bool slabs)
   std::vector<BuildItem> items(n);
 #pragma omp parallel for schedule(static) if (n >= kParallelBuild)
   for (int f = 0; f < n; ++f) {
-    if (f + kPrefetchAhead < n) prefetch_corners(mesh, mesh.F[f + kPrefetchAhead]);
+    prefetch_corners_ahead(mesh, f);
     const Tri& t = mesh.F[f];
     const Vec3 centre = triangle_box(mesh.V[t[0]], mesh.V[t[1]], mesh.V[t[2]]).center();
     Eigen::Vector3f key;

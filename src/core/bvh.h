@@ -109,8 +109,8 @@ class TriangleBvh {
     Eigen::Vector3f centroid;  // of the triangle's box, in floats: the split needs no more, and
     int face;                  // 16 bytes an item halve what each level of the build reads
   };
-  // Splits items[begin, end) at its median (-1: a leaf); *moved: the halves are now in spare.
   struct TriangleReach;  // the whole-node bounds of a query for triangles near a triangle
+  // Splits items[begin, end) at its median (-1: a leaf); *moved: the halves are now in spare.
   static int split_items(BuildItem* items, BuildItem* spare, int begin, int end, int leaf_size,
                          bool* moved);
   // The subtree of [begin, end), held by `items` (home or spare); its leaves' items end in home.

@@ -257,7 +257,7 @@ std::vector<Vec3> sample_surface(const Mesh& mesh, int count, uint32_t seed) {
   std::vector<double> cumulative(nf);
 #pragma omp parallel for schedule(static) if (nf > 16 * kParallelMin)
   for (int f = 0; f < nf; ++f) {
-    if (f + kPrefetchAhead < nf) prefetch_corners(mesh, mesh.F[f + kPrefetchAhead]);
+    prefetch_corners_ahead(mesh, f);
     cumulative[f] = face_area(mesh, f);
   }
   double total = 0;  // summed in order: the same total on any number of threads

@@ -261,14 +261,13 @@ VertexChoice choose_move(const Mesh& net, const NetTopology& topo, const Triangl
 // Step 2 of strict mode: the moves in `moves` have been applied to `net`; undoes moves until no
 // face that moved is degenerate, has an angle below the least (tan_min_angle > 0: two corners
 // that each moved alone kept it, together may not), too close to the model or meets another net
-// face. Rounds: check,
-// then undo one move per offending face (the highest-numbered moving vertex, so the result does
-// not depend on the order of the checks), until a round finds nothing. A face is good in a round
-// if it was good in the one before and neither it nor a face near it moved back, so after the
-// first round only the faces that moved back are checked, against everything near them, and a
-// pair of faces is tested once. A kTested flag says v's move passed the model test of all its
-// faces with the others in place, so a face that only v moves clears the model. `room`: see
-// contract_step. Returns the number of moves undone.
+// face. Rounds: check, then undo one move per offending face (the highest-numbered moving
+// vertex, so the result does not depend on the order of the checks), until a round finds
+// nothing. A face is good in a round if it was good in the one before and neither it nor a face
+// near it moved back, so after the first round only the faces that moved back are checked,
+// against everything near them, and a pair of faces is tested once. A kTested flag says v's
+// move passed the model test of all its faces with the others in place, so a face that only v
+// moves clears the model. `room`: see contract_step. Returns the number of moves undone.
 int undo_conflicting_moves(Mesh& net, const NetTopology& topo, const std::vector<Vec3>& previous,
                            std::vector<char>& moves, const std::vector<unsigned char>& flags,
                            const std::vector<double>& room, const TriangleBvh& model,

@@ -64,7 +64,7 @@ double signed_volume(const Mesh& mesh) {
   double v = 0;
   const size_t n = mesh.F.size();
   for (size_t f = 0; f < n; ++f) {
-    if (f + kPrefetchAhead < n) prefetch_corners(mesh, mesh.F[f + kPrefetchAhead]);
+    prefetch_corners_ahead(mesh, f);
     const Tri& t = mesh.F[f];
     v += (mesh.V[t[0]] - o).dot((mesh.V[t[1]] - o).cross(mesh.V[t[2]] - o));
   }

@@ -55,6 +55,10 @@ constexpr int kPrefetchAhead = 16;
 inline void prefetch_corners(const Mesh& mesh, const Tri& t) {
   for (int v : t) __builtin_prefetch(mesh.V.data() + v);
 }
+/// In a pass over the faces in order, at face f: the corners of the face kPrefetchAhead on.
+inline void prefetch_corners_ahead(const Mesh& mesh, size_t f) {
+  if (f + kPrefetchAhead < mesh.F.size()) prefetch_corners(mesh, mesh.F[f + kPrefetchAhead]);
+}
 
 /// The box of triangle (a, b, c).
 inline Aabb triangle_box(const Vec3& a, const Vec3& b, const Vec3& c) {

@@ -184,8 +184,8 @@ std::vector<Entry> make_table() {
       "clearance", 1e-5, 0.1, {kTree, Stage::Hull},
       "least cage-model distance, relative to the diagonal (the hull grows by twice it, the "
       "shell keeps 1.5 times it; auto: " +
-          num(kClearance) + " up to " + std::to_string(kFineBudget) +
-          " faces, down to half that from " + std::to_string(4 * kFineBudget) +
+          num(kClearance) + " up to " + std::to_string(kFineBudget) + " faces, down to " +
+          num(kClearance / kMaxBudgetScale) + " from " + std::to_string(kFinestBudget) +
           ", as 1 / sqrt(faces) between)",
       [](PipelineOptions& o) -> std::optional<double>& { return o.clearance; }, clearance_of));
   t.push_back(whole_option("faces", 0, 1000000, {kBudget, Stage::Shell},
@@ -257,10 +257,9 @@ std::vector<Entry> make_table() {
   t.push_back(auto_option<int>(
       "max-iter", 0, 1000000, {kContract, Stage::Contract},
       "cap on contraction iterations (auto: " + std::to_string(kSettleIterations) +
-          " when the shell's net is decimated to a face budget afterwards, up to twice that "
-          "from " +
-          std::to_string(4 * kFineBudget) + " faces as sqrt(faces), " +
-          std::to_string(kDefaultMaxIter) + " otherwise)",
+          " when the shell's net is decimated to a face budget afterwards, up to " +
+          num(kSettleIterations * kMaxBudgetScale) + " from " + std::to_string(kFinestBudget) +
+          " faces, as sqrt(faces) between, " + std::to_string(kDefaultMaxIter) + " otherwise)",
       [](PipelineOptions& o) -> std::optional<int>& { return o.contract.max_iter; },
       [](const PipelineOptions& o) { return *contraction_options(o).max_iter; }));
   t.push_back(choice_option<Collision>(
@@ -342,21 +341,27 @@ std::string get_option(const PipelineOptions& options, const std::string& name) 
   return find(name).get(options);
 }
 
-std::string effective_option(const PipelineOptions& options, const std::string& name) {
-  const Entry& e = find(name);
+namespace {
+
+// An option's value, or for an unset automatic one what it stands for.
+std::string resolved(const Entry& e, const PipelineOptions& options) {
   const std::string value = e.get(options);
   return value == "auto" && e.effective ? e.effective(options) : value;
+}
+
+}  // namespace
+
+std::string effective_option(const PipelineOptions& options, const std::string& name) {
+  return resolved(find(name), options);
 }
 
 Stage first_stage_changed(const PipelineOptions& a, const PipelineOptions& b) {
   int first = kStageCount;
   for (const Entry& e : entries()) {
     const int stage = static_cast<int>(e.info.stage);
-    // An automatic option's value may follow other options (the clearance follows the budget).
-    const auto value = [&e](const PipelineOptions& o) {
-      const std::string v = e.get(o);
-      return v == "auto" && e.effective ? v + "=" + e.effective(o) : v;
-    };
+    // An automatic option's value may follow other options (the clearance follows the budget),
+    // and whether it is set counts too.
+    const auto value = [&e](const PipelineOptions& o) { return e.get(o) + "=" + resolved(e, o); };
     if (stage < first && value(a) != value(b)) first = stage;
   }
   return static_cast<Stage>(first);
@@ -369,11 +374,10 @@ void validate_options(const PipelineOptions& o) {
   }
 }
 
-nlohmann::json options_to_json(const PipelineOptions& options, bool resolved) {
+nlohmann::json options_to_json(const PipelineOptions& options, bool resolved_values) {
   nlohmann::json j = nlohmann::json::object();
   for (const Entry& e : entries()) {
-    std::string v = e.get(options);
-    if (resolved && v == "auto" && e.effective) v = e.effective(options);
+    const std::string v = resolved_values ? resolved(e, options) : e.get(options);
     // Numbers as numbers, the rest as strings.
     char* end = nullptr;
     const double d = std::strtod(v.c_str(), &end);

@@ -130,7 +130,7 @@ bool is_paper_stage(Stage stage, const PipelineOptions& options) {
 }
 
 double budget_scale(int faces) {
-  return std::clamp(std::sqrt(static_cast<double>(faces) / kFineBudget), 1.0, 2.0);
+  return std::clamp(std::sqrt(static_cast<double>(faces) / kFineBudget), 1.0, kMaxBudgetScale);
 }
 
 double clearance_of(const PipelineOptions& options) {

@@ -103,12 +103,16 @@ constexpr int kSettleIterations = 12;
 /// budget), relative to the diagonal.
 constexpr double kClearance = 0.0025;
 constexpr int kFineBudget = 300;
+/// The most budget_scale() gives, from kFinestBudget faces on.
+constexpr double kMaxBudgetScale = 2.0;
+constexpr int kFinestBudget =
+    static_cast<int>(kFineBudget * kMaxBudgetScale * kMaxBudgetScale + 0.5);
 /// How much finer than kFineBudget faces a budget is, in edge length: sqrt(faces / kFineBudget),
-/// from 1 (at most kFineBudget faces, or none) to 2 (four times as many faces or more). A finer
-/// cage follows the model more closely, so the clearance that sets how far out it sits shrinks
-/// with its edges (kClearance / scale), and the contraction has more iterations to come down to it
-/// (kSettleIterations x scale). The cap keeps the clearance well above the contraction's smallest
-/// step and its time bounded.
+/// from 1 (at most kFineBudget faces, or none) to kMaxBudgetScale (kFinestBudget faces or more). A
+/// finer cage follows the model more closely, so the clearance that sets how far out it sits
+/// shrinks with its edges (kClearance / scale), and the contraction has more iterations to come
+/// down to it (kSettleIterations x scale). The cap keeps the clearance well above the contraction's
+/// smallest step and its time bounded.
 double budget_scale(int faces);
 /// The clearance these options mean (the set one, or kClearance / budget_scale(faces)).
 double clearance_of(const PipelineOptions& options);
