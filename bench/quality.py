@@ -19,10 +19,13 @@ within 10 % of N (offset = alpha / 30); and lazy_cage (`--qslim --grid 64`) when
 its executable (default: $LAZYCAGE or /work/lazycage/lazycage, when it exists). Every cage goes
 through `autocage check MODEL CAGE --json`; each cell is vol / hull, Hausdorff cage->model (of the
 diagonal), smallest angle (degrees), largest aspect ratio and the whole process's seconds (the
-median of --repeat runs, the programs taking turns). --models gives other model files.
+median of --repeat runs, the programs taking turns). --models gives other model files; --turn SEED
+turns each model by 23-57 degrees about a random axis first (seeded), so that the shell's voxels
+and the bounding boxes meet the same shapes at other angles.
 
 usage: bench/quality.py --equal-faces [--budgets N ...] [--models FILE ...] [--repeat R]
-                        [--baseline DIR] [--lazycage EXE] [--build DIR] [-- extra generate options]
+                        [--turn SEED] [--baseline DIR] [--lazycage EXE] [--build DIR]
+                        [-- extra generate options]
 """
 import argparse
 import json
@@ -129,10 +132,39 @@ def bisect_alpha(wrapper, model, n, tmp, cache):
     return cache[key]
 
 
+def turned_copies(models, seed, out_dir):
+    """Each model turned by 23-57 degrees about a random axis (NumPy's generator seeded with
+    `seed`), written as OFF into out_dir: the same shapes, met by the shell's voxels and the
+    bounding boxes at other angles."""
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import numpy as np
+    from scaling import read_mesh
+    rng = np.random.default_rng(seed)
+    out = []
+    for m in models:
+        V, F = read_mesh(m)
+        V, F = np.asarray(V, dtype=np.float64), np.asarray(F)
+        axis = rng.normal(size=3)
+        axis /= np.linalg.norm(axis)
+        angle = rng.uniform(0.4, 1.0)
+        K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+        R = np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * K @ K  # Rodrigues
+        path = os.path.join(out_dir, os.path.splitext(os.path.basename(m))[0] + "_turned.off")
+        with open(path, "w") as f:
+            f.write(f"OFF\n{len(V)} {len(F)} 0\n")
+            f.writelines("%.9g %.9g %.9g\n" % tuple(p) for p in V @ R.T)
+            f.writelines("3 %d %d %d\n" % tuple(t) for t in F)
+        out.append(path)
+    return out
+
+
 def equal_faces(args, exe):
     wrapper = os.path.join(args.build, "bin", "autocage_alpha_wrap")
     lazycage = args.lazycage or os.environ.get("LAZYCAGE", "/work/lazycage/lazycage")
     models = args.models or [os.path.join(ROOT, "assets", m) for m in MODELS]
+    turned_dir = tempfile.TemporaryDirectory() if args.turn is not None else None
+    if turned_dir:
+        models = turned_copies(models, args.turn, turned_dir.name)
     programs = [Program("autocage", lambda m, o, n: [exe, "generate", m, "-o", o, "--faces", str(n),
                                                      "--no-check", *args.extra], ".obj")]
     if args.baseline:
@@ -241,6 +273,8 @@ def main():
     ap.add_argument("--budgets", type=int, nargs="+", default=[100, 300, 1000])
     ap.add_argument("--models", nargs="+", metavar="MODEL", help="these model files (--equal-faces)")
     ap.add_argument("--repeat", type=int, default=1, help="runs of each program (--equal-faces)")
+    ap.add_argument("--turn", type=int, metavar="SEED",
+                    help="each model turned about a random axis first, seeded (--equal-faces)")
     ap.add_argument("--baseline", help="another build of autocage to compare with (--equal-faces)")
     ap.add_argument("--lazycage", help="lazy_cage's executable (--equal-faces)")
     ap.add_argument("--alpha-cache", help="a JSON file that keeps the bisected alphas between runs")
