@@ -27,8 +27,9 @@ VertexExplanation explain(const Pipeline& p, const ContractionAt& c, int vertex)
                         vertex);
 }
 
-// The collapses of the edges at vertex v of `cage`, cheapest first.
-std::vector<QueuedCollapse> vertex_collapses(const Pipeline& p, const Mesh& cage, int v) {
+// The collapses of the edges at vertex v of state s's cage, cheapest first.
+std::vector<QueuedCollapse> vertex_collapses(const Pipeline& p, const PipelineState& s, int v) {
+  const Mesh& cage = *s.cage;
   std::vector<int> ring;
   for (const Tri& t : cage.F) {
     if (t[0] != v && t[1] != v && t[2] != v) continue;
@@ -36,7 +37,8 @@ std::vector<QueuedCollapse> vertex_collapses(const Pipeline& p, const Mesh& cage
       if (x != v && std::find(ring.begin(), ring.end(), x) == ring.end()) ring.push_back(x);
     }
   }
-  const DecimateOptions options = decimate_options(p.options(), p.options().faces);
+  const DecimateOptions options =
+      budget_decimate_options(p.options(), s.hull.get(), cage, p.diagonal());
   std::vector<QueuedCollapse> out;
   for (int u : ring) {
     if (auto c = price_collapse(cage, options, v, u)) out.push_back(*c);
@@ -156,7 +158,7 @@ Teach teach_state(const Pipeline& p, const TeachRequest& request) {
       v.last_outcome = describe_outcome(*v.last, v.position);
     }
     if (s.stage == Stage::Decimate && p.options().decimation == Decimation::Hull) {
-      v.collapses = vertex_collapses(p, cage, v.vertex);
+      v.collapses = vertex_collapses(p, s, v.vertex);
     } else if (s.stage == Stage::Decimate && s.next_collapses) {
       // The model-aware decimation prices a collapse against the model: of its queue, the
       // collapses shown that are of the picked vertex's edges.

@@ -4,6 +4,10 @@
 // the old surface, so whatever was inside stays inside and keeps at least its distance to the
 // cage. The w that adds the least volume is a small linear program (collapse_placement.h).
 //
+// The new vertex may be kept to a convex region as well (DecimateOptions::bound: its planes join
+// the program where its answer leaves the region), so that no vertex goes far out along a thin
+// wedge of planes; if every edge then waits above the budget, the region is dropped.
+//
 // Edges are taken cheapest first from a priority queue. Every edge holds one live token: a queued
 // entry, priced with its vertices' version numbers, or a parked record (the edge could not
 // collapse: no feasible w, or refused). A collapse bumps the versions of the new vertex and its
@@ -58,6 +62,7 @@ class Decimator {
         face_version_(cage.F.size(), 0),
         priced_all_at_(cage.V.size(), -1) {
     scale_ = bounding_box(cage.V).diagonal();
+    bounded_ = !options_.bound.empty();
     tan_min_angle_ = std::tan(std::clamp(options_.min_angle_deg, 0.0, 89.0) * M_PI / 180.0);
     face_plane_.resize(cage_.F.size());
     has_plane_.resize(cage_.F.size());
@@ -88,6 +93,21 @@ class Decimator {
     for (long i = 0; i < n; ++i) apply(edges[i][0], edges[i][1], priced[i]);
   }
 
+  // Every live edge priced anew into the queue, none parked.
+  void requeue_all() {
+    queue_ = {};
+    parked_.clear();
+    for (auto& list : parked_at_) list.clear();
+    // Each edge of the closed, oriented cage runs once each way: taken where it runs upward.
+    for (size_t f = 0; f < cage_.F.size(); ++f) {
+      if (!cage_.alive[f]) continue;
+      for (int k = 0; k < 3; ++k) {
+        const int a = cage_.F[f][k], b = cage_.F[f][(k + 1) % 3];
+        if (a < b) push(a, b);
+      }
+    }
+  }
+
   // Collapses cheapest first until at most `stop` faces are left, nothing can collapse, or
   // `most` collapses are made; returns how many it made. The queue and the parked edges carry
   // over from one call to the next, so the collapses do not depend on how they are split into
@@ -95,7 +115,15 @@ class Decimator {
   int collapse_until(int stop, int most) {
     if (!started_) start();
     int made = 0;
-    while (made < most && cage_.face_count > stop && !queue_.empty()) {
+    while (made < most && cage_.face_count > stop) {
+      if (queue_.empty()) {
+        // Every edge waits above the budget: the whole cage's decimator drops the bound and
+        // prices every edge anew (a half's leaves that to the decimator of the joined cage).
+        if (!bounded_ || region_.axis >= 0) break;
+        bounded_ = false;
+        requeue_all();
+        continue;
+      }
       const Entry e = queue_.top();
       queue_.pop();
       if (!cage_.vertex_alive[e.u] || !cage_.vertex_alive[e.v]) continue;  // the edge is gone
@@ -149,8 +177,12 @@ class Decimator {
     return QueuedCollapse{cage_.V[u], cage_.V[v], p.entry.w, p.entry.cost};
   }
 
-  // No collapse is left to make toward `stop` faces.
-  bool finished(int stop) const { return started_ && (cage_.face_count <= stop || queue_.empty()); }
+  // No collapse is left to make toward `stop` faces (the whole cage's decimator first drops its
+  // bound).
+  bool finished(int stop) const {
+    return started_ && (cage_.face_count <= stop ||
+                        (queue_.empty() && (!bounded_ || region_.axis >= 0)));
+  }
   int face_count() const { return cage_.face_count; }
   const DecimateStats& stats() const { return stats_; }
   Mesh mesh() const { return cage_.compact(); }
@@ -321,7 +353,21 @@ class Decimator {
       }
     }
     const Vec3 fallbacks[3] = {cage_.V[u], cage_.V[v], mid};
-    const CollapsePlacement c = solve_collapse_placement(planes, g, mid, scale, fallbacks, s.tight);
+    CollapsePlacement c = solve_collapse_placement(planes, g, mid, scale, fallbacks, s.tight);
+    // An answer beyond the bound takes the bound's planes it crosses into the program, until the
+    // answer keeps to the bound or nothing does (the region is convex: the answer with some of
+    // its planes that keeps to all of them is the answer with all of them).
+    while (c.feasible && bounded_) {
+      const size_t before = planes.size();
+      for (const PlacementPlane& b : options_.bound) {
+        if (b.n.dot(c.w) < b.d - 1e-9 * scale) {
+          planes.push_back(b);
+          plane_faces.push_back(-1);
+        }
+      }
+      if (planes.size() == before) break;
+      c = solve_collapse_placement(planes, g, mid, scale, fallbacks, s.tight);
+    }
     if (!c.feasible) return out;
     const double added = g.dot(c.w - mid) - old_volume_part;
     // A half-edge collapse (w at one end) whose other end's faces lie in one axis-aligned plane
@@ -460,10 +506,30 @@ class Decimator {
   std::vector<int> face_version_;
   std::vector<PlacementPlane> face_plane_;  // by face, valid where has_plane_
   std::vector<char> has_plane_;
+  bool bounded_ = false;            // new vertices keep to options_.bound
   int epoch_ = 0;                   // collapses made
   std::vector<int> priced_all_at_;  // by vertex: epoch when all its edges were last priced //
                                     // bumped whenever a face changes
 };
+
+}  // namespace
+
+std::vector<PlacementPlane> containing_planes(const Mesh& hull, const Mesh& cage, double margin) {
+  std::vector<PlacementPlane> planes;
+  planes.reserve(hull.F.size());
+  for (const Tri& t : hull.F) {
+    const Vec3& a = hull.V[t[0]];
+    const Vec3 n = (hull.V[t[1]] - a).cross(hull.V[t[2]] - a);
+    if (!(n.norm() > 0)) continue;
+    const Vec3 unit = n / n.norm();
+    double out = unit.dot(a) + margin;
+    for (const Vec3& x : cage.V) out = std::max(out, unit.dot(x));
+    planes.push_back({-unit, -out});
+  }
+  return planes;
+}
+
+namespace {
 
 void add_stats(DecimateStats& to, const DecimateStats& from) {
   to.collapses += from.collapses;

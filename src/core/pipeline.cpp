@@ -181,6 +181,13 @@ DecimateOptions decimate_options(const PipelineOptions& options, int faces) {
   return d;
 }
 
+DecimateOptions budget_decimate_options(const PipelineOptions& options, const Mesh* hull,
+                                        const Mesh& from, double diagonal) {
+  DecimateOptions d = decimate_options(options, options.faces);
+  if (hull) d.bound = containing_planes(*hull, from, kHullMargin * diagonal);
+  return d;
+}
+
 ModelDecimateOptions model_decimate_options(const PipelineOptions& options) {
   ModelDecimateOptions m;
   m.faces = options.faces;
@@ -520,8 +527,8 @@ void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
       work_.model_decimation = std::make_unique<ModelDecimation>(
           from, *bvh_, model_decimate_options(options_), diagonal_);
     } else {
-      work_.decimation =
-          std::make_unique<CageDecimation>(from, decimate_options(options_, options_.faces));
+      work_.decimation = std::make_unique<CageDecimation>(
+          from, budget_decimate_options(options_, s.hull.get(), from, diagonal_));
     }
     if (!s.cage) s.cage = s.stage == Stage::Shell ? s.shell : s.cage;
   }

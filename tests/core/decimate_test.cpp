@@ -324,6 +324,68 @@ TEST(Decimate, ThreadsDoNotChangeTheResult) {
   EXPECT_LE(one.F.size(), 300u);
 }
 
+// The largest coordinate, in absolute value, of any vertex of `m`.
+double largest_coordinate(const Mesh& m) {
+  double most = 0;
+  for (const Vec3& x : m.V) most = std::max(most, x.cwiseAbs().maxCoeff());
+  return most;
+}
+
+// Decimated coarsely, a sphere's cage grows corners far out; kept to a box that holds the sphere,
+// it stays in the box, still valid and at the budget.
+TEST(Decimate, ABoundKeepsTheNewVerticesInside) {
+  const Mesh cage = subdivide_midpoint(test::make_uv_sphere(Vec3::Zero(), 1.0, 20));
+  const Mesh model = test::make_uv_sphere(Vec3::Zero(), 0.9, 8);
+  const int budget = 40;
+  const double half = 1.12;
+  DecimateOptions o;
+  o.faces = budget;
+  const Mesh free = decimate_cage(cage, o);
+  ASSERT_LE(free.F.size(), static_cast<size_t>(budget));
+  ASSERT_GT(largest_coordinate(free), half);  // the bound has something to do
+  o.bound = containing_planes(test::make_box(Vec3::Constant(-half), Vec3::Constant(half)), cage, 0);
+  ASSERT_EQ(o.bound.size(), 12u);
+  const Mesh bounded = decimate_cage(cage, o);
+  EXPECT_LE(bounded.F.size(), static_cast<size_t>(budget));
+  EXPECT_LE(largest_coordinate(bounded), half * (1 + 1e-9));
+  const CageCheck check = check_cage(model, bounded, {});
+  EXPECT_TRUE(check.valid()) << check.reason;
+  EXPECT_EQ(points_outside(bounded, cage.V, 1e-9), 0);
+}
+
+// A bound no collapse can keep to (the convex cage's own faces: a new vertex would have to lie
+// outside its star's planes and inside them) is dropped: the budget is met as without it.
+TEST(Decimate, ABoundNoCollapseKeepsToIsDropped) {
+  const Mesh cage = subdivide_midpoint(test::make_uv_sphere(Vec3::Zero(), 1.0, 12));
+  DecimateOptions o;
+  o.faces = 60;
+  const Mesh free = decimate_cage(cage, o);
+  o.bound = containing_planes(cage, cage, 0);
+  const Mesh bounded = decimate_cage(cage, o);
+  EXPECT_EQ(bounded.F.size(), free.F.size());
+  EXPECT_LE(bounded.F.size(), 60u);
+  EXPECT_EQ(points_outside(bounded, cage.V, 1e-9), 0);
+}
+
+// The margin moves the hull's planes out, and the cage the decimation starts from is held.
+TEST(Decimate, ContainingPlanesHoldTheHullGrownAndTheCage) {
+  const Mesh box = test::make_box(Vec3::Constant(-1), Vec3::Constant(1));
+  Mesh cage = test::make_box(Vec3::Constant(-0.5), Vec3::Constant(0.5));
+  cage.V[0] = Vec3(3, 0, 0);  // a corner beyond the box's +x face
+  const std::vector<PlacementPlane> planes = containing_planes(box, cage, 0.25);
+  ASSERT_EQ(planes.size(), 12u);
+  auto inside = [&](const Vec3& x) {
+    for (const PlacementPlane& p : planes) {
+      if (p.n.dot(x) < p.d - 1e-12) return false;
+    }
+    return true;
+  };
+  EXPECT_TRUE(inside(Vec3(-1.25, -1.25, -1.25)));
+  EXPECT_FALSE(inside(Vec3(-1.3, 0, 0)));
+  EXPECT_TRUE(inside(Vec3(3, 1.25, 0)));
+  EXPECT_FALSE(inside(Vec3(3.1, 0, 0)));
+}
+
 TEST(Decimate, BudgetAboveTheFaceCountKeepsTheCage) {
   const Mesh box = test::make_box(Vec3(-1, -1, -1), Vec3(1, 1, 1));
   DecimateOptions o;

@@ -166,6 +166,38 @@ TEST(Pipeline, AFinerBudgetKeepsASmallerClearanceAndSitsNearer) {
   EXPECT_LT(checks[1].mean_distance_cage_to_model, checks[0].mean_distance_cage_to_model);
 }
 
+// At 100 faces the least added volume put one of the cow's vertices 0.245 of the diagonal beyond
+// the hull, under the feet: the spike that set the cage's Hausdorff distance (0.240). The hull
+// decimation keeps every new vertex within kHullMargin of the hull.
+TEST(Pipeline, TheHullDecimationKeepsNearTheHull) {
+  PipelineOptions o;
+  o.faces = 100;
+  Pipeline p(read_mesh(AUTOCAGE_ASSETS "/cow.off"), o);
+  p.run_to(Stage::Decimate);
+  bool checked = false;
+  while (p.state().stage == Stage::Decimate && !p.done()) {
+    const Mesh decimated = *p.state().cage;
+    p.step();
+    if (p.state().stage == Stage::Decimate) continue;
+    checked = true;
+    ASSERT_TRUE(p.state().hull);
+    const Mesh& hull = *p.state().hull;
+    double beyond = 0;
+    for (const Vec3& x : decimated.V) {
+      for (const Tri& t : hull.F) {
+        const Vec3 n = (hull.V[t[1]] - hull.V[t[0]]).cross(hull.V[t[2]] - hull.V[t[0]]);
+        if (n.norm() > 0) beyond = std::max(beyond, n.normalized().dot(x - hull.V[t[0]]));
+      }
+    }
+    EXPECT_EQ(decimated.F.size(), 100u);
+    EXPECT_LE(beyond, kHullMargin * p.diagonal() * (1 + 1e-9));
+  }
+  EXPECT_TRUE(checked);
+  p.run();
+  ASSERT_TRUE(p.state().check);
+  EXPECT_TRUE(p.state().check->valid()) << p.state().check->reason;
+}
+
 TEST(Pipeline, ManySeparatePiecesStillGetTheBudget) {
   // 27 separate balls: 27 cages of 11 faces cannot be made (each stalls near 12, with spikes
   // reaching 0.4 of the diagonal out), so the shell joins the balls first.
