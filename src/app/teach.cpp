@@ -37,6 +37,8 @@ std::vector<QueuedCollapse> vertex_collapses(const Pipeline& p, const PipelineSt
       if (x != v && std::find(ring.begin(), ring.end(), x) == ring.end()) ring.push_back(x);
     }
   }
+  // Priced as the decimation prices them while it keeps to its bound (it drops it only if every
+  // edge waits above the budget).
   const DecimateOptions options =
       budget_decimate_options(p.options(), s.hull.get(), cage, p.diagonal());
   std::vector<QueuedCollapse> out;

@@ -6,7 +6,8 @@
 //
 // The new vertex may be kept to a convex region as well (DecimateOptions::bound: its planes join
 // the program where its answer leaves the region), so that no vertex goes far out along a thin
-// wedge of planes; if every edge then waits above the budget, the region is dropped.
+// wedge of planes; if every edge then waits above the budget, the whole cage's decimator drops
+// the region (the halves below keep it: the decimator of the joined cage decides).
 //
 // Edges are taken cheapest first from a priority queue. Every edge holds one live token: a queued
 // entry, priced with its vertices' version numbers, or a parked record (the edge could not
@@ -355,8 +356,8 @@ class Decimator {
     const Vec3 fallbacks[3] = {cage_.V[u], cage_.V[v], mid};
     CollapsePlacement c = solve_collapse_placement(planes, g, mid, scale, fallbacks, s.tight);
     // An answer beyond the bound takes the bound's planes it crosses into the program, until the
-    // answer keeps to the bound or nothing does (the region is convex: the answer with some of
-    // its planes that keeps to all of them is the answer with all of them).
+    // answer keeps to the bound or nothing does. The answer then keeps to the star's planes and
+    // all of the bound's, though a corner made by a bound plane left out could cost less.
     while (c.feasible && bounded_) {
       const size_t before = planes.size();
       for (const PlacementPlane& b : options_.bound) {
@@ -503,33 +504,13 @@ class Decimator {
   };
   std::vector<Parked> parked_;
   std::vector<std::vector<int>> parked_at_;  // by vertex, indices into parked_
-  std::vector<int> face_version_;
+  std::vector<int> face_version_;            // by face: bumped whenever the face changes
   std::vector<PlacementPlane> face_plane_;  // by face, valid where has_plane_
   std::vector<char> has_plane_;
   bool bounded_ = false;            // new vertices keep to options_.bound
   int epoch_ = 0;                   // collapses made
-  std::vector<int> priced_all_at_;  // by vertex: epoch when all its edges were last priced //
-                                    // bumped whenever a face changes
+  std::vector<int> priced_all_at_;  // by vertex: epoch when all its edges were last priced
 };
-
-}  // namespace
-
-std::vector<PlacementPlane> containing_planes(const Mesh& hull, const Mesh& cage, double margin) {
-  std::vector<PlacementPlane> planes;
-  planes.reserve(hull.F.size());
-  for (const Tri& t : hull.F) {
-    const Vec3& a = hull.V[t[0]];
-    const Vec3 n = (hull.V[t[1]] - a).cross(hull.V[t[2]] - a);
-    if (!(n.norm() > 0)) continue;
-    const Vec3 unit = n / n.norm();
-    double out = unit.dot(a) + margin;
-    for (const Vec3& x : cage.V) out = std::max(out, unit.dot(x));
-    planes.push_back({-unit, -out});
-  }
-  return planes;
-}
-
-namespace {
 
 void add_stats(DecimateStats& to, const DecimateStats& from) {
   to.collapses += from.collapses;
@@ -587,13 +568,16 @@ int CageDecimation::step(int most) {
   if (done() || most <= 0) return 0;
   if (d.halves[0]) {
     // The collapses asked for are shared between the halves that have any left (a half's first
-    // call prices its edges, on the one thread it has here).
-    const int made = collapse_in_halves(
-        most, [&](int side) { return !d.halves[side]->finished(d.half_stop[side]); },
-        [&](int side, int count) {
-          return d.halves[side]->collapse_until(d.half_stop[side], count);
-        });
-    if (d.halves[0]->finished(d.half_stop[0]) && d.halves[1]->finished(d.half_stop[1])) {
+    // call prices its edges, on the one thread it has here). A half may run out of edges without
+    // a collapse while the other still has some: then the other goes on.
+    auto open = [&](int side) { return !d.halves[side]->finished(d.half_stop[side]); };
+    int made = 0;
+    while (made == 0 && (open(0) || open(1))) {
+      made = collapse_in_halves(most, open, [&](int side, int count) {
+        return d.halves[side]->collapse_until(d.half_stop[side], count);
+      });
+    }
+    if (!open(0) && !open(1)) {
       const Mesh joined = Decimator::join(d.cage, *d.halves[0], *d.halves[1]);
       for (auto& half : d.halves) {
         add_stats(d.half_stats, half->stats());
@@ -658,6 +642,32 @@ std::optional<QueuedCollapse> price_collapse(const Mesh& cage, const DecimateOpt
   const int n = static_cast<int>(cage.V.size());
   if (u < 0 || v < 0 || u >= n || v >= n || u == v) return std::nullopt;
   return Decimator(cage, options).price_edge(u, v);
+}
+
+std::vector<PlacementPlane> containing_planes(const Mesh& hull, const Mesh& cage, double margin) {
+  const double scale = bounding_box(hull.V).diagonal();
+  std::vector<PlacementPlane> planes;
+  planes.reserve(hull.F.size());
+  for (const Tri& t : hull.F) {
+    const Vec3& a = hull.V[t[0]];
+    const Vec3 n = (hull.V[t[1]] - a).cross(hull.V[t[2]] - a);
+    if (!(n.norm() > 0)) continue;
+    const Vec3 unit = n / n.norm();
+    double offset = unit.dot(a) + margin;
+    for (const Vec3& x : cage.V) offset = std::max(offset, unit.dot(x));
+    // A flat facet split into triangles gives one plane (near duplicates kept once, as the
+    // placement program keeps the star's): fewer planes near an answer keep its search short.
+    const PlacementPlane inward{-unit, -offset};
+    bool duplicate = false;
+    for (const PlacementPlane& p : planes) {
+      if (std::abs(p.d - inward.d) < 1e-9 * scale && p.n.dot(inward.n) > 1 - 1e-10) {
+        duplicate = true;
+        break;
+      }
+    }
+    if (!duplicate) planes.push_back(inward);
+  }
+  return planes;
 }
 
 Mesh decimate_cage(const Mesh& cage, const DecimateOptions& options, DecimateStats* stats) {

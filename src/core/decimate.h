@@ -15,15 +15,17 @@ struct DecimateOptions {
   int faces = 0;               // target face count; 0 keeps the contracted net as the cage
   double min_angle_deg = 3.0;  // no collapse may create a triangle with a smaller angle
   // A convex region the new vertices keep to: the points on the outer side (n . x >= d) of every
-  // plane (empty: anywhere). The placement is then the least-volume point outside the star's
-  // planes and inside these. If every edge waits above the budget, the region is dropped, so the
-  // budget is met wherever it would be without it.
+  // plane, so each n points into the region (empty: anywhere). The placement is then a
+  // least-volume point outside the star's planes and inside these. If every edge waits above the
+  // budget, the region is dropped and the collapses go on as they would without it.
   std::vector<PlacementPlane> bound;
 };
 
 /// The region inside the convex, outward mesh `hull` grown by `margin`, as DecimateOptions::bound
-/// holds it: each face's plane moved out by the margin, and further if `cage` (the cage the
-/// decimation starts from) needs it, so that the region holds the cage.
+/// holds it: each face's plane moved out by the margin (so a point may lie up to the margin
+/// beyond every face plane, further than the margin from the hull near its corners), and further
+/// if `cage` (the cage the decimation starts from) needs it, so that the region holds the cage.
+/// Coplanar faces give one plane.
 std::vector<PlacementPlane> containing_planes(const Mesh& hull, const Mesh& cage, double margin);
 
 struct DecimateStats {

@@ -1075,13 +1075,16 @@ int ModelDecimation::step(int max_collapses) {
   Impl& d = *impl_;
   if (done() || max_collapses <= 0) return 0;
   if (d.halves[0]) {
-    // The collapses asked for are shared between the halves that have any left.
-    const int made = collapse_in_halves(
-        max_collapses, [&](int side) { return !d.halves[side]->done(d.half_stop[side]); },
-        [&](int side, int count) {
-          return d.halves[side]->collapse_until(d.half_stop[side], count);
-        });
-    if (d.halves[0]->done(d.half_stop[0]) && d.halves[1]->done(d.half_stop[1])) {
+    // The collapses asked for are shared between the halves that have any left. A half may run
+    // out of edges without a collapse while the other still has some: then the other goes on.
+    auto open = [&](int side) { return !d.halves[side]->done(d.half_stop[side]); };
+    int made = 0;
+    while (made == 0 && (open(0) || open(1))) {
+      made = collapse_in_halves(max_collapses, open, [&](int side, int count) {
+        return d.halves[side]->collapse_until(d.half_stop[side], count);
+      });
+    }
+    if (!open(0) && !open(1)) {
       d.rest = std::make_unique<Collapser>(d.cage, *d.halves[0], *d.halves[1]);
       for (auto& half : d.halves) half.reset();
     }

@@ -136,12 +136,14 @@ int shell_net_faces(const PipelineOptions& options);
 ShellOptions shell_options(const PipelineOptions& options);
 /// The decimations' options toward `faces` faces.
 DecimateOptions decimate_options(const PipelineOptions& options, int faces);
-/// How far beyond the hull (Stage::Hull, relative to the diagonal) the hull decimation to the
-/// budget may put a new vertex. The hull holds the model, so a vertex far beyond it is a spike
-/// that no cage needs; a little beyond is where the least added volume often lies.
+/// How far beyond any of the hull's face planes (Stage::Hull; relative to the diagonal) the hull
+/// decimation to the budget may put a new vertex. The hull holds the model, so a vertex far
+/// beyond it is a spike that no cage needs; a little beyond is where the least added volume
+/// often lies.
 constexpr double kHullMargin = 0.1;
 /// The hull decimation's options toward the budget, for cage `from` of a run whose hull is `hull`
-/// (none: no bound) and whose diagonal is `diagonal`: new vertices kept within kHullMargin of it.
+/// (none: no bound) and whose diagonal is `diagonal`: new vertices kept to the hull's face planes
+/// moved out by kHullMargin (containing_planes).
 DecimateOptions budget_decimate_options(const PipelineOptions& options, const Mesh* hull,
                                         const Mesh& from, double diagonal);
 /// The model-aware decimation's options toward the budget.

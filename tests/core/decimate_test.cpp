@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "core/bvh.h"
+#include "core/cage_halves.h"
 #include "core/check.h"
 #include "core/geometry.h"
 #include "core/mesh_io.h"
@@ -344,7 +345,7 @@ TEST(Decimate, ABoundKeepsTheNewVerticesInside) {
   ASSERT_LE(free.F.size(), static_cast<size_t>(budget));
   ASSERT_GT(largest_coordinate(free), half);  // the bound has something to do
   o.bound = containing_planes(test::make_box(Vec3::Constant(-half), Vec3::Constant(half)), cage, 0);
-  ASSERT_EQ(o.bound.size(), 12u);
+  ASSERT_EQ(o.bound.size(), 6u);  // the box's six faces, two triangles each
   const Mesh bounded = decimate_cage(cage, o);
   EXPECT_LE(bounded.F.size(), static_cast<size_t>(budget));
   EXPECT_LE(largest_coordinate(bounded), half * (1 + 1e-9));
@@ -353,18 +354,40 @@ TEST(Decimate, ABoundKeepsTheNewVerticesInside) {
   EXPECT_EQ(points_outside(bounded, cage.V, 1e-9), 0);
 }
 
-// A bound no collapse can keep to (the convex cage's own faces: a new vertex would have to lie
-// outside its star's planes and inside them) is dropped: the budget is met as without it.
+// A bound no collapse can keep to (the convex cage's own faces, none two coplanar: a new vertex
+// would have to lie outside its star's planes and inside them) is dropped, and the budget is met.
 TEST(Decimate, ABoundNoCollapseKeepsToIsDropped) {
-  const Mesh cage = subdivide_midpoint(test::make_uv_sphere(Vec3::Zero(), 1.0, 12));
+  const Mesh cage = test::make_octahedron_sphere(3);
   DecimateOptions o;
   o.faces = 60;
-  const Mesh free = decimate_cage(cage, o);
   o.bound = containing_planes(cage, cage, 0);
-  const Mesh bounded = decimate_cage(cage, o);
-  EXPECT_EQ(bounded.F.size(), free.F.size());
+  ASSERT_EQ(o.bound.size(), cage.F.size());
+  DecimateStats stats;
+  const Mesh bounded = decimate_cage(cage, o, &stats);
   EXPECT_LE(bounded.F.size(), 60u);
+  EXPECT_GT(stats.collapses, 0);
   EXPECT_EQ(points_outside(bounded, cage.V, 1e-9), 0);
+}
+
+// In two halves at once, a collapse a step or all at once, a bounded decimation makes the same
+// cage, both when it keeps to the bound and when it has to drop it (each half then runs out of
+// edges at once, and the decimator of the joined cage drops it).
+TEST(Decimate, ABoundedDecimationStepsAsItRuns) {
+  const Mesh cage = test::make_octahedron_sphere(4);
+  ASSERT_GE(cage.F.size(), static_cast<size_t>(kSplitFaces));
+  const Mesh box = test::make_box(Vec3::Constant(-1.12), Vec3::Constant(1.12));
+  for (const Mesh* hull : {&box, &cage}) {
+    DecimateOptions o;
+    o.faces = 40;
+    o.bound = containing_planes(*hull, cage, 0);
+    const Mesh whole = decimate_cage(cage, o);
+    CageDecimation stepped(cage, o);
+    while (!stepped.done()) ASSERT_EQ(stepped.step(1), 1);
+    const Mesh one_at_a_time = stepped.mesh();
+    EXPECT_LE(whole.F.size(), 40u);
+    EXPECT_EQ(one_at_a_time.V, whole.V);
+    EXPECT_EQ(one_at_a_time.F, whole.F);
+  }
 }
 
 // The margin moves the hull's planes out, and the cage the decimation starts from is held.
@@ -373,7 +396,7 @@ TEST(Decimate, ContainingPlanesHoldTheHullGrownAndTheCage) {
   Mesh cage = test::make_box(Vec3::Constant(-0.5), Vec3::Constant(0.5));
   cage.V[0] = Vec3(3, 0, 0);  // a corner beyond the box's +x face
   const std::vector<PlacementPlane> planes = containing_planes(box, cage, 0.25);
-  ASSERT_EQ(planes.size(), 12u);
+  ASSERT_EQ(planes.size(), 6u);
   auto inside = [&](const Vec3& x) {
     for (const PlacementPlane& p : planes) {
       if (p.n.dot(x) < p.d - 1e-12) return false;
