@@ -83,8 +83,8 @@ inline std::array<int, 2> share_collapses(int most, const std::array<bool, 2>& o
 
 /// Makes up to `most` collapses in the two halves at once, a thread each, shared between the
 /// halves that have any left to make (share_collapses): open(side) says whether a half has, and
-/// collapse(side, count) makes up to count there, returning how many it made. Returns how many
-/// both made.
+/// collapse(side, count) makes up to count there, returning how many it made (none only when that
+/// half has none left). Returns how many both made: none only when neither half has any left.
 int collapse_in_halves(int most, const std::function<bool(int side)>& open,
                        const std::function<int(int side, int count)>& collapse);
 

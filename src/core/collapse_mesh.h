@@ -63,6 +63,18 @@ class CollapseMesh {
   void apply(int u, int v, const int (&shared)[2], const std::vector<FanFace>& fan);
   /// The vertices of u's faces but u, once each, in the order of u's faces, into `out`.
   void ring(int u, std::vector<int>& out);
+  /// visit(a, b) for each live edge once, a < b, in the order of the faces: each edge of the
+  /// closed, oriented cage runs once each way, and is taken where it runs upward.
+  template <class Visit>
+  void for_each_edge(Visit&& visit) const {
+    for (size_t f = 0; f < F.size(); ++f) {
+      if (!alive[f]) continue;
+      for (int k = 0; k < 3; ++k) {
+        const int a = F[f][k], b = F[f][(k + 1) % 3];
+        if (a < b) visit(a, b);
+      }
+    }
+  }
 
   /// The tree's box of face f, set again from where its corners are now.
   void update_box(int f) { tree.set_box(f, triangle_box(V[F[f][0]], V[F[f][1]], V[F[f][2]])); }

@@ -22,6 +22,11 @@ struct PlacementPlane {
   double d;  // n . x = d on the plane
 };
 
+/// Planes that coincide to within 1e-9 `scale` and 1e-10 of a turn, which are kept once.
+inline bool same_plane(const PlacementPlane& a, const PlacementPlane& b, double scale) {
+  return std::abs(a.d - b.d) < 1e-9 * scale && a.n.dot(b.n) > 1 - 1e-10;
+}
+
 struct CollapsePlacement {
   double cost = std::numeric_limits<double>::infinity();  // g . (w - mid)
   Vec3 w = Vec3::Zero();
@@ -67,7 +72,7 @@ void collapse_program(const std::vector<Vec3>& V, const std::vector<Tri>& F,
     if (const PlacementPlane* plane = plane_of(f)) {
       bool duplicate = false;
       for (const PlacementPlane& p : planes) {
-        if (std::abs(p.d - plane->d) < 1e-9 * scale && p.n.dot(plane->n) > 1 - 1e-10) {
+        if (same_plane(p, *plane, scale)) {
           duplicate = true;
           break;
         }

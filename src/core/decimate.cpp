@@ -99,14 +99,7 @@ class Decimator {
     queue_ = {};
     parked_.clear();
     for (auto& list : parked_at_) list.clear();
-    // Each edge of the closed, oriented cage runs once each way: taken where it runs upward.
-    for (size_t f = 0; f < cage_.F.size(); ++f) {
-      if (!cage_.alive[f]) continue;
-      for (int k = 0; k < 3; ++k) {
-        const int a = cage_.F[f][k], b = cage_.F[f][(k + 1) % 3];
-        if (a < b) push(a, b);
-      }
-    }
+    cage_.for_each_edge([&](int a, int b) { push(a, b); });
   }
 
   // Collapses cheapest first until at most `stop` faces are left, nothing can collapse, or
@@ -568,15 +561,11 @@ int CageDecimation::step(int most) {
   if (done() || most <= 0) return 0;
   if (d.halves[0]) {
     // The collapses asked for are shared between the halves that have any left (a half's first
-    // call prices its edges, on the one thread it has here). A half may run out of edges without
-    // a collapse while the other still has some: then the other goes on.
+    // call prices its edges, on the one thread it has here).
     auto open = [&](int side) { return !d.halves[side]->finished(d.half_stop[side]); };
-    int made = 0;
-    while (made == 0 && (open(0) || open(1))) {
-      made = collapse_in_halves(most, open, [&](int side, int count) {
-        return d.halves[side]->collapse_until(d.half_stop[side], count);
-      });
-    }
+    const int made = collapse_in_halves(most, open, [&](int side, int count) {
+      return d.halves[side]->collapse_until(d.half_stop[side], count);
+    });
     if (!open(0) && !open(1)) {
       const Mesh joined = Decimator::join(d.cage, *d.halves[0], *d.halves[1]);
       for (auto& half : d.halves) {
@@ -655,17 +644,13 @@ std::vector<PlacementPlane> containing_planes(const Mesh& hull, const Mesh& cage
     const Vec3 unit = n / n.norm();
     double offset = unit.dot(a) + margin;
     for (const Vec3& x : cage.V) offset = std::max(offset, unit.dot(x));
-    // A flat facet split into triangles gives one plane (near duplicates kept once, as the
-    // placement program keeps the star's): fewer planes near an answer keep its search short.
+    // A flat facet split into triangles gives one plane (kept once, as the placement program
+    // keeps the star's): fewer planes near an answer keep its search short.
     const PlacementPlane inward{-unit, -offset};
-    bool duplicate = false;
-    for (const PlacementPlane& p : planes) {
-      if (std::abs(p.d - inward.d) < 1e-9 * scale && p.n.dot(inward.n) > 1 - 1e-10) {
-        duplicate = true;
-        break;
-      }
+    if (std::none_of(planes.begin(), planes.end(),
+                     [&](const PlacementPlane& p) { return same_plane(p, inward, scale); })) {
+      planes.push_back(inward);
     }
-    if (!duplicate) planes.push_back(inward);
   }
   return planes;
 }

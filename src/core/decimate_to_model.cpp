@@ -549,14 +549,7 @@ class Collapser {
     queue_ = {};
     parked_.clear();
     for (auto& list : parked_at_) list.clear();
-    // Each edge of the closed, oriented cage runs once each way: taken where it runs upward.
-    for (size_t f = 0; f < cage_.F.size(); ++f) {
-      if (!cage_.alive[f]) continue;
-      for (int k = 0; k < 3; ++k) {
-        const int a = cage_.F[f][k], b = cage_.F[f][(k + 1) % 3];
-        if (a < b) push(a, b);
-      }
-    }
+    cage_.for_each_edge([&](int a, int b) { push(a, b); });
   }
 
   // The star's normal (its faces' vector area, unit; zero if it has none) into up_.
@@ -1075,15 +1068,11 @@ int ModelDecimation::step(int max_collapses) {
   Impl& d = *impl_;
   if (done() || max_collapses <= 0) return 0;
   if (d.halves[0]) {
-    // The collapses asked for are shared between the halves that have any left. A half may run
-    // out of edges without a collapse while the other still has some: then the other goes on.
+    // The collapses asked for are shared between the halves that have any left.
     auto open = [&](int side) { return !d.halves[side]->done(d.half_stop[side]); };
-    int made = 0;
-    while (made == 0 && (open(0) || open(1))) {
-      made = collapse_in_halves(max_collapses, open, [&](int side, int count) {
-        return d.halves[side]->collapse_until(d.half_stop[side], count);
-      });
-    }
+    const int made = collapse_in_halves(max_collapses, open, [&](int side, int count) {
+      return d.halves[side]->collapse_until(d.half_stop[side], count);
+    });
     if (!open(0) && !open(1)) {
       d.rest = std::make_unique<Collapser>(d.cage, *d.halves[0], *d.halves[1]);
       for (auto& half : d.halves) half.reset();
