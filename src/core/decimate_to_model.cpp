@@ -368,6 +368,14 @@ class Collapser {
   }
 
  private:
+  // The model triangle nearest to a point and its distance (face -1: not measured). The model
+  // does not change, so a placement measured once is known for good.
+  struct Nearest {
+    Vec3 at = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+    double distance = 0;
+    int face = -1;
+  };
+
   struct Entry {
     double cost;
     Vec3 w;       // the placement it was priced at
@@ -376,6 +384,7 @@ class Collapser {
     int version_u, version_v;
     bool repriced;  // sent back at the price of an allowed placement, w
     bool hull;      // w is the progressive hull's
+    Nearest near;   // the model's nearest point to w, if it was measured (repriced)
     bool operator<(const Entry& o) const { return cost > o.cost; }  // min-heap
   };
 
@@ -541,7 +550,7 @@ class Collapser {
     const Quadric q = sum(u, v);
     const double lift = start_lift(u, v);
     const Vec3 w = within_reach(Minimum(q, 0.5 * (cage_.V[u] + cage_.V[v]) - origin_), lift, u, v);
-    queue_.push({q.error(w - origin_), w, lift, u, v, version_[u], version_[v], false, false});
+    queue_.push({q.error(w - origin_), w, lift, u, v, version_[u], version_[v], false, false, {}});
   }
 
   // Every live edge priced anew into the queue, none parked.
@@ -645,6 +654,7 @@ class Collapser {
     if (e.repriced && (!e.hull || hull_collapse_point(cage_.V, cage_.F, around_, shared_, u, v,
                                                       scale_, &again))) {
       ++stats_.attempts;
+      known_ = e.near;
       const Refusal r = test(u, v, again, e.hull, false);
       if (r == Refusal::None) {
         lift_[u] = e.lift;
@@ -729,7 +739,8 @@ class Collapser {
   // A placement dearer than the next edge goes back into the queue at its price.
   bool requeue_if_dearer(const Entry& e, const Placement& p) {
     if (p.cost > e.cost * (1 + 1e-9) && !queue_.empty() && queue_.top().cost < p.cost) {
-      queue_.push({p.cost, p.w, p.lift, e.u, e.v, version_[e.u], version_[e.v], true, p.hull()});
+      queue_.push({p.cost, p.w, p.lift, e.u, e.v, version_[e.u], version_[e.v], true, p.hull(),
+                   {p.w, fan_u_distance_, fan_u_face_}});
       return true;
     }
     return false;
@@ -887,10 +898,16 @@ class Collapser {
   // place (old_u: where it was).
   void measure_u(const Vec3& old_u) {
     const int u = fan_u_;
+    if (known_.face >= 0 && known_.at == cage_.V[u]) {
+      fan_u_distance_ = known_.distance;
+      fan_u_face_ = known_.face;
+      return;
+    }
     const TriangleBvh::Closest near_u =
         nearest(cage_.V[u], distance_[u] + (cage_.V[u] - old_u).norm());
     fan_u_distance_ = std::sqrt(near_u.distance_sq);
     fan_u_face_ = near_u.face;
+    known_ = {cage_.V[u], fan_u_distance_, fan_u_face_};
   }
 
   // The fan's bulge with u at its new place: how much further from the model than its corners'
@@ -922,6 +939,10 @@ class Collapser {
     for (const Centroid& c : centroids_) {
       const double margin = 1e-8 * (scale_ + c.bound);
       if (c.bound - c.corners + margin <= bulge_) break;
+      // A face raises the bulge only if the model is further than its corners' mean plus the
+      // bulge from its centroid: a model point that near, the first one found, settles it.
+      const double reach = c.corners + bulge_;
+      if (model_->any_within(c.at, reach * reach)) continue;
       bulge_ = std::max(bulge_, distance(c.at, c.bound) - c.corners);
     }
   }
@@ -1011,6 +1032,7 @@ class Collapser {
   std::vector<Centroid> centroids_;
   double fan_u_distance_ = 0, bulge_ = 0;
   int fan_u_face_ = -1;  // the model triangle nearest to the new vertex
+  Nearest known_;        // the last placement measured (measure_u)
   int fan_u_ = -1;       // the fan's vertex
   std::vector<int> ring_, unparking_;
 
