@@ -46,9 +46,9 @@
 // the new vertex's are the search's first bound), the rest of the cage (faces wholly on one side
 // of a fan face's plane set aside before the exact test), the model's pieces.
 //
-// Two threads: a cage of thousands of faces is decimated in two halves at once, each kept to its
-// side of a plane by a band where neither changes anything (cage_halves.h), then joined and
-// finished as a whole (see ModelDecimation).
+// Two threads: a cage of thousands of faces is settled and decimated in two halves at once, each
+// kept to its side of a plane by a band where neither changes anything (cage_halves.h), then
+// joined and finished as a whole (see ModelDecimation).
 #include "core/decimate_to_model.h"
 
 #include <Eigen/Eigenvalues>
@@ -277,14 +277,21 @@ class Collapser {
     tan_min_angle_ = std::tan(std::clamp(options.min_angle_deg, 0.0, 89.0) * M_PI / 180.0);
     cage_.rebuild_tree();
     set_quadrics();
-    cage_.rebuild_tree();
-    requeue_all();
   }
 
-  // A copy kept to `region`: it collapses only edges whose stars lie inside it, to places inside.
+  // A copy kept to `region`: it moves only vertices whose stars lie inside it, and collapses only
+  // edges whose stars do, to places inside.
   Collapser(const Collapser& whole, const Region& region) : Collapser(whole) {
     region_ = region;
     cage_.rebuild_tree();  // the copy's own, over its own faces
+  }
+
+  // Settles the vertices onto the offset surface (settle_on_target) and queues every edge: the
+  // collapses may begin.
+  void start() {
+    settle_on_target();
+    goal_ = {};
+    cage_.rebuild_tree();
     requeue_all();
   }
 
@@ -320,8 +327,6 @@ class Collapser {
     return cage_.face_count <= stop || (queue_.empty() && (unbounded_ || region_.axis >= 0));
   }
   int faces() const { return cage_.face_count; }
-  // Every vertex's position, by its index in the cage the collapser started from.
-  const std::vector<Vec3>& positions() const { return cage_.V; }
   const ModelDecimateStats& stats() const { return stats_; }
 
   // Collapses cheapest first until at most `stop` faces are left or nothing can collapse, at
@@ -429,7 +434,7 @@ class Collapser {
     face_of_.assign(n, -1);
     std::vector<double> area(n, 0.0);
     std::vector<Vec3> normal(n, Vec3::Zero());
-    std::vector<Vec3> goal(n, Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
+    goal_.assign(n, Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
     for (const Tri& t : cage_.F) {
       const Vec3 c = (cage_.V[t[1]] - cage_.V[t[0]]).cross(cage_.V[t[2]] - cage_.V[t[0]]);
       for (int x : t) {
@@ -452,21 +457,22 @@ class Collapser {
       dir.normalize();
       const Vec3 foot = c.face < 0 ? cage_.V[x] : c.point;
       Q_[x] = Quadric::plane(dir, dir.dot(foot - origin_) + target_, area[x]);
-      if (c.face >= 0) goal[x] = foot + target_ * dir;
+      if (c.face >= 0) goal_[x] = foot + target_ * dir;
     }
-    settle_on_target(goal);
     add_model_planes();
   }
 
-  // Moves each vertex (in order) to its goal, the point at the target distance on the line to its
-  // nearest model point, or half way, as far as the cage stays valid: the shell's staircase comes
-  // down onto the offset surface before any collapse. A vertex's move is tested as a collapse's
-  // is, its star standing for both the old faces and the new fan. (Moving a vertex toward its
-  // nearest model point keeps that point its nearest: the quadric's plane stays.)
-  void settle_on_target(const std::vector<Vec3>& goal) {
+  // Moves each vertex (in order) whose star lies in the region to its goal, the point at the
+  // target distance on the line to its nearest model point, or half way, as far as the cage stays
+  // valid: the shell's staircase comes down onto the offset surface before any collapse. A
+  // vertex's move is tested as a collapse's is, its star standing for both the old faces and the
+  // new fan. (Moving a vertex toward its nearest model point keeps that point its nearest: the
+  // quadric's plane stays.)
+  void settle_on_target() {
     for (size_t i = 0; i < cage_.V.size(); ++i) {
       const int x = static_cast<int>(i);
-      if (cage_.vf[x].empty() || !goal[x].allFinite() || !(distance_[x] > target_ * (1 + 1e-6))) {
+      if (cage_.vf[x].empty() || !goal_[x].allFinite() || !(distance_[x] > target_ * (1 + 1e-6)) ||
+          !star_in_region(x)) {
         continue;
       }
       around_ = cage_.vf[x];
@@ -478,8 +484,8 @@ class Collapser {
       hot_ = 0;
       const Vec3 old = cage_.V[x];
       for (double t : {1.0, 0.5}) {
-        cage_.V[x] = old + t * (goal[x] - old);
-        if (test_fan(x, old, false, false) == Refusal::None) {
+        cage_.V[x] = old + t * (goal_[x] - old);
+        if (region_.holds(cage_.V[x]) && test_fan(x, old, false, false) == Refusal::None) {
           distance_[x] = fan_u_distance_;
           face_of_[x] = fan_u_face_;
           for (int f : around_) cage_.update_box(f);
@@ -628,13 +634,13 @@ class Collapser {
   }
 
   // Are the edge's ends, and every vertex of its star, inside the region?
-  bool in_region(int u, int v) const {
+  bool in_region(int u, int v) const { return star_in_region(u) && star_in_region(v); }
+  // Is every vertex of x's faces inside the region?
+  bool star_in_region(int x) const {
     if (region_.axis < 0) return true;
-    for (int end : {u, v}) {
-      for (int f : cage_.vf[end]) {
-        for (int x : cage_.F[f]) {
-          if (!region_.holds(cage_.V[x])) return false;
-        }
+    for (int f : cage_.vf[x]) {
+      for (int y : cage_.F[f]) {
+        if (!region_.holds(cage_.V[y])) return false;
       }
     }
     return true;
@@ -1005,6 +1011,7 @@ class Collapser {
   std::vector<double> lift_;      // by vertex: the lift its placement needed (0: an original)
   std::vector<double> distance_;  // by vertex: its distance from the model
   std::vector<int> face_of_;      // by vertex: the model triangle nearest to it (-1: none known)
+  std::vector<Vec3> goal_;        // by vertex: where settle_on_target() moves it (until start())
 
   ModelDecimateOptions options_;
   Vec3 origin_ = Vec3::Zero();  // the quadrics' (the model's box centre: no rounding far out)
@@ -1051,7 +1058,7 @@ class Collapser {
 // of its share of the collapses (by its share of the faces), and one collapser on the joined
 // cage makes the rest. The result does not depend on the threads.
 struct ModelDecimation::Impl {
-  Mesh cage;  // the input, its vertices where the whole cage's collapser settled them
+  Mesh cage;  // the input
   ModelDecimateOptions options;
   std::unique_ptr<Collapser> halves[2];   // while the halves are decimated
   std::array<int, 2> half_stop = {0, 0};  // the face count each half stops at
@@ -1066,19 +1073,20 @@ ModelDecimation::ModelDecimation(const Mesh& cage, const TriangleBvh& model,
   d.options = options;
   auto pieces = std::make_shared<const ModelPieces>(model.mesh());
   auto whole = std::make_unique<Collapser>(cage, model, pieces, options, diagonal);
-  // The halves and their join go by where the vertices settled, not where they were: a vertex
-  // the settle moved out of the band, or across it, is the half's it now lies in.
-  d.cage.V = whole->positions();
   const int n = static_cast<int>(cage.F.size());
   if (n < kSplitFaces || n <= options.faces) {
+    whole->start();
     d.rest = std::move(whole);
     return;
   }
+  // Each half settles its own vertices too; those whose stars reach into the band stay where
+  // they are.
   const CageHalves h = split_in_halves(d.cage, kSplitBand);
   d.half_stop = half_stops(h, n, options.faces);
 #pragma omp parallel for schedule(static, 1)
   for (int side = 0; side < 2; ++side) {
     d.halves[side] = std::make_unique<Collapser>(*whole, h.region[side]);
+    d.halves[side]->start();
   }
 }
 
