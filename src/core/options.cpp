@@ -197,6 +197,9 @@ std::vector<Entry> make_table() {
       "where the net comes from: the paper's hull, the model's offset shell, or auto "
       "(hull without a face budget, shell with one)",
       [](PipelineOptions& o) -> NetSource& { return o.source; }));
+  t.back().effective = [](const PipelineOptions& o) {
+    return std::string(net_source(o) == NetSource::Shell ? "shell" : "hull");
+  };
   t.push_back(real_option("shell-cell", 1e-3, 0.25, {kNet, Stage::Shell, from_shell},
                           "voxel size of the offset shell, relative to the diagonal",
                           [](PipelineOptions& o) -> double& { return o.shell.cell; }));
@@ -269,12 +272,18 @@ std::vector<Entry> make_table() {
       "cross model faces",
       [](PipelineOptions& o) -> Collision& { return o.contract.collision; }));
   t.push_back(choice_option<Decimation>(
-      "decimation", {{"hull", Decimation::Hull}, {"model", Decimation::Model}}, "a decimation",
-      {kBudget, Stage::Net, with_budget},
+      "decimation",
+      {{"auto", Decimation::Auto}, {"hull", Decimation::Hull}, {"model", Decimation::Model}},
+      "a decimation", {kBudget, Stage::Net, with_budget},
       "how the face budget is reached: hull, progressive hulls from the shell's contracted net "
       "(each collapse contains the cage it had); model, collapses tested against the model, "
-      "from the shell itself (tighter, slower)",
+      "from the shell itself (tighter; slower below " +
+          std::to_string(kModelDecimationFaces) + " faces, faster from there); auto, hull below " +
+          std::to_string(kModelDecimationFaces) + " faces and model from there on",
       [](PipelineOptions& o) -> Decimation& { return o.decimation; }));
+  t.back().effective = [](const PipelineOptions& o) {
+    return std::string(decimation_of(o) == Decimation::Model ? "model" : "hull");
+  };
   t.push_back(auto_option<int>(
       "decimate-batch", 1, 1000000, {kBudget, Stage::Decimate, with_budget},
       "edge collapses per step of the decimation to the budget (1: one at a time; auto: about "

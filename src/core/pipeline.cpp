@@ -87,8 +87,13 @@ NetSource net_source(const PipelineOptions& options) {
   return options.faces > 0 ? NetSource::Shell : NetSource::Hull;
 }
 
+Decimation decimation_of(const PipelineOptions& options) {
+  if (options.decimation != Decimation::Auto) return options.decimation;
+  return options.faces >= kModelDecimationFaces ? Decimation::Model : Decimation::Hull;
+}
+
 bool decimates_the_shell(const PipelineOptions& options) {
-  return options.decimation == Decimation::Model && options.faces > 0 &&
+  return decimation_of(options) == Decimation::Model && options.faces > 0 &&
          net_source(options) == NetSource::Shell;
 }
 
@@ -155,7 +160,7 @@ ContractOptions settle_options(const PipelineOptions& options) {
   c.max_iter = options.settle_iterations;
   c.step = std::max(c.min_step, 0.5 * c.step);
   // The model-aware decimation's cage has no sliver; settling keeps it so.
-  if (options.decimation == Decimation::Model) c.min_angle_deg = options.min_angle_deg;
+  if (decimation_of(options) == Decimation::Model) c.min_angle_deg = options.min_angle_deg;
   return c;
 }
 
@@ -523,7 +528,7 @@ void Pipeline::contract_once(PipelineState& s, StepReport& report) {
 }
 
 void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
-  const bool model_aware = options_.decimation == Decimation::Model;
+  const bool model_aware = decimation_of(options_) == Decimation::Model;
   if (s.stage != Stage::Decimate) {
     const Mesh& from = s.stage == Stage::Shell ? *s.shell : *s.cage;
     s.decimate_from = static_cast<int>(from.F.size());

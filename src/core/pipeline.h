@@ -50,11 +50,18 @@ enum class NetSource {
 
 /// How the face budget is reached.
 enum class Decimation {
+  Auto,   // hull below kModelDecimationFaces faces, model from there on
   Hull,   // progressive hulls (decimate.h): each collapse contains the cage it had; from the
           // contracted net
   Model,  // collapses tested against the model (decimate_to_model.h): they may move inward;
           // from the shell itself when the net would come from the shell
 };
+
+/// The budget from which an unset (auto) decimation is the model-aware one. Below it the hull
+/// decimation takes less time (its fine net is small); from it on the model-aware one does (the
+/// hull decimation's net, four times the budget, contracts for longer), and its triangles are
+/// better (bench/README.md).
+constexpr int kModelDecimationFaces = 700;
 
 /// Everything a run depends on. Each field belongs to the stage it first affects (the option
 /// table in options.cpp names it, and drops the states of that stage and after when it changes);
@@ -79,7 +86,7 @@ struct PipelineOptions {
   NetOptions net;                  // the net from the hull
   // Unset attraction and max_iter are chosen by the net (contraction_options()).
   ContractOptions contract;
-  Decimation decimation = Decimation::Hull;
+  Decimation decimation = Decimation::Auto;
   std::optional<int> decimate_batch;  // collapses per step (unset: about 20 steps)
   int settle_iterations = 6;          // most iterations of the settle (0: none)
   bool validate = true;               // the cage stage runs every check of check.h
@@ -119,6 +126,8 @@ double clearance_of(const PipelineOptions& options);
 
 /// Hull or Shell: what Auto means for these options.
 NetSource net_source(const PipelineOptions& options);
+/// Hull or Model: what Auto means for these options.
+Decimation decimation_of(const PipelineOptions& options);
 /// The stages a run with these options goes through, in order (from Stage::Model to Stage::Cage).
 std::vector<Stage> stage_path(const PipelineOptions& options);
 /// Whether `stage` is one of the paper's (model, bv, tree, hull, and net, contract and cage on the

@@ -266,6 +266,22 @@ std::vector<std::string> names(const std::vector<Stage>& stages) {
   return out;
 }
 
+TEST(Pipeline, AutoDecimationIsTheHullBelowItsBudgetAndTheModelsFromIt) {
+  PipelineOptions o;
+  o.faces = kModelDecimationFaces - 1;
+  EXPECT_EQ(decimation_of(o), Decimation::Hull);
+  o.faces = kModelDecimationFaces;
+  EXPECT_EQ(decimation_of(o), Decimation::Model);
+  // From the shell itself: no net, no contraction.
+  EXPECT_EQ(names(stage_path(o)),
+            (std::vector<std::string>{"model", "bv", "tree", "hull", "shell", "decimate", "flip",
+                                      "settle", "cage"}));
+  for (Decimation chosen : {Decimation::Hull, Decimation::Model}) {
+    o.decimation = chosen;
+    EXPECT_EQ(decimation_of(o), chosen);
+  }
+}
+
 TEST(Pipeline, TheStagesOfTheRunAreItsPath) {
   const Mesh bunny = read_mesh(AUTOCAGE_ASSETS "/bunny.obj");
   PipelineOptions paper = quick_options();
