@@ -290,7 +290,6 @@ class Collapser {
   // collapses may begin.
   void start() {
     settle_on_target();
-    goal_ = {};
     cage_.rebuild_tree();
     requeue_all();
   }
@@ -298,7 +297,8 @@ class Collapser {
   // The cage that collapsers `a` and `b`, kept to the two halves of `cage` (the cage both
   // started from), leave together: each half's vertices, with their quadrics and distances, and
   // faces as its collapser left them. A face one half changed had all its vertices inside that
-  // half, so the other half left it as it was.
+  // half, so the other half left it as it was. The vertices neither half could settle (their
+  // stars reached into the band) settle now.
   Collapser(const Mesh& cage, const Collapser& a, const Collapser& b) : Collapser(a) {
     cage_ = CollapseMesh(cage, a.cage_, b.cage_, b.region_);
     for (size_t x = 0; x < cage_.V.size(); ++x) {
@@ -307,12 +307,13 @@ class Collapser {
       lift_[x] = b.lift_[x];
       distance_[x] = b.distance_[x];
       face_of_[x] = b.face_of_[x];
+      goal_[x] = b.goal_[x];
     }
     std::fill(version_.begin(), version_.end(), 0);
     region_ = Region{};
     add_stats(stats_, b.stats_);
     cage_.rebuild_tree();
-    requeue_all();
+    start();
   }
 
   // The cage that collapsers `a` and `b` leave together, as above, without the bookkeeping.
@@ -462,19 +463,19 @@ class Collapser {
     add_model_planes();
   }
 
-  // Moves each vertex (in order) whose star lies in the region to its goal, the point at the
-  // target distance on the line to its nearest model point, or half way, as far as the cage stays
-  // valid: the shell's staircase comes down onto the offset surface before any collapse. A
+  // Moves each vertex (in order) whose star lies in the region, once, to its goal, the point at
+  // the target distance on the line to its nearest model point, or half way, as far as the cage
+  // stays valid: the shell's staircase comes down onto the offset surface before any collapse. A
   // vertex's move is tested as a collapse's is, its star standing for both the old faces and the
   // new fan. (Moving a vertex toward its nearest model point keeps that point its nearest: the
   // quadric's plane stays.)
   void settle_on_target() {
     for (size_t i = 0; i < cage_.V.size(); ++i) {
       const int x = static_cast<int>(i);
-      if (cage_.vf[x].empty() || !goal_[x].allFinite() || !(distance_[x] > target_ * (1 + 1e-6)) ||
-          !star_in_region(x)) {
-        continue;
-      }
+      if (cage_.vf[x].empty() || !goal_[x].allFinite() || !star_in_region(x)) continue;
+      const Vec3 goal = goal_[x];
+      goal_[x] = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());  // tried
+      if (!(distance_[x] > target_ * (1 + 1e-6))) continue;
       around_ = cage_.vf[x];
       fan_u_ = x;
       fan_.clear();
@@ -484,7 +485,7 @@ class Collapser {
       hot_ = 0;
       const Vec3 old = cage_.V[x];
       for (double t : {1.0, 0.5}) {
-        cage_.V[x] = old + t * (goal_[x] - old);
+        cage_.V[x] = old + t * (goal - old);
         if (region_.holds(cage_.V[x]) && test_fan(x, old, false, false) == Refusal::None) {
           distance_[x] = fan_u_distance_;
           face_of_[x] = fan_u_face_;
@@ -580,9 +581,8 @@ class Collapser {
   // The placements to try for the entry's edge, cheapest first, the progressive hull's last.
   void placements(const Entry& e) {
     const int u = e.u, v = e.v;
-    quadric_ = sum(u, v);
+    set_minimum(u, v);
     tries_.clear();
-    minimum_ = Minimum(quadric_, 0.5 * (cage_.V[u] + cage_.V[v]) - origin_);
     const double edge = (cage_.V[u] - cage_.V[v]).norm();
     const double most = unbounded_ ? 0.5 * edge + 0.5 * clearance_ : options_.max_lift * clearance_;
     for (double lift = e.lift;; lift = std::max(2 * lift, 0.5 * clearance_)) {
@@ -593,6 +593,38 @@ class Collapser {
     }
     std::stable_sort(tries_.begin(), tries_.end(),
                      [](const Placement& a, const Placement& b) { return a.cost < b.cost; });
+  }
+
+  // The edge's quadric and its minimum into quadric_ and minimum_.
+  void set_minimum(int u, int v) {
+    quadric_ = sum(u, v);
+    minimum_ = Minimum(quadric_, 0.5 * (cage_.V[u] + cage_.V[v]) - origin_);
+  }
+
+  // The progressive hull's placement p (allowed) moved back toward the quadric's minimum as far as
+  // the collapse stays allowed, to within an eighth of the way (set_minimum() first). The hull's
+  // point contains the old cage, so it lies beyond all of it, often far from the model; a point
+  // short of it must pass every test. The fan (and if `measure`, its measures) are left for the
+  // one returned.
+  Placement short_of_hull(const Placement& p, int u, int v, bool measure) {
+    const Vec3 from = within_reach(minimum_, 0.0, u, v);
+    Placement best = p;
+    double lo = 0, hi = 1;
+    for (int k = 0; k < 3; ++k) {
+      const double t = 0.5 * (lo + hi);
+      const Vec3 w = from + t * (p.w - from);
+      ++stats_.attempts;
+      const Refusal r = test(u, v, w, false, false);
+      if (r == Refusal::None) {
+        hi = t;
+        best = {quadric_.error(w - origin_), w, 0.0, Base::Minimum};
+      } else {
+        count(r);
+        lo = t;
+      }
+    }
+    test(u, v, best.w, best.hull(), measure);
+    return best;
   }
 
   // The progressive hull's placement of the edge being tried, if it is within reach (the last
@@ -663,8 +695,13 @@ class Collapser {
       known_ = e.near;
       const Refusal r = test(u, v, again, e.hull, false);
       if (r == Refusal::None) {
-        lift_[u] = e.lift;
-        commit(u, v, again, e.hull);
+        Placement p{e.cost, again, e.lift, e.hull ? Base::Hull : Base::Minimum};
+        if (p.hull()) {
+          set_minimum(u, v);
+          p = short_of_hull(p, u, v, false);
+        }
+        lift_[u] = p.lift;
+        commit(u, v, p.w, p.hull());
         return true;
       }
       count(r);
@@ -698,6 +735,7 @@ class Collapser {
           if (valid == Refusal::Clearance) too_near = std::max(too_near, p.lift);
           continue;
         }
+        if (p.hull()) p = short_of_hull(p, u, v, false);
         lift_[u] = p.lift;
         commit(u, v, p.w, p.hull());
         return true;
@@ -712,6 +750,7 @@ class Collapser {
         p = lowest_lift(p, std::max(too_near, 0.5 * p.lift), u, v);
         test(u, v, p.w, false);  // fan_ and its measures for p
       }
+      if (p.hull()) p = short_of_hull(p, u, v, true);
       p.cost += fan_cost();
       if (requeue_if_dearer(e, p)) return false;
       lift_[u] = p.lift;
@@ -1011,7 +1050,7 @@ class Collapser {
   std::vector<double> lift_;      // by vertex: the lift its placement needed (0: an original)
   std::vector<double> distance_;  // by vertex: its distance from the model
   std::vector<int> face_of_;      // by vertex: the model triangle nearest to it (-1: none known)
-  std::vector<Vec3> goal_;        // by vertex: where settle_on_target() moves it (until start())
+  std::vector<Vec3> goal_;        // by vertex: where settle_on_target() moves it (NaN: tried)
 
   ModelDecimateOptions options_;
   Vec3 origin_ = Vec3::Zero();  // the quadrics' (the model's box centre: no rounding far out)
