@@ -37,7 +37,8 @@
 // clearances, the lowest passing one refined by bisection. Last comes the progressive hull's
 // placement (decimate.h) near the edge, its linear program solved only then: it contains the old
 // cage, which keeps the model inside and no nearer than the cage was, so only the cage itself is
-// tested. An edge with no placement left waits until its star changes. If every edge waits above
+// tested; being beyond all of the old cage, it is then moved back toward the quadric's minimum as
+// far as a point passes every test. An edge with no placement left waits until its star changes. If every edge waits above
 // the budget, the lifts may reach half the edge and the progressive hull anywhere it reaches, so
 // the budget is met wherever decimate_cage would meet it.
 //
@@ -1118,8 +1119,8 @@ ModelDecimation::ModelDecimation(const Mesh& cage, const TriangleBvh& model,
     d.rest = std::move(whole);
     return;
   }
-  // Each half settles its own vertices too; those whose stars reach into the band stay where
-  // they are.
+  // Each half settles its own vertices too; those whose stars reach into the band settle when the
+  // halves join.
   const CageHalves h = split_in_halves(d.cage, kSplitBand);
   d.half_stop = half_stops(h, n, options.faces);
 #pragma omp parallel for schedule(static, 1)
