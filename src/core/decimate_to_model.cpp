@@ -611,12 +611,14 @@ class Collapser {
     const Vec3 from = within_reach(minimum_, 0.0, u, v);
     Placement best = p;
     double lo = 0, hi = 1;
+    bool last_passed = false;  // the fan left is the last point tried's
     for (int k = 0; k < 3; ++k) {
       const double t = 0.5 * (lo + hi);
       const Vec3 w = from + t * (p.w - from);
       ++stats_.attempts;
-      const Refusal r = test(u, v, w, false, false);
-      if (r == Refusal::None) {
+      const Refusal r = test(u, v, w, false, measure);
+      last_passed = r == Refusal::None;
+      if (last_passed) {
         hi = t;
         best = {quadric_.error(w - origin_), w, 0.0, Base::Minimum};
       } else {
@@ -624,7 +626,7 @@ class Collapser {
         lo = t;
       }
     }
-    test(u, v, best.w, best.hull(), measure);
+    if (!last_passed) test(u, v, best.w, best.hull(), measure);
     return best;
   }
 

@@ -126,10 +126,13 @@ Entry toggle_option(std::string name, const Place& place, std::string help, Fiel
   return e;
 }
 
-// An option naming one of a few values; `what` says what they are in the error message.
+// An option naming one of a few values; `what` says what they are in the error message. With
+// `resolve`, one of them ("auto") stands for what resolve() makes of the options, which the
+// option's effective value names.
 template <class E, class Field>
 Entry choice_option(std::string name, std::vector<std::pair<std::string, E>> choices,
-                    std::string what, const Place& place, std::string help, Field field) {
+                    std::string what, const Place& place, std::string help, Field field,
+                    std::function<E(const PipelineOptions&)> resolve = {}) {
   std::string allowed, list;
   std::vector<std::string> names;
   for (size_t i = 0; i < choices.size(); ++i) {
@@ -149,13 +152,14 @@ Entry choice_option(std::string name, std::vector<std::pair<std::string, E>> cho
     }
     throw OptionError(name + ": '" + t + "' is not " + what + " (allowed: " + list + ")");
   };
-  e.get = [=](const PipelineOptions& o) {
-    const E value = field(const_cast<PipelineOptions&>(o));
+  auto text_of = [choices](E value) {
     for (const auto& [text, v] : choices) {
       if (v == value) return text;
     }
     return std::string();
   };
+  e.get = [=](const PipelineOptions& o) { return text_of(field(const_cast<PipelineOptions&>(o))); };
+  if (resolve) e.effective = [=](const PipelineOptions& o) { return text_of(resolve(o)); };
   return e;
 }
 
@@ -196,10 +200,7 @@ std::vector<Entry> make_table() {
       "a net source", {kNet, Stage::Shell},
       "where the net comes from: the paper's hull, the model's offset shell, or auto "
       "(hull without a face budget, shell with one)",
-      [](PipelineOptions& o) -> NetSource& { return o.source; }));
-  t.back().effective = [](const PipelineOptions& o) {
-    return std::string(net_source(o) == NetSource::Shell ? "shell" : "hull");
-  };
+      [](PipelineOptions& o) -> NetSource& { return o.source; }, net_source));
   t.push_back(real_option("shell-cell", 1e-3, 0.25, {kNet, Stage::Shell, from_shell},
                           "voxel size of the offset shell, relative to the diagonal",
                           [](PipelineOptions& o) -> double& { return o.shell.cell; }));
@@ -280,10 +281,7 @@ std::vector<Entry> make_table() {
       "from the shell itself (tighter; slower below " +
           std::to_string(kModelDecimationFaces) + " faces, faster from there); auto, hull below " +
           std::to_string(kModelDecimationFaces) + " faces and model from there on",
-      [](PipelineOptions& o) -> Decimation& { return o.decimation; }));
-  t.back().effective = [](const PipelineOptions& o) {
-    return std::string(decimation_of(o) == Decimation::Model ? "model" : "hull");
-  };
+      [](PipelineOptions& o) -> Decimation& { return o.decimation; }, decimation_of));
   t.push_back(auto_option<int>(
       "decimate-batch", 1, 1000000, {kBudget, Stage::Decimate, with_budget},
       "edge collapses per step of the decimation to the budget (1: one at a time; auto: about "
