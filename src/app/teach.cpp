@@ -159,7 +159,7 @@ Teach teach_state(const Pipeline& p, const TeachRequest& request) {
       v.last = explain(p, *last, v.vertex);
       v.last_outcome = describe_outcome(*v.last, v.position);
     }
-    if (s.stage == Stage::Decimate && decimation_of(p.options()) == Decimation::Hull) {
+    if (s.stage == Stage::Decimate && !s.model_decimated) {
       v.collapses = vertex_collapses(p, s, v.vertex);
     } else if (s.stage == Stage::Decimate && s.next_collapses) {
       // The model-aware decimation prices a collapse against the model: of its queue, the

@@ -263,7 +263,7 @@ void build_overlay(const Viewer& v, TeachView& t) {
     }
     point_set(o, 13).vertices.push_back({to_glm(next.front().placement), kPlacement});
     std::snprintf(text, sizeof text,
-                  decimation_of(v.snap.options) == Decimation::Model
+                  v.snap.state.model_decimated
                       ? "next collapse (bright): costs %.4g"
                       : "next collapse (bright): adds volume %.4g",
                   next.front().cost);

@@ -528,13 +528,15 @@ void Pipeline::contract_once(PipelineState& s, StepReport& report) {
 }
 
 void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
-  const bool model_aware = decimation_of(options_) == Decimation::Model;
   if (s.stage != Stage::Decimate) {
     const Mesh& from = s.stage == Stage::Shell ? *s.shell : *s.cage;
     s.decimate_from = static_cast<int>(from.F.size());
-    if (model_aware) {
-      work_.model_decimation = std::make_unique<ModelDecimation>(
-          from, *bvh_, model_decimate_options(options_), diagonal_);
+    s.model_decimated = false;
+    work_.decimation.reset();
+    work_.model_decimation.reset();
+    work_.hull_decimate_stats = DecimateStats{};
+    if (decimation_of(options_) == Decimation::Model) {
+      start_model_decimation(s, from);
     } else {
       work_.decimation = std::make_unique<CageDecimation>(
           from, budget_decimate_options(options_, s.hull.get(), from, diagonal_));
@@ -552,7 +554,22 @@ void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
     return;
   }
   const int batch = decimate_batch(options_, (s.decimate_from - options_.faces) / 2);
-  if (model_aware) {
+  if (work_.decimation) {
+    CageDecimation& d = *work_.decimation;
+    report.collapses = d.step(batch);
+    s.cage = std::make_shared<const Mesh>(d.mesh());
+    s.decimate_stats = d.stats();
+    s.next_collapses =
+        std::make_shared<const std::vector<QueuedCollapse>>(d.next_collapses(kShownCollapses));
+    // The progressive hull can stop above the budget: where two faces of every star face apart
+    // (a coarse cage over thin parts) no point lies outside all their planes. The model-aware
+    // decimation, whose collapses may move inward, goes on from that cage to the budget.
+    if (d.done() && static_cast<int>(s.cage->F.size()) > options_.faces) {
+      work_.hull_decimate_stats = s.decimate_stats;
+      work_.decimation.reset();
+      start_model_decimation(s, *s.cage);
+    }
+  } else {
     ModelDecimation& d = *work_.model_decimation;
     report.collapses = d.step(batch);
     s.cage = std::make_shared<const Mesh>(d.mesh());
@@ -560,22 +577,23 @@ void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
     s.next_collapses =
         std::make_shared<const std::vector<QueuedCollapse>>(d.next_collapses(kShownCollapses));
     const ModelDecimateStats& m = d.stats();
-    s.decimate_stats = DecimateStats{};
-    s.decimate_stats.collapses = m.collapses;
-    s.decimate_stats.refused_shape = m.refused_shape;
-    s.decimate_stats.refused_crossing = m.refused_crossing;
-    s.decimate_stats.refused = m.refused_link + m.refused_shape + m.refused_crossing +
-                               m.refused_clearance + m.refused_swept;
-  } else {
-    CageDecimation& d = *work_.decimation;
-    report.collapses = d.step(batch);
-    s.cage = std::make_shared<const Mesh>(d.mesh());
-    s.decimate_stats = d.stats();
-    s.next_collapses =
-        std::make_shared<const std::vector<QueuedCollapse>>(d.next_collapses(kShownCollapses));
+    s.decimate_stats = work_.hull_decimate_stats;
+    s.decimate_stats.collapses += m.collapses;
+    s.decimate_stats.refused_shape += m.refused_shape;
+    s.decimate_stats.refused_crossing += m.refused_crossing;
+    s.decimate_stats.refused += m.refused_link + m.refused_shape + m.refused_crossing +
+                                m.refused_clearance + m.refused_swept;
   }
   report.summary = format("decimate: %zu faces (%d collapses in this step, %d in all)",
                           s.cage->F.size(), report.collapses, s.decimate_stats.collapses);
+}
+
+void Pipeline::start_model_decimation(PipelineState& s, const Mesh& from) {
+  work_.model_decimation =
+      std::make_unique<ModelDecimation>(from, *bvh_, model_decimate_options(options_), diagonal_);
+  s.model_decimated = true;
+  s.next_collapses = std::make_shared<const std::vector<QueuedCollapse>>(
+      work_.model_decimation->next_collapses(kShownCollapses));
 }
 
 void Pipeline::flip(PipelineState& s, StepReport& report) const {

@@ -183,6 +183,9 @@ struct PipelineState {
   ContractState contract;        // Stage::Contract's bookkeeping (its net and cache not kept)
   DecimateStats decimate_stats;  // Stage::Decimate's so far (the collapses of either decimation)
   ModelDecimateStats model_decimate_stats;  // and the model-aware one's own figures
+  // The model-aware decimation made the collapses, or those after the progressive hull's where
+  // that one stopped above the budget.
+  bool model_decimated = false;
   int decimate_from = 0;                    // faces before the decimation
   // Stage::Decimate: the next collapses the decimation will try (either decimation's
   // next_collapses, at most kShownCollapses), for a viewer to show.
@@ -281,6 +284,7 @@ class Pipeline {
     ContractCache contract, settle;
     std::unique_ptr<CageDecimation> decimation;
     std::unique_ptr<ModelDecimation> model_decimation;
+    DecimateStats hull_decimate_stats;  // the progressive hull's, when the model-aware one goes on
     bool decimating() const {
       return (decimation && !decimation->done()) || (model_decimation && !model_decimation->done());
     }
@@ -294,6 +298,7 @@ class Pipeline {
   void make_net(PipelineState& s, StepReport& report);
   void contract_once(PipelineState& s, StepReport& report);
   void decimate_once(PipelineState& s, StepReport& report);
+  void start_model_decimation(PipelineState& s, const Mesh& from);
   void flip(PipelineState& s, StepReport& report) const;
   void settle_once(PipelineState& s, StepReport& report);
   void make_cage(PipelineState& s, StepReport& report);

@@ -110,7 +110,7 @@ void add_details(const Pipeline& pipeline, Stage stage, const PipelineState& s, 
       e["refused_shape"] = s.decimate_stats.refused_shape;
       e["refused_crossing"] = s.decimate_stats.refused_crossing;
       e["added_volume"] = frame.volume_to_model(s.decimate_stats.added_volume);
-      if (decimation_of(pipeline.options()) == Decimation::Model) {
+      if (s.model_decimated) {
         const ModelDecimateStats& m = s.model_decimate_stats;
         e["hull_collapses"] = m.hull_collapses;
         e["placements_tried"] = m.attempts;

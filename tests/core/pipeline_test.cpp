@@ -282,6 +282,35 @@ TEST(Pipeline, AutoDecimationIsTheHullBelowItsBudgetAndTheModelsFromIt) {
   }
 }
 
+// The progressive hull stops at 26 faces on the elephant: there two faces of every star face
+// apart, and no point lies outside all their planes. The model-aware decimation, whose collapses
+// may move inward, takes the cage from there to the budget.
+TEST(Pipeline, TheModelAwareDecimationGoesOnWhereTheProgressiveHullStops) {
+  const Mesh elephant = read_mesh(AUTOCAGE_ASSETS "/elephant.off");
+  for (int budget : {100, 24}) {
+    PipelineOptions o;
+    o.faces = budget;
+    o.decimation = Decimation::Hull;
+    Pipeline p(elephant, o);
+    p.run();
+    ASSERT_TRUE(p.state().check);
+    EXPECT_TRUE(p.state().check->valid()) << p.state().check->reason;
+    EXPECT_EQ(static_cast<int>(p.state().cage->F.size()), budget);
+    const PipelineState* decimated = nullptr;
+    for (size_t i = 0; i < p.history_size(); ++i) {
+      if (p.history(i).stage == Stage::Decimate) decimated = &p.history(i);
+    }
+    ASSERT_NE(decimated, nullptr);
+    // Only where the progressive hull stopped; every collapse counted, of both.
+    EXPECT_EQ(decimated->model_decimated, budget < 26) << budget;
+    EXPECT_EQ(decimated->decimate_stats.collapses, (decimated->decimate_from - budget) / 2);
+    if (decimated->model_decimated) {
+      EXPECT_GT(decimated->model_decimate_stats.collapses, 0);
+      EXPECT_LT(decimated->model_decimate_stats.collapses, decimated->decimate_stats.collapses);
+    }
+  }
+}
+
 TEST(Pipeline, TheStagesOfTheRunAreItsPath) {
   const Mesh bunny = read_mesh(AUTOCAGE_ASSETS "/bunny.obj");
   PipelineOptions paper = quick_options();
