@@ -242,7 +242,8 @@ std::vector<Entry> make_table() {
       "attraction", 0.0, 1e6, {kContract, Stage::Contract},
       "beta: weight of the pull toward the model (0: the paper's energy alone; auto: " +
           num(kHullAttraction) + " with the hull's net, " + num(kShellAttraction) +
-          " with the shell's)",
+          " with the shell's, " + num(kModelDecimationAttraction) +
+          " when the model-aware decimation takes the shell itself)",
       [](PipelineOptions& o) -> std::optional<double>& { return o.contract.attraction; },
       [](const PipelineOptions& o) { return *contraction_options(o).attraction; }));
   t.push_back(real_option("step", 1e-5, 0.1, {kContract, Stage::Contract},

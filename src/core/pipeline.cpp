@@ -145,7 +145,11 @@ double clearance_of(const PipelineOptions& options) {
 ContractOptions contraction_options(const PipelineOptions& options) {
   ContractOptions c = options.contract;
   const bool shell = net_source(options) == NetSource::Shell;
-  if (!c.attraction) c.attraction = shell ? kShellAttraction : kHullAttraction;
+  if (!c.attraction) {
+    c.attraction = decimates_the_shell(options) ? kModelDecimationAttraction
+                   : shell                      ? kShellAttraction
+                                                : kHullAttraction;
+  }
   if (!c.max_iter) {
     c.max_iter =
         shell && options.faces > 0

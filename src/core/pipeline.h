@@ -95,9 +95,12 @@ struct PipelineOptions {
 
 /// The attraction an unset ContractOptions::attraction means. The hull's net starts far out,
 /// where the paper's springs do the work; the shell's starts near the model and needs the pull to
-/// settle into it.
+/// settle into it. The cage the model-aware decimation makes of the shell, whose settle is its only
+/// contraction, sits at its placements' target, a few clearances out: a stronger pull brings its
+/// flat parts down.
 constexpr double kHullAttraction = 1.0;
 constexpr double kShellAttraction = 10.0;
+constexpr double kModelDecimationAttraction = 30.0;
 
 /// The iteration cap an unset ContractOptions::max_iter means for a shell's net that a face
 /// budget of up to kFineBudget faces decimates afterwards (times budget_scale() above it). That
