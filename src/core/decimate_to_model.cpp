@@ -38,9 +38,9 @@
 // placement (decimate.h) near the edge, its linear program solved only then: it contains the old
 // cage, which keeps the model inside and no nearer than the cage was, so only the cage itself is
 // tested; being beyond all of the old cage, it is then moved back toward the quadric's minimum as
-// far as a point passes every test. An edge with no placement left waits until its star changes. If every edge waits above
-// the budget, the lifts may reach half the edge and the progressive hull anywhere it reaches, so
-// the budget is met wherever decimate_cage would meet it.
+// far as a point passes every test. An edge with no placement left waits until its star changes.
+// If every edge waits above the budget, the lifts may reach half the edge and the progressive hull
+// anywhere it reaches, so the budget is met wherever decimate_cage would meet it.
 //
 // Tests, cheapest and likeliest to refuse first: the fan's shape, its clearance (a face whose
 // corners are far enough from the model for its size needs no search; the model triangles near
@@ -603,11 +603,11 @@ class Collapser {
   }
 
   // The progressive hull's placement p (allowed) moved back toward the quadric's minimum as far as
-  // the collapse stays allowed, to within an eighth of the way (set_minimum() first). The hull's
-  // point contains the old cage, so it lies beyond all of it, often far from the model; a point
-  // short of it must pass every test. The fan (and if `measure`, its measures) are left for the
-  // one returned.
+  // the collapse stays allowed, to within an eighth of the way. The hull's point contains the old
+  // cage, so it lies beyond all of it, often far from the model; a point short of it must pass
+  // every test. The fan (and if `measure`, its measures) are left for the one returned.
   Placement short_of_hull(const Placement& p, int u, int v, bool measure) {
+    set_minimum(u, v);
     const Vec3 from = within_reach(minimum_, 0.0, u, v);
     Placement best = p;
     double lo = 0, hi = 1;
@@ -699,10 +699,7 @@ class Collapser {
       const Refusal r = test(u, v, again, e.hull, false);
       if (r == Refusal::None) {
         Placement p{e.cost, again, e.lift, e.hull ? Base::Hull : Base::Minimum};
-        if (p.hull()) {
-          set_minimum(u, v);
-          p = short_of_hull(p, u, v, false);
-        }
+        if (p.hull()) p = short_of_hull(p, u, v, false);
         lift_[u] = p.lift;
         commit(u, v, p.w, p.hull());
         return true;

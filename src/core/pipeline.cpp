@@ -563,8 +563,6 @@ void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
     report.collapses = d.step(batch);
     s.cage = std::make_shared<const Mesh>(d.mesh());
     s.decimate_stats = d.stats();
-    s.next_collapses =
-        std::make_shared<const std::vector<QueuedCollapse>>(d.next_collapses(kShownCollapses));
     // The progressive hull can stop above the budget: where two faces of every star face apart
     // (a coarse cage over thin parts) no point lies outside all their planes. The model-aware
     // decimation, whose collapses may move inward, goes on from that cage to the budget.
@@ -578,8 +576,6 @@ void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
     report.collapses = d.step(batch);
     s.cage = std::make_shared<const Mesh>(d.mesh());
     s.model_decimate_stats = d.stats();
-    s.next_collapses =
-        std::make_shared<const std::vector<QueuedCollapse>>(d.next_collapses(kShownCollapses));
     const ModelDecimateStats& m = d.stats();
     s.decimate_stats = work_.hull_decimate_stats;
     s.decimate_stats.collapses += m.collapses;
@@ -588,6 +584,9 @@ void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
     s.decimate_stats.refused += m.refused_link + m.refused_shape + m.refused_crossing +
                                 m.refused_clearance + m.refused_swept;
   }
+  s.next_collapses = std::make_shared<const std::vector<QueuedCollapse>>(
+      work_.decimation ? work_.decimation->next_collapses(kShownCollapses)
+                       : work_.model_decimation->next_collapses(kShownCollapses));
   report.summary = format("decimate: %zu faces (%d collapses in this step, %d in all)",
                           s.cage->F.size(), report.collapses, s.decimate_stats.collapses);
 }
@@ -596,8 +595,6 @@ void Pipeline::start_model_decimation(PipelineState& s, const Mesh& from) {
   work_.model_decimation =
       std::make_unique<ModelDecimation>(from, *bvh_, model_decimate_options(options_), diagonal_);
   s.model_decimated = true;
-  s.next_collapses = std::make_shared<const std::vector<QueuedCollapse>>(
-      work_.model_decimation->next_collapses(kShownCollapses));
 }
 
 void Pipeline::flip(PipelineState& s, StepReport& report) const {
