@@ -26,9 +26,11 @@
 // midpoint), moved back to within `reach` edge lengths of the midpoint. The cost is the quadric's
 // error there plus what the quadrics cannot see, measured on the fan: its bulge, how much
 // further from the model a face's centroid is than its corners (a face across a concavity).
-// Edges are taken cheapest first, queued at the quadric's error alone (a lower bound): a
-// placement is priced in full before it is tested, and one dearer than the next edge in the
-// queue sends its edge back at that price untested, to be tested when its turn comes.
+// Edges are taken cheapest first, queued at the quadric's error plus the dearer of what the fans
+// last measured at its ends added (a collapse nearby changes a fan little, and most edges queued
+// at the error alone come back dearer once measured): a placement is priced in full before it is
+// tested, and one dearer than the next edge in the queue sends its edge back at that price
+// untested, to be tested when its turn comes.
 //
 // Fallbacks. A fan over a convex part comes too near the model where its vertex sits on the
 // target: the placements are then lifted, the quadric's minimum with its planes moved out by a
@@ -268,6 +270,7 @@ class Collapser {
         cage_(cage),
         version_(cage.V.size(), 0),
         lift_(cage.V.size(), 0.0),
+        fan_added_(cage.V.size(), 0.0),
         options_(options),
         parked_at_(cage.V.size()) {
     origin_ = model.bounds().center();
@@ -306,6 +309,7 @@ class Collapser {
       if (!b.region_.holds(cage.V[x])) continue;
       Q_[x] = b.Q_[x];
       lift_[x] = b.lift_[x];
+      fan_added_[x] = b.fan_added_[x];
       distance_[x] = b.distance_[x];
       face_of_[x] = b.face_of_[x];
       goal_[x] = b.goal_[x];
@@ -384,7 +388,7 @@ class Collapser {
   };
 
   struct Entry {
-    double cost;
+    double cost;  // the queue's order
     Vec3 w;       // the placement it was priced at
     double lift;  // and the distance its planes were moved out by
     int u, v;
@@ -392,6 +396,7 @@ class Collapser {
     bool repriced;  // sent back at the price of an allowed placement, w
     bool hull;      // w is the progressive hull's
     Nearest near;   // the model's nearest point to w, if it was measured (repriced)
+    double price;   // w's: the quadric's error, or if repriced the full price (the cost)
     bool operator<(const Entry& o) const { return cost > o.cost; }  // min-heap
   };
 
@@ -552,13 +557,17 @@ class Collapser {
   // The lift an edge's collapse starts from: half the larger of its ends'.
   double start_lift(int u, int v) const { return 0.5 * std::max(lift_[u], lift_[v]); }
 
-  // Prices edge (u, v) at the quadric's minimum, lifted by start_lift(), and queues it.
+  // Prices edge (u, v) at the quadric's minimum, lifted by start_lift(), and queues it at that
+  // price plus the dearer of its ends' fan_added_.
   void push(int u, int v) {
     if (!region_.holds(cage_.V[u]) || !region_.holds(cage_.V[v])) return;
     const Quadric q = sum(u, v);
     const double lift = start_lift(u, v);
     const Vec3 w = within_reach(Minimum(q, 0.5 * (cage_.V[u] + cage_.V[v]) - origin_), lift, u, v);
-    queue_.push({q.error(w - origin_), w, lift, u, v, version_[u], version_[v], false, false, {}});
+    const double error = q.error(w - origin_);
+    Entry e{error, w, lift, u, v, version_[u], version_[v], false, false, {}, error};
+    e.cost += std::max(fan_added_[u], fan_added_[v]);
+    queue_.push(e);
   }
 
   // Every live edge priced anew into the queue, none parked.
@@ -587,8 +596,9 @@ class Collapser {
     const double edge = (cage_.V[u] - cage_.V[v]).norm();
     const double most = unbounded_ ? 0.5 * edge + 0.5 * clearance_ : options_.max_lift * clearance_;
     for (double lift = e.lift;; lift = std::max(2 * lift, 0.5 * clearance_)) {
-      tries_.push_back(lift == e.lift && !e.repriced ? Placement{e.cost, e.w, e.lift, Base::Minimum}
-                                                     : placement(Base::Minimum, lift, u, v));
+      tries_.push_back(lift == e.lift && !e.repriced
+                           ? Placement{e.price, e.w, e.lift, Base::Minimum}
+                           : placement(Base::Minimum, lift, u, v));
       if (up_.norm() > 0) tries_.push_back(placement(Base::Middle, lift, u, v));
       if (lift > most) break;
     }
@@ -751,7 +761,7 @@ class Collapser {
         test(u, v, p.w, false);  // fan_ and its measures for p
       }
       if (p.hull()) p = short_of_hull(p, u, v, true);
-      p.cost += fan_cost();
+      p.cost += fan_cost(u, v);
       if (requeue_if_dearer(e, p)) return false;
       lift_[u] = p.lift;
       commit(u, v, p.w, p.hull());
@@ -775,7 +785,7 @@ class Collapser {
     } else {
       measure_u(old_u);
       measure_fan(u);
-      p.cost += fan_cost();
+      p.cost += fan_cost(u, v);
     }
     cage_.V[u] = old_u;
     return r;
@@ -784,8 +794,9 @@ class Collapser {
   // A placement dearer than the next edge goes back into the queue at its price.
   bool requeue_if_dearer(const Entry& e, const Placement& p) {
     if (p.cost > e.cost * (1 + 1e-9) && !queue_.empty() && queue_.top().cost < p.cost) {
+      const Nearest near{p.w, fan_u_distance_, fan_u_face_};
       queue_.push({p.cost, p.w, p.lift, e.u, e.v, version_[e.u], version_[e.v], true, p.hull(),
-                   {p.w, fan_u_distance_, fan_u_face_}});
+                   near, p.cost});
       return true;
     }
     return false;
@@ -992,8 +1003,13 @@ class Collapser {
     }
   }
 
-  // What the quadrics do not see, from measure_fan(): the bulge, weighted like the quadric.
-  double fan_cost() const { return options_.bulge * quadric_.weight * bulge_ * bulge_; }
+  // What the quadrics do not see, from measure_fan() of edge (u, v)'s fan: the bulge, weighted
+  // like the quadric; noted at both ends (fan_added_).
+  double fan_cost(int u, int v) {
+    const double added = options_.bulge * quadric_.weight * bulge_ * bulge_;
+    fan_added_[u] = fan_added_[v] = added;
+    return added;
+  }
 
   // Applies the collapse test() allowed, and queues the edges it changed.
   void commit(int u, int v, const Vec3& w, bool hull) {
@@ -1047,10 +1063,11 @@ class Collapser {
   CollapseMesh cage_;         // the cage being collapsed
   std::vector<int> version_;  // by vertex: bumped when it moves or its quadric changes
   std::vector<Quadric> Q_;
-  std::vector<double> lift_;      // by vertex: the lift its placement needed (0: an original)
-  std::vector<double> distance_;  // by vertex: its distance from the model
-  std::vector<int> face_of_;      // by vertex: the model triangle nearest to it (-1: none known)
-  std::vector<Vec3> goal_;        // by vertex: where settle_on_target() moves it (NaN: tried)
+  std::vector<double> lift_;       // by vertex: the lift its placement needed (0: an original)
+  std::vector<double> fan_added_;  // by vertex: what fan_cost() last added to a price at it
+  std::vector<double> distance_;   // by vertex: its distance from the model
+  std::vector<int> face_of_;       // by vertex: the model triangle nearest to it (-1: none known)
+  std::vector<Vec3> goal_;         // by vertex: where settle_on_target() moves it (NaN: tried)
 
   ModelDecimateOptions options_;
   Vec3 origin_ = Vec3::Zero();  // the quadrics' (the model's box centre: no rounding far out)
