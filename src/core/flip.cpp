@@ -9,7 +9,9 @@
 // Flips move no vertex, so the tests that read positions alone (the new triangles' angles and
 // clearance, the model vertices in the tetrahedron) give a flip the same answer in every round:
 // each flip gets them once, and the flips of a round get them in threads, before the round takes
-// them in order for the tests that read the faces as they are (fold, crossing).
+// them in order for the tests that read the faces as they are (fold, crossing). The faces a new
+// triangle may cross are found through a box tree of the cage's faces (face_tree.h), kept up to
+// date as the round flips them.
 #include "core/flip.h"
 
 #include <algorithm>
@@ -19,6 +21,7 @@
 #include <set>
 
 #include "core/edge_table.h"
+#include "core/face_tree.h"
 #include "core/geometry.h"
 
 namespace autocage {
@@ -107,29 +110,31 @@ void tighten_by_flips(Mesh& cage, const TriangleBvh& model, double clearance,
     std::set<std::pair<int, int>> edges;  // undirected, (min, max), kept up to date
     for (const auto& [a, b] : table.edges) edges.insert({a, b});
     std::vector<char> touched(cage.F.size(), 0);
+    const std::vector<char> alive(cage.F.size(), 1);
+    std::vector<Aabb> boxes;
+    boxes.reserve(cage.F.size());
+    for (const Tri& t : cage.F) boxes.push_back(triangle_box(V[t[0]], V[t[1]], V[t[2]]));
+    FaceTree tree;
+    tree.build(boxes, alive);
     int made = 0;
     for (const Flip& fl : flips) {
       if (touched[fl.f1] || touched[fl.f2] || edges.count(std::minmax(fl.c, fl.d))) continue;
       if (!placed.at(key(fl))) continue;
       const Tri n1 = fl.new_f1(), n2 = fl.new_f2();
-      bool ok = true;
       // The new pair must not fold onto itself, nor meet the rest of the cage.
       if (mesh_faces_conflict(V, n1, n2)) continue;
-      for (const Tri& t : {n1, n2}) {
-        Aabb box;
-        for (int x : t) box.extend(V[x]);
-        for (size_t g = 0; g < cage.F.size() && ok; ++g) {
-          if (static_cast<int>(g) == fl.f1 || static_cast<int>(g) == fl.f2) continue;
-          Aabb gb;
-          for (int x : cage.F[g]) gb.extend(V[x]);
-          if (box_box_distance_sq(box, gb) > 0) continue;
-          if (mesh_faces_conflict(V, t, cage.F[g])) ok = false;
-        }
-        if (!ok) break;
-      }
-      if (!ok) continue;
+      const Aabb box1 = triangle_box(V[n1[0]], V[n1[1]], V[n1[2]]);
+      const Aabb box2 = triangle_box(V[n2[0]], V[n2[1]], V[n2[2]]);
+      auto meets_rest = [&](const Tri& t, const Aabb& box) {
+        return tree.any_of(box, [&](int g) {
+          return g != fl.f1 && g != fl.f2 && mesh_faces_conflict(V, t, cage.F[g]);
+        });
+      };
+      if (meets_rest(n1, box1) || meets_rest(n2, box2)) continue;
       cage.F[fl.f1] = n1;
       cage.F[fl.f2] = n2;
+      tree.set_box(fl.f1, box1);
+      tree.set_box(fl.f2, box2);
       touched[fl.f1] = touched[fl.f2] = 1;
       edges.erase(std::minmax(fl.a, fl.b));
       edges.insert(std::minmax(fl.c, fl.d));

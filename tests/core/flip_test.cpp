@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "core/check.h"
 #include "test_meshes.h"
 
@@ -69,6 +71,35 @@ TEST(Flip, APieceInsideTheCutTetrahedronStaysInside) {
   tighten_by_flips(cage, bvh, 0.01);
   const CageCheck c = check_cage(model, cage);
   EXPECT_TRUE(c.valid()) << c.reason;
+}
+
+// Does an edge of `m` join vertices a and b?
+bool has_edge(const Mesh& m, int a, int b) {
+  for (const Tri& t : m.F) {
+    for (int k = 0; k < 3; ++k) {
+      if (std::minmax(t[k], t[(k + 1) % 3]) == std::minmax(a, b)) return true;
+    }
+  }
+  return false;
+}
+
+TEST(Flip, AnotherPieceOfTheCageInTheWayBlocksAFlipThatWouldCrossIt) {
+  // Alone, the octahedron flips its +x+y edge to the z axis (the model leaves room for that one),
+  // with a new triangle in the plane y = 0. A small closed piece of the cage inside the
+  // octahedron, across that plane at (1, 0, 0.3), must keep that flip from being made.
+  const Mesh model = test::make_uv_sphere(Vec3(-0.6, -0.6, 0), 0.25, 8);
+  const TriangleBvh bvh(model);
+  Mesh alone = octahedron();
+  tighten_by_flips(alone, bvh, 0.01);
+  ASSERT_TRUE(has_edge(alone, 4, 5));
+  Mesh piece = octahedron();
+  for (Vec3& v : piece.V) v = Vec3(1, 0, 0.3) + 0.1 * v;
+  Mesh cage = join(octahedron(), piece);
+  tighten_by_flips(cage, bvh, 0.01);
+  EXPECT_FALSE(has_edge(cage, 4, 5));
+  const CageCheck c = check_cage(model, cage);
+  EXPECT_EQ(c.status[static_cast<int>(CheckKind::NoSelfIntersection)], CheckStatus::Passed)
+      << c.reason;
 }
 
 TEST(Flip, ACoarseCageAroundTheBunnyGetsSmallerAndStaysValid) {
