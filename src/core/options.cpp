@@ -279,7 +279,8 @@ std::vector<Entry> make_table() {
       "a decimation", {kBudget, Stage::Net, with_budget},
       "how the face budget is reached: hull, progressive hulls from the shell's contracted net "
       "(each collapse contains the cage it had; where they stop above the budget, model goes "
-      "on); model, collapses tested against the model, "
+      "on, and starts again from the shell where it stops too); model, collapses tested "
+      "against the model, "
       "from the shell itself (tighter; slower below " +
           std::to_string(kModelDecimationFaces) + " faces, faster from there); auto, hull below " +
           std::to_string(kModelDecimationFaces) + " faces and model from there on",

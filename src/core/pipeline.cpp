@@ -540,7 +540,7 @@ void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
     work_.model_decimation.reset();
     work_.hull_decimate_stats = DecimateStats{};
     if (decimation_of(options_) == Decimation::Model) {
-      start_model_decimation(s, from);
+      start_model_decimation(s, from, s.stage == Stage::Shell);
     } else {
       work_.decimation = std::make_unique<CageDecimation>(
           from, budget_decimate_options(options_, s.hull.get(), from, diagonal_));
@@ -569,7 +569,7 @@ void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
     if (d.done() && static_cast<int>(s.cage->F.size()) > options_.faces) {
       work_.hull_decimate_stats = s.decimate_stats;
       work_.decimation.reset();
-      start_model_decimation(s, *s.cage);
+      start_model_decimation(s, *s.cage, false);
     }
   } else {
     ModelDecimation& d = *work_.model_decimation;
@@ -583,6 +583,15 @@ void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
     s.decimate_stats.refused_crossing += m.refused_crossing;
     s.decimate_stats.refused += m.refused_link + m.refused_shape + m.refused_crossing +
                                 m.refused_clearance + m.refused_swept;
+    // From a coarse cage the progressive hull left, it too can stop above the budget (every star
+    // too small to lose an edge); the shell itself, finer, still has room to collapse: the
+    // decimation starts again from it.
+    if (d.done() && static_cast<int>(s.cage->F.size()) > options_.faces &&
+        !work_.model_from_shell && s.shell) {
+      s.decimate_from = static_cast<int>(s.shell->F.size());
+      work_.hull_decimate_stats = DecimateStats{};
+      start_model_decimation(s, *s.shell, true);
+    }
   }
   s.next_collapses = std::make_shared<const std::vector<QueuedCollapse>>(
       work_.decimation ? work_.decimation->next_collapses(kShownCollapses)
@@ -591,9 +600,10 @@ void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
                           s.cage->F.size(), report.collapses, s.decimate_stats.collapses);
 }
 
-void Pipeline::start_model_decimation(PipelineState& s, const Mesh& from) {
+void Pipeline::start_model_decimation(PipelineState& s, const Mesh& from, bool from_shell) {
   work_.model_decimation =
       std::make_unique<ModelDecimation>(from, *bvh_, model_decimate_options(options_), diagonal_);
+  work_.model_from_shell = from_shell;
   s.model_decimated = true;
 }
 

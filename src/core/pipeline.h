@@ -288,6 +288,7 @@ class Pipeline {
     std::unique_ptr<CageDecimation> decimation;
     std::unique_ptr<ModelDecimation> model_decimation;
     DecimateStats hull_decimate_stats;  // the progressive hull's, when the model-aware one goes on
+    bool model_from_shell = false;      // the model-aware decimation took the shell itself
     bool decimating() const {
       return (decimation && !decimation->done()) || (model_decimation && !model_decimation->done());
     }
@@ -301,7 +302,7 @@ class Pipeline {
   void make_net(PipelineState& s, StepReport& report);
   void contract_once(PipelineState& s, StepReport& report);
   void decimate_once(PipelineState& s, StepReport& report);
-  void start_model_decimation(PipelineState& s, const Mesh& from);
+  void start_model_decimation(PipelineState& s, const Mesh& from, bool from_shell);
   void flip(PipelineState& s, StepReport& report) const;
   void settle_once(PipelineState& s, StepReport& report);
   void make_cage(PipelineState& s, StepReport& report);

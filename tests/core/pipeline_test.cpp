@@ -311,6 +311,31 @@ TEST(Pipeline, TheModelAwareDecimationGoesOnWhereTheProgressiveHullStops) {
   }
 }
 
+TEST(Pipeline, TheModelAwareDecimationStartsAgainFromTheShellWhereItStopsToo) {
+  // At 20 faces the elephant's progressive hull stops at 26, and the model-aware decimation from
+  // that cage at 22: every star of it too coarse to lose an edge. From the shell it reaches 20.
+  const Mesh elephant = read_mesh(AUTOCAGE_ASSETS "/elephant.off");
+  PipelineOptions o;
+  o.faces = 20;
+  o.decimation = Decimation::Hull;
+  Pipeline p(elephant, o);
+  p.run();
+  ASSERT_TRUE(p.state().check);
+  EXPECT_TRUE(p.state().check->valid()) << p.state().check->reason;
+  EXPECT_EQ(p.state().cage->F.size(), 20u);
+  const PipelineState* decimated = nullptr;
+  for (size_t i = 0; i < p.history_size(); ++i) {
+    if (p.history(i).stage == Stage::Decimate) decimated = &p.history(i);
+  }
+  ASSERT_NE(decimated, nullptr);
+  ASSERT_TRUE(decimated->shell);
+  // The stage's figures are those of the decimation that made the cage, from the shell.
+  EXPECT_TRUE(decimated->model_decimated);
+  EXPECT_EQ(decimated->decimate_from, static_cast<int>(decimated->shell->F.size()));
+  EXPECT_EQ(decimated->decimate_stats.collapses, (decimated->decimate_from - 20) / 2);
+  EXPECT_EQ(decimated->model_decimate_stats.collapses, decimated->decimate_stats.collapses);
+}
+
 TEST(Pipeline, TheStagesOfTheRunAreItsPath) {
   const Mesh bunny = read_mesh(AUTOCAGE_ASSETS "/bunny.obj");
   PipelineOptions paper = quick_options();
