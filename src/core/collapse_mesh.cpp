@@ -18,19 +18,8 @@ CollapseMesh::CollapseMesh(const Mesh& mesh)
 CollapseMesh::CollapseMesh(const Mesh& cage, const CollapseMesh& a, const CollapseMesh& b,
                            const Region& b_region)
     : CollapseMesh(a) {
-  for (size_t x = 0; x < V.size(); ++x) {
-    if (!b_region.holds(cage.V[x])) continue;
-    V[x] = b.V[x];
-    vertex_alive[x] = b.vertex_alive[x];
-  }
-  face_count = 0;
-  for (size_t f = 0; f < F.size(); ++f) {
-    const bool by_a = !a.alive[f] || a.F[f] != cage.F[f];
-    const CollapseMesh& side = by_a ? a : b;
-    alive[f] = side.alive[f];
-    F[f] = side.F[f];
-    face_count += alive[f];
-  }
+  take_sides(cage, a, b, b_region, V, vertex_alive, F, alive);
+  face_count = static_cast<int>(std::count(alive.begin(), alive.end(), 1));
   for (auto& list : vf) list.clear();
   for (size_t f = 0; f < F.size(); ++f) {
     if (!alive[f]) continue;
@@ -38,6 +27,33 @@ CollapseMesh::CollapseMesh(const Mesh& cage, const CollapseMesh& a, const Collap
   }
   tree = FaceTree();
   tree_faces = 0;
+}
+
+Mesh CollapseMesh::joined(const Mesh& cage, const CollapseMesh& a, const CollapseMesh& b,
+                          const Region& b_region) {
+  std::vector<Vec3> V = a.V;
+  std::vector<char> vertex_alive = a.vertex_alive;
+  std::vector<Tri> F = a.F;
+  std::vector<char> alive = a.alive;
+  take_sides(cage, a, b, b_region, V, vertex_alive, F, alive);
+  return live_mesh(V, F, alive);
+}
+
+void CollapseMesh::take_sides(const Mesh& cage, const CollapseMesh& a, const CollapseMesh& b,
+                              const Region& b_region, std::vector<Vec3>& V,
+                              std::vector<char>& vertex_alive, std::vector<Tri>& F,
+                              std::vector<char>& alive) {
+  for (size_t x = 0; x < V.size(); ++x) {
+    if (!b_region.holds(cage.V[x])) continue;
+    V[x] = b.V[x];
+    vertex_alive[x] = b.vertex_alive[x];
+  }
+  for (size_t f = 0; f < F.size(); ++f) {
+    const bool by_a = !a.alive[f] || a.F[f] != cage.F[f];
+    const CollapseMesh& side = by_a ? a : b;
+    alive[f] = side.alive[f];
+    F[f] = side.F[f];
+  }
 }
 
 bool CollapseMesh::gather(int u, int v, std::vector<int>& around, int (&shared)[2]) const {

@@ -30,6 +30,10 @@ class CollapseMesh {
   /// The tree is built by rebuild_tree().
   CollapseMesh(const Mesh& cage, const CollapseMesh& a, const CollapseMesh& b,
                const Region& b_region);
+  /// That mesh's live faces over the vertices they use, without the bookkeeping (a snapshot of
+  /// two halves at work).
+  static Mesh joined(const Mesh& cage, const CollapseMesh& a, const CollapseMesh& b,
+                     const Region& b_region);
 
   std::vector<Vec3> V;
   std::vector<Tri> F;
@@ -84,6 +88,13 @@ class CollapseMesh {
   Mesh compact() const;
 
  private:
+  // Into V, vertex_alive, F and alive (a's to begin with): each vertex from the side whose region
+  // holds it, each face from the side that changed it (the joining constructor's rule).
+  static void take_sides(const Mesh& cage, const CollapseMesh& a, const CollapseMesh& b,
+                         const Region& b_region, std::vector<Vec3>& V,
+                         std::vector<char>& vertex_alive, std::vector<Tri>& F,
+                         std::vector<char>& alive);
+
   Marks link_marks_, seen_marks_, star_marks_;
 };
 

@@ -186,7 +186,7 @@ class Decimator {
   // A face one side changed had all its vertices inside that side's region, so the other side
   // left it as it was.
   static Mesh join(const Mesh& cage, const Decimator& below, const Decimator& above) {
-    return CollapseMesh(cage, below.cage_, above.cage_, above.region_).compact();
+    return CollapseMesh::joined(cage, below.cage_, above.cage_, above.region_);
   }
 
  private:

@@ -323,7 +323,7 @@ class Collapser {
 
   // The cage that collapsers `a` and `b` leave together, as above, without the bookkeeping.
   static Mesh joined_mesh(const Mesh& cage, const Collapser& a, const Collapser& b) {
-    return CollapseMesh(cage, a.cage_, b.cage_, b.region_).compact();
+    return CollapseMesh::joined(cage, a.cage_, b.cage_, b.region_);
   }
 
   bool done() const { return done(options_.faces); }
