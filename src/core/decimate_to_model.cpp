@@ -35,14 +35,14 @@
 // Fallbacks. A fan over a convex part comes too near the model where its vertex sits on the
 // target: the placements are then lifted, the quadric's minimum with its planes moved out by a
 // lift (the vertex follows the offset surface outward), the midpoint along the star's normal,
-// lifts doubling from the one its ends needed (neighbours need about the same) up to `max_lift`
-// clearances, the lowest passing one refined by bisection. Last comes the progressive hull's
-// placement (decimate.h) near the edge, its linear program solved only then: it contains the old
-// cage, which keeps the model inside and no nearer than the cage was, so only the cage itself is
-// tested; being beyond all of the old cage, it is then moved back toward the quadric's minimum as
-// far as a point passes every test. An edge with no placement left waits until its star changes.
-// If every edge waits above the budget, the lifts may reach half the edge and the progressive hull
-// anywhere it reaches, so the budget is met wherever decimate_cage would meet it.
+// lifts doubling from near the one its ends needed (neighbours need about the same) up to
+// `max_lift` clearances, the lowest passing one refined by bisection. Last comes the progressive
+// hull's placement (decimate.h) near the edge, its linear program solved only then: it contains
+// the old cage, which keeps the model inside and no nearer than the cage was, so only the cage
+// itself is tested; being beyond all of the old cage, it is then moved back toward the quadric's
+// minimum as far as a point passes every test. An edge with no placement left waits until its
+// star changes. If every edge waits above the budget, the lifts may reach half the edge and the
+// progressive hull anywhere it reaches, so the budget is met wherever decimate_cage would meet it.
 //
 // Tests, cheapest and likeliest to refuse first: the fan's shape, its clearance (a face whose
 // corners are far enough from the model for its size needs no search; the model triangles near
@@ -554,8 +554,8 @@ class Collapser {
     return w + origin_;
   }
 
-  // The lift an edge's collapse starts from: half the larger of its ends'.
-  double start_lift(int u, int v) const { return 0.5 * std::max(lift_[u], lift_[v]); }
+  // The lift an edge's collapse starts from: three quarters of the larger of its ends'.
+  double start_lift(int u, int v) const { return 0.75 * std::max(lift_[u], lift_[v]); }
 
   // Prices edge (u, v) at the quadric's minimum, lifted by start_lift(), and queues it at that
   // price plus the dearer of its ends' fan_added_.
