@@ -4,6 +4,7 @@
 // nearest float first, as glTF holds them. Exit 2 with the error on stderr if IN cannot be read.
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "core/errors.h"
 #include "core/mesh_io.h"
@@ -31,7 +32,15 @@ int main(int argc, char** argv) {
   try {
     Mesh mesh = read_mesh(argv[1]);
     if (to_float) {
-      for (Vec3& p : mesh.V) p = p.cast<float>().cast<double>();
+      // Through an array of floats: rounded in place, GCC 12 (-O3 -march=native) left the x and
+      // y of the bunny's last vertices as they were.
+      std::vector<float> rounded;
+      for (const Vec3& p : mesh.V) {
+        rounded.insert(rounded.end(), {float(p.x()), float(p.y()), float(p.z())});
+      }
+      for (size_t i = 0; i < mesh.V.size(); ++i) {
+        mesh.V[i] = Vec3(rounded[3 * i], rounded[3 * i + 1], rounded[3 * i + 2]);
+      }
     }
     if (encoding.empty()) {
       write_mesh(argv[2], mesh);
