@@ -277,13 +277,10 @@ std::vector<Entry> make_table() {
       "decimation",
       {{"auto", Decimation::Auto}, {"hull", Decimation::Hull}, {"model", Decimation::Model}},
       "a decimation", {kBudget, Stage::Net, with_budget},
-      "how the face budget is reached: hull, progressive hulls from the shell's contracted net "
-      "(each collapse contains the cage it had; where they stop above the budget, model goes "
-      "on, and starts again from the shell where it stops too); model, collapses tested "
-      "against the model, "
-      "from the shell itself (tighter; slower below " +
-          std::to_string(kModelDecimationFaces) + " faces, faster from there); auto, hull below " +
-          std::to_string(kModelDecimationFaces) + " faces and model from there on",
+      "how the face budget is reached: model (auto), collapses tested against the model, from "
+      "the shell itself; hull, progressive hulls from the shell's contracted net (each collapse "
+      "contains the cage it had; looser, with thinner triangles; where they stop above the "
+      "budget, model goes on, and starts again from the shell where it stops too)",
       [](PipelineOptions& o) -> Decimation& { return o.decimation; }, decimation_of));
   t.push_back(auto_option<int>(
       "decimate-batch", 1, 1000000, {kBudget, Stage::Decimate, with_budget},

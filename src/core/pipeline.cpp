@@ -89,7 +89,7 @@ NetSource net_source(const PipelineOptions& options) {
 
 Decimation decimation_of(const PipelineOptions& options) {
   if (options.decimation != Decimation::Auto) return options.decimation;
-  return options.faces >= kModelDecimationFaces ? Decimation::Model : Decimation::Hull;
+  return Decimation::Model;
 }
 
 bool decimates_the_shell(const PipelineOptions& options) {

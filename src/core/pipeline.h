@@ -50,18 +50,12 @@ enum class NetSource {
 
 /// How the face budget is reached.
 enum class Decimation {
-  Auto,   // hull below kModelDecimationFaces faces, model from there on
+  Auto,   // model: tighter than hull, better-shaped, in about the same time (bench/README.md)
   Hull,   // progressive hulls (decimate.h): each collapse contains the cage it had; from the
           // contracted net
   Model,  // collapses tested against the model (decimate_to_model.h): they may move inward;
           // from the shell itself when the net would come from the shell
 };
-
-/// The budget from which an unset (auto) decimation is the model-aware one. Below it the hull
-/// decimation takes less time (its fine net is small); from it on the model-aware one does (the
-/// hull decimation's net, four times the budget, contracts for longer), and its triangles are
-/// better (bench/README.md).
-constexpr int kModelDecimationFaces = 700;
 
 /// Everything a run depends on. Each field belongs to the stage it first affects (the option
 /// table in options.cpp names it, and drops the states of that stage and after when it changes);

@@ -107,7 +107,7 @@ quit
 elseif(CASE STREQUAL "decimation")
   # The decimation to the budget, a batch of collapses a step: a step takes faces away, back
   # gives the same cage again, and the history slider (seek) reaches every batch, each with fewer
-  # faces than the one before, between the contraction and the flips.
+  # faces than the one before, between the shell and the flips.
   run_viewer([=[
 set faces 300
 run-to decimate
@@ -153,7 +153,7 @@ quit
   math(EXPR before "${first} - 1")
   math(EXPR after "${first} + ${count}")
   math(EXPR last "${after} - 1")
-  set(script "set faces 300\nrun-to cage\nseek ${before}\nexpect-stage contract\n")
+  set(script "set faces 300\nrun-to cage\nseek ${before}\nexpect-stage shell\n")
   foreach(i RANGE ${first} ${last})
     string(APPEND script "seek ${i}\nexpect-stage decimate\nexport d${i}.obj\n")
   endforeach()

@@ -38,13 +38,21 @@ expect 0 "paper collision" -- "$AUTOCAGE" generate "$ASSETS/bunny.obj" -o "$TMP/
 stage_list() {
   python3 -c "import json; print(' '.join(s['name'] for s in json.load(open('$1'))['stages'] if s['seconds'] >= 0 and s['faces'] > 0))"
 }
+# With --faces the shell itself is decimated (--decimation auto is model); --decimation hull
+# contracts a net from the shell first.
 expect 0 "generate the cow at 300 faces with a report" -- "$AUTOCAGE" generate "$ASSETS/cow.off" -o "$TMP/c.obj" --faces 300 --report "$TMP/stages.json" -v
 got=$(stage_list "$TMP/stages.json")
-[ "$got" = "model bv tree hull shell net contract decimate flip settle cage" ] || { echo "FAIL: stages with --faces: $got"; failures=$((failures+1)); }
-for stage in model bv tree hull shell net contract decimate flip settle cage; do
+[ "$got" = "model bv tree hull shell decimate flip settle cage" ] || { echo "FAIL: stages with --faces: $got"; failures=$((failures+1)); }
+for stage in model bv tree hull shell decimate flip settle cage; do
   grep -q "^$stage: .*([0-9.]* s[):]" "$TMP/err" || { echo "FAIL: no '$stage' line from generate"; failures=$((failures+1)); }
 done
 grep -q "^  decimate: " "$TMP/err" || { echo "FAIL: -v printed no decimate step"; failures=$((failures+1)); }
+expect 0 "generate the cow at 300 faces by the hull decimation with a report" -- "$AUTOCAGE" generate "$ASSETS/cow.off" -o "$TMP/c3.obj" --faces 300 --decimation hull --report "$TMP/stages3.json"
+got=$(stage_list "$TMP/stages3.json")
+[ "$got" = "model bv tree hull shell net contract decimate flip settle cage" ] || { echo "FAIL: stages with --faces --decimation hull: $got"; failures=$((failures+1)); }
+for stage in net contract; do
+  grep -q "^$stage: .*([0-9.]* s[):]" "$TMP/err" || { echo "FAIL: no '$stage' line from generate --decimation hull"; failures=$((failures+1)); }
+done
 expect 0 "generate the cow by the paper's method with a report" -- "$AUTOCAGE" generate "$ASSETS/cow.off" -o "$TMP/c2.obj" --report "$TMP/stages2.json" --target-edge 0.1
 got=$(stage_list "$TMP/stages2.json")
 [ "$got" = "model bv tree hull net contract cage" ] || { echo "FAIL: stages without --faces: $got"; failures=$((failures+1)); }

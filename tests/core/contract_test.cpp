@@ -203,6 +203,7 @@ TEST(Contract, UndoneMovesWaitUntilTheirNeighbourhoodChanges) {
   // stops undoing the same moves every iteration.
   PipelineOptions o;
   o.faces = 300;
+  o.decimation = Decimation::Hull;
   Pipeline p(read_mesh(AUTOCAGE_ASSETS "/mushroom.off"), o);
   p.run_to(Stage::Net);
   // More iterations than the pipeline's cap, so that the sheet's two sides come together.

@@ -169,6 +169,8 @@ TEST(DecimateToModel, TheSettledCageKeepsItsAngles) {
 TEST(DecimateToModel, TheOptionSelectsThePathAndDropsTheNet) {
   PipelineOptions a;
   a.faces = 300;
+  EXPECT_TRUE(decimates_the_shell(a));  // auto is model
+  a.decimation = Decimation::Hull;
   PipelineOptions b = a;
   set_option(b, "decimation", "model");
   EXPECT_EQ(b.decimation, Decimation::Model);

@@ -128,10 +128,12 @@ TEST(Explain, EnergyTermsAddUpToTheContractionEnergy) {
 }
 
 // Through the pipeline: the contraction that made each iteration's state, explained, gives the
-// positions that state holds, in the contraction and in the settle.
+// positions that state holds, in the contraction and in the settle (the hull decimation's path
+// has both).
 TEST(Explain, PipelineContractionsExplainTheirIterations) {
   PipelineOptions options;
   options.faces = 200;
+  options.decimation = Decimation::Hull;
   Pipeline p(read_mesh(AUTOCAGE_ASSETS "/bunny.obj"), options);
   p.run();
   int explained = 0;
@@ -158,10 +160,11 @@ TEST(Explain, PipelineContractionsExplainTheirIterations) {
   EXPECT_FALSE(p.contraction_at(0));  // the model alone
 }
 
-// The shell keeps its cells; the decimation's states the collapses it tries next.
+// The shell keeps its cells; the hull decimation's states the collapses it tries next.
 TEST(Explain, PipelineKeepsShellCellsAndNextCollapses) {
   PipelineOptions options;
   options.faces = 300;
+  options.decimation = Decimation::Hull;
   Pipeline p(read_mesh(AUTOCAGE_ASSETS "/bunny.obj"), options);
   p.run_to(Stage::Shell);
   const PipelineState& shell = p.state();

@@ -99,6 +99,9 @@ TEST(Pipeline, AutoNetIsTheHullWithoutABudgetAndTheShellWithOne) {
   PipelineOptions b = o;
   b.faces = 300;
   EXPECT_EQ(net_source(b), NetSource::Shell);
+  // The model-aware decimation takes the shell itself: its settle is the only contraction.
+  EXPECT_EQ(contraction_options(b).attraction, kModelDecimationAttraction);
+  b.decimation = Decimation::Hull;
   EXPECT_EQ(contraction_options(b).attraction, kShellAttraction);
   EXPECT_EQ(shell_net_faces(b), 1200);
   // The budget first affects the shell (its pieces), whichever net the run takes.
@@ -266,12 +269,12 @@ std::vector<std::string> names(const std::vector<Stage>& stages) {
   return out;
 }
 
-TEST(Pipeline, AutoDecimationIsTheHullBelowItsBudgetAndTheModelsFromIt) {
+TEST(Pipeline, AutoDecimationIsTheModelAwareOne) {
   PipelineOptions o;
-  o.faces = kModelDecimationFaces - 1;
-  EXPECT_EQ(decimation_of(o), Decimation::Hull);
-  o.faces = kModelDecimationFaces;
-  EXPECT_EQ(decimation_of(o), Decimation::Model);
+  for (int faces : {20, 100, 300, 1000}) {
+    o.faces = faces;
+    EXPECT_EQ(decimation_of(o), Decimation::Model) << faces;
+  }
   // From the shell itself: no net, no contraction.
   EXPECT_EQ(names(stage_path(o)),
             (std::vector<std::string>{"model", "bv", "tree", "hull", "shell", "decimate", "flip",
@@ -344,9 +347,14 @@ TEST(Pipeline, TheStagesOfTheRunAreItsPath) {
   PipelineOptions budget;
   budget.faces = 300;
   EXPECT_EQ(names(stage_path(budget)),
+            (std::vector<std::string>{"model", "bv", "tree", "hull", "shell", "decimate", "flip",
+                                      "settle", "cage"}));
+  PipelineOptions hull = budget;
+  hull.decimation = Decimation::Hull;
+  EXPECT_EQ(names(stage_path(hull)),
             (std::vector<std::string>{"model", "bv", "tree", "hull", "shell", "net", "contract",
                                       "decimate", "flip", "settle", "cage"}));
-  for (const PipelineOptions& o : {paper, budget}) {
+  for (const PipelineOptions& o : {paper, budget, hull}) {
     Pipeline p(bunny, o);
     p.run();
     EXPECT_EQ(names(stages_made(p)), names(stage_path(o)));
@@ -381,7 +389,7 @@ TEST(Pipeline, DecimationStepsByBatchesToTheSameCage) {
   for (size_t i = 1; i < automatic.history_size(); ++i) {
     const PipelineState& s = automatic.history(i);
     if (s.stage != Stage::Decimate) {
-      before = s.cage ? s.cage->F.size() : 0;
+      before = s.cage ? s.cage->F.size() : s.shell ? s.shell->F.size() : 0;
       continue;
     }
     ++steps;
