@@ -96,8 +96,12 @@ wait "$batch"
 code=$?
 [ "$code" -eq 1 ] || fail "crash and hang: exit $code"
 statuses=$(python3 -c "import json; print('|'.join(json.loads(l)['status'] + ':' + str(json.loads(l)['reason']) for l in open('$TMP/c.jsonl')))")
-[ "$statuses" = "crashed:killed by signal 11 (Segmentation fault)|crashed:timed out after 20 s|ok:None" ] ||
-  fail "crash and hang: $statuses"
+# Under the sanitizers the SIGSEGV may reach AddressSanitizer's handler, which aborts.
+case "$statuses" in
+  "crashed:killed by signal 11 (Segmentation fault)|crashed:timed out after 20 s|ok:None") ;;
+  "crashed:killed by signal 6 (Aborted)|crashed:timed out after 20 s|ok:None") ;;
+  *) fail "crash and hang: $statuses" ;;
+esac
 [ "$(ls -A "$TMP/c")" = "hand.obj" ] || fail "crash and hang left: $(ls -A "$TMP/c")"
 
 # Usage: exit 2 before any model runs.
