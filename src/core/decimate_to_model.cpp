@@ -761,7 +761,7 @@ class Collapser {
         test(u, v, p.w, false);  // fan_ and its measures for p
       }
       if (p.hull()) p = short_of_hull(p, u, v, true);
-      p.cost += fan_cost(u, v);
+      p.cost += note_fan_cost(u, v);
       if (requeue_if_dearer(e, p)) return false;
       lift_[u] = p.lift;
       commit(u, v, p.w, p.hull());
@@ -785,7 +785,7 @@ class Collapser {
     } else {
       measure_u(old_u);
       measure_fan(u);
-      p.cost += fan_cost(u, v);
+      p.cost += note_fan_cost(u, v);
     }
     cage_.V[u] = old_u;
     return r;
@@ -1005,7 +1005,7 @@ class Collapser {
 
   // What the quadrics do not see, from measure_fan() of edge (u, v)'s fan: the bulge, weighted
   // like the quadric; noted at both ends (fan_added_).
-  double fan_cost(int u, int v) {
+  double note_fan_cost(int u, int v) {
     const double added = options_.bulge * quadric_.weight * bulge_ * bulge_;
     fan_added_[u] = fan_added_[v] = added;
     return added;
@@ -1064,7 +1064,7 @@ class Collapser {
   std::vector<int> version_;  // by vertex: bumped when it moves or its quadric changes
   std::vector<Quadric> Q_;
   std::vector<double> lift_;       // by vertex: the lift its placement needed (0: an original)
-  std::vector<double> fan_added_;  // by vertex: what fan_cost() last added to a price at it
+  std::vector<double> fan_added_;  // by vertex: what note_fan_cost() last added to a price at it
   std::vector<double> distance_;   // by vertex: its distance from the model
   std::vector<int> face_of_;       // by vertex: the model triangle nearest to it (-1: none known)
   std::vector<Vec3> goal_;         // by vertex: where settle_on_target() moves it (NaN: tried)

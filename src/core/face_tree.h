@@ -17,18 +17,12 @@ namespace autocage {
 /// change and die, one at a time.
 class FaceTree {
  public:
+  /// Every face alive, for good (a mesh edited in place, whose faces never die).
+  void build(const std::vector<Aabb>& boxes) { build(boxes, nullptr); }
+
+  /// `alive` must outlive the tree: dead faces are read off it while they die.
   void build(const std::vector<Aabb>& boxes, const std::vector<char>& alive) {
-    boxes_ = boxes;
-    alive_ = &alive;
-    items_.clear();
-    for (size_t f = 0; f < boxes.size(); ++f) {
-      if (alive[f]) items_.push_back(static_cast<int>(f));
-    }
-    leaf_of_.assign(boxes.size(), -1);
-    nodes_.clear();
-    centroids_.resize(boxes.size());
-    for (int f : items_) centroids_[f] = boxes_[f].center();
-    if (!items_.empty()) build_node(0, static_cast<int>(items_.size()), -1);
+    build(boxes, &alive);
   }
 
   const Aabb& box(int f) const { return boxes_[f]; }
@@ -58,7 +52,7 @@ class FaceTree {
       if (node.count > 0) {
         for (int i = node.first; i < node.first + node.count; ++i) {
           const int f = items_[i];
-          if ((*alive_)[f] && overlap(boxes_[f], query) && visit(f)) return true;
+          if (alive(f) && overlap(boxes_[f], query) && visit(f)) return true;
         }
       } else {
         stack_.push_back(node.right);
@@ -69,6 +63,22 @@ class FaceTree {
   }
 
  private:
+  void build(const std::vector<Aabb>& boxes, const std::vector<char>* alive) {
+    boxes_ = boxes;
+    alive_ = alive;
+    items_.clear();
+    for (size_t f = 0; f < boxes.size(); ++f) {
+      if (this->alive(f)) items_.push_back(static_cast<int>(f));
+    }
+    leaf_of_.assign(boxes.size(), -1);
+    nodes_.clear();
+    centroids_.resize(boxes.size());
+    for (int f : items_) centroids_[f] = boxes_[f].center();
+    if (!items_.empty()) build_node(0, static_cast<int>(items_.size()), -1);
+  }
+
+  bool alive(size_t f) const { return !alive_ || (*alive_)[f]; }
+
   struct Node {
     Aabb box;
     int first = 0;   // leaf: first index into items_
@@ -109,7 +119,7 @@ class FaceTree {
 
   static constexpr int kLeafSize = 4;
   std::vector<Aabb> boxes_;  // by face; may be stale for dead faces
-  const std::vector<char>* alive_ = nullptr;
+  const std::vector<char>* alive_ = nullptr;  // null: every face alive
   std::vector<Vec3> centroids_;
   std::vector<int> items_;
   std::vector<int> leaf_of_;

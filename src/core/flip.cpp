@@ -110,12 +110,11 @@ void tighten_by_flips(Mesh& cage, const TriangleBvh& model, double clearance,
     std::set<std::pair<int, int>> edges;  // undirected, (min, max), kept up to date
     for (const auto& [a, b] : table.edges) edges.insert({a, b});
     std::vector<char> touched(cage.F.size(), 0);
-    const std::vector<char> alive(cage.F.size(), 1);
     std::vector<Aabb> boxes;
     boxes.reserve(cage.F.size());
     for (const Tri& t : cage.F) boxes.push_back(triangle_box(V[t[0]], V[t[1]], V[t[2]]));
     FaceTree tree;
-    tree.build(boxes, alive);
+    tree.build(boxes);
     int made = 0;
     for (const Flip& fl : flips) {
       if (touched[fl.f1] || touched[fl.f2] || edges.count(std::minmax(fl.c, fl.d))) continue;

@@ -540,8 +540,10 @@ void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
     work_.model_decimation.reset();
     work_.hull_decimate_stats = DecimateStats{};
     if (decimation_of(options_) == Decimation::Model) {
-      start_model_decimation(s, from, s.stage == Stage::Shell);
+      start_model_decimation(s, from, s.stage == Stage::Shell ? DecimationPhase::ModelFromShell
+                                                             : DecimationPhase::ModelFromCage);
     } else {
+      work_.phase = DecimationPhase::Hull;
       work_.decimation = std::make_unique<CageDecimation>(
           from, budget_decimate_options(options_, s.hull.get(), from, diagonal_));
     }
@@ -563,14 +565,6 @@ void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
     report.collapses = d.step(batch);
     s.cage = std::make_shared<const Mesh>(d.mesh());
     s.decimate_stats = d.stats();
-    // The progressive hull can stop above the budget: where two faces of every star face apart
-    // (a coarse cage over thin parts) no point lies outside all their planes. The model-aware
-    // decimation, whose collapses may move inward, goes on from that cage to the budget.
-    if (d.done() && static_cast<int>(s.cage->F.size()) > options_.faces) {
-      work_.hull_decimate_stats = s.decimate_stats;
-      work_.decimation.reset();
-      start_model_decimation(s, *s.cage, false);
-    }
   } else {
     ModelDecimation& d = *work_.model_decimation;
     report.collapses = d.step(batch);
@@ -583,16 +577,8 @@ void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
     s.decimate_stats.refused_crossing += m.refused_crossing;
     s.decimate_stats.refused += m.refused_link + m.refused_shape + m.refused_crossing +
                                 m.refused_clearance + m.refused_swept;
-    // From a coarse cage the progressive hull left, it too can stop above the budget (every star
-    // too small to lose an edge); the shell itself, finer, still has room to collapse: the
-    // decimation starts again from it.
-    if (d.done() && static_cast<int>(s.cage->F.size()) > options_.faces &&
-        !work_.model_from_shell && s.shell) {
-      s.decimate_from = static_cast<int>(s.shell->F.size());
-      work_.hull_decimate_stats = DecimateStats{};
-      start_model_decimation(s, *s.shell, true);
-    }
   }
+  if (!work_.decimating() && static_cast<int>(s.cage->F.size()) > options_.faces) hand_over(s);
   s.next_collapses = std::make_shared<const std::vector<QueuedCollapse>>(
       work_.decimation ? work_.decimation->next_collapses(kShownCollapses)
                        : work_.model_decimation->next_collapses(kShownCollapses));
@@ -600,10 +586,33 @@ void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
                           s.cage->F.size(), report.collapses, s.decimate_stats.collapses);
 }
 
-void Pipeline::start_model_decimation(PipelineState& s, const Mesh& from, bool from_shell) {
+void Pipeline::hand_over(PipelineState& s) {
+  switch (work_.phase) {
+    case DecimationPhase::Hull:
+      // The progressive hull can stop above the budget: where two faces of every star face apart
+      // (a coarse cage over thin parts) no point lies outside all their planes. The model-aware
+      // decimation, whose collapses may move inward, goes on from that cage.
+      work_.hull_decimate_stats = s.decimate_stats;
+      work_.decimation.reset();
+      start_model_decimation(s, *s.cage, DecimationPhase::ModelFromCage);
+      break;
+    case DecimationPhase::ModelFromCage:
+      // From a coarse cage it too can stop above the budget (every star too small to lose an
+      // edge); the shell, finer, still has room to collapse: the decimation starts again from it.
+      if (!s.shell) break;
+      s.decimate_from = static_cast<int>(s.shell->F.size());
+      work_.hull_decimate_stats = DecimateStats{};
+      start_model_decimation(s, *s.shell, DecimationPhase::ModelFromShell);
+      break;
+    case DecimationPhase::ModelFromShell:
+      break;  // the last resort: the cage stays above the budget
+  }
+}
+
+void Pipeline::start_model_decimation(PipelineState& s, const Mesh& from, DecimationPhase phase) {
   work_.model_decimation =
       std::make_unique<ModelDecimation>(from, *bvh_, model_decimate_options(options_), diagonal_);
-  work_.model_from_shell = from_shell;
+  work_.phase = phase;
   s.model_decimated = true;
 }
 

@@ -282,7 +282,8 @@ class Pipeline {
     std::unique_ptr<CageDecimation> decimation;
     std::unique_ptr<ModelDecimation> model_decimation;
     DecimateStats hull_decimate_stats;  // the progressive hull's, when the model-aware one goes on
-    bool model_from_shell = false;      // the model-aware decimation took the shell itself
+    // Which decimation runs. One that stops above the budget hands over to the next of these.
+    enum class Phase { Hull, ModelFromCage, ModelFromShell } phase = Phase::Hull;
     bool decimating() const {
       return (decimation && !decimation->done()) || (model_decimation && !model_decimation->done());
     }
@@ -296,7 +297,10 @@ class Pipeline {
   void make_net(PipelineState& s, StepReport& report);
   void contract_once(PipelineState& s, StepReport& report);
   void decimate_once(PipelineState& s, StepReport& report);
-  void start_model_decimation(PipelineState& s, const Mesh& from, bool from_shell);
+  using DecimationPhase = Work::Phase;
+  // Where the decimation stopped above the budget, starts the next one (Work::Phase).
+  void hand_over(PipelineState& s);
+  void start_model_decimation(PipelineState& s, const Mesh& from, DecimationPhase phase);
   void flip(PipelineState& s, StepReport& report) const;
   void settle_once(PipelineState& s, StepReport& report);
   void make_cage(PipelineState& s, StepReport& report);
