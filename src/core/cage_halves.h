@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <functional>
 #include <limits>
 #include <vector>
@@ -74,18 +75,31 @@ inline std::array<int, 2> half_stops(const CageHalves& h, int n, int faces) {
   return stop;
 }
 
-/// `most` collapses shared between the halves that have any left to make (`open`), the first
-/// taking the odd one.
-inline std::array<int, 2> share_collapses(int most, const std::array<bool, 2>& open) {
-  return {open[0] ? (open[1] ? most - most / 2 : most) : 0,
-          open[1] ? (open[0] ? most / 2 : most) : 0};
-}
+/// The collapses a step may make, taken one at a time by the decimators that make them at once: a
+/// decimator takes one before it tries an edge and gives it back when the edge does not collapse.
+/// Together they make the step's count exactly, and neither waits at the step's end for the other
+/// to finish a fixed share of it.
+class StepCollapses {
+ public:
+  explicit StepCollapses(int count) : left_(count) {}
+  bool take() {
+    int left = left_.load(std::memory_order_relaxed);
+    while (left > 0 && !left_.compare_exchange_weak(left, left - 1, std::memory_order_relaxed)) {
+    }
+    return left > 0;
+  }
+  void give_back() { left_.fetch_add(1, std::memory_order_relaxed); }
 
-/// Makes up to `most` collapses in the two halves at once, a thread each, shared between the
-/// halves that have any left to make (share_collapses): open(side) says whether a half has, and
-/// collapse(side, count) makes up to count there, returning how many it made (none only when that
-/// half has none left). Returns how many both made: none only when neither half has any left.
+ private:
+  std::atomic<int> left_;
+};
+
+/// Makes up to `most` collapses in the two halves at once, a thread each, from one StepCollapses
+/// of `most`: open(side) says whether a half has any left to make, and collapse(side, step) makes
+/// them there until it has none left or `step` has none, returning how many it made. Returns how
+/// many both made: none only when neither half has any left. How the collapses fall between the
+/// halves depends on the threads' speed; what each half makes in all, and in what order, does not.
 int collapse_in_halves(int most, const std::function<bool(int side)>& open,
-                       const std::function<int(int side, int count)>& collapse);
+                       const std::function<int(int side, StepCollapses& step)>& collapse);
 
 }  // namespace autocage

@@ -107,9 +107,14 @@ class Decimator {
   // over from one call to the next, so the collapses do not depend on how they are split into
   // calls.
   int collapse_until(int stop, int most) {
+    StepCollapses step(most);
+    return collapse_until(stop, step);
+  }
+  // The same, each collapse taken from `step`, which the other half may share.
+  int collapse_until(int stop, StepCollapses& step) {
     if (!started_) start();
     int made = 0;
-    while (made < most && cage_.face_count > stop) {
+    while (cage_.face_count > stop) {
       if (queue_.empty()) {
         // Every edge waits above the budget: the whole cage's decimator drops the bound and
         // prices every edge anew (a half's leaves that to the decimator of the joined cage).
@@ -119,17 +124,23 @@ class Decimator {
         continue;
       }
       const Entry e = queue_.top();
-      queue_.pop();
-      if (!cage_.vertex_alive[e.u] || !cage_.vertex_alive[e.v]) continue;  // the edge is gone
+      if (!cage_.vertex_alive[e.u] || !cage_.vertex_alive[e.v]) {  // the edge is gone
+        queue_.pop();
+        continue;
+      }
       if (version_[e.u] != e.version_u || version_[e.v] != e.version_v) {
         // Its neighbourhood changed since it was priced: price it again, put it back, unless a
         // newer entry replaced it when all edges at one of its ends were priced.
+        queue_.pop();
         if (e.epoch >= priced_all_at_[e.u] && e.epoch >= priced_all_at_[e.v]) push(e.u, e.v);
         continue;
       }
+      if (!step.take()) break;
+      queue_.pop();
       if (!collapse(e.u, e.v, e.w, e.flat)) {
         ++stats_.refused;
         park(e.u, e.v);
+        step.give_back();
         continue;
       }
       ++made;
@@ -563,8 +574,8 @@ int CageDecimation::step(int most) {
     // The collapses asked for are shared between the halves that have any left (a half's first
     // call prices its edges, on the one thread it has here).
     auto open = [&](int side) { return !d.halves[side]->finished(d.half_stop[side]); };
-    const int made = collapse_in_halves(most, open, [&](int side, int count) {
-      return d.halves[side]->collapse_until(d.half_stop[side], count);
+    const int made = collapse_in_halves(most, open, [&](int side, StepCollapses& step) {
+      return d.halves[side]->collapse_until(d.half_stop[side], step);
     });
     if (!open(0) && !open(1)) {
       const Mesh joined = Decimator::join(d.cage, *d.halves[0], *d.halves[1]);

@@ -339,8 +339,13 @@ class Collapser {
   // most `max_collapses` of them; returns how many it made.
   int step(int max_collapses) { return collapse_until(options_.faces, max_collapses); }
   int collapse_until(int stop, int max_collapses) {
+    StepCollapses step(max_collapses);
+    return collapse_until(stop, step);
+  }
+  // The same, each collapse taken from `step`, which the other half may share.
+  int collapse_until(int stop, StepCollapses& step) {
     int made = 0;
-    while (made < max_collapses && !done(stop)) {
+    while (!done(stop)) {
       if (queue_.empty()) {
         // Every edge waits above the budget: the lifts and the progressive hull go further.
         unbounded_ = stats_.unbounded = true;
@@ -348,14 +353,20 @@ class Collapser {
         continue;
       }
       const Entry e = queue_.top();
-      queue_.pop();
-      if (!cage_.vertex_alive[e.u] || !cage_.vertex_alive[e.v]) continue;
-      if (version_[e.u] != e.version_u || version_[e.v] != e.version_v) continue;
-      if (!in_region(e.u, e.v)) continue;
-      if (attempt(e)) {
-        ++made;
-        if (cage_.face_count <= cage_.tree_faces / 2) cage_.rebuild_tree();
+      const bool gone = !cage_.vertex_alive[e.u] || !cage_.vertex_alive[e.v];
+      if (gone || version_[e.u] != e.version_u || version_[e.v] != e.version_v ||
+          !in_region(e.u, e.v)) {
+        queue_.pop();
+        continue;
       }
+      if (!step.take()) break;
+      queue_.pop();
+      if (!attempt(e)) {
+        step.give_back();
+        continue;
+      }
+      ++made;
+      if (cage_.face_count <= cage_.tree_faces / 2) cage_.rebuild_tree();
     }
     return made;
   }
@@ -1156,8 +1167,8 @@ int ModelDecimation::step(int max_collapses) {
   if (d.halves[0]) {
     // The collapses asked for are shared between the halves that have any left.
     auto open = [&](int side) { return !d.halves[side]->done(d.half_stop[side]); };
-    const int made = collapse_in_halves(max_collapses, open, [&](int side, int count) {
-      return d.halves[side]->collapse_until(d.half_stop[side], count);
+    const int made = collapse_in_halves(max_collapses, open, [&](int side, StepCollapses& step) {
+      return d.halves[side]->collapse_until(d.half_stop[side], step);
     });
     if (!open(0) && !open(1)) {
       d.rest = std::make_unique<Collapser>(d.cage, *d.halves[0], *d.halves[1]);

@@ -32,47 +32,49 @@ TEST(CageHalves, StopsLeaveTheJoinedCageSomeOfTheCollapses) {
   }
 }
 
-TEST(CageHalves, CollapsesAreSharedBetweenTheOpenHalves) {
-  for (int most : {1, 2, 7, 1 << 20}) {
-    for (bool open0 : {false, true}) {
-      for (bool open1 : {false, true}) {
-        const std::array<int, 2> share = share_collapses(most, {open0, open1});
-        EXPECT_EQ(share[0] + share[1], open0 || open1 ? most : 0);
-        if (!open0) {
-          EXPECT_EQ(share[0], 0);
-        }
-        if (!open1) {
-          EXPECT_EQ(share[1], 0);
-        }
-        if (open0 && open1) {
-          EXPECT_LE(std::abs(share[0] - share[1]), 1);
-        }
-      }
-    }
-  }
+TEST(CageHalves, AStepsCollapsesAreTakenOneAtATime) {
+  StepCollapses step(2);
+  EXPECT_TRUE(step.take());
+  EXPECT_TRUE(step.take());
+  EXPECT_FALSE(step.take());
+  step.give_back();
+  EXPECT_TRUE(step.take());
+  EXPECT_FALSE(step.take());
+  StepCollapses none(0);
+  EXPECT_FALSE(none.take());
 }
 
-TEST(CageHalves, CollapsingInHalvesAsksEachOpenHalfForItsShare) {
-  for (bool open0 : {false, true}) {
-    for (bool open1 : {false, true}) {
-      const bool open[2] = {open0, open1};
-      int asked[2] = {0, 0}, calls[2] = {0, 0};
-      // Each half makes one collapse fewer than it is asked for, but at least one.
-      const int made = collapse_in_halves(
-          9, [&](int side) { return open[side]; },
-          [&](int side, int count) {
-            ++calls[side];
-            asked[side] = count;
-            return std::max(1, count - 1);
-          });
-      const std::array<int, 2> share = share_collapses(9, {open0, open1});
-      int expected = 0;
-      for (int side = 0; side < 2; ++side) {
-        EXPECT_EQ(calls[side], open[side] ? 1 : 0) << "side " << side;
-        EXPECT_EQ(asked[side], open[side] ? share[side] : 0) << "side " << side;
-        if (open[side]) expected += std::max(1, share[side] - 1);
+// Two halves with `left` collapses each to make, every other edge they try refused: together they
+// make the step's count, or all they have, and a closed half is never asked.
+TEST(CageHalves, CollapsingInHalvesMakesTheStepsCountBetweenTheOpenHalves) {
+  for (int most : {1, 2, 9, 1000}) {
+    for (bool open0 : {false, true}) {
+      for (bool open1 : {false, true}) {
+        const bool open[2] = {open0, open1};
+        const int left[2] = {5, 40};
+        int made_by[2] = {0, 0}, calls[2] = {0, 0};
+        const int made = collapse_in_halves(
+            most, [&](int side) { return open[side] && made_by[side] < left[side]; },
+            [&](int side, StepCollapses& step) {
+              ++calls[side];
+              int made_here = 0;
+              for (int tried = 0; made_by[side] < left[side] && step.take(); ++tried) {
+                if (tried % 2 == 0) {
+                  step.give_back();  // refused
+                  continue;
+                }
+                ++made_by[side];
+                ++made_here;
+              }
+              return made_here;
+            });
+        const int available = (open0 ? left[0] : 0) + (open1 ? left[1] : 0);
+        EXPECT_EQ(made, std::min(most, available)) << most << " " << open0 << open1;
+        EXPECT_EQ(made, made_by[0] + made_by[1]);
+        for (int side = 0; side < 2; ++side) {
+          EXPECT_EQ(calls[side], open[side] ? 1 : 0) << "side " << side;
+        }
       }
-      EXPECT_EQ(made, expected);
     }
   }
 }
