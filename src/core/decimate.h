@@ -7,13 +7,14 @@
 #include <vector>
 
 #include "core/collapse_placement.h"
+#include "core/geometry.h"
 #include "core/mesh.h"
 
 namespace autocage {
 
 struct DecimateOptions {
   int faces = 0;               // target face count; 0 keeps the contracted net as the cage
-  double min_angle_deg = 3.0;  // no collapse may create a triangle with a smaller angle
+  double min_angle_deg = kMinAngleDeg;  // no collapse may create a triangle with a smaller angle
   // A convex region the new vertices keep to: the points on the outer side (n . x >= d) of every
   // plane, so each n points into the region (empty: anywhere). The placement is then a
   // least-volume point outside the star's planes and inside these. If every edge waits above the

@@ -7,6 +7,7 @@
 
 #include "core/bvh.h"
 #include "core/decimate.h"
+#include "core/geometry.h"
 #include "core/mesh.h"
 
 namespace autocage {
@@ -21,7 +22,7 @@ struct ModelDecimateOptions {
                                // budget gives one face fewer)
   double clearance = 0.0025;   // least distance of a new face from the model, relative to the
                                // model's bbox diagonal
-  double min_angle_deg = 3.0;  // no collapse may create a triangle with a smaller angle
+  double min_angle_deg = kMinAngleDeg;  // no collapse may create a triangle with a smaller angle
   // Distance from the model that the placement aims at, relative to the diagonal: the quadrics
   // are of the planes tangent to the model's offset surface at that distance (0: kTargetClearances
   // times the clearance).

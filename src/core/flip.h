@@ -4,12 +4,13 @@
 #pragma once
 
 #include "core/bvh.h"
+#include "core/geometry.h"
 #include "core/mesh.h"
 
 namespace autocage {
 
 struct FlipOptions {
-  double min_angle_deg = 3.0;  // no flip may create a triangle with a smaller angle
+  double min_angle_deg = kMinAngleDeg;  // no flip may create a triangle with a smaller angle
   int rounds = 8;              // passes over the edges (each pass flips the best gains first)
 };
 

@@ -34,6 +34,11 @@ bool mesh_faces_conflict(const std::vector<Vec3>& V, const Tri& a, const Tri& b)
 bool triangles_within(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0,
                       const Vec3& b1, const Vec3& b2, double r);
 
+/// The smallest triangle angle an edge collapse or a flip makes by default, in degrees. A cage's
+/// coordinates degrade on slivers; at 6 degrees the cages are as tight as at 3, at 10 about 3 %
+/// further from the model (bench/README.md).
+constexpr double kMinAngleDeg = 6.0;
+
 /// Smallest interior angle of triangle (a, b, c), in radians (0 for a degenerate triangle).
 double triangle_min_angle(const Vec3& a, const Vec3& b, const Vec3& c);
 /// Smallest interior angle over the mesh's triangles, in radians (pi for a mesh without faces).

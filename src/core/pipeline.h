@@ -19,6 +19,7 @@
 #include "core/decimate.h"
 #include "core/decimate_to_model.h"
 #include "core/flip.h"
+#include "core/geometry.h"
 #include "core/mesh.h"
 #include "core/net.h"
 #include "core/prepare_model.h"
@@ -67,7 +68,7 @@ struct PipelineOptions {
   // (unset: chosen by the budget, clearance_of()).
   std::optional<double> clearance;
   int faces = 0;               // face budget of the cage (0: the contracted net is the cage)
-  double min_angle_deg = 3.0;  // no collapse or flip may make a triangle with a smaller angle
+  double min_angle_deg = kMinAngleDeg;  // no collapse or flip may make a smaller triangle angle
 
   // Each stage's own, in pipeline order.
   BvOptions bv;

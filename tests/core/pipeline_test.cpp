@@ -294,6 +294,7 @@ TEST(Pipeline, TheModelAwareDecimationGoesOnWhereTheProgressiveHullStops) {
     PipelineOptions o;
     o.faces = budget;
     o.decimation = Decimation::Hull;
+    o.min_angle_deg = 3;  // where the progressive hull stops at 26 faces
     Pipeline p(elephant, o);
     p.run();
     ASSERT_TRUE(p.state().check);
@@ -315,12 +316,14 @@ TEST(Pipeline, TheModelAwareDecimationGoesOnWhereTheProgressiveHullStops) {
 }
 
 TEST(Pipeline, TheModelAwareDecimationStartsAgainFromTheShellWhereItStopsToo) {
-  // At 20 faces the elephant's progressive hull stops at 26, and the model-aware decimation from
-  // that cage at 22: every star of it too coarse to lose an edge. From the shell it reaches 20.
+  // At 20 faces and 3 degrees the elephant's progressive hull stops at 26, and the model-aware
+  // decimation from that cage at 22: every star of it too coarse to lose an edge. From the shell
+  // it reaches 20.
   const Mesh elephant = read_mesh(AUTOCAGE_ASSETS "/elephant.off");
   PipelineOptions o;
   o.faces = 20;
   o.decimation = Decimation::Hull;
+  o.min_angle_deg = 3;
   Pipeline p(elephant, o);
   p.run();
   ASSERT_TRUE(p.state().check);
