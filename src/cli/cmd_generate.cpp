@@ -241,6 +241,7 @@ int cmd_generate(const Argv& argv) {
   q.report = args.get("--report");
   q.verbose = args.has("-v") || args.has("--verbose");
   q.options = pipeline_options(args, {"faces"});
+  q.options.watched = q.verbose;  // only a verbose log shows the steps
   if (args.has("--no-check")) q.options.validate = false;
   q.budgets = args.get("--faces") ? parse_face_budgets(*args.get("--faces"))
                                   : std::vector<int>{q.options.faces};

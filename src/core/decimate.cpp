@@ -570,24 +570,25 @@ CageDecimation& CageDecimation::operator=(CageDecimation&&) noexcept = default;
 int CageDecimation::step(int most) {
   Impl& d = *impl_;
   if (done() || most <= 0) return 0;
+  int made = 0;
   if (d.halves[0]) {
     // The collapses asked for are shared between the halves that have any left (a half's first
-    // call prices its edges, on the one thread it has here).
+    // call prices its edges, on the one thread it has here); once neither has, the joined cage
+    // makes the rest of them.
     auto open = [&](int side) { return !d.halves[side]->finished(d.half_stop[side]); };
-    const int made = collapse_in_halves(most, open, [&](int side, StepCollapses& step) {
+    made = collapse_in_halves(most, open, [&](int side, StepCollapses& step) {
       return d.halves[side]->collapse_until(d.half_stop[side], step);
     });
-    if (!open(0) && !open(1)) {
-      const Mesh joined = Decimator::join(d.cage, *d.halves[0], *d.halves[1]);
-      for (auto& half : d.halves) {
-        add_stats(d.half_stats, half->stats());
-        half.reset();
-      }
-      d.rest = std::make_unique<Decimator>(joined, d.options);
+    if (open(0) || open(1)) return made;
+    const Mesh joined = Decimator::join(d.cage, *d.halves[0], *d.halves[1]);
+    for (auto& half : d.halves) {
+      add_stats(d.half_stats, half->stats());
+      half.reset();
     }
-    if (made > 0) return made;
+    d.rest = std::make_unique<Decimator>(joined, d.options);
+    if (made == most) return made;
   }
-  return d.rest->collapse_until(d.options.faces, most);
+  return made + d.rest->collapse_until(d.options.faces, most - made);
 }
 
 bool CageDecimation::done() const {

@@ -1164,19 +1164,20 @@ ModelDecimation& ModelDecimation::operator=(ModelDecimation&&) noexcept = defaul
 int ModelDecimation::step(int max_collapses) {
   Impl& d = *impl_;
   if (done() || max_collapses <= 0) return 0;
+  int made = 0;
   if (d.halves[0]) {
-    // The collapses asked for are shared between the halves that have any left.
+    // The collapses asked for are shared between the halves that have any left; once neither
+    // has, the joined cage makes the rest of them.
     auto open = [&](int side) { return !d.halves[side]->done(d.half_stop[side]); };
-    const int made = collapse_in_halves(max_collapses, open, [&](int side, StepCollapses& step) {
+    made = collapse_in_halves(max_collapses, open, [&](int side, StepCollapses& step) {
       return d.halves[side]->collapse_until(d.half_stop[side], step);
     });
-    if (!open(0) && !open(1)) {
-      d.rest = std::make_unique<Collapser>(d.cage, *d.halves[0], *d.halves[1]);
-      for (auto& half : d.halves) half.reset();
-    }
-    if (made > 0) return made;
+    if (open(0) || open(1)) return made;
+    d.rest = std::make_unique<Collapser>(d.cage, *d.halves[0], *d.halves[1]);
+    for (auto& half : d.halves) half.reset();
+    if (made == max_collapses) return made;
   }
-  return d.rest->step(max_collapses);
+  return made + d.rest->step(max_collapses - made);
 }
 
 bool ModelDecimation::done() const {

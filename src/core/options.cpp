@@ -283,9 +283,10 @@ std::vector<Entry> make_table() {
       "budget, model goes on, and starts again from the shell where it stops too)",
       [](PipelineOptions& o) -> Decimation& { return o.decimation; }, decimation_of));
   t.push_back(auto_option<int>(
-      "decimate-batch", 1, 1000000, {kBudget, Stage::Decimate, with_budget},
+      "decimate-batch", 1, kMaxDecimateBatch, {kBudget, Stage::Decimate, with_budget},
       "edge collapses per step of the decimation to the budget (1: one at a time; auto: about "
-      "20 steps); the cage is the same whatever it is",
+      "20 steps in the viewer and with generate --verbose, else all at once); the cage is the "
+      "same whatever it is",
       [](PipelineOptions& o) -> std::optional<int>& { return o.decimate_batch; },
       [](const PipelineOptions& o) {
         return decimate_batch(o, std::max(0, (shell_net_faces(o) - o.faces) / 2));

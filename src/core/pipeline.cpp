@@ -26,7 +26,8 @@ constexpr const char* kStageNames[kStageCount] = {"model", "bv",     "tree",    
                                                   "shell", "net",    "contract", "decimate",
                                                   "flip",  "settle", "cage"};
 
-// The decimate stage takes about this many steps when decimate_batch is unset.
+// The decimate stage takes about this many steps when decimate_batch is unset and the run is
+// watched.
 constexpr int kDecimateSteps = 20;
 
 std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
@@ -207,6 +208,7 @@ ModelDecimateOptions model_decimate_options(const PipelineOptions& options) {
 
 int decimate_batch(const PipelineOptions& options, int collapses) {
   if (options.decimate_batch && *options.decimate_batch > 0) return *options.decimate_batch;
+  if (!options.watched) return kMaxDecimateBatch;
   return std::max(1, (collapses + kDecimateSteps - 1) / kDecimateSteps);
 }
 

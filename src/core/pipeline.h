@@ -82,10 +82,14 @@ struct PipelineOptions {
   // Unset attraction and max_iter are chosen by the net (contraction_options()).
   ContractOptions contract;
   Decimation decimation = Decimation::Auto;
-  std::optional<int> decimate_batch;  // collapses per step (unset: about 20 steps)
+  std::optional<int> decimate_batch;  // collapses per step (unset: see `watched`)
   int settle_iterations = 6;          // most iterations of the settle (0: none)
   bool validate = true;               // the cage stage runs every check of check.h
   bool measure = false;               // and measures the cage's distances to the model
+  // Someone follows the run step by step (a viewer, a log of every step). With decimate_batch
+  // unset the decimation to the budget then takes about 20 steps, else one: the same cage,
+  // without the snapshots in between and the two halves' meetings at each of them.
+  bool watched = true;
 };
 
 /// The attraction an unset ContractOptions::attraction means. The hull's net starts far out,
@@ -157,7 +161,11 @@ DecimateOptions budget_decimate_options(const PipelineOptions& options, const Me
 ModelDecimateOptions model_decimate_options(const PipelineOptions& options);
 /// Whether the model-aware decimation starts from the shell itself (no net, no contraction).
 bool decimates_the_shell(const PipelineOptions& options);
-/// The collapses per decimate step: decimate_batch, or for `collapses` in all about 20 steps.
+/// The most collapses a decimate step makes (decimate_batch's range).
+constexpr int kMaxDecimateBatch = 1000000;
+
+/// The collapses per decimate step: decimate_batch, or for `collapses` in all about 20 steps
+/// (PipelineOptions::watched), or all of them at once.
 int decimate_batch(const PipelineOptions& options, int collapses);
 
 /// How many of the decimation's next collapses a state keeps (PipelineState::next_collapses).

@@ -64,6 +64,7 @@ std::vector<int> face_budgets(const py::handle& faces) {
 // face budgets is left to the caller (face_budgets()).
 PipelineOptions pipeline_options(const py::handle& faces, const py::kwargs& kwargs) {
   PipelineOptions options;
+  options.watched = false;  // as the command line's generate: nobody sees the steps
   std::map<std::string, std::string> given;  // option -> the keyword that set it
   auto set = [&](const std::string& keyword, const py::handle& value) {
     std::string name = keyword;

@@ -417,6 +417,21 @@ TEST(Pipeline, DecimationStepsByBatchesToTheSameCage) {
   EXPECT_EQ(single_steps, collapses);
   EXPECT_EQ(one_at_a_time.state().cage->V, automatic.state().cage->V);
   EXPECT_EQ(one_at_a_time.state().cage->F, automatic.state().cage->F);
+
+  // A run nobody watches decimates in one step, to the same cage.
+  o.decimate_batch.reset();
+  o.watched = false;
+  Pipeline unwatched(cow, o);
+  unwatched.run();
+  int unwatched_steps = 0;
+  for (size_t i = 1; i < unwatched.history_size(); ++i) {
+    if (unwatched.report(i).stage != Stage::Decimate) continue;
+    ++unwatched_steps;
+    EXPECT_EQ(unwatched.report(i).collapses, collapses);
+  }
+  EXPECT_EQ(unwatched_steps, 1);
+  EXPECT_EQ(unwatched.state().cage->V, automatic.state().cage->V);
+  EXPECT_EQ(unwatched.state().cage->F, automatic.state().cage->F);
 }
 
 // Going back into the decimation and forward again replays its states; changing an option of a
