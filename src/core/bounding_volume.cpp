@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <queue>
 
 namespace autocage {
 
@@ -32,6 +33,46 @@ Box Box::inflated(double margin) const {
   Box b = *this;
   b.half = (half.array() + margin).cwiseMax(0.0);
   return b;
+}
+
+Mesh box_mesh(const Box& box, int faces) {
+  Mesh m;
+  const std::array<Vec3, 8> c = box.corners();
+  m.V.assign(c.begin(), c.end());
+  // Side k = 0, 1, 2 at sign s: the corners whose bit k is s, in a cycle over the other two bits;
+  // each triangle turned to face away from the centre.
+  auto add = [&](int a, int b, int d) {
+    const Vec3 n = (m.V[b] - m.V[a]).cross(m.V[d] - m.V[a]);
+    const Vec3 out = (m.V[a] + m.V[b] + m.V[d]) / 3 - box.center;
+    m.F.push_back(n.dot(out) >= 0 ? Tri{a, b, d} : Tri{a, d, b});
+  };
+  for (int k = 0; k < 3; ++k) {
+    const int p = 1 << ((k + 1) % 3), q = 1 << ((k + 2) % 3);
+    for (int s : {0, 1 << k}) {
+      add(s, s | p, s | p | q);
+      add(s, s | p | q, s | q);
+    }
+  }
+  auto area = [&](int f) {
+    const Tri& t = m.F[f];
+    return (m.V[t[1]] - m.V[t[0]]).cross(m.V[t[2]] - m.V[t[0]]).squaredNorm();
+  };
+  std::priority_queue<std::pair<double, int>> largest;
+  for (int f = 0; f < static_cast<int>(m.F.size()); ++f) largest.push({area(f), f});
+  while (static_cast<int>(m.F.size()) + 2 <= faces) {
+    const int f = largest.top().second;
+    largest.pop();
+    const Tri t = m.F[f];
+    const int g = static_cast<int>(m.V.size());
+    m.V.push_back((m.V[t[0]] + m.V[t[1]] + m.V[t[2]]) / 3);
+    m.F[f] = {t[0], t[1], g};
+    m.F.push_back({t[1], t[2], g});
+    m.F.push_back({t[2], t[0], g});
+    for (int n : {f, static_cast<int>(m.F.size()) - 2, static_cast<int>(m.F.size()) - 1}) {
+      largest.push({area(n), n});
+    }
+  }
+  return m;
 }
 
 namespace {

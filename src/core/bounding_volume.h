@@ -35,4 +35,12 @@ struct BvOptions {
 /// box with zero extent along the missing directions.
 Box fit_box(const std::vector<Vec3>& points, const std::vector<int>& subset, BvType type);
 
+/// The smallest even face count box_mesh() makes.
+constexpr int kBoxFaces = 12;
+
+/// The box's surface as a closed, outward mesh of `faces` triangles (even, at least kBoxFaces):
+/// two triangles a side, then the largest triangle split at its centroid (two faces more) until
+/// there are `faces`. The surface stays the box's.
+Mesh box_mesh(const Box& box, int faces);
+
 }  // namespace autocage

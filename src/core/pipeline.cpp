@@ -538,6 +538,7 @@ void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
     const Mesh& from = s.stage == Stage::Shell ? *s.shell : *s.cage;
     s.decimate_from = static_cast<int>(from.F.size());
     s.model_decimated = false;
+    s.box_cage = false;
     work_.decimation.reset();
     work_.model_decimation.reset();
     work_.hull_decimate_stats = DecimateStats{};
@@ -581,6 +582,12 @@ void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
                                 m.refused_clearance + m.refused_swept;
   }
   if (!work_.decimating() && static_cast<int>(s.cage->F.size()) > options_.faces) hand_over(s);
+  if (s.box_cage) {
+    report.summary = format("decimate: no collapse left above the budget; the bounding box, %zu "
+                            "faces",
+                            s.cage->F.size());
+    return;
+  }
   s.next_collapses = std::make_shared<const std::vector<QueuedCollapse>>(
       work_.decimation ? work_.decimation->next_collapses(kShownCollapses)
                        : work_.model_decimation->next_collapses(kShownCollapses));
@@ -601,13 +608,29 @@ void Pipeline::hand_over(PipelineState& s) {
     case DecimationPhase::ModelFromCage:
       // From a coarse cage it too can stop above the budget (every star too small to lose an
       // edge); the shell, finer, still has room to collapse: the decimation starts again from it.
-      if (!s.shell) break;
-      s.decimate_from = static_cast<int>(s.shell->F.size());
-      work_.hull_decimate_stats = DecimateStats{};
-      start_model_decimation(s, *s.shell, DecimationPhase::ModelFromShell);
+      if (s.shell) {
+        s.decimate_from = static_cast<int>(s.shell->F.size());
+        work_.hull_decimate_stats = DecimateStats{};
+        start_model_decimation(s, *s.shell, DecimationPhase::ModelFromShell);
+        break;
+      }
+      [[fallthrough]];
+    case DecimationPhase::ModelFromShell: {
+      // A budget of a few dozen faces around parts that overlap or interlock can leave no
+      // collapse at all: the model's box, as the hull grows it, has the faces asked for and
+      // keeps the model inside, the clearance away. Below kBoxFaces the cage stays above.
+      const int faces = options_.faces - options_.faces % 2;
+      if (faces < kBoxFaces) break;
+      work_.decimation.reset();
+      work_.model_decimation.reset();
+      work_.phase = DecimationPhase::Box;
+      s.cage = std::make_shared<const Mesh>(
+          box_mesh(s.bv.inflated(2 * clearance_of(options_) * diagonal_), faces));
+      s.box_cage = true;
       break;
-    case DecimationPhase::ModelFromShell:
-      break;  // the last resort: the cage stays above the budget
+    }
+    case DecimationPhase::Box:
+      break;
   }
 }
 

@@ -192,6 +192,9 @@ struct PipelineState {
   // The model-aware decimation made the collapses, or those after the progressive hull's where
   // that one stopped above the budget.
   bool model_decimated = false;
+  // Every decimation stopped above the budget: the cage is the model's box (grown like the hull)
+  // split to the budget's faces, for the settle to bring in.
+  bool box_cage = false;
   int decimate_from = 0;                    // faces before the decimation
   // Stage::Decimate: the next collapses the decimation will try (either decimation's
   // next_collapses, at most kShownCollapses), for a viewer to show.
@@ -291,8 +294,9 @@ class Pipeline {
     std::unique_ptr<CageDecimation> decimation;
     std::unique_ptr<ModelDecimation> model_decimation;
     DecimateStats hull_decimate_stats;  // the progressive hull's, when the model-aware one goes on
-    // Which decimation runs. One that stops above the budget hands over to the next of these.
-    enum class Phase { Hull, ModelFromCage, ModelFromShell } phase = Phase::Hull;
+    // Which decimation runs. One that stops above the budget hands over to the next of these;
+    // the last is the model's bounding box split to the budget.
+    enum class Phase { Hull, ModelFromCage, ModelFromShell, Box } phase = Phase::Hull;
     bool decimating() const {
       return (decimation && !decimation->done()) || (model_decimation && !model_decimation->done());
     }

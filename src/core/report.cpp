@@ -56,6 +56,14 @@ std::string stage_summary(Stage stage, const PipelineState& s, const StepReport&
   if (stage == Stage::Settle && s.settle.iteration > 0) {
     return contraction_summary("settle", s.settle);
   }
+  if (stage == Stage::Decimate && s.box_cage) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "decimate: %d -> %zu faces, the bounding box (no collapse was left above the "
+                  "budget)",
+                  s.decimate_from, s.cage->F.size());
+    return buf;
+  }
   if (stage == Stage::Decimate && s.decimate_stats.collapses > 0) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "decimate: %d -> %zu faces, %d collapses (%d refused)",
@@ -110,6 +118,7 @@ void add_details(const Pipeline& pipeline, Stage stage, const PipelineState& s, 
       e["refused_shape"] = s.decimate_stats.refused_shape;
       e["refused_crossing"] = s.decimate_stats.refused_crossing;
       e["added_volume"] = frame.volume_to_model(s.decimate_stats.added_volume);
+      e["bounding_box"] = s.box_cage;
       if (s.model_decimated) {
         const ModelDecimateStats& m = s.model_decimate_stats;
         e["hull_collapses"] = m.hull_collapses;

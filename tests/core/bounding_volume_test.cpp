@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
 #include <random>
 
 #include "test_meshes.h"
@@ -141,6 +142,32 @@ TEST(BoundingVolume, AssetsAreContainedAndObbIsNoLargerThanNeeded) {
     Box obb_r = fit_box(r.V, {}, BvType::Obb);
     expect_contains_all(obb_r, r.V);
     EXPECT_NEAR(obb_r.volume(), obb.volume(), 1e-6 * obb.volume());
+  }
+}
+
+// The box's surface at any even face count from 12: closed and outward (every directed edge once,
+// its reverse once), the box's volume, every vertex on its surface.
+TEST(BoundingVolume, BoxMeshIsTheBoxWithTheFacesAskedFor) {
+  Box box;
+  box.center = Vec3(1, -2, 0.5);
+  box.axes = some_rotation();
+  box.half = Vec3(3, 0.5, 1.5);
+  for (int faces : {12, 14, 20, 101, 300}) {
+    const Mesh m = box_mesh(box, faces);
+    EXPECT_EQ(static_cast<int>(m.F.size()), faces - faces % 2);
+    std::map<std::pair<int, int>, int> directed;
+    for (const Tri& t : m.F) {
+      for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
+    }
+    for (const auto& [edge, count] : directed) {
+      EXPECT_EQ(count, 1);
+      EXPECT_EQ(directed.count({edge.second, edge.first}), 1u);
+    }
+    EXPECT_NEAR(signed_volume(m), box.volume(), 1e-9 * box.volume());
+    for (const Vec3& p : m.V) {
+      const Vec3 local = box.axes.transpose() * (p - box.center);
+      EXPECT_NEAR((local.cwiseAbs().array() / box.half.array()).maxCoeff(), 1.0, 1e-12);
+    }
   }
 }
 

@@ -342,6 +342,40 @@ TEST(Pipeline, TheModelAwareDecimationStartsAgainFromTheShellWhereItStopsToo) {
   EXPECT_EQ(decimated->model_decimate_stats.collapses, decimated->decimate_stats.collapses);
 }
 
+// Where no collapse is left above the budget (triangles of 30 degrees or more are asked for at
+// 12 faces), the cage is the model's bounding box split to the budget, and valid; below 12 faces
+// the cage stays above the budget.
+TEST(Pipeline, WhereNoCollapseIsLeftTheBoundingBoxMeetsTheBudget) {
+  const Mesh cow = read_mesh(AUTOCAGE_ASSETS "/cow.off");
+  for (int budget : {12, 16, 10}) {
+    PipelineOptions o;
+    o.faces = budget;
+    o.min_angle_deg = 30;
+    Pipeline p(cow, o);
+    p.run();
+    ASSERT_TRUE(p.state().check);
+    EXPECT_TRUE(p.state().check->valid()) << p.state().check->reason;
+    const PipelineState* decimated = nullptr;
+    for (size_t i = 0; i < p.history_size(); ++i) {
+      if (p.history(i).stage == Stage::Decimate) decimated = &p.history(i);
+    }
+    ASSERT_NE(decimated, nullptr);
+    if (budget >= kBoxFaces) {
+      EXPECT_TRUE(decimated->box_cage) << budget;
+      EXPECT_EQ(static_cast<int>(p.state().cage->F.size()), budget);
+      const nlohmann::json report = pipeline_report(p);
+      bool reported = false;
+      for (const auto& stage : report["stages"]) {
+        if (stage["name"] == "decimate") reported = stage["bounding_box"].get<bool>();
+      }
+      EXPECT_TRUE(reported);
+    } else {
+      EXPECT_FALSE(decimated->box_cage);
+      EXPECT_GT(static_cast<int>(p.state().cage->F.size()), budget);
+    }
+  }
+}
+
 TEST(Pipeline, TheStagesOfTheRunAreItsPath) {
   const Mesh bunny = read_mesh(AUTOCAGE_ASSETS "/bunny.obj");
   PipelineOptions paper = quick_options();
