@@ -12,6 +12,8 @@
 #include <limits>
 #include <queue>
 
+#include "core/convex_hull.h"
+
 namespace autocage {
 
 std::array<Vec3, 8> Box::corners() const {
@@ -36,23 +38,8 @@ Box Box::inflated(double margin) const {
 }
 
 Mesh box_mesh(const Box& box, int faces) {
-  Mesh m;
   const std::array<Vec3, 8> c = box.corners();
-  m.V.assign(c.begin(), c.end());
-  // Side k = 0, 1, 2 at sign s: the corners whose bit k is s, in a cycle over the other two bits;
-  // each triangle turned to face away from the centre.
-  auto add = [&](int a, int b, int d) {
-    const Vec3 n = (m.V[b] - m.V[a]).cross(m.V[d] - m.V[a]);
-    const Vec3 out = (m.V[a] + m.V[b] + m.V[d]) / 3 - box.center;
-    m.F.push_back(n.dot(out) >= 0 ? Tri{a, b, d} : Tri{a, d, b});
-  };
-  for (int k = 0; k < 3; ++k) {
-    const int p = 1 << ((k + 1) % 3), q = 1 << ((k + 2) % 3);
-    for (int s : {0, 1 << k}) {
-      add(s, s | p, s | p | q);
-      add(s, s | p | q, s | q);
-    }
-  }
+  Mesh m = convex_hull(std::vector<Vec3>(c.begin(), c.end()));  // two triangles a side
   auto area = [&](int f) {
     const Tri& t = m.F[f];
     return (m.V[t[1]] - m.V[t[0]]).cross(m.V[t[2]] - m.V[t[0]]).squaredNorm();

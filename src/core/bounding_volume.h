@@ -38,9 +38,9 @@ Box fit_box(const std::vector<Vec3>& points, const std::vector<int>& subset, BvT
 /// The smallest even face count box_mesh() makes.
 constexpr int kBoxFaces = 12;
 
-/// The box's surface as a closed, outward mesh of `faces` triangles (even, at least kBoxFaces):
-/// two triangles a side, then the largest triangle split at its centroid (two faces more) until
-/// there are `faces`. The surface stays the box's.
+/// The box's surface as a closed, outward mesh of `faces` triangles (even, at least kBoxFaces;
+/// the box not flat): its convex hull, two triangles a side, then the largest triangle split at
+/// its centroid (two faces more) until there are `faces`. The surface stays the box's.
 Mesh box_mesh(const Box& box, int faces);
 
 }  // namespace autocage

@@ -449,7 +449,7 @@ void Pipeline::make_tree(PipelineState& s, StepReport& report) const {
 }
 
 void Pipeline::make_hull(PipelineState& s, StepReport& report) const {
-  s.hull = std::make_shared<const Mesh>(leaf_hull(*s.tree, 2 * clearance_of(options_) * diagonal_));
+  s.hull = std::make_shared<const Mesh>(leaf_hull(*s.tree, hull_growth()));
   s.stage = Stage::Hull;
   report.summary = format("hull: %zu vertices, %zu faces, volume %.4g", s.hull->V.size(),
                           s.hull->F.size(),
@@ -595,6 +595,8 @@ void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
                           s.cage->F.size(), report.collapses, s.decimate_stats.collapses);
 }
 
+double Pipeline::hull_growth() const { return 2 * clearance_of(options_) * diagonal_; }
+
 void Pipeline::hand_over(PipelineState& s) {
   switch (work_.phase) {
     case DecimationPhase::Hull:
@@ -625,7 +627,7 @@ void Pipeline::hand_over(PipelineState& s) {
       work_.model_decimation.reset();
       work_.phase = DecimationPhase::Box;
       s.cage = std::make_shared<const Mesh>(
-          box_mesh(s.bv.inflated(2 * clearance_of(options_) * diagonal_), faces));
+          box_mesh(s.bv.inflated(hull_growth()), faces));
       s.box_cage = true;
       break;
     }

@@ -310,6 +310,9 @@ class Pipeline {
   void make_net(PipelineState& s, StepReport& report);
   void contract_once(PipelineState& s, StepReport& report);
   void decimate_once(PipelineState& s, StepReport& report);
+  // What the hull grows by beyond the leaf boxes (and the box, the decimation's last resort):
+  // twice the clearance, absolute.
+  double hull_growth() const;
   using DecimationPhase = Work::Phase;
   // Where the decimation stopped above the budget, starts the next one (Work::Phase).
   void hand_over(PipelineState& s);
