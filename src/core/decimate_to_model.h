@@ -34,7 +34,7 @@ struct ModelDecimateOptions {
   double max_lift = 4.0;
   // Weight, against the quadric's error, of the fan's bulge across a concavity (see
   // decimate_to_model.cpp), which the quadric does not see.
-  double bulge = 4.0;
+  double bulge = 1.25;
 };
 
 struct ModelDecimateStats {

@@ -1,6 +1,10 @@
 // The offset shell. A cell of a regular grid is solid if it may hold a point within `offset` of
-// the model: its centre is within offset + half its diagonal (one BVH query per cell near a
-// triangle). Empty cells reachable from the grid's border are outside; every other cell is solid,
+// the model. Its centre decides when it is within offset + half the cell's edge (a point of the
+// cell is within offset) or beyond offset + half its diagonal (none is); in between, the cell's
+// eight octants are asked the same, down to kNearDepth halvings, where a cube still in doubt
+// counts as near. The test stays conservative and leaves empty the cells a sphere about the
+// centre would mark but no point of the cell needs, so the shell keeps closer to the model and
+// keeps open gaps and holes about a cell narrower. Empty cells reachable from the grid's border are outside; every other cell is solid,
 // which fills the model's inside and any cavity, and makes an open model or a soup of pieces as
 // good as a closed one. The boundary between solid and outside cells is then made 2-manifold by
 // filling cells: around every grid vertex the solid cells of its 2x2x2 block, and the empty ones,
@@ -29,6 +33,9 @@ namespace autocage {
 namespace {
 
 constexpr uint8_t kEmpty = 0, kSolid = 1, kOutside = 2;
+
+// Halvings of a cell that the near test may make (see the top).
+constexpr int kNearDepth = 2;
 
 // Blocks of 2x2x2 cells around a grid vertex: bit (x | y << 1 | z << 2) is the cell at that
 // offset. Cells sharing a face differ in one bit.
@@ -333,6 +340,22 @@ std::vector<uint8_t> grow_cells(const Grid& g, const std::vector<uint8_t>& cell,
   return out;
 }
 
+// May the cube of centre p and half-edge `half` hold a point within `offset` of the model? The
+// ball of radius `half` about p lies in the cube, and the cube in the ball of radius sqrt(3) half;
+// between them the octants are asked, down to `depth` more halvings.
+bool cube_near(const TriangleBvh& bvh, const Vec3& p, double half, double offset, int depth) {
+  const double beyond = offset + std::sqrt(3.0) * half;
+  if (!bvh.any_within(p, beyond * beyond)) return false;
+  const double within = offset + half;
+  if (depth == 0 || bvh.any_within(p, within * within)) return true;
+  const double q = 0.5 * half;
+  for (int c = 0; c < 8; ++c) {
+    const Vec3 at = p + Vec3(c & 1 ? q : -q, c & 2 ? q : -q, c & 4 ? q : -q);
+    if (cube_near(bvh, at, q, offset, depth - 1)) return true;
+  }
+  return false;
+}
+
 // Pieces of the solid, through faces.
 int count_components(const Grid& g, const std::vector<uint8_t>& cell) {
   const int nx = g.n(0), ny = g.n(1);
@@ -375,8 +398,9 @@ Mesh offset_shell(const TriangleBvh& bvh, double diagonal, const ShellOptions& o
     throw OptionError("shell offset must be in [0, 1] of the diagonal");
   }
   const double h = options.cell * diagonal;
-  // A cell may hold a point within `offset` of the model iff its centre is within r.
-  const double r = options.offset * diagonal + 0.5 * std::sqrt(3.0) * h;
+  const double offset = options.offset * diagonal;
+  // No point of a cell whose centre is further than r from the model is within `offset` of it.
+  const double r = offset + 0.5 * std::sqrt(3.0) * h;
   const int most_pieces = options.max_components.value_or(0);
   if (most_pieces < 0) throw OptionError("shell max_components must be at least 0");
   // Two empty layers beyond the model's reach (a closing grows the grid by its reach).
@@ -427,7 +451,7 @@ Mesh offset_shell(const TriangleBvh& bvh, double diagonal, const ShellOptions& o
   for (long long c = 0; c < count; ++c) {
     const int id = candidates[c];
     const Vec3 p = g.centre(id % nx, (id / nx) % ny, id / (nx * ny));
-    if (bvh.any_within(p, r * r)) cell[id] = kSolid;
+    if (cube_near(bvh, p, 0.5 * h, offset, kNearDepth)) cell[id] = kSolid;
   }
 
   std::vector<uint8_t> near = cell;

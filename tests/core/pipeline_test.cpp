@@ -285,17 +285,17 @@ TEST(Pipeline, AutoDecimationIsTheModelAwareOne) {
   }
 }
 
-// The progressive hull stops at 26 faces on the elephant: there two faces of every star face
-// apart, and no point lies outside all their planes. The model-aware decimation, whose collapses
-// may move inward, takes the cage from there to the budget.
+// The progressive hull stops at 32 faces on the cow: there two faces of every star face apart,
+// and no point lies outside all their planes. The model-aware decimation, whose collapses may
+// move inward, takes the cage from there to the budget.
 TEST(Pipeline, TheModelAwareDecimationGoesOnWhereTheProgressiveHullStops) {
-  const Mesh elephant = read_mesh(AUTOCAGE_ASSETS "/elephant.off");
-  for (int budget : {100, 24}) {
+  const Mesh cow = read_mesh(AUTOCAGE_ASSETS "/cow.off");
+  for (int budget : {100, 30}) {
     PipelineOptions o;
     o.faces = budget;
     o.decimation = Decimation::Hull;
-    o.min_angle_deg = 3;  // where the progressive hull stops at 26 faces
-    Pipeline p(elephant, o);
+    o.min_angle_deg = 3;  // where the progressive hull stops at 32 faces
+    Pipeline p(cow, o);
     p.run();
     ASSERT_TRUE(p.state().check);
     EXPECT_TRUE(p.state().check->valid()) << p.state().check->reason;
@@ -306,7 +306,7 @@ TEST(Pipeline, TheModelAwareDecimationGoesOnWhereTheProgressiveHullStops) {
     }
     ASSERT_NE(decimated, nullptr);
     // Only where the progressive hull stopped; every collapse counted, of both.
-    EXPECT_EQ(decimated->model_decimated, budget < 26) << budget;
+    EXPECT_EQ(decimated->model_decimated, budget < 32) << budget;
     EXPECT_EQ(decimated->decimate_stats.collapses, (decimated->decimate_from - budget) / 2);
     if (decimated->model_decimated) {
       EXPECT_GT(decimated->model_decimate_stats.collapses, 0);
@@ -316,19 +316,19 @@ TEST(Pipeline, TheModelAwareDecimationGoesOnWhereTheProgressiveHullStops) {
 }
 
 TEST(Pipeline, TheModelAwareDecimationStartsAgainFromTheShellWhereItStopsToo) {
-  // At 20 faces and 3 degrees the elephant's progressive hull stops at 26, and the model-aware
-  // decimation from that cage at 22: every star of it too coarse to lose an edge. From the shell
-  // it reaches 20.
-  const Mesh elephant = read_mesh(AUTOCAGE_ASSETS "/elephant.off");
+  // At 16 faces and 3 degrees the progressive hull of the elephant split 1:4 stops above the
+  // budget, and the model-aware decimation from that cage does too: every star of it too coarse
+  // to lose an edge. From the shell it reaches 16.
+  const Mesh elephant = subdivide_midpoint(read_mesh(AUTOCAGE_ASSETS "/elephant.off"));
   PipelineOptions o;
-  o.faces = 20;
+  o.faces = 16;
   o.decimation = Decimation::Hull;
   o.min_angle_deg = 3;
   Pipeline p(elephant, o);
   p.run();
   ASSERT_TRUE(p.state().check);
   EXPECT_TRUE(p.state().check->valid()) << p.state().check->reason;
-  EXPECT_EQ(p.state().cage->F.size(), 20u);
+  EXPECT_EQ(p.state().cage->F.size(), 16u);
   const PipelineState* decimated = nullptr;
   for (size_t i = 0; i < p.history_size(); ++i) {
     if (p.history(i).stage == Stage::Decimate) decimated = &p.history(i);
@@ -338,7 +338,7 @@ TEST(Pipeline, TheModelAwareDecimationStartsAgainFromTheShellWhereItStopsToo) {
   // The stage's figures are those of the decimation that made the cage, from the shell.
   EXPECT_TRUE(decimated->model_decimated);
   EXPECT_EQ(decimated->decimate_from, static_cast<int>(decimated->shell->F.size()));
-  EXPECT_EQ(decimated->decimate_stats.collapses, (decimated->decimate_from - 20) / 2);
+  EXPECT_EQ(decimated->decimate_stats.collapses, (decimated->decimate_from - 16) / 2);
   EXPECT_EQ(decimated->model_decimate_stats.collapses, decimated->decimate_stats.collapses);
 }
 

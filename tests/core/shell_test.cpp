@@ -78,6 +78,20 @@ TEST(Shell, WrapsOverlappingAndSeparatePieces) {
   expect_valid_shell(soup, {1.0 / 64, 0.01});
 }
 
+// Two boxes 0.2 apart, the offset 0.026 and the cell 0.065: a column of cells between them lies
+// more than the offset from both, though the cells' centres are nearer to them than the offset
+// plus half a cell's diagonal (0.083), so a test of the centres alone would join the boxes.
+TEST(Shell, KeepsOpenAGapWhereNoPointOfACellIsWithinTheOffset) {
+  Mesh two = test::make_box(Vec3::Zero(), Vec3::Ones());
+  const Mesh second = test::make_box(Vec3(1.2, 0, 0), Vec3(2.2, 1, 1));
+  const int base = static_cast<int>(two.V.size());
+  two.V.insert(two.V.end(), second.V.begin(), second.V.end());
+  for (Tri t : second.F) two.F.push_back({t[0] + base, t[1] + base, t[2] + base});
+  ShellStats stats;
+  expect_valid_shell(two, {1.0 / 40, 0.01}, &stats);
+  EXPECT_EQ(stats.components, 2);
+}
+
 TEST(Shell, ScatteredSpecksNeedFillingToStayManifold) {
   // Tiny triangles at random: the near cells touch along edges and at corners only, which a
   // plain voxel boundary turns into non-manifold edges and vertices.
