@@ -1,17 +1,17 @@
-// The offset shell. A cell of a regular grid is solid if it may hold a point within `offset` of
-// the model. Its centre decides when it is within offset + half the cell's edge (a point of the
-// cell is within offset) or beyond offset + half its diagonal (none is); in between, the cell's
-// eight octants are asked the same, down to kNearDepth halvings, where a cube still in doubt
-// counts as near. The test stays conservative and leaves empty the cells a sphere about the
-// centre would mark but no point of the cell needs, so the shell keeps closer to the model and
-// keeps open gaps and holes about a cell narrower. Empty cells reachable from the grid's border are outside; every other cell is solid,
-// which fills the model's inside and any cavity, and makes an open model or a soup of pieces as
-// good as a closed one. The boundary between solid and outside cells is then made 2-manifold by
-// filling cells: around every grid vertex the solid cells of its 2x2x2 block, and the empty ones,
-// must each be connected through faces (otherwise two solids touch along an edge or at a point
-// only, and the boundary pinches). Filling only adds solid, so the boundary keeps to empty cells,
-// which are all at least `offset` from the model. The boundary's grid faces, two triangles each,
-// are the shell.
+// The offset shell. A cell of a regular grid is solid if it may hold a point within `offset` of the
+// model. Its centre decides when it is within offset + half the cell's edge (a point of the cell is
+// within offset) or beyond offset + half its diagonal (none is); in between, the cell's eight
+// octants are asked the same, down to kNearDepth halvings, where a cube still in doubt counts as
+// near. The test stays conservative and leaves empty the cells a sphere about the centre would mark
+// but no point of the cell needs, so the shell keeps closer to the model and keeps open gaps and
+// holes narrower by a part of a cell. Empty cells reachable from the grid's border are outside;
+// every other cell is solid, which fills the model's inside and any cavity, and makes an open model
+// or a soup of pieces as good as a closed one. The boundary between solid and outside cells is then
+// made 2-manifold by filling cells: around every grid vertex the solid cells of its 2x2x2 block,
+// and the empty ones, must each be connected through faces (otherwise two solids touch along an
+// edge or at a point only, and the boundary pinches). Filling only adds solid, so the boundary
+// keeps to empty cells, which are all at least `offset` from the model. The boundary's grid faces,
+// two triangles each, are the shell.
 //
 // Many separate pieces (ShellOptions::max_components): the solid is closed morphologically before
 // the flood, with a cube of 2k+1 cells. The near cells are grown by k, the cells outside that
