@@ -581,11 +581,18 @@ void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
     s.decimate_stats.refused += m.refused_link + m.refused_shape + m.refused_crossing +
                                 m.refused_clearance + m.refused_swept;
   }
-  if (!work_.decimating() && static_cast<int>(s.cage->F.size()) > options_.faces) hand_over(s);
+  const char* why_box = "no collapse left above the budget";
+  if (!work_.decimating()) {
+    if (static_cast<int>(s.cage->F.size()) > options_.faces) {
+      hand_over(s);
+    } else if (box_is_tighter(s)) {
+      why_box = "tighter than the decimated cage";
+      take_box(s);
+    }
+  }
   if (s.box_cage) {
-    report.summary = format("decimate: no collapse left above the budget; the bounding box, %zu "
-                            "faces",
-                            s.cage->F.size());
+    report.summary =
+        format("decimate: the bounding box, %zu faces (%s)", s.cage->F.size(), why_box);
     return;
   }
   s.next_collapses = std::make_shared<const std::vector<QueuedCollapse>>(
@@ -621,19 +628,33 @@ void Pipeline::hand_over(PipelineState& s) {
       // A budget of a few dozen faces around parts that overlap or interlock can leave no
       // collapse at all: the model's box, as the hull grows it, has the faces asked for and
       // keeps the model inside, the clearance away. Below kBoxFaces the cage stays above.
-      const int faces = options_.faces - options_.faces % 2;
-      if (faces < kBoxFaces) break;
-      work_.decimation.reset();
-      work_.model_decimation.reset();
-      work_.phase = DecimationPhase::Box;
-      s.cage = std::make_shared<const Mesh>(
-          box_mesh(s.bv.inflated(hull_growth()), faces));
-      s.box_cage = true;
+      if (options_.faces - options_.faces % 2 >= kBoxFaces) take_box(s);
       break;
     }
     case DecimationPhase::Box:
       break;
   }
+}
+
+void Pipeline::take_box(PipelineState& s) {
+  work_.decimation.reset();
+  work_.model_decimation.reset();
+  work_.phase = DecimationPhase::Box;
+  s.cage = std::make_shared<const Mesh>(
+      box_mesh(s.bv.inflated(hull_growth()), options_.faces - options_.faces % 2));
+  s.box_cage = true;
+}
+
+bool Pipeline::box_is_tighter(const PipelineState& s) const {
+  if (s.box_cage || options_.faces - options_.faces % 2 < kBoxFaces) return false;
+  const Box box = s.bv.inflated(hull_growth());
+  if (!(box.volume() < signed_volume(*s.cage))) return false;
+  auto farthest = [&](const auto& points) {
+    double most = 0;
+    for (const Vec3& p : points) most = std::max(most, bvh_->closest_point(p).distance_sq);
+    return most;
+  };
+  return farthest(box.corners()) <= farthest(s.cage->V);
 }
 
 void Pipeline::start_model_decimation(PipelineState& s, const Mesh& from, DecimationPhase phase) {

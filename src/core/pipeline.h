@@ -192,8 +192,9 @@ struct PipelineState {
   // The model-aware decimation made the collapses, or those after the progressive hull's where
   // that one stopped above the budget.
   bool model_decimated = false;
-  // Every decimation stopped above the budget: the cage is the model's box (grown like the hull)
-  // split to the budget's faces, for the settle to bring in.
+  // The cage is the model's box (grown like the hull) split to the budget's faces, for the settle
+  // to bring in: every decimation stopped above the budget, or the decimated cage took more volume
+  // than the box (a budget of a dozen faces around a spread-out model).
   bool box_cage = false;
   int decimate_from = 0;                    // faces before the decimation
   // Stage::Decimate: the next collapses the decimation will try (either decimation's
@@ -316,6 +317,11 @@ class Pipeline {
   using DecimationPhase = Work::Phase;
   // Where the decimation stopped above the budget, starts the next one (Work::Phase).
   void hand_over(PipelineState& s);
+  // The model's box, as the hull grows it, split to the budget becomes the cage (Phase::Box).
+  void take_box(PipelineState& s);
+  // Is that box tighter than the cage the decimation reached the budget with: less volume, and
+  // its corners no further from the model than the cage's farthest vertex?
+  bool box_is_tighter(const PipelineState& s) const;
   void start_model_decimation(PipelineState& s, const Mesh& from, DecimationPhase phase);
   void flip(PipelineState& s, StepReport& report) const;
   void settle_once(PipelineState& s, StepReport& report);

@@ -59,8 +59,7 @@ std::string stage_summary(Stage stage, const PipelineState& s, const StepReport&
   if (stage == Stage::Decimate && s.box_cage) {
     char buf[160];
     std::snprintf(buf, sizeof buf,
-                  "decimate: %d -> %zu faces, the bounding box (no collapse was left above the "
-                  "budget)",
+                  "decimate: %d -> %zu faces, the bounding box split to the budget",
                   s.decimate_from, s.cage->F.size());
     return buf;
   }

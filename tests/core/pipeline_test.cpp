@@ -376,6 +376,34 @@ TEST(Pipeline, WhereNoCollapseIsLeftTheBoundingBoxMeetsTheBudget) {
   }
 }
 
+// At a dozen faces the cow's decimated cage takes more volume than the cow's box grown as the hull
+// is (1.33 times), and reaches as far from the cow as the box's corners: the cage is that box,
+// split to the budget and settled. At 30 faces the decimated cage takes less, and stays.
+TEST(Pipeline, NoCageIsLooserThanTheModelsBox) {
+  const Mesh cow = read_mesh(AUTOCAGE_ASSETS "/cow.off");
+  for (int budget : {12, 30}) {
+    PipelineOptions o;
+    o.faces = budget;
+    Pipeline p(cow, o);
+    p.run();
+    ASSERT_TRUE(p.state().check);
+    EXPECT_TRUE(p.state().check->valid()) << p.state().check->reason;
+    EXPECT_EQ(static_cast<int>(p.state().cage->F.size()), budget);
+    const PipelineState *decimated = nullptr, *settled = nullptr;
+    for (size_t i = 0; i < p.history_size(); ++i) {
+      if (p.history(i).stage == Stage::Decimate) decimated = &p.history(i);
+      if (p.history(i).stage == Stage::Settle) settled = &p.history(i);
+    }
+    ASSERT_NE(decimated, nullptr);
+    ASSERT_NE(settled, nullptr);
+    EXPECT_EQ(decimated->box_cage, budget == 12) << budget;
+    const double box = decimated->bv.inflated(2 * clearance_of(o) * p.diagonal()).volume();
+    EXPECT_LT(signed_volume(*decimated->cage), box * (1 + 1e-9)) << budget;
+    // The flips and the settle only bring the cage in from there.
+    EXPECT_LT(signed_volume(*settled->cage), box) << budget;
+  }
+}
+
 TEST(Pipeline, TheStagesOfTheRunAreItsPath) {
   const Mesh bunny = read_mesh(AUTOCAGE_ASSETS "/bunny.obj");
   PipelineOptions paper = quick_options();
