@@ -193,8 +193,8 @@ struct PipelineState {
   // that one stopped above the budget.
   bool model_decimated = false;
   // The cage is the model's box (grown like the hull) split to the budget's faces, for the settle
-  // to bring in: every decimation stopped above the budget, or the decimated cage took more volume
-  // than the box (a budget of a dozen faces around a spread-out model).
+  // to bring in: every decimation stopped above the budget, or the box is tighter than the
+  // decimated cage (a budget of a dozen faces around a spread-out model; Pipeline::box_is_tighter).
   bool box_cage = false;
   int decimate_from = 0;                    // faces before the decimation
   // Stage::Decimate: the next collapses the decimation will try (either decimation's
