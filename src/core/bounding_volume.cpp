@@ -40,12 +40,8 @@ Box Box::inflated(double margin) const {
 Mesh box_mesh(const Box& box, int faces) {
   const std::array<Vec3, 8> c = box.corners();
   Mesh m = convex_hull(std::vector<Vec3>(c.begin(), c.end()));  // two triangles a side
-  auto area = [&](int f) {
-    const Tri& t = m.F[f];
-    return (m.V[t[1]] - m.V[t[0]]).cross(m.V[t[2]] - m.V[t[0]]).squaredNorm();
-  };
   std::priority_queue<std::pair<double, int>> largest;
-  for (int f = 0; f < static_cast<int>(m.F.size()); ++f) largest.push({area(f), f});
+  for (int f = 0; f < static_cast<int>(m.F.size()); ++f) largest.push({face_area(m, f), f});
   while (static_cast<int>(m.F.size()) + 2 <= faces) {
     const int f = largest.top().second;
     largest.pop();
@@ -56,7 +52,7 @@ Mesh box_mesh(const Box& box, int faces) {
     m.F.push_back({t[1], t[2], g});
     m.F.push_back({t[2], t[0], g});
     for (int n : {f, static_cast<int>(m.F.size()) - 2, static_cast<int>(m.F.size()) - 1}) {
-      largest.push({area(n), n});
+      largest.push({face_area(m, n), n});
     }
   }
   return m;

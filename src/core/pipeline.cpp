@@ -628,7 +628,7 @@ void Pipeline::hand_over(PipelineState& s) {
       // A budget of a few dozen faces around parts that overlap or interlock can leave no
       // collapse at all: the model's box, as the hull grows it, has the faces asked for and
       // keeps the model inside, the clearance away. Below kBoxFaces the cage stays above.
-      if (options_.faces - options_.faces % 2 >= kBoxFaces) take_box(s);
+      if (box_faces() > 0) take_box(s);
       break;
     }
     case DecimationPhase::Box:
@@ -636,18 +636,24 @@ void Pipeline::hand_over(PipelineState& s) {
   }
 }
 
+int Pipeline::box_faces() const {
+  const int faces = options_.faces - options_.faces % 2;
+  return faces >= kBoxFaces ? faces : 0;
+}
+
+Box Pipeline::grown_box(const PipelineState& s) const { return s.bv.inflated(hull_growth()); }
+
 void Pipeline::take_box(PipelineState& s) {
   work_.decimation.reset();
   work_.model_decimation.reset();
   work_.phase = DecimationPhase::Box;
-  s.cage = std::make_shared<const Mesh>(
-      box_mesh(s.bv.inflated(hull_growth()), options_.faces - options_.faces % 2));
+  s.cage = std::make_shared<const Mesh>(box_mesh(grown_box(s), box_faces()));
   s.box_cage = true;
 }
 
 bool Pipeline::box_is_tighter(const PipelineState& s) const {
-  if (s.box_cage || options_.faces - options_.faces % 2 < kBoxFaces) return false;
-  const Box box = s.bv.inflated(hull_growth());
+  if (box_faces() == 0) return false;
+  const Box box = grown_box(s);
   if (!(box.volume() < signed_volume(*s.cage))) return false;
   auto farthest = [&](const auto& points) {
     double most = 0;

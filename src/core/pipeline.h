@@ -317,7 +317,11 @@ class Pipeline {
   using DecimationPhase = Work::Phase;
   // Where the decimation stopped above the budget, starts the next one (Work::Phase).
   void hand_over(PipelineState& s);
-  // The model's box, as the hull grows it, split to the budget becomes the cage (Phase::Box).
+  // The box cage's faces: the budget, made even; 0 below kBoxFaces (no box then).
+  int box_faces() const;
+  // The model's box, as the hull grows it.
+  Box grown_box(const PipelineState& s) const;
+  // That box, split to box_faces(), becomes the cage (Phase::Box).
   void take_box(PipelineState& s);
   // Is that box tighter than the cage the decimation reached the budget with: less volume, and
   // its corners no further from the model than the cage's farthest vertex?
