@@ -25,9 +25,12 @@ inline double point_gap_sq(const Vec3& p, const Aabb& b) {
   return gap.squaredNorm();
 }
 
-// Slab test: does the ray origin + t * dir, t >= 0, meet the box? inv = 1 / dir componentwise.
-bool ray_meets_box(const Vec3& origin, const Vec3& inv, const Aabb& box) {
-  double t0 = 0, t1 = std::numeric_limits<double>::infinity();
+// Slab test: does the ray origin + t * dir, 0 <= t <= t_max, meet the box? inv = 1 / dir
+// componentwise. *enter (if given): the least such t in the box.
+bool ray_meets_box(const Vec3& origin, const Vec3& inv, const Aabb& box,
+                   double t_max = std::numeric_limits<double>::infinity(),
+                   double* enter = nullptr) {
+  double t0 = 0, t1 = t_max;
   for (int k = 0; k < 3; ++k) {
     double a = (box.min[k] - origin[k]) * inv[k];
     double b = (box.max[k] - origin[k]) * inv[k];
@@ -41,6 +44,7 @@ bool ray_meets_box(const Vec3& origin, const Vec3& inv, const Aabb& box) {
     t1 = std::min(t1, b);
     if (t0 > t1) return false;
   }
+  if (enter) *enter = t0;
   return true;
 }
 
@@ -687,6 +691,33 @@ bool TriangleBvh::segment_hits(const Vec3& p, const Vec3& q) const {
               [&](int i) {
                 return segment_intersects_triangle(p, q, corner(i, 0), corner(i, 1), corner(i, 2));
               }) >= 0;
+}
+
+TriangleBvh::Hit TriangleBvh::first_hit(const Vec3& p, const Vec3& q) const {
+  const Vec3 dir = q - p;
+  const Vec3 inv = dir.cwiseInverse();
+  // Boxes grown by far more than the rounding of the slab test: no box that the segment touches
+  // is missed (the exact test decides).
+  const Vec3 pad = Vec3::Constant(1e-9 * (coord_scale_ + p.cwiseAbs().sum() + q.cwiseAbs().sum()));
+  auto meets = [&](const Aabb& box, double* enter) {
+    return ray_meets_box(p, inv, Aabb{box.min - pad, box.max + pad}, 1.0, enter);
+  };
+  Hit best;
+  best.t = std::numeric_limits<double>::infinity();
+  walk([&](int node, double& key) { return meets(nodes_[node].box, &key) && key <= best.t; },
+       [&](int i) {
+         double enter = 0;
+         if (!meets(slot_box(i), &enter) || enter > best.t) return false;
+         const Vec3 &a = corner(i, 0), &b = corner(i, 1), &c = corner(i, 2);
+         if (!segment_intersects_triangle(p, q, a, b, c)) return false;
+         const Vec3 n = (b - a).cross(c - a);
+         const double along = n.dot(dir);
+         const double t = along != 0 ? std::clamp(n.dot(a - p) / along, 0.0, 1.0) : 0.0;
+         if (t < best.t || (t == best.t && order_[i] < best.face)) best = {order_[i], t};
+         return false;
+       });
+  if (best.face < 0) best.t = 0;
+  return best;
 }
 
 bool TriangleBvh::corner_in_tetrahedron(const Vec3& a, const Vec3& b, const Vec3& c,

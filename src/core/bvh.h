@@ -59,6 +59,13 @@ class TriangleBvh {
   bool segment_within(const Vec3& p, const Vec3& q, double r) const;
   /// Does segment [p, q] cross any mesh triangle?
   bool segment_hits(const Vec3& p, const Vec3& q) const;
+  struct Hit {
+    int face = -1;  // -1: none
+    double t = 0;   // where: p + t (q - p)
+  };
+  /// The mesh triangle that segment [p, q] meets first from p (segment_intersects_triangle of
+  /// geometry.h), and where. A triangle whose plane holds the segment is met at its t of 0.
+  Hit first_hit(const Vec3& p, const Vec3& q) const;
 
   /// Does a corner of a mesh triangle lie in tetrahedron (a, b, c, d), boundary included
   /// (point_in_tetrahedron of geometry.h, for the corners of the triangles whose boxes meet the

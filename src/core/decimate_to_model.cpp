@@ -16,21 +16,21 @@
 // distance or half way, as far as the cage stays valid (tested as a collapse is): the shell's
 // staircase settles onto the offset surface, and the fans of the first collapses run along it.
 //
-// Cost and placement. Every cage vertex starts with the quadric of the plane tangent to the
-// model's offset surface at the target distance where the line from the vertex to its nearest
-// model point meets it, weighted by the vertex's area, and the planes of the model triangles
-// nearest to it among the vertices, moved out by the target, weighted by their area (the floor
-// of a concavity the cage spans lends its planes to the vertices above it, whose tangent planes
-// face the walls); a collapse adds its ends' quadrics. The new
-// vertex goes to the quadric's minimum (directions the quadric barely constrains keep the edge's
-// midpoint), moved back to within `reach` edge lengths of the midpoint. The cost is the quadric's
-// error there plus what the quadrics cannot see, measured on the fan: its bulge, how much
-// further from the model a face's centroid is than its corners (a face across a concavity).
-// Edges are taken cheapest first, queued at the quadric's error plus the dearer of what the fans
-// last measured at its ends added (a collapse nearby changes a fan little, and most edges queued
-// at the error alone come back dearer once measured): a placement is priced in full before it is
-// tested, and one dearer than the next edge in the queue sends its edge back at that price
-// untested, to be tested when its turn comes.
+// Cost and placement. Every cage vertex starts with the quadric of the plane tangent to the model's
+// offset surface at the target distance where the line from the vertex to its nearest model point
+// meets it, weighted by the vertex's area, and the planes of the model triangles nearest to it
+// among the vertices, moved out by the target, weighted by their area (the floor of a concavity the
+// cage spans lends its planes to the vertices above it, whose tangent planes face the walls; a
+// triangle that the vertex sees from inside the model, on a part hidden within another, lends
+// none); a collapse adds its ends' quadrics. The new vertex goes to the quadric's minimum
+// (directions the quadric barely constrains keep the edge's midpoint), moved back to within `reach`
+// edge lengths of the midpoint. The cost is the quadric's error there plus what the quadrics cannot
+// see, measured on the fan: its bulge, how much further from the model a face's centroid is than
+// its corners (a face across a concavity). Edges are taken cheapest first, queued at the quadric's
+// error plus the dearer of what the fans last measured at its ends added (a collapse nearby changes
+// a fan little, and most edges queued at the error alone come back dearer once measured): a
+// placement is priced in full before it is tested, and one dearer than the next edge in the queue
+// sends its edge back at that price untested, to be tested when its turn comes.
 //
 // Fallbacks. A fan over a convex part comes too near the model where its vertex sits on the
 // target: the placements are then lifted, the quadric's minimum with its planes moved out by a
@@ -170,7 +170,7 @@ struct SidePlane {
 };
 
 // At most about this many model triangles lend their planes to the quadrics (add_model_planes).
-constexpr long kMostModelPlanes = 1 << 16;
+constexpr long kMostModelPlanes = 1 << 14;
 
 // The live vertices of a cage in bins of about its mean edge length, for nearest-vertex
 // searches.
@@ -517,12 +517,13 @@ class Collapser {
   // To each vertex's quadric, the planes of the model triangles nearest to it among the cage's
   // vertices, moved out toward it by the target and weighted by their area: the offset surface
   // below the vertex as QSlim would see it, concavities the cage spans included (their floors
-  // are nearest to the vertices above them, not to the walls the tangent planes face). A model of
-  // many triangles gives an even sample of them, each standing for its share.
+  // are nearest to the vertices above them, not to the walls the tangent planes face), but for
+  // triangles the vertex sees from inside the model (seen_from_inside). A model of many
+  // triangles gives an even sample of them, each standing for its share.
   void add_model_planes() {
     const Mesh& model = model_->mesh();
     const long total = static_cast<long>(model.F.size());
-    const long stride = std::max(1L, total / kMostModelPlanes);
+    const long stride = std::max(1L, (total + kMostModelPlanes - 1) / kMostModelPlanes);
     const long count = (total + stride - 1) / stride;
     const VertexGrid grid(cage_.V, cage_.vf);
     std::vector<int> owner(count, -1);
@@ -539,6 +540,7 @@ class Collapser {
       if (x < 0) continue;
       n /= twice_area;
       if (n.dot(cage_.V[x] - centre) < 0) n = -n;
+      if (seen_from_inside(centre, cage_.V[x])) continue;
       owner[i] = x;
       plane[i] = Quadric::plane(n, n.dot(centre - origin_) + target_,
                                 0.5 * twice_area * static_cast<double>(stride));
@@ -546,6 +548,22 @@ class Collapser {
     for (long i = 0; i < count; ++i) {
       if (owner[i] >= 0) Q_[owner[i]] += plane[i];
     }
+  }
+
+  // Does the way from model point p (just off it) to cage vertex x first cross a model face from
+  // its inside (a face whose outward side faces x)? Then p lies within the model's solid: on a
+  // part hidden inside another, or on the side of a face that looks inward. Such a triangle is
+  // not of the surface the cage wraps, and its plane, lent to x, would pull the cage in toward
+  // it. Only the quadrics depend on the answer (an inconsistently oriented model may get it
+  // wrong), never whether a collapse is allowed.
+  bool seen_from_inside(const Vec3& p, const Vec3& x) const {
+    const Vec3 from = p + 1e-3 * (x - p);  // off p's own triangle, rounding and all
+    const TriangleBvh::Hit hit = model_->first_hit(from, x);
+    if (hit.face < 0) return false;
+    const Mesh& m = model_->mesh();
+    const Tri& t = m.F[hit.face];
+    const Vec3 normal = (m.V[t[1]] - m.V[t[0]]).cross(m.V[t[2]] - m.V[t[0]]);
+    return normal.dot(x - from) > 0;
   }
 
   Quadric sum(int u, int v) const {

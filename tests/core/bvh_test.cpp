@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <array>
+#include <limits>
 #include <random>
 
 #include "core/geometry.h"
@@ -360,6 +362,44 @@ TEST(Bvh, InsideTestsAgree) {
   EXPECT_EQ(bvh.count_ray_hits(Vec3(1.2, 0.2, -0.3), dir) % 2, 0);
   EXPECT_NEAR(bvh.winding_number(Vec3(0.1, 0.2, -0.3)), 1.0, 1e-9);
   EXPECT_NEAR(bvh.winding_number(Vec3(1.2, 0.2, -0.3)), 0.0, 1e-9);
+}
+
+TEST(Bvh, FirstHitMatchesBruteForce) {
+  // Segments from inside, outside and through the cow, some ending on it, some missing it, some
+  // along an axis (zero direction components): the first triangle met, and where, are the brute
+  // force's, ties to the lower face index.
+  const Mesh m = test::read_asset("cow.off");
+  const TriangleBvh bvh(m);
+  const Aabb box = bounding_box(m.V);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  auto point = [&] {
+    const Vec3 r(u(rng), u(rng), u(rng));
+    return Vec3(box.min + (box.extent().array() * (1.4 * r.array() - 0.2)).matrix());
+  };
+  int hits = 0;
+  for (int i = 0; i < 600; ++i) {
+    const Vec3 p = point();
+    Vec3 q = i % 5 == 0 ? m.V[(i * 37) % m.V.size()] : point();
+    if (i % 7 == 0) q = Vec3(q.x(), p.y(), p.z());  // along x
+    TriangleBvh::Hit brute;
+    brute.t = std::numeric_limits<double>::infinity();
+    for (size_t f = 0; f < m.F.size(); ++f) {
+      const Vec3 &a = m.V[m.F[f][0]], &b = m.V[m.F[f][1]], &c = m.V[m.F[f][2]];
+      if (!segment_intersects_triangle(p, q, a, b, c)) continue;
+      const Vec3 n = (b - a).cross(c - a);
+      const double along = n.dot(q - p);
+      const double t = along != 0 ? std::clamp(n.dot(a - p) / along, 0.0, 1.0) : 0.0;
+      if (t < brute.t) brute = {static_cast<int>(f), t};
+    }
+    if (brute.face < 0) brute.t = 0;
+    const TriangleBvh::Hit hit = bvh.first_hit(p, q);
+    EXPECT_EQ(hit.face, brute.face) << i;
+    EXPECT_EQ(hit.t, brute.t) << i;
+    hits += hit.face >= 0;
+  }
+  EXPECT_GT(hits, 100);
+  EXPECT_LT(hits, 500);
 }
 
 }  // namespace

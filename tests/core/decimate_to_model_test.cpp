@@ -136,6 +136,35 @@ TEST(DecimateToModel, ASmallPieceNearTheSurfaceStaysInside) {
   EXPECT_EQ(c.vertices_outside, 0);
 }
 
+TEST(DecimateToModel, APartHiddenInsideDoesNotPullTheCageIn) {
+  // A ball with a smaller one inside it, either way round (a hollow ball, or a part within a
+  // part, as eyes within a head): the inner ball's triangles, nearest among the cage's vertices
+  // to those above them, lend their planes to none, so the cage is about the one ball's (0.97
+  // of its Hausdorff distance, the same volume; the inner planes, half a radius below the
+  // surface, made it 2.2 times as far from the ball and 2 % larger).
+  const Mesh ball = test::make_uv_sphere(Vec3::Zero(), 1.0, 24);
+  Mesh inward = test::make_uv_sphere(Vec3::Zero(), 0.5, 16);
+  for (Tri& t : inward.F) std::swap(t[1], t[2]);
+  auto cage_of = [](const Mesh& model) {
+    PipelineOptions o;
+    o.faces = 300;
+    o.decimation = Decimation::Model;
+    o.measure = true;
+    Pipeline p(model, o);
+    p.run();
+    EXPECT_TRUE(p.done());
+    EXPECT_TRUE(p.state().check->valid()) << p.state().check->reason;
+    EXPECT_EQ(p.state().check->faces, 300);
+    return *p.state().check;
+  };
+  const CageCheck alone = cage_of(ball);
+  for (const Mesh& inner : {inward, test::make_uv_sphere(Vec3::Zero(), 0.5, 16)}) {
+    const CageCheck nested = cage_of(concatenated({ball, inner}));
+    EXPECT_LT(nested.hausdorff_cage_to_model, 1.25 * alone.hausdorff_cage_to_model);
+    EXPECT_LT(nested.cage_volume, 1.01 * alone.cage_volume);
+  }
+}
+
 TEST(DecimateToModel, ManySeparatePiecesStillGetTheBudget) {
   PipelineOptions o;
   o.faces = 300;

@@ -316,19 +316,19 @@ TEST(Pipeline, TheModelAwareDecimationGoesOnWhereTheProgressiveHullStops) {
 }
 
 TEST(Pipeline, TheModelAwareDecimationStartsAgainFromTheShellWhereItStopsToo) {
-  // At 16 faces and 3 degrees the progressive hull of the elephant split 1:4 stops above the
+  // At 20 faces and 10 degrees the progressive hull of the knot split 1:4 stops above the
   // budget, and the model-aware decimation from that cage does too: every star of it too coarse
-  // to lose an edge. From the shell it reaches 16.
-  const Mesh elephant = subdivide_midpoint(read_mesh(AUTOCAGE_ASSETS "/elephant.off"));
+  // to lose an edge. From the shell it reaches 20.
+  const Mesh knot = subdivide_midpoint(read_mesh(AUTOCAGE_ASSETS "/knot.off"));
   PipelineOptions o;
-  o.faces = 16;
+  o.faces = 20;
   o.decimation = Decimation::Hull;
-  o.min_angle_deg = 3;
-  Pipeline p(elephant, o);
+  o.min_angle_deg = 10;
+  Pipeline p(knot, o);
   p.run();
   ASSERT_TRUE(p.state().check);
   EXPECT_TRUE(p.state().check->valid()) << p.state().check->reason;
-  EXPECT_EQ(p.state().cage->F.size(), 16u);
+  EXPECT_EQ(p.state().cage->F.size(), 20u);
   const PipelineState* decimated = nullptr;
   for (size_t i = 0; i < p.history_size(); ++i) {
     if (p.history(i).stage == Stage::Decimate) decimated = &p.history(i);
@@ -338,7 +338,7 @@ TEST(Pipeline, TheModelAwareDecimationStartsAgainFromTheShellWhereItStopsToo) {
   // The stage's figures are those of the decimation that made the cage, from the shell.
   EXPECT_TRUE(decimated->model_decimated);
   EXPECT_EQ(decimated->decimate_from, static_cast<int>(decimated->shell->F.size()));
-  EXPECT_EQ(decimated->decimate_stats.collapses, (decimated->decimate_from - 16) / 2);
+  EXPECT_EQ(decimated->decimate_stats.collapses, (decimated->decimate_from - 20) / 2);
   EXPECT_EQ(decimated->model_decimate_stats.collapses, decimated->decimate_stats.collapses);
 }
 
