@@ -10,9 +10,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <queue>
+#include <tuple>
 
-#include "core/convex_hull.h"
 
 namespace autocage {
 
@@ -37,28 +38,127 @@ Box Box::inflated(double margin) const {
   return b;
 }
 
-Mesh box_mesh(const Box& box, int faces) {
-  const std::array<Vec3, 8> c = box.corners();
-  Mesh m = convex_hull(std::vector<Vec3>(c.begin(), c.end()));  // two triangles a side
-  std::priority_queue<std::pair<double, int>> largest;
-  for (int f = 0; f < static_cast<int>(m.F.size()); ++f) largest.push({face_area(m, f), f});
-  while (static_cast<int>(m.F.size()) + 2 <= faces) {
-    const int f = largest.top().second;
-    largest.pop();
-    const Tri t = m.F[f];
-    const int g = static_cast<int>(m.V.size());
-    m.V.push_back((m.V[t[0]] + m.V[t[1]] + m.V[t[2]]) / 3);
-    m.F[f] = {t[0], t[1], g};
-    m.F.push_back({t[1], t[2], g});
-    m.F.push_back({t[2], t[0], g});
-    for (int n : {f, static_cast<int>(m.F.size()) - 2, static_cast<int>(m.F.size()) - 1}) {
-      largest.push({face_area(m, n), n});
+namespace {
+
+// The box's surface on a lattice of n[a] cells along each axis a: every cell of a side split in
+// two along the same diagonal, outward (the axes right-handed).
+Mesh box_lattice(const Box& box, const std::array<int, 3>& n) {
+  Mesh m;
+  std::map<std::array<int, 3>, int> index;
+  auto vertex = [&](const std::array<int, 3>& k) {
+    const auto [it, added] = index.emplace(k, static_cast<int>(m.V.size()));
+    if (added) {
+      Vec3 local;
+      for (int a = 0; a < 3; ++a) local[a] = box.half[a] * (2.0 * k[a] / n[a] - 1);
+      m.V.push_back(box.center + box.axes * local);
+    }
+    return it->second;
+  };
+  for (int a = 0; a < 3; ++a) {
+    const int b = (a + 1) % 3, c = (a + 2) % 3;  // e_b x e_c = e_a
+    for (int side = 0; side < 2; ++side) {
+      for (int i = 0; i < n[b]; ++i) {
+        for (int j = 0; j < n[c]; ++j) {
+          std::array<int, 3> k00{}, k10{}, k11{}, k01{};
+          for (auto* k : {&k00, &k10, &k11, &k01}) (*k)[a] = side ? n[a] : 0;
+          k00[b] = k01[b] = i;
+          k10[b] = k11[b] = i + 1;
+          k00[c] = k10[c] = j;
+          k01[c] = k11[c] = j + 1;
+          const int v00 = vertex(k00), v10 = vertex(k10), v11 = vertex(k11), v01 = vertex(k01);
+          if (side) {
+            m.F.push_back({v00, v10, v11});
+            m.F.push_back({v00, v11, v01});
+          } else {
+            m.F.push_back({v00, v11, v10});
+            m.F.push_back({v00, v01, v11});
+          }
+        }
+      }
     }
   }
   return m;
 }
 
+// Splits the longest edges of a closed mesh at their midpoints (each split: two faces more)
+// until it has `faces` faces or more.
+void split_longest_edges(Mesh& m, int faces) {
+  std::map<std::pair<int, int>, int> face_of;  // directed edge -> its face
+  for (int f = 0; f < static_cast<int>(m.F.size()); ++f) {
+    for (int k = 0; k < 3; ++k) face_of[{m.F[f][k], m.F[f][(k + 1) % 3]}] = f;
+  }
+  std::priority_queue<std::tuple<double, int, int>> longest;
+  auto push = [&](int a, int b) {
+    if (a > b) std::swap(a, b);
+    longest.push({(m.V[a] - m.V[b]).squaredNorm(), a, b});
+  };
+  for (const auto& [edge, f] : face_of) {
+    if (edge.first < edge.second) push(edge.first, edge.second);
+  }
+  while (static_cast<int>(m.F.size()) + 2 <= faces && !longest.empty()) {
+    const auto [length, a, b] = longest.top();
+    longest.pop();
+    const auto ab = face_of.find({a, b}), ba = face_of.find({b, a});
+    if (ab == face_of.end() || ba == face_of.end()) continue;  // split already
+    const int mid = static_cast<int>(m.V.size());
+    m.V.push_back(0.5 * (m.V[a] + m.V[b]));
+    // Face (a, b, c) becomes (a, mid, c) and (mid, b, c); face (b, a, d) likewise.
+    for (const auto& [from, to, f] : {std::tuple{a, b, ab->second}, std::tuple{b, a, ba->second}}) {
+      const Tri t = m.F[f];
+      int k = 0;
+      while (t[k] != from) ++k;
+      const int apex = t[(k + 2) % 3];
+      const int g = static_cast<int>(m.F.size());
+      m.F[f] = {from, mid, apex};
+      m.F.push_back({mid, to, apex});
+      face_of.erase({from, to});
+      face_of[{from, mid}] = f;
+      face_of[{mid, apex}] = f;
+      face_of[{apex, from}] = f;
+      face_of[{mid, to}] = g;
+      face_of[{to, apex}] = g;
+      face_of[{apex, mid}] = g;
+      push(mid, apex);
+    }
+    push(a, mid);
+    push(mid, b);
+  }
+}
+
+}  // namespace
+
+Mesh box_mesh(const Box& box, int faces) {
+  // The lattice whose cells are nearest to squares among those of at most `faces` faces: cells
+  // of about an edge h, n[a] = round(extent[a] / h) of them (at least one) along each axis; the
+  // smallest h whose lattice has no more than `faces` faces, found by bisection.
+  const Vec3 extent = 2 * box.half;
+  auto lattice = [&](double h) {
+    std::array<int, 3> n;
+    for (int a = 0; a < 3; ++a) {
+      n[a] = static_cast<int>(std::clamp(std::round(extent[a] / h), 1.0, 1e6));
+    }
+    return n;
+  };
+  auto count = [](const std::array<int, 3>& n) {
+    return 4L * (static_cast<long>(n[0]) * n[1] + static_cast<long>(n[1]) * n[2] +
+                 static_cast<long>(n[2]) * n[0]);
+  };
+  double lo = 0, hi = 2 * extent.maxCoeff() + 1e-300;  // hi: one cell along each axis
+  for (int i = 0; i < 100 && lo < hi; ++i) {
+    const double h = 0.5 * (lo + hi);
+    if (h <= lo || h >= hi) break;
+    (count(lattice(h)) <= faces ? hi : lo) = h;
+  }
+  Mesh m = box_lattice(box, lattice(hi));
+  if (signed_volume(m) < 0) {
+    for (Tri& t : m.F) std::swap(t[1], t[2]);  // a left-handed frame
+  }
+  split_longest_edges(m, faces);
+  return m;
+}
+
 namespace {
+
 
 template <typename Visit>
 void for_each_point(const std::vector<Vec3>& points, const std::vector<int>& subset, Visit visit) {

@@ -39,8 +39,10 @@ Box fit_box(const std::vector<Vec3>& points, const std::vector<int>& subset, BvT
 constexpr int kBoxFaces = 12;
 
 /// The box's surface as a closed, outward mesh of `faces` triangles (even, at least kBoxFaces;
-/// the box not flat): its convex hull, two triangles a side, then the largest triangle split at
-/// its centroid (two faces more) until there are `faces`. The surface stays the box's.
+/// the box not flat): a lattice of cells as near to squares as the count allows, two triangles a
+/// cell, then the longest edges split at their midpoints (two faces more each) until there are
+/// `faces`. The surface stays the box's, and its triangles are as thin as its sides make them,
+/// no thinner (a long box's sides are strips one cell high).
 Mesh box_mesh(const Box& box, int faces);
 
 }  // namespace autocage

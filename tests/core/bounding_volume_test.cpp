@@ -1,4 +1,5 @@
 #include "core/bounding_volume.h"
+#include "core/geometry.h"
 
 #include <gtest/gtest.h>
 
@@ -147,6 +148,22 @@ TEST(BoundingVolume, AssetsAreContainedAndObbIsNoLargerThanNeeded) {
 
 // The box's surface at any even face count from 12: closed and outward (every directed edge once,
 // its reverse once), the box's volume, every vertex on its surface.
+TEST(BoundingVolume, ALongBoxsMeshIsNoThinnerThanItsSides) {
+  // A needle's box, 200 times as long as it is thick: its sides are strips one cell high, and
+  // its triangles' smallest angle is a cell's (3.4 degrees at 100 faces, 12 cells along; splits
+  // at the largest triangles' centroids gave 0.02).
+  Box box;
+  box.half = Vec3(1, 0.005, 0.005);
+  for (int faces : {12, 100, 102, 1000}) {
+    const Mesh m = box_mesh(box, faces);
+    EXPECT_EQ(static_cast<int>(m.F.size()), faces) << faces;
+    EXPECT_NEAR(signed_volume(m), box.volume(), 1e-9 * box.volume()) << faces;
+    // A strip of cells one high: (faces - 4) / 8 of them along the length.
+    const double cell = 2.0 / ((faces - 4) / 8);
+    EXPECT_GE(mesh_min_angle(m), (1 - 1e-9) * std::atan(0.01 / cell)) << faces;
+  }
+}
+
 TEST(BoundingVolume, BoxMeshIsTheBoxWithTheFacesAskedFor) {
   Box box;
   box.center = Vec3(1, -2, 0.5);
@@ -164,6 +181,11 @@ TEST(BoundingVolume, BoxMeshIsTheBoxWithTheFacesAskedFor) {
       EXPECT_EQ(directed.count({edge.second, edge.first}), 1u);
     }
     EXPECT_NEAR(signed_volume(m), box.volume(), 1e-9 * box.volume());
+    // From 100 faces on the cells are near squares: right triangles of 36.9 degrees or more
+    // (splits at the largest triangles' centroids gave 1.7 degrees at 100 faces, 0.6 at 300).
+    if (faces >= 100) {
+      EXPECT_GT(mesh_min_angle(m) * 180 / M_PI, 35.0) << faces;
+    }
     for (const Vec3& p : m.V) {
       const Vec3 local = box.axes.transpose() * (p - box.center);
       EXPECT_NEAR((local.cwiseAbs().array() / box.half.array()).maxCoeff(), 1.0, 1e-12);
