@@ -201,9 +201,13 @@ std::vector<Entry> make_table() {
       "where the net comes from: the paper's hull, the model's offset shell, or auto "
       "(hull without a face budget, shell with one)",
       [](PipelineOptions& o) -> NetSource& { return o.source; }, net_source));
-  t.push_back(real_option("shell-cell", 1e-3, 0.25, {kNet, Stage::Shell, from_shell},
-                          "voxel size of the offset shell, relative to the diagonal",
-                          [](PipelineOptions& o) -> double& { return o.shell.cell; }));
+  t.push_back(auto_option<double>(
+      "shell-cell", kFinestShellCell, 0.25, {kNet, Stage::Shell, from_shell},
+      "voxel size of the offset shell, relative to the diagonal (auto: " + num(kShellCell) +
+          " up to " + std::to_string(kShellBudget) +
+          " faces, as 1 / sqrt(faces) above, finer where the shell would have fewer than " +
+          std::to_string(kShellFacesPerFace) + " x the budget's faces)",
+      [](PipelineOptions& o) -> std::optional<double>& { return o.shell.cell; }, shell_cell_of));
   t.push_back(real_option("shell-offset", 0.0, 0.25, {kNet, Stage::Shell, from_shell},
                           "least distance of the shell from the model, relative to the diagonal "
                           "(at least 1.5 x clearance is used)",

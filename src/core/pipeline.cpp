@@ -174,8 +174,17 @@ int shell_net_faces(const PipelineOptions& options) {
   return std::max(1200, 4 * options.faces);
 }
 
+double shell_cell_of(const PipelineOptions& options) {
+  if (options.shell.cell) return *options.shell.cell;
+  const double scale = options.faces > kShellBudget
+                           ? std::sqrt(static_cast<double>(kShellBudget) / options.faces)
+                           : 1.0;
+  return std::max(kFinestShellCell, kShellCell * scale);
+}
+
 ShellOptions shell_options(const PipelineOptions& options) {
   ShellOptions so = options.shell;
+  so.cell = shell_cell_of(options);
   // The shell keeps more than the clearance from the model, so the net starts valid.
   so.offset = std::max(so.offset, 1.5 * clearance_of(options));
   // About two dozen faces per piece at least: pieces beyond that are joined.
@@ -456,10 +465,37 @@ void Pipeline::make_hull(PipelineState& s, StepReport& report) const {
                           preparation_.frame.volume_to_model(signed_volume(*s.hull)));
 }
 
+namespace {
+
+// The shell for these options. A cell the budget chose (unset) is made coarser where the grid
+// would be too fine, then halved while the shell has fewer than kShellFacesPerFace x the budget's
+// faces and the grid allows; a set cell is taken as it is.
+Mesh budget_shell(const TriangleBvh& bvh, double diagonal, const PipelineOptions& options,
+                  ShellStats* stats, ShellCells* cells) {
+  ShellOptions so = shell_options(options);
+  if (options.shell.cell) return offset_shell(bvh, diagonal, so, stats, cells);
+  while (*so.cell < 1 && shell_grid_cells(bvh, diagonal, so) > kMaxShellCells) {
+    so.cell = std::min(1.0, *so.cell * 1.25);
+  }
+  Mesh shell = offset_shell(bvh, diagonal, so, stats, cells);
+  const size_t wanted = static_cast<size_t>(kShellFacesPerFace) * std::max(0, options.faces);
+  while (shell.F.size() < wanted && *so.cell > kFinestShellCell) {
+    ShellOptions finer = so;
+    finer.cell = std::max(kFinestShellCell, 0.5 * *so.cell);
+    if (shell_grid_cells(bvh, diagonal, finer) > kMaxShellCells) break;
+    so = finer;
+    if (cells) *cells = ShellCells{};
+    shell = offset_shell(bvh, diagonal, so, stats, cells);
+  }
+  return shell;
+}
+
+}  // namespace
+
 void Pipeline::make_shell(PipelineState& s, StepReport& report) const {
   auto cells = std::make_shared<ShellCells>();
   s.shell = std::make_shared<const Mesh>(
-      offset_shell(*bvh_, diagonal_, shell_options(options_), &s.shell_stats, cells.get()));
+      budget_shell(*bvh_, diagonal_, options_, &s.shell_stats, cells.get()));
   s.shell_cells = std::move(cells);
   s.stage = Stage::Shell;
   const ShellStats& st = s.shell_stats;
@@ -469,9 +505,9 @@ void Pipeline::make_shell(PipelineState& s, StepReport& report) const {
                     st.genus, st.genus == 1 ? "handle" : "handles");
     if (st.closing > 0) pieces += format(", gaps up to %d cells closed", 2 * st.closing);
   }
-  report.summary =
-      format("shell: %zu vertices, %zu faces, %dx%dx%d cells (%d solid)%s", s.shell->V.size(),
-             s.shell->F.size(), st.nx, st.ny, st.nz, st.solid_cells, pieces.c_str());
+  report.summary = format("shell: %zu vertices, %zu faces, %dx%dx%d cells of %.3g (%d solid)%s",
+                          s.shell->V.size(), s.shell->F.size(), st.nx, st.ny, st.nz, st.cell,
+                          st.solid_cells, pieces.c_str());
 }
 
 Mesh Pipeline::hull_net(PipelineState& s, std::string& summary) const {

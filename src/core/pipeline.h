@@ -126,6 +126,19 @@ double budget_scale(int faces);
 /// The clearance these options mean (the set one, or kClearance / budget_scale(faces)).
 double clearance_of(const PipelineOptions& options);
 
+/// Up to this many faces the shell's cells are kShellCell (shell.h) of the diagonal; a finer
+/// budget's shrink with its edges, as 1 / sqrt(faces), so that the shell has about as many faces
+/// for each face of the budget (at 3000 faces on the bunny, Hausdorff 0.011 against 0.045).
+constexpr int kShellBudget = 1000;
+/// Where the shell that the budget's cell gives has fewer than this many faces for each face of
+/// the budget (parts far apart, each a few cells wide), the cell is halved until it has them, or
+/// the grid would be too fine.
+constexpr int kShellFacesPerFace = 2;
+/// The shell's cell these options mean: the set one, or kShellCell x sqrt(kShellBudget / faces)
+/// above kShellBudget faces (no finer than kFinestShellCell). The pipeline's shell may be coarser
+/// (the grid's limit) or finer (kShellFacesPerFace); its stats say which (ShellStats::cell).
+double shell_cell_of(const PipelineOptions& options);
+
 /// Hull or Shell: what Auto means for these options.
 NetSource net_source(const PipelineOptions& options);
 /// Hull or Model: what Auto means for these options.

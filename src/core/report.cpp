@@ -91,6 +91,7 @@ void add_details(const Pipeline& pipeline, Stage stage, const PipelineState& s, 
       break;
     case Stage::Shell: {
       const ShellStats& st = s.shell_stats;
+      e["cell"] = st.cell;
       e["cells"] = {st.nx, st.ny, st.nz};
       e["solid_cells"] = st.solid_cells;
       e["filled_cells"] = st.filled_cells;

@@ -387,28 +387,46 @@ int count_components(const Grid& g, const std::vector<uint8_t>& cell) {
   return pieces;
 }
 
+// The cell's edge, relative to the diagonal, that the options mean.
+double cell_of(const ShellOptions& options) { return options.cell.value_or(kShellCell); }
+
+// No point of a cell whose centre is further than this from the model is within the offset of it.
+double reach_of(const ShellOptions& options, double diagonal) {
+  const double h = cell_of(options) * diagonal;
+  return options.offset * diagonal + 0.5 * std::sqrt(3.0) * h;
+}
+
+// The grid of the shell: the model's box with two empty layers beyond the reach (a closing
+// grows the grid by its own reach).
+Grid shell_grid(const TriangleBvh& bvh, double diagonal, const ShellOptions& options) {
+  const double h = cell_of(options) * diagonal, r = reach_of(options, diagonal);
+  Aabb box = bvh.bounds();
+  box.min -= Vec3::Constant(r + 2 * h);
+  box.max += Vec3::Constant(r + 2 * h);
+  return Grid(box, h);
+}
+
 }  // namespace
+
+long long shell_grid_cells(const TriangleBvh& bvh, double diagonal, const ShellOptions& options) {
+  return shell_grid(bvh, diagonal, options).cells();
+}
 
 Mesh offset_shell(const TriangleBvh& bvh, double diagonal, const ShellOptions& options,
                   ShellStats* stats, ShellCells* cells) {
-  if (!(options.cell >= 1e-3 && options.cell <= 1)) {
+  if (!(cell_of(options) >= kFinestShellCell && cell_of(options) <= 1)) {
     throw OptionError("shell cell must be in [0.001, 1] of the diagonal");
   }
   if (!(options.offset >= 0 && options.offset <= 1)) {
     throw OptionError("shell offset must be in [0, 1] of the diagonal");
   }
-  const double h = options.cell * diagonal;
+  const double h = cell_of(options) * diagonal;
   const double offset = options.offset * diagonal;
-  // No point of a cell whose centre is further than r from the model is within `offset` of it.
-  const double r = offset + 0.5 * std::sqrt(3.0) * h;
+  const double r = reach_of(options, diagonal);
   const int most_pieces = options.max_components.value_or(0);
   if (most_pieces < 0) throw OptionError("shell max_components must be at least 0");
-  // Two empty layers beyond the model's reach (a closing grows the grid by its reach).
-  Aabb box = bvh.bounds();
-  box.min -= Vec3::Constant(r + 2 * h);
-  box.max += Vec3::Constant(r + 2 * h);
-  Grid g(box, h);
-  if (g.cells() > (16LL << 20)) {
+  Grid g = shell_grid(bvh, diagonal, options);
+  if (g.cells() > kMaxShellCells) {
     throw OptionError("shell grid of " + std::to_string(g.cells()) +
                       " cells is too fine (at most 16M): raise the cell size");
   }
@@ -479,6 +497,7 @@ Mesh offset_shell(const TriangleBvh& bvh, double diagonal, const ShellOptions& o
     closing = closing == 0 ? 1 : 2 * closing;
   }
   if (stats) {
+    stats->cell = cell_of(options);
     stats->nx = g.n(0);
     stats->ny = g.n(1);
     stats->nz = g.n(2);

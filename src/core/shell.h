@@ -14,8 +14,17 @@
 
 namespace autocage {
 
+/// The voxel edge an unset ShellOptions::cell means, and the finest one, relative to the
+/// diagonal.
+constexpr double kShellCell = 1.0 / 40;
+constexpr double kFinestShellCell = 1e-3;
+/// The most cells a shell's grid may have.
+constexpr long long kMaxShellCells = 16LL << 20;
+
 struct ShellOptions {
-  double cell = 1.0 / 40;   // voxel edge, relative to the model's bbox diagonal
+  // Voxel edge, relative to the model's bbox diagonal (unset: kShellCell; in the pipeline, chosen
+  // by the budget).
+  std::optional<double> cell = std::nullopt;
   double offset = 0.00375;  // least distance from the model, relative to the diagonal
   // At most this many pieces plus handles (unset or 0: as many as the model makes): gaps between
   // pieces and holes through them are bridged, the narrowest first, by closing the solid with a
@@ -27,6 +36,7 @@ struct ShellOptions {
 constexpr int kMaxShellClosing = 8;  // cells
 
 struct ShellStats {
+  double cell = 0;             // the voxel edge, relative to the diagonal
   int nx = 0, ny = 0, nz = 0;  // grid size in cells
   int solid_cells = 0;         // cells inside the shell
   int filled_cells = 0;        // of which added to make the boundary manifold
@@ -46,8 +56,10 @@ struct ShellCells {
 };
 
 /// The shell around the model of `bvh` (whose bbox diagonal is `diagonal`), and its cells if
-/// asked. Raises OptionError for options out of range or a grid of more than 16M cells.
+/// asked. Raises OptionError for options out of range or a grid of more than kMaxShellCells.
 Mesh offset_shell(const TriangleBvh& bvh, double diagonal, const ShellOptions& options,
                   ShellStats* stats = nullptr, ShellCells* cells = nullptr);
+/// The cells of the grid offset_shell() would make with these options.
+long long shell_grid_cells(const TriangleBvh& bvh, double diagonal, const ShellOptions& options);
 
 }  // namespace autocage

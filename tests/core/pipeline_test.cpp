@@ -342,6 +342,59 @@ TEST(Pipeline, TheModelAwareDecimationStartsAgainFromTheShellWhereItStopsToo) {
   EXPECT_EQ(decimated->model_decimate_stats.collapses, decimated->decimate_stats.collapses);
 }
 
+TEST(Pipeline, AFinerBudgetGetsAFinerShellAndANearerCage) {
+  // Above 1000 faces the shell's cells shrink with the budget's edges. At 3000 faces the bunny's
+  // cage was no nearer than at 1000 (Hausdorff 0.045 and 0.044: the shell of 1/40 cells, 5116
+  // faces, barely decimated); now 0.011.
+  const Mesh bunny = read_mesh(AUTOCAGE_ASSETS "/bunny.obj");
+  double hausdorff[2] = {0, 0};
+  for (int i = 0; i < 2; ++i) {
+    PipelineOptions o;
+    o.faces = i == 0 ? 1000 : 3000;
+    o.measure = true;
+    Pipeline p(bunny, o);
+    p.run();
+    ASSERT_TRUE(p.state().check);
+    EXPECT_TRUE(p.state().check->valid()) << p.state().check->reason;
+    EXPECT_EQ(p.state().check->faces, o.faces);
+    hausdorff[i] = p.state().check->hausdorff_cage_to_model;
+    const PipelineState* shell = nullptr;
+    for (size_t k = 0; k < p.history_size(); ++k) {
+      if (p.history(k).stage == Stage::Shell) shell = &p.history(k);
+    }
+    ASSERT_NE(shell, nullptr);
+    EXPECT_NEAR(shell->shell_stats.cell, shell_cell_of(o), 1e-12);
+    EXPECT_GE(shell->shell->F.size(), 2u * o.faces);
+  }
+  EXPECT_LT(hausdorff[1], 0.5 * hausdorff[0]);
+}
+
+TEST(Pipeline, PartsFarApartStillGetTheBudget) {
+  // Two balls 150 diameters apart: at 1/40 of the diagonal a cell is almost four balls wide, and
+  // the shell had 96 faces for a budget of 300. Its cell is halved until it has twice the
+  // budget's faces.
+  Mesh model = test::make_uv_sphere(Vec3(-150, 0, 0), 1.0, 12);
+  const Mesh far = test::make_uv_sphere(Vec3(150, 0, 0), 1.0, 12);
+  const int base = static_cast<int>(model.V.size());
+  model.V.insert(model.V.end(), far.V.begin(), far.V.end());
+  for (const Tri& t : far.F) model.F.push_back({t[0] + base, t[1] + base, t[2] + base});
+  PipelineOptions o;
+  o.faces = 300;
+  Pipeline p(model, o);
+  p.run();
+  ASSERT_TRUE(p.state().check);
+  EXPECT_TRUE(p.state().check->valid()) << p.state().check->reason;
+  EXPECT_EQ(p.state().check->faces, 300);
+  const PipelineState* shell = nullptr;
+  for (size_t k = 0; k < p.history_size(); ++k) {
+    if (p.history(k).stage == Stage::Shell) shell = &p.history(k);
+  }
+  ASSERT_NE(shell, nullptr);
+  EXPECT_GE(shell->shell->F.size(), 600u);
+  EXPECT_LT(shell->shell_stats.cell, shell_cell_of(o));
+  EXPECT_EQ(shell->shell_stats.components, 2);
+}
+
 // Where no collapse is left above the budget (triangles of 30 degrees or more are asked for at
 // 12 faces), the cage is the model's bounding box split to the budget, and valid; below 12 faces
 // the cage stays above the budget.

@@ -29,7 +29,7 @@ void expect_valid_shell(const Mesh& model, const ShellOptions& options, ShellSta
   for (const Vec3& v : shell.V) {
     const double d = std::sqrt(bvh.closest_point(v).distance_sq) / diagonal;
     EXPECT_GE(d, 0.999 * options.offset);
-    EXPECT_LE(d, options.offset + 3 * std::sqrt(3.0) * options.cell + 1e-9);
+    EXPECT_LE(d, options.offset + 3 * std::sqrt(3.0) * options.cell.value_or(kShellCell) + 1e-9);
   }
   if (out) *out = stats;
 }
