@@ -14,7 +14,6 @@
 #include <queue>
 #include <tuple>
 
-
 namespace autocage {
 
 std::array<Vec3, 8> Box::corners() const {
@@ -158,7 +157,6 @@ Mesh box_mesh(const Box& box, int faces) {
 }
 
 namespace {
-
 
 template <typename Visit>
 void for_each_point(const std::vector<Vec3>& points, const std::vector<int>& subset, Visit visit) {

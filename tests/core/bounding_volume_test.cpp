@@ -1,11 +1,11 @@
 #include "core/bounding_volume.h"
-#include "core/geometry.h"
 
 #include <gtest/gtest.h>
 
 #include <map>
 #include <random>
 
+#include "core/geometry.h"
 #include "test_meshes.h"
 
 namespace autocage {
