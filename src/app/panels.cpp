@@ -524,6 +524,12 @@ const char* explanation(Stage stage, const PipelineOptions& options) {
       return "Ours, beyond the paper: the coarse cage settles. The contraction runs again on "
              "it for a few iterations with half the step, so that the vertices the decimation "
              "put out come back toward the model.";
+    case Stage::Lower:
+      return "Ours, beyond the paper: the farthest faces come nearer. The faces farthest from "
+             "the model (spanning a groove or a gap) are split at their farthest points, each "
+             "new vertex moves down toward the model as far as the cage stays valid, and other "
+             "edges collapse back to the budget. A round is kept only if the cage's farthest "
+             "point came nearer.";
     case Stage::Cage:
       return "The result, validated: closed, 2-manifold, outward, free of self-intersection, "
              "clear of the model, with every model vertex and surface sample strictly inside. "

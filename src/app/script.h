@@ -3,7 +3,7 @@
 //
 //   open PATH               load a model (the previous one stays if it fails)
 //   set OPTION VALUE        a pipeline option (names and values: core/options.h)
-//   run-to STAGE            a stage name (core/pipeline.h: bv, ..., decimate, flip, settle,
+//   run-to STAGE            a stage name (core/pipeline.h: bv, ..., decimate, flip, settle, lower,
 //                           cage); waits until the pipeline reaches it (or ends)
 //   step [N] / back [N]     N steps forward / back through the history (default 1)
 //   seek I                  the state at history index I (0: the model), as the slider does

@@ -49,6 +49,11 @@
 // the new vertex's are the search's first bound), the rest of the cage (faces wholly on one side
 // of a fan face's plane set aside before the exact test), the model's pieces.
 //
+// Lowering the farthest faces (lower_farthest): the cage is split where it is farthest from the
+// model, and the collapser, its new vertices pinned (moved down first, then never collapsed),
+// takes the faces back elsewhere. Its planes skip the hidden-part test: a ray for every model
+// triangle sampled, for a collapser that makes a handful of collapses.
+//
 // Two threads: a cage of thousands of faces is settled and decimated in two halves at once, each
 // kept to its side of a plane by a band where neither changes anything (cage_halves.h), then
 // joined and finished as a whole (see ModelDecimation).
@@ -66,6 +71,7 @@
 #include "core/cage_halves.h"
 #include "core/collapse_mesh.h"
 #include "core/collapse_placement.h"
+#include "core/far_faces.h"
 #include "core/geometry.h"
 #include "core/model_pieces.h"
 
@@ -263,8 +269,10 @@ void add_stats(ModelDecimateStats& to, const ModelDecimateStats& from) {
 
 class Collapser {
  public:
+  // hidden: a model triangle seen from inside the model lends no plane (seen_from_inside, a ray
+  // for each; the lowering's collapsers, which make a few collapses each, go without).
   Collapser(const Mesh& cage, const TriangleBvh& model, std::shared_ptr<const ModelPieces> pieces,
-            const ModelDecimateOptions& options, double diagonal)
+            const ModelDecimateOptions& options, double diagonal, bool hidden = true)
       : model_(&model),
         pieces_(std::move(pieces)),
         cage_(cage),
@@ -272,7 +280,8 @@ class Collapser {
         lift_(cage.V.size(), 0.0),
         fan_added_(cage.V.size(), 0.0),
         options_(options),
-        parked_at_(cage.V.size()) {
+        parked_at_(cage.V.size()),
+        hidden_(hidden) {
     origin_ = model.bounds().center();
     clearance_ = options.clearance * diagonal;
     target_ =
@@ -325,6 +334,11 @@ class Collapser {
   static Mesh joined_mesh(const Mesh& cage, const Collapser& a, const Collapser& b) {
     return CollapseMesh::joined(cage, a.cage_, b.cage_, b.region_);
   }
+
+  // Only the pinned vertices (by vertex, nonzero) settle, each as far as a quarter of the way
+  // down, and no edge at one collapses: set before start().
+  void pin(std::vector<char> pinned) { pinned_ = std::move(pinned); }
+  const Vec3& position(int x) const { return cage_.V[x]; }
 
   bool done() const { return done(options_.faces); }
   // At most `stop` faces are left, or nothing can collapse (a collapser kept to a region stops
@@ -490,6 +504,7 @@ class Collapser {
     for (size_t i = 0; i < cage_.V.size(); ++i) {
       const int x = static_cast<int>(i);
       if (cage_.vf[x].empty() || !goal_[x].allFinite() || !star_in_region(x)) continue;
+      if (!pinned_.empty() && !pinned_[x]) continue;
       const Vec3 goal = goal_[x];
       goal_[x] = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());  // tried
       if (!(distance_[x] > target_ * (1 + 1e-6))) continue;
@@ -501,7 +516,11 @@ class Collapser {
       set_up();
       hot_ = 0;
       const Vec3 old = cage_.V[x];
-      for (double t : {1.0, 0.5}) {
+      // A pinned vertex, with the whole cage settled around it, tries smaller steps too.
+      static constexpr std::array<double, 4> kSteps = {1.0, 0.5, 0, 0};
+      static constexpr std::array<double, 4> kPinnedSteps = {1.0, 0.75, 0.5, 0.25};
+      for (double t : pinned_.empty() ? kSteps : kPinnedSteps) {
+        if (t == 0) break;
         cage_.V[x] = old + t * (goal - old);
         if (region_.holds(cage_.V[x]) && test_fan(x, old, false, false) == Refusal::None) {
           distance_[x] = fan_u_distance_;
@@ -540,7 +559,7 @@ class Collapser {
       if (x < 0) continue;
       n /= twice_area;
       if (n.dot(cage_.V[x] - centre) < 0) n = -n;
-      if (seen_from_inside(centre, cage_.V[x])) continue;
+      if (hidden_ && seen_from_inside(centre, cage_.V[x])) continue;
       owner[i] = x;
       plane[i] = Quadric::plane(n, n.dot(centre - origin_) + target_,
                                 0.5 * twice_area * static_cast<double>(stride));
@@ -590,6 +609,7 @@ class Collapser {
   // price plus the dearer of its ends' fan_added_.
   void push(int u, int v) {
     if (!region_.holds(cage_.V[u]) || !region_.holds(cage_.V[v])) return;
+    if (!pinned_.empty() && (pinned_[u] || pinned_[v])) return;
     const Quadric q = sum(u, v);
     const double lift = start_lift(u, v);
     const Vec3 w = within_reach(Minimum(q, 0.5 * (cage_.V[u] + cage_.V[v]) - origin_), lift, u, v);
@@ -1134,6 +1154,8 @@ class Collapser {
   };
   std::vector<Parked> parked_;
   std::vector<std::vector<int>> parked_at_;  // by vertex, indices into parked_
+  std::vector<char> pinned_;                 // by vertex (empty: none), see pin()
+  bool hidden_;                              // see the constructor
 };
 
 }  // namespace
@@ -1231,6 +1253,120 @@ ModelDecimateStats ModelDecimation::stats() const {
   ModelDecimateStats s = d.halves[0]->stats();
   add_stats(s, d.halves[1]->stats());
   return s;
+}
+
+namespace {
+
+// Splits faces of `far` (farthest first), up to `most`, no two sharing a vertex nor a face the
+// splits change: a face 1:3 at its farthest point, or, if that point is near an edge (where a
+// third split would be a sliver), that edge at its midpoint. The new vertices are appended, and
+// their new faces; returns, for each new vertex, the index in `far` of the face it split.
+std::vector<int> split_far_faces(Mesh& cage, const std::vector<FarFace>& far, int most) {
+  std::vector<char> used(cage.V.size(), 0);
+  std::vector<int> sources;
+  for (size_t i = 0; i < far.size() && static_cast<int>(sources.size()) < most; ++i) {
+    const FarFace& f = far[i];
+    const Tri t = cage.F[f.face];
+    if (used[t[0]] || used[t[1]] || used[t[2]]) continue;
+    const Vec3 &a = cage.V[t[0]], &b = cage.V[t[1]], &c = cage.V[t[2]];
+    const Vec3 n = (b - a).cross(c - a);
+    const double n2 = n.squaredNorm();
+    if (!(n2 > 0)) continue;
+    std::array<double, 3> w;  // the farthest point's barycentric coordinates
+    w[0] = (c - b).cross(f.at - b).dot(n) / n2;
+    w[1] = (a - c).cross(f.at - c).dot(n) / n2;
+    w[2] = 1 - w[0] - w[1];
+    const int m = static_cast<int>(cage.V.size());
+    const int k = static_cast<int>(std::min_element(w.begin(), w.end()) - w.begin());
+    if (w[k] >= kFarFaceSplitFraction) {
+      cage.V.push_back(w[0] * a + w[1] * b + w[2] * c);
+      cage.F[f.face] = {t[0], t[1], m};
+      cage.F.push_back({t[1], t[2], m});
+      cage.F.push_back({t[2], t[0], m});
+      used[t[0]] = used[t[1]] = used[t[2]] = 1;
+    } else {
+      // Edge (p, q) across from the smallest coordinate, and the face (q, p, s) beyond it.
+      const int p = t[(k + 1) % 3], q = t[(k + 2) % 3], r = t[k];
+      int g = -1, s = -1;
+      for (size_t h = 0; h < cage.F.size() && g < 0; ++h) {
+        for (int j = 0; j < 3; ++j) {
+          if (cage.F[h][j] == q && cage.F[h][(j + 1) % 3] == p) {
+            g = static_cast<int>(h);
+            s = cage.F[h][(j + 2) % 3];
+          }
+        }
+      }
+      if (g < 0 || used[s]) continue;
+      cage.V.push_back(0.5 * (cage.V[p] + cage.V[q]));
+      cage.F[f.face] = {p, m, r};
+      cage.F.push_back({m, q, r});
+      cage.F[g] = {q, m, s};
+      cage.F.push_back({m, p, s});
+      used[p] = used[q] = used[r] = used[s] = 1;
+    }
+    used.push_back(1);
+    sources.push_back(static_cast<int>(i));
+  }
+  return sources;
+}
+
+}  // namespace
+
+Mesh lower_farthest(const Mesh& cage, const TriangleBvh& model, const LowerOptions& options,
+                    const ModelDecimateOptions& collapses, double diagonal, LowerStats* stats) {
+  LowerStats st;
+  const double tolerance = kFarFaceTolerance * diagonal;
+  Mesh best = cage;
+  std::vector<FarFace> far = farthest_faces(best, model, options.fraction, tolerance);
+  st.before = st.after = far.empty() ? 0 : far[0].distance / diagonal;
+  if (options.rounds <= 0 || far.empty()) {
+    if (stats) *stats = st;
+    return best;
+  }
+  auto pieces = std::make_shared<const ModelPieces>(model.mesh());
+  ModelDecimateOptions o = collapses;
+  o.faces = static_cast<int>(cage.F.size());
+  for (int round = 0; round < options.rounds; ++round) {
+    // A split whose vertex cannot move down would leave its slivers: the round starts once more
+    // without those.
+    std::vector<FarFace> chosen = far;
+    std::unique_ptr<Collapser> c;
+    int splits = 0;
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      Mesh split = best;
+      const std::vector<int> sources = split_far_faces(split, chosen, options.faces_per_round);
+      splits = static_cast<int>(sources.size());
+      c.reset();
+      if (splits == 0) break;
+      const int first = static_cast<int>(best.V.size());
+      std::vector<char> pinned(split.V.size(), 0);
+      std::fill(pinned.begin() + first, pinned.end(), 1);
+      c = std::make_unique<Collapser>(split, model, pieces, o, diagonal, false);
+      c->pin(std::move(pinned));
+      c->start();
+      std::vector<FarFace> moved;
+      for (int k = 0; k < splits; ++k) {
+        if (c->position(first + k) != split.V[first + k]) moved.push_back(chosen[sources[k]]);
+      }
+      if (static_cast<int>(moved.size()) == splits) break;
+      chosen = std::move(moved);
+      c.reset();
+    }
+    if (!c) break;
+    c->collapse_until(o.faces, std::numeric_limits<int>::max());
+    // Back at the budget with placements bounded as the decimation's are, or not at all.
+    if (c->faces() != o.faces || c->stats().unbounded) break;
+    Mesh next = c->mesh();
+    std::vector<FarFace> next_far = farthest_faces(next, model, options.fraction, tolerance);
+    if (next_far.empty() || !(next_far[0].distance < far[0].distance - tolerance)) break;
+    best = std::move(next);
+    far = std::move(next_far);
+    st.after = far[0].distance / diagonal;
+    ++st.rounds;
+    st.splits += splits;
+  }
+  if (stats) *stats = st;
+  return best;
 }
 
 Mesh decimate_to_model(const Mesh& cage, const TriangleBvh& model,

@@ -1,6 +1,7 @@
 // Coarsening a valid cage to a face budget by edge collapses that consult the model: a collapse
 // may move the cage inward, toward the model, as long as the cage stays valid around it. Stepped
-// batch by batch (begin, step, done), or run to the end by decimate_to_model.
+// batch by batch (begin, step, done), or run to the end by decimate_to_model. At the budget,
+// lower_farthest trades faces where the cage is farthest from the model for faces elsewhere.
 #pragma once
 
 #include <memory>
@@ -92,5 +93,36 @@ class ModelDecimation {
 Mesh decimate_to_model(const Mesh& cage, const TriangleBvh& model,
                        const ModelDecimateOptions& options, double diagonal,
                        ModelDecimateStats* stats = nullptr);
+
+/// lower_farthest() splits a face 1:3 at its farthest point unless that point's smallest
+/// barycentric coordinate is below this; then it splits the edge across from it at its midpoint.
+constexpr double kFarFaceSplitFraction = 0.1;
+/// The tolerance of the farthest points lower_farthest() finds, relative to the diagonal.
+constexpr double kFarFaceTolerance = 1e-4;
+
+struct LowerOptions {
+  int rounds = 0;           // rounds of splits and collapses back (0: none)
+  int faces_per_round = 4;  // faces split in a round, the farthest first
+  double fraction = 0.7;    // only faces with a point this near the cage's farthest are split
+};
+
+struct LowerStats {
+  int rounds = 0;     // rounds kept
+  int splits = 0;     // faces split in them
+  double before = 0;  // the cage's farthest point from the model, relative to the diagonal
+  double after = 0;
+};
+
+/// Brings the cage's farthest points nearer the model at the same face count. Each round splits
+/// the faces farthest from the model (far_faces.h) at their farthest points, moves each new
+/// vertex toward the model along the line to its nearest model point (to the target distance,
+/// or three, two or one quarter of the way) as far as the cage stays valid (a split whose vertex
+/// cannot move is dropped and the round made again without it), then collapses other
+/// edges back to the face count as decimate_to_model does (with `collapses`' options), none at a
+/// new vertex. A round is kept only if the cage's farthest point came nearer; the first that does
+/// not ends them. The cage: as decimate_to_model takes it.
+Mesh lower_farthest(const Mesh& cage, const TriangleBvh& model, const LowerOptions& options,
+                    const ModelDecimateOptions& collapses, double diagonal,
+                    LowerStats* stats = nullptr);
 
 }  // namespace autocage

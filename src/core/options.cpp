@@ -299,6 +299,12 @@ std::vector<Entry> make_table() {
       "settle-iterations", 0, 100000, {kBudget, Stage::Settle, with_budget},
       "most contraction iterations that settle the coarse cage after decimation and flips",
       [](PipelineOptions& o) -> int& { return o.settle_iterations; }));
+  t.push_back(whole_option(
+      "lower-rounds", 0, 100, {kBudget, Stage::Lower, with_budget},
+      "rounds that bring the faces farthest from the model nearer after the settle: the "
+      "farthest faces split, the new vertices moved down, other edges collapsed back to the "
+      "budget; a round is kept only if the farthest point came nearer (0: none)",
+      [](PipelineOptions& o) -> int& { return o.lower_rounds; }));
   t.push_back(toggle_option("validate", {kCage, Stage::Cage},
                             "run every check on the finished cage (closed, manifold, outward, "
                             "no self-intersection, no contact, the model inside)",

@@ -24,7 +24,7 @@ namespace {
 
 constexpr const char* kStageNames[kStageCount] = {"model", "bv",     "tree",     "hull",
                                                   "shell", "net",    "contract", "decimate",
-                                                  "flip",  "settle", "cage"};
+                                                  "flip",  "settle", "lower",    "cage"};
 
 // The decimate stage takes about this many steps when decimate_batch is unset and the run is
 // watched.
@@ -109,6 +109,7 @@ std::vector<Stage> stage_path(const PipelineOptions& options) {
     path.push_back(Stage::Decimate);
     path.push_back(Stage::Flip);
     path.push_back(Stage::Settle);
+    if (options.lower_rounds > 0) path.push_back(Stage::Lower);
   }
   path.push_back(Stage::Cage);
   return path;
@@ -130,6 +131,7 @@ bool is_paper_stage(Stage stage, const PipelineOptions& options) {
     case Stage::Decimate:
     case Stage::Flip:
     case Stage::Settle:
+    case Stage::Lower:
       return false;
   }
   return false;
@@ -428,9 +430,14 @@ PipelineState Pipeline::advance(const PipelineState& from, StepReport& report) {
     case Stage::Settle:
       if (!from.settle.converged) {
         settle_once(s, report);
+      } else if (options_.lower_rounds > 0) {
+        lower(s, report);
       } else {
         make_cage(s, report);
       }
+      break;
+    case Stage::Lower:
+      make_cage(s, report);
       break;
     case Stage::Cage:
       break;
@@ -716,6 +723,18 @@ void Pipeline::flip(PipelineState& s, StepReport& report) const {
   s.stage = Stage::Flip;
   report.summary = format("flip: %d edges flipped, volume %.4g less", s.flip_stats.flips,
                           preparation_.frame.volume_to_model(s.flip_stats.removed_volume));
+}
+
+void Pipeline::lower(PipelineState& s, StepReport& report) const {
+  LowerOptions lo;
+  lo.rounds = options_.lower_rounds;
+  LowerStats& st = s.lower_stats;
+  s.cage = std::make_shared<const Mesh>(
+      lower_farthest(*s.cage, *bvh_, lo, model_decimate_options(options_), diagonal_, &st));
+  s.cage_distances = nullptr;
+  s.stage = Stage::Lower;
+  report.summary = format("lower: %d of %d rounds kept, %d faces split, farthest %.4g -> %.4g",
+                          st.rounds, lo.rounds, st.splits, st.before, st.after);
 }
 
 void Pipeline::settle_once(PipelineState& s, StepReport& report) {

@@ -31,10 +31,25 @@ namespace autocage {
 /// stages made of several steps: contract and settle step by iteration, decimate by batches of
 /// collapses). Which stages a run goes through depends on its options (stage_path()): the paper's
 /// path is model, bv, tree, hull, net, contract, cage; with a face budget the net comes from the
-/// offset shell and the contracted net is decimated, flipped and settled.
-enum class Stage { Model, Bv, Tree, Hull, Shell, Net, Contract, Decimate, Flip, Settle, Cage };
-constexpr int kStageCount = 11;
-/// "model", "bv", "tree", "hull", "shell", "net", "contract", "decimate", "flip", "settle", "cage".
+/// offset shell and the contracted net is decimated, flipped and settled (and, with lower_rounds,
+/// its farthest faces brought nearer).
+enum class Stage {
+  Model,
+  Bv,
+  Tree,
+  Hull,
+  Shell,
+  Net,
+  Contract,
+  Decimate,
+  Flip,
+  Settle,
+  Lower,
+  Cage
+};
+constexpr int kStageCount = 12;
+/// "model", "bv", "tree", "hull", "shell", "net", "contract", "decimate", "flip", "settle",
+/// "lower", "cage".
 const char* stage_name(Stage stage);
 /// The inverse of stage_name; raises OptionError naming the stages otherwise.
 Stage parse_stage(const std::string& name);
@@ -84,6 +99,7 @@ struct PipelineOptions {
   Decimation decimation = Decimation::Auto;
   std::optional<int> decimate_batch;  // collapses per step (unset: see `watched`)
   int settle_iterations = 6;          // most iterations of the settle (0: none)
+  int lower_rounds = 0;  // rounds that bring the farthest faces nearer (lower_farthest; 0: none)
   bool validate = true;               // the cage stage runs every check of check.h
   bool measure = false;               // and measures the cage's distances to the model
   // Someone follows the run step by step (a viewer, a log of every step). With decimate_batch
@@ -215,6 +231,7 @@ struct PipelineState {
   std::shared_ptr<const std::vector<QueuedCollapse>> next_collapses;
   FlipStats flip_stats;  // Stage::Flip
   ContractState settle;  // Stage::Settle's bookkeeping (its net and cache not kept)
+  LowerStats lower_stats;  // Stage::Lower
   std::shared_ptr<const CageCheck> check;  // Stage::Cage, when validated
 };
 
@@ -341,6 +358,7 @@ class Pipeline {
   bool box_is_tighter(const PipelineState& s) const;
   void start_model_decimation(PipelineState& s, const Mesh& from, DecimationPhase phase);
   void flip(PipelineState& s, StepReport& report) const;
+  void lower(PipelineState& s, StepReport& report) const;
   void settle_once(PipelineState& s, StepReport& report);
   void make_cage(PipelineState& s, StepReport& report);
   Mesh hull_net(PipelineState& s, std::string& summary) const;

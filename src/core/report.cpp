@@ -140,6 +140,12 @@ void add_details(const Pipeline& pipeline, Stage stage, const PipelineState& s, 
       e["iterations"] = s.settle.iteration;
       e["energy"] = s.settle.energy;
       break;
+    case Stage::Lower:
+      e["rounds"] = s.lower_stats.rounds;
+      e["splits"] = s.lower_stats.splits;
+      e["farthest_before"] = s.lower_stats.before;
+      e["farthest_after"] = s.lower_stats.after;
+      break;
     case Stage::Cage:
       e["volume"] = frame.volume_to_model(signed_volume(*s.cage));
       if (s.check) e["valid"] = s.check->valid();

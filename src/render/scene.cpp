@@ -83,6 +83,7 @@ Scene Scene::for_stage(Stage stage) {
     case Stage::Decimate:
     case Stage::Flip:
     case Stage::Settle:
+    case Stage::Lower:
     case Stage::Cage:
       cage.visible = true;
       break;

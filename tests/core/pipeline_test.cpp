@@ -616,5 +616,90 @@ TEST(Options, JsonRoundTrip) {
   EXPECT_THROW(options_from_json(nlohmann::json::parse("[1, 2]")), OptionError);
 }
 
+// The cow's cage at 300 faces spans the gap between two of its legs with two faces, 0.038 of the
+// diagonal above it (the cage's Hausdorff distance). Rounds of lower_farthest split the faces
+// that far, move their new vertices down and collapse elsewhere: 0.029, at the same face count.
+TEST(Pipeline, LowerRoundsBringTheFarthestPointNearer) {
+  const Mesh cow = read_mesh(AUTOCAGE_ASSETS "/cow.off");
+  CageCheck checks[2];
+  for (int rounds : {0, 2}) {
+    PipelineOptions o;
+    o.faces = 300;
+    o.measure = true;
+    o.lower_rounds = rounds;
+    const std::vector<std::string> path = names(stage_path(o));
+    EXPECT_EQ(std::count(path.begin(), path.end(), "lower"), rounds > 0 ? 1 : 0);
+    Pipeline p(cow, o);
+    p.run();
+    ASSERT_TRUE(p.done());
+    ASSERT_TRUE(p.state().check);
+    const CageCheck& c = checks[rounds > 0] = *p.state().check;
+    EXPECT_TRUE(c.valid()) << c.reason;
+    EXPECT_EQ(c.faces, 300);
+    if (rounds > 0) {
+      const LowerStats& st = p.state().lower_stats;
+      EXPECT_GE(st.rounds, 1);
+      EXPECT_LT(st.after, st.before);
+      // Its own figure (of the diagonal, as the check's) is the check's, to their tolerance.
+      EXPECT_NEAR(st.after, c.hausdorff_cage_to_model, 2e-4);
+    }
+  }
+  EXPECT_LT(checks[1].hausdorff_cage_to_model, 0.85 * checks[0].hausdorff_cage_to_model)
+      << checks[1].hausdorff_cage_to_model << " against " << checks[0].hausdorff_cage_to_model;
+  EXPECT_LT(checks[1].cage_volume, 1.01 * checks[0].cage_volume);
+}
+
+// Turning the rounds on after a run keeps the states up to the settle and makes the same cage as
+// a run with them from the start; turning them off again gives back the cage without them.
+TEST(Pipeline, LowerRoundsSetAfterARunStartFromTheSettledCage) {
+  const Mesh cow = read_mesh(AUTOCAGE_ASSETS "/cow.off");
+  PipelineOptions o;
+  o.faces = 300;
+  Pipeline p(cow, o);
+  p.run();
+  const Mesh plain = *p.state().cage;
+  size_t settled = 0;
+  for (size_t i = 0; i < p.history_size(); ++i) {
+    if (p.history(i).stage <= Stage::Settle) settled = i + 1;
+  }
+  PipelineOptions lowered = o;
+  lowered.lower_rounds = 2;
+  p.set_options(lowered);
+  EXPECT_EQ(p.history_size(), settled);
+  p.run();
+  Pipeline direct(cow, lowered);
+  direct.run();
+  EXPECT_EQ(p.state().cage->V, direct.state().cage->V);
+  EXPECT_EQ(p.state().cage->F, direct.state().cage->F);
+  EXPECT_NE(p.state().cage->V, plain.V);
+  p.set_options(o);
+  p.run();
+  EXPECT_EQ(p.state().cage->V, plain.V);
+  EXPECT_EQ(p.state().cage->F, plain.F);
+}
+
+// A round that brings the farthest point no nearer is not kept. The fandisk's cage at 300 faces
+// is farthest at one of its vertices: no split lowers that point, and the cage comes back as the
+// settle left it.
+TEST(Pipeline, ALowerRoundThatDoesNotHelpIsNotKept) {
+  const Mesh fandisk = read_mesh(AUTOCAGE_ASSETS "/fandisk.off");
+  Mesh cages[2];
+  for (int rounds : {0, 2}) {
+    PipelineOptions o;
+    o.faces = 300;
+    o.lower_rounds = rounds;
+    Pipeline p(fandisk, o);
+    p.run();
+    ASSERT_TRUE(p.done());
+    cages[rounds > 0] = *p.state().cage;
+    if (rounds > 0) {
+      EXPECT_EQ(p.state().lower_stats.rounds, 0);
+      EXPECT_EQ(p.state().lower_stats.before, p.state().lower_stats.after);
+    }
+  }
+  EXPECT_EQ(cages[1].V, cages[0].V);
+  EXPECT_EQ(cages[1].F, cages[0].F);
+}
+
 }  // namespace
 }  // namespace autocage
