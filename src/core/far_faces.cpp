@@ -1,8 +1,11 @@
-// Branch and bound, all faces at once: pieces of faces wait in a queue by their bound, the
-// highest first, and a piece is split 1:4 only while its bound could still raise its face's
-// farthest point by more than the tolerance and reach the fraction of the farthest found so far.
-// Each distance is searched no further than the bound the piece it came from gives (the distance
-// is 1-Lipschitz), which lets the model's tree drop most of the model at once.
+// Branch and bound, all faces at once: pieces of faces wait in a queue by their bound (no point of
+// the piece is further from the model), the highest first, and the highest is split 1:4 until it
+// is within the tolerance of the farthest point found; a piece is queued only if it could raise
+// its own face's figure by more than the tolerance. A piece's bound is the smaller of its
+// centroid's distance plus its radius (the distance is 1-Lipschitz) and the largest distance of
+// its corners to the centroid's nearest model triangle (that distance is convex, and the model
+// is no further than that triangle). Each centroid is searched no further than the bound of the
+// piece it lies in, which lets the model's tree drop most of the model at once.
 #include "core/far_faces.h"
 
 #include <algorithm>
@@ -23,8 +26,8 @@ struct Piece {
   bool operator<(const Piece& o) const { return bound < o.bound; }  // max-heap
 };
 
-// The most pieces split, per face: far more than a tolerance above the rounding needs, and a
-// bound on the work for a degenerate model.
+// The most pieces split, per face of the cage: far more than any tolerance above the rounding
+// needs, and a bound on the work for a degenerate model.
 constexpr size_t kMostPiecesPerFace = 256;
 
 }  // namespace

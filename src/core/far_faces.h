@@ -1,6 +1,6 @@
-// Where a cage is farthest from its model: the faces whose farthest point is among the cage's
-// farthest, each with that point, by branch and bound over the faces split 1:4 (a piece's points
-// are no further from the model than its centroid's distance plus its radius).
+// Where a cage is farthest from its model: its farthest point (its Hausdorff distance to the
+// model), and the other faces with points nearly that far, by branch and bound over the faces
+// split 1:4.
 #pragma once
 
 #include <vector>
@@ -19,7 +19,9 @@ struct FarFace {
 /// The cage's farthest point from the model of `model` (its Hausdorff distance to the model) to
 /// within `tolerance` (absolute), on the first face returned; then the other faces on which the
 /// search found a point at least `fraction` of that far, farthest first, each with that point
-/// (not searched further: a face's farthest point may be further than its figure).
+/// (not searched further: a face's farthest point may be further than its figure). On a model so
+/// degenerate that the search would split each face more than a few hundred times, it stops
+/// there, its first figure then a lower bound.
 std::vector<FarFace> farthest_faces(const Mesh& cage, const TriangleBvh& model, double fraction,
                                     double tolerance);
 

@@ -99,7 +99,7 @@ struct PipelineOptions {
   Decimation decimation = Decimation::Auto;
   std::optional<int> decimate_batch;  // collapses per step (unset: see `watched`)
   int settle_iterations = 6;          // most iterations of the settle (0: none)
-  int lower_rounds = 0;  // rounds that bring the farthest faces nearer (lower_farthest; 0: none)
+  int lower_rounds = 0;               // rounds of lower_farthest after the settle (0: none)
   bool validate = true;               // the cage stage runs every check of check.h
   bool measure = false;               // and measures the cage's distances to the model
   // Someone follows the run step by step (a viewer, a log of every step). With decimate_batch
@@ -229,8 +229,8 @@ struct PipelineState {
   // Stage::Decimate: the next collapses the decimation will try (either decimation's
   // next_collapses, at most kShownCollapses), for a viewer to show.
   std::shared_ptr<const std::vector<QueuedCollapse>> next_collapses;
-  FlipStats flip_stats;  // Stage::Flip
-  ContractState settle;  // Stage::Settle's bookkeeping (its net and cache not kept)
+  FlipStats flip_stats;    // Stage::Flip
+  ContractState settle;    // Stage::Settle's bookkeeping (its net and cache not kept)
   LowerStats lower_stats;  // Stage::Lower
   std::shared_ptr<const CageCheck> check;  // Stage::Cage, when validated
 };
