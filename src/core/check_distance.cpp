@@ -213,13 +213,9 @@ CageDistances measure_cage_to_model(const Mesh& cage, const TriangleBvh& model_b
       dist[i] = std::sqrt(near.distance_sq);
       assert(dist[i] <= piece.reach);  // the reach bounds the centroid's distance: 1-Lipschitz
       const Tri& g = model.F[near.face];
-      const Vec3 &p = model.V[g[0]], &q = model.V[g[1]], &r = model.V[g[2]];
-      double corner_sq = 0, radius_sq = 0;
-      for (const Vec3& x : piece.corner) {
-        corner_sq = std::max(corner_sq, point_triangle_distance_sq(x, p, q, r));
-        radius_sq = std::max(radius_sq, (x - centre).squaredNorm());
-      }
-      bound[i] = std::min(std::sqrt(corner_sq), dist[i] + std::sqrt(radius_sq)) + rounding;
+      bound[i] =
+          triangle_farthest_bound(a, b, c, dist[i], model.V[g[0]], model.V[g[1]], model.V[g[2]]) +
+          rounding;
       assert(bound[i] >= dist[i]);  // g's distance is convex: at most its largest at a corner
     }
     // In order, on one thread: the pieces kept, and so every result, do not depend on the threads.

@@ -517,10 +517,8 @@ class Collapser {
       hot_ = 0;
       const Vec3 old = cage_.V[x];
       // A pinned vertex, with the whole cage settled around it, tries smaller steps too.
-      static constexpr std::array<double, 4> kSteps = {1.0, 0.5, 0, 0};
-      static constexpr std::array<double, 4> kPinnedSteps = {1.0, 0.75, 0.5, 0.25};
+      static const std::vector<double> kSteps = {1.0, 0.5}, kPinnedSteps = {1.0, 0.75, 0.5, 0.25};
       for (double t : pinned_.empty() ? kSteps : kPinnedSteps) {
-        if (t == 0) break;
         cage_.V[x] = old + t * (goal - old);
         if (region_.holds(cage_.V[x]) && test_fan(x, old, false, false) == Refusal::None) {
           distance_[x] = fan_u_distance_;

@@ -1,11 +1,9 @@
 // Branch and bound, all faces at once: pieces of faces wait in a queue by their bound (no point of
-// the piece is further from the model), the highest first, and the highest is split 1:4 until it
-// is within the tolerance of the farthest point found; a piece is queued only if it could raise
-// its own face's figure by more than the tolerance. A piece's bound is the smaller of its
-// centroid's distance plus its radius (the distance is 1-Lipschitz) and the largest distance of
-// its corners to the centroid's nearest model triangle (that distance is convex, and the model
-// is no further than that triangle). Each centroid is searched no further than the bound of the
-// piece it lies in, which lets the model's tree drop most of the model at once.
+// the piece is further from the model: triangle_farthest_bound, geometry.h), the highest first, and
+// the highest is split 1:4 until it is within the tolerance of the farthest point found; a piece is
+// queued only if it could raise its own face's figure by more than the tolerance. Each centroid is
+// searched no further than the bound of the piece it lies in, which lets the model's tree drop most
+// of the model at once.
 #include "core/far_faces.h"
 
 #include <algorithm>
@@ -60,22 +58,15 @@ std::vector<FarFace> farthest_faces(const Mesh& cage, const TriangleBvh& model, 
     top = std::max(top, d);
   };
   // A piece within a piece whose points are at most `bound` away (its centroid at most `reach`):
-  // its centroid measured, and the piece queued if it may hold a farther point. Its bound: the
-  // distance to the centroid's nearest model triangle, convex, is at most its largest at a corner,
-  // and the model is no further than that triangle.
+  // its centroid measured, and the piece queued if it may hold a farther point.
   auto add = [&](int f, const Vec3& a, const Vec3& b, const Vec3& c, double bound, double reach) {
     const Vec3 g = (a + b + c) / 3;
     const TriangleBvh::Closest near = nearest(g, reach);
     const double d = std::sqrt(near.distance_sq);
     offer(f, g, d);
     const Tri& t = m.F[near.face];
-    double corner_sq = 0, radius_sq = 0;
-    for (const Vec3* x : {&a, &b, &c}) {
-      corner_sq =
-          std::max(corner_sq, point_triangle_distance_sq(*x, m.V[t[0]], m.V[t[1]], m.V[t[2]]));
-      radius_sq = std::max(radius_sq, (*x - g).squaredNorm());
-    }
-    const double ub = std::min({bound, std::sqrt(corner_sq), d + std::sqrt(radius_sq)});
+    const double ub =
+        std::min(bound, triangle_farthest_bound(a, b, c, d, m.V[t[0]], m.V[t[1]], m.V[t[2]]));
     if (ub > best[f].distance + tolerance) queue.push({ub, f, a, b, c});
   };
   for (int f = 0; f < n; ++f) {

@@ -61,6 +61,17 @@ double point_triangle_distance_sq(const Vec3& p, const Vec3& a, const Vec3& b, c
   return (closest_point_on_triangle(p, a, b, c) - p).squaredNorm();
 }
 
+double triangle_farthest_bound(const Vec3& a, const Vec3& b, const Vec3& c, double d, const Vec3& p,
+                               const Vec3& q, const Vec3& r) {
+  const Vec3 centre = (a + b + c) / 3;
+  double corner_sq = 0, radius_sq = 0;
+  for (const Vec3* x : {&a, &b, &c}) {
+    corner_sq = std::max(corner_sq, point_triangle_distance_sq(*x, p, q, r));
+    radius_sq = std::max(radius_sq, (*x - centre).squaredNorm());
+  }
+  return std::min(std::sqrt(corner_sq), d + std::sqrt(radius_sq));
+}
+
 double segment_segment_distance_sq(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1) {
   const Vec3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
   const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);

@@ -9,6 +9,12 @@ namespace autocage {
 /// Closest point to p on triangle (a, b, c); works for degenerate triangles.
 Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
 double point_triangle_distance_sq(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+/// No point of triangle (a, b, c) is further from a mesh than this, given its centroid's distance
+/// `d` and the mesh triangle (p, q, r) nearest to the centroid: the smaller of d plus the
+/// centroid's largest distance to a corner (the distance is 1-Lipschitz) and a corner's largest
+/// distance to (p, q, r) (that distance is convex, and the mesh is no further than that triangle).
+double triangle_farthest_bound(const Vec3& a, const Vec3& b, const Vec3& c, double d, const Vec3& p,
+                               const Vec3& q, const Vec3& r);
 
 /// Squared distance between segments [p0,p1] and [q0,q1].
 double segment_segment_distance_sq(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1);
