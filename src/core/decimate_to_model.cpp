@@ -10,7 +10,9 @@
 // model, so each connected piece of the model lies wholly on one side of S: its winding number
 // about S is that of any of its vertices, and it is 0 for a piece that does not fit in S's box
 // (S's inside lies within its hull). So one vertex of each piece that fits in the box decides
-// (model_pieces.h), by a sum of solid angles over S's few triangles.
+// (model_pieces.h), by a sum of solid angles over S's few triangles; and a node of the pieces'
+// tree whose box no triangle of S meets lies wholly on one side, so its centre decides for all
+// its pieces (a soup of a million triangles would otherwise be asked piece by piece).
 //
 // Start. Every vertex first moves down the line to its nearest model point, to the target
 // distance or half way, as far as the cage stays valid (tested as a collapse is): the shell's
@@ -983,8 +985,7 @@ class Collapser {
     box.extend(cage_.V[u]);
     const Mesh& model = model_->mesh();
     auto at = [&](int x) -> const Vec3& { return x == u ? old_u : cage_.V[x]; };
-    return !pieces_->for_each_inside(box, [&](int vertex) {
-      const Vec3& p = model.V[vertex];
+    auto outside = [&](const Vec3& p) {
       double sum = 0;
       for (int f : around_) {
         const Tri& t = cage_.F[f];
@@ -994,7 +995,21 @@ class Collapser {
         sum -= solid_angle(p, cage_.V[t[0]], cage_.V[t[1]], cage_.V[t[2]]);
       }
       return std::abs(sum) < 2 * M_PI;  // winding number 0, not +-1
-    });
+    };
+    // A box that no face of S meets lies wholly on one side of it: its centre decides for all
+    // the pieces in it.
+    auto decide = [&](const Aabb& b) {
+      for (int f : around_) {
+        const Tri& t = cage_.F[f];
+        if (triangle_may_meet_box(at(t[0]), at(t[1]), at(t[2]), b)) return 0;
+      }
+      for (const auto& [f, t] : fan_) {
+        if (triangle_may_meet_box(cage_.V[t[0]], cage_.V[t[1]], cage_.V[t[2]], b)) return 0;
+      }
+      return outside(b.center()) ? 1 : -1;
+    };
+    return !pieces_->for_each_inside(box, decide,
+                                     [&](int vertex) { return outside(model.V[vertex]); });
   }
 
   // The new vertex's distance from the model and its nearest model triangle, with u at its new

@@ -438,4 +438,34 @@ double point_box_distance_sq(const Vec3& p, const Aabb& b) {
   return gap.squaredNorm();
 }
 
+bool triangle_may_meet_box(const Vec3& a, const Vec3& b, const Vec3& c, const Aabb& box) {
+  // About the box's centre, where the box is [-h, h].
+  const Vec3 centre = box.center(), h = 0.5 * (box.max - box.min);
+  const Vec3 v[3] = {a - centre, b - centre, c - centre};
+  // Every projection below is of coordinates up to `scale` on a unit axis (times the axis's
+  // length): the margin covers their rounding many times over.
+  const double scale =
+      h.sum() + centre.cwiseAbs().sum() +
+      std::max({v[0].cwiseAbs().sum(), v[1].cwiseAbs().sum(), v[2].cwiseAbs().sum()});
+  if (!std::isfinite(scale)) return true;
+  const double margin = 1e-9 * scale;
+  // apart on `axis`: the triangle's projection lies beyond the box's, either side.
+  auto apart = [&](const Vec3& axis) {
+    const double p0 = axis.dot(v[0]), p1 = axis.dot(v[1]), p2 = axis.dot(v[2]);
+    const double r = h.dot(axis.cwiseAbs()) + margin * axis.cwiseAbs().sum();
+    return std::min({p0, p1, p2}) > r || std::max({p0, p1, p2}) < -r;
+  };
+  for (int k = 0; k < 3; ++k) {
+    if (apart(Vec3::Unit(k))) return false;
+  }
+  const Vec3 e[3] = {v[1] - v[0], v[2] - v[1], v[0] - v[2]};
+  if (apart(e[0].cross(e[1]))) return false;
+  for (const Vec3& edge : e) {
+    for (int k = 0; k < 3; ++k) {
+      if (apart(Vec3::Unit(k).cross(edge))) return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace autocage

@@ -63,6 +63,10 @@ bool point_in_tetrahedron(const Vec3& p, const Vec3& a, const Vec3& b, const Vec
 /// Squared distance between two boxes (0 if they overlap).
 double box_box_distance_sq(const Aabb& a, const Aabb& b);
 double point_box_distance_sq(const Vec3& p, const Aabb& b);
+/// May triangle (a, b, c) meet box b? False only when one of the 13 axes of the separating axis
+/// test (the box's three, the triangle's normal, the nine crosses of their edges) keeps them
+/// apart by more than a margin far above rounding; true for a triangle that is not finite.
+bool triangle_may_meet_box(const Vec3& a, const Vec3& b, const Vec3& c, const Aabb& box);
 
 /// Is an angle of triangle (a, b, c) below the acute angle whose tangent is tan_min? (alpha < min,
 /// both in [0, pi), is cos alpha > 0 and tan alpha < tan min: no inverse trigonometry.)

@@ -47,33 +47,37 @@ ModelPieces::ModelPieces(const Mesh& model) {
   }
   order_.resize(boxes_.size());
   std::iota(order_.begin(), order_.end(), 0);
-  if (!order_.empty()) build(0, static_cast<int>(order_.size()));
+  std::vector<Vec3> centres(boxes_.size());
+  for (size_t i = 0; i < boxes_.size(); ++i) centres[i] = boxes_[i].center();
+  if (!order_.empty()) build(centres, 0, static_cast<int>(order_.size()));
 }
 
-int ModelPieces::build(int begin, int end) {
+int ModelPieces::build(const std::vector<Vec3>& centres, int begin, int end) {
   const int index = static_cast<int>(nodes_.size());
   nodes_.emplace_back();
-  Aabb box, centres;
-  for (int i = begin; i < end; ++i) {
-    box.extend(boxes_[order_[i]]);
-    centres.extend(boxes_[order_[i]].center());
-  }
-  nodes_[index].box = box;
   if (end - begin <= kLeafPieces) {
+    Aabb box;
+    for (int i = begin; i < end; ++i) box.extend(boxes_[order_[i]]);
+    nodes_[index].box = box;
     nodes_[index].first = begin;
     nodes_[index].count = end - begin;
     return index;
   }
+  Aabb spread;
+  for (int i = begin; i < end; ++i) spread.extend(centres[order_[i]]);
   int axis = 0;
-  centres.extent().maxCoeff(&axis);
+  spread.extent().maxCoeff(&axis);
   const int middle = (begin + end) / 2;
   std::nth_element(order_.begin() + begin, order_.begin() + middle, order_.begin() + end,
                    [&](int a, int b) {
-                     const double ca = boxes_[a].center()[axis], cb = boxes_[b].center()[axis];
+                     const double ca = centres[a][axis], cb = centres[b][axis];
                      return ca < cb || (ca == cb && a < b);
                    });
-  build(begin, middle);
-  const int right = build(middle, end);
+  const int left = build(centres, begin, middle);
+  const int right = build(centres, middle, end);
+  Aabb box = nodes_[left].box;
+  box.extend(nodes_[right].box);
+  nodes_[index].box = box;
   nodes_[index].right = right;
   return index;
 }

@@ -4,6 +4,8 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
+#include <random>
 
 #include "core/check.h"
 #include "core/errors.h"
@@ -66,6 +68,45 @@ TEST(ModelPieces, JoinsCornersAtTheSamePlaceAndFindsPiecesThatFit) {
   seen = 0;
   pieces.for_each_inside(part, [&](int) { return ++seen, true; });
   EXPECT_EQ(seen, 0);
+}
+
+TEST(ModelPieces, NodesDecidedWholeGiveThePieceByPieceAnswer) {
+  // A soup of 3000 small triangles, and a ball: visit says whether a piece's vertex lies outside
+  // it, decide answers for a box wholly outside (1) or wholly inside (-1). Whatever a box holds,
+  // the walk that decides nodes whole stops exactly when the piece-by-piece walk does, and
+  // decides some nodes on the way.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0, 1), d(-0.01, 0.01);
+  Mesh soup;
+  for (int i = 0; i < 3000; ++i) {
+    const Vec3 p(u(rng), u(rng), u(rng));
+    const int base = static_cast<int>(soup.V.size());
+    soup.V.push_back(p);
+    soup.V.push_back(p + Vec3(d(rng), d(rng), d(rng)));
+    soup.V.push_back(p + Vec3(d(rng), d(rng), d(rng)));
+    soup.F.push_back({base, base + 1, base + 2});
+  }
+  const ModelPieces pieces(soup);
+  ASSERT_EQ(pieces.count(), 3000);
+  const Vec3 centre(0.5, 0.5, 0.5);
+  int decided = 0;
+  for (int i = 0; i < 200; ++i) {
+    const double radius = 0.05 + 0.3 * u(rng);
+    auto outside = [&](int vertex) { return (soup.V[vertex] - centre).norm() > radius; };
+    auto decide = [&](const Aabb& b) {
+      const double nearest = std::sqrt(point_box_distance_sq(centre, b));
+      const double farthest = ((b.center() - centre).cwiseAbs() + 0.5 * b.extent()).norm();
+      if (nearest > radius) return ++decided, 1;
+      if (farthest < radius) return ++decided, -1;
+      return 0;
+    };
+    Aabb box;
+    box.extend(Vec3(u(rng), u(rng), u(rng)));
+    box.extend(Vec3(u(rng), u(rng), u(rng)));
+    EXPECT_EQ(pieces.for_each_inside(box, decide, outside), pieces.for_each_inside(box, outside))
+        << i;
+  }
+  EXPECT_GT(decided, 0);
 }
 
 TEST(DecimateToModel, TheBunnysShellToExactlyTheBudget) {

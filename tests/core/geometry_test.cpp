@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
+#include <vector>
 
 namespace autocage {
 namespace {
@@ -288,6 +290,78 @@ TEST(Geometry, SolidAngleOfClosedSurfaceIsFourPi) {
   };
   EXPECT_NEAR(total(Vec3(0.1, 0.1, 0.1)), 4 * M_PI, 1e-9);
   EXPECT_NEAR(total(Vec3(2, 2, 2)), 0, 1e-9);
+}
+
+// The part of polygon `poly` on the side x[axis] * sign <= bound * sign... kept: Sutherland and
+// Hodgman's clip by one plane of a box.
+std::vector<Vec3> clipped(const std::vector<Vec3>& poly, int axis, double bound, double sign) {
+  std::vector<Vec3> out;
+  for (size_t i = 0; i < poly.size(); ++i) {
+    const Vec3& p = poly[i];
+    const Vec3& q = poly[(i + 1) % poly.size()];
+    const double dp = sign * (bound - p[axis]), dq = sign * (bound - q[axis]);
+    if (dp >= 0) out.push_back(p);
+    if ((dp >= 0) != (dq >= 0)) out.push_back(p + (dp / (dp - dq)) * (q - p));
+  }
+  return out;
+}
+
+// Does the triangle meet the box? Clipped by its six planes, something is left.
+bool clip_meets(const Vec3& a, const Vec3& b, const Vec3& c, const Aabb& box) {
+  std::vector<Vec3> poly = {a, b, c};
+  for (int k = 0; k < 3 && !poly.empty(); ++k) {
+    poly = clipped(poly, k, box.max[k], 1);
+    if (!poly.empty()) poly = clipped(poly, k, box.min[k], -1);
+  }
+  return !poly.empty();
+}
+
+TEST(Geometry, TriangleMayMeetBoxAgreesWithClipping) {
+  // Triangles of every size about a box, many of them beside a corner or an edge where their own
+  // box overlaps it: the separating axes are exact for two convex shapes, so the test must say
+  // apart exactly when the triangle is apart from the box grown a little, and meet when it meets
+  // the box shrunk a little.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.5, 1.5), size(0.01, 2.0);
+  Aabb box;
+  box.extend(Vec3(-0.5, -0.3, -0.2));
+  box.extend(Vec3(0.5, 0.3, 0.2));
+  const double eps = 1e-6;
+  Aabb grown = box, shrunk = box;
+  grown.min -= Vec3::Constant(eps);
+  grown.max += Vec3::Constant(eps);
+  shrunk.min += Vec3::Constant(eps);
+  shrunk.max -= Vec3::Constant(eps);
+  int met = 0, apart = 0, apart_with_boxes_overlapping = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Vec3 centre(u(rng), u(rng), u(rng));
+    const double s = size(rng);
+    const Vec3 a = centre + s * Vec3(u(rng), u(rng), u(rng));
+    const Vec3 b = centre + s * Vec3(u(rng), u(rng), u(rng));
+    const Vec3 c = centre + s * Vec3(u(rng), u(rng), u(rng));
+    const bool may = triangle_may_meet_box(a, b, c, box);
+    if (clip_meets(a, b, c, shrunk)) {
+      EXPECT_TRUE(may) << i;
+      ++met;
+    }
+    if (!clip_meets(a, b, c, grown)) {
+      EXPECT_FALSE(may) << i;
+      ++apart;
+      Aabb own;
+      own.extend(a);
+      own.extend(b);
+      own.extend(c);
+      if (box_box_distance_sq(own, box) == 0) ++apart_with_boxes_overlapping;
+    }
+  }
+  EXPECT_GT(met, 1500);
+  EXPECT_GT(apart_with_boxes_overlapping, 1000);
+  EXPECT_GT(apart, apart_with_boxes_overlapping);
+  // A sliver, a point and a triangle that is not finite may meet: never called apart wrongly.
+  EXPECT_TRUE(triangle_may_meet_box(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(1, 0, 0), box));
+  EXPECT_TRUE(triangle_may_meet_box(Vec3(0, 0, 0), Vec3(0, 0, 0), Vec3(0, 0, 0), box));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(triangle_may_meet_box(Vec3(nan, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), box));
 }
 
 }  // namespace
