@@ -13,34 +13,18 @@
 
 namespace autocage {
 
+namespace {
+
+// The squared sine at a corner below which closest_point_on_triangle does not trust the face's
+// coordinates alone.
+constexpr double kThinTriangle = 1e-8;
+
+}  // namespace
+
 Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return a;
-  const Vec3 bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
-    const double den = d1 - d3;
-    return den > 0 ? Vec3(a + (d1 / den) * ab) : a;
-  }
-  const Vec3 cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
-    const double den = d2 - d6;
-    return den > 0 ? Vec3(a + (d2 / den) * ac) : a;
-  }
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-    const double den = (d4 - d3) + (d5 - d6);
-    return den > 0 ? Vec3(b + ((d4 - d3) / den) * (c - b)) : b;
-  }
-  const double sum = va + vb + vc;
-  if (!(sum > 0)) {
-    // Degenerate triangle: the closest of its three edges.
+  // Ericson's walk through the Voronoi regions of the corners, the edges and the face. A triangle
+  // with an edge of length zero has no such regions: its closest point is its nearest edge's.
+  auto nearest_edge = [&] {
     auto on_segment = [&](const Vec3& s0, const Vec3& s1) {
       const Vec3 d = s1 - s0;
       const double l2 = d.squaredNorm();
@@ -52,9 +36,41 @@ Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, cons
       if ((q - p).squaredNorm() < (best - p).squaredNorm()) best = q;
     }
     return best;
+  };
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    const double den = d1 - d3;
+    return den > 0 ? Vec3(a + (d1 / den) * ab) : nearest_edge();
   }
-  const double v = vb / sum, w = vc / sum;
-  return a + v * ab + w * ac;
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    const double den = d2 - d6;
+    return den > 0 ? Vec3(a + (d2 / den) * ac) : nearest_edge();
+  }
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    const double den = (d4 - d3) + (d5 - d6);
+    return den > 0 ? Vec3(b + ((d4 - d3) / den) * (c - b)) : nearest_edge();
+  }
+  // In exact arithmetic the sum is |ab x ac|^2, whatever p is. On a thin triangle the face's
+  // coordinates may be far out (kept on the triangle) and its nearest edge may be nearer.
+  const double sum = va + vb + vc;
+  if (!(sum > 0)) return nearest_edge();
+  double v = vb / sum, w = vc / sum;
+  if (sum > kThinTriangle * ab.squaredNorm() * ac.squaredNorm()) return a + v * ab + w * ac;
+  v = std::clamp(v, 0.0, 1.0);
+  w = std::clamp(w, 0.0, 1.0 - v);
+  const Vec3 inside = a + v * ab + w * ac, edge = nearest_edge();
+  return (inside - p).squaredNorm() < (edge - p).squaredNorm() ? inside : edge;
 }
 
 double point_triangle_distance_sq(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -362,6 +363,47 @@ TEST(Geometry, TriangleMayMeetBoxAgreesWithClipping) {
   EXPECT_TRUE(triangle_may_meet_box(Vec3(0, 0, 0), Vec3(0, 0, 0), Vec3(0, 0, 0), box));
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_TRUE(triangle_may_meet_box(Vec3(nan, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), box));
+}
+
+// The nearest point of segment (s0, s1) to p.
+Vec3 on_segment(const Vec3& p, const Vec3& s0, const Vec3& s1) {
+  const Vec3 d = s1 - s0;
+  const double l2 = d.squaredNorm();
+  return s0 + (l2 > 0 ? std::clamp((p - s0).dot(d) / l2, 0.0, 1.0) : 0.0) * d;
+}
+
+TEST(Geometry, ClosestPointOnDegenerateAndThinTriangles) {
+  // Triangles with two corners at one place, three on a line, or a sine down to 1e-12 at a
+  // corner (models have them: welded edges, T-junctions mended). A triangle with no area is its
+  // three edges: its closest point is their nearest, exactly. Any triangle's closest point is no
+  // further than a point known to lie on it, here one at random coordinates, with p above it.
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0, 1);
+  std::uniform_real_distribution<double> unit(0, 1), exponent(-12, -1);
+  for (int i = 0; i < 50000; ++i) {
+    const int kind = i % 5;
+    Vec3 a(n(rng), n(rng), n(rng)), b(n(rng), n(rng), n(rng)), c(n(rng), n(rng), n(rng));
+    if (kind == 0) b = a;
+    if (kind == 1) c = b;
+    if (kind == 2) c = a + n(rng) * (b - a);
+    if (kind == 3) c = a + n(rng) * (b - a) + std::pow(10.0, exponent(rng)) * Vec3(n(rng), 0, 0);
+    const double size = (b - a).norm() + (c - a).norm();
+    if (kind <= 2) {
+      const Vec3 p(n(rng), n(rng), n(rng));
+      const double want =
+          std::min({(on_segment(p, a, b) - p).norm(), (on_segment(p, b, c) - p).norm(),
+                    (on_segment(p, c, a) - p).norm()});
+      EXPECT_NEAR(std::sqrt(point_triangle_distance_sq(p, a, b, c)), want, 1e-12 * size) << i;
+    }
+    double v = unit(rng), w = unit(rng);
+    if (v + w > 1) v = 1 - v, w = 1 - w;
+    const Vec3 on = a + v * (b - a) + w * (c - a);
+    Vec3 up = (b - a).cross(c - a);
+    if (!(up.norm() > 0)) up = Vec3(n(rng), n(rng), n(rng));
+    const Vec3 p = on + (0.01 * n(rng) / up.norm()) * up;
+    EXPECT_LE(std::sqrt(point_triangle_distance_sq(p, a, b, c)), (p - on).norm() + 1e-9 * size)
+        << i;
+  }
 }
 
 }  // namespace

@@ -217,6 +217,39 @@ TEST(Pipeline, ManySeparatePiecesStillGetTheBudget) {
   EXPECT_LT(c.hausdorff_cage_to_model, 0.15);
 }
 
+TEST(Pipeline, TrianglesWithNoAreaAreWrappedToo) {
+  // Four triangles, two of them segments (two corners at the origin) and one a point: the shell
+  // and the decimation must see the segments where they are (their nearest point is on them,
+  // not at an end), or the cage passes through them.
+  Mesh m;
+  m.V = {{0, 0, 0},
+         {0, 0, 0},
+         {-0.338, -1.850, -1.755},
+         {-0.867, 1.181, 0.577},
+         {0.447, -0.630, -0.472},
+         {0.040, 0.264, -1.526},
+         {-0.717, -0.774, 1.305},
+         {-0.551, -0.825, 0.808},
+         {0, 0, 0},
+         {1.875, -0.091, 0.130},
+         {0, 0, 0},
+         {0, 0, 0},
+         {0.3, 0.3, 0.3},
+         {0.3, 0.3, 0.3},
+         {0.3, 0.3, 0.3}};
+  m.F = {{0, 1, 2}, {3, 4, 5}, {6, 7, 8}, {9, 10, 11}, {12, 13, 14}};
+  for (int faces : {40, 300}) {
+    PipelineOptions o;
+    o.faces = faces;
+    Pipeline p(m, o);
+    p.run();
+    ASSERT_TRUE(p.done());
+    const CageCheck c = check_cage(p.model(), *p.state().cage);
+    EXPECT_TRUE(c.valid()) << faces << ": " << c.reason;
+    EXPECT_EQ(c.faces, faces);
+  }
+}
+
 TEST(Pipeline, BackAndForthReplaysTheHistory) {
   Pipeline p(test::make_uv_sphere(Vec3::Zero(), 1.0, 10), quick_options());
   p.run_to(Stage::Contract);
