@@ -578,8 +578,7 @@ void Pipeline::contract_once(PipelineState& s, StepReport& report) {
 
 void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
   if (s.stage != Stage::Decimate) {
-    const Mesh& from = s.stage == Stage::Shell ? *s.shell : *s.cage;
-    s.decimate_from = static_cast<int>(from.F.size());
+    const Mesh from = split_to_budget(s.stage == Stage::Shell ? *s.shell : *s.cage, s);
     s.model_decimated = false;
     s.box_cage = false;
     work_.decimation.reset();
@@ -645,6 +644,17 @@ void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
                           s.cage->F.size(), report.collapses, s.decimate_stats.collapses);
 }
 
+Mesh Pipeline::split_to_budget(const Mesh& cage, PipelineState& s) const {
+  Mesh from = cage;
+  s.decimate_splits = 0;
+  while (!from.F.empty() && static_cast<int>(from.F.size()) < options_.faces) {
+    from = subdivide_midpoint(from);
+    ++s.decimate_splits;
+  }
+  s.decimate_from = static_cast<int>(from.F.size());
+  return from;
+}
+
 double Pipeline::hull_growth() const { return 2 * clearance_of(options_) * diagonal_; }
 
 void Pipeline::hand_over(PipelineState& s) {
@@ -661,9 +671,8 @@ void Pipeline::hand_over(PipelineState& s) {
       // From a coarse cage it too can stop above the budget (every star too small to lose an
       // edge); the shell, finer, still has room to collapse: the decimation starts again from it.
       if (s.shell) {
-        s.decimate_from = static_cast<int>(s.shell->F.size());
         work_.hull_decimate_stats = DecimateStats{};
-        start_model_decimation(s, *s.shell, DecimationPhase::ModelFromShell);
+        start_model_decimation(s, split_to_budget(*s.shell, s), DecimationPhase::ModelFromShell);
         break;
       }
       [[fallthrough]];

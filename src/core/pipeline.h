@@ -226,6 +226,9 @@ struct PipelineState {
   // decimated cage (a budget of a dozen faces around a spread-out model; Pipeline::box_is_tighter).
   bool box_cage = false;
   int decimate_from = 0;                    // faces before the decimation
+  // Times the cage was split 1:4 before the decimation, having fewer faces than the budget (a
+  // shell on a coarse grid, a hull's net); decimate_from counts the split cage's.
+  int decimate_splits = 0;
   // Stage::Decimate: the next collapses the decimation will try (either decimation's
   // next_collapses, at most kShownCollapses), for a viewer to show.
   std::shared_ptr<const std::vector<QueuedCollapse>> next_collapses;
@@ -359,6 +362,11 @@ class Pipeline {
   void start_model_decimation(PipelineState& s, const Mesh& from, DecimationPhase phase);
   void flip(PipelineState& s, StepReport& report) const;
   void lower(PipelineState& s, StepReport& report) const;
+  // The cage a decimation starts from: `cage`, or if it has fewer faces than the budget (a shell
+  // on a coarse grid, a hull's net), `cage` split 1:4 at its edges' midpoints until it has as
+  // many (the same surface, so as valid) for the decimation to bring back to the budget; sets
+  // s.decimate_from and s.decimate_splits.
+  Mesh split_to_budget(const Mesh& cage, PipelineState& s) const;
   void settle_once(PipelineState& s, StepReport& report);
   void make_cage(PipelineState& s, StepReport& report);
   Mesh hull_net(PipelineState& s, std::string& summary) const;

@@ -64,10 +64,11 @@ std::string stage_summary(Stage stage, const PipelineState& s, const StepReport&
     return buf;
   }
   if (stage == Stage::Decimate && s.decimate_stats.collapses > 0) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "decimate: %d -> %zu faces, %d collapses (%d refused)",
-                  s.decimate_from, s.cage->F.size(), s.decimate_stats.collapses,
-                  s.decimate_stats.refused);
+    char buf[200];
+    std::snprintf(
+        buf, sizeof buf, "decimate: %d -> %zu faces, %d collapses (%d refused)%s", s.decimate_from,
+        s.cage->F.size(), s.decimate_stats.collapses, s.decimate_stats.refused,
+        s.decimate_splits > 0 ? ", from fewer faces than the budget split 1:4 first" : "");
     return buf;
   }
   return r.summary;
@@ -113,6 +114,7 @@ void add_details(const Pipeline& pipeline, Stage stage, const PipelineState& s, 
       break;
     case Stage::Decimate:
       e["from_faces"] = s.decimate_from;
+      e["splits"] = s.decimate_splits;
       e["collapses"] = s.decimate_stats.collapses;
       e["refused"] = s.decimate_stats.refused;
       e["refused_shape"] = s.decimate_stats.refused_shape;

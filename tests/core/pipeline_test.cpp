@@ -250,6 +250,28 @@ TEST(Pipeline, TrianglesWithNoAreaAreWrappedToo) {
   }
 }
 
+TEST(Pipeline, ACageWithFewerFacesThanTheBudgetIsSplitUpToIt) {
+  // A coarse shell (180 faces on a grid of 0.2) and the hull's net (900 faces) have fewer faces
+  // than their budgets: split 1:4 first, they are decimated to the budget exactly.
+  const Mesh cow = read_mesh(AUTOCAGE_ASSETS "/cow.off");
+  PipelineOptions coarse;
+  coarse.faces = 300;
+  coarse.shell.cell = 0.2;
+  PipelineOptions hull;
+  hull.faces = 2000;
+  hull.source = NetSource::Hull;
+  for (const PipelineOptions& o : {coarse, hull}) {
+    Pipeline p(cow, o);
+    p.run();
+    ASSERT_TRUE(p.done());
+    EXPECT_GE(p.state().decimate_splits, 1) << o.faces;
+    EXPECT_GE(p.state().decimate_from, o.faces);
+    const CageCheck c = check_cage(p.model(), *p.state().cage);
+    EXPECT_TRUE(c.valid()) << o.faces << ": " << c.reason;
+    EXPECT_EQ(c.faces, o.faces);
+  }
+}
+
 TEST(Pipeline, BackAndForthReplaysTheHistory) {
   Pipeline p(test::make_uv_sphere(Vec3::Zero(), 1.0, 10), quick_options());
   p.run_to(Stage::Contract);
