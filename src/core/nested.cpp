@@ -24,6 +24,7 @@ std::vector<int> parse_face_budgets(const std::string& text) {
     }
     PipelineOptions scratch;  // the option table checks each budget as it checks one
     set_option(scratch, "faces", item);
+    validate_options(scratch);
     budgets.push_back(scratch.faces);
     if (comma == std::string::npos) break;
     start = comma + 1;

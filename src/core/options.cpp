@@ -193,7 +193,10 @@ std::vector<Entry> make_table() {
           ", as 1 / sqrt(faces) between)",
       [](PipelineOptions& o) -> std::optional<double>& { return o.clearance; }, clearance_of));
   t.push_back(whole_option("faces", 0, 1000000, {kBudget, Stage::Shell},
-                           "face budget of the cage (0: the contracted net as it is)",
+                           "face budget of the cage (0: the contracted net as it is; at least " +
+                               std::to_string(kFewestCageFaces) +
+                               ", and a closed cage's faces are even: an odd budget gives one "
+                               "fewer)",
                            [](PipelineOptions& o) -> int& { return o.faces; }));
   t.push_back(choice_option<NetSource>(
       "net", {{"auto", NetSource::Auto}, {"hull", NetSource::Hull}, {"shell", NetSource::Shell}},
@@ -386,6 +389,11 @@ Stage first_stage_changed(const PipelineOptions& a, const PipelineOptions& b) {
 }
 
 void validate_options(const PipelineOptions& o) {
+  if (o.faces > 0 && o.faces < kFewestCageFaces) {
+    throw OptionError("faces: " + std::to_string(o.faces) + " is below " +
+                      std::to_string(kFewestCageFaces) +
+                      ", the fewest faces a closed cage has (0: no budget)");
+  }
   if (o.contract.min_step > o.contract.step) {
     throw OptionError("min-step (" + num(o.contract.min_step) + ") must not exceed step (" +
                       num(o.contract.step) + ")");

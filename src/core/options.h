@@ -55,7 +55,11 @@ std::string effective_option(const PipelineOptions& options, const std::string& 
 /// options whose values differ; kStageCount: none).
 Stage first_stage_changed(const PipelineOptions& a, const PipelineOptions& b);
 
-/// Checks the options together (each value alone is checked by set_option). Raises OptionError.
+/// The fewest faces a closed cage has (a tetrahedron's): a smaller budget is refused.
+constexpr int kFewestCageFaces = 4;
+
+/// Checks the options together (each value alone is checked by set_option), and a face budget
+/// below kFewestCageFaces. Raises OptionError.
 void validate_options(const PipelineOptions& options);
 
 /// JSON: an object of name -> value (numbers, strings or booleans). Unknown keys are errors.

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/errors.h"
+#include "core/nested.h"
 
 namespace autocage {
 namespace {
@@ -129,6 +130,22 @@ TEST(OptionTable, TheRangeIsWhatSetOptionAccepts) {
       EXPECT_THROW(set_option(o, info.name, "auto"), OptionError) << info.name;
     }
   }
+}
+
+TEST(OptionTable, AFaceBudgetBelowATetrahedronsIsRefused) {
+  // A closed cage has 4 faces at least: 1 to 3 cannot be met and say so, alone or in a list.
+  for (int faces : {0, 4, 5, 300}) {
+    PipelineOptions o;
+    o.faces = faces;
+    EXPECT_NO_THROW(validate_options(o)) << faces;
+  }
+  for (int faces : {1, 2, 3}) {
+    PipelineOptions o;
+    o.faces = faces;
+    EXPECT_THROW(validate_options(o), OptionError) << faces;
+  }
+  EXPECT_THROW(parse_face_budgets("300,100,3"), OptionError);
+  EXPECT_EQ(parse_face_budgets("300,100,4"), (std::vector<int>{300, 100, 4}));
 }
 
 TEST(OptionTable, AutomaticOptionsShowThePipelinesChoice) {
