@@ -24,8 +24,14 @@ endif()
 add_test(NAME cli_survey
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/survey.py ${AUTOCAGE_ASSETS} --hostile --faces 300
           --timeout ${AUTOCAGE_COMMAND_TIMEOUT} --build ${PROJECT_BINARY_DIR} --expect-all-valid)
+# 40 random hostile models of bench/random_models.py at 100 faces: each a valid cage of exactly
+# the budget, or a clear refusal.
+add_test(NAME cli_survey_random
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/survey.py --random 40 --seed 1
+          --faces 100 --timeout ${AUTOCAGE_COMMAND_TIMEOUT} --build ${PROJECT_BINARY_DIR}
+          --expect-all-valid --allow-refused)
 set_tests_properties(cli_generate_check cli_bad_input cli_degenerate_models cli_formats cli_any_mesh
-  cli_survey PROPERTIES TIMEOUT 1800 ENVIRONMENT "AUTOCAGE_COMMAND_TIMEOUT=${AUTOCAGE_COMMAND_TIMEOUT}")
+  cli_survey cli_survey_random PROPERTIES TIMEOUT 1800 ENVIRONMENT "AUTOCAGE_COMMAND_TIMEOUT=${AUTOCAGE_COMMAND_TIMEOUT}")
 add_test(NAME cli_nested
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/nested_test.sh $<TARGET_FILE:autocage> ${AUTOCAGE_ASSETS})
 add_test(NAME cli_batch
