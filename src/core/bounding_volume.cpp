@@ -156,6 +156,40 @@ Mesh box_mesh(const Box& box, int faces) {
   return m;
 }
 
+Mesh enclosing_polyhedron(const Box& box, int faces) {
+  // About the cube [-1, 1]^3. The tetrahedron of corners (a, a, a), (a, -a, -a), ... holds it
+  // for a >= 3 (its face planes are x + y + z = -a and the like). The bipyramid on an n-gon of
+  // circumradius R and apexes at +-h: at height 1 its section is the n-gon halved (h = 2), whose
+  // inradius R cos(pi / n) / 2 must reach the square's circumradius sqrt 2. Both are grown by 5 %
+  // so that no corner of the cube lies on them.
+  constexpr double kGrowth = 1.05;
+  Mesh m;
+  if (faces == 4) {
+    const double a = 3 * kGrowth;
+    m.V = {{a, a, a}, {a, -a, -a}, {-a, a, -a}, {-a, -a, a}};
+    m.F = {{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}};
+  } else {
+    const int n = faces / 2;
+    const double h = 2 * kGrowth, r = kGrowth * 2 * std::sqrt(2.0) / std::cos(M_PI / n);
+    for (int i = 0; i < n; ++i) {
+      const double t = 2 * M_PI * i / n;
+      m.V.push_back({r * std::cos(t), r * std::sin(t), 0});
+    }
+    m.V.push_back({0, 0, h});
+    m.V.push_back({0, 0, -h});
+    for (int i = 0; i < n; ++i) {
+      const int j = (i + 1) % n;
+      m.F.push_back({n, i, j});
+      m.F.push_back({n + 1, j, i});
+    }
+  }
+  for (Vec3& p : m.V) p = box.center + box.axes * box.half.cwiseProduct(p);
+  if (signed_volume(m) < 0) {
+    for (Tri& t : m.F) std::swap(t[1], t[2]);
+  }
+  return m;
+}
+
 namespace {
 
 template <typename Visit>

@@ -45,4 +45,9 @@ constexpr int kBoxFaces = 12;
 /// no thinner (a long box's sides are strips one cell high).
 Mesh box_mesh(const Box& box, int faces);
 
+/// A closed, outward mesh of `faces` triangles (4, 6, 8 or 10) with the box strictly inside: a
+/// tetrahedron, or a bipyramid on a triangle, a square or a pentagon, made about the box's cube
+/// and stretched with it. For budgets below kBoxFaces.
+Mesh enclosing_polyhedron(const Box& box, int faces);
+
 }  // namespace autocage

@@ -633,8 +633,9 @@ void Pipeline::decimate_once(PipelineState& s, StepReport& report) {
     }
   }
   if (s.box_cage) {
-    report.summary =
-        format("decimate: the bounding box, %zu faces (%s)", s.cage->F.size(), why_box);
+    report.summary = format("decimate: %s, %zu faces (%s)",
+                            box_faces() > 0 ? "the bounding box" : "a polyhedron around the box",
+                            s.cage->F.size(), why_box);
     return;
   }
   s.next_collapses = std::make_shared<const std::vector<QueuedCollapse>>(
@@ -679,8 +680,9 @@ void Pipeline::hand_over(PipelineState& s) {
     case DecimationPhase::ModelFromShell: {
       // A budget of a few dozen faces around parts that overlap or interlock can leave no
       // collapse at all: the model's box, as the hull grows it, has the faces asked for and
-      // keeps the model inside, the clearance away. Below kBoxFaces the cage stays above.
-      if (box_faces() > 0) take_box(s);
+      // keeps the model inside, the clearance away. Below kBoxFaces a tetrahedron or a bipyramid
+      // around that box does.
+      if (box_faces() > 0 || enclosing_faces() > 0) take_box(s);
       break;
     }
     case DecimationPhase::Box:
@@ -693,13 +695,20 @@ int Pipeline::box_faces() const {
   return faces >= kBoxFaces ? faces : 0;
 }
 
+int Pipeline::enclosing_faces() const {
+  const int faces = options_.faces - options_.faces % 2;
+  return faces >= 4 && faces < kBoxFaces ? faces : 0;
+}
+
 Box Pipeline::grown_box(const PipelineState& s) const { return s.bv.inflated(hull_growth()); }
 
 void Pipeline::take_box(PipelineState& s) {
   work_.decimation.reset();
   work_.model_decimation.reset();
   work_.phase = DecimationPhase::Box;
-  s.cage = std::make_shared<const Mesh>(box_mesh(grown_box(s), box_faces()));
+  s.cage = std::make_shared<const Mesh>(
+      box_faces() > 0 ? box_mesh(grown_box(s), box_faces())
+                      : enclosing_polyhedron(grown_box(s), enclosing_faces()));
   s.box_cage = true;
 }
 

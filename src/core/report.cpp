@@ -58,9 +58,11 @@ std::string stage_summary(Stage stage, const PipelineState& s, const StepReport&
   }
   if (stage == Stage::Decimate && s.box_cage) {
     char buf[160];
-    std::snprintf(buf, sizeof buf,
-                  "decimate: %d -> %zu faces, the bounding box split to the budget",
-                  s.decimate_from, s.cage->F.size());
+    std::snprintf(buf, sizeof buf, "decimate: %d -> %zu faces, %s", s.decimate_from,
+                  s.cage->F.size(),
+                  s.cage->F.size() >= static_cast<size_t>(kBoxFaces)
+                      ? "the bounding box split to the budget"
+                      : "a polyhedron around the bounding box");
     return buf;
   }
   if (stage == Stage::Decimate && s.decimate_stats.collapses > 0) {

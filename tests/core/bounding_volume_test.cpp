@@ -164,6 +164,34 @@ TEST(BoundingVolume, ALongBoxsMeshIsNoThinnerThanItsSides) {
   }
 }
 
+TEST(BoundingVolume, AnEnclosingPolyhedronHoldsTheBoxWithTheFacesAskedFor) {
+  // 4, 6, 8 and 10 faces about a turned, long box: closed, every edge once each way, outward,
+  // and every corner of the box strictly inside every face's plane.
+  Box box;
+  box.center = Vec3(1, -2, 0.5);
+  box.axes = some_rotation();
+  box.half = Vec3(3, 0.5, 1.5);
+  for (int faces : {4, 6, 8, 10}) {
+    const Mesh m = enclosing_polyhedron(box, faces);
+    EXPECT_EQ(static_cast<int>(m.F.size()), faces);
+    std::map<std::pair<int, int>, int> directed;
+    for (const Tri& t : m.F) {
+      for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
+    }
+    for (const auto& [edge, count] : directed) {
+      EXPECT_EQ(count, 1);
+      EXPECT_EQ(directed.count({edge.second, edge.first}), 1u);
+    }
+    EXPECT_GT(signed_volume(m), box.volume()) << faces;
+    for (const Tri& t : m.F) {
+      const Vec3 n = (m.V[t[1]] - m.V[t[0]]).cross(m.V[t[2]] - m.V[t[0]]).normalized();
+      for (const Vec3& corner : box.corners()) {
+        EXPECT_LT(n.dot(corner - m.V[t[0]]), -0.01) << faces;
+      }
+    }
+  }
+}
+
 TEST(BoundingVolume, BoxMeshIsTheBoxWithTheFacesAskedFor) {
   Box box;
   box.center = Vec3(1, -2, 0.5);

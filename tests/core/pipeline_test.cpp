@@ -468,19 +468,31 @@ TEST(Pipeline, WhereNoCollapseIsLeftTheBoundingBoxMeetsTheBudget) {
       if (p.history(i).stage == Stage::Decimate) decimated = &p.history(i);
     }
     ASSERT_NE(decimated, nullptr);
-    if (budget >= kBoxFaces) {
-      EXPECT_TRUE(decimated->box_cage) << budget;
-      EXPECT_EQ(static_cast<int>(p.state().cage->F.size()), budget);
-      const nlohmann::json report = pipeline_report(p);
-      bool reported = false;
-      for (const auto& stage : report["stages"]) {
-        if (stage["name"] == "decimate") reported = stage["bounding_box"].get<bool>();
-      }
-      EXPECT_TRUE(reported);
-    } else {
-      EXPECT_FALSE(decimated->box_cage);
-      EXPECT_GT(static_cast<int>(p.state().cage->F.size()), budget);
+    // Below kBoxFaces a polyhedron around the box stands for it.
+    EXPECT_TRUE(decimated->box_cage) << budget;
+    EXPECT_EQ(static_cast<int>(p.state().cage->F.size()), budget);
+    const nlohmann::json report = pipeline_report(p);
+    bool reported = false;
+    for (const auto& stage : report["stages"]) {
+      if (stage["name"] == "decimate") reported = stage["bounding_box"].get<bool>();
     }
+    EXPECT_TRUE(reported) << budget;
+  }
+}
+
+TEST(Pipeline, BudgetsOfFourToTenFacesAreMetAroundSpreadOutParts) {
+  // 27 balls apart: from 4 to 10 faces no decimation gets there; a tetrahedron or a bipyramid
+  // around the grown box does, and is valid.
+  const Mesh balls = test::make_ball_lattice(3, 3.0);
+  for (int budget : {4, 6, 8, 10}) {
+    PipelineOptions o;
+    o.faces = budget;
+    Pipeline p(balls, o);
+    p.run();
+    ASSERT_TRUE(p.done());
+    const CageCheck c = check_cage(p.model(), *p.state().cage);
+    EXPECT_TRUE(c.valid()) << budget << ": " << c.reason;
+    EXPECT_EQ(c.faces, budget);
   }
 }
 
