@@ -697,7 +697,7 @@ int Pipeline::box_faces() const {
 
 int Pipeline::enclosing_faces() const {
   const int faces = options_.faces - options_.faces % 2;
-  return faces >= 4 && faces < kBoxFaces ? faces : 0;
+  return faces >= kFewestCageFaces && faces < kBoxFaces ? faces : 0;
 }
 
 Box Pipeline::grown_box(const PipelineState& s) const { return s.bv.inflated(hull_growth()); }

@@ -352,8 +352,8 @@ class Pipeline {
   void hand_over(PipelineState& s);
   // The box cage's faces: the budget, made even; 0 below kBoxFaces (no box then).
   int box_faces() const;
-  // Below kBoxFaces, the faces of the polyhedron around the box that stands for it (4 to 10;
-  // 0: the budget is not below kBoxFaces).
+  // Below kBoxFaces, the faces of the polyhedron around the box that stands for it (the budget,
+  // made even, from kFewestCageFaces; 0: the budget is not below kBoxFaces).
   int enclosing_faces() const;
   // The model's box, as the hull grows it.
   Box grown_box(const PipelineState& s) const;
