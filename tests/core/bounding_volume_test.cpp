@@ -2,10 +2,10 @@
 
 #include <gtest/gtest.h>
 
-#include <map>
 #include <random>
 
 #include "core/geometry.h"
+#include "expect_mesh.h"
 #include "test_meshes.h"
 
 namespace autocage {
@@ -174,14 +174,7 @@ TEST(BoundingVolume, AnEnclosingPolyhedronHoldsTheBoxWithTheFacesAskedFor) {
   for (int faces : {4, 6, 8, 10}) {
     const Mesh m = enclosing_polyhedron(box, faces);
     EXPECT_EQ(static_cast<int>(m.F.size()), faces);
-    std::map<std::pair<int, int>, int> directed;
-    for (const Tri& t : m.F) {
-      for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
-    }
-    for (const auto& [edge, count] : directed) {
-      EXPECT_EQ(count, 1);
-      EXPECT_EQ(directed.count({edge.second, edge.first}), 1u);
-    }
+    test::expect_edges_paired(m);
     EXPECT_GT(signed_volume(m), box.volume()) << faces;
     for (const Tri& t : m.F) {
       const Vec3 n = (m.V[t[1]] - m.V[t[0]]).cross(m.V[t[2]] - m.V[t[0]]).normalized();
@@ -200,14 +193,7 @@ TEST(BoundingVolume, BoxMeshIsTheBoxWithTheFacesAskedFor) {
   for (int faces : {12, 14, 20, 101, 300}) {
     const Mesh m = box_mesh(box, faces);
     EXPECT_EQ(static_cast<int>(m.F.size()), faces - faces % 2);
-    std::map<std::pair<int, int>, int> directed;
-    for (const Tri& t : m.F) {
-      for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
-    }
-    for (const auto& [edge, count] : directed) {
-      EXPECT_EQ(count, 1);
-      EXPECT_EQ(directed.count({edge.second, edge.first}), 1u);
-    }
+    test::expect_edges_paired(m);
     EXPECT_NEAR(signed_volume(m), box.volume(), 1e-9 * box.volume());
     // From 100 faces on the cells are near squares: right triangles of 36.9 degrees or more
     // (splits at the largest triangles' centroids gave 1.7 degrees at 100 faces, 0.6 at 300).

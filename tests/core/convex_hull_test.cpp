@@ -2,11 +2,11 @@
 
 #include <gtest/gtest.h>
 
-#include <map>
 #include <random>
 
 #include "core/bv_tree.h"
 #include "core/errors.h"
+#include "expect_mesh.h"
 #include "test_meshes.h"
 
 namespace autocage {
@@ -16,15 +16,7 @@ namespace {
 void expect_convex_hull_of(const Mesh& hull, const std::vector<Vec3>& pts) {
   ASSERT_FALSE(hull.empty());
   const double eps = 1e-9 * bounding_box(pts).diagonal();
-  std::map<std::pair<int, int>, int> directed;
-  for (const Tri& t : hull.F) {
-    for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
-  }
-  for (const auto& [e, n] : directed) {
-    EXPECT_EQ(n, 1);
-    EXPECT_EQ(directed.count({e.second, e.first}), 1u)
-        << "open edge " << e.first << "-" << e.second;
-  }
+  test::expect_edges_paired(hull);
   EXPECT_GT(signed_volume(hull), 0);
   for (int f = 0; f < static_cast<int>(hull.F.size()); ++f) {
     const Vec3 n = face_normal(hull, f);

@@ -14,6 +14,14 @@
 namespace autocage {
 namespace {
 
+// The run ended, with a valid cage of exactly `faces` faces.
+void expect_valid_at(const Pipeline& p, int faces) {
+  ASSERT_TRUE(p.done());
+  const CageCheck c = check_cage(p.model(), *p.state().cage);
+  EXPECT_TRUE(c.valid()) << faces << ": " << c.reason;
+  EXPECT_EQ(c.faces, faces);
+}
+
 // A coarse net keeps these tests quick; the defaults are exercised by the CLI tests.
 PipelineOptions quick_options() {
   PipelineOptions o;
@@ -243,10 +251,7 @@ TEST(Pipeline, TrianglesWithNoAreaAreWrappedToo) {
     o.faces = faces;
     Pipeline p(m, o);
     p.run();
-    ASSERT_TRUE(p.done());
-    const CageCheck c = check_cage(p.model(), *p.state().cage);
-    EXPECT_TRUE(c.valid()) << faces << ": " << c.reason;
-    EXPECT_EQ(c.faces, faces);
+    expect_valid_at(p, faces);
   }
 }
 
@@ -263,12 +268,9 @@ TEST(Pipeline, ACageWithFewerFacesThanTheBudgetIsSplitUpToIt) {
   for (const PipelineOptions& o : {coarse, hull}) {
     Pipeline p(cow, o);
     p.run();
-    ASSERT_TRUE(p.done());
+    expect_valid_at(p, o.faces);
     EXPECT_GE(p.state().decimate_splits, 1) << o.faces;
     EXPECT_GE(p.state().decimate_from, o.faces);
-    const CageCheck c = check_cage(p.model(), *p.state().cage);
-    EXPECT_TRUE(c.valid()) << o.faces << ": " << c.reason;
-    EXPECT_EQ(c.faces, o.faces);
   }
 }
 
@@ -489,10 +491,7 @@ TEST(Pipeline, BudgetsOfFourToTenFacesAreMetAroundSpreadOutParts) {
     o.faces = budget;
     Pipeline p(balls, o);
     p.run();
-    ASSERT_TRUE(p.done());
-    const CageCheck c = check_cage(p.model(), *p.state().cage);
-    EXPECT_TRUE(c.valid()) << budget << ": " << c.reason;
-    EXPECT_EQ(c.faces, budget);
+    expect_valid_at(p, budget);
   }
 }
 
